@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.18)
+project(segcrush VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+option(SEGCRUSH_WERROR "treat warnings as errors (CI)" OFF)
+add_compile_options(-Wall -Wextra)
+if(SEGCRUSH_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+find_package(SUNDIALS REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
+pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
+
+# The default scene is cases/default.yaml, compiled in as bytes.
+file(READ ${CMAKE_SOURCE_DIR}/cases/default.yaml SC_DEFAULT_HEX HEX)
+string(REGEX REPLACE "([0-9a-f][0-9a-f])" "0x\\1," SC_DEFAULT_BYTES "${SC_DEFAULT_HEX}")
+file(WRITE ${CMAKE_BINARY_DIR}/generated/default_scene.h
+  "/* generated from cases/default.yaml */\nstatic const unsigned char sc_default_scene[] = {${SC_DEFAULT_BYTES}};\n")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cases/default.yaml)
+
+add_library(segcrush_core STATIC
+  src/scene/ynode.c
+  src/scene/scene.c
+  src/physics/bmatrix.c
+  src/physics/segregation.c
+  src/physics/diffusion.c
+  src/physics/pressure.c
+  src/numerics/speed.c
+  src/numerics/kt.c
+  src/integrate/integrator.c
+  src/output/writer.c
+  src/run.c)
+target_include_directories(segcrush_core
+  PUBLIC ${CMAKE_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
+target_compile_definitions(segcrush_core PRIVATE _POSIX_C_SOURCE=200809L)
+target_link_libraries(segcrush_core
+  PUBLIC SUNDIALS::arkode SUNDIALS::nvecserial PkgConfig::YAML PkgConfig::LAPACKE m)
+
+add_executable(segcrush src/cli/main.c)
+target_link_libraries(segcrush PRIVATE segcrush_core)
+
+enable_testing()
+add_subdirectory(tests)
+add_subdirectory(bench)

@@ -1,0 +1,69 @@
+/* segcrush: granular size segregation coupled with crushing in a sheared,
+ * normally loaded shear box. Public API (model: docs/model.md).
+ *
+ * Every function that can fail returns an sc_status and writes a message with
+ * its context into the caller's buffer. Handles are opaque; *_free takes T**
+ * and sets it to NULL. */
+#ifndef SEGCRUSH_H
+#define SEGCRUSH_H
+
+#include <stddef.h>
+
+#define SC_VERSION "0.1.0"
+
+/* Exit statuses of the command line use the same numbers. */
+typedef enum {
+  SC_OK = 0,
+  SC_ERR_RUN = 1,   /* the run went wrong: NaN, negative fraction, solver failure */
+  SC_ERR_SCENE = 2, /* bad scene or command line: nothing was written */
+  SC_ERR_IO = 3     /* an output file could not be written */
+} sc_status;
+
+typedef struct sc_scene sc_scene;
+
+/* Loads and validates a scene. path NULL loads the built-in default scene.
+ * sets are "a.b=value" overrides applied before validation (value is YAML:
+ * a number, a string, or a flow list such as [1, 2]). */
+sc_status sc_scene_load(const char *path, const char *const *sets, size_t nsets,
+                        sc_scene **out, char *err, size_t errlen);
+/* The same from text in memory; origin names it in messages. */
+sc_status sc_scene_load_text(const char *text, size_t len, const char *origin,
+                             const char *const *sets, size_t nsets, sc_scene **out,
+                             char *err, size_t errlen);
+void sc_scene_free(sc_scene **scene);
+const char *sc_scene_name(const sc_scene *scene);
+const char *sc_scene_output_dir(const sc_scene *scene);
+/* Number of species and grid cells, for callers that inspect results. */
+int sc_scene_species(const sc_scene *scene);
+int sc_scene_cells(const sc_scene *scene);
+
+/* Called after every right-hand-side evaluation with the derivative of the
+ * evolved state (cell-major: ydot[cell * m + species], m evolved species).
+ * For tests that need to force a failure; NULL in normal runs. */
+typedef void (*sc_rhs_hook)(void *data, double t, double *ydot, int ncells, int m);
+
+typedef struct sc_run_options {
+  int quiet;           /* no progress line */
+  sc_rhs_hook rhs_hook;
+  void *hook_data;
+} sc_run_options;
+
+typedef struct sc_run_report {
+  sc_status status;
+  double t_final;       /* time reached */
+  long steps, failed_steps, rhs_evals;
+  double wall_seconds;
+  double max_sum_error; /* max over outputs and cells of |sum phi - 1| */
+  char reason[512];     /* "completed" or what went wrong, where and when */
+} sc_run_report;
+
+/* Runs a scene and writes column.csv, summary.json and scene.resolved.yaml
+ * into its output directory. A failed run keeps what it had written and
+ * says why in report->reason and summary.json. */
+sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_report *report,
+                 char *err, size_t errlen);
+
+/* Prints the scene keys, their types, defaults and allowed values. */
+void sc_scene_print_schema(void *stream);
+
+#endif

@@ -1,0 +1,59 @@
+/* The semi-discrete Kurganov-Tadmor operator of model.md section 5: the ODE
+ * right-hand side dphi/dt = R(t, phi) that the integrators advance. */
+#ifndef SC_KT_H
+#define SC_KT_H
+
+#include "physics/pressure.h"
+#include "physics/segregation.h"
+#include "physics/terms.h"
+#include "scene/scene.h"
+#include "segcrush/segcrush.h"
+
+enum { SC_PART_EXPLICIT = 1, SC_PART_IMPLICIT = 2, SC_PART_ALL = 3 };
+
+#define SC_MAX_TERMS 8
+
+typedef struct sc_operator {
+  sc_physics phys;
+  char *const *names; /* species names, for messages */
+  int nz;
+  double dz;
+  int renormalise; /* all-n forms: interface states divided by their sum */
+  sc_pairwise pairwise;
+  sc_pressure pressure;
+  int has_convective;
+  sc_convective_term convective;
+  int ndiffusive;
+  sc_diffusive_term diffusive[SC_MAX_TERMS];
+  /* workspace */
+  double *phi;    /* nz x n full cell states */
+  double *slope;  /* nz x m */
+  double *H, *P;  /* (nz+1) x m interface fluxes */
+  double *left, *right, *gl, *gr; /* n each */
+  long rhs_evals;
+  sc_rhs_hook hook;
+  void *hook_data;
+  /* first failure seen inside the RHS */
+  int failed;
+  char failure[256];
+} sc_operator;
+
+/* Builds the operator with exactly the terms the scene enables. 0 or -1. */
+int sc_operator_init(sc_operator *op, const sc_config *cfg);
+void sc_operator_free(sc_operator *op);
+/* The number of evolved unknowns per cell (m) and in all (nz * m). */
+static inline int sc_operator_m(const sc_operator *op) { return op->phys.m; }
+static inline long sc_operator_size(const sc_operator *op) { return (long)op->nz * op->phys.m; }
+
+/* ydot = the parts of R(t, y) selected by `parts`. y and ydot are cell-major
+ * (y[i*m + nu]). Returns 0, or -1 with op->failure set (non-finite value,
+ * LAPACK failure). */
+int sc_operator_rhs(sc_operator *op, double t, const double *y, double *ydot, int parts);
+
+/* Full cell states of all n species from the evolved ones. */
+void sc_operator_full_state(const sc_operator *op, const double *y, double *phi);
+
+/* Writes the names of the active terms, comma-separated, into buf. */
+void sc_operator_terms(const sc_operator *op, char *buf, size_t len);
+
+#endif

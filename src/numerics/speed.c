@@ -1,0 +1,66 @@
+#include "speed.h"
+
+#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
+
+struct sc_eigen_work {
+  int k;
+  lapack_int lwork;
+  double *wr, *wi, *work;
+};
+
+sc_eigen_work *sc_eigen_work_new(int k) {
+  sc_eigen_work *w = calloc(1, sizeof *w);
+  if (!w) return NULL;
+  w->k = k;
+  w->wr = malloc((size_t)k * sizeof *w->wr);
+  w->wi = malloc((size_t)k * sizeof *w->wi);
+  double *A = calloc((size_t)k * k, sizeof *A);
+  double query = 0;
+  lapack_int info = -1;
+  if (w->wr && w->wi && A)
+    info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'N', k, A, k, w->wr, w->wi, NULL, 1, NULL, 1, &query, -1);
+  free(A);
+  if (info == 0) {
+    w->lwork = (lapack_int)query;
+    if (w->lwork < 4 * k) w->lwork = 4 * k;
+    w->work = malloc((size_t)w->lwork * sizeof *w->work);
+  }
+  if (!w->work) {
+    sc_eigen_work_free(w);
+    return NULL;
+  }
+  return w;
+}
+
+void sc_eigen_work_free(sc_eigen_work *w) {
+  if (!w) return;
+  free(w->wr);
+  free(w->wi);
+  free(w->work);
+  free(w);
+}
+
+double sc_spectral_radius(sc_eigen_work *w, double *A) {
+  const int k = w->k;
+  const lapack_int info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'N', k, A, k, w->wr, w->wi, NULL, 1, NULL, 1,
+                                             w->work, w->lwork);
+  if (info != 0) return -1;
+  double r = 0;
+  for (int i = 0; i < k; i++) {
+    const double a = hypot(w->wr[i], w->wi[i]);
+    if (a > r) r = a;
+  }
+  return r;
+}
+
+double sc_gershgorin_bound(int k, const double *A) {
+  double r = 0;
+  for (int i = 0; i < k; i++) {
+    double s = 0;
+    for (int j = 0; j < k; j++) s += fabs(A[j * k + i]);
+    if (s > r) r = s;
+  }
+  return r;
+}

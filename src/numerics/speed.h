@@ -1,0 +1,16 @@
+/* Spectral radius of a small dense matrix, exactly (LAPACK dgeev with a
+ * preallocated workspace) or by Gershgorin's row bound. */
+#ifndef SC_SPEED_H
+#define SC_SPEED_H
+
+typedef struct sc_eigen_work sc_eigen_work;
+
+sc_eigen_work *sc_eigen_work_new(int k);
+void sc_eigen_work_free(sc_eigen_work *w);
+/* max |lambda| of the k x k column-major matrix A, which is overwritten.
+ * Returns a negative value when LAPACK fails. */
+double sc_spectral_radius(sc_eigen_work *w, double *A);
+/* max_row sum_j |A_ij| (bounds the spectral radius). */
+double sc_gershgorin_bound(int k, const double *A);
+
+#endif

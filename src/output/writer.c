@@ -1,0 +1,146 @@
+#include "writer.h"
+
+#include <errno.h>
+#include <string.h>
+#include <sys/stat.h>
+
+int sc_path_join(char *buf, size_t len, const char *dir, const char *name) {
+  const int k = snprintf(buf, len, "%s/%s", dir, name);
+  return (k < 0 || (size_t)k >= len) ? -1 : 0;
+}
+
+int sc_mkdir_p(const char *path, char *err, size_t errlen) {
+  char buf[4096];
+  const size_t len = strlen(path);
+  if (len == 0 || len >= sizeof buf) {
+    snprintf(err, errlen, "%s: output directory name empty or too long", path);
+    return -1;
+  }
+  memcpy(buf, path, len + 1);
+  for (size_t i = 1; i <= len; i++) {
+    if (buf[i] != '/' && buf[i] != 0) continue;
+    const char c = buf[i];
+    buf[i] = 0;
+    if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
+      snprintf(err, errlen, "%s: cannot create the output directory: %s", buf, strerror(errno));
+      return -1;
+    }
+    buf[i] = c;
+  }
+  struct stat st;
+  if (stat(path, &st) != 0 || !S_ISDIR(st.st_mode)) {
+    snprintf(err, errlen, "%s: exists and is not a directory", path);
+    return -1;
+  }
+  return 0;
+}
+
+int sc_column_open(sc_column_writer *w, const char *dir, const sc_config *cfg, char *err, size_t errlen) {
+  w->n = cfg->n;
+  w->nz = cfg->nz;
+  if (sc_path_join(w->path, sizeof w->path, dir, "column.csv")) {
+    snprintf(err, errlen, "%s: path too long", dir);
+    return -1;
+  }
+  w->f = fopen(w->path, "w");
+  if (!w->f) {
+    snprintf(err, errlen, "%s: cannot write: %s", w->path, strerror(errno));
+    return -1;
+  }
+  fputs("t,z", w->f);
+  for (int k = 0; k < cfg->n; k++) fprintf(w->f, ",%s", cfg->names[k]);
+  fputc('\n', w->f);
+  return 0;
+}
+
+int sc_column_write(sc_column_writer *w, double t, const double *phi, char *err, size_t errlen) {
+  const double dz = 1.0 / w->nz;
+  for (int i = 0; i < w->nz; i++) {
+    fprintf(w->f, "%.17g,%.17g", t, (i + 0.5) * dz);
+    for (int k = 0; k < w->n; k++) fprintf(w->f, ",%.17g", phi[(size_t)i * w->n + k]);
+    fputc('\n', w->f);
+  }
+  if (fflush(w->f) != 0 || ferror(w->f)) {
+    snprintf(err, errlen, "%s: write failed: %s", w->path, strerror(errno));
+    return -1;
+  }
+  return 0;
+}
+
+int sc_column_close(sc_column_writer *w, char *err, size_t errlen) {
+  if (!w->f) return 0;
+  const int bad = fclose(w->f) != 0;
+  w->f = NULL;
+  if (bad) snprintf(err, errlen, "%s: write failed", w->path);
+  return bad ? -1 : 0;
+}
+
+static void json_string(FILE *f, const char *s) {
+  fputc('"', f);
+  for (; *s; s++) {
+    const unsigned char c = (unsigned char)*s;
+    if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
+    else if (c < 0x20) fprintf(f, "\\u%04x", c);
+    else fputc(c, f);
+  }
+  fputc('"', f);
+}
+
+static const char *method_name(sc_method m) { return m == SC_METHOD_HEUN ? "heun" : "erk"; }
+
+int sc_summary_write(const char *dir, const sc_summary *s, char *err, size_t errlen) {
+  char path[4096], tmp[4100];
+  if (sc_path_join(path, sizeof path, dir, "summary.json")) {
+    snprintf(err, errlen, "%s: path too long", dir);
+    return -1;
+  }
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  FILE *f = fopen(tmp, "w");
+  if (!f) {
+    snprintf(err, errlen, "%s: cannot write: %s", tmp, strerror(errno));
+    return -1;
+  }
+  const sc_config *c = s->cfg;
+  const sc_run_report *r = s->report;
+  fprintf(f, "{\n  \"scene\": ");
+  json_string(f, c->name);
+  fprintf(f, ",\n  \"segcrush_version\": \"%s\",\n  \"method\": \"%s\",\n", SC_VERSION, method_name(c->method));
+  fprintf(f, "  \"species\": [");
+  for (int k = 0; k < c->n; k++) {
+    fprintf(f, "%s{\"name\": ", k ? ", " : "");
+    json_string(f, c->names[k]);
+    fprintf(f, ", \"size\": %.17g}", c->sizes[k]);
+  }
+  fprintf(f, "],\n  \"params\": {\"C\": %.17g, \"D\": %.17g, \"P0\": %.17g},\n", c->C, c->D, c->P0);
+  fprintf(f, "  \"nz\": %d,\n  \"t_end\": %.17g,\n  \"final_time\": %.17g,\n", c->nz, c->t_end, r->t_final);
+  fprintf(f, "  \"steps\": %ld,\n  \"failed_steps\": %ld,\n  \"rhs_evals\": %ld,\n", r->steps, r->failed_steps,
+          r->rhs_evals);
+  fprintf(f, "  \"wall_seconds\": %.6g,\n  \"max_abs_sum_phi_minus_1\": %.17g,\n", r->wall_seconds,
+          r->max_sum_error);
+  fprintf(f, "  \"mass_drift_relative\": {");
+  for (int k = 0; k < c->n; k++) {
+    fprintf(f, "%s", k ? ", " : "");
+    json_string(f, c->names[k]);
+    fprintf(f, ": %.17g", s->mass_drift[k]);
+  }
+  fprintf(f, "},\n  \"active_terms\": [");
+  const char *p = s->terms;
+  int first = 1;
+  while (*p) {
+    const char *comma = strchr(p, ',');
+    const size_t len = comma ? (size_t)(comma - p) : strlen(p);
+    fprintf(f, "%s\"%.*s\"", first ? "" : ", ", (int)len, p);
+    first = 0;
+    p += len + (comma ? 1 : 0);
+  }
+  fprintf(f, "],\n  \"exit_status\": %d,\n  \"reason\": ", (int)r->status);
+  json_string(f, r->reason);
+  fprintf(f, "\n}\n");
+  const int bad = ferror(f) | (fclose(f) != 0);
+  if (bad || rename(tmp, path) != 0) {
+    remove(tmp);
+    snprintf(err, errlen, "%s: cannot write", path);
+    return -1;
+  }
+  return 0;
+}

@@ -1,0 +1,21 @@
+/* Pressure diffusion, two forms (model.md section 3). */
+#ifndef SC_PRESSURE_H
+#define SC_PRESSURE_H
+#include <stddef.h>
+
+#include "terms.h"
+
+typedef struct sc_pressure {
+  const sc_physics *phys;
+  double *cell; /* per-cell f^nu (total) or 1 + sum B phi (thesis), nz x n */
+} sc_pressure;
+
+/* thesis: nonzero for the published drop-last form. Returns 0 or -1. */
+int sc_pressure_init(sc_pressure *p, const sc_physics *phys, int nz);
+void sc_pressure_free(sc_pressure *p);
+sc_diffusive_term sc_pressure_term(sc_pressure *p, int thesis);
+
+/* Stress partition f^nu = phi_nu (1 + sum_mu B_num phi_mu) (eq. 2.15). */
+void sc_stress_partition(const sc_physics *phys, const double *phi, double *f);
+
+#endif

@@ -1,0 +1,36 @@
+/* The two shapes a z-flux term takes in the Kurganov-Tadmor operator
+ * (model.md section 5). Terms live one per file under src/physics; the
+ * operator (src/numerics/kt.c) sums the ones a scene enables and never
+ * calls the others.
+ *
+ * States are full vectors of all n fractions; fluxes are written for the m
+ * evolved species (m = n - 1 for the thesis form, n otherwise). */
+#ifndef SC_TERMS_H
+#define SC_TERMS_H
+
+/* A hyperbolic term: flux g(phi) at a reconstructed interface state, and the
+ * local speed (spectral radius of dg/dphi, or a bound on it). Explicit part. */
+typedef struct sc_convective_term {
+  const char *name;
+  void (*flux)(void *self, const double *phi, double *g);
+  double (*speed)(void *self, const double *phi);
+  void *self;
+} sc_convective_term;
+
+/* A diffusive term: adds its upward flux K at each interior interface,
+ * P[(i+1)*m + nu] for the interface between cells i and i+1, from the cell
+ * states phi[i*n + k]. Implicit part in IMEX splittings. */
+typedef struct sc_diffusive_term {
+  const char *name;
+  void (*add_flux)(void *self, int nz, double dz, const double *phi, double *P);
+  void *self;
+} sc_diffusive_term;
+
+/* What every term may read: the model's parameters. */
+typedef struct sc_physics {
+  int n, m;
+  const double *B; /* n x n row-major */
+  double C, D, P0;
+} sc_physics;
+
+#endif

@@ -1,0 +1,700 @@
+/* Scene parsing and validation: the key table, type and range checks,
+ * defaults, --set overrides and the cross-field checks of the model
+ * (model.md sections 2, 3 and 5). Every error names file:line:col, the key,
+ * what is wrong and what is allowed; nothing here writes files. */
+#include "scene.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "physics/bmatrix.h"
+
+typedef enum { K_STR, K_NUM, K_INT, K_ENUM, K_NUMLIST, K_STRLIST, K_MATRIX, K_MAP, K_MAPLIST } key_type;
+
+enum { REQUIRED = 1, AUTOCREATE = 2, LO_OPEN = 4 };
+
+typedef struct {
+  const char *path; /* dotted; "[]" marks the items of a list of maps */
+  key_type type;
+  int flags;
+  const char *defval; /* default as YAML text, NULL for none */
+  double lo, hi;      /* range for numbers and list entries */
+  const char *choices;
+  const char *help;
+} key_spec;
+
+#define NOLO (-HUGE_VAL)
+#define NOHI (HUGE_VAL)
+
+static const key_spec schema[] = {
+  {"name", K_STR, REQUIRED, NULL, 0, 0, NULL, "scene name (letters, digits, _ . + -)"},
+  {"species", K_MAP, REQUIRED, NULL, 0, 0, NULL, "the grain-size classes"},
+  {"species.sizes", K_NUMLIST, REQUIRED | LO_OPEN, NULL, 0, NOHI, NULL, "grain diameters d_nu > 0, any order, n >= 2"},
+  {"species.names", K_STRLIST, 0, NULL, 0, 0, NULL, "n unique names (default s1..sn)"},
+  {"species.law", K_MAP, 0, NULL, 0, 0, NULL, "cubic size-ratio law Bf(s) = alpha (s - s0)^2 (s - 1) (default; eq. 4.1)"},
+  {"species.law.alpha", K_NUM, 0, "0.2", NOLO, NOHI, NULL, "law prefactor"},
+  {"species.law.s0", K_NUM, 0, "4", 1, NOHI, NULL, "size ratio where segregation stops again (>= 1)"},
+  {"species.B", K_MATRIX, 0, NULL, NOLO, NOHI, NULL, "explicit n x n antisymmetric segregation matrix (instead of law)"},
+  {"flux", K_MAP, AUTOCREATE, NULL, 0, 0, NULL, "which flux terms"},
+  {"flux.segregation", K_ENUM, 0, "pairwise", 0, 0, "pairwise", "segregation flux (Thornton & Gray 2008)"},
+  {"flux.pressure", K_ENUM, 0, "total", 0, 0, "total|thesis|off", "pressure-diffusion form (model.md section 3)"},
+  {"params", K_MAP, AUTOCREATE, NULL, 0, 0, NULL, "non-dimensional groups (eq. 2.25)"},
+  {"params.C", K_NUM, LO_OPEN, "2", 0, NOHI, NULL, "inter-particle drag C > 0"},
+  {"params.D", K_NUM, 0, "0", 0, NOHI, NULL, "diffusive remixing D >= 0"},
+  {"params.P0", K_NUM, 0, "0", 0, NOHI, NULL, "confining pressure P0 >= 0"},
+  {"grid", K_MAP, REQUIRED, NULL, 0, 0, NULL, "the column's cells"},
+  {"grid.nz", K_INT, REQUIRED, NULL, 3, 10000000, NULL, "cells over the height, 3 <= nz <= 1e7"},
+  {"initial", K_MAP, REQUIRED, NULL, 0, 0, NULL, "initial volume fractions: phi or layers"},
+  {"initial.phi", K_NUMLIST, 0, NULL, 0, 1, NULL, "n fractions in [0,1] summing to 1, everywhere"},
+  {"initial.layers", K_MAPLIST, 0, NULL, 0, 0, NULL, "bottom-up layers; a cell takes the first layer whose top is above its centre"},
+  {"initial.layers[].top", K_NUM, REQUIRED | LO_OPEN, NULL, 0, 1, NULL, "layer top in (0, 1]"},
+  {"initial.layers[].phi", K_NUMLIST, REQUIRED, NULL, 0, 1, NULL, "n fractions in [0,1] summing to 1"},
+  {"time", K_MAP, REQUIRED, NULL, 0, 0, NULL, "simulated time"},
+  {"time.t_end", K_NUM, REQUIRED | LO_OPEN, NULL, 0, NOHI, NULL, "end time > 0"},
+  {"time.output_dt", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL, "output interval (default solver.dt, or t_end/100 for erk without dt)"},
+  {"solver", K_MAP, AUTOCREATE, NULL, 0, 0, NULL, "time integration"},
+  {"solver.method", K_ENUM, 0, "heun", 0, 0, "heun|erk", "heun: fixed-step parity scheme; erk: adaptive explicit Runge-Kutta"},
+  {"solver.dt", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL, "heun: the fixed step (required); erk: first step (default: estimated)"},
+  {"solver.rtol", K_NUM, LO_OPEN, "1e-6", 0, 1, NULL, "erk relative tolerance"},
+  {"solver.atol", K_NUM, LO_OPEN, "1e-9", 0, 1, NULL, "erk absolute tolerance"},
+  {"solver.local_speed", K_ENUM, 0, "eigen", 0, 0, "eigen|gershgorin|field", "Kurganov-Tadmor local speed (model.md section 5 step 3)"},
+  {"solver.erk_table", K_ENUM, 0, "dormand_prince", 0, 0, "heun_euler|bogacki_shampine|dormand_prince|verner", "erk Butcher table: orders 2, 3, 5, 6"},
+  {"solver.phi_tol", K_NUM, 0, "1e-6", 0, 1, NULL, "stop when a fraction leaves [-phi_tol, 1 + phi_tol]"},
+  {"solver.max_steps", K_INT, 0, "10000000", 1, 1e15, NULL, "erk: most steps between two outputs"},
+  {"output", K_MAP, AUTOCREATE, NULL, 0, 0, NULL, "where results go"},
+  {"output.dir", K_STR, 0, NULL, 0, 0, NULL, "output directory (default out/NAME)"},
+};
+static const size_t nschema = sizeof schema / sizeof schema[0];
+
+static const char *type_name(key_type t) {
+  switch (t) {
+    case K_STR: return "a string";
+    case K_NUM: return "a number";
+    case K_INT: return "a whole number";
+    case K_ENUM: return "one of the listed words";
+    case K_NUMLIST: return "a list of numbers";
+    case K_STRLIST: return "a list of strings";
+    case K_MATRIX: return "a list of lists of numbers";
+    case K_MAP: return "a mapping of keys";
+    case K_MAPLIST: return "a list of mappings";
+  }
+  return "?";
+}
+
+void sc_scene_print_schema(void *stream) {
+  FILE *f = stream;
+  fprintf(f, "Scene keys (YAML). Unknown keys are errors.\n");
+  for (size_t i = 0; i < nschema; i++) {
+    const key_spec *k = &schema[i];
+    if (k->type == K_MAP) {
+      fprintf(f, "\n  %s%s: %s\n", k->path, (k->flags & REQUIRED) ? " (required)" : "", k->help);
+      continue;
+    }
+    fprintf(f, "    %-24s %s: %s", k->path, type_name(k->type), k->help);
+    if (k->choices) fprintf(f, "; one of %s", k->choices);
+    if (k->defval) fprintf(f, "; default %s", k->defval);
+    if (k->flags & REQUIRED) fprintf(f, "; required");
+    fputc('\n', f);
+  }
+}
+
+/* ---- error reporting ---- */
+
+typedef struct {
+  char *err;
+  size_t errlen;
+} ctx_t;
+
+static sc_status failf(ctx_t *c, const char *origin, int line, int col, const char *fmt, ...) {
+  int k = snprintf(c->err, c->errlen, "%s:%d:%d: error: ", origin, line, col);
+  if (k < 0) k = 0;
+  if ((size_t)k < c->errlen) {
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(c->err + k, c->errlen - (size_t)k, fmt, ap);
+    va_end(ap);
+  }
+  return SC_ERR_SCENE;
+}
+#define FAIL_AT(c, node, ...) failf((c), (node)->origin, (node)->line, (node)->col, __VA_ARGS__)
+
+/* ---- scalar conversion ---- */
+
+static int parse_double(const sc_ynode *n, double *out) {
+  if (n->kind != SC_YSCALAR || n->quoted || !n->text[0]) return -1;
+  errno = 0;
+  char *end;
+  double v = strtod(n->text, &end);
+  if (*end || errno == ERANGE || !isfinite(v)) return -1;
+  /* reject hex floats and words strtod accepts ("inf", "nan") */
+  for (const char *p = n->text; *p; p++)
+    if (!(isdigit((unsigned char)*p) || strchr("+-.eE", *p))) return -1;
+  *out = v;
+  return 0;
+}
+
+static int parse_long(const sc_ynode *n, long *out) {
+  double v;
+  if (parse_double(n, &v) || v != floor(v) || fabs(v) > 9e15) return -1;
+  *out = (long)v;
+  return 0;
+}
+
+static void range_text(const key_spec *k, char *buf, size_t len) {
+  const char *lo_op = (k->flags & LO_OPEN) ? ">" : ">=";
+  if (k->lo != NOLO && k->hi != NOHI)
+    snprintf(buf, len, "%s %.17g and <= %.17g", lo_op, k->lo, k->hi);
+  else if (k->lo != NOLO)
+    snprintf(buf, len, "%s %.17g", lo_op, k->lo);
+  else if (k->hi != NOHI)
+    snprintf(buf, len, "<= %.17g", k->hi);
+  else
+    snprintf(buf, len, "any finite value");
+}
+
+static sc_status check_number(ctx_t *c, const key_spec *k, const char *path, const sc_ynode *n, int integer) {
+  double v;
+  long iv;
+  if (integer ? parse_long(n, &iv) : parse_double(n, &v))
+    return FAIL_AT(c, n, "%s must be %s (got '%s')", path, integer ? "a whole number" : "a finite number",
+                   n->kind == SC_YSCALAR ? n->text : (n->kind == SC_YSEQ ? "a list" : "a mapping"));
+  if (integer) v = (double)iv;
+  const int below = (k->flags & LO_OPEN) ? !(v > k->lo) : !(v >= k->lo);
+  if (below || v > k->hi) {
+    char r[96];
+    range_text(k, r, sizeof r);
+    return FAIL_AT(c, n, "%s must be %s (got %s)", path, r, n->text);
+  }
+  return SC_OK;
+}
+
+/* ---- the generic pass over the key table ---- */
+
+static const key_spec *find_spec(const char *parent, const char *key) {
+  const size_t pl = strlen(parent);
+  for (size_t i = 0; i < nschema; i++) {
+    const char *p = schema[i].path;
+    if (pl) {
+      if (strncmp(p, parent, pl) || p[pl] != '.') continue;
+      p += pl + 1;
+    }
+    if (strcmp(p, key) == 0) return &schema[i];
+  }
+  return NULL;
+}
+
+static void allowed_keys(const char *parent, char *buf, size_t len) {
+  const size_t pl = strlen(parent);
+  size_t used = 0;
+  buf[0] = 0;
+  for (size_t i = 0; i < nschema; i++) {
+    const char *p = schema[i].path;
+    if (pl) {
+      if (strncmp(p, parent, pl) || p[pl] != '.') continue;
+      p += pl + 1;
+    }
+    if (strchr(p, '.')) continue;
+    int k = snprintf(buf + used, len - used, "%s%s", used ? ", " : "", p);
+    if (k < 0 || (size_t)k >= len - used) break;
+    used += (size_t)k;
+  }
+}
+
+static sc_status check_map(ctx_t *c, sc_ynode *map, const char *path);
+
+static sc_status check_value(ctx_t *c, const key_spec *k, sc_ynode *v, const char *path) {
+  switch (k->type) {
+    case K_STR:
+      if (v->kind != SC_YSCALAR) return FAIL_AT(c, v, "%s must be a string", path);
+      return SC_OK;
+    case K_NUM: return check_number(c, k, path, v, 0);
+    case K_INT: return check_number(c, k, path, v, 1);
+    case K_ENUM: {
+      if (v->kind == SC_YSCALAR) {
+        const size_t L = strlen(v->text);
+        for (const char *p = k->choices; p;) {
+          const char *bar = strchr(p, '|');
+          const size_t cl = bar ? (size_t)(bar - p) : strlen(p);
+          if (cl == L && strncmp(p, v->text, L) == 0) return SC_OK;
+          p = bar ? bar + 1 : NULL;
+        }
+      }
+      return FAIL_AT(c, v, "%s: '%s' is not allowed (allowed: %s)", path,
+                     v->kind == SC_YSCALAR ? v->text : "a container", k->choices);
+    }
+    case K_NUMLIST:
+      if (v->kind != SC_YSEQ) return FAIL_AT(c, v, "%s must be a list of numbers, e.g. [1, 1.5]", path);
+      for (size_t i = 0; i < v->len; i++) {
+        char ip[160];
+        snprintf(ip, sizeof ip, "%s[%zu]", path, i);
+        sc_status s = check_number(c, k, ip, v->items[i], 0);
+        if (s) return s;
+      }
+      return SC_OK;
+    case K_STRLIST:
+      if (v->kind != SC_YSEQ) return FAIL_AT(c, v, "%s must be a list of strings", path);
+      for (size_t i = 0; i < v->len; i++)
+        if (v->items[i]->kind != SC_YSCALAR || !v->items[i]->text[0])
+          return FAIL_AT(c, v->items[i], "%s[%zu] must be a non-empty string", path, i);
+      return SC_OK;
+    case K_MATRIX:
+      if (v->kind != SC_YSEQ) return FAIL_AT(c, v, "%s must be a list of rows, e.g. [[0, 0.6], [-0.6, 0]]", path);
+      for (size_t i = 0; i < v->len; i++) {
+        const sc_ynode *row = v->items[i];
+        if (row->kind != SC_YSEQ) return FAIL_AT(c, row, "%s row %zu must be a list of numbers", path, i + 1);
+        for (size_t j = 0; j < row->len; j++) {
+          char ip[160];
+          snprintf(ip, sizeof ip, "%s[%zu][%zu]", path, i, j);
+          sc_status s = check_number(c, k, ip, row->items[j], 0);
+          if (s) return s;
+        }
+      }
+      return SC_OK;
+    case K_MAP:
+      if (v->kind != SC_YMAP) return FAIL_AT(c, v, "%s must be a mapping of keys", path);
+      return check_map(c, v, k->path);
+    case K_MAPLIST: {
+      if (v->kind != SC_YSEQ || v->len == 0)
+        return FAIL_AT(c, v, "%s must be a non-empty list of mappings", path);
+      char ip[160];
+      snprintf(ip, sizeof ip, "%s[]", k->path);
+      for (size_t i = 0; i < v->len; i++) {
+        if (v->items[i]->kind != SC_YMAP) return FAIL_AT(c, v->items[i], "%s[%zu] must be a mapping", path, i);
+        sc_status s = check_map(c, v->items[i], ip);
+        if (s) return s;
+      }
+      return SC_OK;
+    }
+  }
+  return SC_OK;
+}
+
+static sc_status check_map(ctx_t *c, sc_ynode *map, const char *path) {
+  char allowed[512];
+  for (size_t i = 0; i < map->len; i++) {
+    const key_spec *k = find_spec(path, map->keys[i]);
+    if (!k) {
+      allowed_keys(path, allowed, sizeof allowed);
+      return failf(c, map->origin, map->key_line[i], map->key_col[i], "%s%sunknown key '%s' (allowed: %s)",
+                   path[0] ? "in " : "", path[0] ? path : "", map->keys[i], allowed);
+    }
+    sc_status s = check_value(c, k, map->items[i], k->path);
+    if (s) return s;
+  }
+  /* required keys, defaults, maps created so that their defaults appear */
+  const size_t pl = strlen(path);
+  for (size_t i = 0; i < nschema; i++) {
+    const key_spec *k = &schema[i];
+    const char *name = k->path;
+    if (pl) {
+      if (strncmp(name, path, pl) || name[pl] != '.') continue;
+      name += pl + 1;
+    }
+    if (strchr(name, '.')) continue;
+    if (sc_ynode_find(map, name) >= 0) continue;
+    if (k->flags & REQUIRED) {
+      allowed_keys(path, allowed, sizeof allowed);
+      return FAIL_AT(c, map, "%s%smissing required key '%s'%s%s", pl ? "in " : "", pl ? path : "", name,
+                     k->help ? ": " : "", k->help ? k->help : "");
+    }
+    sc_ynode *d = NULL;
+    if (k->defval)
+      d = sc_ynode_new_scalar(k->defval, "default", map->line, map->col);
+    else if (k->flags & AUTOCREATE)
+      d = sc_ynode_new_container(SC_YMAP, "default", map->line, map->col);
+    if (!d) continue;
+    if (sc_ynode_put(map, name, d)) {
+      sc_ynode_free(d);
+      return FAIL_AT(c, map, "out of memory");
+    }
+    if (d->kind == SC_YMAP) {
+      sc_status s = check_map(c, d, k->path);
+      if (s) return s;
+    }
+  }
+  return SC_OK;
+}
+
+/* ---- --set overrides ---- */
+
+static sc_status apply_set(ctx_t *c, sc_ynode *root, const char *set, char **origin_out) {
+  const char *eq = strchr(set, '=');
+  if (!eq || eq == set)
+    return failf(c, "--set", 1, 1, "'%s' is not of the form key.path=value", set);
+  const size_t kl = (size_t)(eq - set);
+  char *origin = malloc(kl + 8);
+  if (!origin) return failf(c, "--set", 1, 1, "out of memory");
+  snprintf(origin, kl + 8, "--set %.*s", (int)kl, set);
+  *origin_out = origin;
+  const char *val = eq + 1;
+  sc_ynode *v = sc_ynode_parse(val, strlen(val), origin, c->err, c->errlen);
+  if (!v) {
+    if (!*val) return failf(c, origin, 1, (int)kl + 2, "empty value");
+    return SC_ERR_SCENE;
+  }
+  /* walk and create maps along the dotted path */
+  sc_ynode *map = root;
+  const char *p = set;
+  while (1) {
+    const char *dot = memchr(p, '.', (size_t)(eq - p));
+    const char *endk = dot ? dot : eq;
+    char key[128];
+    const size_t len = (size_t)(endk - p);
+    if (len == 0 || len >= sizeof key) {
+      sc_ynode_free(v);
+      return failf(c, origin, 1, (int)(p - set) + 1, "empty or over-long key in '%.*s'", (int)kl, set);
+    }
+    memcpy(key, p, len);
+    key[len] = 0;
+    if (!dot) {
+      if (sc_ynode_put(map, key, v)) {
+        sc_ynode_free(v);
+        return failf(c, origin, 1, 1, "out of memory");
+      }
+      return SC_OK;
+    }
+    sc_ynode *next = sc_ynode_get(map, key);
+    if (!next) {
+      next = sc_ynode_new_container(SC_YMAP, origin, 1, 1);
+      if (!next || sc_ynode_put(map, key, next)) {
+        sc_ynode_free(next);
+        sc_ynode_free(v);
+        return failf(c, origin, 1, 1, "out of memory");
+      }
+    } else if (next->kind != SC_YMAP) {
+      sc_ynode_free(v);
+      return failf(c, origin, 1, (int)(p - set) + 1, "'%s' is not a mapping, so '%.*s' cannot be set", key,
+                   (int)kl, set);
+    }
+    map = next;
+    p = dot + 1;
+  }
+}
+
+/* ---- cross-field checks and the plain-value config ---- */
+
+static double num(const sc_ynode *map, const char *key) {
+  double v = 0;
+  const sc_ynode *n = sc_ynode_get(map, key);
+  if (n) parse_double(n, &v);
+  return v;
+}
+
+static sc_status read_phi(ctx_t *c, const sc_ynode *list, int n, const char *what, double *out) {
+  if ((int)list->len != n)
+    return FAIL_AT(c, list, "%s has %zu entries; it needs one per species (%d)", what, list->len, n);
+  double sum = 0;
+  for (int k = 0; k < n; k++) {
+    parse_double(list->items[k], &out[k]);
+    sum += out[k];
+  }
+  if (fabs(sum - 1) > 1e-9)
+    return FAIL_AT(c, list, "%s sums to %.17g; volume fractions must sum to 1 within 1e-9", what, sum);
+  return SC_OK;
+}
+
+static int is_multiple(double a, double b) {
+  const double r = a / b;
+  return fabs(r - nearbyint(r)) <= 1e-9 * fmax(1, r) && nearbyint(r) >= 1;
+}
+
+static sc_status build_config(ctx_t *c, sc_scene *s) {
+  sc_ynode *root = s->tree;
+  sc_config *cfg = &s->cfg;
+  const sc_ynode *name = sc_ynode_get(root, "name");
+  for (const char *p = name->text; *p; p++)
+    if (!(isalnum((unsigned char)*p) || strchr("_.+-", *p)))
+      return FAIL_AT(c, name, "name '%s' has '%c'; a name may contain letters, digits and _ . + -", name->text, *p);
+  if (!name->text[0]) return FAIL_AT(c, name, "name must not be empty");
+  cfg->name = name->text;
+
+  /* species */
+  sc_ynode *sp = sc_ynode_get(root, "species");
+  const sc_ynode *sizes = sc_ynode_get(sp, "sizes");
+  const int n = (int)sizes->len;
+  if (n < 2) return FAIL_AT(c, sizes, "species.sizes has %d entries; at least 2 species are needed", n);
+  cfg->n = n;
+  s->sizes = malloc((size_t)n * sizeof *s->sizes);
+  cfg->B = calloc((size_t)n * n, sizeof *cfg->B);
+  cfg->names = calloc((size_t)n, sizeof *cfg->names);
+  if (!s->sizes || !cfg->B || !cfg->names) return FAIL_AT(c, sizes, "out of memory");
+  for (int k = 0; k < n; k++) parse_double(sizes->items[k], &s->sizes[k]);
+  cfg->sizes = s->sizes;
+
+  sc_ynode *names = sc_ynode_get(sp, "names");
+  if (names) {
+    if ((int)names->len != n)
+      return FAIL_AT(c, names, "species.names has %zu entries; it needs one per size (%d)", names->len, n);
+  } else {
+    names = sc_ynode_new_container(SC_YSEQ, "default", sp->line, sp->col);
+    if (!names || sc_ynode_put(sp, "names", names)) return FAIL_AT(c, sp, "out of memory");
+    for (int k = 0; k < n; k++) {
+      char buf[32];
+      snprintf(buf, sizeof buf, "s%d", k + 1);
+      sc_ynode *nm = sc_ynode_new_scalar(buf, "default", sp->line, sp->col);
+      if (!nm || sc_ynode_put(names, NULL, nm)) return FAIL_AT(c, sp, "out of memory");
+    }
+  }
+  for (int k = 0; k < n; k++) {
+    cfg->names[k] = names->items[k]->text;
+    for (const char *p = cfg->names[k]; *p; p++)
+      if (!(isalnum((unsigned char)*p) || strchr("_.+-", *p)))
+        return FAIL_AT(c, names->items[k], "species name '%s' has '%c'; names may contain letters, digits and _ . + -",
+                       cfg->names[k], *p);
+    for (int j = 0; j < k; j++)
+      if (strcmp(cfg->names[j], cfg->names[k]) == 0)
+        return FAIL_AT(c, names->items[k], "species name '%s' is given twice; names must be unique", cfg->names[k]);
+  }
+
+  sc_ynode *law = sc_ynode_get(sp, "law");
+  const sc_ynode *Bn = sc_ynode_get(sp, "B");
+  const sc_ynode *bsource = Bn;
+  if (law && Bn) return FAIL_AT(c, Bn, "species: give either law or B, not both");
+  if (Bn) {
+    if ((int)Bn->len != n) return FAIL_AT(c, Bn, "species.B has %zu rows; it must be %d x %d", Bn->len, n, n);
+    for (int i = 0; i < n; i++) {
+      const sc_ynode *row = Bn->items[i];
+      if ((int)row->len != n)
+        return FAIL_AT(c, row, "species.B row %d has %zu entries; it must be %d x %d", i + 1, row->len, n, n);
+      for (int j = 0; j < n; j++) parse_double(row->items[j], &cfg->B[i * n + j]);
+    }
+    for (int i = 0; i < n; i++)
+      for (int j = 0; j <= i; j++)
+        if (fabs(cfg->B[i * n + j] + cfg->B[j * n + i]) > 1e-12)
+          return FAIL_AT(c, Bn->items[i]->items[j],
+                         "species.B is not antisymmetric: B[%d][%d] = %.17g but B[%d][%d] = %.17g (need B_ij = -B_ji, zero diagonal)",
+                         i + 1, j + 1, cfg->B[i * n + j], j + 1, i + 1, cfg->B[j * n + i]);
+  } else {
+    if (!law) {
+      law = sc_ynode_new_container(SC_YMAP, "default", sp->line, sp->col);
+      if (!law || sc_ynode_put(sp, "law", law)) return FAIL_AT(c, sp, "out of memory");
+      sc_status st = check_map(c, law, "species.law");
+      if (st) return st;
+    }
+    bsource = law;
+    sc_bmatrix_from_sizes(n, s->sizes, num(law, "alpha"), num(law, "s0"), cfg->B);
+  }
+
+  /* flux and params */
+  const sc_ynode *flux = sc_ynode_get(root, "flux");
+  const char *pf = sc_ynode_get(flux, "pressure")->text;
+  cfg->pressure = strcmp(pf, "total") == 0 ? SC_PRESSURE_TOTAL
+                  : strcmp(pf, "thesis") == 0 ? SC_PRESSURE_THESIS : SC_PRESSURE_OFF;
+  const sc_ynode *params = sc_ynode_get(root, "params");
+  cfg->C = num(params, "C");
+  cfg->D = num(params, "D");
+  cfg->P0 = num(params, "P0");
+
+  /* well-posedness of the pressure term (model.md section 3) */
+  if (cfg->pressure != SC_PRESSURE_OFF)
+    for (int i = 0; i < n; i++)
+      for (int j = i + 1; j < n; j++)
+        if (fabs(cfg->B[i * n + j]) > 1)
+          return FAIL_AT(c, bsource,
+                         "|B| = %.17g > 1 for species %s and %s: with the pressure term on, the stress partition "
+                         "leaves [0,1] and the pressure diffusion can turn negative (allowed: every |B_num| <= 1, "
+                         "or flux.pressure: off)",
+                         fabs(cfg->B[i * n + j]), cfg->names[i], cfg->names[j]);
+
+  /* grid and initial state */
+  long nz;
+  parse_long(sc_ynode_get(sc_ynode_get(root, "grid"), "nz"), &nz);
+  cfg->nz = (int)nz;
+  cfg->phi0 = malloc((size_t)nz * n * sizeof *cfg->phi0);
+  if (!cfg->phi0) return FAIL_AT(c, root, "out of memory");
+  const sc_ynode *init = sc_ynode_get(root, "initial");
+  const sc_ynode *phi = sc_ynode_get(init, "phi"), *layers = sc_ynode_get(init, "layers");
+  if (!!phi == !!layers) return FAIL_AT(c, init, "initial needs exactly one of phi and layers");
+  if (phi) {
+    sc_status st = read_phi(c, phi, n, "initial.phi", cfg->phi0);
+    if (st) return st;
+    for (long i = 1; i < nz; i++) memcpy(cfg->phi0 + i * n, cfg->phi0, (size_t)n * sizeof *cfg->phi0);
+  } else {
+    double *lphi = malloc(layers->len * (size_t)n * sizeof *lphi), *tops = malloc(layers->len * sizeof *tops);
+    if (!lphi || !tops) {
+      free(lphi);
+      free(tops);
+      return FAIL_AT(c, layers, "out of memory");
+    }
+    sc_status st = SC_OK;
+    for (size_t l = 0; l < layers->len && !st; l++) {
+      const sc_ynode *L = layers->items[l];
+      tops[l] = num(L, "top");
+      char what[64];
+      snprintf(what, sizeof what, "initial.layers[%zu].phi", l);
+      st = read_phi(c, sc_ynode_get(L, "phi"), n, what, lphi + l * n);
+      if (!st && l > 0 && !(tops[l] > tops[l - 1]))
+        st = FAIL_AT(c, sc_ynode_get(L, "top"), "initial.layers[%zu].top = %.17g must be above the layer below (%.17g); list layers bottom-up",
+                     l, tops[l], tops[l - 1]);
+    }
+    if (!st && tops[layers->len - 1] < 1)
+      st = FAIL_AT(c, sc_ynode_get(layers->items[layers->len - 1], "top"),
+                   "the last layer's top is %.17g; it must reach the top plate (top: 1)", tops[layers->len - 1]);
+    if (!st) {
+      const double dz = 1.0 / (double)nz;
+      for (long i = 0; i < nz; i++) {
+        const double zc = ((double)i + 0.5) * dz;
+        size_t l = 0;
+        while (!(tops[l] > zc)) l++; /* terminates: the last top is >= 1 > zc */
+        memcpy(cfg->phi0 + i * n, lphi + l * n, (size_t)n * sizeof *cfg->phi0);
+      }
+    }
+    free(lphi);
+    free(tops);
+    if (st) return st;
+  }
+
+  /* solver and time */
+  sc_ynode *solver = sc_ynode_get(root, "solver");
+  const char *method = sc_ynode_get(solver, "method")->text;
+  cfg->method = strcmp(method, "heun") == 0 ? SC_METHOD_HEUN : SC_METHOD_ERK;
+  const char *ls = sc_ynode_get(solver, "local_speed")->text;
+  cfg->local_speed = strcmp(ls, "eigen") == 0 ? SC_SPEED_EIGEN
+                     : strcmp(ls, "gershgorin") == 0 ? SC_SPEED_GERSHGORIN : SC_SPEED_FIELD;
+  cfg->erk_table = sc_ynode_get(solver, "erk_table")->text;
+  cfg->rtol = num(solver, "rtol");
+  cfg->atol = num(solver, "atol");
+  cfg->phi_tol = num(solver, "phi_tol");
+  parse_long(sc_ynode_get(solver, "max_steps"), &cfg->max_steps);
+  const sc_ynode *dtn = sc_ynode_get(solver, "dt");
+  cfg->dt = dtn ? num(solver, "dt") : 0;
+  if (cfg->method == SC_METHOD_HEUN && !dtn)
+    return FAIL_AT(c, solver, "in solver: missing required key 'dt': method heun takes a fixed step");
+
+  sc_ynode *time = sc_ynode_get(root, "time");
+  cfg->t_end = num(time, "t_end");
+  sc_ynode *odt = sc_ynode_get(time, "output_dt");
+  if (odt) {
+    cfg->output_dt = num(time, "output_dt");
+  } else {
+    char buf[40];
+    cfg->output_dt = dtn ? cfg->dt : cfg->t_end / 100;
+    snprintf(buf, sizeof buf, "%.17g", cfg->output_dt);
+    odt = sc_ynode_new_scalar(buf, "default", time->line, time->col);
+    if (!odt || sc_ynode_put(time, "output_dt", odt)) return FAIL_AT(c, time, "out of memory");
+  }
+  if (cfg->method == SC_METHOD_HEUN) {
+    if (!is_multiple(cfg->output_dt, cfg->dt))
+      return FAIL_AT(c, odt, "time.output_dt = %.17g is not a whole multiple of solver.dt = %.17g (method heun writes at step boundaries)",
+                     cfg->output_dt, cfg->dt);
+    if (!is_multiple(cfg->t_end, cfg->dt))
+      return FAIL_AT(c, sc_ynode_get(time, "t_end"), "time.t_end = %.17g is not a whole multiple of solver.dt = %.17g (method heun takes whole steps)",
+                     cfg->t_end, cfg->dt);
+  }
+
+  /* output */
+  sc_ynode *out = sc_ynode_get(root, "output");
+  sc_ynode *dir = sc_ynode_get(out, "dir");
+  if (!dir) {
+    const size_t len = strlen(cfg->name) + 8;
+    char *buf = malloc(len);
+    if (!buf) return FAIL_AT(c, out, "out of memory");
+    snprintf(buf, len, "out/%s", cfg->name);
+    dir = sc_ynode_new_scalar(buf, "default", out->line, out->col);
+    free(buf);
+    if (!dir || sc_ynode_put(out, "dir", dir)) return FAIL_AT(c, out, "out of memory");
+  }
+  if (!dir->text[0]) return FAIL_AT(c, dir, "output.dir must not be empty");
+  cfg->out_dir = dir->text;
+  return SC_OK;
+}
+
+/* ---- public ---- */
+
+static int push_origin(sc_scene *s, char *o) {
+  char **p = realloc(s->origins, (s->norigins + 1) * sizeof *p);
+  if (!p) return -1;
+  s->origins = p;
+  s->origins[s->norigins++] = o;
+  return 0;
+}
+
+sc_status sc_scene_load_text(const char *text, size_t len, const char *origin, const char *const *sets,
+                             size_t nsets, sc_scene **out, char *err, size_t errlen) {
+  ctx_t c = {err, errlen};
+  *out = NULL;
+  sc_scene *s = calloc(1, sizeof *s);
+  char *o = s ? malloc(strlen(origin) + 1) : NULL;
+  if (!o || push_origin(s, o)) {
+    free(o);
+    sc_scene_free(&s);
+    snprintf(err, errlen, "%s: out of memory", origin);
+    return SC_ERR_SCENE;
+  }
+  strcpy(o, origin);
+  sc_status st = SC_OK;
+  s->tree = sc_ynode_parse(text, len, o, err, errlen);
+  if (!s->tree) st = SC_ERR_SCENE;
+  else if (s->tree->kind != SC_YMAP)
+    st = FAIL_AT(&c, s->tree, "a scene is a mapping of keys (name, species, params, grid, initial, time, solver, output)");
+  for (size_t i = 0; !st && i < nsets; i++) {
+    char *so = NULL;
+    st = apply_set(&c, s->tree, sets[i], &so);
+    if (so && push_origin(s, so)) {
+      free(so);
+      st = failf(&c, "--set", 1, 1, "out of memory");
+    }
+  }
+  if (!st) st = check_map(&c, s->tree, "");
+  if (!st) st = build_config(&c, s);
+  if (st) {
+    sc_scene_free(&s);
+    return st;
+  }
+  *out = s;
+  return SC_OK;
+}
+
+#include "default_scene.h" /* generated from cases/default.yaml */
+
+sc_status sc_scene_load(const char *path, const char *const *sets, size_t nsets, sc_scene **out, char *err,
+                        size_t errlen) {
+  if (!path)
+    return sc_scene_load_text((const char *)sc_default_scene, sizeof sc_default_scene, "<default scene: cases/default.yaml>", sets, nsets, out, err,
+                              errlen);
+  *out = NULL;
+  FILE *f = fopen(path, "rb");
+  if (!f) {
+    snprintf(err, errlen, "%s: cannot open the scene file: %s", path, strerror(errno));
+    return SC_ERR_SCENE;
+  }
+  const size_t cap = 16u << 20;
+  char *buf = malloc(cap);
+  size_t len = buf ? fread(buf, 1, cap, f) : 0;
+  const int too_big = buf && len == cap;
+  const int bad = !buf || ferror(f);
+  fclose(f);
+  if (bad || too_big) {
+    free(buf);
+    snprintf(err, errlen, "%s: %s", path, too_big ? "scene file larger than 16 MiB" : "cannot read the scene file");
+    return SC_ERR_SCENE;
+  }
+  sc_status st = sc_scene_load_text(buf, len, path, sets, nsets, out, err, errlen);
+  free(buf);
+  return st;
+}
+
+void sc_scene_free(sc_scene **scene) {
+  if (!scene || !*scene) return;
+  sc_scene *s = *scene;
+  sc_ynode_free(s->tree);
+  for (size_t i = 0; i < s->norigins; i++) free(s->origins[i]);
+  free(s->origins);
+  free(s->sizes);
+  free(s->cfg.B);
+  free(s->cfg.names);
+  free(s->cfg.phi0);
+  free(s);
+  *scene = NULL;
+}
+
+const sc_config *sc_scene_config(const sc_scene *scene) { return &scene->cfg; }
+const char *sc_scene_name(const sc_scene *scene) { return scene->cfg.name; }
+const char *sc_scene_output_dir(const sc_scene *scene) { return scene->cfg.out_dir; }
+int sc_scene_species(const sc_scene *scene) { return scene->cfg.n; }
+int sc_scene_cells(const sc_scene *scene) { return scene->cfg.nz; }

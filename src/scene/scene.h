@@ -1,0 +1,44 @@
+/* The validated scene as plain values (the schema and its checks are in
+ * scene.c; model.md section 5 lists the defaults). */
+#ifndef SC_SCENE_H
+#define SC_SCENE_H
+
+#include "segcrush/segcrush.h"
+#include "ynode.h"
+
+typedef enum { SC_PRESSURE_TOTAL, SC_PRESSURE_THESIS, SC_PRESSURE_OFF } sc_pressure_form;
+typedef enum { SC_SPEED_EIGEN, SC_SPEED_GERSHGORIN, SC_SPEED_FIELD } sc_local_speed;
+typedef enum { SC_METHOD_HEUN, SC_METHOD_ERK } sc_method;
+
+typedef struct sc_config {
+  const char *name;
+  int n;               /* species */
+  const double *sizes; /* n grain diameters, any order */
+  char **names;        /* n names */
+  double *B;           /* n x n, row-major, B[nu*n+mu] > 0: nu rises relative to mu */
+  sc_pressure_form pressure;
+  double C, D, P0;
+  int nz;
+  double *phi0;        /* nz x n, cell-major */
+  double t_end, output_dt;
+  sc_method method;
+  double dt;           /* heun step; erk initial step (0: estimated) */
+  double rtol, atol;
+  double phi_tol;      /* a fraction outside [-phi_tol, 1 + phi_tol] stops the run */
+  long max_steps;      /* per output interval (erk) */
+  sc_local_speed local_speed;
+  const char *erk_table;
+  const char *out_dir;
+} sc_config;
+
+struct sc_scene {
+  sc_ynode *tree;  /* resolved: defaults and --set applied */
+  char **origins;  /* strings the tree's nodes point at */
+  size_t norigins;
+  double *sizes;
+  sc_config cfg;
+};
+
+const sc_config *sc_scene_config(const sc_scene *scene);
+
+#endif
