@@ -44,6 +44,14 @@ void sc_eigen_work_free(sc_eigen_work *w) {
 
 double sc_spectral_radius(sc_eigen_work *w, double *A) {
   const int k = w->k;
+  /* 1x1 and 2x2 in closed form (same eigenvalues, no LAPACK call) */
+  if (k == 1) return fabs(A[0]);
+  if (k == 2) {
+    const double half_tr = (A[0] + A[3]) / 2, det = A[0] * A[3] - A[1] * A[2];
+    const double disc = half_tr * half_tr - det;
+    if (disc < 0) return sqrt(fabs(det)); /* complex pair: |lambda|^2 = det */
+    return fabs(half_tr) + sqrt(disc);
+  }
   const lapack_int info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'N', k, A, k, w->wr, w->wi, NULL, 1, NULL, 1,
                                              w->work, w->lwork);
   if (info != 0) return -1;

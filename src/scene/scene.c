@@ -145,14 +145,27 @@ static int parse_long(const sc_ynode *n, long *out) {
   return 0;
 }
 
+/* The shortest decimal text that reads back as v, for messages. */
+typedef struct {
+  char s[32];
+} numtext;
+static numtext nt(double v) {
+  numtext t;
+  for (int prec = 15; prec <= 17; prec++) {
+    snprintf(t.s, sizeof t.s, "%.*g", prec, v);
+    if (strtod(t.s, NULL) == v) break;
+  }
+  return t;
+}
+
 static void range_text(const key_spec *k, char *buf, size_t len) {
   const char *lo_op = (k->flags & LO_OPEN) ? ">" : ">=";
   if (k->lo != NOLO && k->hi != NOHI)
-    snprintf(buf, len, "%s %.17g and <= %.17g", lo_op, k->lo, k->hi);
+    snprintf(buf, len, "%s %s and <= %s", lo_op, nt(k->lo).s, nt(k->hi).s);
   else if (k->lo != NOLO)
-    snprintf(buf, len, "%s %.17g", lo_op, k->lo);
+    snprintf(buf, len, "%s %s", lo_op, nt(k->lo).s);
   else if (k->hi != NOHI)
-    snprintf(buf, len, "<= %.17g", k->hi);
+    snprintf(buf, len, "<= %s", nt(k->hi).s);
   else
     snprintf(buf, len, "any finite value");
 }
@@ -280,8 +293,8 @@ static sc_status check_map(ctx_t *c, sc_ynode *map, const char *path) {
     const key_spec *k = find_spec(path, map->keys[i]);
     if (!k) {
       allowed_keys(path, allowed, sizeof allowed);
-      return failf(c, map->origin, map->key_line[i], map->key_col[i], "%s%sunknown key '%s' (allowed: %s)",
-                   path[0] ? "in " : "", path[0] ? path : "", map->keys[i], allowed);
+      return failf(c, map->items[i]->origin, map->key_line[i], map->key_col[i], "%s%s%sunknown key '%s' (allowed: %s)",
+                   path[0] ? "in " : "", path, path[0] ? ": " : "", map->keys[i], allowed);
     }
     sc_status s = check_value(c, k, map->items[i], k->path);
     if (s) return s;
@@ -299,7 +312,7 @@ static sc_status check_map(ctx_t *c, sc_ynode *map, const char *path) {
     if (sc_ynode_find(map, name) >= 0) continue;
     if (k->flags & REQUIRED) {
       allowed_keys(path, allowed, sizeof allowed);
-      return FAIL_AT(c, map, "%s%smissing required key '%s'%s%s", pl ? "in " : "", pl ? path : "", name,
+      return FAIL_AT(c, map, "%s%s%smissing required key '%s'%s%s", pl ? "in " : "", path, pl ? ": " : "", name,
                      k->help ? ": " : "", k->help ? k->help : "");
     }
     sc_ynode *d = NULL;
@@ -394,7 +407,7 @@ static sc_status read_phi(ctx_t *c, const sc_ynode *list, int n, const char *wha
     sum += out[k];
   }
   if (fabs(sum - 1) > 1e-9)
-    return FAIL_AT(c, list, "%s sums to %.17g; volume fractions must sum to 1 within 1e-9", what, sum);
+    return FAIL_AT(c, list, "%s sums to %s; volume fractions must sum to 1 within 1e-9", what, nt(sum).s);
   return SC_OK;
 }
 
@@ -467,8 +480,8 @@ static sc_status build_config(ctx_t *c, sc_scene *s) {
       for (int j = 0; j <= i; j++)
         if (fabs(cfg->B[i * n + j] + cfg->B[j * n + i]) > 1e-12)
           return FAIL_AT(c, Bn->items[i]->items[j],
-                         "species.B is not antisymmetric: B[%d][%d] = %.17g but B[%d][%d] = %.17g (need B_ij = -B_ji, zero diagonal)",
-                         i + 1, j + 1, cfg->B[i * n + j], j + 1, i + 1, cfg->B[j * n + i]);
+                         "species.B is not antisymmetric: B[%d][%d] = %s but B[%d][%d] = %s (need B_ij = -B_ji, zero diagonal)",
+                         i + 1, j + 1, nt(cfg->B[i * n + j]).s, j + 1, i + 1, nt(cfg->B[j * n + i]).s);
   } else {
     if (!law) {
       law = sc_ynode_new_container(SC_YMAP, "default", sp->line, sp->col);
@@ -496,10 +509,10 @@ static sc_status build_config(ctx_t *c, sc_scene *s) {
       for (int j = i + 1; j < n; j++)
         if (fabs(cfg->B[i * n + j]) > 1)
           return FAIL_AT(c, bsource,
-                         "|B| = %.17g > 1 for species %s and %s: with the pressure term on, the stress partition "
+                         "|B| = %s > 1 for species %s and %s: with the pressure term on, the stress partition "
                          "leaves [0,1] and the pressure diffusion can turn negative (allowed: every |B_num| <= 1, "
                          "or flux.pressure: off)",
-                         fabs(cfg->B[i * n + j]), cfg->names[i], cfg->names[j]);
+                         nt(fabs(cfg->B[i * n + j])).s, cfg->names[i], cfg->names[j]);
 
   /* grid and initial state */
   long nz;
@@ -529,12 +542,12 @@ static sc_status build_config(ctx_t *c, sc_scene *s) {
       snprintf(what, sizeof what, "initial.layers[%zu].phi", l);
       st = read_phi(c, sc_ynode_get(L, "phi"), n, what, lphi + l * n);
       if (!st && l > 0 && !(tops[l] > tops[l - 1]))
-        st = FAIL_AT(c, sc_ynode_get(L, "top"), "initial.layers[%zu].top = %.17g must be above the layer below (%.17g); list layers bottom-up",
-                     l, tops[l], tops[l - 1]);
+        st = FAIL_AT(c, sc_ynode_get(L, "top"), "initial.layers[%zu].top = %s must be above the layer below (%s); list layers bottom-up",
+                     l, nt(tops[l]).s, nt(tops[l - 1]).s);
     }
     if (!st && tops[layers->len - 1] < 1)
       st = FAIL_AT(c, sc_ynode_get(layers->items[layers->len - 1], "top"),
-                   "the last layer's top is %.17g; it must reach the top plate (top: 1)", tops[layers->len - 1]);
+                   "the last layer's top is %s; it must reach the top plate (top: 1)", nt(tops[layers->len - 1]).s);
     if (!st) {
       const double dz = 1.0 / (double)nz;
       for (long i = 0; i < nz; i++) {
@@ -580,11 +593,11 @@ static sc_status build_config(ctx_t *c, sc_scene *s) {
   }
   if (cfg->method == SC_METHOD_HEUN) {
     if (!is_multiple(cfg->output_dt, cfg->dt))
-      return FAIL_AT(c, odt, "time.output_dt = %.17g is not a whole multiple of solver.dt = %.17g (method heun writes at step boundaries)",
-                     cfg->output_dt, cfg->dt);
+      return FAIL_AT(c, odt, "time.output_dt = %s is not a whole multiple of solver.dt = %s (method heun writes at step boundaries)",
+                     nt(cfg->output_dt).s, nt(cfg->dt).s);
     if (!is_multiple(cfg->t_end, cfg->dt))
-      return FAIL_AT(c, sc_ynode_get(time, "t_end"), "time.t_end = %.17g is not a whole multiple of solver.dt = %.17g (method heun takes whole steps)",
-                     cfg->t_end, cfg->dt);
+      return FAIL_AT(c, sc_ynode_get(time, "t_end"), "time.t_end = %s is not a whole multiple of solver.dt = %s (method heun takes whole steps)",
+                     nt(cfg->t_end).s, nt(cfg->dt).s);
   }
 
   /* output */

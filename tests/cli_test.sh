@@ -1,0 +1,120 @@
+#!/usr/bin/env bash
+# Command-line behaviour: every scene-validation error path gives
+# FILE:LINE:COL, the key and what is allowed, exit status 2 and no output;
+# --set and --out; the resolved scene reproduces a run bit for bit.
+set -u
+SEGCRUSH=$(realpath "${1:?usage: cli_test.sh path/to/segcrush}")
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work" || exit 1
+# results go to a file: checks run in pipelines (subshells) too
+: > "$work/results"
+ok() { echo P >> "$work/results"; }
+bad() { echo F >> "$work/results"; echo "FAIL: $*" >&2; }
+
+good_scene() {
+  cat <<'YAML'
+name: cli
+species:
+  sizes: [1.5, 1.2, 1.0]
+params: {C: 2, D: 0.2, P0: 0.5}
+grid: {nz: 10}
+initial:
+  phi: [0.3, 0.3, 0.4]
+time: {t_end: 0.05, output_dt: 0.01}
+solver: {method: heun, dt: 0.001}
+YAML
+}
+
+# expect_error NAME 'line:col' 'substring' [extra segcrush args...] < scene
+expect_error() {
+  local name=$1 where=$2 want=$3
+  shift 3
+  cat > "$name.yaml"
+  rm -rf "out_$name"
+  "$SEGCRUSH" run "$name.yaml" --out "out_$name" "$@" > "$name.stdout" 2> "$name.stderr"
+  local rc=$?
+  local msg
+  msg=$(cat "$name.stderr")
+  if [ $rc -ne 2 ]; then bad "$name: exit $rc, expected 2 ($msg)"; return; fi
+  case "$where" in
+    --set*) prefix="$where: error: " ;;
+    *) prefix="$name.yaml:$where: error: " ;;
+  esac
+  if [[ "$msg" != "$prefix"* ]]; then bad "$name: message '$msg' does not start with '$prefix'"; return; fi
+  if [[ "$msg" != *"$want"* ]]; then bad "$name: message '$msg' lacks '$want'"; return; fi
+  if [ -e "out_$name" ]; then bad "$name: output directory was created"; return; fi
+  ok
+}
+
+expect_error unknown_key 2:1 "unknown key 'nam' (allowed: name, species, flux, params, grid, initial, time, solver, output)" <<'YAML'
+name: x
+nam: y
+YAML
+
+good_scene | sed 's/grid: {nz: 10}/grid: {nz: 10, nx: 4}/' | expect_error unknown_nested 5:16 "in grid: unknown key 'nx' (allowed: nz)"
+good_scene | sed 's/C: 2,/C: abc,/' | expect_error wrong_type 4:13 "params.C must be a finite number (got 'abc')"
+good_scene | sed 's/C: 2,/C: "2",/' | expect_error quoted_number 4:13 "params.C must be a finite number"
+good_scene | sed '/^grid/d' | expect_error missing_key 1:1 "missing required key 'grid'"
+good_scene | sed 's/sizes: \[1.5, 1.2, 1.0\]/sizes: [1.5, 0, 1.0]/' | expect_error size_zero 3:16 "species.sizes[1] must be > 0 (got 0)"
+good_scene | sed 's/sizes: \[1.5, 1.2, 1.0\]/sizes: [1.5]/' | expect_error one_species 3:10 "at least 2 species"
+good_scene | sed 's/phi: \[0.3, 0.3, 0.4\]/phi: [0.5, 0.5]/' | expect_error phi_length 7:8 "initial.phi has 2 entries; it needs one per species (3)"
+good_scene | sed 's/phi: \[0.3, 0.3, 0.4\]/phi: [0.7, 0.4, -0.1]/' | expect_error phi_negative 7:19 "initial.phi[2] must be >= 0"
+good_scene | sed 's/phi: \[0.3, 0.3, 0.4\]/phi: [0.3, 0.3, 0.5]/' | expect_error phi_sum 7:8 "sums to 1.1; volume fractions must sum to 1 within 1e-9"
+good_scene | sed 's/nz: 10/nz: 2/' | expect_error nz_small 5:12 "grid.nz must be >= 3"
+good_scene | sed 's/nz: 10/nz: 10.5/' | expect_error nz_fraction 5:12 "grid.nz must be a whole number"
+good_scene | sed 's/output_dt: 0.01/output_dt: 0.0015/' | expect_error output_dt 8:32 "time.output_dt = 0.0015 is not a whole multiple of solver.dt = 0.001"
+good_scene | sed 's/t_end: 0.05,/t_end: 0.0505,/' | expect_error t_end_multiple 8:15 "time.t_end = 0.0505 is not a whole multiple of solver.dt"
+good_scene | sed 's/method: heun/method: rk4/' | expect_error bad_method 9:18 "solver.method: 'rk4' is not allowed (allowed: heun|erk)"
+good_scene | sed 's/, dt: 0.001//' | expect_error heun_no_dt 9:9 "missing required key 'dt'"
+good_scene | sed 's/D: 0.2,/D: -0.2,/' | expect_error negative_D 4:19 "params.D must be >= 0"
+good_scene | sed 's/^species:$/species:\n  B: [[0, 0.5, 0.6], [-0.5, 0, 0.3], [-0.6, -0.31, 0]]/' | expect_error b_antisym2 3:45 "species.B is not antisymmetric: B[3][2] = -0.31 but B[2][3] = 0.3"
+good_scene | sed 's/^species:$/species:\n  B: [[0, 1.2, 0.6], [-1.2, 0, 0.3], [-0.6, -0.3, 0]]/' | expect_error ill_posed 3:6 "|B| = 1.2 > 1 for species s1 and s2"
+good_scene | sed 's/^species:$/species:\n  law: {alpha: 0.2}\n  B: [[0, 0.5, 0.6], [-0.5, 0, 0.3], [-0.6, -0.3, 0]]/' | expect_error law_and_b 4:6 "give either law or B, not both"
+good_scene | sed 's/^species:$/species:\n  names: [a, b, a]/' | expect_error dup_name 3:17 "species name 'a' is given twice"
+good_scene | sed 's/  phi: \[0.3, 0.3, 0.4\]/  layers: [{top: 0.5, phi: [1, 0, 0]}, {top: 0.9, phi: [0, 0, 1]}]/' | expect_error layers_short 7:46 "the last layer's top is 0.9; it must reach the top plate"
+good_scene | sed 's/  phi: \[0.3, 0.3, 0.4\]/  layers: [{top: 0.5, phi: [1, 0, 0]}, {top: 0.4, phi: [0, 0, 1]}]/' | expect_error layers_order 7:46 "must be above the layer below"
+good_scene | sed 's/  phi: \[0.3, 0.3, 0.4\]/  layers: [{top: 0.5, phi: [1, 0, 0]}, {phi: [0, 0, 1]}]/' | expect_error layer_no_top 7:40 "missing required key 'top'"
+good_scene | sed 's/^name: cli$/name: cli\nname: again/' | expect_error dup_key 2:1 "duplicate key 'name'"
+good_scene | sed 's/^name: cli$/name: a\/b/' | expect_error name_chars 1:7 "name 'a/b' has '/'"
+printf 'name: [x\n' | expect_error yaml_syntax 2:1 "(YAML syntax)"
+: | expect_error empty_file 1:1 "the file is empty"
+good_scene | expect_error set_range "--set params.C:1:1" "params.C must be > 0 (got -1)" --set params.C=-1
+good_scene | expect_error set_not_map "--set params.C.x:1:8" "'C' is not a mapping" --set params.C.x=1
+good_scene | expect_error set_unknown2 "--set params.E:1:1" "in params: unknown key 'E'" --set params.E=1
+
+# missing file and bad options: exit 2, nothing written
+"$SEGCRUSH" run nosuch.yaml --out out_nosuch 2> nosuch.err; rc=$?
+if [ $rc -eq 2 ] && grep -q "nosuch.yaml: cannot open the scene file" nosuch.err && [ ! -e out_nosuch ]; then ok; else bad "missing file: rc $rc"; fi
+"$SEGCRUSH" run --frobnicate 2> opt.err; rc=$?
+if [ $rc -eq 2 ] && grep -q "unknown option '--frobnicate'" opt.err; then ok; else bad "unknown option: rc $rc"; fi
+"$SEGCRUSH" --help > help.out; rc=$?
+if [ $rc -eq 0 ] && grep -q "usage: segcrush run" help.out && grep -q "exit status" help.out; then ok; else bad "--help: rc $rc"; fi
+"$SEGCRUSH" keys > keys.out; rc=$?
+if [ $rc -eq 0 ] && grep -q "solver.local_speed" keys.out && grep -q "eigen|gershgorin|field" keys.out; then ok; else bad "keys: rc $rc"; fi
+
+# a good run: shape of column.csv, exact output times, the resolved scene reproduces it bit for bit
+good_scene > good.yaml
+if "$SEGCRUSH" check good.yaml > check.out && grep -q "ok (scene 'cli', 3 species, 10 cells" check.out; then ok; else bad "check"; fi
+"$SEGCRUSH" run good.yaml --out runA --quiet; rc=$?
+if [ $rc -ne 0 ]; then bad "good run: exit $rc"; fi
+lines=$(wc -l < runA/column.csv)
+if [ "$lines" -eq $((1 + 6 * 10)) ]; then ok; else bad "column.csv has $lines lines, expected 61"; fi
+if [ "$(head -1 runA/column.csv)" = "t,z,s1,s2,s3" ]; then ok; else bad "header $(head -1 runA/column.csv)"; fi
+times=$(cut -d, -f1 runA/column.csv | tail -n +2 | uniq | tr '\n' ' ')
+if [ "$times" = "0 0.01 0.02 0.029999999999999999 0.040000000000000001 0.050000000000000003 " ]; then ok; else bad "output times: $times"; fi
+"$SEGCRUSH" run runA/scene.resolved.yaml --out runB --quiet || bad "rerun of the resolved scene"
+if cmp -s runA/column.csv runB/column.csv; then ok; else bad "the resolved scene does not reproduce the run"; fi
+grep -q '"exit_status": 0' runA/summary.json && grep -q '"steps": 50' runA/summary.json && grep -q '"rhs_evals": 101' runA/summary.json && ok || bad "summary.json"
+# --set reaches the run and the resolved scene
+"$SEGCRUSH" run good.yaml --out runC --quiet --set params.P0=0.25 --set solver.local_speed=field || bad "--set run"
+if grep -q "P0: 0.25" runC/scene.resolved.yaml && grep -q "local_speed: field" runC/scene.resolved.yaml && ! cmp -s runA/column.csv runC/column.csv; then ok; else bad "--set not applied"; fi
+# erk writes at exactly k * output_dt
+"$SEGCRUSH" run good.yaml --out runD --quiet --set solver.method=erk || bad "erk run"
+times=$(cut -d, -f1 runD/column.csv | tail -n +2 | uniq | tr '\n' ' ')
+if [ "$times" = "0 0.01 0.02 0.029999999999999999 0.040000000000000001 0.050000000000000003 " ]; then ok; else bad "erk output times: $times"; fi
+
+pass=$(grep -c P "$work/results")
+fail=$(grep -c F "$work/results")
+echo "cli_test: $pass passed, $fail failed"
+[ $fail -eq 0 ]

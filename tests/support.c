@@ -1,0 +1,65 @@
+#include "support.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+int t_failures = 0;
+
+int t_finish(const char *name) {
+  if (t_failures) {
+    fprintf(stderr, "%s: %d check(s) failed\n", name, t_failures);
+    return 1;
+  }
+  printf("%s: all checks passed\n", name);
+  return 0;
+}
+
+sc_scene *t_scene(const char *yaml, const char *const *sets, size_t nsets) {
+  char err[2048];
+  sc_scene *s = NULL;
+  if (sc_scene_load_text(yaml, strlen(yaml), "<test scene>", sets, nsets, &s, err, sizeof err)) {
+    fprintf(stderr, "FAIL: test scene does not load: %s\n", err);
+    exit(1);
+  }
+  return s;
+}
+
+static int rhs(double t, const double *y, double *ydot, void *ctx) {
+  return sc_operator_rhs(ctx, t, y, ydot, SC_PART_ALL);
+}
+
+double *t_run(const sc_scene *scene, long *rhs_evals, long *steps) {
+  const sc_config *c = sc_scene_config(scene);
+  sc_operator op;
+  if (sc_operator_init(&op, c)) exit(1);
+  const int m = op.phys.m, n = c->n;
+  const long neq = sc_operator_size(&op);
+  double *y0 = malloc((size_t)neq * sizeof *y0);
+  double *phi = malloc((size_t)c->nz * n * sizeof *phi);
+  for (int i = 0; i < c->nz; i++)
+    for (int k = 0; k < m; k++) y0[(size_t)i * m + k] = c->phi0[(size_t)i * n + k];
+  const sc_integrator_config icfg = {c->method, c->dt, c->rtol, c->atol, c->erk_table, c->max_steps};
+  sc_integrator *it = NULL;
+  char err[512];
+  if (sc_integrator_create(&icfg, neq, 0, y0, rhs, &op, &it, err, sizeof err) ||
+      sc_integrator_advance(it, c->t_end, NULL, NULL, err, sizeof err)) {
+    fprintf(stderr, "FAIL: integration failed: %s\n", err);
+    exit(1);
+  }
+  sc_operator_full_state(&op, sc_integrator_state(it), phi);
+  sc_integrator_stats st;
+  sc_integrator_get_stats(it, &st);
+  if (rhs_evals) *rhs_evals = st.rhs_evals;
+  if (steps) *steps = st.steps;
+  sc_integrator_free(&it);
+  sc_operator_free(&op);
+  free(y0);
+  return phi;
+}
+
+double t_maxdiff(const double *a, const double *b, size_t len) {
+  double d = 0;
+  for (size_t i = 0; i < len; i++)
+    if (fabs(a[i] - b[i]) > d || isnan(a[i] - b[i])) d = isnan(a[i] - b[i]) ? INFINITY : fabs(a[i] - b[i]);
+  return d;
+}

@@ -1,0 +1,85 @@
+/* Local speeds (model.md section 5 step 3): the exact spectral radius equals
+ * the closed form for two species, and the Gershgorin and field-of-values
+ * bounds are bounds on random mixtures of 3-11 species under eq. 4.1. */
+#include <stdlib.h>
+
+#include "physics/bmatrix.h"
+#include "physics/segregation.h"
+#include "support.h"
+
+static double urand(unsigned long *s) {
+  *s = *s * 6364136223846793005UL + 1442695040888963407UL;
+  return (double)(*s >> 11) / 9007199254740992.0;
+}
+
+static int cmp(const void *a, const void *b) {
+  const double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+int main(void) {
+  /* n = 2: J has eigenvalues 0 and (B/C)(phi_2 - phi_1) in both forms */
+  {
+    const double B[4] = {0, 0.625, -0.625, 0};
+    for (int thesis = 0; thesis < 2; thesis++) {
+      sc_physics ph = {2, thesis ? 1 : 2, B, 2.0, 0, 0};
+      sc_pairwise p;
+      EXPECT(sc_pairwise_init(&p, &ph, SC_SPEED_EIGEN) == 0, "init");
+      sc_convective_term term = sc_pairwise_term(&p);
+      for (double phi1 = 0; phi1 <= 1.0001; phi1 += 0.125) {
+        const double phi[2] = {phi1, 1 - phi1};
+        EXPECT_NEAR(term.speed(term.self, phi), 0.625 / 2 * fabs(1 - 2 * phi1), 1e-15);
+        double g[2];
+        term.flux(term.self, phi, g);
+        EXPECT_NEAR(g[0], 0.625 / 2 * phi1 * (1 - phi1), 1e-16); /* larger rises: upward flux */
+      }
+      sc_pairwise_free(&p);
+    }
+  }
+  /* random mixtures */
+  unsigned long seed = 12345;
+  enum { NTRIAL = 2000 };
+  static double rf[NTRIAL], rg[NTRIAL];
+  int trials = 0;
+  for (int t = 0; t < NTRIAL; t++) {
+    const int n = 3 + (int)(urand(&seed) * 9);
+    double sizes[11], phi[11], B[121], sum = 0;
+    for (int k = 0; k < n; k++) {
+      sizes[k] = 1 + 2 * urand(&seed);
+      phi[k] = -log(1 - urand(&seed)); /* Dirichlet(1) */
+      sum += phi[k];
+    }
+    for (int k = 0; k < n; k++) phi[k] /= sum;
+    sc_bmatrix_from_sizes(n, sizes, 0.2, 4, B);
+    sc_physics ph = {n, n, B, 2.0, 0, 0};
+    sc_pairwise pe, pg, pf;
+    sc_pairwise_init(&pe, &ph, SC_SPEED_EIGEN);
+    sc_pairwise_init(&pg, &ph, SC_SPEED_GERSHGORIN);
+    sc_pairwise_init(&pf, &ph, SC_SPEED_FIELD);
+    const double rho = sc_pairwise_term(&pe).speed(&pe, phi);
+    const double gb = sc_pairwise_term(&pg).speed(&pg, phi);
+    const double fb = sc_pairwise_term(&pf).speed(&pf, phi);
+    /* the thesis form's reduced Jacobian has the same spectrum less one 0 */
+    sc_physics phr = {n, n - 1, B, 2.0, 0, 0};
+    sc_pairwise pr;
+    sc_pairwise_init(&pr, &phr, SC_SPEED_EIGEN);
+    const double rho_r = sc_pairwise_term(&pr).speed(&pr, phi);
+    EXPECT_NEAR(rho_r, rho, 1e-12 * (1 + rho));
+    EXPECT(gb >= rho * (1 - 1e-12), "Gershgorin %.17g below rho %.17g (n=%d)", gb, rho, n);
+    EXPECT(fb >= rho * (1 - 1e-12), "field bound %.17g below rho %.17g (n=%d)", fb, rho, n);
+    if (rho > 1e-8) {
+      rf[trials] = fb / rho;
+      rg[trials] = gb / rho;
+      trials++;
+    }
+    sc_pairwise_free(&pe);
+    sc_pairwise_free(&pg);
+    sc_pairwise_free(&pf);
+    sc_pairwise_free(&pr);
+  }
+  qsort(rf, (size_t)trials, sizeof *rf, cmp);
+  qsort(rg, (size_t)trials, sizeof *rg, cmp);
+  printf("median bound / rho over %d mixtures: field %.3f, gershgorin %.3f\n", trials, rf[trials / 2], rg[trials / 2]);
+  EXPECT(rf[trials / 2] < rg[trials / 2], "field is the tighter bound");
+  return t_finish("test_speed");
+}
