@@ -40,7 +40,7 @@ add_library(segcrush_core STATIC
 target_include_directories(segcrush_core
   PUBLIC ${CMAKE_SOURCE_DIR}/include
   PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
-target_compile_definitions(segcrush_core PRIVATE _POSIX_C_SOURCE=200809L)
+target_compile_definitions(segcrush_core PUBLIC _POSIX_C_SOURCE=200809L)
 target_link_libraries(segcrush_core
   PUBLIC SUNDIALS::arkode SUNDIALS::nvecserial PkgConfig::YAML PkgConfig::LAPACKE m)
 

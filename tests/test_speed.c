@@ -28,9 +28,8 @@ int main(void) {
       sc_convective_term term = sc_pairwise_term(&p);
       for (double phi1 = 0; phi1 <= 1.0001; phi1 += 0.125) {
         const double phi[2] = {phi1, 1 - phi1};
-        EXPECT_NEAR(term.speed(term.self, phi), 0.625 / 2 * fabs(1 - 2 * phi1), 1e-15);
         double g[2];
-        term.flux(term.self, phi, g);
+        EXPECT_NEAR(term.flux_speed(term.self, phi, g), 0.625 / 2 * fabs(1 - 2 * phi1), 1e-15);
         EXPECT_NEAR(g[0], 0.625 / 2 * phi1 * (1 - phi1), 1e-16); /* larger rises: upward flux */
       }
       sc_pairwise_free(&p);
@@ -56,15 +55,23 @@ int main(void) {
     sc_pairwise_init(&pe, &ph, SC_SPEED_EIGEN);
     sc_pairwise_init(&pg, &ph, SC_SPEED_GERSHGORIN);
     sc_pairwise_init(&pf, &ph, SC_SPEED_FIELD);
-    const double rho = sc_pairwise_term(&pe).speed(&pe, phi);
-    const double gb = sc_pairwise_term(&pg).speed(&pg, phi);
-    const double fb = sc_pairwise_term(&pf).speed(&pf, phi);
-    /* the thesis form's reduced Jacobian has the same spectrum less one 0 */
+    double g[11];
+    const double rho = sc_pairwise_term(&pe).flux_speed(&pe, phi, g);
+    const double gb = sc_pairwise_term(&pg).flux_speed(&pg, phi, g);
+    const double fb = sc_pairwise_term(&pf).flux_speed(&pf, phi, g);
+    /* the exact speed comes from the reduced Jacobian; check it against
+     * dgeev on the full n x n matrix (same spectrum plus one 0) */
+    double J[121], Bphi[11];
+    sc_pairwise_jacobian(&ph, phi, Bphi, J);
+    sc_eigen_work *w = sc_eigen_work_new(n);
+    const double rho_full = sc_spectral_radius(w, J);
+    sc_eigen_work_free(w);
+    EXPECT_NEAR(rho, rho_full, 1e-12 * (1 + rho));
     sc_physics phr = {n, n - 1, B, 2.0, 0, 0};
     sc_pairwise pr;
     sc_pairwise_init(&pr, &phr, SC_SPEED_EIGEN);
-    const double rho_r = sc_pairwise_term(&pr).speed(&pr, phi);
-    EXPECT_NEAR(rho_r, rho, 1e-12 * (1 + rho));
+    const double rho_r = sc_pairwise_term(&pr).flux_speed(&pr, phi, g);
+    EXPECT_NEAR(rho_r, rho_full, 1e-12 * (1 + rho));
     EXPECT(gb >= rho * (1 - 1e-12), "Gershgorin %.17g below rho %.17g (n=%d)", gb, rho, n);
     EXPECT(fb >= rho * (1 - 1e-12), "field bound %.17g below rho %.17g (n=%d)", fb, rho, n);
     if (rho > 1e-8) {

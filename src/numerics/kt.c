@@ -136,10 +136,8 @@ static int convective_fluxes(sc_operator *op) {
     }
     complete_state(op, L);
     complete_state(op, R);
-    op->convective.flux(op->convective.self, L, op->gl);
-    op->convective.flux(op->convective.self, R, op->gr);
-    const double al = op->convective.speed(op->convective.self, L);
-    const double ar = op->convective.speed(op->convective.self, R);
+    const double al = op->convective.flux_speed(op->convective.self, L, op->gl);
+    const double ar = op->convective.flux_speed(op->convective.self, R, op->gr);
     if (!(al >= 0) || !(ar >= 0)) return fail(op, "the local speed could not be computed (LAPACK dgeev failed)");
     const double a = al > ar ? al : ar;
     double *h = op->H + (size_t)(i + 1) * m;

@@ -2,7 +2,11 @@
  *   g_nu = (1/C) phi_nu sum_mu B_num phi_mu,   sum_nu g_nu = 0 (B antisymmetric),
  * and its Jacobian for the Kurganov-Tadmor local speed (section 5 step 3):
  *   full n x n:      J = (1/C)(diag(B phi) + diag(phi) B)
- *   thesis, n - 1:   J_nu,k = (1/C)(delta_nuk (B phi)_nu + phi_nu (B_nuk - B_nun)). */
+ *   thesis, n - 1:   J_nu,k = (1/C)(delta_nuk (B phi)_nu + phi_nu (B_nuk - B_nun)).
+ * Since 1^T J = 0, J maps sum-zero vectors to sum-zero vectors and acts on
+ * them as the reduced matrix; its remaining eigenvalue is 0. So the exact
+ * speed of every form is taken from the (n-1) x (n-1) matrix, which is
+ * cheaper for dgeev; the bounds use the matrix of the form (model.md). */
 #include "segregation.h"
 
 #include <math.h>
@@ -20,10 +24,10 @@ static void bphi(const sc_physics *ph, const double *phi, double *Bphi) {
   }
 }
 
-void sc_pairwise_jacobian(const sc_physics *ph, const double *phi, double *Bphi, double *J) {
+/* J from B phi already computed; column-major, k = ph->m */
+static void jacobian_from(const sc_physics *ph, const double *phi, const double *Bphi, double *J) {
   const int n = ph->n, m = ph->m;
   const double ic = 1 / ph->C;
-  bphi(ph, phi, Bphi);
   for (int nu = 0; nu < m; nu++) {
     const double *row = ph->B + (size_t)nu * n;
     const double last = (m < n) ? row[n - 1] : 0; /* d phi_n / d phi_k = -1 */
@@ -32,43 +36,46 @@ void sc_pairwise_jacobian(const sc_physics *ph, const double *phi, double *Bphi,
   }
 }
 
-double sc_pairwise_field_bound(const sc_physics *ph, const double *phi, double *Bphi) {
-  const int n = ph->n;
+void sc_pairwise_jacobian(const sc_physics *ph, const double *phi, double *Bphi, double *J) {
   bphi(ph, phi, Bphi);
+  jacobian_from(ph, phi, Bphi, J);
+}
+
+/* w = B phi (given), A = diag(sqrt phi) B diag(sqrt phi); |lambda|^2 <= max w^2 + ||A||_1^2 */
+static double field_from(const sc_physics *ph, const double *phi, const double *Bphi, double *sq) {
+  const int n = ph->n;
+  for (int mu = 0; mu < n; mu++) sq[mu] = sqrt(fmax(phi[mu], 0));
   double wmax = 0, anorm = 0;
   for (int nu = 0; nu < n; nu++) {
-    const double w = fabs(Bphi[nu]);
-    if (w > wmax) wmax = w;
-    double s = 0;
-    for (int mu = 0; mu < n; mu++) s += fabs(ph->B[(size_t)nu * n + mu]) * sqrt(fmax(phi[mu], 0));
-    s *= sqrt(fmax(phi[nu], 0));
-    if (s > anorm) anorm = s;
+    const double *row = ph->B + (size_t)nu * n;
+    double a = 0;
+    for (int mu = 0; mu < n; mu++) a += fabs(row[mu]) * sq[mu];
+    a *= sq[nu];
+    if (fabs(Bphi[nu]) > wmax) wmax = fabs(Bphi[nu]);
+    if (a > anorm) anorm = a;
   }
   return sqrt(wmax * wmax + anorm * anorm) / ph->C;
 }
 
-static void pairwise_flux(void *self, const double *phi, double *g) {
-  const sc_pairwise *p = self;
-  const sc_physics *ph = p->phys;
-  const int n = ph->n, m = ph->m;
-  const double ic = 1 / ph->C;
-  for (int nu = 0; nu < m; nu++) {
-    const double *row = ph->B + (size_t)nu * n;
-    double s = 0;
-    for (int mu = 0; mu < n; mu++) s += row[mu] * phi[mu];
-    g[nu] = ic * phi[nu] * s;
-  }
+double sc_pairwise_field_bound(const sc_physics *ph, const double *phi, double *work) {
+  double *Bphi = work, *sq = work + ph->n;
+  bphi(ph, phi, Bphi);
+  return field_from(ph, phi, Bphi, sq);
 }
 
-static double pairwise_speed(void *self, const double *phi) {
+static double pairwise_flux_speed(void *self, const double *phi, double *g) {
   sc_pairwise *p = self;
+  const sc_physics *ph = p->phys;
+  const double ic = 1 / ph->C;
+  bphi(ph, phi, p->Bphi);
+  for (int nu = 0; nu < ph->m; nu++) g[nu] = ic * phi[nu] * p->Bphi[nu];
   switch (p->mode) {
-    case SC_SPEED_FIELD: return sc_pairwise_field_bound(p->phys, phi, p->Bphi);
+    case SC_SPEED_FIELD: return field_from(ph, phi, p->Bphi, p->Bphi + ph->n);
     case SC_SPEED_GERSHGORIN:
-      sc_pairwise_jacobian(p->phys, phi, p->Bphi, p->J);
-      return sc_gershgorin_bound(p->phys->m, p->J);
+      jacobian_from(ph, phi, p->Bphi, p->J);
+      return sc_gershgorin_bound(ph->m, p->J);
     default:
-      sc_pairwise_jacobian(p->phys, phi, p->Bphi, p->J);
+      jacobian_from(&p->reduced, phi, p->Bphi, p->J);
       return sc_spectral_radius(p->eig, p->J);
   }
 }
@@ -76,10 +83,12 @@ static double pairwise_speed(void *self, const double *phi) {
 int sc_pairwise_init(sc_pairwise *p, const sc_physics *phys, int mode) {
   const int m = phys->m;
   p->phys = phys;
+  p->reduced = *phys;
+  p->reduced.m = phys->n - 1;
   p->mode = mode;
   p->J = malloc((size_t)m * m * sizeof *p->J);
-  p->Bphi = malloc((size_t)phys->n * sizeof *p->Bphi);
-  p->eig = mode == SC_SPEED_EIGEN ? sc_eigen_work_new(m) : NULL;
+  p->Bphi = malloc(2 * (size_t)phys->n * sizeof *p->Bphi);
+  p->eig = mode == SC_SPEED_EIGEN ? sc_eigen_work_new(phys->n - 1) : NULL;
   if (!p->J || !p->Bphi || (mode == SC_SPEED_EIGEN && !p->eig)) {
     sc_pairwise_free(p);
     return -1;
@@ -96,5 +105,5 @@ void sc_pairwise_free(sc_pairwise *p) {
 }
 
 sc_convective_term sc_pairwise_term(sc_pairwise *p) {
-  return (sc_convective_term){"segregation", pairwise_flux, pairwise_speed, p};
+  return (sc_convective_term){"segregation", pairwise_flux_speed, p};
 }

@@ -8,8 +8,9 @@
 
 typedef struct sc_pairwise {
   const sc_physics *phys;
-  int mode;          /* sc_local_speed */
-  double *J, *Bphi;  /* workspace: k x k Jacobian, n products */
+  sc_physics reduced; /* the same with m = n - 1: the exact speed's Jacobian */
+  int mode;           /* sc_local_speed */
+  double *J, *Bphi;   /* workspace: m x m Jacobian; B phi and sqrt(phi), n each */
   sc_eigen_work *eig;
 } sc_pairwise;
 
@@ -22,7 +23,8 @@ sc_convective_term sc_pairwise_term(sc_pairwise *p);
  * (1/C)(diag(B phi) + diag(phi) B); for m = n - 1 the reduced one with
  * phi_n = 1 - sum (model.md section 5 step 3). Column-major J[col*m + row]. */
 void sc_pairwise_jacobian(const sc_physics *phys, const double *phi, double *Bphi, double *J);
-/* The field-of-values bound sqrt(max w^2 + ||A||_1^2) of model.md section 5. */
-double sc_pairwise_field_bound(const sc_physics *phys, const double *phi, double *Bphi);
+/* The field-of-values bound sqrt(max w^2 + ||A||_1^2) of model.md section 5;
+ * work holds 2n doubles. */
+double sc_pairwise_field_bound(const sc_physics *phys, const double *phi, double *work);
 
 #endif

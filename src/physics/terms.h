@@ -8,12 +8,13 @@
 #ifndef SC_TERMS_H
 #define SC_TERMS_H
 
-/* A hyperbolic term: flux g(phi) at a reconstructed interface state, and the
- * local speed (spectral radius of dg/dphi, or a bound on it). Explicit part. */
+/* A hyperbolic term: at a reconstructed interface state, writes the flux
+ * g(phi) and returns the local speed (spectral radius of dg/dphi, or a bound
+ * on it; negative on failure). One call, so that both share the work (B phi).
+ * Explicit part. */
 typedef struct sc_convective_term {
   const char *name;
-  void (*flux)(void *self, const double *phi, double *g);
-  double (*speed)(void *self, const double *phi);
+  double (*flux_speed)(void *self, const double *phi, double *g);
   void *self;
 } sc_convective_term;
 
