@@ -1,0 +1,16 @@
+# Thesis sections 4.4-4.5, Tables 4.1/4.2: Realistic distribution,
+# sizes [1, linspace(1.2, 1.8, 9)], D = 0.2, P0 = 0.1, phi = 0.1 each,
+# t in [0, 2.4] in 2400 steps. The thesis' pressure form (drop-last);
+# --set flux.pressure=total for the corrected, order-independent one.
+name: ten_realistic_D0.2_P0.1
+species:
+  sizes: [1, 1.2, 1.275, 1.35, 1.425, 1.5, 1.575, 1.65, 1.725, 1.8]
+  law: {alpha: 0.2, s0: 4}
+flux: {segregation: pairwise, pressure: thesis}
+params: {C: 2, D: 0.2, P0: 0.1}
+grid: {nz: 20}
+initial:
+  phi: [0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1]
+time: {t_end: 2.4, output_dt: 0.01}
+solver: {method: heun, dt: 0.001, local_speed: eigen}
+output: {dir: out/thesis/ten_realistic_D0.2_P0.1}
