@@ -76,12 +76,15 @@ static result run(const char *form, const char *speed, int repeat) {
       r.rhs_evals = op.rhs_evals;
       /* replay the speed on the final cell states */
       const double *last = r.history + (size_t)nout * nzn;
-      const long calls = 200000;
+      const long calls = 100000;
       volatile double sink = 0;
-      const double s0 = now();
-      for (long j = 0; j < calls; j++)
-        sink += op.convective.flux_speed(op.convective.self, last + (size_t)(j % c->nz) * c->n, op.gl);
-      const double per_call = (now() - s0) / (double)calls;
+      double per_call = 1e300, per_speed = 1e300; /* best of 3 replays: the VM is noisy */
+      for (int replay = 0; replay < 3; replay++) {
+        const double s0 = now();
+        for (long j = 0; j < calls; j++)
+          sink += op.convective.flux_speed(op.convective.self, last + (size_t)(j % c->nz) * c->n, op.gl);
+        per_call = fmin(per_call, (now() - s0) / (double)calls);
+      }
       (void)sink;
       r.fluxspeed_share = per_call * 2.0 * (c->nz - 1) * (double)op.rhs_evals / wall;
       /* the local speed alone, through the pieces it is made of */
@@ -89,17 +92,19 @@ static result run(const char *form, const char *speed, int repeat) {
       const sc_physics *js = !strcmp(speed, "eigen") ? &red : &op.phys;
       double J[400], work[40];
       sc_eigen_work *w = sc_eigen_work_new(c->n - 1);
-      const double s1 = now();
-      for (long j = 0; j < calls; j++) {
-        const double *phi = last + (size_t)(j % c->nz) * c->n;
-        if (!strcmp(speed, "field")) {
-          sink += sc_pairwise_field_bound(&op.phys, phi, work);
-        } else {
-          sc_pairwise_jacobian(js, phi, work, J);
-          sink += !strcmp(speed, "eigen") ? sc_spectral_radius(w, J) : sc_gershgorin_bound(js->m, J);
+      for (int replay = 0; replay < 3; replay++) {
+        const double s1 = now();
+        for (long j = 0; j < calls; j++) {
+          const double *phi = last + (size_t)(j % c->nz) * c->n;
+          if (!strcmp(speed, "field")) {
+            sink += sc_pairwise_field_bound(&op.phys, phi, work);
+          } else {
+            sc_pairwise_jacobian(js, phi, work, J);
+            sink += !strcmp(speed, "eigen") ? sc_spectral_radius(w, J) : sc_gershgorin_bound(js->m, J);
+          }
         }
+        per_speed = fmin(per_speed, (now() - s1) / (double)calls);
       }
-      const double per_speed = (now() - s1) / (double)calls;
       sc_eigen_work_free(w);
       r.speed_share = per_speed * 2.0 * (c->nz - 1) * (double)op.rhs_evals / wall;
     }
