@@ -109,6 +109,9 @@ grep -q '"exit_status": 0' runA/summary.json && grep -q '"steps": 50' runA/summa
 # --set reaches the run and the resolved scene
 "$SEGCRUSH" run good.yaml --out runC --quiet --set params.P0=0.25 --set solver.local_speed=field || bad "--set run"
 if grep -q "P0: 0.25" runC/scene.resolved.yaml && grep -q "local_speed: field" runC/scene.resolved.yaml && ! cmp -s runA/column.csv runC/column.csv; then ok; else bad "--set not applied"; fi
+# only the terms a scene enables are built: D = 0 and no pressure leave segregation alone
+"$SEGCRUSH" run good.yaml --out runE --quiet --set params.D=0 --set flux.pressure=off || bad "pairwise-only run"
+if grep -q '"active_terms": \["segregation"\]' runE/summary.json && grep -q '"active_terms": \["segregation", "diffusion", "pressure"\]' runA/summary.json; then ok; else bad "active terms"; fi
 # erk writes at exactly k * output_dt
 "$SEGCRUSH" run good.yaml --out runD --quiet --set solver.method=erk || bad "erk run"
 times=$(cut -d, -f1 runD/column.csv | tail -n +2 | uniq | tr '\n' ' ')

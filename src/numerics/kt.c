@@ -74,6 +74,8 @@ void sc_operator_terms(const sc_operator *op, char *buf, size_t len) {
   if (op->has_convective) used += (size_t)snprintf(buf, len, "%s", op->convective.name);
   for (int k = 0; k < op->ndiffusive && used < len; k++)
     used += (size_t)snprintf(buf + used, len - used, "%s%s", used ? "," : "", op->diffusive[k].name);
+  for (int k = 0; k < op->nsource && used < len; k++)
+    used += (size_t)snprintf(buf + used, len - used, "%s%s", used ? "," : "", op->source[k].name);
 }
 
 void sc_operator_full_state(const sc_operator *op, const double *y, double *phi) {
@@ -168,6 +170,8 @@ int sc_operator_rhs(sc_operator *op, double t, const double *y, double *ydot, in
       if (diff) r += (op->P[hi] - op->P[lo]) * idz;
       ydot[lo] = r;
     }
+  if (parts & SC_PART_EXPLICIT)
+    for (int k = 0; k < op->nsource; k++) op->source[k].add(op->source[k].self, t, nz, op->phi, ydot);
   if (op->hook) op->hook(op->hook_data, t, ydot, nz, m);
   for (size_t k = 0; k < size; k++)
     if (!isfinite(ydot[k])) {

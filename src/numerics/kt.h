@@ -1,5 +1,11 @@
 /* The semi-discrete Kurganov-Tadmor operator of model.md section 5: the ODE
- * right-hand side dphi/dt = R(t, phi) that the integrators advance. */
+ * right-hand side dphi/dt = R(t, phi) that the integrators advance.
+ *
+ * It sums the terms the scene enables, in three kinds (physics/terms.h):
+ * one convective z-term (explicit), diffusive z-terms (implicit part in
+ * IMEX), and source terms (explicit). x-transport of a 2D grid is a further
+ * explicit sweep over rows of cells that adds its flux differences to ydot,
+ * beside the z-operator, not inside it. */
 #ifndef SC_KT_H
 #define SC_KT_H
 
@@ -25,6 +31,8 @@ typedef struct sc_operator {
   sc_convective_term convective;
   int ndiffusive;
   sc_diffusive_term diffusive[SC_MAX_TERMS];
+  int nsource;
+  sc_source_term source[SC_MAX_TERMS];
   /* workspace */
   double *phi;    /* nz x n full cell states */
   double *slope;  /* nz x m */

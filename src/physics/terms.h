@@ -27,6 +27,15 @@ typedef struct sc_diffusive_term {
   void *self;
 } sc_diffusive_term;
 
+/* A source term S (breakage, model.md section 6): adds S_nu for the m evolved
+ * species of every cell, ydot[i*m + nu], from the full cell states at time t.
+ * Explicit part. A scene without one registers none and pays nothing. */
+typedef struct sc_source_term {
+  const char *name;
+  void (*add)(void *self, double t, int nz, const double *phi, double *ydot);
+  void *self;
+} sc_source_term;
+
 /* What every term may read: the model's parameters. */
 typedef struct sc_physics {
   int n, m;

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# The thesis' 25 ten-species runs (sections 4.4-4.5, Tables 4.1/4.2), in the
+# thesis' pressure form (as published) and in the total form; reports the
+# wall time of each batch and the max difference between the forms per case.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seg=build/segcrush
+out=validation/out/thesis_batch
+rm -rf "$out"
+mkdir -p "$out"
+speed=${1:-eigen}
+declare -A wall
+for form in thesis total; do
+  start=$(date +%s.%N)
+  for f in cases/thesis/ten_*.yaml; do
+    name=$(basename "$f" .yaml)
+    "$seg" run "$f" --quiet --out "$out/$form/$name" --set flux.pressure=$form --set solver.local_speed=$speed
+  done
+  wall[$form]=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
+done
+{
+  echo "# The thesis' 25 ten-species runs"
+  echo
+  echo "local speed: $speed; 2400 Heun steps each, nz = 20; machine: $(nproc) cores, $(lscpu | sed -n 's/^Model name: *//p')"
+  echo
+  echo "| batch | wall time (s) |"
+  echo "|---|---|"
+  echo "| thesis form | ${wall[thesis]} |"
+  echo "| total form | ${wall[total]} |"
+  echo
+  echo "The thesis: 3-5 days per batch on HPC."
+  echo
+  echo "| case | max over t, z, species of abs(thesis - total) |"
+  echo "|---|---|"
+  for d in "$out"/thesis/*/; do
+    name=$(basename "$d")
+    diff=$(paste -d, "$out/thesis/$name/column.csv" "$out/total/$name/column.csv" | awk -F, 'NR > 1 {
+      h = NF / 2; for (k = 3; k <= h; k++) { x = $k - $(k + h); if (x < 0) x = -x; if (x > m) m = x } }
+      END { printf "%.3g", m }')
+    echo "| $name | $diff |"
+  done
+} > "$out/RESULT.md"
+cat "$out/RESULT.md"
