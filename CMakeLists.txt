@@ -34,15 +34,20 @@ add_library(segcrush_core STATIC
   src/physics/pressure.c
   src/numerics/speed.c
   src/numerics/kt.c
+  src/numerics/fdjac.c
   src/integrate/integrator.c
+  src/integrate/cvode_bdf.c
+  src/integrate/sparse.c
   src/output/writer.c
+  src/simulate.c
   src/run.c)
 target_include_directories(segcrush_core
   PUBLIC ${CMAKE_SOURCE_DIR}/include
   PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
 target_compile_definitions(segcrush_core PUBLIC _POSIX_C_SOURCE=200809L)
 target_link_libraries(segcrush_core
-  PUBLIC SUNDIALS::arkode SUNDIALS::nvecserial PkgConfig::YAML PkgConfig::LAPACKE m)
+  PUBLIC SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::sunlinsolklu SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial
+         PkgConfig::YAML PkgConfig::LAPACKE m)
 
 add_executable(segcrush src/cli/main.c)
 target_link_libraries(segcrush PRIVATE segcrush_core)

@@ -19,15 +19,12 @@
 #include "numerics/speed.h"
 #include "physics/segregation.h"
 #include "scene/scene.h"
+#include "simulate.h"
 
 static double now(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int rhs(double t, const double *y, double *ydot, void *ctx) {
-  return sc_operator_rhs(ctx, t, y, ydot, SC_PART_ALL);
 }
 
 typedef struct {
@@ -58,10 +55,13 @@ static result run(const char *form, const char *speed, int repeat) {
     double *y0 = malloc((size_t)neq * sizeof *y0);
     for (int i = 0; i < c->nz; i++)
       for (int k = 0; k < m; k++) y0[(size_t)i * m + k] = c->phi0[(size_t)i * c->n + k];
-    const sc_integrator_config icfg = {c->method, c->dt, c->rtol, c->atol, c->erk_table, c->max_steps};
+    sc_integrator_config icfg;
+    sc_integrator_config_from(c, &icfg);
+    sc_ode ode;
+    sc_ode_from_operator(&op, &ode);
     sc_integrator *it = NULL;
     const double t0 = now();
-    sc_integrator_create(&icfg, neq, 0, y0, rhs, &op, &it, err, sizeof err);
+    sc_integrator_create(&icfg, &ode, 0, y0, &it, err, sizeof err);
     sc_operator_full_state(&op, y0, r.history);
     for (long k = 1; k <= nout; k++) {
       if (sc_integrator_advance(it, (double)k * c->output_dt, NULL, NULL, err, sizeof err)) {

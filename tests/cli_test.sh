@@ -65,7 +65,7 @@ good_scene | sed 's/nz: 10/nz: 2/' | expect_error nz_small 5:12 "grid.nz must be
 good_scene | sed 's/nz: 10/nz: 10.5/' | expect_error nz_fraction 5:12 "grid.nz must be a whole number"
 good_scene | sed 's/output_dt: 0.01/output_dt: 0.0015/' | expect_error output_dt 8:32 "time.output_dt = 0.0015 is not a whole multiple of solver.dt = 0.001"
 good_scene | sed 's/t_end: 0.05,/t_end: 0.0505,/' | expect_error t_end_multiple 8:15 "time.t_end = 0.0505 is not a whole multiple of solver.dt"
-good_scene | sed 's/method: heun/method: rk4/' | expect_error bad_method 9:18 "solver.method: 'rk4' is not allowed (allowed: heun|erk)"
+good_scene | sed 's/method: heun/method: rk4/' | expect_error bad_method 9:18 "solver.method: 'rk4' is not allowed (allowed: heun|erk|imex|bdf)"
 good_scene | sed 's/, dt: 0.001//' | expect_error heun_no_dt 9:9 "missing required key 'dt'"
 good_scene | sed 's/D: 0.2,/D: -0.2,/' | expect_error negative_D 4:19 "params.D must be >= 0"
 good_scene | sed 's/^species:$/species:\n  B: [[0, 0.5, 0.6], [-0.5, 0, 0.3], [-0.6, -0.31, 0]]/' | expect_error b_antisym2 3:45 "species.B is not antisymmetric: B[3][2] = -0.31 but B[2][3] = 0.3"
@@ -77,6 +77,10 @@ good_scene | sed 's/  phi: \[0.3, 0.3, 0.4\]/  layers: [{top: 0.5, phi: [1, 0, 0
 good_scene | sed 's/  phi: \[0.3, 0.3, 0.4\]/  layers: [{top: 0.5, phi: [1, 0, 0]}, {phi: [0, 0, 1]}]/' | expect_error layer_no_top 7:40 "missing required key 'top'"
 good_scene | sed 's/^name: cli$/name: cli\nname: again/' | expect_error dup_key 2:1 "duplicate key 'name'"
 good_scene | sed 's/^name: cli$/name: a\/b/' | expect_error name_chars 1:7 "name 'a/b' has '/'"
+# heun's explicit stability limit is checked before the run. Here dz = 1/400 and the largest
+# effective diffusivity is (D + p(z) (1 + max B phi)) / C = (0.2 + 100.9975 * 1.3634) / 2 = 68.95
+# (the large species: 1 + 0.378125 * 0.3 + 0.625 * 0.4), so dz^2 / (2 K) = 4.53e-8
+good_scene | sed 's/P0: 0.5/P0: 100/; s/nz: 10/nz: 400/' | expect_error heun_limit 9:28 "dt = 0.001 exceeds the explicit diffusion limit 4.53e-08 of heun at P0 = 100, nz = 400"
 printf 'name: [x\n' | expect_error yaml_syntax 2:1 "(YAML syntax)"
 : | expect_error empty_file 1:1 "the file is empty"
 good_scene | expect_error set_range "--set params.C:1:1" "params.C must be > 0 (got -1)" --set params.C=-1

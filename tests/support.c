@@ -1,5 +1,7 @@
 #include "support.h"
 
+#include "simulate.h"
+
 #include <stdlib.h>
 #include <string.h>
 
@@ -24,10 +26,6 @@ sc_scene *t_scene(const char *yaml, const char *const *sets, size_t nsets) {
   return s;
 }
 
-static int rhs(double t, const double *y, double *ydot, void *ctx) {
-  return sc_operator_rhs(ctx, t, y, ydot, SC_PART_ALL);
-}
-
 double *t_run(const sc_scene *scene, long *rhs_evals, long *steps) {
   const sc_config *c = sc_scene_config(scene);
   sc_operator op;
@@ -38,10 +36,13 @@ double *t_run(const sc_scene *scene, long *rhs_evals, long *steps) {
   double *phi = malloc((size_t)c->nz * n * sizeof *phi);
   for (int i = 0; i < c->nz; i++)
     for (int k = 0; k < m; k++) y0[(size_t)i * m + k] = c->phi0[(size_t)i * n + k];
-  const sc_integrator_config icfg = {c->method, c->dt, c->rtol, c->atol, c->erk_table, c->max_steps};
+  sc_integrator_config icfg;
+  sc_integrator_config_from(c, &icfg);
+  sc_ode ode;
+  sc_ode_from_operator(&op, &ode);
   sc_integrator *it = NULL;
-  char err[512];
-  if (sc_integrator_create(&icfg, neq, 0, y0, rhs, &op, &it, err, sizeof err) ||
+  char err[768];
+  if (sc_integrator_create(&icfg, &ode, 0, y0, &it, err, sizeof err) ||
       sc_integrator_advance(it, c->t_end, NULL, NULL, err, sizeof err)) {
     fprintf(stderr, "FAIL: integration failed: %s\n", err);
     exit(1);
@@ -49,7 +50,7 @@ double *t_run(const sc_scene *scene, long *rhs_evals, long *steps) {
   sc_operator_full_state(&op, sc_integrator_state(it), phi);
   sc_integrator_stats st;
   sc_integrator_get_stats(it, &st);
-  if (rhs_evals) *rhs_evals = st.rhs_evals;
+  if (rhs_evals) *rhs_evals = st.rhs_explicit + st.rhs_implicit;
   if (steps) *steps = st.steps;
   sc_integrator_free(&it);
   sc_operator_free(&op);

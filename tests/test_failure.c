@@ -13,8 +13,9 @@ typedef struct {
   int cell, species, add; /* add: ydot += value instead of = value */
 } hook_spec;
 
-static void hook(void *data, double t, double *ydot, int ncells, int m) {
+static void hook(void *data, double t, int part, double *ydot, int ncells, int m) {
   const hook_spec *h = data;
+  (void)part;
   if (t < h->t_fire || h->cell >= ncells || h->species >= m) return;
   double *v = &ydot[h->cell * m + h->species];
   *v = h->add ? *v + h->value : h->value;

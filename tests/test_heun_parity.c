@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "simulate.h"
 #include "support.h"
 
 static const char *scene_text =
@@ -15,10 +16,6 @@ static const char *scene_text =
     "initial: {layers: [{top: 0.3, phi: [0.6, 0.3, 0.1]}, {top: 0.7, phi: [0.2, 0.2, 0.6]}, {top: 1, phi: [0.1, 0.8, 0.1]}]}\n"
     "time: {t_end: 0.1}\n"
     "solver: {method: heun, dt: 0.001}\n";
-
-static int rhs(double t, const double *y, double *ydot, void *ctx) {
-  return sc_operator_rhs(ctx, t, y, ydot, SC_PART_ALL);
-}
 
 static void check_form(const char *form) {
   char set_form[64];
@@ -37,10 +34,12 @@ static void check_form(const char *form) {
   memcpy(p, y, (size_t)neq * sizeof *p);
   memcpy(q, y, (size_t)neq * sizeof *q);
 
-  const sc_integrator_config icfg = {SC_METHOD_HEUN, c->dt, 0, 0, NULL, 0};
+  const sc_integrator_config icfg = {.method = SC_METHOD_HEUN, .dt = c->dt};
+  sc_ode ode;
+  sc_ode_from_operator(&op, &ode);
   sc_integrator *it = NULL;
-  char err[512];
-  EXPECT(sc_integrator_create(&icfg, neq, 0, y, rhs, &op, &it, err, sizeof err) == 0, "%s", err);
+  char err[768];
+  EXPECT(sc_integrator_create(&icfg, &ode, 0, y, &it, err, sizeof err) == 0, "%s", err);
   const double dt = c->dt;
   long rhs_at[3] = {0};
   double max_model = 0, max_sum = 0;
@@ -79,7 +78,8 @@ static void check_form(const char *form) {
   /* exactly 2 per step; ARKODE evaluates f(t0, y0) once before the first step */
   EXPECT(rhs_at[2] - rhs_at[1] == 200, "100 steps made %ld RHS evaluations", rhs_at[2] - rhs_at[1]);
   EXPECT(rhs_at[1] == 201, "the first 100 steps made %ld RHS evaluations", rhs_at[1]);
-  EXPECT(st.rhs_evals == op.rhs_evals, "ARKODE counts %ld, the operator %ld", st.rhs_evals, op.rhs_evals);
+  EXPECT(st.rhs_explicit == op.rhs_evals && st.rhs_implicit == 0, "ARKODE counts %ld + %ld, the operator %ld",
+         st.rhs_explicit, st.rhs_implicit, op.rhs_evals);
   sc_integrator_free(&it);
   sc_operator_free(&op);
   free(y);

@@ -37,10 +37,14 @@ const char *sc_scene_output_dir(const sc_scene *scene);
 int sc_scene_species(const sc_scene *scene);
 int sc_scene_cells(const sc_scene *scene);
 
+/* Which part of the right-hand side an evaluation computed. */
+enum { SC_RHS_EXPLICIT = 1, SC_RHS_IMPLICIT = 2, SC_RHS_FULL = 3 };
+
 /* Called after every right-hand-side evaluation with the derivative of the
- * evolved state (cell-major: ydot[cell * m + species], m evolved species).
- * For tests that need to force a failure; NULL in normal runs. */
-typedef void (*sc_rhs_hook)(void *data, double t, double *ydot, int ncells, int m);
+ * evolved state (cell-major: ydot[cell * m + species], m evolved species) and
+ * the part evaluated. For tests that need to force a failure; NULL in normal
+ * runs. */
+typedef void (*sc_rhs_hook)(void *data, double t, int part, double *ydot, int ncells, int m);
 
 typedef struct sc_run_options {
   int quiet;           /* no progress line */
@@ -52,9 +56,14 @@ typedef struct sc_run_report {
   sc_status status;
   double t_final;       /* time reached */
   long steps, failed_steps, rhs_evals;
+  long error_test_fails, conv_fails;  /* failed_steps = their sum */
+  long rhs_explicit, rhs_implicit;    /* rhs_evals = their sum */
+  long newton_iters, lin_setups, jac_evals, klu_factorizations;
+  double last_step;
+  double heun_dt_limit; /* heun: the estimated explicit limit checked before the run */
   double wall_seconds;
   double max_sum_error; /* max over outputs and cells of |sum phi - 1| */
-  char reason[512];     /* "completed" or what went wrong, where and when */
+  char reason[1024];    /* "completed" or what went wrong, where and when */
 } sc_run_report;
 
 /* Runs a scene and writes column.csv, summary.json and scene.resolved.yaml

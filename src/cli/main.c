@@ -128,6 +128,8 @@ int main(int argc, char **argv) {
     if (!quiet)
       fprintf(stderr, "segcrush: %s: t = %g in %ld steps (%ld RHS evaluations, %.3g s); wrote %s/column.csv, summary.json, scene.resolved.yaml\n",
               sc_scene_name(scene), rep.t_final, rep.steps, rep.rhs_evals, rep.wall_seconds, sc_scene_output_dir(scene));
+  } else if (st == SC_ERR_SCENE) {
+    fprintf(stderr, "%s\n", err); /* file:line:col: error: ... */
   } else {
     fprintf(stderr, "segcrush: %s: %s\n", sc_scene_name(scene), err);
     if (st == SC_ERR_RUN) fprintf(stderr, "segcrush: output up to t = %.17g kept in %s\n", rep.t_final, sc_scene_output_dir(scene));

@@ -1,44 +1,42 @@
-/* ARKODE behind the integrator interface.
+/* ARKStep behind the integrator interface (CVODE's BDF is in cvode_bdf.c).
  *
  * heun: ARKStep in explicit mode with ARKODE_HEUN_EULER_2_1_2 at a fixed step,
  *   one step per call (ARK_ONE_STEP), so that every output is a step boundary
  *   and nothing is interpolated. Not ERKStep: on SUNDIALS 5.8-6.6 it reuses
  *   the last stage as f(y_{n+1}) for this table (upstream issue #311), which
  *   is not Heun (shared/docs/sundials-notes.md). Two RHS calls per step.
- * erk: ARKStep in explicit mode, adaptive, with a named table; each output
- *   time is a stop time, so outputs are integrator steps that end exactly there.
- */
-#include "integrator.h"
-
+ * erk: ARKStep in explicit mode, adaptive, with a named table.
+ * imex: ARKStep with the convective and source terms explicit and the
+ *   diffusive terms implicit; Newton with the analytic block-tridiagonal
+ *   Jacobian of the implicit part, solved by KLU. ARKStepSetLinear is not
+ *   used: the pressure-diffusion coefficient depends on phi.
+ * Every output time is a stop time, so outputs are ends of real steps. */
 #include <arkode/arkode_arkstep.h>
 #include <math.h>
-#include <nvector/nvector_serial.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sundials/sundials_context.h>
 
-#if SUNDIALS_VERSION_MAJOR >= 7
-#define SC_SUN_COMM SUN_COMM_NULL
-#else
-#define SC_SUN_COMM NULL
-#endif
+#include "impl.h"
 
-struct sc_integrator {
-  sc_integrator_config cfg;
-  SUNContext ctx;
-  N_Vector y;
-  void *mem;
-  sc_ode_rhs rhs;
-  void *rhs_ctx;
-  double t0, t;
-  long steps_taken; /* heun: our own count, to land on step boundaries */
-  char sun_msg[512]; /* last message from SUNDIALS */
-};
-
-static int rhs_adapter(sunrealtype t, N_Vector y, N_Vector ydot, void *user_data) {
+static int fe_adapter(sunrealtype t, N_Vector y, N_Vector ydot, void *user_data) {
   sc_integrator *it = user_data;
-  return it->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), it->rhs_ctx);
+  sc_ode_rhs f = it->cfg.method == SC_METHOD_IMEX ? it->ode.explicit_part : it->ode.full;
+  return f(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), it->ode.ctx);
+}
+
+static int fi_adapter(sunrealtype t, N_Vector y, N_Vector ydot, void *user_data) {
+  sc_integrator *it = user_data;
+  return it->ode.implicit_part(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), it->ode.ctx);
+}
+
+static int jac_adapter(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user_data, N_Vector t1,
+                       N_Vector t2, N_Vector t3) {
+  sc_integrator *it = user_data;
+  (void)fy, (void)J, (void)t1, (void)t2, (void)t3;
+  if (it->ode.implicit_jacobian(t, N_VGetArrayPointer(y), it->w, it->blocks, it->ode.ctx)) return -1;
+  sc_sparse_fill(it);
+  return 0;
 }
 
 static void err_handler(int code, const char *module, const char *function, char *msg, void *user_data) {
@@ -55,18 +53,35 @@ static int erk_table(const char *name) {
   return -1;
 }
 
-#define CHECK(call, what)                                                     \
-  do {                                                                        \
-    if ((call) != 0) {                                                        \
-      snprintf(err, errlen, "cannot set up the integrator: %s failed%s%s", what, \
-               it->sun_msg[0] ? ": " : "", it->sun_msg);                      \
-      sc_integrator_free(&it);                                                \
-      return -1;                                                              \
-    }                                                                         \
+/* ARK pairs: explicit and implicit tables of one method */
+static int imex_tables(const char *name, int *etable, int *itable) {
+  if (!name || strcmp(name, "ark324") == 0) {
+    *etable = ARKODE_ARK324L2SA_ERK_4_2_3;
+    *itable = ARKODE_ARK324L2SA_DIRK_4_2_3;
+  } else if (strcmp(name, "ark436") == 0) {
+    *etable = ARKODE_ARK436L2SA_ERK_6_3_4;
+    *itable = ARKODE_ARK436L2SA_DIRK_6_3_4;
+  } else if (strcmp(name, "ark548") == 0) {
+    *etable = ARKODE_ARK548L2SA_ERK_8_4_5;
+    *itable = ARKODE_ARK548L2SA_DIRK_8_4_5;
+  } else {
+    return -1;
+  }
+  return 0;
+}
+
+#define CHECK(call, what)                                                                           \
+  do {                                                                                              \
+    if ((call) != 0) {                                                                              \
+      snprintf(err, errlen, "cannot set up the integrator: %s failed%s%s", what, it->sun_msg[0] ? ": " : "", \
+               it->sun_msg);                                                                        \
+      sc_integrator_free(&it);                                                                      \
+      return -1;                                                                                    \
+    }                                                                                               \
   } while (0)
 
-int sc_integrator_create(const sc_integrator_config *cfg, long neq, double t0, const double *y0,
-                         sc_ode_rhs rhs, void *ctx, sc_integrator **out, char *err, size_t errlen) {
+int sc_integrator_create(const sc_integrator_config *cfg, const sc_ode *ode, double t0, const double *y0,
+                         sc_integrator **out, char *err, size_t errlen) {
   *out = NULL;
   sc_integrator *it = calloc(1, sizeof *it);
   if (!it) {
@@ -74,45 +89,93 @@ int sc_integrator_create(const sc_integrator_config *cfg, long neq, double t0, c
     return -1;
   }
   it->cfg = *cfg;
-  it->rhs = rhs;
-  it->rhs_ctx = ctx;
+  it->ode = *ode;
+  it->neq = (long)ode->ncells * ode->m;
   it->t0 = it->t = t0;
   CHECK(SUNContext_Create(SC_SUN_COMM, &it->ctx), "SUNContext_Create");
-  it->y = N_VNew_Serial((sunindextype)neq, it->ctx);
+  it->y = N_VNew_Serial((sunindextype)it->neq, it->ctx);
   CHECK(it->y == NULL, "N_VNew_Serial");
-  memcpy(N_VGetArrayPointer(it->y), y0, (size_t)neq * sizeof *y0);
-  it->mem = ARKStepCreate(rhs_adapter, NULL, t0, it->y, it->ctx);
+  memcpy(N_VGetArrayPointer(it->y), y0, (size_t)it->neq * sizeof *y0);
+  if (cfg->method == SC_METHOD_BDF) {
+    if (sc_cvode_create(it, y0, err, errlen)) {
+      sc_integrator_free(&it);
+      return -1;
+    }
+    *out = it;
+    return 0;
+  }
+  const int imex = cfg->method == SC_METHOD_IMEX && ode->implicit_part;
+  it->mem = ARKStepCreate(fe_adapter, imex ? fi_adapter : NULL, t0, it->y, it->ctx);
   CHECK(it->mem == NULL, "ARKStepCreate");
   CHECK(ARKStepSetUserData(it->mem, it), "ARKStepSetUserData");
   CHECK(ARKStepSetErrHandlerFn(it->mem, err_handler, it), "ARKStepSetErrHandlerFn");
   if (cfg->method == SC_METHOD_HEUN) {
     CHECK(ARKStepSetTableNum(it->mem, ARKODE_DIRK_NONE, ARKODE_HEUN_EULER_2_1_2), "ARKStepSetTableNum(HEUN_EULER_2_1_2)");
     CHECK(ARKStepSetFixedStep(it->mem, cfg->dt), "ARKStepSetFixedStep");
-  } else {
+    *out = it;
+    return 0;
+  }
+  if (cfg->method == SC_METHOD_ERK) {
     const int table = erk_table(cfg->erk_table);
     CHECK(table < 0, "choosing the erk table");
     CHECK(ARKStepSetTableNum(it->mem, ARKODE_DIRK_NONE, table), "ARKStepSetTableNum");
-    CHECK(ARKStepSStolerances(it->mem, cfg->rtol, cfg->atol), "ARKStepSStolerances");
-    CHECK(ARKStepSetMaxNumSteps(it->mem, cfg->max_steps), "ARKStepSetMaxNumSteps");
-    if (cfg->dt > 0) CHECK(ARKStepSetInitStep(it->mem, cfg->dt), "ARKStepSetInitStep");
+  } else {
+    int etable, itable;
+    CHECK(imex_tables(cfg->imex_table, &etable, &itable), "choosing the imex tables");
+    /* without diffusive terms the scene has no implicit part: the explicit table alone */
+    CHECK(ARKStepSetTableNum(it->mem, imex ? itable : ARKODE_DIRK_NONE, etable), "ARKStepSetTableNum");
+    if (imex) {
+      CHECK(sc_sparse_create(it, 1), "allocating the sparse Jacobian");
+      it->LS = SUNLinSol_KLU(it->y, it->A, it->ctx);
+      CHECK(it->LS == NULL, "SUNLinSol_KLU");
+      CHECK(ARKStepSetLinearSolver(it->mem, it->LS, it->A), "ARKStepSetLinearSolver");
+      CHECK(ARKStepSetJacFn(it->mem, jac_adapter), "ARKStepSetJacFn");
+      CHECK(ARKStepSetPredictorMethod(it->mem, cfg->predictor), "ARKStepSetPredictorMethod");
+      if (cfg->lsetup_frequency > 0)
+        CHECK(ARKStepSetLSetupFrequency(it->mem, (int)cfg->lsetup_frequency), "ARKStepSetLSetupFrequency");
+    }
   }
+  CHECK(ARKStepSStolerances(it->mem, cfg->rtol, cfg->atol), "ARKStepSStolerances");
+  CHECK(ARKStepSetMaxNumSteps(it->mem, cfg->max_steps), "ARKStepSetMaxNumSteps");
+  if (cfg->fixed_step) CHECK(ARKStepSetFixedStep(it->mem, cfg->dt), "ARKStepSetFixedStep");
+  else if (cfg->dt > 0) CHECK(ARKStepSetInitStep(it->mem, cfg->dt), "ARKStepSetInitStep");
   *out = it;
   return 0;
 }
 
+/* What a failure flag means, in words. */
+static const char *explain(int flag) {
+  switch (flag) {
+    case ARK_CONV_FAILURE: return "the Newton iteration failed to converge repeatedly";
+    case ARK_ERR_FAILURE: return "the error test failed repeatedly";
+    case ARK_TOO_MUCH_WORK: return "more than solver.max_steps steps before the next output";
+    case ARK_TOO_MUCH_ACC: return "the tolerances are too tight for double precision";
+    case ARK_LSETUP_FAIL: return "the KLU factorisation of the Newton matrix failed";
+    case ARK_LSOLVE_FAIL: return "the KLU solve failed";
+    case ARK_RHSFUNC_FAIL: return "the right-hand side failed";
+    case ARK_REPTD_RHSFUNC_ERR: return "the right-hand side failed repeatedly (recoverable errors)";
+    case ARK_UNREC_RHSFUNC_ERR: return "the right-hand side failed and a smaller step did not help";
+    case ARK_NLS_SETUP_FAIL: return "the Newton solver setup failed";
+    default: return "the integrator failed";
+  }
+}
+
 static int fail_step(sc_integrator *it, int flag, char *err, size_t errlen) {
-  snprintf(err, errlen, "the integrator stopped at t = %.17g (ARKODE flag %d: %s)", it->t, flag,
-           it->sun_msg[0] ? it->sun_msg : ARKStepGetReturnFlagName(flag));
+  sunrealtype h = 0;
+  ARKStepGetCurrentStep(it->mem, &h);
+  snprintf(err, errlen, "the integrator stopped at t = %.17g with step size %.3g: %s (ARKODE %s: %s)", it->t, h,
+           explain(flag), ARKStepGetReturnFlagName(flag), it->sun_msg[0] ? it->sun_msg : "no message");
   return -1;
 }
 
 int sc_integrator_advance(sc_integrator *it, double tout, sc_step_check check, void *check_ctx, char *err,
                           size_t errlen) {
+  if (it->is_cvode) return sc_cvode_advance(it, tout, err, errlen);
   sunrealtype t = it->t;
   if (it->cfg.method == SC_METHOD_HEUN) {
     const long target = lround((tout - it->t0) / it->cfg.dt);
     while (it->steps_taken < target) {
-      /* any tout beyond the step; one step mode never goes past one step */
+      /* any tout beyond the step: one-step mode never goes past one step */
       const int flag = ARKStepEvolve(it->mem, tout + it->cfg.dt, it->y, &t, ARK_ONE_STEP);
       it->t = t;
       if (flag < 0) return fail_step(it, flag, err, errlen);
@@ -137,24 +200,42 @@ const double *sc_integrator_state(const sc_integrator *it) { return N_VGetArrayP
 double sc_integrator_time(const sc_integrator *it) { return it->t; }
 
 void sc_integrator_get_stats(const sc_integrator *it, sc_integrator_stats *s) {
-  long nst = 0, netf = 0, nfe = 0, nfi = 0;
+  memset(s, 0, sizeof *s);
+  if (it->is_cvode) {
+    sc_cvode_stats(it, s);
+    return;
+  }
+  long nfe = 0, nfi = 0;
   sunrealtype h = 0;
-  ARKStepGetNumSteps(it->mem, &nst);
-  ARKStepGetNumErrTestFails(it->mem, &netf);
+  ARKStepGetNumSteps(it->mem, &s->steps);
+  ARKStepGetNumErrTestFails(it->mem, &s->error_test_fails);
   ARKStepGetNumRhsEvals(it->mem, &nfe, &nfi);
   ARKStepGetLastStep(it->mem, &h);
-  s->steps = nst;
-  s->failed_steps = netf;
-  s->rhs_evals = nfe + nfi;
+  s->rhs_explicit = nfe;
+  s->rhs_implicit = nfi;
   s->last_step = h;
+  if (it->LS) {
+    ARKStepGetNumNonlinSolvIters(it->mem, &s->newton_iters);
+    ARKStepGetNumNonlinSolvConvFails(it->mem, &s->conv_fails);
+    ARKStepGetNumLinSolvSetups(it->mem, &s->lin_setups);
+    ARKStepGetNumJacEvals(it->mem, &s->jac_evals);
+    s->klu_factorizations = s->lin_setups;
+  }
 }
 
 void sc_integrator_free(sc_integrator **pit) {
   if (!pit || !*pit) return;
   sc_integrator *it = *pit;
-  if (it->mem) ARKStepFree(&it->mem);
+  if (it->mem) {
+    if (it->is_cvode) sc_cvode_free(it);
+    else ARKStepFree(&it->mem);
+  }
+  if (it->LS) SUNLinSolFree(it->LS);
+  if (it->A) SUNMatDestroy(it->A);
   if (it->y) N_VDestroy(it->y);
   if (it->ctx) SUNContext_Free(&it->ctx);
+  free(it->blocks);
+  free(it->fd_y);
   free(it);
   *pit = NULL;
 }

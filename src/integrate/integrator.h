@@ -1,5 +1,6 @@
-/* The one interface to the time integrators. This module is the only place
- * that includes SUNDIALS (ARKODE; CVODE will sit beside it). */
+/* The one interface to the time integrators. Only src/integrate/ includes
+ * SUNDIALS: ARKStep (heun, erk, imex) and CVODE (bdf), with KLU for the
+ * Newton systems. */
 #ifndef SC_INTEGRATOR_H
 #define SC_INTEGRATOR_H
 
@@ -12,26 +13,47 @@ typedef int (*sc_ode_rhs)(double t, const double *y, double *ydot, void *ctx);
 /* Called after every accepted fixed step (heun); nonzero stops the run. */
 typedef int (*sc_step_check)(double t, const double *y, void *ctx);
 
+/* The ODE as the integrators see it: nz cells of m unknowns, cell-major. */
+typedef struct sc_ode {
+  int ncells, m;
+  sc_ode_rhs full;         /* the whole right-hand side */
+  sc_ode_rhs explicit_part; /* convective and source terms (imex, bdf) */
+  sc_ode_rhs implicit_part; /* diffusive terms; NULL when the scene has none */
+  /* d(implicit part)/dy as banded blocks of half width w (see
+   * sc_operator_implicit_jacobian); NULL when there is no implicit part */
+  int (*implicit_jacobian)(double t, const double *y, int w, double *blocks, void *ctx);
+  void *ctx;
+} sc_ode;
+
 typedef struct sc_integrator_config {
   sc_method method;
-  double dt;            /* heun: the step; erk: the first step, 0 to estimate */
+  double dt;            /* heun: the step; others: the first step, 0 to estimate */
+  int fixed_step;       /* imex/erk at the fixed step dt (convergence studies) */
   double rtol, atol;
   const char *erk_table;
+  const char *imex_table;
+  int max_order;        /* bdf */
+  int predictor;        /* imex: ARKODE implicit predictor 0..3 */
+  long lsetup_frequency; /* steps between Jacobian/KLU updates (0: SUNDIALS default) */
   long max_steps;
 } sc_integrator_config;
 
 typedef struct sc_integrator_stats {
-  long steps, failed_steps, rhs_evals;
+  long steps, error_test_fails, conv_fails;
+  long rhs_explicit, rhs_implicit; /* heun/erk/bdf: all evaluations count as explicit */
+  long newton_iters, lin_setups, jac_evals;
+  long klu_factorizations;         /* = linear-solver setups: each refactors */
   double last_step;
 } sc_integrator_stats;
 
 typedef struct sc_integrator sc_integrator;
 
-int sc_integrator_create(const sc_integrator_config *cfg, long neq, double t0, const double *y0,
-                         sc_ode_rhs rhs, void *ctx, sc_integrator **out, char *err, size_t errlen);
+int sc_integrator_create(const sc_integrator_config *cfg, const sc_ode *ode, double t0, const double *y0,
+                         sc_integrator **out, char *err, size_t errlen);
 /* Advances to tout exactly: heun takes whole steps up to step number
- * round((tout - t0)/dt), calling check after each; erk stops at tout as its
- * stop time (no interpolation). On failure returns nonzero with err set. */
+ * round((tout - t0)/dt), calling check after each; the others stop at tout as
+ * their stop time (no interpolation). On failure returns nonzero with err
+ * naming the time, the step size and what failed. */
 int sc_integrator_advance(sc_integrator *it, double tout, sc_step_check check, void *check_ctx,
                           char *err, size_t errlen);
 const double *sc_integrator_state(const sc_integrator *it);

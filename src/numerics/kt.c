@@ -65,7 +65,8 @@ void sc_operator_free(sc_operator *op) {
   free(op->H);
   free(op->P);
   free(op->left);
-  op->phi = op->slope = op->H = op->P = op->left = NULL;
+  free(op->jac_da);
+  op->phi = op->slope = op->H = op->P = op->left = op->jac_da = NULL;
 }
 
 void sc_operator_terms(const sc_operator *op, char *buf, size_t len) {
@@ -106,7 +107,7 @@ static void complete_state(const sc_operator *op, double *phi) {
 }
 
 static int fail(sc_operator *op, const char *msg) {
-  if (!op->failed) {
+  if (op->failed != 1) {
     op->failed = 1;
     snprintf(op->failure, sizeof op->failure, "%s", msg);
   }
@@ -172,13 +173,74 @@ int sc_operator_rhs(sc_operator *op, double t, const double *y, double *ydot, in
     }
   if (parts & SC_PART_EXPLICIT)
     for (int k = 0; k < op->nsource; k++) op->source[k].add(op->source[k].self, t, nz, op->phi, ydot);
-  if (op->hook) op->hook(op->hook_data, t, ydot, nz, m);
+  if (op->hook) op->hook(op->hook_data, t, parts, ydot, nz, m);
   for (size_t k = 0; k < size; k++)
     if (!isfinite(ydot[k])) {
       char msg[200];
-      snprintf(msg, sizeof msg, "non-finite dphi/dt at t = %.17g in cell %zu (z = %.6g), species %s", t, k / m,
+      snprintf(msg, sizeof msg, "non-finite dphi/dt%s at t = %.17g in cell %zu (z = %.6g), species %s",
+               parts == SC_PART_IMPLICIT ? " (implicit part, in a Newton iteration)" : "", t, k / m,
                ((double)(k / m) + 0.5) * op->dz, op->names[k % m]);
+      if (parts == SC_PART_IMPLICIT) {
+        /* recoverable: remember the last one, for the message if it persists */
+        snprintf(op->failure, sizeof op->failure, "%s", msg);
+        op->failed = 2;
+        return 1;
+      }
       return fail(op, msg);
     }
   return 0;
+}
+
+int sc_operator_implicit_jacobian(sc_operator *op, double t, const double *y, int w, double *blocks) {
+  const int m = op->phys.m, nz = op->nz, width = 2 * w + 1;
+  const size_t mm = (size_t)m * m, nface = (size_t)(nz - 1) * mm;
+  (void)t;
+  if (!op->jac_da) {
+    op->jac_da = malloc(2 * nface * sizeof *op->jac_da);
+    if (!op->jac_da) return -1;
+    op->jac_db = op->jac_da + nface;
+  }
+  memset(op->jac_da, 0, 2 * nface * sizeof *op->jac_da);
+  memset(blocks, 0, (size_t)nz * width * mm * sizeof *blocks);
+  sc_operator_full_state(op, y, op->phi);
+  for (int k = 0; k < op->ndiffusive; k++)
+    op->diffusive[k].add_flux_jacobian(op->diffusive[k].self, nz, op->dz, op->phi, op->jac_da, op->jac_db);
+  /* ydot_i = (P_{i+1/2} - P_{i-1/2}) / dz; face i+1/2 has index i */
+  const double idz = 1 / op->dz;
+  for (int i = 0; i < nz; i++) {
+    double *lower = blocks + ((size_t)i * width + (size_t)(w - 1)) * mm;
+    double *diag = lower + mm, *upper = diag + mm;
+    if (i + 1 < nz) {
+      const double *da = op->jac_da + (size_t)i * mm, *db = op->jac_db + (size_t)i * mm;
+      for (size_t e = 0; e < mm; e++) {
+        diag[e] += da[e] * idz;
+        upper[e] += db[e] * idz;
+      }
+    }
+    if (i > 0) {
+      const double *da = op->jac_da + (size_t)(i - 1) * mm, *db = op->jac_db + (size_t)(i - 1) * mm;
+      for (size_t e = 0; e < mm; e++) {
+        diag[e] -= db[e] * idz;
+        lower[e] -= da[e] * idz;
+      }
+    }
+  }
+  return 0;
+}
+
+void sc_operator_explicit_limits(sc_operator *op, const double *y, double *diffusion, double *convection) {
+  const int n = op->phys.n, nz = op->nz;
+  sc_operator_full_state(op, y, op->phi);
+  double K = 0;
+  for (int k = 0; k < op->ndiffusive; k++)
+    K += op->diffusive[k].max_diffusivity(op->diffusive[k].self, nz, op->dz, op->phi);
+  *diffusion = K > 0 ? op->dz * op->dz / (2 * K) : HUGE_VAL;
+  double a = 0;
+  if (op->has_convective)
+    for (int i = 0; i < nz; i++) {
+      memcpy(op->left, op->phi + (size_t)i * n, (size_t)n * sizeof *op->left);
+      const double ai = op->convective.flux_speed(op->convective.self, op->left, op->gl);
+      if (ai > a) a = ai;
+    }
+  *convection = a > 0 ? op->dz / (2 * a) : HUGE_VAL;
 }

@@ -15,7 +15,7 @@
 #include "scene/scene.h"
 #include "segcrush/segcrush.h"
 
-enum { SC_PART_EXPLICIT = 1, SC_PART_IMPLICIT = 2, SC_PART_ALL = 3 };
+enum { SC_PART_EXPLICIT = SC_RHS_EXPLICIT, SC_PART_IMPLICIT = SC_RHS_IMPLICIT, SC_PART_ALL = SC_RHS_FULL };
 
 #define SC_MAX_TERMS 8
 
@@ -38,11 +38,12 @@ typedef struct sc_operator {
   double *slope;  /* nz x m */
   double *H, *P;  /* (nz+1) x m interface fluxes */
   double *left, *right, *gl, *gr; /* n each */
+  double *jac_da, *jac_db;        /* (nz-1) x m x m, interface flux derivatives */
   long rhs_evals;
   sc_rhs_hook hook;
   void *hook_data;
   /* first failure seen inside the RHS */
-  int failed;
+  int failed; /* 1: fatal failure recorded; 2: the last recoverable one */
   char failure[256];
 } sc_operator;
 
@@ -54,9 +55,24 @@ static inline int sc_operator_m(const sc_operator *op) { return op->phys.m; }
 static inline long sc_operator_size(const sc_operator *op) { return (long)op->nz * op->phys.m; }
 
 /* ydot = the parts of R(t, y) selected by `parts`. y and ydot are cell-major
- * (y[i*m + nu]). Returns 0, or -1 with op->failure set (non-finite value,
- * LAPACK failure). */
+ * (y[i*m + nu]). Returns 0; -1 with op->failure set (non-finite value,
+ * LAPACK failure); or 1 (recoverable) for a non-finite implicit part alone,
+ * which a Newton iterate outside the physical states can produce and a
+ * smaller step can cure. */
 int sc_operator_rhs(sc_operator *op, double t, const double *y, double *ydot, int parts);
+
+/* d(implicit part)/dy as banded blocks of half-width w >= 1 (cells i and j
+ * with |i - j| <= w): blocks[((i*(2w+1)) + (j - i + w)) * m*m + r*m + c] =
+ * d ydot[i*m + r] / d y[j*m + c]. Blocks outside the implicit stencil are
+ * zero. Returns 0, or -1 on memory failure. */
+int sc_operator_implicit_jacobian(sc_operator *op, double t, const double *y, int w, double *blocks);
+
+/* Explicit stability limits for Heun (SSP-RK2) at the state y: diffusion
+ * dz^2 / (2 K) with K the largest effective diffusivity, convection
+ * dz / (2 a) with a the largest local speed at the cell states (CFL 1/2 of
+ * the second-order central-upwind scheme). Either is HUGE_VAL when its terms
+ * are absent. */
+void sc_operator_explicit_limits(sc_operator *op, const double *y, double *diffusion, double *convection);
 
 /* Full cell states of all n species from the evolved ones. */
 void sc_operator_full_state(const sc_operator *op, const double *y, double *phi);

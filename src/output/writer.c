@@ -86,7 +86,10 @@ static void json_string(FILE *f, const char *s) {
   fputc('"', f);
 }
 
-static const char *method_name(sc_method m) { return m == SC_METHOD_HEUN ? "heun" : "erk"; }
+static const char *method_name(sc_method m) {
+  static const char *const names[] = {"heun", "erk", "imex", "bdf"};
+  return names[m];
+}
 
 int sc_summary_write(const char *dir, const sc_summary *s, char *err, size_t errlen) {
   char path[4096], tmp[4100];
@@ -115,6 +118,14 @@ int sc_summary_write(const char *dir, const sc_summary *s, char *err, size_t err
   fprintf(f, "  \"nz\": %d,\n  \"t_end\": %.17g,\n  \"final_time\": %.17g,\n", c->nz, c->t_end, r->t_final);
   fprintf(f, "  \"steps\": %ld,\n  \"failed_steps\": %ld,\n  \"rhs_evals\": %ld,\n", r->steps, r->failed_steps,
           r->rhs_evals);
+  fprintf(f,
+          "  \"integrator\": {\"error_test_fails\": %ld, \"convergence_fails\": %ld, \"rhs_explicit\": %ld, "
+          "\"rhs_implicit\": %ld, \"newton_iters\": %ld, \"linear_solver_setups\": %ld, \"jacobian_evals\": %ld, "
+          "\"klu_factorizations\": %ld, \"last_step\": %.17g",
+          r->error_test_fails, r->conv_fails, r->rhs_explicit, r->rhs_implicit, r->newton_iters, r->lin_setups,
+          r->jac_evals, r->klu_factorizations, r->last_step);
+  if (c->method == SC_METHOD_HEUN) fprintf(f, ", \"heun_dt_limit_estimate\": %.17g", r->heun_dt_limit);
+  fprintf(f, "},\n");
   fprintf(f, "  \"wall_seconds\": %.6g,\n  \"max_abs_sum_phi_minus_1\": %.17g,\n", r->wall_seconds,
           r->max_sum_error);
   fprintf(f, "  \"mass_drift_relative\": {");

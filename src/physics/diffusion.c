@@ -14,6 +14,25 @@ static void diffusion_add(void *self, int nz, double dz, const double *phi, doub
   }
 }
 
+/* dP/dy_i = -c I, dP/dy_{i+1} = c I */
+static void diffusion_add_jacobian(void *self, int nz, double dz, const double *phi, double *da, double *db) {
+  const sc_physics *ph = self;
+  const int m = ph->m;
+  const double c = ph->D / ph->C / dz;
+  (void)phi;
+  for (int i = 0; i + 1 < nz; i++)
+    for (int nu = 0; nu < m; nu++) {
+      da[(size_t)i * m * m + (size_t)nu * m + nu] -= c;
+      db[(size_t)i * m * m + (size_t)nu * m + nu] += c;
+    }
+}
+
+static double diffusion_max(void *self, int nz, double dz, const double *phi) {
+  const sc_physics *ph = self;
+  (void)nz, (void)dz, (void)phi;
+  return ph->D / ph->C;
+}
+
 sc_diffusive_term sc_diffusion_term(const sc_physics *phys) {
-  return (sc_diffusive_term){"diffusion", diffusion_add, (void *)phys};
+  return (sc_diffusive_term){"diffusion", diffusion_add, diffusion_add_jacobian, diffusion_max, (void *)phys};
 }

@@ -52,6 +52,78 @@ static void pressure_thesis_add(void *self, int nz, double dz, const double *phi
   }
 }
 
+/* total: dP/dy_i = -c F(phi_i), dP/dy_{i+1} = c F(phi_{i+1}),
+ *   F_nu,k = df^nu/dphi_k = delta_nuk (1 + (B phi)_nu) + phi_nu B_nuk. */
+static void pressure_total_add_jacobian(void *self, int nz, double dz, const double *phi, double *da, double *db) {
+  const sc_pressure *p = self;
+  const sc_physics *ph = p->phys;
+  const int n = ph->n;
+  const size_t mm = (size_t)n * n;
+  const double scale = 1 / (ph->C * dz);
+  for (int i = 0; i + 1 < nz; i++) {
+    const double c = scale * (ph->P0 + 1 - (i + 1) * dz);
+    for (int side = 0; side < 2; side++) {
+      const double *x = phi + (size_t)(i + side) * n;
+      double *out = (side ? db : da) + i * mm;
+      const double sgn = side ? c : -c;
+      for (int nu = 0; nu < n; nu++) {
+        const double *row = ph->B + (size_t)nu * n;
+        for (int k = 0; k < n; k++) out[(size_t)nu * n + k] += sgn * x[nu] * row[k];
+        out[(size_t)nu * n + nu] += sgn * coefficient(ph, x, nu);
+      }
+    }
+  }
+}
+
+/* thesis: P_nu = c (b_nu - a_nu)(c_nu(a) + c_nu(b))/2, dc_nu/dy_k = B_nuk - B_nun:
+ *   dP_nu/db_k = c [delta_nuk (ca + cb)/2 + (b_nu - a_nu)/2 (B_nuk - B_nun)]
+ *   dP_nu/da_k = c [-delta_nuk (ca + cb)/2 + (b_nu - a_nu)/2 (B_nuk - B_nun)] */
+static void pressure_thesis_add_jacobian(void *self, int nz, double dz, const double *phi, double *da, double *db) {
+  const sc_pressure *p = self;
+  const sc_physics *ph = p->phys;
+  const int n = ph->n, m = ph->m;
+  const size_t mm = (size_t)m * m;
+  const double scale = 1 / (ph->C * dz);
+  for (int i = 0; i + 1 < nz; i++) {
+    const double c = scale * (ph->P0 + 1 - (i + 1) * dz);
+    const double *a = phi + (size_t)i * n, *b = a + n;
+    double *oa = da + i * mm, *ob = db + i * mm;
+    for (int nu = 0; nu < m; nu++) {
+      const double *row = ph->B + (size_t)nu * n;
+      const double half_sum = (coefficient(ph, a, nu) + coefficient(ph, b, nu)) / 2;
+      const double half_diff = (b[nu] - a[nu]) / 2;
+      for (int k = 0; k < m; k++) {
+        const double cross = c * half_diff * (row[k] - row[n - 1]);
+        oa[(size_t)nu * m + k] += cross;
+        ob[(size_t)nu * m + k] += cross;
+      }
+      oa[(size_t)nu * m + nu] -= c * half_sum;
+      ob[(size_t)nu * m + nu] += c * half_sum;
+    }
+  }
+}
+
+/* (1/C) p(z_f) (1 + max_nu (B phi)_nu) over both cells of each face: in the
+ * total form the eigenvalues of df/dphi have real parts <= 1 + max B phi
+ * (model.md section 3); in the thesis form it is the largest coefficient. */
+static double pressure_max(void *self, int nz, double dz, const double *phi) {
+  const sc_pressure *p = self;
+  const sc_physics *ph = p->phys;
+  const int n = ph->n;
+  double kmax = 0;
+  for (int i = 0; i + 1 < nz; i++) {
+    double cmax = 0;
+    for (int side = 0; side < 2; side++)
+      for (int nu = 0; nu < n; nu++) {
+        const double c = coefficient(ph, phi + (size_t)(i + side) * n, nu);
+        if (c > cmax) cmax = c;
+      }
+    const double k = (ph->P0 + 1 - (i + 1) * dz) * cmax / ph->C;
+    if (k > kmax) kmax = k;
+  }
+  return kmax;
+}
+
 int sc_pressure_init(sc_pressure *p, const sc_physics *phys, int nz) {
   p->phys = phys;
   p->cell = malloc((size_t)nz * phys->n * sizeof *p->cell);
@@ -64,5 +136,6 @@ void sc_pressure_free(sc_pressure *p) {
 }
 
 sc_diffusive_term sc_pressure_term(sc_pressure *p, int thesis) {
-  return (sc_diffusive_term){"pressure", thesis ? pressure_thesis_add : pressure_total_add, p};
+  if (thesis) return (sc_diffusive_term){"pressure", pressure_thesis_add, pressure_thesis_add_jacobian, pressure_max, p};
+  return (sc_diffusive_term){"pressure", pressure_total_add, pressure_total_add_jacobian, pressure_max, p};
 }

@@ -24,6 +24,15 @@ typedef struct sc_convective_term {
 typedef struct sc_diffusive_term {
   const char *name;
   void (*add_flux)(void *self, int nz, double dz, const double *phi, double *P);
+  /* The flux's derivatives with respect to the evolved unknowns, for the
+   * implicit solvers: adds dP_{i+1/2}/dy_i into da + i*m*m and
+   * dP_{i+1/2}/dy_{i+1} into db + i*m*m (row-major, [row*m + col]), for
+   * i = 0 .. nz-2. In the thesis form, phi_n = 1 - sum y enters through y. */
+  void (*add_flux_jacobian)(void *self, int nz, double dz, const double *phi, double *da, double *db);
+  /* The largest effective diffusivity over the interfaces for these cell
+   * states (a bound on the real parts of the diffusion matrix' eigenvalues),
+   * for the explicit stability limit. */
+  double (*max_diffusivity)(void *self, int nz, double dz, const double *phi);
   void *self;
 } sc_diffusive_term;
 

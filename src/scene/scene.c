@@ -56,16 +56,21 @@ static const key_spec schema[] = {
   {"initial.layers[].phi", K_NUMLIST, REQUIRED, NULL, 0, 1, NULL, "n fractions in [0,1] summing to 1"},
   {"time", K_MAP, REQUIRED, NULL, 0, 0, NULL, "simulated time"},
   {"time.t_end", K_NUM, REQUIRED | LO_OPEN, NULL, 0, NOHI, NULL, "end time > 0"},
-  {"time.output_dt", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL, "output interval (default solver.dt, or t_end/100 for erk without dt)"},
+  {"time.output_dt", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL, "output interval (default solver.dt, or t_end/100 without dt)"},
   {"solver", K_MAP, AUTOCREATE, NULL, 0, 0, NULL, "time integration"},
-  {"solver.method", K_ENUM, 0, "heun", 0, 0, "heun|erk", "heun: fixed-step parity scheme; erk: adaptive explicit Runge-Kutta"},
-  {"solver.dt", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL, "heun: the fixed step (required); erk: first step (default: estimated)"},
-  {"solver.rtol", K_NUM, LO_OPEN, "1e-6", 0, 1, NULL, "erk relative tolerance"},
-  {"solver.atol", K_NUM, LO_OPEN, "1e-9", 0, 1, NULL, "erk absolute tolerance"},
+  {"solver.method", K_ENUM, 0, "heun", 0, 0, "heun|erk|imex|bdf",
+   "heun: fixed-step parity scheme; erk: adaptive explicit Runge-Kutta; imex: ARK with implicit diffusion (Newton + KLU); bdf: CVODE BDF (Newton + KLU)"},
+  {"solver.dt", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL, "heun: the fixed step (required); others: first step (default: estimated)"},
+  {"solver.rtol", K_NUM, LO_OPEN, "1e-6", 0, 1, NULL, "relative tolerance (erk, imex, bdf)"},
+  {"solver.atol", K_NUM, LO_OPEN, "1e-9", 0, 1, NULL, "absolute tolerance (erk, imex, bdf)"},
   {"solver.local_speed", K_ENUM, 0, "eigen", 0, 0, "eigen|gershgorin|field", "Kurganov-Tadmor local speed (model.md section 5 step 3)"},
   {"solver.erk_table", K_ENUM, 0, "dormand_prince", 0, 0, "heun_euler|bogacki_shampine|dormand_prince|verner", "erk Butcher table: orders 2, 3, 5, 6"},
+  {"solver.imex_table", K_ENUM, 0, "ark324", 0, 0, "ark324|ark436|ark548", "imex ARK pair (Kennedy-Carpenter ARK3(2)4L[2]SA, ARK4(3)6L[2]SA, ARK5(4)8L[2]SA)"},
+  {"solver.predictor", K_INT, 0, "0", 0, 3, NULL, "imex: ARKODE's implicit-stage predictor (0 trivial, 1 maximum order, 2 variable order, 3 cutoff)"},
+  {"solver.bdf_max_order", K_INT, 0, "5", 1, 5, NULL, "bdf: highest BDF order"},
+  {"solver.lsetup_frequency", K_INT, 0, "0", 0, 1000000, NULL, "imex, bdf: steps between Jacobian and KLU updates (0: SUNDIALS default, 20)"},
   {"solver.phi_tol", K_NUM, 0, "1e-6", 0, 1, NULL, "stop when a fraction leaves [-phi_tol, 1 + phi_tol]"},
-  {"solver.max_steps", K_INT, 0, "10000000", 1, 1e15, NULL, "erk: most steps between two outputs"},
+  {"solver.max_steps", K_INT, 0, "10000000", 1, 1e15, NULL, "erk, imex, bdf: most steps between two outputs"},
   {"output", K_MAP, AUTOCREATE, NULL, 0, 0, NULL, "where results go"},
   {"output.dir", K_STR, 0, NULL, 0, 0, NULL, "output directory (default out/NAME)"},
 };
@@ -565,11 +570,21 @@ static sc_status build_config(ctx_t *c, sc_scene *s) {
   /* solver and time */
   sc_ynode *solver = sc_ynode_get(root, "solver");
   const char *method = sc_ynode_get(solver, "method")->text;
-  cfg->method = strcmp(method, "heun") == 0 ? SC_METHOD_HEUN : SC_METHOD_ERK;
+  cfg->method = strcmp(method, "heun") == 0   ? SC_METHOD_HEUN
+                : strcmp(method, "erk") == 0  ? SC_METHOD_ERK
+                : strcmp(method, "imex") == 0 ? SC_METHOD_IMEX
+                                              : SC_METHOD_BDF;
   const char *ls = sc_ynode_get(solver, "local_speed")->text;
   cfg->local_speed = strcmp(ls, "eigen") == 0 ? SC_SPEED_EIGEN
                      : strcmp(ls, "gershgorin") == 0 ? SC_SPEED_GERSHGORIN : SC_SPEED_FIELD;
   cfg->erk_table = sc_ynode_get(solver, "erk_table")->text;
+  cfg->imex_table = sc_ynode_get(solver, "imex_table")->text;
+  long lv;
+  parse_long(sc_ynode_get(solver, "predictor"), &lv);
+  cfg->predictor = (int)lv;
+  parse_long(sc_ynode_get(solver, "bdf_max_order"), &lv);
+  cfg->bdf_max_order = (int)lv;
+  parse_long(sc_ynode_get(solver, "lsetup_frequency"), &cfg->lsetup_frequency);
   cfg->rtol = num(solver, "rtol");
   cfg->atol = num(solver, "atol");
   cfg->phi_tol = num(solver, "phi_tol");
@@ -711,3 +726,29 @@ const char *sc_scene_name(const sc_scene *scene) { return scene->cfg.name; }
 const char *sc_scene_output_dir(const sc_scene *scene) { return scene->cfg.out_dir; }
 int sc_scene_species(const sc_scene *scene) { return scene->cfg.n; }
 int sc_scene_cells(const sc_scene *scene) { return scene->cfg.nz; }
+
+sc_status sc_scene_error_at(const sc_scene *s, const char *path, char *err, size_t errlen, const char *fmt, ...) {
+  /* find the node of the dotted path, or the deepest map on it */
+  const sc_ynode *node = s->tree;
+  char key[128];
+  for (const char *p = path; *p;) {
+    const char *dot = strchr(p, '.');
+    const size_t len = dot ? (size_t)(dot - p) : strlen(p);
+    if (len >= sizeof key) break;
+    memcpy(key, p, len);
+    key[len] = 0;
+    const sc_ynode *next = sc_ynode_get(node, key);
+    if (!next) break;
+    node = next;
+    p += len + (dot ? 1 : 0);
+  }
+  int k = snprintf(err, errlen, "%s:%d:%d: error: ", node->origin, node->line, node->col);
+  if (k < 0) k = 0;
+  if ((size_t)k < errlen) {
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err + k, errlen - (size_t)k, fmt, ap);
+    va_end(ap);
+  }
+  return SC_ERR_SCENE;
+}

@@ -8,7 +8,7 @@
 
 typedef enum { SC_PRESSURE_TOTAL, SC_PRESSURE_THESIS, SC_PRESSURE_OFF } sc_pressure_form;
 typedef enum { SC_SPEED_EIGEN, SC_SPEED_GERSHGORIN, SC_SPEED_FIELD } sc_local_speed;
-typedef enum { SC_METHOD_HEUN, SC_METHOD_ERK } sc_method;
+typedef enum { SC_METHOD_HEUN, SC_METHOD_ERK, SC_METHOD_IMEX, SC_METHOD_BDF } sc_method;
 
 typedef struct sc_config {
   const char *name;
@@ -28,6 +28,10 @@ typedef struct sc_config {
   long max_steps;      /* per output interval (erk) */
   sc_local_speed local_speed;
   const char *erk_table;
+  const char *imex_table;
+  int bdf_max_order;
+  int predictor;         /* imex */
+  long lsetup_frequency; /* imex, bdf; 0: SUNDIALS default */
   const char *out_dir;
 } sc_config;
 
@@ -40,5 +44,10 @@ struct sc_scene {
 };
 
 const sc_config *sc_scene_config(const sc_scene *scene);
+
+/* A scene error found after loading (e.g. by the run's pre-flight checks),
+ * at the mark of the dotted key path. Returns SC_ERR_SCENE. */
+sc_status sc_scene_error_at(const sc_scene *scene, const char *path, char *err, size_t errlen, const char *fmt, ...)
+    __attribute__((format(printf, 5, 6)));
 
 #endif

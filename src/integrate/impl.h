@@ -1,0 +1,49 @@
+/* Private to src/integrate/: the integrator record and the sparse Newton
+ * matrix shared by the ARKODE and CVODE back ends. */
+#ifndef SC_INTEGRATE_IMPL_H
+#define SC_INTEGRATE_IMPL_H
+
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include "integrator.h"
+
+#if SUNDIALS_VERSION_MAJOR >= 7
+#define SC_SUN_COMM SUN_COMM_NULL
+#else
+#define SC_SUN_COMM NULL
+#endif
+
+struct sc_integrator {
+  sc_integrator_config cfg;
+  sc_ode ode;
+  long neq;
+  SUNContext ctx;
+  N_Vector y;
+  void *mem;           /* ARKStep or CVODE memory */
+  int is_cvode;
+  SUNMatrix A;         /* CSC, fixed pattern: banded blocks of half width w */
+  SUNLinearSolver LS;
+  int w;
+  double *blocks;      /* nz x (2w+1) x m x m */
+  double *fd_y, *fd_f, *fd_f0; /* finite-difference work (bdf), one allocation */
+  long fd_evals;       /* explicit-part evaluations made for the Jacobian */
+  double t0, t;
+  long steps_taken;    /* heun: our own count, to land on step boundaries */
+  char sun_msg[512];   /* last message from SUNDIALS */
+};
+
+/* Builds it->A (pattern only) and it->blocks for half width w. 0 or -1. */
+int sc_sparse_create(sc_integrator *it, int w);
+/* Copies it->blocks into the values of it->A (same pattern every time, so
+ * that KLU can reuse its symbolic analysis). */
+void sc_sparse_fill(sc_integrator *it);
+
+int sc_cvode_create(sc_integrator *it, const double *y0, char *err, size_t errlen);
+int sc_cvode_advance(sc_integrator *it, double tout, char *err, size_t errlen);
+void sc_cvode_stats(const sc_integrator *it, sc_integrator_stats *s);
+void sc_cvode_free(sc_integrator *it);
+
+#endif

@@ -1,0 +1,270 @@
+#include "simulate.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+void sc_integrator_config_from(const sc_config *c, sc_integrator_config *icfg) {
+  *icfg = (sc_integrator_config){
+      .method = c->method,
+      .dt = c->dt,
+      .rtol = c->rtol,
+      .atol = c->atol,
+      .erk_table = c->erk_table,
+      .imex_table = c->imex_table,
+      .max_order = c->bdf_max_order,
+      .predictor = c->predictor,
+      .lsetup_frequency = c->lsetup_frequency,
+      .max_steps = c->max_steps,
+  };
+}
+
+static int ode_full(double t, const double *y, double *ydot, void *ctx) {
+  return sc_operator_rhs(ctx, t, y, ydot, SC_PART_ALL);
+}
+static int ode_explicit(double t, const double *y, double *ydot, void *ctx) {
+  return sc_operator_rhs(ctx, t, y, ydot, SC_PART_EXPLICIT);
+}
+static int ode_implicit(double t, const double *y, double *ydot, void *ctx) {
+  return sc_operator_rhs(ctx, t, y, ydot, SC_PART_IMPLICIT);
+}
+static int ode_jacobian(double t, const double *y, int w, double *blocks, void *ctx) {
+  return sc_operator_implicit_jacobian(ctx, t, y, w, blocks);
+}
+
+void sc_ode_from_operator(sc_operator *op, sc_ode *ode) {
+  const int implicit = op->ndiffusive > 0;
+  *ode = (sc_ode){
+      .ncells = op->nz,
+      .m = op->phys.m,
+      .full = ode_full,
+      .explicit_part = ode_explicit,
+      .implicit_part = implicit ? ode_implicit : NULL,
+      .implicit_jacobian = implicit ? ode_jacobian : NULL,
+      .ctx = op,
+  };
+}
+
+sc_status sc_preflight(const sc_scene *scene, sc_operator *op, const double *y0, double *heun_limit, char *err,
+                       size_t errlen) {
+  const sc_config *c = sc_scene_config(scene);
+  *heun_limit = HUGE_VAL;
+  if (c->method != SC_METHOD_HEUN) return SC_OK;
+  double ldiff, lconv;
+  sc_operator_explicit_limits(op, y0, &ldiff, &lconv);
+  /* both act at once: 1/limit = 1/diffusion + 1/convection */
+  const double limit = 1 / (1 / ldiff + 1 / lconv);
+  *heun_limit = limit;
+  if (c->dt <= limit) return SC_OK;
+  const int diffusive = ldiff < lconv;
+  return sc_scene_error_at(scene, "solver.dt", err, errlen,
+                           "dt = %g exceeds the explicit %s limit %.3g of heun at P0 = %g, nz = %d (estimated on the "
+                           "initial state: diffusion %.3g, convection %.3g); use a dt below it, or solver.method: %s",
+                           c->dt, diffusive ? "diffusion" : "convective", limit, c->P0, c->nz, ldiff, lconv,
+                           diffusive ? "imex" : "erk");
+}
+
+typedef struct run_state {
+  const sc_config *cfg;
+  sc_operator op;
+  double *phi; /* nz x n full states, scratch */
+  char failure[512];
+  int progress;
+  double wall0, last_progress;
+} run_state;
+
+static double now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Finite and within [-tol, 1 + tol] in every cell (model.md section 8). */
+static int check_state(double t, const double *y, void *ctx) {
+  run_state *rs = ctx;
+  const sc_config *c = rs->cfg;
+  const int n = c->n;
+  sc_operator_full_state(&rs->op, y, rs->phi);
+  for (int i = 0; i < c->nz; i++)
+    for (int k = 0; k < n; k++) {
+      const double v = rs->phi[(size_t)i * n + k];
+      if (!isfinite(v) || v < -c->phi_tol || v > 1 + c->phi_tol) {
+        snprintf(rs->failure, sizeof rs->failure,
+                 "%s volume fraction %.17g at t = %.17g in cell %d (z = %.6g), species %s (allowed: [-%g, 1 + %g], solver.phi_tol)",
+                 isfinite(v) ? "out-of-range" : "non-finite", v, t, i, (i + 0.5) / c->nz, c->names[k], c->phi_tol,
+                 c->phi_tol);
+        return 1;
+      }
+    }
+  return 0;
+}
+
+static void show_progress(run_state *rs, double t, long steps, int final) {
+  if (!rs->progress) return;
+  const double w = now() - rs->wall0;
+  if (!final && (w < 1 || w - rs->last_progress < 0.2)) return;
+  if (final && rs->last_progress == 0) return; /* never shown: stay quiet */
+  rs->last_progress = w;
+  const double frac = t / rs->cfg->t_end;
+  const double eta = frac > 0 ? w * (1 - frac) / frac : 0;
+  fprintf(stderr, "\rsegcrush: t = %-10.4g of %g (%3.0f%%), %ld steps, %.1f s, ETA %.1f s   ", t, rs->cfg->t_end,
+          100 * frac, steps, w, eta);
+  if (final) fputc('\n', stderr);
+  fflush(stderr);
+}
+
+static double max_sum_error(const sc_config *c, const double *phi) {
+  double e = 0;
+  for (int i = 0; i < c->nz; i++) {
+    double s = 0;
+    for (int k = 0; k < c->n; k++) s += phi[(size_t)i * c->n + k];
+    if (fabs(s - 1) > e) e = fabs(s - 1);
+  }
+  return e;
+}
+
+static void species_mass(const sc_config *c, const double *phi, double *mass) {
+  for (int k = 0; k < c->n; k++) {
+    double s = 0;
+    for (int i = 0; i < c->nz; i++) s += phi[(size_t)i * c->n + k];
+    mass[k] = s / c->nz;
+  }
+}
+
+static void copy_stats(const sc_integrator *it, sc_run_report *r) {
+  sc_integrator_stats st;
+  sc_integrator_get_stats(it, &st);
+  r->steps = st.steps;
+  r->error_test_fails = st.error_test_fails;
+  r->conv_fails = st.conv_fails;
+  r->failed_steps = st.error_test_fails + st.conv_fails;
+  r->rhs_explicit = st.rhs_explicit;
+  r->rhs_implicit = st.rhs_implicit;
+  r->rhs_evals = st.rhs_explicit + st.rhs_implicit;
+  r->newton_iters = st.newton_iters;
+  r->lin_setups = st.lin_setups;
+  r->jac_evals = st.jac_evals;
+  r->klu_factorizations = st.klu_factorizations;
+  r->last_step = st.last_step;
+}
+
+sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_output_sink sink, void *sink_ctx,
+                      sc_run_report *report, char *terms, size_t terms_len, double *mass_drift, char *err,
+                      size_t errlen) {
+  static const sc_run_options no_options;
+  if (!options) options = &no_options;
+  const sc_config *c = sc_scene_config(scene);
+  memset(report, 0, sizeof *report);
+  const int n = c->n;
+  run_state rs = {.cfg = c, .wall0 = now()};
+  rs.progress = !options->quiet && isatty(STDERR_FILENO);
+  sc_integrator *it = NULL;
+  double *y0 = NULL, *mass0 = malloc(2 * (size_t)n * sizeof *mass0);
+  rs.phi = malloc((size_t)c->nz * n * sizeof *rs.phi);
+  sc_status st = SC_OK;
+  if (!mass0 || !rs.phi || sc_operator_init(&rs.op, c)) {
+    snprintf(err, errlen, "out of memory setting up the operator");
+    free(mass0);
+    free(rs.phi);
+    return SC_ERR_RUN;
+  }
+  double *mass1 = mass0 + n;
+  rs.op.hook = options->rhs_hook;
+  rs.op.hook_data = options->hook_data;
+  if (terms) sc_operator_terms(&rs.op, terms, terms_len);
+
+  const int m = sc_operator_m(&rs.op);
+  const long neq = sc_operator_size(&rs.op);
+  y0 = malloc((size_t)neq * sizeof *y0);
+  if (!y0) {
+    snprintf(err, errlen, "out of memory");
+    st = SC_ERR_RUN;
+    goto done;
+  }
+  for (int i = 0; i < c->nz; i++)
+    for (int k = 0; k < m; k++) y0[(size_t)i * m + k] = c->phi0[(size_t)i * n + k];
+  species_mass(c, c->phi0, mass0);
+  st = sc_preflight(scene, &rs.op, y0, &report->heun_dt_limit, err, errlen);
+  if (st) goto done;
+
+  sc_integrator_config icfg;
+  sc_integrator_config_from(c, &icfg);
+  sc_ode ode;
+  sc_ode_from_operator(&rs.op, &ode);
+  if (sc_integrator_create(&icfg, &ode, 0.0, y0, &it, err, errlen)) {
+    st = SC_ERR_RUN;
+    goto done;
+  }
+  sc_operator_full_state(&rs.op, y0, rs.phi);
+  if (sink && sink(sink_ctx, 0.0, rs.phi, err, errlen)) {
+    st = SC_ERR_IO;
+    goto done;
+  }
+  report->max_sum_error = max_sum_error(c, rs.phi);
+
+  /* outputs at k * output_dt and at t_end */
+  const long nout = (long)floor(c->t_end / c->output_dt * (1 + 1e-12));
+  const int extra = nout * c->output_dt < c->t_end * (1 - 1e-12);
+  for (long k = 1; k <= nout + extra; k++) {
+    const double tout = k <= nout ? (double)k * c->output_dt : c->t_end;
+    char ierr[768];
+    const int rc = sc_integrator_advance(it, tout, c->method == SC_METHOD_HEUN ? check_state : NULL, &rs, ierr,
+                                         sizeof ierr);
+    const double *y = sc_integrator_state(it);
+    report->t_final = sc_integrator_time(it);
+    if (rc == 0 && check_state(tout, y, &rs)) {
+      st = SC_ERR_RUN;
+      snprintf(report->reason, sizeof report->reason, "%s", rs.failure);
+      break;
+    }
+    if (rc != 0) {
+      st = SC_ERR_RUN;
+      if (rs.failure[0])
+        snprintf(report->reason, sizeof report->reason, "%s", rs.failure);
+      else if (rs.op.failed)
+        snprintf(report->reason, sizeof report->reason, "%.200s; %.300s", rs.op.failure, ierr);
+      else
+        snprintf(report->reason, sizeof report->reason, "%s", ierr);
+      break;
+    }
+    report->t_final = tout;
+    sc_operator_full_state(&rs.op, y, rs.phi);
+    if (sink && sink(sink_ctx, tout, rs.phi, err, errlen)) {
+      st = SC_ERR_IO;
+      snprintf(report->reason, sizeof report->reason, "%s", err);
+      break;
+    }
+    const double e = max_sum_error(c, rs.phi);
+    if (e > report->max_sum_error) report->max_sum_error = e;
+    copy_stats(it, report);
+    show_progress(&rs, tout, report->steps, 0);
+  }
+  copy_stats(it, report);
+  show_progress(&rs, report->t_final, report->steps, 1);
+
+done:
+  if (st == SC_OK) snprintf(report->reason, sizeof report->reason, "completed");
+  else if (!report->reason[0]) snprintf(report->reason, sizeof report->reason, "%s", err);
+  if (mass_drift) {
+    const double *yend = it ? sc_integrator_state(it) : y0;
+    if (yend) {
+      sc_operator_full_state(&rs.op, yend, rs.phi);
+      species_mass(c, rs.phi, mass1);
+      for (int k = 0; k < n; k++) mass_drift[k] = mass0[k] > 0 ? (mass1[k] - mass0[k]) / mass0[k] : mass1[k];
+    } else {
+      memset(mass_drift, 0, (size_t)n * sizeof *mass_drift);
+    }
+  }
+  if (st == SC_ERR_RUN && report->reason[0]) snprintf(err, errlen, "%s", report->reason);
+  report->wall_seconds = now() - rs.wall0;
+  report->status = st;
+  sc_integrator_free(&it);
+  sc_operator_free(&rs.op);
+  free(y0);
+  free(mass0);
+  free(rs.phi);
+  return st;
+}

@@ -1,0 +1,32 @@
+/* The simulation loop shared by `run` (files) and `workprec` (memory):
+ * scene -> operator -> integrator, outputs handed to a sink, with the
+ * checks of model.md section 8 at every output (and every step for heun). */
+#ifndef SC_SIMULATE_H
+#define SC_SIMULATE_H
+
+#include "integrate/integrator.h"
+#include "numerics/kt.h"
+#include "scene/scene.h"
+#include "segcrush/segcrush.h"
+
+/* Receives each output: time and the full state phi (nz x n, cell-major).
+ * Nonzero stops the run as an I/O failure (err set). */
+typedef int (*sc_output_sink)(void *ctx, double t, const double *phi, char *err, size_t errlen);
+
+/* The integrator settings a scene asks for. */
+void sc_integrator_config_from(const sc_config *cfg, sc_integrator_config *icfg);
+/* The ODE seen by the integrators, backed by the operator (ctx = op). */
+void sc_ode_from_operator(sc_operator *op, sc_ode *ode);
+
+/* Pre-flight checks that need the operator (heun's explicit stability
+ * limit); a scene error (SC_ERR_SCENE, file:line:col) or SC_OK. */
+sc_status sc_preflight(const sc_scene *scene, sc_operator *op, const double *y0, double *heun_limit, char *err,
+                       size_t errlen);
+
+/* Runs the scene. terms (may be NULL) receives the active terms,
+ * mass_drift (may be NULL) n relative drifts. The report is always filled. */
+sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_output_sink sink, void *sink_ctx,
+                      sc_run_report *report, char *terms, size_t terms_len, double *mass_drift, char *err,
+                      size_t errlen);
+
+#endif
