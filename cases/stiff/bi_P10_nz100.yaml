@@ -1,0 +1,17 @@
+# Stiff case (issue 3): the confining pressure makes the pressure diffusion
+# dominate, (P0 + 1 - z)/C up to 5.5; heun would need dt ~ dz^2 C / (2 (D + P0 + 1)).
+# Bi-disperse, sharply layered: large grains below small ones (inverted).
+name: stiff_bi_P10_nz100
+species:
+  sizes: [1.5, 1.0]
+  names: [large, small]
+flux: {segregation: pairwise, pressure: total}
+params: {C: 2, D: 0.1, P0: 10}
+grid: {nz: 100}
+initial:
+  layers:
+    - {top: 0.5, phi: [1, 0]}
+    - {top: 1, phi: [0, 1]}
+time: {t_end: 0.5, output_dt: 0.05}
+solver: {method: imex, rtol: 1e-6, atol: 1e-9, local_speed: field}
+output: {dir: out/stiff/bi_P10_nz100}
