@@ -35,6 +35,7 @@ static int ode_jacobian(double t, const double *y, int w, double *blocks, void *
   return sc_operator_implicit_jacobian(ctx, t, y, w, blocks);
 }
 
+
 void sc_ode_from_operator(sc_operator *op, sc_ode *ode) {
   const int implicit = op->ndiffusive > 0;
   *ode = (sc_ode){

@@ -9,3 +9,7 @@ foreach(t bmatrix speed heun_parity invariants logistic failure jacobian)
 endforeach()
 
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:segcrush>)
+
+add_executable(test_stiff test_stiff.c)
+target_link_libraries(test_stiff PRIVATE sc_test_support)
+add_test(NAME stiff COMMAND test_stiff ${CMAKE_SOURCE_DIR}/cases/stiff)

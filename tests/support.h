@@ -36,6 +36,10 @@ sc_scene *t_scene(const char *yaml, const char *const *sets, size_t nsets);
  * state (nz x n, caller frees). rhs_evals and steps may be NULL. */
 double *t_run(const sc_scene *scene, long *rhs_evals, long *steps);
 
+/* Runs a scene through the simulation core (all checks, no files) and
+ * returns every output (nout x nz x n, caller frees); report may be NULL. */
+double *t_history(const sc_scene *scene, long *nout, sc_run_report *report);
+
 /* max |a - b| over len entries */
 double t_maxdiff(const double *a, const double *b, size_t len);
 

@@ -131,6 +131,12 @@ int sc_integrator_create(const sc_integrator_config *cfg, const sc_ode *ode, dou
       CHECK(ARKStepSetLinearSolver(it->mem, it->LS, it->A), "ARKStepSetLinearSolver");
       CHECK(ARKStepSetJacFn(it->mem, jac_adapter), "ARKStepSetJacFn");
       CHECK(ARKStepSetPredictorMethod(it->mem, cfg->predictor), "ARKStepSetPredictorMethod");
+      /* Take fi(z_j) of each solved stage from the stage equation instead of
+       * evaluating it: an evaluation multiplies the Newton error by h |J|,
+       * which at P0 = 1000 is 1e5, and at rtol 1e-3 that error spoiled later
+       * stages until the error test failed at any step size. Deduced values
+       * keep per-species mass and sum phi exact (docs/numerics.md). */
+      CHECK(ARKStepSetDeduceImplicitRhs(it->mem, SUNTRUE), "ARKStepSetDeduceImplicitRhs");
       if (cfg->lsetup_frequency > 0)
         CHECK(ARKStepSetLSetupFrequency(it->mem, (int)cfg->lsetup_frequency), "ARKStepSetLSetupFrequency");
     }

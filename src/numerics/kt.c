@@ -229,18 +229,24 @@ int sc_operator_implicit_jacobian(sc_operator *op, double t, const double *y, in
 }
 
 void sc_operator_explicit_limits(sc_operator *op, const double *y, double *diffusion, double *convection) {
-  const int n = op->phys.n, nz = op->nz;
+  const int nz = op->nz;
   sc_operator_full_state(op, y, op->phi);
   double K = 0;
   for (int k = 0; k < op->ndiffusive; k++)
     K += op->diffusive[k].max_diffusivity(op->diffusive[k].self, nz, op->dz, op->phi);
   *diffusion = K > 0 ? op->dz * op->dz / (2 * K) : HUGE_VAL;
+  *convection = sc_operator_convective_step(op, y) / 2;
+}
+
+double sc_operator_convective_step(sc_operator *op, const double *y) {
+  const int n = op->phys.n, nz = op->nz;
+  if (!op->has_convective) return HUGE_VAL;
+  sc_operator_full_state(op, y, op->phi);
   double a = 0;
-  if (op->has_convective)
-    for (int i = 0; i < nz; i++) {
-      memcpy(op->left, op->phi + (size_t)i * n, (size_t)n * sizeof *op->left);
-      const double ai = op->convective.flux_speed(op->convective.self, op->left, op->gl);
-      if (ai > a) a = ai;
-    }
-  *convection = a > 0 ? op->dz / (2 * a) : HUGE_VAL;
+  for (int i = 0; i < nz; i++) {
+    memcpy(op->left, op->phi + (size_t)i * n, (size_t)n * sizeof *op->left);
+    const double ai = op->convective.flux_speed(op->convective.self, op->left, op->gl);
+    if (ai > a) a = ai;
+  }
+  return a > 0 ? op->dz / a : HUGE_VAL;
 }

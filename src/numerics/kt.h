@@ -73,6 +73,9 @@ int sc_operator_implicit_jacobian(sc_operator *op, double t, const double *y, in
  * the second-order central-upwind scheme). Either is HUGE_VAL when its terms
  * are absent. */
 void sc_operator_explicit_limits(sc_operator *op, const double *y, double *diffusion, double *convection);
+/* dz / a_max at the cell states of y: the convective step at CFL number 1
+ * (HUGE_VAL without a convective term). */
+double sc_operator_convective_step(sc_operator *op, const double *y);
 
 /* Full cell states of all n species from the evolved ones. */
 void sc_operator_full_state(const sc_operator *op, const double *y, double *phi);
