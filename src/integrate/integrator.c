@@ -137,6 +137,8 @@ int sc_integrator_create(const sc_integrator_config *cfg, const sc_ode *ode, dou
        * stages until the error test failed at any step size. Deduced values
        * keep per-species mass and sum phi exact (docs/numerics.md). */
       CHECK(ARKStepSetDeduceImplicitRhs(it->mem, SUNTRUE), "ARKStepSetDeduceImplicitRhs");
+      if (cfg->max_newton_iters > 0)
+        CHECK(ARKStepSetMaxNonlinIters(it->mem, cfg->max_newton_iters), "ARKStepSetMaxNonlinIters");
       if (cfg->lsetup_frequency > 0)
         CHECK(ARKStepSetLSetupFrequency(it->mem, (int)cfg->lsetup_frequency), "ARKStepSetLSetupFrequency");
     }

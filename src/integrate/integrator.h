@@ -35,6 +35,7 @@ typedef struct sc_integrator_config {
   int max_order;        /* bdf */
   int predictor;        /* imex: ARKODE implicit predictor 0..3 */
   long lsetup_frequency; /* steps between Jacobian/KLU updates (0: SUNDIALS default) */
+  int max_newton_iters;  /* imex: per stage (0: SUNDIALS default, 3) */
   long max_steps;
 } sc_integrator_config;
 
