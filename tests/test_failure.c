@@ -11,12 +11,12 @@
 typedef struct {
   double t_fire, value;
   int cell, species, add; /* add: ydot += value instead of = value */
+  int only_part;          /* 0: every evaluation; else SC_RHS_IMPLICIT etc. */
 } hook_spec;
 
 static void hook(void *data, double t, int part, double *ydot, int ncells, int m) {
   const hook_spec *h = data;
-  (void)part;
-  if (t < h->t_fire || h->cell >= ncells || h->species >= m) return;
+  if (t < h->t_fire || h->cell >= ncells || h->species >= m || (h->only_part && part != h->only_part)) return;
   double *v = &ydot[h->cell * m + h->species];
   *v = h->add ? *v + h->value : h->value;
 }
@@ -46,7 +46,7 @@ static int file_contains(const char *path, const char *needle) {
 
 static void run_case(const char *method, hook_spec h, const char *expect_kind, const char *expect_where) {
   char dir[128], setm[64], setd[160];
-  snprintf(dir, sizeof dir, "out_failure_%s_%s", method, h.add ? "negative" : "nan");
+  snprintf(dir, sizeof dir, "out_failure_%s_%s%s", method, h.add ? "negative" : "nan", h.only_part ? "_newton" : "");
   snprintf(setm, sizeof setm, "solver.method=%s", method);
   snprintf(setd, sizeof setd, "output.dir=%s", dir);
   const char *sets[] = {setm, setd};
@@ -83,9 +83,12 @@ static void run_case(const char *method, hook_spec h, const char *expect_kind, c
 
 int main(void) {
   /* NaN in cell 3, species s2, from t = 0.05 */
-  run_case("heun", (hook_spec){0.05, NAN, 3, 1, 0}, "non-finite", "cell 3 (z = 0.35), species s2");
-  run_case("erk", (hook_spec){0.05, NAN, 3, 1, 0}, "non-finite", "cell 3 (z = 0.35), species s2");
+  run_case("heun", (hook_spec){0.05, NAN, 3, 1, 0, 0}, "non-finite", "cell 3 (z = 0.35), species s2");
+  run_case("erk", (hook_spec){0.05, NAN, 3, 1, 0, 0}, "non-finite", "cell 3 (z = 0.35), species s2");
   /* a strong sink drives s1 negative in cell 5 */
-  run_case("heun", (hook_spec){0.05, -50, 5, 0, 1}, "out-of-range", "cell 5 (z = 0.55), species s1");
+  run_case("heun", (hook_spec){0.05, -50, 5, 0, 1, 0}, "out-of-range", "cell 5 (z = 0.55), species s1");
+  /* imex: the implicit part turns non-finite from t = 0.05 on, so every Newton
+   * iteration fails; the run stops naming the time, the step size and why */
+  run_case("imex", (hook_spec){0.05, NAN, 3, 1, 0, SC_RHS_IMPLICIT}, "step size", "Newton iteration");
   return t_finish("test_failure");
 }
