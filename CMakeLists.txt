@@ -17,6 +17,7 @@ find_package(SUNDIALS REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 
 # The default scene is cases/default.yaml, compiled in as bytes.
 file(READ ${CMAKE_SOURCE_DIR}/cases/default.yaml SC_DEFAULT_HEX HEX)
@@ -40,14 +41,16 @@ add_library(segcrush_core STATIC
   src/integrate/sparse.c
   src/output/writer.c
   src/simulate.c
-  src/run.c)
+  src/run.c
+  src/workprec.c
+  src/output/plot.c)
 target_include_directories(segcrush_core
   PUBLIC ${CMAKE_SOURCE_DIR}/include
   PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
 target_compile_definitions(segcrush_core PUBLIC _POSIX_C_SOURCE=200809L)
 target_link_libraries(segcrush_core
   PUBLIC SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::sunlinsolklu SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial
-         PkgConfig::YAML PkgConfig::LAPACKE m)
+         PkgConfig::YAML PkgConfig::LAPACKE PkgConfig::PLPLOT m)
 
 add_executable(segcrush src/cli/main.c)
 target_link_libraries(segcrush PRIVATE segcrush_core)

@@ -15,27 +15,11 @@ sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_re
                  size_t errlen) {
   const sc_config *c = sc_scene_config(scene);
   memset(report, 0, sizeof *report);
-  /* pre-flight on a throw-away operator: nothing is written for a refused scene */
-  {
-    sc_operator op;
-    if (sc_operator_init(&op, c)) {
-      snprintf(err, errlen, "out of memory");
-      return SC_ERR_RUN;
-    }
-    const int m = op.phys.m;
-    double *y0 = malloc((size_t)sc_operator_size(&op) * sizeof *y0);
-    sc_status st = y0 ? SC_OK : SC_ERR_RUN;
-    if (y0) {
-      for (int i = 0; i < c->nz; i++)
-        for (int k = 0; k < m; k++) y0[(size_t)i * m + k] = c->phi0[(size_t)i * c->n + k];
-      st = sc_preflight(scene, &op, y0, &report->heun_dt_limit, err, errlen);
-    }
-    free(y0);
-    sc_operator_free(&op);
-    if (st) {
-      report->status = st;
-      return st;
-    }
+  /* pre-flight first: nothing is written for a refused scene */
+  const sc_status pre = sc_scene_check(scene, &report->heun_dt_limit, err, errlen);
+  if (pre) {
+    report->status = pre;
+    return pre;
   }
   if (sc_mkdir_p(c->out_dir, err, errlen)) return SC_ERR_IO;
   char path[4096];

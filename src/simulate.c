@@ -49,16 +49,60 @@ void sc_ode_from_operator(sc_operator *op, sc_ode *ode) {
   };
 }
 
-sc_status sc_preflight(const sc_scene *scene, sc_operator *op, const double *y0, double *heun_limit, char *err,
+void sc_initial_state(const sc_operator *op, const sc_config *c, double *y0) {
+  const int m = op->phys.m;
+  for (int i = 0; i < c->nz; i++)
+    for (int k = 0; k < m; k++) y0[(size_t)i * m + k] = c->phi0[(size_t)i * c->n + k];
+}
+
+/* both act at once: 1/limit = 1/diffusion + 1/convection */
+static double heun_limit(sc_operator *op, const double *y0, double *ldiff, double *lconv) {
+  sc_operator_explicit_limits(op, y0, ldiff, lconv);
+  return 1 / (1 / *ldiff + 1 / *lconv);
+}
+
+double sc_scene_heun_limit(const sc_config *c, double *ldiff, double *lconv) {
+  sc_operator op;
+  if (sc_operator_init(&op, c)) return -1;
+  double *y0 = malloc((size_t)sc_operator_size(&op) * sizeof *y0);
+  double limit = -1;
+  if (y0) {
+    sc_initial_state(&op, c, y0);
+    limit = heun_limit(&op, y0, ldiff, lconv);
+  }
+  free(y0);
+  sc_operator_free(&op);
+  return limit;
+}
+
+sc_status sc_scene_check(const sc_scene *scene, double *limit, char *err, size_t errlen) {
+  const sc_config *c = sc_scene_config(scene);
+  sc_operator op;
+  if (sc_operator_init(&op, c)) {
+    snprintf(err, errlen, "out of memory");
+    return SC_ERR_RUN;
+  }
+  double *y0 = malloc((size_t)sc_operator_size(&op) * sizeof *y0);
+  sc_status st = SC_ERR_RUN;
+  if (y0) {
+    sc_initial_state(&op, c, y0);
+    st = sc_preflight(scene, &op, y0, limit, err, errlen);
+  } else {
+    snprintf(err, errlen, "out of memory");
+  }
+  free(y0);
+  sc_operator_free(&op);
+  return st;
+}
+
+sc_status sc_preflight(const sc_scene *scene, sc_operator *op, const double *y0, double *heun_limit_out, char *err,
                        size_t errlen) {
   const sc_config *c = sc_scene_config(scene);
-  *heun_limit = HUGE_VAL;
+  *heun_limit_out = HUGE_VAL;
   if (c->method != SC_METHOD_HEUN) return SC_OK;
   double ldiff, lconv;
-  sc_operator_explicit_limits(op, y0, &ldiff, &lconv);
-  /* both act at once: 1/limit = 1/diffusion + 1/convection */
-  const double limit = 1 / (1 / ldiff + 1 / lconv);
-  *heun_limit = limit;
+  const double limit = heun_limit(op, y0, &ldiff, &lconv);
+  *heun_limit_out = limit;
   if (c->dt <= limit) return SC_OK;
   const int diffusive = ldiff < lconv;
   return sc_scene_error_at(scene, "solver.dt", err, errlen,
@@ -177,7 +221,6 @@ sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_o
   rs.op.hook_data = options->hook_data;
   if (terms) sc_operator_terms(&rs.op, terms, terms_len);
 
-  const int m = sc_operator_m(&rs.op);
   const long neq = sc_operator_size(&rs.op);
   y0 = malloc((size_t)neq * sizeof *y0);
   if (!y0) {
@@ -185,8 +228,7 @@ sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_o
     st = SC_ERR_RUN;
     goto done;
   }
-  for (int i = 0; i < c->nz; i++)
-    for (int k = 0; k < m; k++) y0[(size_t)i * m + k] = c->phi0[(size_t)i * n + k];
+  sc_initial_state(&rs.op, c, y0);
   species_mass(c, c->phi0, mass0);
   st = sc_preflight(scene, &rs.op, y0, &report->heun_dt_limit, err, errlen);
   if (st) goto done;

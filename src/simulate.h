@@ -23,6 +23,15 @@ void sc_ode_from_operator(sc_operator *op, sc_ode *ode);
 sc_status sc_preflight(const sc_scene *scene, sc_operator *op, const double *y0, double *heun_limit, char *err,
                        size_t errlen);
 
+/* The evolved initial state of the scene (nz x m). */
+void sc_initial_state(const sc_operator *op, const sc_config *cfg, double *y0);
+/* Heun's estimated explicit stability limit for the scene's initial state
+ * (and its diffusion and convection parts). HUGE_VAL without terms; a
+ * negative value when memory runs out. */
+double sc_scene_heun_limit(const sc_config *cfg, double *diffusion, double *convection);
+/* The pre-flight checks on their own, before any output exists. */
+sc_status sc_scene_check(const sc_scene *scene, double *heun_limit, char *err, size_t errlen);
+
 /* Runs the scene. terms (may be NULL) receives the active terms,
  * mass_drift (may be NULL) n relative drifts. The report is always filled. */
 sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_output_sink sink, void *sink_ctx,

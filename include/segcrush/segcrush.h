@@ -72,6 +72,19 @@ typedef struct sc_run_report {
 sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_report *report,
                  char *err, size_t errlen);
 
+/* segcrush workprec: what accuracy costs in time for each method. */
+typedef struct sc_workprec_options {
+  const char *out_dir;    /* writes workprec.csv, workprec.png, workprec.json, scene.resolved.yaml */
+  unsigned methods;       /* bit k: method k of heun, erk, imex, bdf */
+  const double *tols;     /* relative tolerances for erk, imex, bdf (atol = 1e-3 rtol) */
+  int ntols;
+  int heun_dts;           /* how many halvings of heun's step below its stability limit */
+  int repeats;            /* wall time is the median of this many runs */
+  int quiet;
+} sc_workprec_options;
+
+sc_status sc_workprec(const sc_scene *scene, const sc_workprec_options *options, char *err, size_t errlen);
+
 /* Prints the scene keys, their types, defaults and allowed values. */
 void sc_scene_print_schema(void *stream);
 

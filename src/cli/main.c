@@ -11,6 +11,8 @@ static void usage(FILE *f) {
   fprintf(f,
           "usage: segcrush run [SCENE.yaml] [--out DIR] [--set key.path=value]... [--quiet]\n"
           "       segcrush check SCENE.yaml [--set key.path=value]...\n"
+          "       segcrush workprec SCENE.yaml [--out DIR] [--methods heun,erk,imex,bdf]\n"
+          "                [--tols 1e-3,1e-4,1e-5,1e-6] [--heun-dts 4] [--repeats 3] [--set ...]\n"
           "       segcrush keys\n"
           "       segcrush --help | --version\n"
           "\n"
@@ -18,6 +20,9 @@ static void usage(FILE *f) {
           "          10-species 'realistic' distribution) and write DIR/column.csv,\n"
           "          DIR/summary.json and DIR/scene.resolved.yaml\n"
           "  check   validate the scene and print where its output would go\n"
+          "  workprec  error against wall time for each method: a tight bdf reference, then\n"
+          "          each method at each tolerance (heun: its stable step, halved); writes\n"
+          "          DIR/workprec.csv, workprec.png, workprec.json (default DIR out/NAME/workprec)\n"
           "  keys    list every scene key, its default and allowed values\n"
           "\n"
           "  --out DIR            write into DIR (overrides output.dir)\n"
@@ -26,6 +31,53 @@ static void usage(FILE *f) {
           "\n"
           "exit status: 0 done, 1 the run went wrong (output so far kept), 2 bad scene or\n"
           "command line (nothing written), 3 output could not be written\n");
+}
+
+static int parse_count(const char *v, long *out, const char *what) {
+  char *end;
+  const long n = strtol(v, &end, 10);
+  if (*end || n < 1 || n > 16) {
+    fprintf(stderr, "segcrush: %s takes a whole number from 1 to 16 (got '%s')\n", what, v);
+    return -1;
+  }
+  *out = n;
+  return 0;
+}
+
+static sc_status parse_methods(const char *list, unsigned *mask) {
+  static const char *const names[] = {"heun", "erk", "imex", "bdf"};
+  *mask = 0;
+  for (const char *p = list; *p;) {
+    const size_t len = strcspn(p, ",");
+    int found = 0;
+    for (unsigned k = 0; k < 4; k++)
+      if (strlen(names[k]) == len && !strncmp(p, names[k], len)) *mask |= 1u << k, found = 1;
+    if (!found) {
+      fprintf(stderr, "segcrush: --methods: unknown method '%.*s' (allowed: heun, erk, imex, bdf)\n", (int)len, p);
+      return SC_ERR_SCENE;
+    }
+    p += len + (p[len] == ',');
+  }
+  if (!*mask) {
+    fprintf(stderr, "segcrush: --methods: name at least one method\n");
+    return SC_ERR_SCENE;
+  }
+  return SC_OK;
+}
+
+static sc_status parse_tols(const char *list, double *tols, int *n) {
+  *n = 0;
+  for (const char *p = list; *p;) {
+    char *end;
+    const double v = strtod(p, &end);
+    if (end == p || (*end && *end != ',') || !(v > 0 && v < 1) || *n >= 32) {
+      fprintf(stderr, "segcrush: --tols takes up to 32 comma-separated tolerances in (0, 1) (got '%s')\n", list);
+      return SC_ERR_SCENE;
+    }
+    tols[(*n)++] = v;
+    p = *end ? end + 1 : end;
+  }
+  return *n ? SC_OK : SC_ERR_SCENE;
 }
 
 int main(int argc, char **argv) {
@@ -46,11 +98,14 @@ int main(int argc, char **argv) {
     sc_scene_print_schema(stdout);
     return 0;
   }
-  if (strcmp(cmd, "run") && strcmp(cmd, "check")) {
-    fprintf(stderr, "segcrush: unknown command '%s' (allowed: run, check, keys)\n", cmd);
+  if (strcmp(cmd, "run") && strcmp(cmd, "check") && strcmp(cmd, "workprec")) {
+    fprintf(stderr, "segcrush: unknown command '%s' (allowed: run, check, workprec, keys)\n", cmd);
     return SC_ERR_SCENE;
   }
   const int check_only = !strcmp(cmd, "check");
+  const int workprec = !strcmp(cmd, "workprec");
+  const char *methods = "heun,erk,imex,bdf", *tols = "1e-3,1e-4,1e-5,1e-6";
+  long heun_dts = 4, repeats = 3;
   const char *scene_path = NULL, *out = NULL;
   int quiet = 0;
   const char **sets = calloc((size_t)argc + 1, sizeof *sets);
@@ -65,14 +120,23 @@ int main(int argc, char **argv) {
       return 0;
     } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
       quiet = 1;
-    } else if (!strcmp(a, "--set") || !strcmp(a, "--out")) {
+    } else if (!strcmp(a, "--set") || !strcmp(a, "--out") ||
+               (workprec && (!strcmp(a, "--methods") || !strcmp(a, "--tols") || !strcmp(a, "--heun-dts") ||
+                             !strcmp(a, "--repeats")))) {
       if (i + 1 >= argc) {
         fprintf(stderr, "segcrush: %s needs a value\n", a);
         free(sets);
         return SC_ERR_SCENE;
       }
-      if (!strcmp(a, "--set")) sets[nsets++] = argv[++i];
-      else out = argv[++i];
+      const char *v = argv[++i];
+      if (!strcmp(a, "--set")) sets[nsets++] = v;
+      else if (!strcmp(a, "--out")) out = v;
+      else if (!strcmp(a, "--methods")) methods = v;
+      else if (!strcmp(a, "--tols")) tols = v;
+      else if (parse_count(v, !strcmp(a, "--heun-dts") ? &heun_dts : &repeats, a)) {
+        free(sets);
+        return SC_ERR_SCENE;
+      }
     } else if (a[0] == '-' && a[1]) {
       fprintf(stderr, "segcrush: unknown option '%s' (see segcrush --help)\n", a);
       free(sets);
@@ -85,12 +149,12 @@ int main(int argc, char **argv) {
       return SC_ERR_SCENE;
     }
   }
-  if (check_only && !scene_path) {
-    fprintf(stderr, "segcrush: check needs a scene file\n");
+  if ((check_only || workprec) && !scene_path) {
+    fprintf(stderr, "segcrush: %s needs a scene file\n", cmd);
     free(sets);
     return SC_ERR_SCENE;
   }
-  if (out) {
+  if (out && !workprec) {
     /* a single-quoted YAML string takes any directory name */
     const size_t len = strlen(out);
     out_set = malloc(2 * len + 16);
@@ -113,6 +177,19 @@ int main(int argc, char **argv) {
   free(out_set);
   if (st) {
     fprintf(stderr, "%s\n", err);
+    return st;
+  }
+  if (workprec) {
+    double tol_values[32];
+    sc_workprec_options wo = {.heun_dts = (int)heun_dts, .repeats = (int)repeats, .quiet = quiet, .tols = tol_values};
+    st = parse_methods(methods, &wo.methods);
+    if (!st) st = parse_tols(tols, tol_values, &wo.ntols);
+    char dir[4096];
+    snprintf(dir, sizeof dir, "%s/workprec", sc_scene_output_dir(scene));
+    wo.out_dir = out ? out : dir;
+    if (!st) st = sc_workprec(scene, &wo, err, sizeof err);
+    if (st) fprintf(stderr, "segcrush: workprec: %s\n", err);
+    sc_scene_free(&scene);
     return st;
   }
   if (check_only) {

@@ -135,12 +135,15 @@ int sc_integrator_create(const sc_integrator_config *cfg, const sc_ode *ode, dou
        * evaluating it: an evaluation multiplies the Newton error by h |J|,
        * which at P0 = 1000 is 1e5, and at rtol 1e-3 that error spoiled later
        * stages until the error test failed at any step size. Deduced values
-       * keep per-species mass and sum phi exact (docs/numerics.md). */
+       * keep per-species mass and sum phi exact. The price: an unconverged
+       * stage is no longer seen by the error test, so the Newton matrix must
+       * be fresh enough for the convergence-rate test to be right; hence
+       * solver.lsetup_frequency defaults to 1 (docs/numerics.md). */
       CHECK(ARKStepSetDeduceImplicitRhs(it->mem, SUNTRUE), "ARKStepSetDeduceImplicitRhs");
       if (cfg->max_newton_iters > 0)
         CHECK(ARKStepSetMaxNonlinIters(it->mem, cfg->max_newton_iters), "ARKStepSetMaxNonlinIters");
-      if (cfg->lsetup_frequency > 0)
-        CHECK(ARKStepSetLSetupFrequency(it->mem, (int)cfg->lsetup_frequency), "ARKStepSetLSetupFrequency");
+      CHECK(ARKStepSetLSetupFrequency(it->mem, cfg->lsetup_frequency > 0 ? (int)cfg->lsetup_frequency : 1),
+            "ARKStepSetLSetupFrequency");
     }
   }
   CHECK(ARKStepSStolerances(it->mem, cfg->rtol, cfg->atol), "ARKStepSStolerances");

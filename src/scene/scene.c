@@ -68,7 +68,8 @@ static const key_spec schema[] = {
   {"solver.imex_table", K_ENUM, 0, "ark324", 0, 0, "ark324|ark436|ark548", "imex ARK pair (Kennedy-Carpenter ARK3(2)4L[2]SA, ARK4(3)6L[2]SA, ARK5(4)8L[2]SA)"},
   {"solver.predictor", K_INT, 0, "0", 0, 3, NULL, "imex: ARKODE's implicit-stage predictor (0 trivial, 1 maximum order, 2 variable order, 3 cutoff)"},
   {"solver.bdf_max_order", K_INT, 0, "5", 1, 5, NULL, "bdf: highest BDF order"},
-  {"solver.lsetup_frequency", K_INT, 0, "0", 0, 1000000, NULL, "imex, bdf: steps between Jacobian and KLU updates (0: SUNDIALS default, 20)"},
+  {"solver.lsetup_frequency", K_INT, 0, "0", 0, 1000000, NULL,
+   "imex, bdf: steps between Newton-matrix (I - gamma J) updates and KLU refactorisations (0: the method's default, imex 1, bdf 20)"},
   {"solver.phi_tol", K_NUM, 0, "1e-6", 0, 1, NULL, "stop when a fraction leaves [-phi_tol, 1 + phi_tol]"},
   {"solver.max_steps", K_INT, 0, "10000000", 1, 1e15, NULL, "erk, imex, bdf: most steps between two outputs"},
   {"output", K_MAP, AUTOCREATE, NULL, 0, 0, NULL, "where results go"},
@@ -660,6 +661,41 @@ sc_status sc_scene_load_text(const char *text, size_t len, const char *origin, c
   if (!s->tree) st = SC_ERR_SCENE;
   else if (s->tree->kind != SC_YMAP)
     st = FAIL_AT(&c, s->tree, "a scene is a mapping of keys (name, species, params, grid, initial, time, solver, output)");
+  for (size_t i = 0; !st && i < nsets; i++) {
+    char *so = NULL;
+    st = apply_set(&c, s->tree, sets[i], &so);
+    if (so && push_origin(s, so)) {
+      free(so);
+      st = failf(&c, "--set", 1, 1, "out of memory");
+    }
+  }
+  if (!st) st = check_map(&c, s->tree, "");
+  if (!st) st = build_config(&c, s);
+  if (st) {
+    sc_scene_free(&s);
+    return st;
+  }
+  *out = s;
+  return SC_OK;
+}
+
+sc_status sc_scene_reload(const sc_scene *base, const char *const *sets, size_t nsets, sc_scene **out, char *err,
+                          size_t errlen) {
+  ctx_t c = {err, errlen};
+  *out = NULL;
+  sc_scene *s = calloc(1, sizeof *s);
+  const size_t len = strlen(base->cfg.name) + 32;
+  char *o = s ? malloc(len) : NULL;
+  if (!o || push_origin(s, o)) {
+    free(o);
+    sc_scene_free(&s);
+    snprintf(err, errlen, "out of memory");
+    return SC_ERR_SCENE;
+  }
+  snprintf(o, len, "<resolved scene %s>", base->cfg.name);
+  sc_status st = SC_OK;
+  s->tree = sc_ynode_clone(base->tree, o);
+  if (!s->tree) st = failf(&c, o, 1, 1, "out of memory");
   for (size_t i = 0; !st && i < nsets; i++) {
     char *so = NULL;
     st = apply_set(&c, s->tree, sets[i], &so);

@@ -45,6 +45,10 @@ struct sc_scene {
 
 const sc_config *sc_scene_config(const sc_scene *scene);
 
+/* A new scene: the resolved tree of base with further --set overrides. */
+sc_status sc_scene_reload(const sc_scene *base, const char *const *sets, size_t nsets, sc_scene **out, char *err,
+                          size_t errlen);
+
 /* A scene error found after loading (e.g. by the run's pre-flight checks),
  * at the mark of the dotted key path. Returns SC_ERR_SCENE. */
 sc_status sc_scene_error_at(const sc_scene *scene, const char *path, char *err, size_t errlen, const char *fmt, ...)

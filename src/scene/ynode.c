@@ -202,6 +202,26 @@ sc_ynode *sc_ynode_parse(const char *text, size_t len, const char *origin, char 
   return tree;
 }
 
+sc_ynode *sc_ynode_clone(const sc_ynode *node, const char *origin) {
+  sc_ynode *c = node->kind == SC_YSCALAR ? sc_ynode_new_scalar(node->text, origin, node->line, node->col)
+                                         : sc_ynode_new_container(node->kind, origin, node->line, node->col);
+  if (!c) return NULL;
+  c->quoted = node->quoted;
+  for (size_t i = 0; i < node->len; i++) {
+    sc_ynode *child = sc_ynode_clone(node->items[i], origin);
+    if (!child || sc_ynode_put(c, node->kind == SC_YMAP ? node->keys[i] : NULL, child)) {
+      sc_ynode_free(child);
+      sc_ynode_free(c);
+      return NULL;
+    }
+    if (node->kind == SC_YMAP) {
+      c->key_line[i] = node->key_line[i];
+      c->key_col[i] = node->key_col[i];
+    }
+  }
+  return c;
+}
+
 /* ---- emitter ---- */
 
 static int emit_scalar(yaml_emitter_t *e, const char *text, int quoted) {

@@ -36,6 +36,9 @@ sc_ynode *sc_ynode_get(const sc_ynode *map, const char *key);
 /* Index of key in map, or -1. */
 long sc_ynode_find(const sc_ynode *map, const char *key);
 
+/* A deep copy whose nodes all name `origin` (which the caller keeps alive). */
+sc_ynode *sc_ynode_clone(const sc_ynode *node, const char *origin);
+
 /* Writes the tree as block YAML through libyaml's emitter. Returns 0 on success. */
 int sc_ynode_emit(const sc_ynode *root, const char *path, char *err, size_t errlen);
 
