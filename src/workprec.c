@@ -224,7 +224,10 @@ sc_status sc_workprec(const sc_scene *scene, const sc_workprec_options *o, char 
           xs[ns][n] = rows[k].wall;
           ys[ns][n++] = rows[k].err_max;
         }
-      if (n) series[ns++] = (sc_plot_series){method_names[m], n, xs[ns], ys[ns]};
+      if (n) {
+        series[ns] = (sc_plot_series){method_names[m], n, xs[ns], ys[ns]};
+        ns++;
+      }
     }
     sc_path_join(path, sizeof path, o->out_dir, "workprec.png");
     char title[160], perr[512];

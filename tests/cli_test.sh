@@ -121,6 +121,17 @@ if grep -q '"active_terms": \["segregation"\]' runE/summary.json && grep -q '"ac
 times=$(cut -d, -f1 runD/column.csv | tail -n +2 | uniq | tr '\n' ' ')
 if [ "$times" = "0 0.01 0.02 0.029999999999999999 0.040000000000000001 0.050000000000000003 " ]; then ok; else bad "erk output times: $times"; fi
 
+# workprec: a row per method and setting, a PNG, the reference check
+"$SEGCRUSH" workprec good.yaml --out wp --quiet --methods heun,imex,bdf --tols 1e-3,1e-5 --heun-dts 2 --repeats 1; rc=$?
+if [ $rc -eq 0 ] && [ "$(head -1 wp/workprec.csv)" = "method,setting,err_max,err_rms,wall_s,rhs_evals,steps,newton_iters" ] \
+   && [ "$(grep -c '^heun,dt=' wp/workprec.csv)" -eq 2 ] && [ "$(grep -c '^imex,rtol=' wp/workprec.csv)" -eq 2 ] \
+   && [ "$(grep -c '^bdf,rtol=' wp/workprec.csv)" -eq 2 ] && [ "$(wc -l < wp/workprec.csv)" -eq 7 ] \
+   && [ "$(head -c 4 wp/workprec.png | od -An -c | tr -d ' ')" = "211PNG" ] && grep -q '"max_difference"' wp/workprec.json; then ok; else bad "workprec: rc $rc"; fi
+# tighter tolerance, smaller error (imex and bdf rows: 1e-3 then 1e-5)
+awk -F, '$1 == "imex" || $1 == "bdf" { e[$1, n[$1]++] = $3 } END { exit !(e["imex", 1] < e["imex", 0] && e["bdf", 1] < e["bdf", 0]) }' wp/workprec.csv && ok || bad "workprec errors do not fall with the tolerance"
+"$SEGCRUSH" workprec good.yaml --out wp2 --methods rk4 2> wp2.err; rc=$?
+if [ $rc -eq 2 ] && grep -q "unknown method 'rk4'" wp2.err && [ ! -e wp2 ]; then ok; else bad "workprec bad method: rc $rc"; fi
+
 pass=$(grep -c P "$work/results")
 fail=$(grep -c F "$work/results")
 echo "cli_test: $pass passed, $fail failed"
