@@ -1,3 +1,6 @@
 add_executable(bench_speed bench_speed.c)
 target_include_directories(bench_speed PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(bench_speed PRIVATE segcrush_core)
+add_executable(bench_stiff bench_stiff.c)
+target_include_directories(bench_stiff PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(bench_stiff PRIVATE segcrush_core)
