@@ -121,6 +121,15 @@ if grep -q '"active_terms": \["segregation"\]' runE/summary.json && grep -q '"ac
 times=$(cut -d, -f1 runD/column.csv | tail -n +2 | uniq | tr '\n' ' ')
 if [ "$times" = "0 0.01 0.02 0.029999999999999999 0.040000000000000001 0.050000000000000003 " ]; then ok; else bad "erk output times: $times"; fi
 
+# imex and bdf report their Newton and KLU work in summary.json
+for m in imex bdf; do
+  "$SEGCRUSH" run good.yaml --out run_$m --quiet --set solver.method=$m || bad "$m run"
+  if grep -qE '"newton_iters": [1-9][0-9]*' run_$m/summary.json && grep -qE '"klu_factorizations": [1-9]' run_$m/summary.json \
+     && grep -qE '"jacobian_evals": [1-9]' run_$m/summary.json && grep -q "\"method\": \"$m\"" run_$m/summary.json; then ok; else bad "$m summary"; fi
+done
+grep -qE '"rhs_implicit": [1-9]' run_imex/summary.json && ok || bad "imex counts implicit RHS evaluations"
+grep -q '"heun_dt_limit_estimate"' runA/summary.json && ok || bad "heun records its limit"
+
 # workprec: a row per method and setting, a PNG, the reference check
 "$SEGCRUSH" workprec good.yaml --out wp --quiet --methods heun,imex,bdf --tols 1e-3,1e-5 --heun-dts 2 --repeats 1; rc=$?
 if [ $rc -eq 0 ] && [ "$(head -1 wp/workprec.csv)" = "method,setting,err_max,err_rms,wall_s,rhs_evals,steps,newton_iters" ] \
