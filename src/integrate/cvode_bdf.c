@@ -38,12 +38,6 @@ static int jac_full(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *u
   return 0;
 }
 
-static void err_handler(int code, const char *module, const char *function, char *msg, void *user_data) {
-  sc_integrator *it = user_data;
-  (void)code;
-  snprintf(it->sun_msg, sizeof it->sun_msg, "%s/%s: %s", module, function, msg);
-}
-
 #define CHECK(call, what)                                                                                   \
   do {                                                                                                      \
     if ((call) != 0) {                                                                                      \
@@ -60,7 +54,7 @@ int sc_cvode_create(sc_integrator *it, const double *y0, char *err, size_t errle
   CHECK(it->mem == NULL, "CVodeCreate");
   CHECK(CVodeInit(it->mem, f_full, it->t0, it->y), "CVodeInit");
   CHECK(CVodeSetUserData(it->mem, it), "CVodeSetUserData");
-  CHECK(CVodeSetErrHandlerFn(it->mem, err_handler, it), "CVodeSetErrHandlerFn");
+  CHECK(CVodeSetErrHandlerFn(it->mem, sc_sun_err_handler, it), "CVodeSetErrHandlerFn");
   CHECK(CVodeSStolerances(it->mem, cfg->rtol, cfg->atol), "CVodeSStolerances");
   CHECK(CVodeSetMaxNumSteps(it->mem, cfg->max_steps), "CVodeSetMaxNumSteps");
   CHECK(CVodeSetMaxOrd(it->mem, cfg->max_order > 0 ? cfg->max_order : 5), "CVodeSetMaxOrd");

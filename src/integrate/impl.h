@@ -41,6 +41,9 @@ int sc_sparse_create(sc_integrator *it, int w);
  * that KLU can reuse its symbolic analysis). */
 void sc_sparse_fill(sc_integrator *it);
 
+/* Keeps SUNDIALS' last message in it->sun_msg (user data: the integrator). */
+void sc_sun_err_handler(int code, const char *module, const char *function, char *msg, void *user_data);
+
 int sc_cvode_create(sc_integrator *it, const double *y0, char *err, size_t errlen);
 int sc_cvode_advance(sc_integrator *it, double tout, char *err, size_t errlen);
 void sc_cvode_stats(const sc_integrator *it, sc_integrator_stats *s);

@@ -39,7 +39,7 @@ static int jac_adapter(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void
   return 0;
 }
 
-static void err_handler(int code, const char *module, const char *function, char *msg, void *user_data) {
+void sc_sun_err_handler(int code, const char *module, const char *function, char *msg, void *user_data) {
   sc_integrator *it = user_data;
   (void)code;
   snprintf(it->sun_msg, sizeof it->sun_msg, "%s/%s: %s", module, function, msg);
@@ -108,7 +108,7 @@ int sc_integrator_create(const sc_integrator_config *cfg, const sc_ode *ode, dou
   it->mem = ARKStepCreate(fe_adapter, imex ? fi_adapter : NULL, t0, it->y, it->ctx);
   CHECK(it->mem == NULL, "ARKStepCreate");
   CHECK(ARKStepSetUserData(it->mem, it), "ARKStepSetUserData");
-  CHECK(ARKStepSetErrHandlerFn(it->mem, err_handler, it), "ARKStepSetErrHandlerFn");
+  CHECK(ARKStepSetErrHandlerFn(it->mem, sc_sun_err_handler, it), "ARKStepSetErrHandlerFn");
   if (cfg->method == SC_METHOD_HEUN) {
     CHECK(ARKStepSetTableNum(it->mem, ARKODE_DIRK_NONE, ARKODE_HEUN_EULER_2_1_2), "ARKStepSetTableNum(HEUN_EULER_2_1_2)");
     CHECK(ARKStepSetFixedStep(it->mem, cfg->dt), "ARKStepSetFixedStep");

@@ -643,6 +643,26 @@ static int push_origin(sc_scene *s, char *o) {
   return 0;
 }
 
+/* The common end of loading: --set overrides, the key table, the config. */
+static sc_status finish(ctx_t *c, sc_scene *s, sc_status st, const char *const *sets, size_t nsets, sc_scene **out) {
+  for (size_t i = 0; !st && i < nsets; i++) {
+    char *so = NULL;
+    st = apply_set(c, s->tree, sets[i], &so);
+    if (so && push_origin(s, so)) {
+      free(so);
+      st = failf(c, "--set", 1, 1, "out of memory");
+    }
+  }
+  if (!st) st = check_map(c, s->tree, "");
+  if (!st) st = build_config(c, s);
+  if (st) {
+    sc_scene_free(&s);
+    return st;
+  }
+  *out = s;
+  return SC_OK;
+}
+
 sc_status sc_scene_load_text(const char *text, size_t len, const char *origin, const char *const *sets,
                              size_t nsets, sc_scene **out, char *err, size_t errlen) {
   ctx_t c = {err, errlen};
@@ -661,22 +681,7 @@ sc_status sc_scene_load_text(const char *text, size_t len, const char *origin, c
   if (!s->tree) st = SC_ERR_SCENE;
   else if (s->tree->kind != SC_YMAP)
     st = FAIL_AT(&c, s->tree, "a scene is a mapping of keys (name, species, params, grid, initial, time, solver, output)");
-  for (size_t i = 0; !st && i < nsets; i++) {
-    char *so = NULL;
-    st = apply_set(&c, s->tree, sets[i], &so);
-    if (so && push_origin(s, so)) {
-      free(so);
-      st = failf(&c, "--set", 1, 1, "out of memory");
-    }
-  }
-  if (!st) st = check_map(&c, s->tree, "");
-  if (!st) st = build_config(&c, s);
-  if (st) {
-    sc_scene_free(&s);
-    return st;
-  }
-  *out = s;
-  return SC_OK;
+  return finish(&c, s, st, sets, nsets, out);
 }
 
 sc_status sc_scene_reload(const sc_scene *base, const char *const *sets, size_t nsets, sc_scene **out, char *err,
@@ -696,22 +701,7 @@ sc_status sc_scene_reload(const sc_scene *base, const char *const *sets, size_t 
   sc_status st = SC_OK;
   s->tree = sc_ynode_clone(base->tree, o);
   if (!s->tree) st = failf(&c, o, 1, 1, "out of memory");
-  for (size_t i = 0; !st && i < nsets; i++) {
-    char *so = NULL;
-    st = apply_set(&c, s->tree, sets[i], &so);
-    if (so && push_origin(s, so)) {
-      free(so);
-      st = failf(&c, "--set", 1, 1, "out of memory");
-    }
-  }
-  if (!st) st = check_map(&c, s->tree, "");
-  if (!st) st = build_config(&c, s);
-  if (st) {
-    sc_scene_free(&s);
-    return st;
-  }
-  *out = s;
-  return SC_OK;
+  return finish(&c, s, st, sets, nsets, out);
 }
 
 #include "default_scene.h" /* generated from cases/default.yaml */
