@@ -10,13 +10,13 @@ rm -rf "$out"
 mkdir -p "$out"
 "$seg" workprec cases/default.yaml --out "$out/nonstiff" --quiet --set solver.local_speed=field \
   --tols 1e-3,1e-4,1e-5,1e-6,1e-7 --heun-dts 4 --repeats 3
-# heun needs ~7e5 steps at its limit here: one step size, one repeat
+# heun needs 8e5 steps at its limit here and erk 3e5: one step size, one repeat
 "$seg" workprec cases/stiff/bi_P100_nz100.yaml --out "$out/stiff" --quiet \
-  --tols 1e-3,1e-4,1e-5,1e-6,1e-7 --heun-dts 1 --repeats 3
+  --tols 1e-3,1e-4,1e-5,1e-6,1e-7 --heun-dts 1 --repeats 1
 {
   echo "# Work-precision"
   echo
-  echo "machine: $(nproc) cores, $(lscpu | sed -n 's/^Model name: *//p'); wall times are medians of 3 runs (heun on the stiff case: 1)"
+  echo "machine: $(nproc) cores, $(lscpu | sed -n 's/^Model name: *//p'); wall times are medians of 3 runs (stiff case: 1 run)"
   for k in nonstiff stiff; do
     echo
     echo "## $k ($(sed -n 's/.*"scene": "\(.*\)".*/\1/p' "$out/$k/workprec.json"))"
