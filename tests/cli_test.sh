@@ -77,6 +77,9 @@ good_scene | sed 's/  phi: \[0.3, 0.3, 0.4\]/  layers: [{top: 0.5, phi: [1, 0, 0
 good_scene | sed 's/  phi: \[0.3, 0.3, 0.4\]/  layers: [{top: 0.5, phi: [1, 0, 0]}, {phi: [0, 0, 1]}]/' | expect_error layer_no_top 7:40 "missing required key 'top'"
 good_scene | sed 's/^name: cli$/name: cli\nname: again/' | expect_error dup_key 2:1 "duplicate key 'name'"
 good_scene | sed 's/^name: cli$/name: a\/b/' | expect_error name_chars 1:7 "name 'a/b' has '/'"
+good_scene | sed 's/t_end: 0.05,/t_end: 1e300,/' | expect_error too_many_outputs 8:33 "time.t_end / time.output_dt = 1e+302 outputs; at most 1e7 are allowed"
+good_scene | sed 's/^species:$/species: [1, 2]\nx:/; /^  sizes/d' | expect_error species_not_map 2:10 "species must be a mapping of keys"
+good_scene | sed 's/  phi: \[0.3, 0.3, 0.4\]/  phi: 0.3/' | expect_error phi_scalar 7:8 "initial.phi must be a list of numbers"
 # heun's explicit stability limit is checked before the run. Here dz = 1/400 and the largest
 # effective diffusivity is (D + p(z) (1 + max B phi)) / C = (0.2 + 100.9975 * 1.3634) / 2 = 68.95
 # (the large species: 1 + 0.378125 * 0.3 + 0.625 * 0.4), so dz^2 / (2 K) = 4.53e-8

@@ -607,6 +607,13 @@ static sc_status build_config(ctx_t *c, sc_scene *s) {
     odt = sc_ynode_new_scalar(buf, "default", time->line, time->col);
     if (!odt || sc_ynode_put(time, "output_dt", odt)) return FAIL_AT(c, time, "out of memory");
   }
+  /* keep counts representable and runs finite */
+  if (cfg->t_end / cfg->output_dt > 1e7)
+    return FAIL_AT(c, odt, "time.t_end / time.output_dt = %s outputs; at most 1e7 are allowed",
+                   nt(cfg->t_end / cfg->output_dt).s);
+  if (cfg->method == SC_METHOD_HEUN && cfg->t_end / cfg->dt > 1e12)
+    return FAIL_AT(c, sc_ynode_get(solver, "dt"), "time.t_end / solver.dt = %s heun steps; at most 1e12 are allowed",
+                   nt(cfg->t_end / cfg->dt).s);
   if (cfg->method == SC_METHOD_HEUN) {
     if (!is_multiple(cfg->output_dt, cfg->dt))
       return FAIL_AT(c, odt, "time.output_dt = %s is not a whole multiple of solver.dt = %s (method heun writes at step boundaries)",
