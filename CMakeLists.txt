@@ -53,6 +53,7 @@ target_link_libraries(segcrush_core
          PkgConfig::YAML PkgConfig::LAPACKE PkgConfig::PLPLOT m)
 
 add_executable(segcrush src/cli/main.c)
+target_include_directories(segcrush PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(segcrush PRIVATE segcrush_core)
 
 enable_testing()

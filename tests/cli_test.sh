@@ -133,6 +133,19 @@ done
 grep -qE '"rhs_implicit": [1-9]' run_imex/summary.json && ok || bad "imex counts implicit RHS evaluations"
 grep -q '"heun_dt_limit_estimate"' runA/summary.json && ok || bad "heun records its limit"
 
+# plots: one PNG per species and the panel, at the sizes asked for (width and height from the IHDR chunk)
+png_size() { od -An -tu1 -j16 -N8 "$1" | awk '{ printf "%dx%d", $1*16777216+$2*65536+$3*256+$4, $5*16777216+$6*65536+$7*256+$8 }'; }
+"$SEGCRUSH" run good.yaml --out runP --quiet --plot; rc=$?
+if [ $rc -eq 0 ] && [ "$(ls runP/plots | tr '\n' ' ')" = "all_species.png phi_s1.png phi_s2.png phi_s3.png " ] \
+   && [ "$(png_size runP/plots/phi_s2.png)" = "900x600" ] && [ "$(png_size runP/plots/all_species.png)" = "1800x400" ]; then ok; else bad "run --plot: rc $rc, $(ls runP/plots 2>&1 | tr '\n' ' ')"; fi
+"$SEGCRUSH" plot runA --out replot 2> plot.err; rc=$?
+if [ $rc -eq 0 ] && [ -s replot/all_species.png ] && [ "$(ls replot | wc -l)" -eq 4 ]; then ok; else bad "plot RUN_DIR: rc $rc"; fi
+"$SEGCRUSH" plot nosuchdir 2> plot2.err; rc=$?
+if [ $rc -eq 2 ] && grep -q "nosuchdir/scene.resolved.yaml: cannot open" plot2.err && [ ! -e nosuchdir ]; then ok; else bad "plot of a missing run: rc $rc"; fi
+head -c 200 runA/column.csv > runBad.csv; mkdir -p runBad && cp runA/scene.resolved.yaml runBad/ && mv runBad.csv runBad/column.csv
+"$SEGCRUSH" plot runBad 2> plot3.err; rc=$?
+if [ $rc -eq 2 ] && grep -q "column.csv" plot3.err && [ ! -e runBad/plots ]; then ok; else bad "plot of a truncated run: rc $rc $(cat plot3.err)"; fi
+
 # workprec: a row per method and setting, a PNG, the reference check
 "$SEGCRUSH" workprec good.yaml --out wp --quiet --methods heun,imex,bdf --tols 1e-3,1e-5 --heun-dts 2 --repeats 1; rc=$?
 if [ $rc -eq 0 ] && [ "$(head -1 wp/workprec.csv)" = "method,setting,err_max,err_rms,wall_s,rhs_evals,steps,newton_iters" ] \

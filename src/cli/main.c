@@ -5,11 +5,13 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "output/plot.h"
 #include "segcrush/segcrush.h"
 
 static void usage(FILE *f) {
   fprintf(f,
-          "usage: segcrush run [SCENE.yaml] [--out DIR] [--set key.path=value]... [--quiet]\n"
+          "usage: segcrush run [SCENE.yaml] [--out DIR] [--set key.path=value]... [--plot] [--quiet]\n"
+          "       segcrush plot RUN_DIR [--out DIR]\n"
           "       segcrush check SCENE.yaml [--set key.path=value]...\n"
           "       segcrush workprec SCENE.yaml [--out DIR] [--methods heun,erk,imex,bdf]\n"
           "                [--tols 1e-3,1e-4,1e-5,1e-6] [--heun-dts 4] [--repeats 3] [--set ...]\n"
@@ -23,10 +25,13 @@ static void usage(FILE *f) {
           "  workprec  error against wall time for each method: a tight bdf reference, then\n"
           "          each method at each tolerance (heun: its stable step, halved); writes\n"
           "          DIR/workprec.csv, workprec.png, workprec.json (default DIR out/NAME/workprec)\n"
+          "  plot    heat maps of phi(z, t) from a run directory: one PNG per species and\n"
+          "          a panel of all species in descending size (default DIR: RUN_DIR/plots)\n"
           "  keys    list every scene key, its default and allowed values\n"
           "\n"
           "  --out DIR            write into DIR (overrides output.dir)\n"
           "  --set key.path=value override a scene key, e.g. --set params.P0=0.2\n"
+          "  --plot               run: draw the heat maps into DIR/plots at the end\n"
           "  --quiet              no progress line on stderr\n"
           "\n"
           "exit status: 0 done, 1 the run went wrong (output so far kept), 2 bad scene or\n"
@@ -80,6 +85,31 @@ static sc_status parse_tols(const char *list, double *tols, int *n) {
   return *n ? SC_OK : SC_ERR_SCENE;
 }
 
+static int plot_command(int argc, char **argv) {
+  const char *run_dir = NULL, *out = NULL;
+  for (int i = 2; i < argc; i++) {
+    if (!strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
+    else if (argv[i][0] == '-') {
+      fprintf(stderr, "segcrush: plot: unknown option '%s' (see segcrush --help)\n", argv[i]);
+      return SC_ERR_SCENE;
+    } else if (!run_dir) run_dir = argv[i];
+    else {
+      fprintf(stderr, "segcrush: plot: more than one run directory\n");
+      return SC_ERR_SCENE;
+    }
+  }
+  if (!run_dir) {
+    fprintf(stderr, "segcrush: plot needs a run directory (one that segcrush run wrote)\n");
+    return SC_ERR_SCENE;
+  }
+  char dir[4096], err[2048];
+  snprintf(dir, sizeof dir, "%s/plots", run_dir);
+  const int rc = sc_plot_run(run_dir, out ? out : dir, err, sizeof err);
+  if (rc) fprintf(stderr, "segcrush: plot: %s\n", err);
+  else fprintf(stderr, "segcrush: pictures in %s\n", out ? out : dir);
+  return rc;
+}
+
 int main(int argc, char **argv) {
   if (argc < 2) {
     usage(stderr);
@@ -98,8 +128,9 @@ int main(int argc, char **argv) {
     sc_scene_print_schema(stdout);
     return 0;
   }
+  if (!strcmp(cmd, "plot")) return plot_command(argc, argv);
   if (strcmp(cmd, "run") && strcmp(cmd, "check") && strcmp(cmd, "workprec")) {
-    fprintf(stderr, "segcrush: unknown command '%s' (allowed: run, check, workprec, keys)\n", cmd);
+    fprintf(stderr, "segcrush: unknown command '%s' (allowed: run, check, workprec, plot, keys)\n", cmd);
     return SC_ERR_SCENE;
   }
   const int check_only = !strcmp(cmd, "check");
@@ -107,7 +138,7 @@ int main(int argc, char **argv) {
   const char *methods = "heun,erk,imex,bdf", *tols = "1e-3,1e-4,1e-5,1e-6";
   long heun_dts = 4, repeats = 3;
   const char *scene_path = NULL, *out = NULL;
-  int quiet = 0;
+  int quiet = 0, plot = 0;
   const char **sets = calloc((size_t)argc + 1, sizeof *sets);
   char *out_set = NULL;
   size_t nsets = 0;
@@ -120,6 +151,8 @@ int main(int argc, char **argv) {
       return 0;
     } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
       quiet = 1;
+    } else if (!strcmp(a, "--plot") && !workprec && !check_only) {
+      plot = 1;
     } else if (!strcmp(a, "--set") || !strcmp(a, "--out") ||
                (workprec && (!strcmp(a, "--methods") || !strcmp(a, "--tols") || !strcmp(a, "--heun-dts") ||
                              !strcmp(a, "--repeats")))) {
@@ -205,6 +238,17 @@ int main(int argc, char **argv) {
     if (!quiet)
       fprintf(stderr, "segcrush: %s: t = %g in %ld steps (%ld RHS evaluations, %.3g s); wrote %s/column.csv, summary.json, scene.resolved.yaml\n",
               sc_scene_name(scene), rep.t_final, rep.steps, rep.rhs_evals, rep.wall_seconds, sc_scene_output_dir(scene));
+    if (plot) {
+      char dir[4096];
+      snprintf(dir, sizeof dir, "%s/plots", sc_scene_output_dir(scene));
+      const int prc = sc_plot_run(sc_scene_output_dir(scene), dir, err, sizeof err);
+      if (prc) {
+        fprintf(stderr, "segcrush: plot: %s\n", err);
+        st = SC_ERR_IO;
+      } else if (!quiet) {
+        fprintf(stderr, "segcrush: pictures in %s (all_species.png and one per species)\n", dir);
+      }
+    }
   } else if (st == SC_ERR_SCENE) {
     fprintf(stderr, "%s\n", err); /* file:line:col: error: ... */
   } else {

@@ -91,3 +91,208 @@ int sc_plot_loglog(const char *path, const char *title, const char *xlabel, cons
   plend();
   return 0;
 }
+
+/* ---- heat maps of a run ---- */
+
+#include <stdlib.h>
+
+#include "output/writer.h"
+#include "scene/scene.h"
+
+typedef struct run_data {
+  int n, nz, nt;
+  double *t;   /* nt */
+  double *phi; /* nt x nz x n */
+} run_data;
+
+static int read_column(const char *path, const sc_config *c, run_data *d, char *err, size_t errlen) {
+  FILE *f = fopen(path, "r");
+  if (!f) {
+    snprintf(err, errlen, "%s: cannot open (is this a run directory?)", path);
+    return 2;
+  }
+  const size_t linecap = 64 + (size_t)c->n * 32;
+  char *line = malloc(linecap);
+  size_t cap = 64;
+  d->n = c->n;
+  d->nz = c->nz;
+  d->nt = 0;
+  d->t = malloc(cap * sizeof *d->t);
+  d->phi = malloc(cap * (size_t)c->nz * c->n * sizeof *d->phi);
+  int rc = 0;
+  if (!line || !d->t || !d->phi || !fgets(line, (int)linecap, f) || strncmp(line, "t,z,", 4)) {
+    snprintf(err, errlen, "%s: not a segcrush column.csv (header t,z,<names>)", path);
+    rc = 2;
+  }
+  long row = 0;
+  while (!rc && fgets(line, (int)linecap, f)) {
+    const long k = row / c->nz, i = row % c->nz;
+    if (k >= (long)cap) {
+      cap *= 2;
+      double *nt = realloc(d->t, cap * sizeof *d->t);
+      double *np = nt ? realloc(d->phi, cap * (size_t)c->nz * c->n * sizeof *d->phi) : NULL;
+      if (nt) d->t = nt;
+      if (!np) {
+        snprintf(err, errlen, "out of memory reading %s", path);
+        rc = 3;
+        break;
+      }
+      d->phi = np;
+    }
+    char *p = line, *end;
+    const double t = strtod(p, &end);
+    if (end == p || *end != ',') rc = 2;
+    d->t[k] = t;
+    p = end + 1;
+    strtod(p, &end); /* z */
+    if (end == p || *end != ',') rc = 2;
+    for (int q = 0; !rc && q < c->n; q++) {
+      p = end + 1;
+      d->phi[((size_t)k * c->nz + (size_t)i) * c->n + q] = strtod(p, &end);
+      if (end == p) rc = 2;
+    }
+    if (rc) snprintf(err, errlen, "%s:%ld: malformed row", path, row + 2);
+    row++;
+  }
+  if (!rc && (row == 0 || row % c->nz)) {
+    snprintf(err, errlen, "%s: %ld rows is not a whole number of output times of %d cells", path, row, c->nz);
+    rc = 2;
+  }
+  d->nt = (int)(row / c->nz);
+  free(line);
+  fclose(f);
+  return rc;
+}
+
+static void viridis(void) {
+  /* viridis at nine stops (matplotlib's map), interpolated in RGB */
+  static const double pos[9] = {0, 0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875, 1};
+  static const double r[9] = {68, 71, 59, 44, 33, 39, 92, 170, 253};
+  static const double g[9] = {1, 44, 81, 113, 144, 173, 200, 220, 231};
+  static const double b[9] = {84, 122, 139, 142, 141, 129, 99, 50, 37};
+  double rr[9], gg[9], bb[9];
+  for (int i = 0; i < 9; i++) rr[i] = r[i] / 255, gg[i] = g[i] / 255, bb[i] = b[i] / 255;
+  plscmap1n(256);
+  plscmap1l(1, 9, pos, rr, gg, bb, NULL);
+}
+
+/* One map in the current subpage: t across, z up, phi in [0, 1]. */
+static void draw_map(const run_data *d, int species, const char *title, double char_scale) {
+  const int nt = d->nt, nz = d->nz;
+  double **img = malloc((size_t)nt * sizeof *img);
+  double *cells = malloc((size_t)nt * nz * sizeof *cells);
+  if (!img || !cells) {
+    free(img);
+    free(cells);
+    return;
+  }
+  for (int k = 0; k < nt; k++) {
+    img[k] = cells + (size_t)k * nz;
+    for (int i = 0; i < nz; i++) img[k][i] = d->phi[((size_t)k * nz + (size_t)i) * d->n + species];
+  }
+  const double t0 = d->t[0], t1 = nt > 1 ? d->t[nt - 1] : d->t[0] + 1;
+  plschr(0, char_scale);
+  plvpor(0.14, 0.78, 0.16, 0.88);
+  plwind(t0, t1, 0, 1);
+  plimagefr((const double *const *)img, nt, nz, t0, t1, 0, 1, 0, 1, 0, 1, NULL, NULL);
+  plcol0(15);
+  plbox("bcnst", 0, 0, "bcnstv", 0, 0);
+  pllab("t", "z", title);
+  /* colour bar 0-1 beside the map */
+  const char *axis_opts[] = {"bcvtm"};
+  const char *labels[] = {"#gf"};
+  int label_opts[] = {PL_COLORBAR_LABEL_TOP};
+  double ticks[] = {0.25};
+  int sub_ticks[] = {5};
+  int n_values[] = {2};
+  const double range[] = {0, 1};
+  const double *values[] = {range};
+  double w, h;
+  plcolorbar(&w, &h, PL_COLORBAR_IMAGE, PL_POSITION_RIGHT | PL_POSITION_VIEWPORT | PL_POSITION_OUTSIDE, 0.03, 0,
+             0.04, 1.0, 0, 15, 1, 0, 0, 0, 0, 1, label_opts, labels, 1, axis_opts, ticks, sub_ticks, n_values,
+             values);
+  plschr(0, 1);
+  free(img);
+  free(cells);
+}
+
+static int begin_page(const char *path, int nx, int ny, int width, int height, char *err, size_t errlen) {
+  FILE *probe = fopen(path, "wb");
+  if (!probe) {
+    snprintf(err, errlen, "%s: cannot write", path);
+    return 3;
+  }
+  fclose(probe);
+  char geometry[32];
+  snprintf(geometry, sizeof geometry, "%dx%d", width, height);
+  plsdev("pngcairo");
+  plsfnam(path);
+  plsetopt("geometry", geometry);
+  plscol0(0, 255, 255, 255);
+  plscol0(15, 0, 0, 0);
+  plssub(nx, ny);
+  plinit();
+  viridis();
+  return 0;
+}
+
+int sc_plot_run(const char *run_dir, const char *out_dir, char *err, size_t errlen) {
+  char path[4096];
+  if (sc_path_join(path, sizeof path, run_dir, "scene.resolved.yaml")) {
+    snprintf(err, errlen, "%s: path too long", run_dir);
+    return 2;
+  }
+  sc_scene *scene = NULL;
+  if (sc_scene_load(path, NULL, 0, &scene, err, errlen)) return 2;
+  const sc_config *c = sc_scene_config(scene);
+  run_data d = {0};
+  sc_path_join(path, sizeof path, run_dir, "column.csv");
+  int rc = read_column(path, c, &d, err, errlen);
+  if (!rc && !have_pngcairo()) {
+    snprintf(err, errlen, "PLplot has no pngcairo driver (install plplot-driver-cairo)");
+    rc = 3;
+  }
+  if (!rc && sc_mkdir_p(out_dir, err, errlen)) rc = 3;
+  /* one picture per species */
+  for (int k = 0; !rc && k < c->n; k++) {
+    char name[512], title[256];
+    snprintf(name, sizeof name, "phi_%s.png", c->names[k]);
+    if (sc_path_join(path, sizeof path, out_dir, name)) {
+      snprintf(err, errlen, "%s: path too long", out_dir);
+      rc = 3;
+      break;
+    }
+    rc = begin_page(path, 1, 1, 900, 600, err, errlen);
+    if (rc) break;
+    pladv(0);
+    snprintf(title, sizeof title, "%s: #gf of %s (d = %g)", c->name, c->names[k], c->sizes[k]);
+    draw_map(&d, k, title, 1.0);
+    plend();
+  }
+  /* the panel, in descending size (thesis Figs. D.1-D.25) */
+  if (!rc) {
+    int *order = malloc((size_t)c->n * sizeof *order);
+    for (int k = 0; order && k < c->n; k++) order[k] = k;
+    for (int a = 1; order && a < c->n; a++)
+      for (int b = a; b > 0 && c->sizes[order[b]] > c->sizes[order[b - 1]]; b--) {
+        const int tmp = order[b];
+        order[b] = order[b - 1];
+        order[b - 1] = tmp;
+      }
+    const int cols = c->n <= 3 ? c->n : (c->n <= 8 ? 2 : 3), rows = (c->n + cols - 1) / cols;
+    sc_path_join(path, sizeof path, out_dir, "all_species.png");
+    if (order) rc = begin_page(path, cols, rows, 600 * cols, 400 * rows, err, errlen);
+    for (int p = 0; order && !rc && p < c->n; p++) {
+      char title[256];
+      pladv(0);
+      snprintf(title, sizeof title, "(%c) %s, d = %g", p < 26 ? 'a' + p : '?', c->names[order[p]], c->sizes[order[p]]);
+      draw_map(&d, order[p], title, 0.8);
+    }
+    if (order && !rc) plend();
+    free(order);
+  }
+  free(d.t);
+  free(d.phi);
+  sc_scene_free(&scene);
+  return rc;
+}
