@@ -18,6 +18,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+pkg_check_modules(NETCDF REQUIRED IMPORTED_TARGET netcdf)
 
 # The default scene is cases/default.yaml, compiled in as bytes.
 file(READ ${CMAKE_SOURCE_DIR}/cases/default.yaml SC_DEFAULT_HEX HEX)
@@ -43,14 +44,15 @@ add_library(segcrush_core STATIC
   src/simulate.c
   src/run.c
   src/workprec.c
-  src/output/plot.c)
+  src/output/plot.c
+  src/output/netcdf.c)
 target_include_directories(segcrush_core
   PUBLIC ${CMAKE_SOURCE_DIR}/include
   PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
 target_compile_definitions(segcrush_core PUBLIC _POSIX_C_SOURCE=200809L)
 target_link_libraries(segcrush_core
   PUBLIC SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::sunlinsolklu SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial
-         PkgConfig::YAML PkgConfig::LAPACKE PkgConfig::PLPLOT m)
+         PkgConfig::YAML PkgConfig::LAPACKE PkgConfig::PLPLOT PkgConfig::NETCDF m)
 
 add_executable(segcrush src/cli/main.c)
 target_include_directories(segcrush PRIVATE ${CMAKE_SOURCE_DIR}/src)

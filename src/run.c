@@ -4,11 +4,46 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "output/netcdf.h"
 #include "output/writer.h"
 #include "simulate.h"
 
-static int column_sink(void *ctx, double t, const double *phi, char *err, size_t errlen) {
-  return sc_column_write(ctx, t, phi, err, errlen);
+typedef struct writers {
+  sc_column_writer *csv;     /* NULL when not asked for */
+  sc_netcdf_writer *netcdf;  /* NULL when not asked for */
+} writers;
+
+static int output_sink(void *ctx, double t, const double *phi, char *err, size_t errlen) {
+  const writers *w = ctx;
+  if (w->csv && sc_column_write(w->csv, t, phi, err, errlen)) return -1;
+  if (w->netcdf && sc_netcdf_write(w->netcdf, t, phi, err, errlen)) return -1;
+  return 0;
+}
+
+/* The resolved scene as text, for run.nc's attribute. */
+static char *read_text(const char *path) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  char *buf = NULL;
+  size_t len = 0, cap = 0;
+  for (;;) {
+    if (len + 4096 + 1 > cap) {
+      cap = 2 * cap + 8192;
+      char *nb = realloc(buf, cap);
+      if (!nb) {
+        free(buf);
+        fclose(f);
+        return NULL;
+      }
+      buf = nb;
+    }
+    const size_t k = fread(buf + len, 1, 4096, f);
+    len += k;
+    if (k < 4096) break;
+  }
+  fclose(f);
+  buf[len] = 0;
+  return buf;
 }
 
 sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_report *report, char *err,
@@ -27,17 +62,36 @@ sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_re
       sc_ynode_emit(scene->tree, path, err, errlen))
     return SC_ERR_IO;
   sc_column_writer col = {0};
-  if (sc_column_open(&col, c->out_dir, c, err, errlen)) return SC_ERR_IO;
+  sc_netcdf_writer nc = {.ncid = -1};
+  writers out = {c->write_csv ? &col : NULL, c->write_netcdf ? &nc : NULL};
+  if (out.csv && sc_column_open(&col, c->out_dir, c, err, errlen)) return SC_ERR_IO;
+  if (out.netcdf) {
+    char *text = read_text(path);
+    const int bad = !text || sc_netcdf_open(&nc, c->out_dir, c, text, err, errlen);
+    if (!text) snprintf(err, errlen, "%s: cannot read back", path);
+    free(text);
+    if (bad) {
+      char cerr[512];
+      sc_column_close(&col, cerr, sizeof cerr);
+      sc_netcdf_close(&nc, cerr, sizeof cerr);
+      return SC_ERR_IO;
+    }
+  }
   char terms[256] = "";
   double *drift = calloc((size_t)c->n, sizeof *drift);
   if (!drift) {
     sc_column_close(&col, err, errlen);
+    sc_netcdf_close(&nc, err, errlen);
     snprintf(err, errlen, "out of memory");
     return SC_ERR_RUN;
   }
-  sc_status st = sc_simulate(scene, options, column_sink, &col, report, terms, sizeof terms, drift, err, errlen);
+  sc_status st = sc_simulate(scene, options, output_sink, &out, report, terms, sizeof terms, drift, err, errlen);
   char cerr[512];
   if (sc_column_close(&col, cerr, sizeof cerr) && st == SC_OK) {
+    st = SC_ERR_IO;
+    snprintf(err, errlen, "%s", cerr);
+  }
+  if (out.netcdf && sc_netcdf_close(&nc, cerr, sizeof cerr) && st == SC_OK) {
     st = SC_ERR_IO;
     snprintf(err, errlen, "%s", cerr);
   }

@@ -146,6 +146,12 @@ head -c 200 runA/column.csv > runBad.csv; mkdir -p runBad && cp runA/scene.resol
 "$SEGCRUSH" plot runBad 2> plot3.err; rc=$?
 if [ $rc -eq 2 ] && grep -q "column.csv" plot3.err && [ ! -e runBad/plots ]; then ok; else bad "plot of a truncated run: rc $rc $(cat plot3.err)"; fi
 
+# NetCDF: ncdump -h shows the CF structure
+"$SEGCRUSH" run good.yaml --out runN --quiet --set output.format=netcdf || bad "netcdf run"
+hdr=$(ncdump -h runN/run.nc 2>&1)
+if [ ! -e runN/column.csv ] && [[ "$hdr" == *"time = UNLIMITED ; // (6 currently)"* ]] && [[ "$hdr" == *"double phi(time, species, z)"* ]] \
+   && [[ "$hdr" == *"string species_name(species)"* ]] && [[ "$hdr" == *':Conventions = "CF-1.8"'* ]] && [[ "$hdr" == *":P0 = 0.5"* ]]; then ok; else bad "ncdump -h: $hdr"; fi
+
 # workprec: a row per method and setting, a PNG, the reference check
 "$SEGCRUSH" workprec good.yaml --out wp --quiet --methods heun,imex,bdf --tols 1e-3,1e-5 --heun-dts 2 --repeats 1; rc=$?
 if [ $rc -eq 0 ] && [ "$(head -1 wp/workprec.csv)" = "method,setting,err_max,err_rms,wall_s,rhs_evals,steps,newton_iters" ] \

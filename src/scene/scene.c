@@ -74,6 +74,7 @@ static const key_spec schema[] = {
   {"solver.max_steps", K_INT, 0, "10000000", 1, 1e15, NULL, "erk, imex, bdf: most steps between two outputs"},
   {"output", K_MAP, AUTOCREATE, NULL, 0, 0, NULL, "where results go"},
   {"output.dir", K_STR, 0, NULL, 0, 0, NULL, "output directory (default out/NAME)"},
+  {"output.format", K_ENUM, 0, "csv", 0, 0, "csv|netcdf|both", "column.csv, run.nc (CF-style NetCDF-4), or both"},
 };
 static const size_t nschema = sizeof schema / sizeof schema[0];
 
@@ -637,6 +638,9 @@ static sc_status build_config(ctx_t *c, sc_scene *s) {
   }
   if (!dir->text[0]) return FAIL_AT(c, dir, "output.dir must not be empty");
   cfg->out_dir = dir->text;
+  const char *format = sc_ynode_get(out, "format")->text;
+  cfg->write_csv = strcmp(format, "netcdf") != 0;
+  cfg->write_netcdf = strcmp(format, "csv") != 0;
   return SC_OK;
 }
 

@@ -33,6 +33,7 @@ typedef struct sc_config {
   int predictor;         /* imex */
   long lsetup_frequency; /* imex, bdf; 0: SUNDIALS default */
   const char *out_dir;
+  int write_csv, write_netcdf; /* output.format */
 } sc_config;
 
 struct sc_scene {

@@ -1,0 +1,113 @@
+#include "netcdf.h"
+
+#include <netcdf.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "writer.h"
+
+#define NC(call)                                                                  \
+  do {                                                                            \
+    const int nc_status_ = (call);                                                \
+    if (nc_status_ != NC_NOERR) {                                                 \
+      snprintf(err, errlen, "%s: NetCDF: %s", w->tmp, nc_strerror(nc_status_)); \
+      return -1;                                                                  \
+    }                                                                             \
+  } while (0)
+
+static int put_text(int ncid, int var, const char *name, const char *value) {
+  return nc_put_att_text(ncid, var, name, strlen(value), value);
+}
+
+static const char *method_name(sc_method m) {
+  static const char *const names[] = {"heun", "erk", "imex", "bdf"};
+  return names[m];
+}
+
+int sc_netcdf_open(sc_netcdf_writer *w, const char *dir, const sc_config *c, const char *scene_text, char *err,
+                   size_t errlen) {
+  memset(w, 0, sizeof *w);
+  w->ncid = -1;
+  w->n = c->n;
+  w->nz = c->nz;
+  if (sc_path_join(w->path, sizeof w->path, dir, "run.nc") ||
+      sc_path_join(w->tmp, sizeof w->tmp, dir, "run.nc.tmp")) {
+    snprintf(err, errlen, "%s: path too long", dir);
+    return -1;
+  }
+  w->frame = malloc((size_t)c->n * c->nz * sizeof *w->frame);
+  if (!w->frame) {
+    snprintf(err, errlen, "out of memory");
+    return -1;
+  }
+  NC(nc_create(w->tmp, NC_CLOBBER | NC_NETCDF4, &w->ncid));
+  int dt, dz, ds;
+  NC(nc_def_dim(w->ncid, "time", NC_UNLIMITED, &dt));
+  NC(nc_def_dim(w->ncid, "species", (size_t)c->n, &ds));
+  NC(nc_def_dim(w->ncid, "z", (size_t)c->nz, &dz));
+  int vz, vsize, vname;
+  NC(nc_def_var(w->ncid, "time", NC_DOUBLE, 1, &dt, &w->time_var));
+  NC(put_text(w->ncid, w->time_var, "long_name", "non-dimensional time"));
+  NC(put_text(w->ncid, w->time_var, "units", "1"));
+  NC(put_text(w->ncid, w->time_var, "axis", "T"));
+  NC(nc_def_var(w->ncid, "z", NC_DOUBLE, 1, &dz, &vz));
+  NC(put_text(w->ncid, vz, "long_name", "height of the cell centre above the base (non-dimensional)"));
+  NC(put_text(w->ncid, vz, "units", "1"));
+  NC(put_text(w->ncid, vz, "positive", "up"));
+  NC(put_text(w->ncid, vz, "axis", "Z"));
+  NC(nc_def_var(w->ncid, "species_size", NC_DOUBLE, 1, &ds, &vsize));
+  NC(put_text(w->ncid, vsize, "long_name", "grain diameter of the species"));
+  NC(nc_def_var(w->ncid, "species_name", NC_STRING, 1, &ds, &vname));
+  NC(put_text(w->ncid, vname, "long_name", "species name"));
+  const int dims[3] = {dt, ds, dz};
+  NC(nc_def_var(w->ncid, "phi", NC_DOUBLE, 3, dims, &w->phi_var));
+  NC(put_text(w->ncid, w->phi_var, "long_name", "solids volume fraction"));
+  NC(put_text(w->ncid, w->phi_var, "units", "1"));
+  NC(put_text(w->ncid, NC_GLOBAL, "Conventions", "CF-1.8"));
+  NC(put_text(w->ncid, NC_GLOBAL, "title", c->name));
+  NC(put_text(w->ncid, NC_GLOBAL, "source", "segcrush " SC_VERSION));
+  NC(put_text(w->ncid, NC_GLOBAL, "method", method_name(c->method)));
+  NC(nc_put_att_double(w->ncid, NC_GLOBAL, "C", NC_DOUBLE, 1, &c->C));
+  NC(nc_put_att_double(w->ncid, NC_GLOBAL, "D", NC_DOUBLE, 1, &c->D));
+  NC(nc_put_att_double(w->ncid, NC_GLOBAL, "P0", NC_DOUBLE, 1, &c->P0));
+  NC(nc_put_att_double(w->ncid, NC_GLOBAL, "rtol", NC_DOUBLE, 1, &c->rtol));
+  NC(nc_put_att_double(w->ncid, NC_GLOBAL, "atol", NC_DOUBLE, 1, &c->atol));
+  if (c->method == SC_METHOD_HEUN) NC(nc_put_att_double(w->ncid, NC_GLOBAL, "dt", NC_DOUBLE, 1, &c->dt));
+  NC(put_text(w->ncid, NC_GLOBAL, "scene", scene_text));
+  NC(nc_enddef(w->ncid));
+  const double cell = 1.0 / c->nz; /* the same expression as column.csv */
+  for (int i = 0; i < c->nz; i++) w->frame[i] = (i + 0.5) * cell;
+  NC(nc_put_var_double(w->ncid, vz, w->frame));
+  NC(nc_put_var_double(w->ncid, vsize, c->sizes));
+  NC(nc_put_var_string(w->ncid, vname, (const char **)c->names));
+  return 0;
+}
+
+int sc_netcdf_write(sc_netcdf_writer *w, double t, const double *phi, char *err, size_t errlen) {
+  for (int k = 0; k < w->n; k++)
+    for (int i = 0; i < w->nz; i++) w->frame[(size_t)k * w->nz + i] = phi[(size_t)i * w->n + k];
+  const size_t start[3] = {w->nrec, 0, 0}, count[3] = {1, (size_t)w->n, (size_t)w->nz};
+  NC(nc_put_vara_double(w->ncid, w->phi_var, start, count, w->frame));
+  NC(nc_put_vara_double(w->ncid, w->time_var, start, count, &t));
+  w->nrec++;
+  NC(nc_sync(w->ncid)); /* what is written stays written if the run fails later */
+  return 0;
+}
+
+int sc_netcdf_close(sc_netcdf_writer *w, char *err, size_t errlen) {
+  free(w->frame);
+  w->frame = NULL;
+  if (w->ncid < 0) return 0;
+  const int st = nc_close(w->ncid);
+  w->ncid = -1;
+  if (st != NC_NOERR) {
+    snprintf(err, errlen, "%s: NetCDF: %s", w->tmp, nc_strerror(st));
+    return -1;
+  }
+  if (rename(w->tmp, w->path) != 0) {
+    snprintf(err, errlen, "%s: cannot rename to %s", w->tmp, w->path);
+    return -1;
+  }
+  return 0;
+}

@@ -1,0 +1,25 @@
+/* run.nc: the history in CF-style NetCDF-4, written to run.nc.tmp and renamed
+ * when the run ends, so a killed run never leaves a truncated run.nc. */
+#ifndef SC_NETCDF_H
+#define SC_NETCDF_H
+
+#include <stddef.h>
+
+#include "scene/scene.h"
+
+typedef struct sc_netcdf_writer {
+  int ncid, phi_var, time_var;
+  size_t nrec;
+  int n, nz;
+  double *frame; /* n x nz: phi(species, z) of one time */
+  char tmp[4096], path[4096];
+} sc_netcdf_writer;
+
+/* scene_text: the resolved scene, kept as a global attribute. */
+int sc_netcdf_open(sc_netcdf_writer *w, const char *dir, const sc_config *cfg, const char *scene_text, char *err,
+                   size_t errlen);
+int sc_netcdf_write(sc_netcdf_writer *w, double t, const double *phi, char *err, size_t errlen);
+/* Closes and renames run.nc.tmp to run.nc. */
+int sc_netcdf_close(sc_netcdf_writer *w, char *err, size_t errlen);
+
+#endif
