@@ -4,6 +4,7 @@
 # --set and --out; the resolved scene reproduces a run bit for bit.
 set -u
 SEGCRUSH=$(realpath "${1:?usage: cli_test.sh path/to/segcrush}")
+SEGCRUSH_TEST_SOURCE=$(realpath "$(dirname "$0")")  # tests/ of the source tree
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$work" || exit 1
@@ -99,6 +100,10 @@ if [ $rc -eq 2 ] && grep -q "unknown option '--frobnicate'" opt.err; then ok; el
 if [ $rc -eq 0 ] && grep -q "usage: segcrush run" help.out && grep -q "exit status" help.out; then ok; else bad "--help: rc $rc"; fi
 "$SEGCRUSH" keys > keys.out; rc=$?
 if [ $rc -eq 0 ] && grep -q "solver.local_speed" keys.out && grep -q "eigen|gershgorin|field" keys.out; then ok; else bad "keys: rc $rc"; fi
+
+# docs/scenes.md is the parser's own key table
+"$SEGCRUSH" keys --markdown > keys.md
+if cmp -s keys.md "$(dirname "$SEGCRUSH_TEST_SOURCE")/docs/scenes.md"; then ok; else bad "docs/scenes.md differs from segcrush keys --markdown (regenerate it)"; fi
 
 # a good run: shape of column.csv, exact output times, the resolved scene reproduces it bit for bit
 good_scene > good.yaml

@@ -87,5 +87,7 @@ sc_status sc_workprec(const sc_scene *scene, const sc_workprec_options *options,
 
 /* Prints the scene keys, their types, defaults and allowed values. */
 void sc_scene_print_schema(void *stream);
+/* The same as a Markdown reference (docs/scenes.md). */
+void sc_scene_print_schema_markdown(void *stream);
 
 #endif

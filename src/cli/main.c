@@ -15,7 +15,7 @@ static void usage(FILE *f) {
           "       segcrush check SCENE.yaml [--set key.path=value]...\n"
           "       segcrush workprec SCENE.yaml [--out DIR] [--methods heun,erk,imex,bdf]\n"
           "                [--tols 1e-3,1e-4,1e-5,1e-6] [--heun-dts 4] [--repeats 3] [--set ...]\n"
-          "       segcrush keys\n"
+          "       segcrush keys [--markdown]\n"
           "       segcrush --help | --version\n"
           "\n"
           "  run     integrate the scene (without SCENE: the built-in default, the thesis'\n"
@@ -125,7 +125,8 @@ int main(int argc, char **argv) {
     return 0;
   }
   if (!strcmp(cmd, "keys")) {
-    sc_scene_print_schema(stdout);
+    if (argc > 2 && !strcmp(argv[2], "--markdown")) sc_scene_print_schema_markdown(stdout);
+    else sc_scene_print_schema(stdout);
     return 0;
   }
   if (!strcmp(cmd, "plot")) return plot_command(argc, argv);
