@@ -267,7 +267,8 @@ sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_o
       st = SC_ERR_RUN;
       if (rs.failure[0])
         snprintf(report->reason, sizeof report->reason, "%s", rs.failure);
-      else if (rs.op.failed)
+      else if (rs.op.failed == 1 || (rs.op.failed == 2 && strstr(ierr, "right-hand side")))
+        /* a recoverable implicit failure is named only when the integrator gave up on it */
         snprintf(report->reason, sizeof report->reason, "%.200s; %.300s", rs.op.failure, ierr);
       else
         snprintf(report->reason, sizeof report->reason, "%s", ierr);
