@@ -157,6 +157,13 @@ hdr=$(ncdump -h runN/run.nc 2>&1)
 if [ ! -e runN/column.csv ] && [[ "$hdr" == *"time = UNLIMITED ; // (6 currently)"* ]] && [[ "$hdr" == *"double phi(time, species, z)"* ]] \
    && [[ "$hdr" == *"string species_name(species)"* ]] && [[ "$hdr" == *':Conventions = "CF-1.8"'* ]] && [[ "$hdr" == *":P0 = 0.5"* ]]; then ok; else bad "ncdump -h: $hdr"; fi
 
+# difference maps: species matched by name, mismatched runs refused before anything is written
+"$SEGCRUSH" plot runA --diff runB --out diffAB 2> /dev/null; rc=$?
+if [ $rc -eq 0 ] && [ "$(ls diffAB | tr '\n' ' ')" = "all_species_diff.png diff_s1.png diff_s2.png diff_s3.png " ]; then ok; else bad "plot --diff: rc $rc"; fi
+"$SEGCRUSH" run good.yaml --out runZ --quiet --set grid.nz=12 || bad "nz 12 run"
+"$SEGCRUSH" plot runA --diff runZ --out diffAZ 2> diff.err; rc=$?
+if [ $rc -eq 2 ] && grep -q "differ in cells" diff.err && [ ! -e diffAZ ]; then ok; else bad "plot --diff of mismatched runs: rc $rc"; fi
+
 # workprec: a row per method and setting, a PNG, the reference check
 "$SEGCRUSH" workprec good.yaml --out wp --quiet --methods heun,imex,bdf --tols 1e-3,1e-5 --heun-dts 2 --repeats 1; rc=$?
 if [ $rc -eq 0 ] && [ "$(head -1 wp/workprec.csv)" = "method,setting,err_max,err_rms,wall_s,rhs_evals,steps,newton_iters" ] \

@@ -11,7 +11,7 @@
 static void usage(FILE *f) {
   fprintf(f,
           "usage: segcrush run [SCENE.yaml] [--out DIR] [--set key.path=value]... [--plot] [--quiet]\n"
-          "       segcrush plot RUN_DIR [--out DIR]\n"
+          "       segcrush plot RUN_DIR [--diff OTHER_RUN_DIR] [--out DIR]\n"
           "       segcrush check SCENE.yaml [--set key.path=value]...\n"
           "       segcrush workprec SCENE.yaml [--out DIR] [--methods heun,erk,imex,bdf]\n"
           "                [--tols 1e-3,1e-4,1e-5,1e-6] [--heun-dts 4] [--repeats 3] [--set ...]\n"
@@ -26,7 +26,8 @@ static void usage(FILE *f) {
           "          each method at each tolerance (heun: its stable step, halved); writes\n"
           "          DIR/workprec.csv, workprec.png, workprec.json (default DIR out/NAME/workprec)\n"
           "  plot    heat maps of phi(z, t) from a run directory: one PNG per species and\n"
-          "          a panel of all species in descending size (default DIR: RUN_DIR/plots)\n"
+          "          a panel of all species in descending size (default DIR: RUN_DIR/plots);\n"
+          "          --diff: the difference RUN - OTHER, species matched by name\n"
           "  keys    list every scene key, its default and allowed values\n"
           "\n"
           "  --out DIR            write into DIR (overrides output.dir)\n"
@@ -86,9 +87,10 @@ static sc_status parse_tols(const char *list, double *tols, int *n) {
 }
 
 static int plot_command(int argc, char **argv) {
-  const char *run_dir = NULL, *out = NULL;
+  const char *run_dir = NULL, *out = NULL, *other = NULL;
   for (int i = 2; i < argc; i++) {
     if (!strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
+    else if (!strcmp(argv[i], "--diff") && i + 1 < argc) other = argv[++i];
     else if (argv[i][0] == '-') {
       fprintf(stderr, "segcrush: plot: unknown option '%s' (see segcrush --help)\n", argv[i]);
       return SC_ERR_SCENE;
@@ -104,7 +106,7 @@ static int plot_command(int argc, char **argv) {
   }
   char dir[4096], err[2048];
   snprintf(dir, sizeof dir, "%s/plots", run_dir);
-  const int rc = sc_plot_run(run_dir, out ? out : dir, err, sizeof err);
+  const int rc = sc_plot_run(run_dir, other, out ? out : dir, err, sizeof err);
   if (rc) fprintf(stderr, "segcrush: plot: %s\n", err);
   else fprintf(stderr, "segcrush: pictures in %s\n", out ? out : dir);
   return rc;
@@ -242,7 +244,7 @@ int main(int argc, char **argv) {
     if (plot) {
       char dir[4096];
       snprintf(dir, sizeof dir, "%s/plots", sc_scene_output_dir(scene));
-      const int prc = sc_plot_run(sc_scene_output_dir(scene), dir, err, sizeof err);
+      const int prc = sc_plot_run(sc_scene_output_dir(scene), NULL, dir, err, sizeof err);
       if (prc) {
         fprintf(stderr, "segcrush: plot: %s\n", err);
         st = SC_ERR_IO;

@@ -177,7 +177,21 @@ static void viridis(void) {
 }
 
 /* One map in the current subpage: t across, z up, phi in [0, 1]. */
-static void draw_map(const run_data *d, int species, const char *title, double char_scale) {
+/* blue - white - red for signed differences */
+static void diverging(void) {
+  static const double pos[3] = {0, 0.5, 1}, r[3] = {0.13, 1, 0.70}, g[3] = {0.40, 1, 0.09}, b[3] = {0.67, 1, 0.17};
+  plscmap1n(256);
+  plscmap1l(1, 3, pos, r, g, b, NULL);
+}
+
+typedef struct map_style {
+  double vmin, vmax;
+  const char *label;   /* colour-bar label */
+  void (*colours)(void);
+} map_style;
+
+/* One map in the current subpage: t across, z up, values in [vmin, vmax]. */
+static void draw_map(const run_data *d, int species, const char *title, double char_scale, const map_style *st) {
   const int nt = d->nt, nz = d->nz;
   double **img = malloc((size_t)nt * sizeof *img);
   double *cells = malloc((size_t)nt * nz * sizeof *cells);
@@ -194,18 +208,18 @@ static void draw_map(const run_data *d, int species, const char *title, double c
   plschr(0, char_scale);
   plvpor(0.14, 0.78, 0.16, 0.88);
   plwind(t0, t1, 0, 1);
-  plimagefr((const double *const *)img, nt, nz, t0, t1, 0, 1, 0, 1, 0, 1, NULL, NULL);
+  plimagefr((const double *const *)img, nt, nz, t0, t1, 0, 1, st->vmin, st->vmax, st->vmin, st->vmax, NULL, NULL);
   plcol0(15);
   plbox("bcnst", 0, 0, "bcnstv", 0, 0);
   pllab("t", "z", title);
-  /* colour bar 0-1 beside the map */
+  /* the colour bar beside the map */
   const char *axis_opts[] = {"bcvtm"};
-  const char *labels[] = {"#gf"};
+  const char *labels[] = {st->label};
   int label_opts[] = {PL_COLORBAR_LABEL_TOP};
-  double ticks[] = {0.25};
+  double ticks[] = {(st->vmax - st->vmin) / 4};
   int sub_ticks[] = {5};
   int n_values[] = {2};
-  const double range[] = {0, 1};
+  const double range[] = {st->vmin, st->vmax};
   const double *values[] = {range};
   double w, h;
   plcolorbar(&w, &h, PL_COLORBAR_IMAGE, PL_POSITION_RIGHT | PL_POSITION_VIEWPORT | PL_POSITION_OUTSIDE, 0.03, 0,
@@ -216,7 +230,8 @@ static void draw_map(const run_data *d, int species, const char *title, double c
   free(cells);
 }
 
-static int begin_page(const char *path, int nx, int ny, int width, int height, char *err, size_t errlen) {
+static int begin_page(const char *path, int nx, int ny, int width, int height, const map_style *st, char *err,
+                      size_t errlen) {
   FILE *probe = fopen(path, "wb");
   if (!probe) {
     snprintf(err, errlen, "%s: cannot write", path);
@@ -232,67 +247,123 @@ static int begin_page(const char *path, int nx, int ny, int width, int height, c
   plscol0(15, 0, 0, 0);
   plssub(nx, ny);
   plinit();
-  viridis();
+  st->colours();
   return 0;
 }
 
-int sc_plot_run(const char *run_dir, const char *out_dir, char *err, size_t errlen) {
+/* prefix_<name>.png per species and prefix_all_species.png (or all_species.png) */
+static int draw_set(const run_data *d, const sc_config *c, const char *out_dir, const char *prefix,
+                    const char *what, const map_style *st, char *err, size_t errlen) {
+  char path[4096];
+  int rc = 0;
+  for (int k = 0; !rc && k < c->n; k++) {
+    char name[512], title[256];
+    snprintf(name, sizeof name, "%s_%s.png", prefix, c->names[k]);
+    if (sc_path_join(path, sizeof path, out_dir, name)) {
+      snprintf(err, errlen, "%s: path too long", out_dir);
+      return 3;
+    }
+    rc = begin_page(path, 1, 1, 900, 600, st, err, errlen);
+    if (rc) break;
+    pladv(0);
+    snprintf(title, sizeof title, "%s: %s of %s (d = %g)", c->name, what, c->names[k], c->sizes[k]);
+    draw_map(d, k, title, 1.0, st);
+    plend();
+  }
+  if (rc) return rc;
+  /* the panel, in descending size (thesis Figs. D.1-D.25) */
+  int *order = malloc((size_t)c->n * sizeof *order);
+  if (!order) {
+    snprintf(err, errlen, "out of memory");
+    return 3;
+  }
+  for (int k = 0; k < c->n; k++) order[k] = k;
+  for (int a = 1; a < c->n; a++)
+    for (int b = a; b > 0 && c->sizes[order[b]] > c->sizes[order[b - 1]]; b--) {
+      const int tmp = order[b];
+      order[b] = order[b - 1];
+      order[b - 1] = tmp;
+    }
+  const int cols = c->n <= 3 ? c->n : (c->n <= 8 ? 2 : 3), rows = (c->n + cols - 1) / cols;
+  char name[512];
+  snprintf(name, sizeof name, "%s.png", strcmp(prefix, "phi") ? "all_species_diff" : "all_species");
+  sc_path_join(path, sizeof path, out_dir, name);
+  rc = begin_page(path, cols, rows, 600 * cols, 400 * rows, st, err, errlen);
+  for (int p = 0; !rc && p < c->n; p++) {
+    char title[256];
+    pladv(0);
+    snprintf(title, sizeof title, "(%c) %s, d = %g", p < 26 ? 'a' + p : '?', c->names[order[p]], c->sizes[order[p]]);
+    draw_map(d, order[p], title, 0.8, st);
+  }
+  if (!rc) plend();
+  free(order);
+  return rc;
+}
+
+static int load_run(const char *run_dir, sc_scene **scene, run_data *d, char *err, size_t errlen) {
   char path[4096];
   if (sc_path_join(path, sizeof path, run_dir, "scene.resolved.yaml")) {
     snprintf(err, errlen, "%s: path too long", run_dir);
     return 2;
   }
-  sc_scene *scene = NULL;
-  if (sc_scene_load(path, NULL, 0, &scene, err, errlen)) return 2;
-  const sc_config *c = sc_scene_config(scene);
-  run_data d = {0};
+  if (sc_scene_load(path, NULL, 0, scene, err, errlen)) return 2;
   sc_path_join(path, sizeof path, run_dir, "column.csv");
-  int rc = read_column(path, c, &d, err, errlen);
+  return read_column(path, sc_scene_config(*scene), d, err, errlen);
+}
+
+int sc_plot_run(const char *run_dir, const char *other_dir, const char *out_dir, char *err, size_t errlen) {
+  sc_scene *scene = NULL, *other = NULL;
+  run_data d = {0}, e = {0};
+  int rc = load_run(run_dir, &scene, &d, err, errlen);
+  if (!rc && other_dir) rc = load_run(other_dir, &other, &e, err, errlen);
+  const sc_config *c = scene ? sc_scene_config(scene) : NULL;
+  double dmax = 0;
+  if (!rc && other) {
+    /* the difference run - other, species matched by name */
+    const sc_config *o = sc_scene_config(other);
+    if (o->nz != c->nz || o->n != c->n || e.nt != d.nt) {
+      snprintf(err, errlen, "%s and %s differ in cells, species or output times (%d/%d, %d/%d, %d/%d)", run_dir,
+               other_dir, c->nz, o->nz, c->n, o->n, d.nt, e.nt);
+      rc = 2;
+    }
+    for (int k = 0; !rc && k < d.nt; k++)
+      if (d.t[k] != e.t[k]) {
+        snprintf(err, errlen, "%s and %s have different output times (%.17g and %.17g)", run_dir, other_dir, d.t[k],
+                 e.t[k]);
+        rc = 2;
+      }
+    for (int q = 0; !rc && q < c->n; q++) {
+      int r = -1;
+      for (int j = 0; j < o->n; j++)
+        if (!strcmp(c->names[q], o->names[j])) r = j;
+      if (r < 0) {
+        snprintf(err, errlen, "species %s of %s is not in %s", c->names[q], run_dir, other_dir);
+        rc = 2;
+        break;
+      }
+      for (size_t cell = 0; cell < (size_t)d.nt * c->nz; cell++) {
+        d.phi[cell * c->n + q] -= e.phi[cell * o->n + r];
+        dmax = fmax(dmax, fabs(d.phi[cell * c->n + q]));
+      }
+    }
+  }
   if (!rc && !have_pngcairo()) {
     snprintf(err, errlen, "PLplot has no pngcairo driver (install plplot-driver-cairo)");
     rc = 3;
   }
   if (!rc && sc_mkdir_p(out_dir, err, errlen)) rc = 3;
-  /* one picture per species */
-  for (int k = 0; !rc && k < c->n; k++) {
-    char name[512], title[256];
-    snprintf(name, sizeof name, "phi_%s.png", c->names[k]);
-    if (sc_path_join(path, sizeof path, out_dir, name)) {
-      snprintf(err, errlen, "%s: path too long", out_dir);
-      rc = 3;
-      break;
-    }
-    rc = begin_page(path, 1, 1, 900, 600, err, errlen);
-    if (rc) break;
-    pladv(0);
-    snprintf(title, sizeof title, "%s: #gf of %s (d = %g)", c->name, c->names[k], c->sizes[k]);
-    draw_map(&d, k, title, 1.0);
-    plend();
-  }
-  /* the panel, in descending size (thesis Figs. D.1-D.25) */
   if (!rc) {
-    int *order = malloc((size_t)c->n * sizeof *order);
-    for (int k = 0; order && k < c->n; k++) order[k] = k;
-    for (int a = 1; order && a < c->n; a++)
-      for (int b = a; b > 0 && c->sizes[order[b]] > c->sizes[order[b - 1]]; b--) {
-        const int tmp = order[b];
-        order[b] = order[b - 1];
-        order[b - 1] = tmp;
-      }
-    const int cols = c->n <= 3 ? c->n : (c->n <= 8 ? 2 : 3), rows = (c->n + cols - 1) / cols;
-    sc_path_join(path, sizeof path, out_dir, "all_species.png");
-    if (order) rc = begin_page(path, cols, rows, 600 * cols, 400 * rows, err, errlen);
-    for (int p = 0; order && !rc && p < c->n; p++) {
-      char title[256];
-      pladv(0);
-      snprintf(title, sizeof title, "(%c) %s, d = %g", p < 26 ? 'a' + p : '?', c->names[order[p]], c->sizes[order[p]]);
-      draw_map(&d, order[p], title, 0.8);
+    if (other) {
+      const double m = dmax > 0 ? dmax : 1e-300;
+      const map_style st = {-m, m, "#gDφ", diverging};
+      rc = draw_set(&d, c, out_dir, "diff", "difference of #gf", &st, err, errlen);
+    } else {
+      const map_style st = {0, 1, "#gf", viridis};
+      rc = draw_set(&d, c, out_dir, "phi", "#gf", &st, err, errlen);
     }
-    if (order && !rc) plend();
-    free(order);
   }
-  free(d.t);
-  free(d.phi);
+  free(d.t), free(d.phi), free(e.t), free(e.phi);
   sc_scene_free(&scene);
+  sc_scene_free(&other);
   return rc;
 }

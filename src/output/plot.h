@@ -17,11 +17,13 @@ typedef struct sc_plot_series {
 int sc_plot_loglog(const char *path, const char *title, const char *xlabel, const char *ylabel,
                    const sc_plot_series *series, int nseries, char *err, size_t errlen);
 
-#endif
-
 /* Heat maps of phi_nu(z, t) from a run directory (its column.csv and
  * scene.resolved.yaml): out_dir/phi_<name>.png per species and
  * out_dir/all_species.png with every species in descending size, t across,
- * z up, viridis, colour bar 0-1. Returns 0; SC_ERR_SCENE-like 2 when the run
- * directory cannot be read (nothing written); 3 when writing fails. */
-int sc_plot_run(const char *run_dir, const char *out_dir, char *err, size_t errlen);
+ * z up, viridis, colour bar 0-1. With other_dir, the difference run - other
+ * (species matched by name, so runs in another species order compare) with
+ * a symmetric colour bar: diff_<name>.png and all_species_diff.png. Returns
+ * 0; 2 when a run directory cannot be read or the runs do not match (nothing
+ * written); 3 when writing fails. */
+int sc_plot_run(const char *run_dir, const char *other_dir, const char *out_dir, char *err, size_t errlen);
+#endif
