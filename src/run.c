@@ -61,6 +61,10 @@ sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_re
   if (sc_path_join(path, sizeof path, c->out_dir, "scene.resolved.yaml") ||
       sc_ynode_emit(scene->tree, path, err, errlen))
     return SC_ERR_IO;
+  /* a file of the other format left by an earlier run here would not match this one */
+  const char *stale = c->write_csv ? (c->write_netcdf ? NULL : "run.nc") : "column.csv";
+  if (stale && !sc_path_join(path, sizeof path, c->out_dir, stale)) remove(path);
+  sc_path_join(path, sizeof path, c->out_dir, "scene.resolved.yaml");
   sc_column_writer col = {0};
   sc_netcdf_writer nc = {.ncid = -1};
   writers out = {c->write_csv ? &col : NULL, c->write_netcdf ? &nc : NULL};

@@ -103,6 +103,10 @@ sc_status sc_preflight(const sc_scene *scene, sc_operator *op, const double *y0,
   double ldiff, lconv;
   const double limit = heun_limit(op, y0, &ldiff, &lconv);
   *heun_limit_out = limit;
+  if (isnan(limit))
+    return sc_scene_error_at(scene, "species", err, errlen,
+                             "the local speed cannot be computed on the initial state (LAPACK failed or a value is "
+                             "not finite); check the sizes, the law and B");
   if (c->dt <= limit) return SC_OK;
   const int diffusive = ldiff < lconv;
   return sc_scene_error_at(scene, "solver.dt", err, errlen,

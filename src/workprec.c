@@ -61,15 +61,17 @@ static sc_status run_setting(const sc_scene *base, const char *const *sets, size
   if (st) return st;
   double walls[16];
   if (repeats > 16) repeats = 16;
+  int ran = 0;
   for (int r = 0; r < repeats; r++) {
     h->len = 0;
     const sc_run_options opt = {.quiet = 1};
     st = sc_simulate(s, &opt, history_sink, h, rep, NULL, 0, NULL, err, errlen);
-    walls[r] = rep->wall_seconds;
+    walls[ran++] = rep->wall_seconds;
     if (st) break;
   }
-  qsort(walls, (size_t)repeats, sizeof *walls, cmp_double);
-  *wall = walls[repeats / 2];
+  /* the median of the runs made (a failed run ends the repeats) */
+  qsort(walls, (size_t)ran, sizeof *walls, cmp_double);
+  *wall = walls[ran / 2];
   sc_scene_free(&s);
   return st;
 }

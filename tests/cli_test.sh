@@ -86,6 +86,13 @@ good_scene | sed 's/  phi: \[0.3, 0.3, 0.4\]/  phi: 0.3/' | expect_error phi_sca
 # (the large species: 1 + 0.378125 * 0.3 + 0.625 * 0.4), so dz^2 / (2 K) = 4.53e-8
 good_scene | sed 's/P0: 0.5/P0: 100/; s/nz: 10/nz: 400/' | expect_error heun_limit 9:28 "dt = 0.001 exceeds the explicit diffusion limit 4.53e-08 of heun at P0 = 100, nz = 400"
 printf 'name: [x\n' | expect_error yaml_syntax 2:1 "(YAML syntax)"
+# hostile files are refused at once: aliases (exponential expansion), deep nesting, a second document
+{ echo 'a0: &a0 [1,1,1,1,1,1,1,1,1,1]'; for i in 1 2 3 4 5 6 7; do p=$((i-1)); echo "a$i: &a$i [*a$p,*a$p,*a$p,*a$p,*a$p,*a$p,*a$p,*a$p,*a$p,*a$p]"; done; } | expect_error aliases 2:10 "anchors and aliases (*name) are not allowed"
+{ printf 'a: '; printf '%.0s[' $(seq 1 200000); } | expect_error deep 1:67 "nesting deeper than 64 levels"
+{ good_scene; printf -- '---\ngarbage: [1, 2\n'; } | expect_error two_documents 10:1 "a scene file holds one YAML document"
+good_scene | sed 's/^name: cli$/name: ../' | expect_error dots_name 1:7 "name '..' is only dots"
+good_scene | sed 's/^species:$/species:\n  law: {alpha: 1e308}/' | expect_error infinite_b 3:8 "non-finite entry" --set flux.pressure=off
+good_scene | sed 's/t_end: 0.05, output_dt: 0.01/t_end: 500000.0004, output_dt: 1/' | expect_error fraction_of_step 8:15 "is not a whole multiple of solver.dt"
 : | expect_error empty_file 1:1 "the file is empty"
 good_scene | expect_error set_range "--set params.C:1:1" "params.C must be > 0 (got -1)" --set params.C=-1
 good_scene | expect_error set_not_map "--set params.C.x:1:8" "'C' is not a mapping" --set params.C.x=1
@@ -152,7 +159,10 @@ head -c 200 runA/column.csv > runBad.csv; mkdir -p runBad && cp runA/scene.resol
 if [ $rc -eq 2 ] && grep -q "column.csv" plot3.err && [ ! -e runBad/plots ]; then ok; else bad "plot of a truncated run: rc $rc $(cat plot3.err)"; fi
 
 # NetCDF: ncdump -h shows the CF structure
+cp runA/column.csv stale.csv; mkdir -p runN && cp stale.csv runN/column.csv
 "$SEGCRUSH" run good.yaml --out runN --quiet --set output.format=netcdf || bad "netcdf run"
+"$SEGCRUSH" run good.yaml --out runNP --quiet --plot --set output.format=netcdf 2> np.err; rc=$?
+if [ $rc -eq 2 ] && grep -q "plot draws from column.csv" np.err && [ ! -e runNP ]; then ok; else bad "--plot with netcdf only: rc $rc"; fi
 hdr=$(ncdump -h runN/run.nc 2>&1)
 if [ ! -e runN/column.csv ] && [[ "$hdr" == *"time = UNLIMITED ; // (6 currently)"* ]] && [[ "$hdr" == *"double phi(time, species, z)"* ]] \
    && [[ "$hdr" == *"string species_name(species)"* ]] && [[ "$hdr" == *':Conventions = "CF-1.8"'* ]] && [[ "$hdr" == *":P0 = 0.5"* ]]; then ok; else bad "ncdump -h: $hdr"; fi

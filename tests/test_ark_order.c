@@ -6,14 +6,16 @@
  * (printed here for the record, not asserted). The nominal orders are
  * measured on smooth cases:
  *  (a) the model's stiff nonlinear implicit part alone (diffusion and
- *      total-form pressure diffusion, B = 0 so the convective part vanishes),
- *      which exercises the DIRK tables;
+ *      total-form pressure diffusion with B_LS = 0.3, so f = phi (1 + B phi)
+ *      is nonlinear), the explicit part set to zero: the DIRK tables and
+ *      the Newton path;
  *  (b) the same implicit part with a smooth explicit breakage-like exchange
- *      S_large = -k phi_L (1 + phi_L), S_small = -S_large (sum S = 0), which
- *      exercises the explicit tables and their coupling.
+ *      S_large = -k phi_L (1 + phi_L), S_small = -S_large (sum S = 0) in
+ *      place of the convective part: the explicit tables and their coupling.
  * Bi-disperse, C = 2, D = 0.05, P0 = 0 (overburden 1 - z), nz = 20,
- * t in [0, 0.2], from phi_L = 0.1 + 0.25 z^2; error at
- * t = 0.2 against ARK5(4)8L at 1/16 of the finest step. */
+ * t in [0, 0.2], from phi_L = 0.1 + 0.25 z^2; 5 to 80 fixed steps, error at
+ * t = 0.2 against ARK5(4)8L at 1280 steps; the order is read from the finest
+ * pair whose errors stay above 1e-10, clear of the Newton tolerance. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -27,7 +29,15 @@ static const char *scene_text =
     "grid: {nz: 20}\n"
     "initial: {phi: [0.5, 0.5]}\n"
     "time: {t_end: 0.2}\n"
-    "solver: {method: imex, rtol: 1e-10, atol: 1e-12}\n";
+    "solver: {method: imex, rtol: 1e-12, atol: 1e-14}\n";
+
+/* (a): no explicit part */
+static int no_explicit(double t, const double *y, double *ydot, void *ctx) {
+  const sc_operator *op = ctx;
+  (void)t, (void)y;
+  memset(ydot, 0, (size_t)op->nz * 2 * sizeof *ydot);
+  return 0;
+}
 
 /* (b): the smooth explicit exchange instead of the convective part */
 static int exchange(double t, const double *y, double *ydot, void *ctx) {
@@ -41,7 +51,9 @@ static int exchange(double t, const double *y, double *ydot, void *ctx) {
   return 0;
 }
 
-static double *run_fixed(sc_scene *s, const char *table, long nsteps, int smooth_explicit) {
+enum { CONVECTIVE, EXCHANGE, NONE }; /* the explicit part */
+
+static double *run_fixed(sc_scene *s, const char *table, long nsteps, int explicit_part) {
   const sc_config *c = sc_scene_config(s);
   sc_operator op;
   sc_operator_init(&op, c);
@@ -56,7 +68,8 @@ static double *run_fixed(sc_scene *s, const char *table, long nsteps, int smooth
   icfg.max_newton_iters = 10; /* at fixed steps Newton cannot fall back on a smaller step */
   sc_ode ode;
   sc_ode_from_operator(&op, &ode);
-  if (smooth_explicit) ode.explicit_part = exchange;
+  if (explicit_part == EXCHANGE) ode.explicit_part = exchange;
+  if (explicit_part == NONE) ode.explicit_part = no_explicit;
   sc_integrator *it = NULL;
   char err[1024];
   if (sc_integrator_create(&icfg, &ode, 0, y0, &it, err, sizeof err) ||
@@ -71,7 +84,7 @@ static double *run_fixed(sc_scene *s, const char *table, long nsteps, int smooth
   return out;
 }
 
-static void orders(const char *label, const char *const *sets, size_t nsets, int smooth_explicit, int assert) {
+static void orders(const char *label, const char *const *sets, size_t nsets, int explicit_part, int assert) {
   sc_scene *s = t_scene(scene_text, sets, nsets);
   sc_config *c = &s->cfg;
   for (int i = 0; i < c->nz; i++) {
@@ -80,34 +93,35 @@ static void orders(const char *label, const char *const *sets, size_t nsets, int
     c->phi0[2 * i + 1] = 1 - c->phi0[2 * i];
   }
   const size_t neq = (size_t)c->nz * 2;
-  const long steps[4] = {10, 20, 40, 80};
-  double *ref = run_fixed(s, "ark548", 16 * steps[3], smooth_explicit);
+  const long steps[5] = {5, 10, 20, 40, 80};
+  double *ref = run_fixed(s, "ark548", 16 * steps[4], explicit_part);
   const char *tables[3] = {"ark324", "ark436", "ark548"};
   const int nominal[3] = {3, 4, 5};
   for (int k = 0; k < 3; k++) {
-    double err[4];
-    for (int j = 0; j < 4; j++) {
-      double *y = run_fixed(s, tables[k], steps[j], smooth_explicit);
+    double err[5], ord[4];
+    for (int j = 0; j < 5; j++) {
+      double *y = run_fixed(s, tables[k], steps[j], explicit_part);
       err[j] = t_maxdiff(y, ref, neq);
       free(y);
     }
-    const double o1 = log2(err[0] / err[1]), o2 = log2(err[1] / err[2]), o3 = log2(err[2] / err[3]);
-    printf("%s, %s: errors %.3e %.3e %.3e %.3e at 10..80 steps; observed orders %.2f %.2f %.2f (nominal %d)\n", label,
-           tables[k], err[0], err[1], err[2], err[3], o1, o2, o3, nominal[k]);
+    for (int j = 0; j < 4; j++) ord[j] = log2(err[j] / err[j + 1]);
+    printf("%s, %s: errors %.2e %.2e %.2e %.2e %.2e at 5..80 steps; observed orders %.2f %.2f %.2f %.2f (nominal %d)\n",
+           label, tables[k], err[0], err[1], err[2], err[3], err[4], ord[0], ord[1], ord[2], ord[3], nominal[k]);
     if (!assert) continue;
-    /* the finest pair whose errors stand clear of round-off */
-    const double order = err[3] > 1e-12 ? o3 : o2;
-    EXPECT(fabs(order - nominal[k]) <= 0.3, "%s, %s: observed order %.2f, nominal %d", label, tables[k], order,
-           nominal[k]);
+    /* the finest pair whose errors stand clear of the Newton tolerance (1e-12) */
+    int j = 3;
+    while (j > 0 && err[j + 1] < 1e-10) j--;
+    EXPECT(fabs(ord[j] - nominal[k]) <= 0.3, "%s, %s: observed order %.2f (steps %ld -> %ld), nominal %d", label,
+           tables[k], ord[j], steps[j], steps[j + 1], nominal[k]);
   }
   free(ref);
   sc_scene_free(&s);
 }
 
 int main(void) {
-  const char *no_segregation[] = {"species.B=[[0, 0], [0, 0]]"};
-  orders("(a) implicit part alone", no_segregation, 1, 0, 1);
-  orders("(b) implicit part + smooth explicit exchange", no_segregation, 1, 1, 1);
-  orders("segregation (limiter, not smooth)", NULL, 0, 0, 0);
+  const char *mild_b[] = {"species.B=[[0, 0.3], [-0.3, 0]]"};
+  orders("(a) implicit part alone", mild_b, 1, NONE, 1);
+  orders("(b) implicit part + smooth explicit exchange", mild_b, 1, EXCHANGE, 1);
+  orders("segregation (limiter, not smooth)", NULL, 0, CONVECTIVE, 0);
   return t_finish("test_ark_order");
 }

@@ -43,6 +43,7 @@ int main(void) {
   nc_inq_dimid(ncid, "species", &dim), nc_inq_dimlen(ncid, dim, &ns);
   nc_inq_dimid(ncid, "z", &dim), nc_inq_dimlen(ncid, dim, &nz);
   EXPECT(nt == 11 && ns == 3 && nz == 12, "dimensions %zu %zu %zu", nt, ns, nz);
+  if (nt != 11 || ns != 3 || nz != 12) return t_finish("test_netcdf"); /* the reads below assume them */
   double *phi = malloc(nt * ns * nz * sizeof *phi), t[11], z[12], sizes[3];
   nc_inq_varid(ncid, "phi", &var), nc_get_var_double(ncid, var, phi);
   nc_inq_varid(ncid, "time", &var), nc_get_var_double(ncid, var, t);

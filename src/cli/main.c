@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "output/plot.h"
+#include "scene/scene.h"
 #include "segcrush/segcrush.h"
 
 static void usage(FILE *f) {
@@ -85,6 +86,8 @@ static sc_status parse_tols(const char *list, double *tols, int *n) {
   }
   return *n ? SC_OK : SC_ERR_SCENE;
 }
+
+static int scene_writes_csv(const sc_scene *scene) { return sc_scene_config(scene)->write_csv; }
 
 static int plot_command(int argc, char **argv) {
   const char *run_dir = NULL, *out = NULL, *other = NULL;
@@ -233,6 +236,11 @@ int main(int argc, char **argv) {
            sc_scene_species(scene), sc_scene_cells(scene), sc_scene_output_dir(scene));
     sc_scene_free(&scene);
     return 0;
+  }
+  if (plot && !scene_writes_csv(scene)) {
+    fprintf(stderr, "segcrush: --plot draws from column.csv, which output.format: netcdf does not write (use csv or both)\n");
+    sc_scene_free(&scene);
+    return SC_ERR_SCENE;
   }
   sc_run_options opt = {.quiet = quiet};
   sc_run_report rep;

@@ -96,8 +96,10 @@ int sc_cvode_advance(sc_integrator *it, double tout, char *err, size_t errlen) {
   if (flag < 0) {
     sunrealtype h = 0;
     CVodeGetCurrentStep(it->mem, &h);
+    char *name = CVodeGetReturnFlagName(flag); /* malloc'd by SUNDIALS */
     snprintf(err, errlen, "the integrator stopped at t = %.17g with step size %.3g: %s (CVODE %s: %s)", it->t, h,
-             explain(flag), CVodeGetReturnFlagName(flag), it->sun_msg[0] ? it->sun_msg : "no message");
+             explain(flag), name ? name : "?", it->sun_msg[0] ? it->sun_msg : "no message");
+    free(name);
     return -1;
   }
   return 0;

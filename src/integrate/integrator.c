@@ -174,8 +174,10 @@ static const char *explain(int flag) {
 static int fail_step(sc_integrator *it, int flag, char *err, size_t errlen) {
   sunrealtype h = 0;
   ARKStepGetCurrentStep(it->mem, &h);
+  char *name = ARKStepGetReturnFlagName(flag); /* malloc'd by SUNDIALS */
   snprintf(err, errlen, "the integrator stopped at t = %.17g with step size %.3g: %s (ARKODE %s: %s)", it->t, h,
-           explain(flag), ARKStepGetReturnFlagName(flag), it->sun_msg[0] ? it->sun_msg : "no message");
+           explain(flag), name ? name : "?", it->sun_msg[0] ? it->sun_msg : "no message");
+  free(name);
   return -1;
 }
 

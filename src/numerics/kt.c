@@ -246,6 +246,7 @@ double sc_operator_convective_step(sc_operator *op, const double *y) {
   for (int i = 0; i < nz; i++) {
     memcpy(op->left, op->phi + (size_t)i * n, (size_t)n * sizeof *op->left);
     const double ai = op->convective.flux_speed(op->convective.self, op->left, op->gl);
+    if (!(ai >= 0)) return NAN; /* LAPACK failed or the state is not finite */
     if (ai > a) a = ai;
   }
   return a > 0 ? op->dz / a : HUGE_VAL;

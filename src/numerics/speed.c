@@ -67,7 +67,7 @@ double sc_gershgorin_bound(int k, const double *A) {
   double r = 0;
   for (int i = 0; i < k; i++) {
     double s = 0;
-    for (int j = 0; j < k; j++) s += fabs(A[j * k + i]);
+    for (int j = 0; j < k; j++) s += fabs(A[(size_t)j * k + i]);
     if (s > r) r = s;
   }
   return r;

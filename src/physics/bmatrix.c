@@ -1,6 +1,8 @@
 /* model.md section 2: B_num = sign(d_nu - d_mu) Bf(max(d_nu,d_mu)/min(d_nu,d_mu)). */
 #include "bmatrix.h"
 
+#include <stddef.h>
+
 double sc_size_ratio_law(double s, double alpha, double s0) {
   return alpha * (s - s0) * (s - s0) * (s - 1);
 }
@@ -12,6 +14,6 @@ void sc_bmatrix_from_sizes(int n, const double *sizes, double alpha, double s0, 
       double v = 0;
       if (a > b) v = sc_size_ratio_law(a / b, alpha, s0);
       else if (a < b) v = -sc_size_ratio_law(b / a, alpha, s0);
-      B[nu * n + mu] = v;
+      B[(size_t)nu * n + mu] = v;
     }
 }

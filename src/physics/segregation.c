@@ -31,8 +31,8 @@ static void jacobian_from(const sc_physics *ph, const double *phi, const double 
   for (int nu = 0; nu < m; nu++) {
     const double *row = ph->B + (size_t)nu * n;
     const double last = (m < n) ? row[n - 1] : 0; /* d phi_n / d phi_k = -1 */
-    for (int k = 0; k < m; k++) J[k * m + nu] = ic * phi[nu] * (row[k] - last);
-    J[nu * m + nu] += ic * Bphi[nu];
+    for (int k = 0; k < m; k++) J[(size_t)k * m + nu] = ic * phi[nu] * (row[k] - last);
+    J[(size_t)nu * m + nu] += ic * Bphi[nu];
   }
 }
 

@@ -465,7 +465,8 @@ static sc_status read_phi(ctx_t *c, const sc_ynode *list, int n, const char *wha
 
 static int is_multiple(double a, double b) {
   const double r = a / b;
-  return fabs(r - nearbyint(r)) <= 1e-9 * fmax(1, r) && nearbyint(r) >= 1;
+  /* absolute 1e-9 for small ratios; at large ones only rounding is forgiven */
+  return fabs(r - nearbyint(r)) <= fmax(1e-9, 1e-12 * r) && nearbyint(r) >= 1;
 }
 
 static sc_status build_config(ctx_t *c, sc_scene *s) {
@@ -476,6 +477,8 @@ static sc_status build_config(ctx_t *c, sc_scene *s) {
     if (!(isalnum((unsigned char)*p) || strchr("_.+-", *p)))
       return FAIL_AT(c, name, "name '%s' has '%c'; a name may contain letters, digits and _ . + -", name->text, *p);
   if (!name->text[0]) return FAIL_AT(c, name, "name must not be empty");
+  if (strspn(name->text, ".") == strlen(name->text))
+    return FAIL_AT(c, name, "name '%s' is only dots; it names the default output directory out/NAME", name->text);
   cfg->name = name->text;
 
   /* species */
@@ -526,14 +529,14 @@ static sc_status build_config(ctx_t *c, sc_scene *s) {
       const sc_ynode *row = Bn->items[i];
       if ((int)row->len != n)
         return FAIL_AT(c, row, "species.B row %d has %zu entries; it must be %d x %d", i + 1, row->len, n, n);
-      for (int j = 0; j < n; j++) parse_double(row->items[j], &cfg->B[i * n + j]);
+      for (int j = 0; j < n; j++) parse_double(row->items[j], &cfg->B[(size_t)i * n + j]);
     }
     for (int i = 0; i < n; i++)
       for (int j = 0; j <= i; j++)
-        if (fabs(cfg->B[i * n + j] + cfg->B[j * n + i]) > 1e-12)
+        if (fabs(cfg->B[(size_t)i * n + j] + cfg->B[(size_t)j * n + i]) > 1e-12)
           return FAIL_AT(c, Bn->items[i]->items[j],
                          "species.B is not antisymmetric: B[%d][%d] = %s but B[%d][%d] = %s (need B_ij = -B_ji, zero diagonal)",
-                         i + 1, j + 1, nt(cfg->B[i * n + j]).s, j + 1, i + 1, nt(cfg->B[j * n + i]).s);
+                         i + 1, j + 1, nt(cfg->B[(size_t)i * n + j]).s, j + 1, i + 1, nt(cfg->B[(size_t)j * n + i]).s);
   } else {
     if (!law) {
       law = sc_ynode_new_container(SC_YMAP, "default", sp->line, sp->col);
@@ -544,6 +547,11 @@ static sc_status build_config(ctx_t *c, sc_scene *s) {
     bsource = law;
     sc_bmatrix_from_sizes(n, s->sizes, num(law, "alpha"), num(law, "s0"), cfg->B);
   }
+
+  for (size_t e = 0; e < (size_t)n * n; e++)
+    if (!isfinite(cfg->B[e]))
+      return FAIL_AT(c, bsource, "the segregation matrix has a non-finite entry B[%zu][%zu] = %g (check the law and sizes)",
+                     e / n + 1, e % n + 1, cfg->B[e]);
 
   /* flux and params */
   const sc_ynode *flux = sc_ynode_get(root, "flux");
@@ -559,12 +567,12 @@ static sc_status build_config(ctx_t *c, sc_scene *s) {
   if (cfg->pressure != SC_PRESSURE_OFF)
     for (int i = 0; i < n; i++)
       for (int j = i + 1; j < n; j++)
-        if (fabs(cfg->B[i * n + j]) > 1)
+        if (fabs(cfg->B[(size_t)i * n + j]) > 1)
           return FAIL_AT(c, bsource,
                          "|B| = %s > 1 for species %s and %s: with the pressure term on, the stress partition "
                          "leaves [0,1] and the pressure diffusion can turn negative (allowed: every |B_num| <= 1, "
                          "or flux.pressure: off)",
-                         nt(fabs(cfg->B[i * n + j])).s, cfg->names[i], cfg->names[j]);
+                         nt(fabs(cfg->B[(size_t)i * n + j])).s, cfg->names[i], cfg->names[j]);
 
   /* grid and initial state */
   long nz;

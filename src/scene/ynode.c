@@ -105,101 +105,155 @@ int sc_ynode_put(sc_ynode *parent, const char *key, sc_ynode *child) {
   return 0;
 }
 
-/* Converts libyaml's document graph into our tree; depth-limited so that a
- * hostile file cannot exhaust the stack. */
-static sc_ynode *convert(yaml_document_t *doc, yaml_node_t *yn, const char *origin,
-                         int depth, char *err, size_t errlen) {
-  const int line = (int)yn->start_mark.line + 1, col = (int)yn->start_mark.column + 1;
-  if (depth > 64) {
-    snprintf(err, errlen, "%s:%d:%d: error: nesting deeper than 64 levels", origin, line, col);
-    return NULL;
-  }
-  if (yn->type == YAML_SCALAR_NODE) {
-    sc_ynode *n = sc_ynode_new_scalar((const char *)yn->data.scalar.value, origin, line, col);
-    if (!n) {
-      snprintf(err, errlen, "%s: out of memory", origin);
-      return NULL;
-    }
-    n->quoted = yn->data.scalar.style != YAML_PLAIN_SCALAR_STYLE;
-    return n;
-  }
-  if (yn->type == YAML_SEQUENCE_NODE) {
-    sc_ynode *n = sc_ynode_new_container(SC_YSEQ, origin, line, col);
-    if (!n) goto oom;
-    for (yaml_node_item_t *it = yn->data.sequence.items.start; it < yn->data.sequence.items.top; it++) {
-      sc_ynode *c = convert(doc, yaml_document_get_node(doc, *it), origin, depth + 1, err, errlen);
-      if (!c || sc_ynode_put(n, NULL, c)) {
-        sc_ynode_free(c);
-        sc_ynode_free(n);
-        return NULL;
-      }
-    }
-    return n;
-  }
-  if (yn->type == YAML_MAPPING_NODE) {
-    sc_ynode *n = sc_ynode_new_container(SC_YMAP, origin, line, col);
-    if (!n) goto oom;
-    for (yaml_node_pair_t *p = yn->data.mapping.pairs.start; p < yn->data.mapping.pairs.top; p++) {
-      yaml_node_t *k = yaml_document_get_node(doc, p->key);
-      const int kl = (int)k->start_mark.line + 1, kc = (int)k->start_mark.column + 1;
-      if (k->type != YAML_SCALAR_NODE) {
-        snprintf(err, errlen, "%s:%d:%d: error: a key must be a plain name", origin, kl, kc);
-        sc_ynode_free(n);
-        return NULL;
-      }
-      const char *key = (const char *)k->data.scalar.value;
-      if (sc_ynode_find(n, key) >= 0) {
-        snprintf(err, errlen, "%s:%d:%d: error: duplicate key '%s'", origin, kl, kc, key);
-        sc_ynode_free(n);
-        return NULL;
-      }
-      sc_ynode *c = convert(doc, yaml_document_get_node(doc, p->value), origin, depth + 1, err, errlen);
-      if (!c || sc_ynode_put(n, key, c)) {
-        sc_ynode_free(c);
-        sc_ynode_free(n);
-        return NULL;
-      }
-      n->key_line[n->len - 1] = kl;
-      n->key_col[n->len - 1] = kc;
-    }
-    return n;
-  }
-  snprintf(err, errlen, "%s:%d:%d: error: empty node", origin, line, col);
-  return NULL;
-oom:
-  snprintf(err, errlen, "%s: out of memory", origin);
-  return NULL;
+/* The tree is built from libyaml's event stream, not its document API, so
+ * that a hostile file is refused as soon as it is: nesting deeper than
+ * MAX_DEPTH, more than MAX_NODES nodes, an alias (whose expansion can grow
+ * exponentially), or a second document. */
+enum { MAX_DEPTH = 64, MAX_NODES = 1000000 };
+
+typedef struct builder {
+  const char *origin;
+  char *err;
+  size_t errlen;
+  sc_ynode *stack[MAX_DEPTH + 1];
+  int depth;
+  char *pending_key; /* a mapping's key waiting for its value */
+  int key_line, key_col;
+  long nodes;
+  sc_ynode *root;
+} builder;
+
+static int fail_at(builder *b, const yaml_mark_t *m, const char *msg) {
+  snprintf(b->err, b->errlen, "%s:%zu:%zu: error: %s", b->origin, m->line + 1, m->column + 1, msg);
+  return -1;
 }
 
-sc_ynode *sc_ynode_parse(const char *text, size_t len, const char *origin, char *err,
-                         size_t errlen) {
+/* Attaches a finished or opened node to its parent (or makes it the root). */
+static int attach(builder *b, sc_ynode *n, const yaml_mark_t *m) {
+  if (++b->nodes > MAX_NODES) {
+    sc_ynode_free(n);
+    return fail_at(b, m, "more than 1000000 YAML nodes; a scene is far smaller");
+  }
+  if (b->depth == 0) {
+    if (b->root) {
+      sc_ynode_free(n);
+      return fail_at(b, m, "more than one top-level node");
+    }
+    b->root = n;
+    return 0;
+  }
+  sc_ynode *parent = b->stack[b->depth - 1];
+  if (parent->kind == SC_YMAP) {
+    if (!b->pending_key) {
+      /* n is a key: only scalars are keys */
+      if (n->kind != SC_YSCALAR) {
+        sc_ynode_free(n);
+        return fail_at(b, m, "a key must be a plain name");
+      }
+      if (sc_ynode_find(parent, n->text) >= 0) {
+        char msg[300];
+        snprintf(msg, sizeof msg, "duplicate key '%.200s'", n->text);
+        sc_ynode_free(n);
+        return fail_at(b, m, msg);
+      }
+      b->pending_key = n->text;
+      n->text = NULL;
+      b->key_line = n->line;
+      b->key_col = n->col;
+      sc_ynode_free(n);
+      return 0;
+    }
+    const int rc = sc_ynode_put(parent, b->pending_key, n);
+    free(b->pending_key);
+    b->pending_key = NULL;
+    if (rc) {
+      sc_ynode_free(n);
+      return fail_at(b, m, "out of memory");
+    }
+    parent->key_line[parent->len - 1] = b->key_line;
+    parent->key_col[parent->len - 1] = b->key_col;
+    return 0;
+  }
+  if (sc_ynode_put(parent, NULL, n)) {
+    sc_ynode_free(n);
+    return fail_at(b, m, "out of memory");
+  }
+  return 0;
+}
+
+sc_ynode *sc_ynode_parse(const char *text, size_t len, const char *origin, char *err, size_t errlen) {
   yaml_parser_t parser;
-  yaml_document_t doc;
   if (!yaml_parser_initialize(&parser)) {
     snprintf(err, errlen, "%s: cannot initialise the YAML parser", origin);
     return NULL;
   }
   yaml_parser_set_input_string(&parser, (const unsigned char *)text, len);
-  if (!yaml_parser_load(&parser, &doc)) {
-    const yaml_mark_t m = parser.problem_mark;
-    if (parser.context)
-      snprintf(err, errlen, "%s:%zu:%zu: error: %s %s (YAML syntax)", origin, m.line + 1,
-               m.column + 1, parser.context, parser.problem ? parser.problem : "");
-    else
-      snprintf(err, errlen, "%s:%zu:%zu: error: %s (YAML syntax)", origin, m.line + 1,
-               m.column + 1, parser.problem ? parser.problem : "invalid YAML");
-    yaml_parser_delete(&parser);
+  builder b = {.origin = origin, .err = err, .errlen = errlen};
+  int documents = 0, done = 0, rc = 0;
+  while (!done && !rc) {
+    yaml_event_t ev;
+    if (!yaml_parser_parse(&parser, &ev)) {
+      const yaml_mark_t m = parser.problem_mark;
+      snprintf(err, errlen, "%s:%zu:%zu: error: %s%s%s (YAML syntax)", origin, m.line + 1, m.column + 1,
+               parser.context ? parser.context : "", parser.context ? " " : "",
+               parser.problem ? parser.problem : "invalid YAML");
+      rc = -1;
+      break;
+    }
+    const yaml_mark_t *m = &ev.start_mark;
+    const int line = (int)m->line + 1, col = (int)m->column + 1;
+    switch (ev.type) {
+      case YAML_STREAM_END_EVENT: done = 1; break;
+      case YAML_DOCUMENT_START_EVENT:
+        if (++documents > 1) rc = fail_at(&b, m, "a scene file holds one YAML document (found a second '---')");
+        break;
+      case YAML_ALIAS_EVENT: rc = fail_at(&b, m, "anchors and aliases (*name) are not allowed in a scene"); break;
+      case YAML_SCALAR_EVENT: {
+        sc_ynode *n = sc_ynode_new_scalar((const char *)ev.data.scalar.value, origin, line, col);
+        if (!n) rc = fail_at(&b, m, "out of memory");
+        else {
+          n->quoted = ev.data.scalar.style != YAML_PLAIN_SCALAR_STYLE;
+          rc = attach(&b, n, m);
+        }
+        break;
+      }
+      case YAML_SEQUENCE_START_EVENT:
+      case YAML_MAPPING_START_EVENT: {
+        if (b.depth >= MAX_DEPTH) {
+          rc = fail_at(&b, m, "nesting deeper than 64 levels");
+          break;
+        }
+        sc_ynode *n = sc_ynode_new_container(ev.type == YAML_MAPPING_START_EVENT ? SC_YMAP : SC_YSEQ, origin, line, col);
+        if (!n) {
+          rc = fail_at(&b, m, "out of memory");
+          break;
+        }
+        if (b.depth > 0 && b.stack[b.depth - 1]->kind == SC_YMAP && !b.pending_key) {
+          sc_ynode_free(n);
+          rc = fail_at(&b, m, "a key must be a plain name");
+          break;
+        }
+        rc = attach(&b, n, m);
+        if (!rc) b.stack[b.depth++] = n;
+        break;
+      }
+      case YAML_SEQUENCE_END_EVENT:
+      case YAML_MAPPING_END_EVENT: b.depth--; break;
+      default: break;
+    }
+    yaml_event_delete(&ev);
+  }
+  yaml_parser_delete(&parser);
+  free(b.pending_key);
+  if (!rc && !b.root) {
+    snprintf(err, errlen, "%s:1:1: error: the file is empty (expected a mapping of scene keys)", origin);
+    rc = -1;
+  }
+  if (rc) {
+    sc_ynode_free(b.root);
     return NULL;
   }
-  yaml_node_t *root = yaml_document_get_root_node(&doc);
-  sc_ynode *tree = NULL;
-  if (!root)
-    snprintf(err, errlen, "%s:1:1: error: the file is empty (expected a mapping of scene keys)", origin);
-  else
-    tree = convert(&doc, root, origin, 0, err, errlen);
-  yaml_document_delete(&doc);
-  yaml_parser_delete(&parser);
-  return tree;
+  return b.root;
 }
 
 sc_ynode *sc_ynode_clone(const sc_ynode *node, const char *origin) {
