@@ -182,6 +182,8 @@ if [ $rc -eq 0 ] && [ "$(head -1 wp/workprec.csv)" = "method,setting,err_max,err
    && [ "$(head -c 4 wp/workprec.png | od -An -c | tr -d ' ')" = "211PNG" ] && grep -q '"max_difference"' wp/workprec.json; then ok; else bad "workprec: rc $rc"; fi
 # tighter tolerance, smaller error (imex and bdf rows: 1e-3 then 1e-5)
 awk -F, '$1 == "imex" || $1 == "bdf" { e[$1, n[$1]++] = $3 } END { exit !(e["imex", 1] < e["imex", 0] && e["bdf", 1] < e["bdf", 0]) }' wp/workprec.csv && ok || bad "workprec errors do not fall with the tolerance"
+rm wp/workprec.png; "$SEGCRUSH" plot wp 2> /dev/null; rc=$?
+if [ $rc -eq 0 ] && [ "$(png_size wp/workprec.png)" = "1000x720" ]; then ok; else bad "plot of a workprec directory: rc $rc"; fi
 "$SEGCRUSH" workprec good.yaml --out wp2 --methods rk4 2> wp2.err; rc=$?
 if [ $rc -eq 2 ] && grep -q "unknown method 'rk4'" wp2.err && [ ! -e wp2 ]; then ok; else bad "workprec bad method: rc $rc"; fi
 

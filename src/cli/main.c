@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "output/plot.h"
 #include "scene/scene.h"
@@ -28,7 +29,8 @@ static void usage(FILE *f) {
           "          DIR/workprec.csv, workprec.png, workprec.json (default DIR out/NAME/workprec)\n"
           "  plot    heat maps of phi(z, t) from a run directory: one PNG per species and\n"
           "          a panel of all species in descending size (default DIR: RUN_DIR/plots);\n"
-          "          --diff: the difference RUN - OTHER, species matched by name\n"
+          "          --diff: the difference RUN - OTHER, species matched by name;\n"
+          "          of a workprec directory: its work-precision picture\n"
           "  keys    list every scene key, its default and allowed values\n"
           "\n"
           "  --out DIR            write into DIR (overrides output.dir)\n"
@@ -108,8 +110,12 @@ static int plot_command(int argc, char **argv) {
     return SC_ERR_SCENE;
   }
   char dir[4096], err[2048];
-  snprintf(dir, sizeof dir, "%s/plots", run_dir);
-  const int rc = sc_plot_run(run_dir, other, out ? out : dir, err, sizeof err);
+  /* a workprec directory gets its work-precision picture */
+  snprintf(dir, sizeof dir, "%s/workprec.csv", run_dir);
+  const int is_workprec = access(dir, F_OK) == 0;
+  snprintf(dir, sizeof dir, is_workprec ? "%s" : "%s/plots", run_dir);
+  const int rc = is_workprec ? sc_plot_workprec(run_dir, out ? out : dir, err, sizeof err)
+                             : sc_plot_run(run_dir, other, out ? out : dir, err, sizeof err);
   if (rc) fprintf(stderr, "segcrush: plot: %s\n", err);
   else fprintf(stderr, "segcrush: pictures in %s\n", out ? out : dir);
   return rc;

@@ -367,3 +367,58 @@ int sc_plot_run(const char *run_dir, const char *other_dir, const char *out_dir,
   sc_scene_free(&other);
   return rc;
 }
+
+int sc_plot_workprec(const char *dir, const char *out_dir, char *err, size_t errlen) {
+  static const char *const methods[] = {"heun", "erk", "imex", "bdf"};
+  char path[4096];
+  if (sc_path_join(path, sizeof path, dir, "workprec.csv")) {
+    snprintf(err, errlen, "%s: path too long", dir);
+    return 2;
+  }
+  FILE *f = fopen(path, "r");
+  if (!f) {
+    snprintf(err, errlen, "%s: cannot open", path);
+    return 2;
+  }
+  double xs[4][64], ys[4][64];
+  int counts[4] = {0};
+  char line[512];
+  int rc = 0;
+  if (!fgets(line, sizeof line, f) || strncmp(line, "method,setting,err_max,err_rms,wall_s", 37)) {
+    snprintf(err, errlen, "%s: not a segcrush workprec.csv", path);
+    rc = 2;
+  }
+  while (!rc && fgets(line, sizeof line, f)) {
+    char method[16] = "", setting[64] = "";
+    double emax, erms, wall;
+    if (sscanf(line, "%15[^,],%63[^,],%lf,%lf,%lf", method, setting, &emax, &erms, &wall) != 5) {
+      snprintf(err, errlen, "%s: malformed row '%.60s'", path, line);
+      rc = 2;
+      break;
+    }
+    for (int m = 0; m < 4; m++)
+      if (!strcmp(method, methods[m]) && counts[m] < 64) {
+        xs[m][counts[m]] = wall;
+        ys[m][counts[m]++] = emax;
+      }
+  }
+  fclose(f);
+  if (rc) return rc;
+  sc_plot_series series[4];
+  int ns = 0;
+  for (int m = 0; m < 4; m++)
+    if (counts[m]) {
+      series[ns] = (sc_plot_series){methods[m], counts[m], xs[m], ys[m]};
+      ns++;
+    }
+  if (!ns) {
+    snprintf(err, errlen, "%s: no rows", path);
+    return 2;
+  }
+  if (sc_mkdir_p(out_dir, err, errlen)) return 3;
+  sc_path_join(path, sizeof path, out_dir, "workprec.png");
+  return sc_plot_loglog(path, "max error against wall time", "wall time [s]", "max error over t, z, species", series,
+                        ns, err, errlen)
+             ? 3
+             : 0;
+}

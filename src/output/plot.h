@@ -26,4 +26,8 @@ int sc_plot_loglog(const char *path, const char *title, const char *xlabel, cons
  * 0; 2 when a run directory cannot be read or the runs do not match (nothing
  * written); 3 when writing fails. */
 int sc_plot_run(const char *run_dir, const char *other_dir, const char *out_dir, char *err, size_t errlen);
+
+/* The work-precision picture (out_dir/workprec.png) from a workprec
+ * directory's workprec.csv. Same return codes. */
+int sc_plot_workprec(const char *dir, const char *out_dir, char *err, size_t errlen);
 #endif
