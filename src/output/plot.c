@@ -191,7 +191,11 @@ typedef struct map_style {
 } map_style;
 
 /* One map in the current subpage: t across, z up, values in [vmin, vmax]. */
-static void draw_map(const run_data *d, int species, const char *title, double char_scale, const map_style *st) {
+/* vp: the map's viewport in normalised page coordinates {x0, x1, y0, y1}. One
+ * page with explicit viewports, not PLplot subpages: plcolorbar placed every
+ * bar of a subpage layout at the same spot. */
+static void draw_map(const run_data *d, int species, const char *title, double char_scale, const map_style *st,
+                     const double vp[4]) {
   const int nt = d->nt, nz = d->nz;
   double **img = malloc((size_t)nt * sizeof *img);
   double *cells = malloc((size_t)nt * nz * sizeof *cells);
@@ -206,7 +210,7 @@ static void draw_map(const run_data *d, int species, const char *title, double c
   }
   const double t0 = d->t[0], t1 = nt > 1 ? d->t[nt - 1] : d->t[0] + 1;
   plschr(0, char_scale);
-  plvpor(0.14, 0.78, 0.16, 0.88);
+  plvpor(vp[0], vp[1], vp[2], vp[3]);
   plwind(t0, t1, 0, 1);
   plimagefr((const double *const *)img, nt, nz, t0, t1, 0, 1, st->vmin, st->vmax, st->vmin, st->vmax, NULL, NULL);
   plcol0(15);
@@ -216,7 +220,7 @@ static void draw_map(const run_data *d, int species, const char *title, double c
   const char *axis_opts[] = {"bcvtm"};
   const char *labels[] = {st->label};
   int label_opts[] = {PL_COLORBAR_LABEL_TOP};
-  double ticks[] = {(st->vmax - st->vmin) / 4};
+  double ticks[] = {(st->vmax - st->vmin) / 5};
   int sub_ticks[] = {5};
   int n_values[] = {2};
   const double range[] = {st->vmin, st->vmax};
@@ -267,7 +271,8 @@ static int draw_set(const run_data *d, const sc_config *c, const char *out_dir, 
     if (rc) break;
     pladv(0);
     snprintf(title, sizeof title, "%s: %s of %s (d = %g)", c->name, what, c->names[k], c->sizes[k]);
-    draw_map(d, k, title, 1.0, st);
+    const double vp[4] = {0.14, 0.78, 0.16, 0.88};
+    draw_map(d, k, title, 1.0, st, vp);
     plend();
   }
   if (rc) return rc;
@@ -288,12 +293,17 @@ static int draw_set(const run_data *d, const sc_config *c, const char *out_dir, 
   char name[512];
   snprintf(name, sizeof name, "%s.png", strcmp(prefix, "phi") ? "all_species_diff" : "all_species");
   sc_path_join(path, sizeof path, out_dir, name);
-  rc = begin_page(path, cols, rows, 600 * cols, 400 * rows, st, err, errlen);
+  rc = begin_page(path, 1, 1, 600 * cols, 400 * rows, st, err, errlen);
+  if (!rc) pladv(0);
   for (int p = 0; !rc && p < c->n; p++) {
     char title[256];
-    pladv(0);
     snprintf(title, sizeof title, "(%c) %s, d = %g", p < 26 ? 'a' + p : '?', c->names[order[p]], c->sizes[order[p]]);
-    draw_map(d, order[p], title, 0.8, st);
+    const int col = p % cols, row = p / cols;
+    const double x0 = (double)col / cols, y0 = 1 - (double)(row + 1) / rows;
+    const double vp[4] = {x0 + 0.14 / cols, x0 + 0.74 / cols, y0 + 0.20 / rows, y0 + 0.84 / rows};
+    /* characters scale with the page: shrink them with the grid */
+    const double chars = fmin(0.9, fmax(0.35, 1.3 / (cols > rows ? cols : rows)));
+    draw_map(d, order[p], title, chars, st, vp);
   }
   if (!rc) plend();
   free(order);
