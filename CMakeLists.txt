@@ -34,6 +34,7 @@ add_library(segcrush_core STATIC
   src/physics/segregation.c
   src/physics/diffusion.c
   src/physics/pressure.c
+  src/physics/breakage.c
   src/numerics/speed.c
   src/numerics/kt.c
   src/numerics/fdjac.c

@@ -51,7 +51,7 @@ static double run(sc_scene *s, history *h, sc_run_report *rep) {
   char err[1024];
   h->len = 0;
   const sc_run_options opt = {.quiet = 1};
-  if (sc_simulate(s, &opt, sink, h, rep, NULL, 0, NULL, err, sizeof err)) {
+  if (sc_simulate(s, &opt, sink, NULL, h, rep, NULL, 0, NULL, err, sizeof err)) {
     fprintf(stderr, "run failed: %s\n", err);
     return -1;
   }

@@ -9,15 +9,58 @@
 #include "simulate.h"
 
 typedef struct writers {
+  const sc_config *cfg;
   sc_column_writer *csv;     /* NULL when not asked for */
   sc_netcdf_writer *netcdf;  /* NULL when not asked for */
+  FILE *events, *sizes;      /* breakage runs only */
+  int *by_size;              /* species in ascending size, for sizes.csv */
 } writers;
+
+/* sizes.csv: depth-integrated volume of every class and its cumulative
+ * distribution over size (thesis Fig. 5.5), at every output time. */
+static int write_sizes(const writers *w, double t, const double *phi, char *err, size_t errlen) {
+  const sc_config *c = w->cfg;
+  double cdf = 0;
+  for (int j = 0; j < c->n; j++) {
+    const int q = w->by_size[j];
+    double v = 0;
+    for (int i = 0; i < c->nz; i++) v += phi[(size_t)i * c->n + q];
+    v /= c->nz;
+    cdf += v;
+    fprintf(w->sizes, "%.17g,%s,%.17g,%.17g,%.17g\n", t, c->names[q], c->sizes[q], v, cdf);
+  }
+  if (fflush(w->sizes) || ferror(w->sizes)) {
+    snprintf(err, errlen, "sizes.csv: write failed");
+    return -1;
+  }
+  return 0;
+}
 
 static int output_sink(void *ctx, double t, const double *phi, char *err, size_t errlen) {
   const writers *w = ctx;
   if (w->csv && sc_column_write(w->csv, t, phi, err, errlen)) return -1;
   if (w->netcdf && sc_netcdf_write(w->netcdf, t, phi, err, errlen)) return -1;
+  if (w->sizes && write_sizes(w, t, phi, err, errlen)) return -1;
   return 0;
+}
+
+static int event_sink(void *ctx, double t, const char *kind, int species, int cells, double volume, char *err,
+                      size_t errlen) {
+  const writers *w = ctx;
+  fprintf(w->events, "%.17g,%s,%s,%d,%.17g\n", t, kind, w->cfg->names[species], cells, volume);
+  if (fflush(w->events) || ferror(w->events)) {
+    snprintf(err, errlen, "events.csv: write failed");
+    return -1;
+  }
+  return 0;
+}
+
+static FILE *open_table(const char *dir, const char *name, const char *header, char *err, size_t errlen) {
+  char path[4096];
+  FILE *f = sc_path_join(path, sizeof path, dir, name) ? NULL : fopen(path, "w");
+  if (!f) snprintf(err, errlen, "%s/%s: cannot write", dir, name);
+  else fprintf(f, "%s\n", header);
+  return f;
 }
 
 /* The resolved scene as text, for run.nc's attribute. */
@@ -67,7 +110,25 @@ sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_re
   sc_path_join(path, sizeof path, c->out_dir, "scene.resolved.yaml");
   sc_column_writer col = {0};
   sc_netcdf_writer nc = {.ncid = -1};
-  writers out = {c->write_csv ? &col : NULL, c->write_netcdf ? &nc : NULL};
+  writers out = {c, c->write_csv ? &col : NULL, c->write_netcdf ? &nc : NULL, NULL, NULL, NULL};
+  if (c->nevents) {
+    out.events = open_table(c->out_dir, "events.csv", "t,kind,species,cells,volume_moved", err, errlen);
+    out.sizes = out.events ? open_table(c->out_dir, "sizes.csv", "t,species,size,volume,cdf", err, errlen) : NULL;
+    out.by_size = malloc((size_t)c->n * sizeof *out.by_size);
+    if (!out.events || !out.sizes || !out.by_size) {
+      if (out.events) fclose(out.events);
+      if (out.sizes) fclose(out.sizes);
+      free(out.by_size);
+      return SC_ERR_IO;
+    }
+    for (int k = 0; k < c->n; k++) out.by_size[k] = k;
+    for (int a = 1; a < c->n; a++)
+      for (int b = a; b > 0 && c->sizes[out.by_size[b]] < c->sizes[out.by_size[b - 1]]; b--) {
+        const int tmp = out.by_size[b];
+        out.by_size[b] = out.by_size[b - 1];
+        out.by_size[b - 1] = tmp;
+      }
+  }
   if (out.csv && sc_column_open(&col, c->out_dir, c, err, errlen)) return SC_ERR_IO;
   if (out.netcdf) {
     char *text = read_text(path);
@@ -89,7 +150,11 @@ sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_re
     snprintf(err, errlen, "out of memory");
     return SC_ERR_RUN;
   }
-  sc_status st = sc_simulate(scene, options, output_sink, &out, report, terms, sizeof terms, drift, err, errlen);
+  sc_status st = sc_simulate(scene, options, output_sink, out.events ? event_sink : NULL, &out, report, terms,
+                             sizeof terms, drift, err, errlen);
+  if (out.events && fclose(out.events) && st == SC_OK) st = SC_ERR_IO;
+  if (out.sizes && fclose(out.sizes) && st == SC_OK) st = SC_ERR_IO;
+  free(out.by_size);
   char cerr[512];
   if (sc_column_close(&col, cerr, sizeof cerr) && st == SC_OK) {
     st = SC_ERR_IO;

@@ -1,5 +1,7 @@
 #include "simulate.h"
 
+#include "physics/breakage.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -183,9 +185,26 @@ static void species_mass(const sc_config *c, const double *phi, double *mass) {
   }
 }
 
-static void copy_stats(const sc_integrator *it, sc_run_report *r) {
+static void add_stats(sc_integrator_stats *a, const sc_integrator_stats *b) {
+  a->steps += b->steps;
+  a->error_test_fails += b->error_test_fails;
+  a->conv_fails += b->conv_fails;
+  a->rhs_explicit += b->rhs_explicit;
+  a->rhs_implicit += b->rhs_implicit;
+  a->newton_iters += b->newton_iters;
+  a->lin_setups += b->lin_setups;
+  a->jac_evals += b->jac_evals;
+  a->klu_factorizations += b->klu_factorizations;
+}
+
+/* The report's counters: those of earlier integrators (before breakage
+ * restarts) plus the current one's. */
+static void copy_stats(const sc_integrator *it, const sc_integrator_stats *earlier, sc_run_report *r) {
   sc_integrator_stats st;
   sc_integrator_get_stats(it, &st);
+  const double last = st.last_step;
+  add_stats(&st, earlier);
+  st.last_step = last;
   r->steps = st.steps;
   r->error_test_fails = st.error_test_fails;
   r->conv_fails = st.conv_fails;
@@ -200,9 +219,9 @@ static void copy_stats(const sc_integrator *it, sc_run_report *r) {
   r->last_step = st.last_step;
 }
 
-sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_output_sink sink, void *sink_ctx,
-                      sc_run_report *report, char *terms, size_t terms_len, double *mass_drift, char *err,
-                      size_t errlen) {
+sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_output_sink sink,
+                      sc_event_sink event_sink, void *sink_ctx, sc_run_report *report, char *terms, size_t terms_len,
+                      double *mass_drift, char *err, size_t errlen) {
   static const sc_run_options no_options;
   if (!options) options = &no_options;
   const sc_config *c = sc_scene_config(scene);
@@ -252,14 +271,59 @@ sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_o
   }
   report->max_sum_error = max_sum_error(c, rs.phi);
 
-  /* outputs at k * output_dt and at t_end */
+  /* outputs at k * output_dt and at t_end; breakage events stop the
+   * integrator at their time, change the state and start it again there */
   const long nout = (long)floor(c->t_end / c->output_dt * (1 + 1e-12));
   const int extra = nout * c->output_dt < c->t_end * (1 - 1e-12);
+  sc_integrator_stats earlier = {0};
+  int next_event = 0;
+  double *moved = c->nevents ? malloc((size_t)n * sizeof *moved) : NULL;
   for (long k = 1; k <= nout + extra; k++) {
     const double tout = k <= nout ? (double)k * c->output_dt : c->t_end;
     char ierr[768];
-    const int rc = sc_integrator_advance(it, tout, c->method == SC_METHOD_HEUN ? check_state : NULL, &rs, ierr,
-                                         sizeof ierr);
+    int rc = 0;
+    while (rc == 0 && next_event < c->nevents && c->events[next_event].t <= tout * (1 + 1e-12)) {
+      const double te = c->events[next_event].t;
+      rc = sc_integrator_advance(it, te, c->method == SC_METHOD_HEUN ? check_state : NULL, &rs, ierr, sizeof ierr);
+      if (rc) break;
+      const double treached = sc_integrator_time(it);
+      if (check_state(treached, sc_integrator_state(it), &rs)) {
+        rc = 1;
+        break;
+      }
+      sc_operator_full_state(&rs.op, sc_integrator_state(it), rs.phi);
+      for (; next_event < c->nevents && c->events[next_event].t == te; next_event++) {
+        const sc_event *ev = &c->events[next_event];
+        sc_breakage_apply(c, ev, rs.phi, moved);
+        report->events++;
+        for (int q = 0; q < ev->nparents; q++) {
+          report->volume_moved += moved[q];
+          if (event_sink && event_sink(sink_ctx, treached, "scheduled", ev->parents[q], c->nz, moved[q], err, errlen)) {
+            st = SC_ERR_IO;
+            snprintf(report->reason, sizeof report->reason, "%s", err);
+            goto done_loop;
+          }
+        }
+      }
+      /* restart from the changed state (a fresh integrator: no history, first step re-estimated) */
+      for (int i = 0; i < c->nz; i++)
+        memcpy(y0 + (size_t)i * sc_operator_m(&rs.op), rs.phi + (size_t)i * n, (size_t)sc_operator_m(&rs.op) * sizeof *y0);
+      sc_integrator_stats st_old;
+      sc_integrator_get_stats(it, &st_old);
+      add_stats(&earlier, &st_old);
+      sc_integrator_free(&it);
+      if (sc_integrator_create(&icfg, &ode, treached, y0, &it, ierr, sizeof ierr)) {
+        rc = -1;
+        break;
+      }
+    }
+    if (rc == 0)
+      rc = sc_integrator_advance(it, tout, c->method == SC_METHOD_HEUN ? check_state : NULL, &rs, ierr, sizeof ierr);
+    if (!it) {
+      st = SC_ERR_RUN;
+      snprintf(report->reason, sizeof report->reason, "%s", ierr);
+      break;
+    }
     const double *y = sc_integrator_state(it);
     report->t_final = sc_integrator_time(it);
     if (rc == 0 && check_state(tout, y, &rs)) {
@@ -287,10 +351,12 @@ sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_o
     }
     const double e = max_sum_error(c, rs.phi);
     if (e > report->max_sum_error) report->max_sum_error = e;
-    copy_stats(it, report);
+    copy_stats(it, &earlier, report);
     show_progress(&rs, tout, report->steps, 0);
   }
-  copy_stats(it, report);
+done_loop:
+  free(moved);
+  if (it) copy_stats(it, &earlier, report);
   show_progress(&rs, report->t_final, report->steps, 1);
 
 done:

@@ -13,6 +13,11 @@
  * Nonzero stops the run as an I/O failure (err set). */
 typedef int (*sc_output_sink)(void *ctx, double t, const double *phi, char *err, size_t errlen);
 
+/* Receives each applied breakage event and parent: the time reached, the
+ * kind ("scheduled"), the parent, the number of cells and the volume moved. */
+typedef int (*sc_event_sink)(void *ctx, double t, const char *kind, int species, int cells, double volume,
+                             char *err, size_t errlen);
+
 /* The integrator settings a scene asks for. */
 void sc_integrator_config_from(const sc_config *cfg, sc_integrator_config *icfg);
 /* The ODE seen by the integrators, backed by the operator (ctx = op). */
@@ -34,8 +39,8 @@ sc_status sc_scene_check(const sc_scene *scene, double *heun_limit, char *err, s
 
 /* Runs the scene. terms (may be NULL) receives the active terms,
  * mass_drift (may be NULL) n relative drifts. The report is always filled. */
-sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_output_sink sink, void *sink_ctx,
-                      sc_run_report *report, char *terms, size_t terms_len, double *mass_drift, char *err,
-                      size_t errlen);
+sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_output_sink sink,
+                      sc_event_sink event_sink, void *sink_ctx, sc_run_report *report, char *terms, size_t terms_len,
+                      double *mass_drift, char *err, size_t errlen);
 
 #endif

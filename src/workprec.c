@@ -65,7 +65,7 @@ static sc_status run_setting(const sc_scene *base, const char *const *sets, size
   for (int r = 0; r < repeats; r++) {
     h->len = 0;
     const sc_run_options opt = {.quiet = 1};
-    st = sc_simulate(s, &opt, history_sink, h, rep, NULL, 0, NULL, err, errlen);
+    st = sc_simulate(s, &opt, history_sink, NULL, h, rep, NULL, 0, NULL, err, errlen);
     walls[ran++] = rep->wall_seconds;
     if (st) break;
   }

@@ -48,7 +48,7 @@ expect_error() {
   ok
 }
 
-expect_error unknown_key 2:1 "unknown key 'nam' (allowed: name, species, flux, params, grid, initial, time, solver, output)" <<'YAML'
+expect_error unknown_key 2:1 "unknown key 'nam' (allowed: name, species, flux, params, grid, initial, time, solver, breakage, output)" <<'YAML'
 name: x
 nam: y
 YAML
@@ -85,6 +85,17 @@ good_scene | sed 's/  phi: \[0.3, 0.3, 0.4\]/  phi: 0.3/' | expect_error phi_sca
 # effective diffusivity is (D + p(z) (1 + max B phi)) / C = (0.2 + 100.9975 * 1.3634) / 2 = 68.95
 # (the large species: 1 + 0.378125 * 0.3 + 0.625 * 0.4), so dz^2 / (2 K) = 4.53e-8
 good_scene | sed 's/P0: 0.5/P0: 100/; s/nz: 10/nz: 400/' | expect_error heun_limit 9:28 "dt = 0.001 exceeds the explicit diffusion limit 4.53e-08 of heun at P0 = 100, nz = 400"
+# breakage blocks
+brk() { good_scene; printf 'breakage:\n  fragments: {%s}\n  events:\n    - {%s}\n' "$1" "$2"; }
+brk 'to: s3' 'at: [0.01], from: [s1], fraction: 1' | expect_error brk_fraction 13:42 "fraction must be >= 0 and < 1 (got 1)"
+brk 'to: s1' 'at: [0.01], from: [s2], fraction: 0.1' | expect_error brk_not_finer 11:19 "the receiver s1 (d = 1.5) is not finer than the parent s2 (d = 1.2)"
+brk 'matrix: [[0, 0, 0], [0.5, 0, 0], [0.4, 1, 0]]' 'at: [0.01], from: [s1], fraction: 0.1' | expect_error brk_column 11:23 "the column of parent s1 sums to 0.9"
+brk 'matrix: [[0, 0, 0], [0, 0, 1], [1, 1, 0]]' 'at: [0.01], from: [s3], fraction: 0.1' | expect_error brk_matrix_coarser 11:42 "sends volume from s3 (d = 1) to s2 (d = 1.2), which is not finer"
+brk 'to: s3' 'at: [0.01], from: [s9], fraction: 0.1' | expect_error brk_unknown 13:27 "no species 's9'"
+brk 'to: s3' 'at: [0.5], from: [s1], fraction: 0.1' | expect_error brk_late 13:13 "an event at t = 0.5 is outside (0, t_end = 0.05]"
+brk 'to: s3' 'at: [0.0105], from: [s1], fraction: 0.1' | expect_error brk_step 13:13 "is not a whole multiple of solver.dt = 0.001 (heun applies events at step boundaries)"
+brk 'to: s3' 'from: [s1], fraction: 0.1' | expect_error brk_no_time 13:7 "needs exactly one of at and every"
+brk 'to: s3' 'at: [0.01], from: [s1, s2], fraction: [0.1]' | expect_error brk_fraction_count 13:46 "has 1 entries; it needs one per parent (2) or one number"
 printf 'name: [x\n' | expect_error yaml_syntax 2:1 "(YAML syntax)"
 # hostile files are refused at once: aliases (exponential expansion), deep nesting, a second document
 { echo 'a0: &a0 [1,1,1,1,1,1,1,1,1,1]'; for i in 1 2 3 4 5 6 7; do p=$((i-1)); echo "a$i: &a$i [*a$p,*a$p,*a$p,*a$p,*a$p,*a$p,*a$p,*a$p,*a$p,*a$p]"; done; } | expect_error aliases 2:10 "anchors and aliases (*name) are not allowed"
@@ -173,6 +184,14 @@ if [ $rc -eq 0 ] && [ "$(ls diffAB | tr '\n' ' ')" = "all_species_diff.png diff_
 "$SEGCRUSH" run good.yaml --out runZ --quiet --set grid.nz=12 || bad "nz 12 run"
 "$SEGCRUSH" plot runA --diff runZ --out diffAZ 2> diff.err; rc=$?
 if [ $rc -eq 2 ] && grep -q "differ in cells" diff.err && [ ! -e diffAZ ]; then ok; else bad "plot --diff of mismatched runs: rc $rc"; fi
+
+# a breakage run writes events.csv, sizes.csv and its event count
+brk 'to: s3' 'every: 0.01, from: [s1, s2], fraction: 0.05' > brk.yaml
+"$SEGCRUSH" run brk.yaml --out runBrk --quiet || bad "breakage run"
+if [ "$(wc -l < runBrk/events.csv)" -eq 11 ] && [ "$(head -1 runBrk/events.csv)" = "t,kind,species,cells,volume_moved" ] \
+   && [ "$(wc -l < runBrk/sizes.csv)" -eq $((1 + 6 * 3)) ] && grep -q '"breakage": {"events": 5,' runBrk/summary.json \
+   && tail -1 runBrk/sizes.csv | awk -F, '{ d = $5 - 1; exit !(d < 1e-12 && d > -1e-12) }'; then ok; else bad "breakage outputs"; fi
+[ ! -e runA/events.csv ] && ok || bad "a run without breakage writes no events.csv"
 
 # workprec: a row per method and setting, a PNG, the reference check
 "$SEGCRUSH" workprec good.yaml --out wp --quiet --methods heun,imex,bdf --tols 1e-3,1e-5 --heun-dts 2 --repeats 1; rc=$?

@@ -91,7 +91,7 @@ double *t_history(const sc_scene *scene, long *nout, sc_run_report *report) {
   sc_run_report rep;
   char err[1024];
   const sc_run_options opt = {.quiet = 1};
-  const sc_status st = sc_simulate(scene, &opt, history_sink, &h, &rep, NULL, 0, NULL, err, sizeof err);
+  const sc_status st = sc_simulate(scene, &opt, history_sink, NULL, &h, &rep, NULL, 0, NULL, err, sizeof err);
   if (report) *report = rep;
   if (st && !report) {
     fprintf(stderr, "FAIL: run failed: %s\n", err);

@@ -61,6 +61,8 @@ typedef struct sc_run_report {
   long newton_iters, lin_setups, jac_evals, klu_factorizations;
   double last_step;
   double heun_dt_limit; /* heun: the estimated explicit limit checked before the run */
+  long events;          /* breakage events applied (one per event and time) */
+  double volume_moved;  /* total volume moved by them */
   double wall_seconds;
   double max_sum_error; /* max over outputs and cells of |sum phi - 1| */
   char reason[1024];    /* "completed" or what went wrong, where and when */

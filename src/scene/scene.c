@@ -14,9 +14,9 @@
 
 #include "physics/bmatrix.h"
 
-typedef enum { K_STR, K_NUM, K_INT, K_ENUM, K_NUMLIST, K_STRLIST, K_MATRIX, K_MAP, K_MAPLIST } key_type;
+typedef enum { K_STR, K_NUM, K_INT, K_ENUM, K_NUMLIST, K_STRLIST, K_MATRIX, K_MAP, K_MAPLIST, K_NUM_OR_LIST } key_type;
 
-enum { REQUIRED = 1, AUTOCREATE = 2, LO_OPEN = 4 };
+enum { REQUIRED = 1, AUTOCREATE = 2, LO_OPEN = 4, HI_OPEN = 8 };
 
 typedef struct {
   const char *path; /* dotted; "[]" marks the items of a list of maps */
@@ -72,6 +72,17 @@ static const key_spec schema[] = {
    "imex, bdf: steps between Newton-matrix (I - gamma J) updates and KLU refactorisations (0: the method's default, imex 1, bdf 20)"},
   {"solver.phi_tol", K_NUM, 0, "1e-6", 0, 1, NULL, "stop when a fraction leaves [-phi_tol, 1 + phi_tol]"},
   {"solver.max_steps", K_INT, 0, "10000000", 1, 1e15, NULL, "erk, imex, bdf: most steps between two outputs"},
+  {"breakage", K_MAP, 0, NULL, 0, 0, NULL, "crushing: volume moved from coarse classes to finer ones at scheduled times (model.md section 6)"},
+  {"breakage.fragments", K_MAP, REQUIRED, NULL, 0, 0, NULL, "where broken volume goes: to one class, or a fragment matrix"},
+  {"breakage.fragments.to", K_STR, 0, NULL, 0, 0, NULL, "the receiving class (name or 1-based index), finer than every parent"},
+  {"breakage.fragments.matrix", K_MATRIX, 0, NULL, 0, 1, NULL, "b[receiver][parent]: each parent's column sums to 1, receivers finer than the parent"},
+  {"breakage.events", K_MAPLIST, REQUIRED, NULL, 0, 0, NULL, "scheduled events; events at one time apply in the order listed"},
+  {"breakage.events[].at", K_NUMLIST, 0, NULL, 0, NOHI, NULL, "event times in (0, t_end] (or every)"},
+  {"breakage.events[].every", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL, "period: events at from_time, from_time + every, ... up to until"},
+  {"breakage.events[].from_time", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL, "first time of a periodic event (default every)"},
+  {"breakage.events[].until", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL, "last time of a periodic event, inclusive (default t_end)"},
+  {"breakage.events[].from", K_STRLIST, REQUIRED, NULL, 0, 0, NULL, "parent classes by name or 1-based index"},
+  {"breakage.events[].fraction", K_NUM_OR_LIST, REQUIRED | HI_OPEN, NULL, 0, 1, NULL, "fraction of each parent broken, in [0, 1): one number or one per parent"},
   {"output", K_MAP, AUTOCREATE, NULL, 0, 0, NULL, "where results go"},
   {"output.dir", K_STR, 0, NULL, 0, 0, NULL, "output directory (default out/NAME)"},
   {"output.format", K_ENUM, 0, "csv", 0, 0, "csv|netcdf|both", "column.csv, run.nc (CF-style NetCDF-4), or both"},
@@ -89,6 +100,7 @@ static const char *type_name(key_type t) {
     case K_MATRIX: return "a list of lists of numbers";
     case K_MAP: return "a mapping of keys";
     case K_MAPLIST: return "a list of mappings";
+    case K_NUM_OR_LIST: return "a number or a list of numbers";
   }
   return "?";
 }
@@ -212,12 +224,13 @@ static numtext nt(double v) {
 
 static void range_text(const key_spec *k, char *buf, size_t len) {
   const char *lo_op = (k->flags & LO_OPEN) ? ">" : ">=";
+  const char *hi_op = (k->flags & HI_OPEN) ? "<" : "<=";
   if (k->lo != NOLO && k->hi != NOHI)
-    snprintf(buf, len, "%s %s and <= %s", lo_op, nt(k->lo).s, nt(k->hi).s);
+    snprintf(buf, len, "%s %s and %s %s", lo_op, nt(k->lo).s, hi_op, nt(k->hi).s);
   else if (k->lo != NOLO)
     snprintf(buf, len, "%s %s", lo_op, nt(k->lo).s);
   else if (k->hi != NOHI)
-    snprintf(buf, len, "<= %s", nt(k->hi).s);
+    snprintf(buf, len, "%s %s", hi_op, nt(k->hi).s);
   else
     snprintf(buf, len, "any finite value");
 }
@@ -230,7 +243,8 @@ static sc_status check_number(ctx_t *c, const key_spec *k, const char *path, con
                    n->kind == SC_YSCALAR ? n->text : (n->kind == SC_YSEQ ? "a list" : "a mapping"));
   if (integer) v = (double)iv;
   const int below = (k->flags & LO_OPEN) ? !(v > k->lo) : !(v >= k->lo);
-  if (below || v > k->hi) {
+  const int above = (k->flags & HI_OPEN) ? !(v < k->hi) : v > k->hi;
+  if (below || above) {
     char r[96];
     range_text(k, r, sizeof r);
     return FAIL_AT(c, n, "%s must be %s (got %s)", path, r, n->text);
@@ -292,6 +306,9 @@ static sc_status check_value(ctx_t *c, const key_spec *k, sc_ynode *v, const cha
       return FAIL_AT(c, v, "%s: '%s' is not allowed (allowed: %s)", path,
                      v->kind == SC_YSCALAR ? v->text : "a container", k->choices);
     }
+    case K_NUM_OR_LIST:
+      if (v->kind == SC_YSCALAR) return check_number(c, k, path, v, 0);
+      __attribute__((fallthrough)); /* a list of numbers */
     case K_NUMLIST:
       if (v->kind != SC_YSEQ) return FAIL_AT(c, v, "%s must be a list of numbers, e.g. [1, 1.5]", path);
       for (size_t i = 0; i < v->len; i++) {
@@ -468,6 +485,8 @@ static int is_multiple(double a, double b) {
   /* absolute 1e-9 for small ratios; at large ones only rounding is forgiven */
   return fabs(r - nearbyint(r)) <= fmax(1e-9, 1e-12 * r) && nearbyint(r) >= 1;
 }
+
+static sc_status build_breakage(ctx_t *c, sc_scene *s);
 
 static sc_status build_config(ctx_t *c, sc_scene *s) {
   sc_ynode *root = s->tree;
@@ -694,6 +713,135 @@ static sc_status build_config(ctx_t *c, sc_scene *s) {
   const char *format = sc_ynode_get(out, "format")->text;
   cfg->write_csv = strcmp(format, "netcdf") != 0;
   cfg->write_netcdf = strcmp(format, "csv") != 0;
+  return build_breakage(c, s);
+}
+
+/* ---- breakage (model.md section 6) ---- */
+
+/* A species by name or 1-based index. */
+static int species_index(const sc_config *cfg, const char *text) {
+  for (int k = 0; k < cfg->n; k++)
+    if (!strcmp(cfg->names[k], text)) return k;
+  char *end;
+  const long v = strtol(text, &end, 10);
+  if (*text && !*end && v >= 1 && v <= cfg->n) return (int)v - 1;
+  return -1;
+}
+
+static int cmp_event(const void *a, const void *b) {
+  const sc_event *x = a, *y = b;
+  if (x->t != y->t) return x->t < y->t ? -1 : 1;
+  return x->listed - y->listed;
+}
+
+static sc_status build_breakage(ctx_t *c, sc_scene *s) {
+  sc_config *cfg = &s->cfg;
+  sc_ynode *br = sc_ynode_get(s->tree, "breakage");
+  if (!br) return SC_OK;
+  const int n = cfg->n;
+  const sc_ynode *frag = sc_ynode_get(br, "fragments"), *events = sc_ynode_get(br, "events");
+  const sc_ynode *to = sc_ynode_get(frag, "to"), *matrix = sc_ynode_get(frag, "matrix");
+  if (!!to == !!matrix) return FAIL_AT(c, frag, "breakage.fragments needs exactly one of to and matrix");
+  cfg->fragments = calloc((size_t)n * n, sizeof *cfg->fragments);
+  size_t total = 0;
+  for (size_t e = 0; e < events->len; e++) total += sc_ynode_get(events->items[e], "from")->len;
+  s->event_parents = malloc((total + 1) * sizeof *s->event_parents);
+  s->event_fractions = malloc((total + 1) * sizeof *s->event_fractions);
+  if (!cfg->fragments || !s->event_parents || !s->event_fractions) return FAIL_AT(c, br, "out of memory");
+  int receiver = -1;
+  if (to) {
+    receiver = species_index(cfg, to->text);
+    if (receiver < 0) return FAIL_AT(c, to, "breakage.fragments.to: no species '%s' (give a name or a 1-based index)", to->text);
+  } else {
+    if ((int)matrix->len != n) return FAIL_AT(c, matrix, "breakage.fragments.matrix has %zu rows; it must be %d x %d", matrix->len, n, n);
+    for (int r = 0; r < n; r++) {
+      const sc_ynode *row = matrix->items[r];
+      if ((int)row->len != n)
+        return FAIL_AT(c, row, "breakage.fragments.matrix row %d has %zu entries; it must be %d x %d", r + 1, row->len, n, n);
+      for (int q = 0; q < n; q++) parse_double(row->items[q], &cfg->fragments[(size_t)r * n + q]);
+    }
+  }
+  /* the listed events, expanded into instances */
+  size_t used = 0, ninst = 0, cap = 16;
+  cfg->events = malloc(cap * sizeof *cfg->events);
+  if (!cfg->events) return FAIL_AT(c, br, "out of memory");
+  for (size_t e = 0; e < events->len; e++) {
+    const sc_ynode *ev = events->items[e];
+    const sc_ynode *at = sc_ynode_get(ev, "at"), *every = sc_ynode_get(ev, "every");
+    const sc_ynode *from = sc_ynode_get(ev, "from"), *fr = sc_ynode_get(ev, "fraction");
+    if (!!at == !!every) return FAIL_AT(c, ev, "breakage.events[%zu] needs exactly one of at and every", e);
+    if (at && (sc_ynode_get(ev, "from_time") || sc_ynode_get(ev, "until")))
+      return FAIL_AT(c, ev, "breakage.events[%zu]: from_time and until go with every, not with at", e);
+    int *parents = s->event_parents + used;
+    double *fractions = s->event_fractions + used;
+    const int np = (int)from->len;
+    if (np == 0) return FAIL_AT(c, from, "breakage.events[%zu].from names no parent", e);
+    if (fr->kind == SC_YSEQ && (int)fr->len != np)
+      return FAIL_AT(c, fr, "breakage.events[%zu].fraction has %zu entries; it needs one per parent (%d) or one number", e,
+                     fr->len, np);
+    for (int k = 0; k < np; k++) {
+      parents[k] = species_index(cfg, from->items[k]->text);
+      if (parents[k] < 0)
+        return FAIL_AT(c, from->items[k], "breakage.events[%zu].from: no species '%s' (give names or 1-based indices)", e,
+                       from->items[k]->text);
+      parse_double(fr->kind == SC_YSEQ ? fr->items[k] : fr, &fractions[k]);
+      const int p = parents[k];
+      if (to) {
+        if (!(cfg->sizes[receiver] < cfg->sizes[p]))
+          return FAIL_AT(c, to, "breakage.fragments.to: the receiver %s (d = %s) is not finer than the parent %s (d = %s)",
+                         cfg->names[receiver], nt(cfg->sizes[receiver]).s, cfg->names[p], nt(cfg->sizes[p]).s);
+        cfg->fragments[(size_t)receiver * n + p] = 1;
+      } else {
+        double sum = 0;
+        for (int r = 0; r < n; r++) {
+          const double b = cfg->fragments[(size_t)r * n + p];
+          sum += b;
+          if (b != 0 && !(cfg->sizes[r] < cfg->sizes[p]))
+            return FAIL_AT(c, matrix->items[r]->items[p],
+                           "breakage.fragments.matrix[%d][%d] = %s sends volume from %s (d = %s) to %s (d = %s), which is not finer",
+                           r + 1, p + 1, nt(b).s, cfg->names[p], nt(cfg->sizes[p]).s, cfg->names[r], nt(cfg->sizes[r]).s);
+        }
+        if (fabs(sum - 1) > 1e-12)
+          return FAIL_AT(c, matrix, "breakage.fragments.matrix: the column of parent %s sums to %s; each parent's column must sum to 1",
+                         cfg->names[p], nt(sum).s);
+      }
+    }
+    used += (size_t)np;
+    /* the times */
+    size_t nt_ = 0;
+    double start = 0, step = 0, until = 0;
+    if (every) {
+      step = num(ev, "every");
+      start = sc_ynode_get(ev, "from_time") ? num(ev, "from_time") : step;
+      until = sc_ynode_get(ev, "until") ? num(ev, "until") : cfg->t_end;
+      const double count = floor((until - start) / step * (1 + 1e-12) + 1e-9) + 1;
+      if (count > 1e6) return FAIL_AT(c, every, "breakage.events[%zu] would fire %s times; at most 1e6", e, nt(count).s);
+      nt_ = count > 0 ? (size_t)count : 0;
+    } else {
+      nt_ = at->len;
+    }
+    for (size_t j = 0; j < nt_; j++) {
+      const double t = every ? start + (double)j * step : 0;
+      double tv = t;
+      const sc_ynode *mark = every ? every : at->items[j];
+      if (!every) parse_double(at->items[j], &tv);
+      if (!(tv > 0) || tv > cfg->t_end * (1 + 1e-12))
+        return FAIL_AT(c, mark, "breakage.events[%zu]: an event at t = %s is outside (0, t_end = %s]", e, nt(tv).s,
+                       nt(cfg->t_end).s);
+      if (cfg->method == SC_METHOD_HEUN && !is_multiple(tv, cfg->dt))
+        return FAIL_AT(c, mark, "breakage.events[%zu]: t = %s is not a whole multiple of solver.dt = %s (heun applies events at step boundaries)",
+                       e, nt(tv).s, nt(cfg->dt).s);
+      if (ninst == cap) {
+        cap *= 2;
+        sc_event *ne = realloc(cfg->events, cap * sizeof *ne);
+        if (!ne) return FAIL_AT(c, br, "out of memory");
+        cfg->events = ne;
+      }
+      cfg->events[ninst++] = (sc_event){tv, (int)e, np, parents, fractions};
+    }
+  }
+  qsort(cfg->events, ninst, sizeof *cfg->events, cmp_event);
+  cfg->nevents = (int)ninst;
   return SC_OK;
 }
 
@@ -807,6 +955,10 @@ void sc_scene_free(sc_scene **scene) {
   free(s->cfg.B);
   free(s->cfg.names);
   free(s->cfg.phi0);
+  free(s->cfg.events);
+  free(s->cfg.fragments);
+  free(s->event_parents);
+  free(s->event_fractions);
   free(s);
   *scene = NULL;
 }

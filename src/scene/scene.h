@@ -10,6 +10,15 @@ typedef enum { SC_PRESSURE_TOTAL, SC_PRESSURE_THESIS, SC_PRESSURE_OFF } sc_press
 typedef enum { SC_SPEED_EIGEN, SC_SPEED_GERSHGORIN, SC_SPEED_FIELD } sc_local_speed;
 typedef enum { SC_METHOD_HEUN, SC_METHOD_ERK, SC_METHOD_IMEX, SC_METHOD_BDF } sc_method;
 
+/* One scheduled breakage event at one time (model.md section 6). */
+typedef struct sc_event {
+  double t;
+  int listed;             /* its index in breakage.events: the order at equal times */
+  int nparents;
+  const int *parents;     /* species indices */
+  const double *fractions; /* broken fraction of each parent, in [0, 1) */
+} sc_event;
+
 typedef struct sc_config {
   const char *name;
   int n;               /* species */
@@ -34,6 +43,10 @@ typedef struct sc_config {
   long lsetup_frequency; /* imex, bdf; 0: SUNDIALS default */
   const char *out_dir;
   int write_csv, write_netcdf; /* output.format */
+  /* breakage (absent: nevents 0, fragments NULL) */
+  int nevents;
+  sc_event *events;     /* sorted by time, listing order at equal times */
+  double *fragments;    /* n x n, b[receiver * n + parent]; each used column sums to 1 */
 } sc_config;
 
 struct sc_scene {
@@ -41,6 +54,8 @@ struct sc_scene {
   char **origins;  /* strings the tree's nodes point at */
   size_t norigins;
   double *sizes;
+  int *event_parents;      /* storage behind cfg.events */
+  double *event_fractions;
   sc_config cfg;
 };
 
