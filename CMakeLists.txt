@@ -35,6 +35,7 @@ add_library(segcrush_core STATIC
   src/physics/diffusion.c
   src/physics/pressure.c
   src/physics/breakage.c
+  src/physics/rates.c
   src/numerics/speed.c
   src/numerics/kt.c
   src/numerics/fdjac.c

@@ -192,6 +192,10 @@ if [ "$(wc -l < runBrk/events.csv)" -eq 11 ] && [ "$(head -1 runBrk/events.csv)"
    && [ "$(wc -l < runBrk/sizes.csv)" -eq $((1 + 6 * 3)) ] && grep -q '"breakage": {"events": 5,' runBrk/summary.json \
    && tail -1 runBrk/sizes.csv | awk -F, '{ d = $5 - 1; exit !(d < 1e-12 && d > -1e-12) }'; then ok; else bad "breakage outputs"; fi
 [ ! -e runA/events.csv ] && ok || bad "a run without breakage writes no events.csv"
+good_scene > rates.yaml; printf 'breakage:\n  fragments: {to: s3}\n  rates: {k0: 0.5, strength: {sigma_ref: 1.2}}\n' >> rates.yaml
+"$SEGCRUSH" run rates.yaml --out runRates --quiet || bad "rates run"
+grep -q '"active_terms": \["segregation", "diffusion", "pressure", "breakage_rates"\]' runRates/summary.json && ok || bad "rates term listed"
+good_scene | sed 's/^name: cli$/name: cli\nbreakage: {fragments: {to: s3}}/' | expect_error brk_nothing 2:11 "breakage needs events, rates or both"
 
 # workprec: a row per method and setting, a PNG, the reference check
 "$SEGCRUSH" workprec good.yaml --out wp --quiet --methods heun,imex,bdf --tols 1e-3,1e-5 --heun-dts 2 --repeats 1; rc=$?

@@ -51,6 +51,10 @@ int sc_operator_init(sc_operator *op, const sc_config *cfg) {
     if (sc_pressure_init(&op->pressure, &op->phys, cfg->nz)) goto fail;
     op->diffusive[op->ndiffusive++] = sc_pressure_term(&op->pressure, cfg->pressure == SC_PRESSURE_THESIS);
   }
+  if (cfg->has_rates) {
+    if (sc_rates_init(&op->rates, cfg, &op->phys)) goto fail;
+    op->source[op->nsource++] = sc_rates_term(&op->rates);
+  }
   return 0;
 fail:
   sc_operator_free(op);
@@ -60,6 +64,7 @@ fail:
 void sc_operator_free(sc_operator *op) {
   sc_pairwise_free(&op->pairwise);
   sc_pressure_free(&op->pressure);
+  sc_rates_free(&op->rates);
   free(op->phi);
   free(op->slope);
   free(op->H);

@@ -10,6 +10,7 @@
 #define SC_KT_H
 
 #include "physics/pressure.h"
+#include "physics/rates.h"
 #include "physics/segregation.h"
 #include "physics/terms.h"
 #include "scene/scene.h"
@@ -27,6 +28,7 @@ typedef struct sc_operator {
   int renormalise; /* all-n forms: interface states divided by their sum */
   sc_pairwise pairwise;
   sc_pressure pressure;
+  sc_rates rates;
   int has_convective;
   sc_convective_term convective;
   int ndiffusive;

@@ -76,13 +76,20 @@ static const key_spec schema[] = {
   {"breakage.fragments", K_MAP, REQUIRED, NULL, 0, 0, NULL, "where broken volume goes: to one class, or a fragment matrix"},
   {"breakage.fragments.to", K_STR, 0, NULL, 0, 0, NULL, "the receiving class (name or 1-based index), finer than every parent"},
   {"breakage.fragments.matrix", K_MATRIX, 0, NULL, 0, 1, NULL, "b[receiver][parent]: each parent's column sums to 1, receivers finer than the parent"},
-  {"breakage.events", K_MAPLIST, REQUIRED, NULL, 0, 0, NULL, "scheduled events; events at one time apply in the order listed"},
+  {"breakage.events", K_MAPLIST, 0, NULL, 0, 0, NULL, "scheduled events; events at one time apply in the order listed"},
   {"breakage.events[].at", K_NUMLIST, 0, NULL, 0, NOHI, NULL, "event times in (0, t_end] (or every)"},
   {"breakage.events[].every", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL, "period: events at from_time, from_time + every, ... up to until"},
   {"breakage.events[].from_time", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL, "first time of a periodic event (default every)"},
   {"breakage.events[].until", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL, "last time of a periodic event, inclusive (default t_end)"},
   {"breakage.events[].from", K_STRLIST, REQUIRED, NULL, 0, 0, NULL, "parent classes by name or 1-based index"},
   {"breakage.events[].fraction", K_NUM_OR_LIST, REQUIRED | HI_OPEN, NULL, 0, 1, NULL, "fraction of each parent broken, in [0, 1): one number or one per parent"},
+  {"breakage.rates", K_MAP, 0, NULL, 0, 0, NULL, "continuous breakage S = b K phi - K phi, k_nu = k0 max(0, load_nu/sigma_nu - 1)^exponent (model.md section 6)"},
+  {"breakage.rates.k0", K_NUM, REQUIRED, NULL, 0, NOHI, NULL, "rate scale k0 >= 0"},
+  {"breakage.rates.exponent", K_NUM, 0, "1", 0, NOHI, NULL, "exponent >= 0 (0: k = k0 everywhere)"},
+  {"breakage.rates.strength", K_MAP, REQUIRED, NULL, 0, 0, NULL, "grain strength sigma_nu = sigma_ref (d_nu/d_ref)^(-3/weibull_m)"},
+  {"breakage.rates.strength.sigma_ref", K_NUM, REQUIRED | LO_OPEN, NULL, 0, NOHI, NULL, "strength of the reference size"},
+  {"breakage.rates.strength.d_ref", K_NUM, LO_OPEN, "1", 0, NOHI, NULL, "reference size"},
+  {"breakage.rates.strength.weibull_m", K_NUM, LO_OPEN, "3", 0, NOHI, NULL, "Weibull modulus m"},
   {"output", K_MAP, AUTOCREATE, NULL, 0, 0, NULL, "where results go"},
   {"output.dir", K_STR, 0, NULL, 0, 0, NULL, "output directory (default out/NAME)"},
   {"output.format", K_ENUM, 0, "csv", 0, 0, "csv|netcdf|both", "column.csv, run.nc (CF-style NetCDF-4), or both"},
@@ -740,8 +747,12 @@ static sc_status build_breakage(ctx_t *c, sc_scene *s) {
   if (!br) return SC_OK;
   const int n = cfg->n;
   const sc_ynode *frag = sc_ynode_get(br, "fragments"), *events = sc_ynode_get(br, "events");
+  const sc_ynode *rates = sc_ynode_get(br, "rates");
   const sc_ynode *to = sc_ynode_get(frag, "to"), *matrix = sc_ynode_get(frag, "matrix");
   if (!!to == !!matrix) return FAIL_AT(c, frag, "breakage.fragments needs exactly one of to and matrix");
+  if (!events && !rates) return FAIL_AT(c, br, "breakage needs events, rates or both");
+  static const sc_ynode no_events = {.kind = SC_YSEQ};
+  if (!events) events = &no_events;
   cfg->fragments = calloc((size_t)n * n, sizeof *cfg->fragments);
   size_t total = 0;
   for (size_t e = 0; e < events->len; e++) total += sc_ynode_get(events->items[e], "from")->len;
@@ -842,6 +853,34 @@ static sc_status build_breakage(ctx_t *c, sc_scene *s) {
   }
   qsort(cfg->events, ninst, sizeof *cfg->events, cmp_event);
   cfg->nevents = (int)ninst;
+  if (!rates) return SC_OK;
+  /* continuous rates: every class with a fragment column breaks */
+  if (to)
+    for (int p = 0; p < n; p++)
+      if (cfg->sizes[p] > cfg->sizes[receiver]) cfg->fragments[(size_t)receiver * n + p] = 1;
+  cfg->rate_parent = calloc((size_t)n, sizeof *cfg->rate_parent);
+  cfg->strength = malloc((size_t)n * sizeof *cfg->strength);
+  if (!cfg->rate_parent || !cfg->strength) return FAIL_AT(c, rates, "out of memory");
+  for (int p = 0; p < n; p++) {
+    double sum = 0;
+    for (int r = 0; r < n; r++) {
+      const double b = cfg->fragments[(size_t)r * n + p];
+      sum += b;
+      if (matrix && b != 0 && !(cfg->sizes[r] < cfg->sizes[p]))
+        return FAIL_AT(c, matrix->items[r]->items[p], "breakage.fragments.matrix[%d][%d] sends volume from %s to %s, which is not finer",
+                       r + 1, p + 1, cfg->names[p], cfg->names[r]);
+    }
+    if (sum != 0 && fabs(sum - 1) > 1e-12)
+      return FAIL_AT(c, matrix ? matrix : frag, "breakage.fragments: the column of %s sums to %s; with rates every column sums to 0 or 1",
+                     cfg->names[p], nt(sum).s);
+    cfg->rate_parent[p] = sum != 0;
+  }
+  const sc_ynode *str = sc_ynode_get(rates, "strength");
+  cfg->rate_k0 = num(rates, "k0");
+  cfg->rate_exponent = num(rates, "exponent");
+  const double sref = num(str, "sigma_ref"), dref = num(str, "d_ref"), wm = num(str, "weibull_m");
+  for (int p = 0; p < n; p++) cfg->strength[p] = sref * pow(cfg->sizes[p] / dref, -3 / wm);
+  cfg->has_rates = 1;
   return SC_OK;
 }
 
@@ -957,6 +996,8 @@ void sc_scene_free(sc_scene **scene) {
   free(s->cfg.phi0);
   free(s->cfg.events);
   free(s->cfg.fragments);
+  free(s->cfg.rate_parent);
+  free(s->cfg.strength);
   free(s->event_parents);
   free(s->event_fractions);
   free(s);

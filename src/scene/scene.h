@@ -47,6 +47,10 @@ typedef struct sc_config {
   int nevents;
   sc_event *events;     /* sorted by time, listing order at equal times */
   double *fragments;    /* n x n, b[receiver * n + parent]; each used column sums to 1 */
+  int has_rates;        /* continuous breakage (breakage.rates) */
+  double rate_k0, rate_exponent;
+  int *rate_parent;     /* n: breaks under the rates (has a fragment column) */
+  double *strength;     /* n: sigma_nu */
 } sc_config;
 
 struct sc_scene {
