@@ -111,7 +111,7 @@ sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_re
   sc_column_writer col = {0};
   sc_netcdf_writer nc = {.ncid = -1};
   writers out = {c, c->write_csv ? &col : NULL, c->write_netcdf ? &nc : NULL, NULL, NULL, NULL};
-  if (c->nevents || c->has_rates) {
+  if (c->nevents || c->ntriggers || c->has_rates) {
     out.events = open_table(c->out_dir, "events.csv", "t,kind,species,cells,volume_moved", err, errlen);
     out.sizes = out.events ? open_table(c->out_dir, "sizes.csv", "t,species,size,volume,cdf", err, errlen) : NULL;
     out.by_size = malloc((size_t)c->n * sizeof *out.by_size);

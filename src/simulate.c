@@ -219,6 +219,140 @@ static void copy_stats(const sc_integrator *it, const sc_integrator_stats *earli
   r->last_step = st.last_step;
 }
 
+/* The loop's moving parts: the integrator (restarted after every jump) and
+ * the state-triggered events' root functions (model.md section 6). */
+typedef struct runner {
+  run_state *rs;
+  const sc_config *c;
+  sc_integrator **it;
+  const sc_integrator_config *icfg;
+  const sc_ode *ode;
+  double *y0; /* scratch for restarts */
+  sc_integrator_stats *earlier;
+  sc_run_report *report;
+  sc_event_sink event_sink;
+  void *sink_ctx;
+  int nroots;
+  int *trig, *slot;   /* root r: trigger and species slot */
+  int *armed, *dirs, *info;
+  double *g, *gprev;
+  char *err;
+  size_t errlen;
+} runner;
+
+/* g_r = (max over cells of the load per grain - sigma) / sigma */
+static int trigger_roots(double t, const double *y, double *g, void *ctx) {
+  runner *R = ctx;
+  const sc_config *c = R->c;
+  (void)t;
+  sc_operator_full_state(&R->rs->op, y, R->rs->phi);
+  for (int r = 0; r < R->nroots; r++) {
+    const sc_trigger *tr = &c->triggers[R->trig[r]];
+    const int nu = tr->species[R->slot[r]];
+    double lmax = -HUGE_VAL;
+    for (int i = 0; i < c->nz; i++) lmax = fmax(lmax, sc_grain_load(c, R->rs->phi + (size_t)i * c->n, i, nu));
+    g[r] = (lmax - tr->sigma[R->slot[r]]) / tr->sigma[R->slot[r]];
+  }
+  return 0;
+}
+
+static void runner_free(runner *R) {
+  free(R->trig);
+  free(R->g);
+  R->trig = NULL;
+  R->g = NULL;
+}
+
+static int runner_arm(runner *R, const double *y) {
+  trigger_roots(0, y, R->gprev, R);
+  for (int r = 0; r < R->nroots; r++) R->dirs[r] = R->armed[r] ? 1 : -1;
+  if (R->icfg->method == SC_METHOD_HEUN) return 0;
+  return sc_integrator_set_roots(*R->it, R->nroots, trigger_roots, R, R->dirs, R->err, R->errlen);
+}
+
+static int runner_roots(runner *R) {
+  const sc_config *c = R->c;
+  for (int t = 0; t < c->ntriggers; t++) R->nroots += c->triggers[t].nspecies;
+  const size_t nr = (size_t)R->nroots;
+  R->trig = malloc(5 * nr * sizeof *R->trig);
+  R->g = malloc(2 * nr * sizeof *R->g);
+  if (!R->trig || !R->g) return -1;
+  R->slot = R->trig + nr, R->armed = R->slot + nr, R->dirs = R->armed + nr, R->info = R->dirs + nr;
+  R->gprev = R->g + nr;
+  int r = 0;
+  for (int t = 0; t < c->ntriggers; t++)
+    for (int k = 0; k < c->triggers[t].nspecies; k++, r++) R->trig[r] = t, R->slot[r] = k;
+  /* armed where the criterion starts below zero: only an upward crossing fires */
+  trigger_roots(0, sc_integrator_state(*R->it), R->gprev, R);
+  for (r = 0; r < R->nroots; r++) R->armed[r] = R->gprev[r] < 0;
+  return runner_arm(R, sc_integrator_state(*R->it));
+}
+
+/* heun: the state check, then the criteria, compared with the last step */
+static int heun_check(double t, const double *y, void *ctx) {
+  runner *R = ctx;
+  if (check_state(t, y, R->rs)) return 1;
+  if (!R->nroots) return 0;
+  trigger_roots(t, y, R->g, R);
+  int hit = 0;
+  for (int r = 0; r < R->nroots; r++) {
+    R->info[r] = 0;
+    if (R->armed[r] && R->gprev[r] < 0 && R->g[r] >= 0) R->info[r] = 1, hit = 1;
+    if (!R->armed[r] && R->gprev[r] >= 0 && R->g[r] < 0) R->info[r] = -1, hit = 1;
+    R->gprev[r] = R->g[r];
+  }
+  return hit ? 2 : 0;
+}
+
+/* A fresh integrator from rs->phi at time t, its roots armed as they are. */
+static int runner_restart(runner *R, double t, char *ierr, size_t ierrlen) {
+  const sc_config *c = R->c;
+  const int m = sc_operator_m(&R->rs->op);
+  for (int i = 0; i < c->nz; i++) memcpy(R->y0 + (size_t)i * m, R->rs->phi + (size_t)i * c->n, (size_t)m * sizeof *R->y0);
+  sc_integrator_stats old;
+  sc_integrator_get_stats(*R->it, &old);
+  add_stats(R->earlier, &old);
+  sc_integrator_free(R->it);
+  if (sc_integrator_create(R->icfg, R->ode, t, R->y0, R->it, ierr, ierrlen)) return -1;
+  if (R->nroots && runner_arm(R, R->y0)) {
+    snprintf(ierr, ierrlen, "%s", R->err);
+    return -1;
+  }
+  return 0;
+}
+
+/* Advances to target; a criterion crossing on the way is handled (a load
+ * event breaks the species where its load exceeds its strength, or a fallen
+ * criterion re-arms) and the integrator restarted there. 0, 3 (output
+ * failed), or another nonzero failure. */
+static int runner_advance(runner *R, double target, char *ierr, size_t ierrlen) {
+  const sc_config *c = R->c;
+  for (;;) {
+    const int rc = sc_integrator_advance(*R->it, target, R->icfg->method == SC_METHOD_HEUN ? heun_check : NULL, R,
+                                         ierr, ierrlen);
+    if (rc != 2) return rc;
+    const double t = sc_integrator_time(*R->it);
+    if (R->icfg->method != SC_METHOD_HEUN) sc_integrator_root_info(*R->it, R->info);
+    sc_operator_full_state(&R->rs->op, sc_integrator_state(*R->it), R->rs->phi);
+    for (int r = 0; r < R->nroots; r++) {
+      if (R->armed[r] && R->info[r] > 0) {
+        const sc_trigger *tr = &c->triggers[R->trig[r]];
+        const int nu = tr->species[R->slot[r]];
+        int cells;
+        const double v = sc_breakage_apply_loaded(c, nu, tr->fractions[R->slot[r]], tr->sigma[R->slot[r]], R->rs->phi, &cells);
+        R->report->events++;
+        R->report->volume_moved += v;
+        R->armed[r] = 0;
+        if (R->event_sink && R->event_sink(R->sink_ctx, t, "load", nu, cells, v, R->err, R->errlen)) return 3;
+      } else if (!R->armed[r] && R->info[r] < 0) {
+        R->armed[r] = 1;
+      }
+    }
+    if (runner_restart(R, t, ierr, ierrlen)) return -1;
+    if (!(t < target)) return 0; /* the crossing was at the target itself */
+  }
+}
+
 sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_output_sink sink,
                       sc_event_sink event_sink, void *sink_ctx, sc_run_report *report, char *terms, size_t terms_len,
                       double *mass_drift, char *err, size_t errlen) {
@@ -278,13 +412,20 @@ sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_o
   sc_integrator_stats earlier = {0};
   int next_event = 0;
   double *moved = c->nevents ? malloc((size_t)n * sizeof *moved) : NULL;
+  runner R = {&rs, c, &it, &icfg, &ode, y0, &earlier, report, event_sink, sink_ctx, 0, NULL, NULL, NULL, NULL, NULL, NULL,
+              NULL, err, errlen};
+  if (c->ntriggers && runner_roots(&R)) {
+    snprintf(err, errlen, "out of memory");
+    st = SC_ERR_RUN;
+    goto done_loop;
+  }
   for (long k = 1; k <= nout + extra; k++) {
     const double tout = k <= nout ? (double)k * c->output_dt : c->t_end;
     char ierr[768];
     int rc = 0;
     while (rc == 0 && next_event < c->nevents && c->events[next_event].t <= tout * (1 + 1e-12)) {
       const double te = c->events[next_event].t;
-      rc = sc_integrator_advance(it, te, c->method == SC_METHOD_HEUN ? check_state : NULL, &rs, ierr, sizeof ierr);
+      rc = runner_advance(&R, te, ierr, sizeof ierr);
       if (rc) break;
       const double treached = sc_integrator_time(it);
       if (check_state(treached, sc_integrator_state(it), &rs)) {
@@ -305,20 +446,14 @@ sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_o
           }
         }
       }
-      /* restart from the changed state (a fresh integrator: no history, first step re-estimated) */
-      for (int i = 0; i < c->nz; i++)
-        memcpy(y0 + (size_t)i * sc_operator_m(&rs.op), rs.phi + (size_t)i * n, (size_t)sc_operator_m(&rs.op) * sizeof *y0);
-      sc_integrator_stats st_old;
-      sc_integrator_get_stats(it, &st_old);
-      add_stats(&earlier, &st_old);
-      sc_integrator_free(&it);
-      if (sc_integrator_create(&icfg, &ode, treached, y0, &it, ierr, sizeof ierr)) {
-        rc = -1;
-        break;
-      }
+      rc = runner_restart(&R, treached, ierr, sizeof ierr);
     }
-    if (rc == 0)
-      rc = sc_integrator_advance(it, tout, c->method == SC_METHOD_HEUN ? check_state : NULL, &rs, ierr, sizeof ierr);
+    if (rc == 0) rc = runner_advance(&R, tout, ierr, sizeof ierr);
+    if (rc == 3) {
+      st = SC_ERR_IO;
+      snprintf(report->reason, sizeof report->reason, "%s", err);
+      break;
+    }
     if (!it) {
       st = SC_ERR_RUN;
       snprintf(report->reason, sizeof report->reason, "%s", ierr);
@@ -356,6 +491,7 @@ sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_o
   }
 done_loop:
   free(moved);
+  runner_free(&R);
   if (it) copy_stats(it, &earlier, report);
   show_progress(&rs, report->t_final, report->steps, 1);
 

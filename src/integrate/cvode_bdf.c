@@ -93,6 +93,7 @@ int sc_cvode_advance(sc_integrator *it, double tout, char *err, size_t errlen) {
   int flag = CVodeSetStopTime(it->mem, tout);
   if (flag == 0) flag = CVode(it->mem, tout, it->y, &t, CV_NORMAL);
   it->t = t;
+  if (flag == CV_ROOT_RETURN) return 2;
   if (flag < 0) {
     sunrealtype h = 0;
     CVodeGetCurrentStep(it->mem, &h);
@@ -122,3 +123,17 @@ void sc_cvode_stats(const sc_integrator *it, sc_integrator_stats *s) {
 }
 
 void sc_cvode_free(sc_integrator *it) { CVodeFree(&it->mem); }
+
+static int root_adapter(sunrealtype t, N_Vector y, sunrealtype *g, void *user_data) {
+  sc_integrator *it = user_data;
+  return it->root_fn(t, N_VGetArrayPointer(y), g, it->root_ctx);
+}
+
+int sc_cvode_set_roots(sc_integrator *it, int *directions) {
+  int rc = CVodeRootInit(it->mem, it->nroots, root_adapter);
+  if (rc == 0) rc = CVodeSetRootDirection(it->mem, directions);
+  if (rc == 0) rc = CVodeSetNoInactiveRootWarn(it->mem);
+  return rc;
+}
+
+void sc_cvode_root_info(const sc_integrator *it, int *info) { CVodeGetRootInfo(it->mem, info); }

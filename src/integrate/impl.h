@@ -33,6 +33,9 @@ struct sc_integrator {
   double t0, t;
   long steps_taken;    /* heun: our own count, to land on step boundaries */
   char sun_msg[512];   /* last message from SUNDIALS */
+  sc_root_fn root_fn;  /* rootfinding, when set */
+  void *root_ctx;
+  int nroots;
 };
 
 /* Builds it->A (pattern only) and it->blocks for half width w. 0 or -1. */
@@ -48,5 +51,7 @@ int sc_cvode_create(sc_integrator *it, const double *y0, char *err, size_t errle
 int sc_cvode_advance(sc_integrator *it, double tout, char *err, size_t errlen);
 void sc_cvode_stats(const sc_integrator *it, sc_integrator_stats *s);
 void sc_cvode_free(sc_integrator *it);
+int sc_cvode_set_roots(sc_integrator *it, int *directions);
+void sc_cvode_root_info(const sc_integrator *it, int *info);
 
 #endif

@@ -193,7 +193,9 @@ int sc_integrator_advance(sc_integrator *it, double tout, sc_step_check check, v
       it->t = t;
       if (flag < 0) return fail_step(it, flag, err, errlen);
       it->steps_taken++;
-      if (check && check(t, N_VGetArrayPointer(it->y), check_ctx)) {
+      const int c = check ? check(t, N_VGetArrayPointer(it->y), check_ctx) : 0;
+      if (c == 2) return 2; /* the caller's criterion crossed zero at this step boundary */
+      if (c) {
         snprintf(err, errlen, "stopped by the state check");
         return 1;
       }
@@ -206,7 +208,34 @@ int sc_integrator_advance(sc_integrator *it, double tout, sc_step_check check, v
   flag = ARKStepEvolve(it->mem, tout, it->y, &t, ARK_NORMAL);
   it->t = t;
   if (flag < 0) return fail_step(it, flag, err, errlen);
-  return 0;
+  return flag == ARK_ROOT_RETURN ? 2 : 0;
+}
+
+static int root_adapter(sunrealtype t, N_Vector y, sunrealtype *g, void *user_data) {
+  sc_integrator *it = user_data;
+  return it->root_fn(t, N_VGetArrayPointer(y), g, it->root_ctx);
+}
+
+int sc_integrator_set_roots(sc_integrator *it, int nroots, sc_root_fn g, void *ctx, int *directions, char *err,
+                            size_t errlen) {
+  it->root_fn = g;
+  it->root_ctx = ctx;
+  it->nroots = nroots;
+  if (it->cfg.method == SC_METHOD_HEUN) return 0;
+  int rc;
+  if (it->is_cvode) rc = sc_cvode_set_roots(it, directions);
+  else {
+    rc = ARKStepRootInit(it->mem, nroots, root_adapter);
+    if (rc == 0) rc = ARKStepSetRootDirection(it->mem, directions);
+    if (rc == 0) rc = ARKStepSetNoInactiveRootWarn(it->mem);
+  }
+  if (rc) snprintf(err, errlen, "cannot set up rootfinding: %s", it->sun_msg[0] ? it->sun_msg : "SUNDIALS refused");
+  return rc ? -1 : 0;
+}
+
+void sc_integrator_root_info(const sc_integrator *it, int *info) {
+  if (it->is_cvode) sc_cvode_root_info(it, info);
+  else ARKStepGetRootInfo(it->mem, info);
 }
 
 const double *sc_integrator_state(const sc_integrator *it) { return N_VGetArrayPointer(it->y); }

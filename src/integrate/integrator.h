@@ -57,6 +57,15 @@ int sc_integrator_create(const sc_integrator_config *cfg, const sc_ode *ode, dou
  * naming the time, the step size and what failed. */
 int sc_integrator_advance(sc_integrator *it, double tout, sc_step_check check, void *check_ctx,
                           char *err, size_t errlen);
+/* Rootfinding on nroots functions g (erk, imex, bdf; heun has none, its
+ * caller checks after each step). directions[k]: +1 only rising crossings,
+ * -1 only falling, 0 both. A root stops sc_integrator_advance, which then
+ * returns 2 at the root time; sc_integrator_root_info says which fired. */
+typedef int (*sc_root_fn)(double t, const double *y, double *g, void *ctx);
+int sc_integrator_set_roots(sc_integrator *it, int nroots, sc_root_fn g, void *ctx, int *directions, char *err,
+                            size_t errlen);
+void sc_integrator_root_info(const sc_integrator *it, int *info);
+
 const double *sc_integrator_state(const sc_integrator *it);
 double sc_integrator_time(const sc_integrator *it);
 void sc_integrator_get_stats(const sc_integrator *it, sc_integrator_stats *stats);

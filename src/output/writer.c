@@ -128,7 +128,7 @@ int sc_summary_write(const char *dir, const sc_summary *s, char *err, size_t err
   fprintf(f, "},\n");
   fprintf(f, "  \"wall_seconds\": %.6g,\n  \"max_abs_sum_phi_minus_1\": %.17g,\n", r->wall_seconds,
           r->max_sum_error);
-  if (c->nevents || c->has_rates) fprintf(f, "  \"breakage\": {\"events\": %ld, \"volume_moved\": %.17g},\n", r->events, r->volume_moved);
+  if (c->nevents || c->ntriggers || c->has_rates) fprintf(f, "  \"breakage\": {\"events\": %ld, \"volume_moved\": %.17g},\n", r->events, r->volume_moved);
   fprintf(f, "  \"mass_drift_relative\": {");
   for (int k = 0; k < c->n; k++) {
     fprintf(f, "%s", k ? ", " : "");

@@ -11,4 +11,10 @@
  * broken fraction times dz) into moved[k], k < ev->nparents. */
 void sc_breakage_apply(const sc_config *cfg, const sc_event *ev, double *phi, double *moved);
 
+/* The load a grain of species nu carries in cell i, (P0 + 1 - z_i)(1 + sum_mu B_num phi_mu). */
+double sc_grain_load(const sc_config *cfg, const double *cell_phi, int i, int nu);
+/* Breaks the fraction f of species p in the cells where its load is at
+ * least sigma (1 - 1e-12); returns the volume moved, *cells the cell count. */
+double sc_breakage_apply_loaded(const sc_config *cfg, int p, double f, double sigma, double *phi, int *cells);
+
 #endif

@@ -1,5 +1,7 @@
 #include "rates.h"
 
+#include "breakage.h"
+
 #include <math.h>
 #include <stdlib.h>
 
@@ -10,14 +12,10 @@ static void rates_add(void *self, double t, int nz, const double *phi, double *y
   (void)t;
   for (int i = 0; i < nz; i++) {
     const double *cell = phi + (size_t)i * n;
-    const double p = c->P0 + 1 - (i + 0.5) / nz;
     for (int q = 0; q < n; q++) {
       r->k[q] = 0;
       if (!c->rate_parent[q]) continue;
-      const double *row = c->B + (size_t)q * n;
-      double load = 1;
-      for (int mu = 0; mu < n; mu++) load += row[mu] * cell[mu];
-      load *= p;
+      const double load = sc_grain_load(c, cell, i, q);
       r->k[q] = c->rate_k0 * pow(fmax(0, load / c->strength[q] - 1), c->rate_exponent);
     }
     double *out = ydot + (size_t)i * m;

@@ -81,7 +81,13 @@ static const key_spec schema[] = {
   {"breakage.events[].every", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL, "period: events at from_time, from_time + every, ... up to until"},
   {"breakage.events[].from_time", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL, "first time of a periodic event (default every)"},
   {"breakage.events[].until", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL, "last time of a periodic event, inclusive (default t_end)"},
-  {"breakage.events[].from", K_STRLIST, REQUIRED, NULL, 0, 0, NULL, "parent classes by name or 1-based index"},
+  {"breakage.events[].from", K_STRLIST, 0, NULL, 0, 0, NULL, "scheduled: parent classes by name or 1-based index"},
+  {"breakage.events[].when", K_ENUM, 0, NULL, 0, 0, "load", "state-triggered: fires when the load per grain of a species first exceeds its strength"},
+  {"breakage.events[].species", K_STRLIST, 0, NULL, 0, 0, NULL, "when: load: the classes watched (and broken, where the load exceeds the strength)"},
+  {"breakage.events[].strength", K_MAP, 0, NULL, 0, 0, NULL, "when: load: sigma_nu = sigma_ref (d_nu/d_ref)^(-3/weibull_m)"},
+  {"breakage.events[].strength.sigma_ref", K_NUM, REQUIRED | LO_OPEN, NULL, 0, NOHI, NULL, "strength of the reference size"},
+  {"breakage.events[].strength.d_ref", K_NUM, LO_OPEN, "1", 0, NOHI, NULL, "reference size"},
+  {"breakage.events[].strength.weibull_m", K_NUM, LO_OPEN, "3", 0, NOHI, NULL, "Weibull modulus m"},
   {"breakage.events[].fraction", K_NUM_OR_LIST, REQUIRED | HI_OPEN, NULL, 0, 1, NULL, "fraction of each parent broken, in [0, 1): one number or one per parent"},
   {"breakage.rates", K_MAP, 0, NULL, 0, 0, NULL, "continuous breakage S = b K phi - K phi, k_nu = k0 max(0, load_nu/sigma_nu - 1)^exponent (model.md section 6)"},
   {"breakage.rates.k0", K_NUM, REQUIRED, NULL, 0, NOHI, NULL, "rate scale k0 >= 0"},
@@ -755,7 +761,13 @@ static sc_status build_breakage(ctx_t *c, sc_scene *s) {
   if (!events) events = &no_events;
   cfg->fragments = calloc((size_t)n * n, sizeof *cfg->fragments);
   size_t total = 0;
-  for (size_t e = 0; e < events->len; e++) total += sc_ynode_get(events->items[e], "from")->len;
+  for (size_t e = 0; e < events->len; e++) {
+    const sc_ynode *from = sc_ynode_get(events->items[e], "from"), *sp = sc_ynode_get(events->items[e], "species");
+    total += (from ? from->len : 0) + (sp ? sp->len : 0);
+  }
+  s->trigger_sigma = malloc((total + 1) * sizeof *s->trigger_sigma);
+  cfg->triggers = malloc((events->len + 1) * sizeof *cfg->triggers);
+  if (!s->trigger_sigma || !cfg->triggers) return FAIL_AT(c, br, "out of memory");
   s->event_parents = malloc((total + 1) * sizeof *s->event_parents);
   s->event_fractions = malloc((total + 1) * sizeof *s->event_fractions);
   if (!cfg->fragments || !s->event_parents || !s->event_fractions) return FAIL_AT(c, br, "out of memory");
@@ -780,6 +792,46 @@ static sc_status build_breakage(ctx_t *c, sc_scene *s) {
     const sc_ynode *ev = events->items[e];
     const sc_ynode *at = sc_ynode_get(ev, "at"), *every = sc_ynode_get(ev, "every");
     const sc_ynode *from = sc_ynode_get(ev, "from"), *fr = sc_ynode_get(ev, "fraction");
+    const sc_ynode *when = sc_ynode_get(ev, "when");
+    if (when) {
+      /* state-triggered: when: load */
+      const sc_ynode *sp = sc_ynode_get(ev, "species"), *str = sc_ynode_get(ev, "strength");
+      if (at || every || from || sc_ynode_get(ev, "from_time") || sc_ynode_get(ev, "until"))
+        return FAIL_AT(c, ev, "breakage.events[%zu]: when: load takes species, strength and fraction (not at, every or from)", e);
+      if (!sp || !str) return FAIL_AT(c, ev, "breakage.events[%zu]: when: load needs species and strength", e);
+      const int ns = (int)sp->len;
+      if (fr->kind == SC_YSEQ && (int)fr->len != ns)
+        return FAIL_AT(c, fr, "breakage.events[%zu].fraction has %zu entries; it needs one per species (%d) or one number", e,
+                       fr->len, ns);
+      int *species = s->event_parents + used;
+      double *fractions = s->event_fractions + used, *sigma = s->trigger_sigma + used;
+      const double sref = num(str, "sigma_ref"), dref = num(str, "d_ref"), wm = num(str, "weibull_m");
+      for (int k = 0; k < ns; k++) {
+        species[k] = species_index(cfg, sp->items[k]->text);
+        if (species[k] < 0)
+          return FAIL_AT(c, sp->items[k], "breakage.events[%zu].species: no species '%s' (give names or 1-based indices)", e,
+                         sp->items[k]->text);
+        parse_double(fr->kind == SC_YSEQ ? fr->items[k] : fr, &fractions[k]);
+        sigma[k] = sref * pow(cfg->sizes[species[k]] / dref, -3 / wm);
+        const int p = species[k];
+        if (to) {
+          if (!(cfg->sizes[receiver] < cfg->sizes[p]))
+            return FAIL_AT(c, to, "breakage.fragments.to: the receiver %s (d = %s) is not finer than %s (d = %s), which breaks when loaded",
+                           cfg->names[receiver], nt(cfg->sizes[receiver]).s, cfg->names[p], nt(cfg->sizes[p]).s);
+          cfg->fragments[(size_t)receiver * n + p] = 1;
+        } else {
+          double sum = 0;
+          for (int r = 0; r < n; r++) sum += cfg->fragments[(size_t)r * n + p];
+          if (fabs(sum - 1) > 1e-12)
+            return FAIL_AT(c, matrix, "breakage.fragments.matrix: the column of %s, which breaks when loaded, sums to %s (must be 1)",
+                           cfg->names[p], nt(sum).s);
+        }
+      }
+      used += (size_t)ns;
+      cfg->triggers[cfg->ntriggers++] = (sc_trigger){(int)e, ns, species, fractions, sigma};
+      continue;
+    }
+    if (!from) return FAIL_AT(c, ev, "breakage.events[%zu] needs from (the parents) or when: load", e);
     if (!!at == !!every) return FAIL_AT(c, ev, "breakage.events[%zu] needs exactly one of at and every", e);
     if (at && (sc_ynode_get(ev, "from_time") || sc_ynode_get(ev, "until")))
       return FAIL_AT(c, ev, "breakage.events[%zu]: from_time and until go with every, not with at", e);
@@ -997,6 +1049,8 @@ void sc_scene_free(sc_scene **scene) {
   free(s->cfg.events);
   free(s->cfg.fragments);
   free(s->cfg.rate_parent);
+  free(s->cfg.triggers);
+  free(s->trigger_sigma);
   free(s->cfg.strength);
   free(s->event_parents);
   free(s->event_fractions);

@@ -19,6 +19,17 @@ typedef struct sc_event {
   const double *fractions; /* broken fraction of each parent, in [0, 1) */
 } sc_event;
 
+/* A state-triggered event (when: load): fires for species k when the largest
+ * load per grain over the column, (P0 + 1 - z)(1 + sum_mu B_num phi_mu),
+ * rises through its strength sigma[k]; re-arms once it has fallen below. */
+typedef struct sc_trigger {
+  int listed;
+  int nspecies;
+  const int *species;
+  const double *fractions;
+  const double *sigma;
+} sc_trigger;
+
 typedef struct sc_config {
   const char *name;
   int n;               /* species */
@@ -47,6 +58,8 @@ typedef struct sc_config {
   int nevents;
   sc_event *events;     /* sorted by time, listing order at equal times */
   double *fragments;    /* n x n, b[receiver * n + parent]; each used column sums to 1 */
+  int ntriggers;
+  sc_trigger *triggers;
   int has_rates;        /* continuous breakage (breakage.rates) */
   double rate_k0, rate_exponent;
   int *rate_parent;     /* n: breaks under the rates (has a fragment column) */
@@ -60,6 +73,7 @@ struct sc_scene {
   double *sizes;
   int *event_parents;      /* storage behind cfg.events */
   double *event_fractions;
+  double *trigger_sigma;
   sc_config cfg;
 };
 
