@@ -46,6 +46,7 @@ add_library(segcrush_core STATIC
   src/simulate.c
   src/run.c
   src/workprec.c
+  src/tribreak.c
   src/output/plot.c
   src/output/netcdf.c)
 target_include_directories(segcrush_core

@@ -200,6 +200,16 @@ good_scene > rates.yaml; printf 'breakage:\n  fragments: {to: s3}\n  rates: {k0:
 grep -q '"active_terms": \["segregation", "diffusion", "pressure", "breakage_rates"\]' runRates/summary.json && ok || bad "rates term listed"
 good_scene | sed 's/^name: cli$/name: cli\nbreakage: {fragments: {to: s3}}/' | expect_error brk_nothing 2:11 "breakage needs events, rates or both"
 
+# the triangle toy model: counts per class and sides, the CDF and its picture
+"$SEGCRUSH" tribreak --triangles 10 --p 0.8 --steps 3,10,100 --seed 1 --d10-filter --out tri 2> /dev/null; rc=$?
+if [ $rc -eq 0 ] && [ "$(head -1 tri/tribreak.csv)" = "step,class,size,sides,count" ] && [ "$(head -1 tri/cdf.csv)" = "step,size,cdf" ] \
+   && [ "$(png_size tri/cdf.png)" = "1000x720" ] && [ "$(grep -c '^3,' tri/tribreak.csv)" -eq 12 ] \
+   && awk -F, '$1 == 3 && $2 == 0 { n += $5 } END { exit !(n == 10) }' tri/tribreak.csv; then ok; else bad "tribreak outputs: rc $rc"; fi
+"$SEGCRUSH" tribreak --steps 3,10,100 --out tri2 2> tri2.err; rc=$?
+if [ $rc -eq 1 ] && grep -q "use --d10-filter or fewer steps" tri2.err && grep -q '^10,' tri2/tribreak.csv; then ok; else bad "tribreak without the filter: rc $rc"; fi
+"$SEGCRUSH" tribreak --p 1.5 --out tri3 2> tri3.err; rc=$?
+if [ $rc -eq 2 ] && [ ! -e tri3 ]; then ok; else bad "tribreak bad p: rc $rc"; fi
+
 # workprec: a row per method and setting, a PNG, the reference check
 "$SEGCRUSH" workprec good.yaml --out wp --quiet --methods heun,imex,bdf --tols 1e-3,1e-5 --heun-dts 2 --repeats 1; rc=$?
 if [ $rc -eq 0 ] && [ "$(head -1 wp/workprec.csv)" = "method,setting,err_max,err_rms,wall_s,rhs_evals,steps,newton_iters" ] \

@@ -8,6 +8,7 @@
 
 #include "output/plot.h"
 #include "scene/scene.h"
+#include "tribreak.h"
 #include "segcrush/segcrush.h"
 
 static void usage(FILE *f) {
@@ -17,6 +18,7 @@ static void usage(FILE *f) {
           "       segcrush check SCENE.yaml [--set key.path=value]...\n"
           "       segcrush workprec SCENE.yaml [--out DIR] [--methods heun,erk,imex,bdf]\n"
           "                [--tols 1e-3,1e-4,1e-5,1e-6] [--heun-dts 4] [--repeats 3] [--set ...]\n"
+          "       segcrush tribreak [--triangles 10] [--p 0.8] [--steps 3,10,100] [--seed 1] [--d10-filter] [--out DIR]\n"
           "       segcrush keys [--markdown]\n"
           "       segcrush --help | --version\n"
           "\n"
@@ -31,6 +33,8 @@ static void usage(FILE *f) {
           "          a panel of all species in descending size (default DIR: RUN_DIR/plots);\n"
           "          --diff: the difference RUN - OTHER, species matched by name;\n"
           "          of a workprec directory: its work-precision picture\n"
+          "  tribreak  the triangle toy model (thesis 5.2): counts per class and sides,\n"
+          "          the cumulative size distribution and its picture\n"
           "  keys    list every scene key, its default and allowed values\n"
           "\n"
           "  --out DIR            write into DIR (overrides output.dir)\n"
@@ -91,6 +95,58 @@ static sc_status parse_tols(const char *list, double *tols, int *n) {
 
 static int scene_writes_csv(const sc_scene *scene) { return sc_scene_config(scene)->write_csv; }
 
+/* segcrush tribreak --triangles 10 --p 0.8 --steps 3,10,100 --seed 1 [--d10-filter] --out DIR */
+static int tribreak_command(int argc, char **argv) {
+  long triangles = 10, steps[64];
+  int nsteps = 0;
+  double p = 0.8;
+  unsigned long long seed = 1;
+  int filter = 0;
+  const char *out = "out/tribreak", *steps_text = "3,10,100";
+  for (int i = 2; i < argc; i++) {
+    const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+    char *end = NULL;
+    if (!strcmp(a, "--d10-filter")) {
+      filter = 1;
+      continue;
+    }
+    if (!v) {
+      fprintf(stderr, "segcrush: tribreak: %s needs a value (see segcrush --help)\n", a);
+      return SC_ERR_SCENE;
+    }
+    i++;
+    if (!strcmp(a, "--triangles")) triangles = strtol(v, &end, 10);
+    else if (!strcmp(a, "--p")) p = strtod(v, &end);
+    else if (!strcmp(a, "--seed")) seed = strtoull(v, &end, 10);
+    else if (!strcmp(a, "--steps")) steps_text = v, end = (char *)"";
+    else if (!strcmp(a, "--out")) out = v, end = (char *)"";
+    else {
+      fprintf(stderr, "segcrush: tribreak: unknown option '%s'\n", a);
+      return SC_ERR_SCENE;
+    }
+    if (!end || *end || triangles < 1 || triangles > 1000000 || !(p >= 0 && p <= 1)) {
+      fprintf(stderr, "segcrush: tribreak: %s '%s' is not allowed (triangles 1..1e6, p in [0, 1], seed a whole number)\n", a, v);
+      return SC_ERR_SCENE;
+    }
+  }
+  for (const char *q = steps_text; *q && nsteps < 64;) {
+    char *end;
+    const long v = strtol(q, &end, 10);
+    if (end == q || v < 0 || v > 100000 || (nsteps && v <= steps[nsteps - 1]) || (*end && *end != ',')) {
+      fprintf(stderr, "segcrush: tribreak: --steps takes ascending whole numbers, e.g. 3,10,100 (got '%s')\n", steps_text);
+      return SC_ERR_SCENE;
+    }
+    steps[nsteps++] = v;
+    q = *end ? end + 1 : end;
+  }
+  const sc_tribreak_options o = {triangles, p, steps, nsteps, seed, filter, out};
+  char err[1024];
+  const sc_status st = sc_tribreak_run(&o, err, sizeof err);
+  if (st) fprintf(stderr, "segcrush: tribreak: %s\n", err);
+  else fprintf(stderr, "segcrush: tribreak: wrote %s/tribreak.csv, cdf.csv, cdf.png\n", out);
+  return st;
+}
+
 static int plot_command(int argc, char **argv) {
   const char *run_dir = NULL, *out = NULL, *other = NULL;
   for (int i = 2; i < argc; i++) {
@@ -141,8 +197,9 @@ int main(int argc, char **argv) {
     return 0;
   }
   if (!strcmp(cmd, "plot")) return plot_command(argc, argv);
+  if (!strcmp(cmd, "tribreak")) return tribreak_command(argc, argv);
   if (strcmp(cmd, "run") && strcmp(cmd, "check") && strcmp(cmd, "workprec")) {
-    fprintf(stderr, "segcrush: unknown command '%s' (allowed: run, check, workprec, plot, keys)\n", cmd);
+    fprintf(stderr, "segcrush: unknown command '%s' (allowed: run, check, workprec, plot, tribreak, keys)\n", cmd);
     return SC_ERR_SCENE;
   }
   const int check_only = !strcmp(cmd, "check");

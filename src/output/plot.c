@@ -15,8 +15,8 @@ static int have_pngcairo(void) {
   return 0;
 }
 
-int sc_plot_loglog(const char *path, const char *title, const char *xlabel, const char *ylabel,
-                   const sc_plot_series *series, int nseries, char *err, size_t errlen) {
+static int plot_lines(const char *path, const char *title, const char *xlabel, const char *ylabel,
+                      const sc_plot_series *series, int nseries, int logy, char *err, size_t errlen) {
   if (!have_pngcairo()) {
     snprintf(err, errlen, "%s: PLplot has no pngcairo driver (install plplot-driver-cairo)", path);
     return -1;
@@ -30,19 +30,24 @@ int sc_plot_loglog(const char *path, const char *title, const char *xlabel, cons
   double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
   for (int s = 0; s < nseries; s++)
     for (int i = 0; i < series[s].n; i++) {
-      if (!(series[s].x[i] > 0) || !(series[s].y[i] > 0) || !isfinite(series[s].x[i]) || !isfinite(series[s].y[i]))
+      if (!(series[s].x[i] > 0) || !(series[s].y[i] > 0 || !logy) || !isfinite(series[s].x[i]) || !isfinite(series[s].y[i]))
         continue;
       xmin = fmin(xmin, log10(series[s].x[i]));
       xmax = fmax(xmax, log10(series[s].x[i]));
-      ymin = fmin(ymin, log10(series[s].y[i]));
-      ymax = fmax(ymax, log10(series[s].y[i]));
+      ymin = fmin(ymin, logy ? log10(series[s].y[i]) : series[s].y[i]);
+      ymax = fmax(ymax, logy ? log10(series[s].y[i]) : series[s].y[i]);
     }
   if (!(xmin <= xmax) || !(ymin <= ymax)) {
     snprintf(err, errlen, "%s: nothing to plot (no positive finite points)", path);
     return -1;
   }
-  /* whole decades around the data */
-  xmin = floor(xmin - 0.05), xmax = ceil(xmax + 0.05), ymin = floor(ymin - 0.05), ymax = ceil(ymax + 0.05);
+  /* whole decades around the data (linear y: a margin) */
+  xmin = floor(xmin - 0.05), xmax = ceil(xmax + 0.05);
+  if (logy) ymin = floor(ymin - 0.05), ymax = ceil(ymax + 0.05);
+  else {
+    const double pad = 0.05 * (ymax - ymin > 0 ? ymax - ymin : 1);
+    ymin -= pad, ymax += pad;
+  }
 
   plsdev("pngcairo");
   plsfnam(path);
@@ -51,7 +56,7 @@ int sc_plot_loglog(const char *path, const char *title, const char *xlabel, cons
   plscol0(15, 0, 0, 0);
   plinit();
   plcol0(15);
-  plenv(xmin, xmax, ymin, ymax, 0, 30); /* 30: log x and log y */
+  plenv(xmin, xmax, ymin, ymax, 0, logy ? 30 : 10); /* 30: log x and log y; 10: log x */
   pllab(xlabel, ylabel, title);
   static const int colours[] = {1, 3, 9, 4, 8, 12, 13, 10};
   static const char *const marks[] = {"#(840)", "#(841)", "#(842)", "#(844)", "#(851)", "#(852)", "#(853)", "#(854)"};
@@ -63,9 +68,9 @@ int sc_plot_loglog(const char *path, const char *title, const char *xlabel, cons
     double lx[256], ly[256];
     int k = 0;
     for (int i = 0; i < series[s].n && k < 256; i++)
-      if (series[s].x[i] > 0 && series[s].y[i] > 0 && isfinite(series[s].x[i]) && isfinite(series[s].y[i])) {
+      if (series[s].x[i] > 0 && (series[s].y[i] > 0 || !logy) && isfinite(series[s].x[i]) && isfinite(series[s].y[i])) {
         lx[k] = log10(series[s].x[i]);
-        ly[k++] = log10(series[s].y[i]);
+        ly[k++] = logy ? log10(series[s].y[i]) : series[s].y[i];
       }
     const int colour = colours[s % 8];
     plcol0(colour);
@@ -90,6 +95,16 @@ int sc_plot_loglog(const char *path, const char *title, const char *xlabel, cons
            lsty, lwid, scol, sscale, snum, sym);
   plend();
   return 0;
+}
+
+int sc_plot_loglog(const char *path, const char *title, const char *xlabel, const char *ylabel,
+                   const sc_plot_series *series, int nseries, char *err, size_t errlen) {
+  return plot_lines(path, title, xlabel, ylabel, series, nseries, 1, err, errlen);
+}
+
+int sc_plot_semilogx(const char *path, const char *title, const char *xlabel, const char *ylabel,
+                     const sc_plot_series *series, int nseries, char *err, size_t errlen) {
+  return plot_lines(path, title, xlabel, ylabel, series, nseries, 0, err, errlen);
 }
 
 /* ---- heat maps of a run ---- */

@@ -17,6 +17,10 @@ typedef struct sc_plot_series {
 int sc_plot_loglog(const char *path, const char *title, const char *xlabel, const char *ylabel,
                    const sc_plot_series *series, int nseries, char *err, size_t errlen);
 
+/* The same with a linear y axis (log x), e.g. cumulative distributions. */
+int sc_plot_semilogx(const char *path, const char *title, const char *xlabel, const char *ylabel,
+                     const sc_plot_series *series, int nseries, char *err, size_t errlen);
+
 /* Heat maps of phi_nu(z, t) from a run directory (its column.csv and
  * scene.resolved.yaml): out_dir/phi_<name>.png per species and
  * out_dir/all_species.png with every species in descending size, t across,
