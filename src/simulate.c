@@ -2,6 +2,10 @@
 
 #include "physics/breakage.h"
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -236,6 +240,7 @@ typedef struct runner {
   int *trig, *slot;   /* root r: trigger and species slot */
   int *armed, *dirs, *info;
   double *g, *gprev;
+  double *moved; /* n: volume moved per parent of a reversal event */
   char *err;
   size_t errlen;
 } runner;
@@ -248,6 +253,10 @@ static int trigger_roots(double t, const double *y, double *g, void *ctx) {
   sc_operator_full_state(&R->rs->op, y, R->rs->phi);
   for (int r = 0; r < R->nroots; r++) {
     const sc_trigger *tr = &c->triggers[R->trig[r]];
+    if (tr->reversal) { /* u_s(t) / U of the cyclic profile */
+      g[r] = sin(M_PI * t / c->velocity_T);
+      continue;
+    }
     const int nu = tr->species[R->slot[r]];
     double lmax = -HUGE_VAL;
     for (int i = 0; i < c->nz; i++) lmax = fmax(lmax, sc_grain_load(c, R->rs->phi + (size_t)i * c->n, i, nu));
@@ -264,24 +273,25 @@ static void runner_free(runner *R) {
 }
 
 static int runner_arm(runner *R, const double *y) {
-  trigger_roots(0, y, R->gprev, R);
-  for (int r = 0; r < R->nroots; r++) R->dirs[r] = R->armed[r] ? 1 : -1;
+  trigger_roots(sc_integrator_time(*R->it), y, R->gprev, R);
+  for (int r = 0; r < R->nroots; r++) R->dirs[r] = R->c->triggers[R->trig[r]].reversal ? 0 : R->armed[r] ? 1 : -1;
   if (R->icfg->method == SC_METHOD_HEUN) return 0;
   return sc_integrator_set_roots(*R->it, R->nroots, trigger_roots, R, R->dirs, R->err, R->errlen);
 }
 
 static int runner_roots(runner *R) {
   const sc_config *c = R->c;
-  for (int t = 0; t < c->ntriggers; t++) R->nroots += c->triggers[t].nspecies;
+  for (int t = 0; t < c->ntriggers; t++) R->nroots += c->triggers[t].reversal ? 1 : c->triggers[t].nspecies;
   const size_t nr = (size_t)R->nroots;
   R->trig = malloc(5 * nr * sizeof *R->trig);
-  R->g = malloc(2 * nr * sizeof *R->g);
+  R->g = malloc((2 * nr + (size_t)c->n) * sizeof *R->g);
   if (!R->trig || !R->g) return -1;
+  R->moved = R->g + 2 * nr;
   R->slot = R->trig + nr, R->armed = R->slot + nr, R->dirs = R->armed + nr, R->info = R->dirs + nr;
   R->gprev = R->g + nr;
   int r = 0;
   for (int t = 0; t < c->ntriggers; t++)
-    for (int k = 0; k < c->triggers[t].nspecies; k++, r++) R->trig[r] = t, R->slot[r] = k;
+    for (int k = 0; k < (c->triggers[t].reversal ? 1 : c->triggers[t].nspecies); k++, r++) R->trig[r] = t, R->slot[r] = k;
   /* armed where the criterion starts below zero: only an upward crossing fires */
   trigger_roots(0, sc_integrator_state(*R->it), R->gprev, R);
   for (r = 0; r < R->nroots; r++) R->armed[r] = R->gprev[r] < 0;
@@ -297,6 +307,12 @@ static int heun_check(double t, const double *y, void *ctx) {
   int hit = 0;
   for (int r = 0; r < R->nroots; r++) {
     R->info[r] = 0;
+    if (R->c->triggers[R->trig[r]].reversal) {
+      /* a sign change of u_s since the last step (not the start at u_s = 0) */
+      if (R->gprev[r] != 0 && R->gprev[r] * R->g[r] <= 0) R->info[r] = R->g[r] >= 0 ? 1 : -1, hit = 1;
+      if (R->g[r] != 0 || R->gprev[r] == 0) R->gprev[r] = R->g[r];
+      continue;
+    }
     if (R->armed[r] && R->gprev[r] < 0 && R->g[r] >= 0) R->info[r] = 1, hit = 1;
     if (!R->armed[r] && R->gprev[r] >= 0 && R->g[r] < 0) R->info[r] = -1, hit = 1;
     R->gprev[r] = R->g[r];
@@ -335,6 +351,21 @@ static int runner_advance(runner *R, double target, char *ierr, size_t ierrlen) 
     if (R->icfg->method != SC_METHOD_HEUN) sc_integrator_root_info(*R->it, R->info);
     sc_operator_full_state(&R->rs->op, sc_integrator_state(*R->it), R->rs->phi);
     for (int r = 0; r < R->nroots; r++) {
+      const sc_trigger *rt = &c->triggers[R->trig[r]];
+      if (rt->reversal) {
+        if (!R->info[r]) continue;
+        /* the top plate reverses: every parent breaks its fraction everywhere */
+        const sc_event ev = {t, rt->listed, rt->nspecies, rt->species, rt->fractions};
+        double *moved = R->moved;
+        sc_breakage_apply(c, &ev, R->rs->phi, moved);
+        R->report->events++;
+        for (int q = 0; q < rt->nspecies; q++) {
+          R->report->volume_moved += moved[q];
+          if (R->event_sink && R->event_sink(R->sink_ctx, t, "reversal", rt->species[q], c->nz, moved[q], R->err, R->errlen))
+            return 3;
+        }
+        continue;
+      }
       if (R->armed[r] && R->info[r] > 0) {
         const sc_trigger *tr = &c->triggers[R->trig[r]];
         const int nu = tr->species[R->slot[r]];
@@ -413,7 +444,7 @@ sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_o
   int next_event = 0;
   double *moved = c->nevents ? malloc((size_t)n * sizeof *moved) : NULL;
   runner R = {&rs, c, &it, &icfg, &ode, y0, &earlier, report, event_sink, sink_ctx, 0, NULL, NULL, NULL, NULL, NULL, NULL,
-              NULL, err, errlen};
+              NULL, NULL, err, errlen};
   if (c->ntriggers && runner_roots(&R)) {
     snprintf(err, errlen, "out of memory");
     st = SC_ERR_RUN;

@@ -7,7 +7,10 @@
  *   t* = -(1/k) ln((1 - sigma / p) / (B phi_L0)).
  * erk, imex and bdf must find t* to the root tolerance; heun fires at the
  * first step boundary after it. The load keeps rising after the jump, so the
- * event fires exactly once (re-arming needs a fall below zero first). */
+ * event fires exactly once (re-arming needs a fall below zero first).
+ * when: reversal fires at each zero of the cyclic top-plate velocity
+ * u_s(t) = U sin(pi t / T): erk, imex and bdf find them to 1e-10, heun at the
+ * step boundary at or after each. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -62,6 +65,33 @@ int main(void) {
     EXPECT(l.cells[0] == 1, "%s: only the bottom cell is over its strength at the crossing (%d)", methods[k], l.cells[0]);
     if (k < 3) EXPECT(fabs(l.t[0] - exact) <= 1e-7, "%s: root at %.15f, exact %.15f", methods[k], l.t[0], exact);
     else EXPECT(l.t[0] >= exact && l.t[0] - exact <= 0.001 + 1e-12, "heun fires at the step after %.6f: %.6f", exact, l.t[0]);
+    sc_scene_free(&s);
+  }
+  /* when: reversal fires at every zero of u_s(t) = U sin(pi t / T): t = 0.5, 1, 1.5, 2 for T = 0.5 */
+  for (int k = 0; k < 4; k++) {
+    char m[64];
+    snprintf(m, sizeof m, "solver.method=%s", methods[k]);
+    const char *sets[] = {m};
+    sc_scene *s = t_scene("name: rev\nspecies: {sizes: [1.5, 1.2, 1.0], names: [L, M, S]}\nparams: {C: 2, D: 0.2, P0: 0.5}\n"
+                          "grid: {nz: 10}\ninitial: {phi: [0.3, 0.3, 0.4]}\ntime: {t_end: 2.25, output_dt: 0.05}\n"
+                          "solver: {method: erk, dt: 0.001, rtol: 1e-8, atol: 1e-11}\nvelocity: {profile: cyclic, U: 2, T: 0.5}\n"
+                          "breakage: {fragments: {to: S}, events: [{when: reversal, from: [L], fraction: 0.02}]}\n",
+                          sets, 1);
+    log_t l = {.n = 0};
+    sc_run_report rep;
+    char err[1024];
+    const sc_run_options opt = {.quiet = 1};
+    EXPECT(sc_simulate(s, &opt, NULL, record, &l, &rep, NULL, 0, NULL, err, sizeof err) == SC_OK, "%s", err);
+    double worst = 0;
+    for (int j = 0; j < l.n; j++) worst = fmax(worst, l.t[j] - 0.5 * (j + 1));
+    printf("%-4s: %d reversal events, latest %.3g after its zero of u_s\n", methods[k], l.n, worst);
+    EXPECT(l.n == 4, "%s: %d reversal events (zeros at 0.5, 1, 1.5, 2)", methods[k], l.n);
+    for (int j = 0; j < l.n; j++) {
+      const double d = l.t[j] - 0.5 * (j + 1);
+      if (k < 3) EXPECT(fabs(d) <= 1e-10, "%s: reversal at %.17g", methods[k], l.t[j]);
+      else EXPECT(d >= -1e-12 && d <= 0.001 + 1e-12, "heun: reversal at %.17g", l.t[j]);
+      EXPECT(!strcmp(l.kind[j], "reversal") && l.cells[j] == 10, "kind %s, cells %d", l.kind[j], l.cells[j]);
+    }
     sc_scene_free(&s);
   }
   return t_finish("test_triggers");

@@ -72,6 +72,11 @@ static const key_spec schema[] = {
    "imex, bdf: steps between Newton-matrix (I - gamma J) updates and KLU refactorisations (0: the method's default, imex 1, bdf 20)"},
   {"solver.phi_tol", K_NUM, 0, "1e-6", 0, 1, NULL, "stop when a fraction leaves [-phi_tol, 1 + phi_tol]"},
   {"solver.max_steps", K_INT, 0, "10000000", 1, 1e15, NULL, "erk, imex, bdf: most steps between two outputs"},
+  {"velocity", K_MAP, AUTOCREATE, NULL, 0, 0, NULL, "the shear velocity u(z, t) (model.md section 4); in this version it drives reversal events only"},
+  {"velocity.profile", K_ENUM, 0, "none", 0, 0, "none|plug|hyperbolic|cyclic", "none; plug u = U; hyperbolic (steady); cyclic: u_s(t) = U sin(pi t / T), beta(t) = 5 cos(2 pi t / T) + 5.5"},
+  {"velocity.U", K_NUM, 0, "1", NOLO, NOHI, NULL, "velocity scale"},
+  {"velocity.beta", K_NUM, LO_OPEN, "1.0816", 0, NOHI, NULL, "hyperbolic profile shape (steady)"},
+  {"velocity.T", K_NUM, LO_OPEN, "1", 0, NOHI, NULL, "cyclic period"},
   {"breakage", K_MAP, 0, NULL, 0, 0, NULL, "crushing: volume moved from coarse classes to finer ones at scheduled times (model.md section 6)"},
   {"breakage.fragments", K_MAP, REQUIRED, NULL, 0, 0, NULL, "where broken volume goes: to one class, or a fragment matrix"},
   {"breakage.fragments.to", K_STR, 0, NULL, 0, 0, NULL, "the receiving class (name or 1-based index), finer than every parent"},
@@ -82,7 +87,8 @@ static const key_spec schema[] = {
   {"breakage.events[].from_time", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL, "first time of a periodic event (default every)"},
   {"breakage.events[].until", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL, "last time of a periodic event, inclusive (default t_end)"},
   {"breakage.events[].from", K_STRLIST, 0, NULL, 0, 0, NULL, "scheduled: parent classes by name or 1-based index"},
-  {"breakage.events[].when", K_ENUM, 0, NULL, 0, 0, "load", "state-triggered: fires when the load per grain of a species first exceeds its strength"},
+  {"breakage.events[].when", K_ENUM, 0, NULL, 0, 0, "load|reversal",
+   "state-triggered: load, when the load per grain of a species first exceeds its strength; reversal, at each zero crossing of the top-plate velocity u_s(t)"},
   {"breakage.events[].species", K_STRLIST, 0, NULL, 0, 0, NULL, "when: load: the classes watched (and broken, where the load exceeds the strength)"},
   {"breakage.events[].strength", K_MAP, 0, NULL, 0, 0, NULL, "when: load: sigma_nu = sigma_ref (d_nu/d_ref)^(-3/weibull_m)"},
   {"breakage.events[].strength.sigma_ref", K_NUM, REQUIRED | LO_OPEN, NULL, 0, NOHI, NULL, "strength of the reference size"},
@@ -726,6 +732,10 @@ static sc_status build_config(ctx_t *c, sc_scene *s) {
   const char *format = sc_ynode_get(out, "format")->text;
   cfg->write_csv = strcmp(format, "netcdf") != 0;
   cfg->write_netcdf = strcmp(format, "csv") != 0;
+  const sc_ynode *vel = sc_ynode_get(root, "velocity");
+  cfg->velocity_profile = sc_ynode_get(vel, "profile")->text;
+  cfg->velocity_U = num(vel, "U");
+  cfg->velocity_T = num(vel, "T");
   return build_breakage(c, s);
 }
 
@@ -793,6 +803,43 @@ static sc_status build_breakage(ctx_t *c, sc_scene *s) {
     const sc_ynode *at = sc_ynode_get(ev, "at"), *every = sc_ynode_get(ev, "every");
     const sc_ynode *from = sc_ynode_get(ev, "from"), *fr = sc_ynode_get(ev, "fraction");
     const sc_ynode *when = sc_ynode_get(ev, "when");
+    if (when && !strcmp(when->text, "reversal")) {
+      if (at || every || sc_ynode_get(ev, "species") || sc_ynode_get(ev, "strength"))
+        return FAIL_AT(c, ev, "breakage.events[%zu]: when: reversal takes from and fraction (not at, every, species or strength)", e);
+      if (strcmp(cfg->velocity_profile, "cyclic"))
+        return FAIL_AT(c, when, "when: reversal needs a velocity with sign changes (velocity.profile: cyclic); this scene's is %s",
+                       cfg->velocity_profile);
+      if (!from) return FAIL_AT(c, ev, "breakage.events[%zu]: when: reversal needs from (the parents)", e);
+      const int np = (int)from->len;
+      if (fr->kind == SC_YSEQ && (int)fr->len != np)
+        return FAIL_AT(c, fr, "breakage.events[%zu].fraction has %zu entries; it needs one per parent (%d) or one number", e,
+                       fr->len, np);
+      int *parents = s->event_parents + used;
+      double *fractions = s->event_fractions + used;
+      for (int k = 0; k < np; k++) {
+        parents[k] = species_index(cfg, from->items[k]->text);
+        if (parents[k] < 0)
+          return FAIL_AT(c, from->items[k], "breakage.events[%zu].from: no species '%s' (give names or 1-based indices)", e,
+                         from->items[k]->text);
+        parse_double(fr->kind == SC_YSEQ ? fr->items[k] : fr, &fractions[k]);
+        const int p = parents[k];
+        if (to) {
+          if (!(cfg->sizes[receiver] < cfg->sizes[p]))
+            return FAIL_AT(c, to, "breakage.fragments.to: the receiver %s (d = %s) is not finer than the parent %s (d = %s)",
+                           cfg->names[receiver], nt(cfg->sizes[receiver]).s, cfg->names[p], nt(cfg->sizes[p]).s);
+          cfg->fragments[(size_t)receiver * n + p] = 1;
+        } else {
+          double sum = 0;
+          for (int r = 0; r < n; r++) sum += cfg->fragments[(size_t)r * n + p];
+          if (fabs(sum - 1) > 1e-12)
+            return FAIL_AT(c, matrix, "breakage.fragments.matrix: the column of parent %s sums to %s; each parent's column must sum to 1",
+                           cfg->names[p], nt(sum).s);
+        }
+      }
+      used += (size_t)np;
+      cfg->triggers[cfg->ntriggers++] = (sc_trigger){(int)e, np, parents, fractions, NULL, 1};
+      continue;
+    }
     if (when) {
       /* state-triggered: when: load */
       const sc_ynode *sp = sc_ynode_get(ev, "species"), *str = sc_ynode_get(ev, "strength");
@@ -828,7 +875,7 @@ static sc_status build_breakage(ctx_t *c, sc_scene *s) {
         }
       }
       used += (size_t)ns;
-      cfg->triggers[cfg->ntriggers++] = (sc_trigger){(int)e, ns, species, fractions, sigma};
+      cfg->triggers[cfg->ntriggers++] = (sc_trigger){(int)e, ns, species, fractions, sigma, 0};
       continue;
     }
     if (!from) return FAIL_AT(c, ev, "breakage.events[%zu] needs from (the parents) or when: load", e);

@@ -19,15 +19,17 @@ typedef struct sc_event {
   const double *fractions; /* broken fraction of each parent, in [0, 1) */
 } sc_event;
 
-/* A state-triggered event (when: load): fires for species k when the largest
+/* A state-triggered event. when: load fires for species k when the largest
  * load per grain over the column, (P0 + 1 - z)(1 + sum_mu B_num phi_mu),
- * rises through its strength sigma[k]; re-arms once it has fallen below. */
+ * rises through its strength sigma[k], and re-arms once it has fallen below;
+ * when: reversal fires at every zero of the top-plate velocity u_s(t). */
 typedef struct sc_trigger {
   int listed;
   int nspecies;
   const int *species;
   const double *fractions;
-  const double *sigma;
+  const double *sigma;  /* load: the strengths; reversal: NULL */
+  int reversal;         /* 1: when: reversal, fires at every zero of u_s(t), all cells, no arming */
 } sc_trigger;
 
 typedef struct sc_config {
@@ -58,6 +60,8 @@ typedef struct sc_config {
   int nevents;
   sc_event *events;     /* sorted by time, listing order at equal times */
   double *fragments;    /* n x n, b[receiver * n + parent]; each used column sums to 1 */
+  const char *velocity_profile; /* none, plug, hyperbolic, cyclic */
+  double velocity_U, velocity_T;
   int ntriggers;
   sc_trigger *triggers;
   int has_rates;        /* continuous breakage (breakage.rates) */
