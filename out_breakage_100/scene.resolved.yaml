@@ -46,3 +46,8 @@ breakage:
 flux:
   segregation: pairwise
   pressure: total
+velocity:
+  profile: none
+  U: 1
+  beta: 1.0816
+  T: 1

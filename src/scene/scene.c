@@ -757,6 +757,47 @@ static int cmp_event(const void *a, const void *b) {
   return x->listed - y->listed;
 }
 
+/* The classes an event breaks (field "from" or "species", by name or 1-based
+ * index), their fractions (one number or one per class), and their fragment
+ * columns: set to the receiver with `to`, checked (finer receivers, column
+ * sum 1) with a matrix. */
+static sc_status read_parents(ctx_t *c, sc_config *cfg, size_t e, const char *field, const sc_ynode *list,
+                              const sc_ynode *fr, const sc_ynode *to, const sc_ynode *matrix, int receiver, int *parents,
+                              double *fractions) {
+  const int n = cfg->n, np = (int)list->len;
+  if (np == 0) return FAIL_AT(c, list, "breakage.events[%zu].%s names no class", e, field);
+  if (fr->kind == SC_YSEQ && (int)fr->len != np)
+    return FAIL_AT(c, fr, "breakage.events[%zu].fraction has %zu entries; it needs one per parent (%d) or one number", e,
+                   fr->len, np);
+  for (int k = 0; k < np; k++) {
+    const int p = parents[k] = species_index(cfg, list->items[k]->text);
+    if (p < 0)
+      return FAIL_AT(c, list->items[k], "breakage.events[%zu].%s: no species '%s' (give names or 1-based indices)", e,
+                     field, list->items[k]->text);
+    parse_double(fr->kind == SC_YSEQ ? fr->items[k] : fr, &fractions[k]);
+    if (to) {
+      if (!(cfg->sizes[receiver] < cfg->sizes[p]))
+        return FAIL_AT(c, to, "breakage.fragments.to: the receiver %s (d = %s) is not finer than the parent %s (d = %s)",
+                       cfg->names[receiver], nt(cfg->sizes[receiver]).s, cfg->names[p], nt(cfg->sizes[p]).s);
+      cfg->fragments[(size_t)receiver * n + p] = 1;
+      continue;
+    }
+    double sum = 0;
+    for (int r = 0; r < n; r++) {
+      const double b = cfg->fragments[(size_t)r * n + p];
+      sum += b;
+      if (b != 0 && !(cfg->sizes[r] < cfg->sizes[p]))
+        return FAIL_AT(c, matrix->items[r]->items[p],
+                       "breakage.fragments.matrix[%d][%d] = %s sends volume from %s (d = %s) to %s (d = %s), which is not finer",
+                       r + 1, p + 1, nt(b).s, cfg->names[p], nt(cfg->sizes[p]).s, cfg->names[r], nt(cfg->sizes[r]).s);
+    }
+    if (fabs(sum - 1) > 1e-12)
+      return FAIL_AT(c, matrix, "breakage.fragments.matrix: the column of parent %s sums to %s; each parent's column must sum to 1",
+                     cfg->names[p], nt(sum).s);
+  }
+  return SC_OK;
+}
+
 static sc_status build_breakage(ctx_t *c, sc_scene *s) {
   sc_config *cfg = &s->cfg;
   sc_ynode *br = sc_ynode_get(s->tree, "breakage");
@@ -811,31 +852,10 @@ static sc_status build_breakage(ctx_t *c, sc_scene *s) {
                        cfg->velocity_profile);
       if (!from) return FAIL_AT(c, ev, "breakage.events[%zu]: when: reversal needs from (the parents)", e);
       const int np = (int)from->len;
-      if (fr->kind == SC_YSEQ && (int)fr->len != np)
-        return FAIL_AT(c, fr, "breakage.events[%zu].fraction has %zu entries; it needs one per parent (%d) or one number", e,
-                       fr->len, np);
       int *parents = s->event_parents + used;
       double *fractions = s->event_fractions + used;
-      for (int k = 0; k < np; k++) {
-        parents[k] = species_index(cfg, from->items[k]->text);
-        if (parents[k] < 0)
-          return FAIL_AT(c, from->items[k], "breakage.events[%zu].from: no species '%s' (give names or 1-based indices)", e,
-                         from->items[k]->text);
-        parse_double(fr->kind == SC_YSEQ ? fr->items[k] : fr, &fractions[k]);
-        const int p = parents[k];
-        if (to) {
-          if (!(cfg->sizes[receiver] < cfg->sizes[p]))
-            return FAIL_AT(c, to, "breakage.fragments.to: the receiver %s (d = %s) is not finer than the parent %s (d = %s)",
-                           cfg->names[receiver], nt(cfg->sizes[receiver]).s, cfg->names[p], nt(cfg->sizes[p]).s);
-          cfg->fragments[(size_t)receiver * n + p] = 1;
-        } else {
-          double sum = 0;
-          for (int r = 0; r < n; r++) sum += cfg->fragments[(size_t)r * n + p];
-          if (fabs(sum - 1) > 1e-12)
-            return FAIL_AT(c, matrix, "breakage.fragments.matrix: the column of parent %s sums to %s; each parent's column must sum to 1",
-                           cfg->names[p], nt(sum).s);
-        }
-      }
+      const sc_status st = read_parents(c, cfg, e, "from", from, fr, to, matrix, receiver, parents, fractions);
+      if (st) return st;
       used += (size_t)np;
       cfg->triggers[cfg->ntriggers++] = (sc_trigger){(int)e, np, parents, fractions, NULL, 1};
       continue;
@@ -847,33 +867,12 @@ static sc_status build_breakage(ctx_t *c, sc_scene *s) {
         return FAIL_AT(c, ev, "breakage.events[%zu]: when: load takes species, strength and fraction (not at, every or from)", e);
       if (!sp || !str) return FAIL_AT(c, ev, "breakage.events[%zu]: when: load needs species and strength", e);
       const int ns = (int)sp->len;
-      if (fr->kind == SC_YSEQ && (int)fr->len != ns)
-        return FAIL_AT(c, fr, "breakage.events[%zu].fraction has %zu entries; it needs one per species (%d) or one number", e,
-                       fr->len, ns);
       int *species = s->event_parents + used;
       double *fractions = s->event_fractions + used, *sigma = s->trigger_sigma + used;
+      const sc_status st = read_parents(c, cfg, e, "species", sp, fr, to, matrix, receiver, species, fractions);
+      if (st) return st;
       const double sref = num(str, "sigma_ref"), dref = num(str, "d_ref"), wm = num(str, "weibull_m");
-      for (int k = 0; k < ns; k++) {
-        species[k] = species_index(cfg, sp->items[k]->text);
-        if (species[k] < 0)
-          return FAIL_AT(c, sp->items[k], "breakage.events[%zu].species: no species '%s' (give names or 1-based indices)", e,
-                         sp->items[k]->text);
-        parse_double(fr->kind == SC_YSEQ ? fr->items[k] : fr, &fractions[k]);
-        sigma[k] = sref * pow(cfg->sizes[species[k]] / dref, -3 / wm);
-        const int p = species[k];
-        if (to) {
-          if (!(cfg->sizes[receiver] < cfg->sizes[p]))
-            return FAIL_AT(c, to, "breakage.fragments.to: the receiver %s (d = %s) is not finer than %s (d = %s), which breaks when loaded",
-                           cfg->names[receiver], nt(cfg->sizes[receiver]).s, cfg->names[p], nt(cfg->sizes[p]).s);
-          cfg->fragments[(size_t)receiver * n + p] = 1;
-        } else {
-          double sum = 0;
-          for (int r = 0; r < n; r++) sum += cfg->fragments[(size_t)r * n + p];
-          if (fabs(sum - 1) > 1e-12)
-            return FAIL_AT(c, matrix, "breakage.fragments.matrix: the column of %s, which breaks when loaded, sums to %s (must be 1)",
-                           cfg->names[p], nt(sum).s);
-        }
-      }
+      for (int k = 0; k < ns; k++) sigma[k] = sref * pow(cfg->sizes[species[k]] / dref, -3 / wm);
       used += (size_t)ns;
       cfg->triggers[cfg->ntriggers++] = (sc_trigger){(int)e, ns, species, fractions, sigma, 0};
       continue;
@@ -885,37 +884,8 @@ static sc_status build_breakage(ctx_t *c, sc_scene *s) {
     int *parents = s->event_parents + used;
     double *fractions = s->event_fractions + used;
     const int np = (int)from->len;
-    if (np == 0) return FAIL_AT(c, from, "breakage.events[%zu].from names no parent", e);
-    if (fr->kind == SC_YSEQ && (int)fr->len != np)
-      return FAIL_AT(c, fr, "breakage.events[%zu].fraction has %zu entries; it needs one per parent (%d) or one number", e,
-                     fr->len, np);
-    for (int k = 0; k < np; k++) {
-      parents[k] = species_index(cfg, from->items[k]->text);
-      if (parents[k] < 0)
-        return FAIL_AT(c, from->items[k], "breakage.events[%zu].from: no species '%s' (give names or 1-based indices)", e,
-                       from->items[k]->text);
-      parse_double(fr->kind == SC_YSEQ ? fr->items[k] : fr, &fractions[k]);
-      const int p = parents[k];
-      if (to) {
-        if (!(cfg->sizes[receiver] < cfg->sizes[p]))
-          return FAIL_AT(c, to, "breakage.fragments.to: the receiver %s (d = %s) is not finer than the parent %s (d = %s)",
-                         cfg->names[receiver], nt(cfg->sizes[receiver]).s, cfg->names[p], nt(cfg->sizes[p]).s);
-        cfg->fragments[(size_t)receiver * n + p] = 1;
-      } else {
-        double sum = 0;
-        for (int r = 0; r < n; r++) {
-          const double b = cfg->fragments[(size_t)r * n + p];
-          sum += b;
-          if (b != 0 && !(cfg->sizes[r] < cfg->sizes[p]))
-            return FAIL_AT(c, matrix->items[r]->items[p],
-                           "breakage.fragments.matrix[%d][%d] = %s sends volume from %s (d = %s) to %s (d = %s), which is not finer",
-                           r + 1, p + 1, nt(b).s, cfg->names[p], nt(cfg->sizes[p]).s, cfg->names[r], nt(cfg->sizes[r]).s);
-        }
-        if (fabs(sum - 1) > 1e-12)
-          return FAIL_AT(c, matrix, "breakage.fragments.matrix: the column of parent %s sums to %s; each parent's column must sum to 1",
-                         cfg->names[p], nt(sum).s);
-      }
-    }
+    const sc_status pst = read_parents(c, cfg, e, "from", from, fr, to, matrix, receiver, parents, fractions);
+    if (pst) return pst;
     used += (size_t)np;
     /* the times */
     size_t nt_ = 0;
