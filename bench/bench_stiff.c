@@ -12,23 +12,6 @@
 
 #include "simulate.h"
 
-typedef struct {
-  double *data;
-  size_t len, cap, frame;
-} history;
-
-static int sink(void *ctx, double t, const double *phi, char *err, size_t errlen) {
-  history *h = ctx;
-  (void)t, (void)err, (void)errlen;
-  if (h->len + h->frame > h->cap) {
-    h->cap = 2 * (h->cap + h->frame);
-    h->data = realloc(h->data, h->cap * sizeof *h->data);
-  }
-  memcpy(h->data + h->len, phi, h->frame * sizeof *phi);
-  h->len += h->frame;
-  return 0;
-}
-
 static sc_scene *load(const char *path, const char *const *sets, size_t nsets) {
   FILE *f = fopen(path, "rb");
   if (!f) {
@@ -47,11 +30,11 @@ static sc_scene *load(const char *path, const char *const *sets, size_t nsets) {
   return s;
 }
 
-static double run(sc_scene *s, history *h, sc_run_report *rep) {
+static double run(sc_scene *s, sc_history *h, sc_run_report *rep) {
   char err[1024];
   h->len = 0;
   const sc_run_options opt = {.quiet = 1};
-  if (sc_simulate(s, &opt, sink, NULL, h, rep, NULL, 0, NULL, err, sizeof err)) {
+  if (sc_simulate(s, &opt, sc_history_sink, NULL, h, rep, NULL, 0, NULL, err, sizeof err)) {
     fprintf(stderr, "run failed: %s\n", err);
     return -1;
   }
@@ -69,7 +52,7 @@ int main(int argc, char **argv) {
   const char *ref_sets[] = {"solver.method=bdf", "solver.rtol=1e-9", "solver.atol=1e-12"};
   sc_scene *sr = load(path, ref_sets, 3);
   const sc_config *c = sc_scene_config(sr);
-  history ref = {NULL, 0, 0, (size_t)c->nz * c->n}, h = ref;
+  sc_history ref = {.frame = (size_t)c->nz * c->n}, h = ref;
   sc_run_report rep;
   run(sr, &ref, &rep);
   printf("%s: nz = %d, %d species, P0 = %g, t in [0, %g]; reference bdf rtol 1e-9 (%ld steps, %.2f s)\n", path, c->nz,

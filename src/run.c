@@ -121,13 +121,7 @@ sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_re
       free(out.by_size);
       return SC_ERR_IO;
     }
-    for (int k = 0; k < c->n; k++) out.by_size[k] = k;
-    for (int a = 1; a < c->n; a++)
-      for (int b = a; b > 0 && c->sizes[out.by_size[b]] < c->sizes[out.by_size[b - 1]]; b--) {
-        const int tmp = out.by_size[b];
-        out.by_size[b] = out.by_size[b - 1];
-        out.by_size[b - 1] = tmp;
-      }
+    sc_species_by_size(c, out.by_size, 0);
   }
   if (out.csv && sc_column_open(&col, c->out_dir, c, err, errlen)) return SC_ERR_IO;
   if (out.netcdf) {

@@ -13,6 +13,25 @@
 #include <time.h>
 #include <unistd.h>
 
+int sc_history_sink(void *ctx, double t, const double *phi, char *err, size_t errlen) {
+  sc_history *h = ctx;
+  (void)t;
+  if (h->len + h->frame > h->cap) {
+    const size_t cap = 2 * (h->cap + h->frame);
+    double *d = realloc(h->data, cap * sizeof *d);
+    if (!d) {
+      snprintf(err, errlen, "out of memory keeping the outputs");
+      return -1;
+    }
+    h->data = d;
+    h->cap = cap;
+  }
+  memcpy(h->data + h->len, phi, h->frame * sizeof *phi);
+  h->len += h->frame;
+  h->count++;
+  return 0;
+}
+
 void sc_integrator_config_from(const sc_config *c, sc_integrator_config *icfg) {
   *icfg = (sc_integrator_config){
       .method = c->method,
@@ -240,7 +259,7 @@ typedef struct runner {
   int *trig, *slot;   /* root r: trigger and species slot */
   int *armed, *dirs, *info;
   double *g, *gprev;
-  double *moved; /* n: volume moved per parent of a reversal event */
+  double *moved; /* n: volume moved per parent of an event (the loop's buffer) */
   char *err;
   size_t errlen;
 } runner;
@@ -284,9 +303,8 @@ static int runner_roots(runner *R) {
   for (int t = 0; t < c->ntriggers; t++) R->nroots += c->triggers[t].reversal ? 1 : c->triggers[t].nspecies;
   const size_t nr = (size_t)R->nroots;
   R->trig = malloc(5 * nr * sizeof *R->trig);
-  R->g = malloc((2 * nr + (size_t)c->n) * sizeof *R->g);
-  if (!R->trig || !R->g) return -1;
-  R->moved = R->g + 2 * nr;
+  R->g = malloc(2 * nr * sizeof *R->g);
+  if (!R->trig || !R->g || !R->moved) return -1;
   R->slot = R->trig + nr, R->armed = R->slot + nr, R->dirs = R->armed + nr, R->info = R->dirs + nr;
   R->gprev = R->g + nr;
   int r = 0;
@@ -442,9 +460,9 @@ sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_o
   const int extra = nout * c->output_dt < c->t_end * (1 - 1e-12);
   sc_integrator_stats earlier = {0};
   int next_event = 0;
-  double *moved = c->nevents ? malloc((size_t)n * sizeof *moved) : NULL;
+  double *moved = c->nevents || c->ntriggers ? malloc((size_t)n * sizeof *moved) : NULL; /* per parent of one event */
   runner R = {&rs, c, &it, &icfg, &ode, y0, &earlier, report, event_sink, sink_ctx, 0, NULL, NULL, NULL, NULL, NULL, NULL,
-              NULL, NULL, err, errlen};
+              NULL, moved, err, errlen};
   if (c->ntriggers && runner_roots(&R)) {
     snprintf(err, errlen, "out of memory");
     st = SC_ERR_RUN;

@@ -13,6 +13,15 @@
  * Nonzero stops the run as an I/O failure (err set). */
 typedef int (*sc_output_sink)(void *ctx, double t, const double *phi, char *err, size_t errlen);
 
+/* An output sink that keeps every output in memory: set frame = nz * n and
+ * the rest to zero; each output appends a frame and counts it. */
+typedef struct sc_history {
+  double *data;
+  size_t len, cap, frame;
+  long count;
+} sc_history;
+int sc_history_sink(void *ctx, double t, const double *phi, char *err, size_t errlen);
+
 /* Receives each applied breakage event and parent: the time reached, the
  * kind ("scheduled"), the parent, the number of cells and the volume moved. */
 typedef int (*sc_event_sink)(void *ctx, double t, const char *kind, int species, int cells, double volume,

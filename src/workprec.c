@@ -16,29 +16,6 @@
 
 static const char *const method_names[] = {"heun", "erk", "imex", "bdf"};
 
-typedef struct history {
-  double *data;
-  size_t len, cap, frame;
-} history;
-
-static int history_sink(void *ctx, double t, const double *phi, char *err, size_t errlen) {
-  history *h = ctx;
-  (void)t;
-  if (h->len + h->frame > h->cap) {
-    const size_t cap = 2 * (h->cap + h->frame);
-    double *d = realloc(h->data, cap * sizeof *d);
-    if (!d) {
-      snprintf(err, errlen, "out of memory keeping the outputs");
-      return -1;
-    }
-    h->data = d;
-    h->cap = cap;
-  }
-  memcpy(h->data + h->len, phi, h->frame * sizeof *phi);
-  h->len += h->frame;
-  return 0;
-}
-
 typedef struct row {
   int method;
   char setting[48];
@@ -53,7 +30,7 @@ static int cmp_double(const void *a, const void *b) {
 }
 
 /* One setting: a scene with overrides, run `repeats` times. */
-static sc_status run_setting(const sc_scene *base, const char *const *sets, size_t nsets, int repeats, history *h,
+static sc_status run_setting(const sc_scene *base, const char *const *sets, size_t nsets, int repeats, sc_history *h,
                              sc_run_report *rep, double *wall, char *err, size_t errlen) {
   /* the base scene's resolved tree plus the overrides */
   sc_scene *s = NULL;
@@ -65,7 +42,7 @@ static sc_status run_setting(const sc_scene *base, const char *const *sets, size
   for (int r = 0; r < repeats; r++) {
     h->len = 0;
     const sc_run_options opt = {.quiet = 1};
-    st = sc_simulate(s, &opt, history_sink, NULL, h, rep, NULL, 0, NULL, err, errlen);
+    st = sc_simulate(s, &opt, sc_history_sink, NULL, h, rep, NULL, 0, NULL, err, errlen);
     walls[ran++] = rep->wall_seconds;
     if (st) break;
   }
@@ -76,7 +53,7 @@ static sc_status run_setting(const sc_scene *base, const char *const *sets, size
   return st;
 }
 
-static void errors(const history *a, const history *ref, double *emax, double *erms) {
+static void errors(const sc_history *a, const sc_history *ref, double *emax, double *erms) {
   double m = 0, s2 = 0;
   const size_t len = a->len < ref->len ? a->len : ref->len;
   for (size_t i = 0; i < len; i++) {
@@ -104,7 +81,7 @@ sc_status sc_workprec(const sc_scene *scene, const sc_workprec_options *o, char 
       sc_ynode_emit(scene->tree, path, err, errlen))
     return SC_ERR_IO;
 
-  history ref = {NULL, 0, 0, (size_t)c->nz * c->n}, ref2 = ref, h = ref;
+  sc_history ref = {.frame = (size_t)c->nz * c->n}, ref2 = ref, h = ref;
   sc_run_report rep;
   double wall;
   char a[64], b[64];

@@ -65,33 +65,13 @@ double t_maxdiff(const double *a, const double *b, size_t len) {
   return d;
 }
 
-typedef struct {
-  double *data;
-  size_t len, cap, frame;
-  long count;
-} history;
-
-static int history_sink(void *ctx, double t, const double *phi, char *err, size_t errlen) {
-  history *h = ctx;
-  (void)t, (void)err, (void)errlen;
-  if (h->len + h->frame > h->cap) {
-    h->cap = 2 * (h->cap + h->frame);
-    h->data = realloc(h->data, h->cap * sizeof *h->data);
-    if (!h->data) return -1;
-  }
-  memcpy(h->data + h->len, phi, h->frame * sizeof *phi);
-  h->len += h->frame;
-  h->count++;
-  return 0;
-}
-
 double *t_history(const sc_scene *scene, long *nout, sc_run_report *report) {
   const sc_config *c = sc_scene_config(scene);
-  history h = {NULL, 0, 0, (size_t)c->nz * c->n, 0};
+  sc_history h = {.frame = (size_t)c->nz * c->n};
   sc_run_report rep;
   char err[1024];
   const sc_run_options opt = {.quiet = 1};
-  const sc_status st = sc_simulate(scene, &opt, history_sink, NULL, &h, &rep, NULL, 0, NULL, err, sizeof err);
+  const sc_status st = sc_simulate(scene, &opt, sc_history_sink, NULL, &h, &rep, NULL, 0, NULL, err, sizeof err);
   if (report) *report = rep;
   if (st && !report) {
     fprintf(stderr, "FAIL: run failed: %s\n", err);

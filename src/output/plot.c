@@ -297,13 +297,7 @@ static int draw_set(const run_data *d, const sc_config *c, const char *out_dir, 
     snprintf(err, errlen, "out of memory");
     return 3;
   }
-  for (int k = 0; k < c->n; k++) order[k] = k;
-  for (int a = 1; a < c->n; a++)
-    for (int b = a; b > 0 && c->sizes[order[b]] > c->sizes[order[b - 1]]; b--) {
-      const int tmp = order[b];
-      order[b] = order[b - 1];
-      order[b - 1] = tmp;
-    }
+  sc_species_by_size(c, order, 1);
   const int cols = c->n <= 3 ? c->n : (c->n <= 8 ? 2 : 3), rows = (c->n + cols - 1) / cols;
   char name[512];
   snprintf(name, sizeof name, "%s.png", strcmp(prefix, "phi") ? "all_species_diff" : "all_species");

@@ -1076,6 +1076,18 @@ void sc_scene_free(sc_scene **scene) {
 }
 
 const sc_config *sc_scene_config(const sc_scene *scene) { return &scene->cfg; }
+
+void sc_species_by_size(const sc_config *cfg, int *order, int descending) {
+  for (int k = 0; k < cfg->n; k++) order[k] = k;
+  for (int a = 1; a < cfg->n; a++) /* insertion sort: n is small, and it keeps ties in order */
+    for (int b = a; b > 0; b--) {
+      const double x = cfg->sizes[order[b]], y = cfg->sizes[order[b - 1]];
+      if (!(descending ? x > y : x < y)) break;
+      const int tmp = order[b];
+      order[b] = order[b - 1];
+      order[b - 1] = tmp;
+    }
+}
 const char *sc_scene_name(const sc_scene *scene) { return scene->cfg.name; }
 const char *sc_scene_output_dir(const sc_scene *scene) { return scene->cfg.out_dir; }
 int sc_scene_species(const sc_scene *scene) { return scene->cfg.n; }

@@ -83,6 +83,9 @@ struct sc_scene {
 
 const sc_config *sc_scene_config(const sc_scene *scene);
 
+/* The species indices in ascending (or descending) size, ties in listing order. */
+void sc_species_by_size(const sc_config *cfg, int *order, int descending);
+
 /* A new scene: the resolved tree of base with further --set overrides. */
 sc_status sc_scene_reload(const sc_scene *base, const char *const *sets, size_t nsets, sc_scene **out, char *err,
                           size_t errlen);
