@@ -35,3 +35,8 @@ output:
 flux:
   segregation: pairwise
   pressure: total
+velocity:
+  profile: none
+  U: 1
+  beta: 1.0816
+  T: 1

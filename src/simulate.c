@@ -519,7 +519,7 @@ sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_o
       st = SC_ERR_RUN;
       if (rs.failure[0])
         snprintf(report->reason, sizeof report->reason, "%s", rs.failure);
-      else if (rs.op.failed == 1 || (rs.op.failed == 2 && strstr(ierr, "right-hand side")))
+      else if (rs.op.failed == 1 || (rs.op.failed == 2 && sc_integrator_rhs_failed(it)))
         /* a recoverable implicit failure is named only when the integrator gave up on it */
         snprintf(report->reason, sizeof report->reason, "%.200s; %.300s", rs.op.failure, ierr);
       else

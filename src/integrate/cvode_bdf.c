@@ -95,6 +95,7 @@ int sc_cvode_advance(sc_integrator *it, double tout, char *err, size_t errlen) {
   it->t = t;
   if (flag == CV_ROOT_RETURN) return 2;
   if (flag < 0) {
+    it->rhs_failed = flag == CV_RHSFUNC_FAIL || flag == CV_REPTD_RHSFUNC_ERR || flag == CV_UNREC_RHSFUNC_ERR;
     sunrealtype h = 0;
     CVodeGetCurrentStep(it->mem, &h);
     char *name = CVodeGetReturnFlagName(flag); /* malloc'd by SUNDIALS */

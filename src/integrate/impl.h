@@ -33,6 +33,7 @@ struct sc_integrator {
   double t0, t;
   long steps_taken;    /* heun: our own count, to land on step boundaries */
   char sun_msg[512];   /* last message from SUNDIALS */
+  int rhs_failed;      /* the last failure was the right-hand side's */
   sc_root_fn root_fn;  /* rootfinding, when set */
   void *root_ctx;
   int nroots;

@@ -172,6 +172,7 @@ static const char *explain(int flag) {
 }
 
 static int fail_step(sc_integrator *it, int flag, char *err, size_t errlen) {
+  it->rhs_failed = flag == ARK_RHSFUNC_FAIL || flag == ARK_REPTD_RHSFUNC_ERR || flag == ARK_UNREC_RHSFUNC_ERR;
   sunrealtype h = 0;
   ARKStepGetCurrentStep(it->mem, &h);
   char *name = ARKStepGetReturnFlagName(flag); /* malloc'd by SUNDIALS */
@@ -237,6 +238,8 @@ void sc_integrator_root_info(const sc_integrator *it, int *info) {
   if (it->is_cvode) sc_cvode_root_info(it, info);
   else ARKStepGetRootInfo(it->mem, info);
 }
+
+int sc_integrator_rhs_failed(const sc_integrator *it) { return it->rhs_failed; }
 
 const double *sc_integrator_state(const sc_integrator *it) { return N_VGetArrayPointer(it->y); }
 double sc_integrator_time(const sc_integrator *it) { return it->t; }

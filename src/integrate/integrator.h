@@ -66,6 +66,9 @@ int sc_integrator_set_roots(sc_integrator *it, int nroots, sc_root_fn g, void *c
                             size_t errlen);
 void sc_integrator_root_info(const sc_integrator *it, int *info);
 
+/* Whether the integrator's last failure came from the right-hand side. */
+int sc_integrator_rhs_failed(const sc_integrator *it);
+
 const double *sc_integrator_state(const sc_integrator *it);
 double sc_integrator_time(const sc_integrator *it);
 void sc_integrator_get_stats(const sc_integrator *it, sc_integrator_stats *stats);
