@@ -30,6 +30,9 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DI
 add_library(segcrush_core STATIC
   src/scene/ynode.c
   src/scene/scene.c
+  src/scene/csvgrid.c
+  src/physics/velocity.c
+  src/physics/asymmetric.c
   src/physics/bmatrix.c
   src/physics/segregation.c
   src/physics/diffusion.c

@@ -13,19 +13,20 @@ typedef struct writers {
   sc_column_writer *csv;     /* NULL when not asked for */
   sc_netcdf_writer *netcdf;  /* NULL when not asked for */
   FILE *events, *sizes;      /* breakage runs only */
+  FILE *field;               /* output.field only */
   int *by_size;              /* species in ascending size, for sizes.csv */
 } writers;
 
 /* sizes.csv: depth-integrated volume of every class and its cumulative
  * distribution over size (thesis Fig. 5.5), at every output time. */
-static int write_sizes(const writers *w, double t, const double *phi, char *err, size_t errlen) {
+static int write_sizes(const writers *w, double t, const double *phi, long ncells, char *err, size_t errlen) {
   const sc_config *c = w->cfg;
   double cdf = 0;
   for (int j = 0; j < c->n; j++) {
     const int q = w->by_size[j];
     double v = 0;
-    for (int i = 0; i < c->nz; i++) v += phi[(size_t)i * c->n + q];
-    v /= c->nz;
+    for (long i = 0; i < ncells; i++) v += phi[(size_t)i * c->n + q];
+    v /= (double)ncells;
     cdf += v;
     fprintf(w->sizes, "%.17g,%s,%.17g,%.17g,%.17g\n", t, c->names[q], c->sizes[q], v, cdf);
   }
@@ -36,11 +37,30 @@ static int write_sizes(const writers *w, double t, const double *phi, char *err,
   return 0;
 }
 
-static int output_sink(void *ctx, double t, const double *phi, char *err, size_t errlen) {
+/* field.csv: every cell of a 2D grid at every output */
+static int write_field(const writers *w, double t, const double *field, char *err, size_t errlen) {
+  const sc_config *c = w->cfg;
+  const double dx = c->lx / c->nx, dz = 1.0 / c->nz;
+  for (long q = 0; q < c->ncells; q++) {
+    const long j = q / c->nz, i = q % c->nz;
+    fprintf(w->field, "%.17g,%ld,%ld,%.17g,%.17g", t, j, i, (j + 0.5) * dx, (i + 0.5) * dz);
+    for (int k = 0; k < c->n; k++) fprintf(w->field, ",%.17g", field[(size_t)q * c->n + k]);
+    fputc('\n', w->field);
+  }
+  if (fflush(w->field) || ferror(w->field)) {
+    snprintf(err, errlen, "field.csv: write failed");
+    return -1;
+  }
+  return 0;
+}
+
+static int output_sink(void *ctx, double t, const double *phi, const double *field, char *err, size_t errlen) {
   const writers *w = ctx;
   if (w->csv && sc_column_write(w->csv, t, phi, err, errlen)) return -1;
   if (w->netcdf && sc_netcdf_write(w->netcdf, t, phi, err, errlen)) return -1;
-  if (w->sizes && write_sizes(w, t, phi, err, errlen)) return -1;
+  /* sizes: the whole grid's volumes */
+  if (w->sizes && write_sizes(w, t, field ? field : phi, field ? w->cfg->ncells : w->cfg->nz, err, errlen)) return -1;
+  if (w->field && write_field(w, t, field, err, errlen)) return -1;
   return 0;
 }
 
@@ -110,7 +130,17 @@ sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_re
   sc_path_join(path, sizeof path, c->out_dir, "scene.resolved.yaml");
   sc_column_writer col = {0};
   sc_netcdf_writer nc = {.ncid = -1};
-  writers out = {c, c->write_csv ? &col : NULL, c->write_netcdf ? &nc : NULL, NULL, NULL, NULL};
+  writers out = {c, c->write_csv ? &col : NULL, c->write_netcdf ? &nc : NULL, NULL, NULL, NULL, NULL};
+  if (c->write_field) {
+    char header[4096];
+    int k = snprintf(header, sizeof header, "t,column,cell,x,z");
+    for (int q = 0; q < c->n && k < (int)sizeof header; q++) k += snprintf(header + k, sizeof header - (size_t)k, ",%s", c->names[q]);
+    out.field = open_table(c->out_dir, "field.csv", header, err, errlen);
+    if (!out.field) return SC_ERR_IO;
+  } else if (!sc_path_join(path, sizeof path, c->out_dir, "field.csv")) {
+    remove(path); /* a stale field of an earlier run here */
+  }
+  sc_path_join(path, sizeof path, c->out_dir, "scene.resolved.yaml");
   if (c->nevents || c->ntriggers || c->has_rates) {
     out.events = open_table(c->out_dir, "events.csv", "t,kind,species,cells,volume_moved", err, errlen);
     out.sizes = out.events ? open_table(c->out_dir, "sizes.csv", "t,species,size,volume,cdf", err, errlen) : NULL;
@@ -148,6 +178,7 @@ sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_re
                              sizeof terms, drift, err, errlen);
   if (out.events && fclose(out.events) && st == SC_OK) st = SC_ERR_IO;
   if (out.sizes && fclose(out.sizes) && st == SC_OK) st = SC_ERR_IO;
+  if (out.field && fclose(out.field) && st == SC_OK) st = SC_ERR_IO;
   free(out.by_size);
   char cerr[512];
   if (sc_column_close(&col, cerr, sizeof cerr) && st == SC_OK) {

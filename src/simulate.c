@@ -13,9 +13,10 @@
 #include <time.h>
 #include <unistd.h>
 
-int sc_history_sink(void *ctx, double t, const double *phi, char *err, size_t errlen) {
+int sc_history_sink(void *ctx, double t, const double *phi, const double *field, char *err, size_t errlen) {
   sc_history *h = ctx;
   (void)t;
+  (void)field;
   if (h->len + h->frame > h->cap) {
     const size_t cap = 2 * (h->cap + h->frame);
     double *d = realloc(h->data, cap * sizeof *d);
@@ -53,6 +54,9 @@ static int ode_full(double t, const double *y, double *ydot, void *ctx) {
 static int ode_explicit(double t, const double *y, double *ydot, void *ctx) {
   return sc_operator_rhs(ctx, t, y, ydot, SC_PART_EXPLICIT);
 }
+static int ode_explicit_z(double t, const double *y, double *ydot, void *ctx) {
+  return sc_operator_rhs(ctx, t, y, ydot, SC_PART_EXPLICIT | SC_PART_NO_X);
+}
 static int ode_implicit(double t, const double *y, double *ydot, void *ctx) {
   return sc_operator_rhs(ctx, t, y, ydot, SC_PART_IMPLICIT);
 }
@@ -64,10 +68,11 @@ static int ode_jacobian(double t, const double *y, int w, double *blocks, void *
 void sc_ode_from_operator(sc_operator *op, sc_ode *ode) {
   const int implicit = op->ndiffusive > 0;
   *ode = (sc_ode){
-      .ncells = op->nz,
+      .ncells = (int)sc_operator_cells(op),
       .m = op->phys.m,
       .full = ode_full,
       .explicit_part = ode_explicit,
+      .jacobian_explicit_part = op->has_x ? ode_explicit_z : ode_explicit,
       .implicit_part = implicit ? ode_implicit : NULL,
       .implicit_jacobian = implicit ? ode_jacobian : NULL,
       .ctx = op,
@@ -76,12 +81,23 @@ void sc_ode_from_operator(sc_operator *op, sc_ode *ode) {
 
 void sc_initial_state(const sc_operator *op, const sc_config *c, double *y0) {
   const int m = op->phys.m;
-  for (int i = 0; i < c->nz; i++)
+  for (long i = 0; i < c->ncells; i++)
     for (int k = 0; k < m; k++) y0[(size_t)i * m + k] = c->phi0[(size_t)i * c->n + k];
 }
 
+void sc_central_column(const sc_config *c, const double *field, double *col) {
+  const size_t len = (size_t)c->nz * c->n;
+  if (c->nx % 2) {
+    memcpy(col, field + (size_t)(c->nx / 2) * len, len * sizeof *col);
+    return;
+  }
+  const double *a = field + (size_t)(c->nx / 2 - 1) * len, *b = a + len;
+  for (size_t k = 0; k < len; k++) col[k] = (a[k] + b[k]) / 2;
+}
+
 /* both act at once: 1/limit = 1/diffusion + 1/convection */
-static double heun_limit(sc_operator *op, const double *y0, double *ldiff, double *lconv) {
+static double heun_limit(sc_operator *op, const sc_config *c, const double *y0, double *ldiff, double *lconv) {
+  sc_operator_worst_bscale(op, c->bscale_max); /* shear-rate B: its largest factor over the run */
   sc_operator_explicit_limits(op, y0, ldiff, lconv);
   return 1 / (1 / *ldiff + 1 / *lconv);
 }
@@ -93,7 +109,7 @@ double sc_scene_heun_limit(const sc_config *c, double *ldiff, double *lconv) {
   double limit = -1;
   if (y0) {
     sc_initial_state(&op, c, y0);
-    limit = heun_limit(&op, y0, ldiff, lconv);
+    limit = heun_limit(&op, c, y0, ldiff, lconv);
   }
   free(y0);
   sc_operator_free(&op);
@@ -126,7 +142,7 @@ sc_status sc_preflight(const sc_scene *scene, sc_operator *op, const double *y0,
   *heun_limit_out = HUGE_VAL;
   if (c->method != SC_METHOD_HEUN) return SC_OK;
   double ldiff, lconv;
-  const double limit = heun_limit(op, y0, &ldiff, &lconv);
+  const double limit = heun_limit(op, c, y0, &ldiff, &lconv);
   *heun_limit_out = limit;
   if (isnan(limit))
     return sc_scene_error_at(scene, "species", err, errlen,
@@ -144,7 +160,8 @@ sc_status sc_preflight(const sc_scene *scene, sc_operator *op, const double *y0,
 typedef struct run_state {
   const sc_config *cfg;
   sc_operator op;
-  double *phi; /* nz x n full states, scratch */
+  double *phi; /* ncells x n full states, scratch */
+  double *col; /* nz x n: the recorded column (2D: its own buffer; 1D: phi) */
   char failure[512];
   int progress;
   double wall0, last_progress;
@@ -162,18 +179,29 @@ static int check_state(double t, const double *y, void *ctx) {
   const sc_config *c = rs->cfg;
   const int n = c->n;
   sc_operator_full_state(&rs->op, y, rs->phi);
-  for (int i = 0; i < c->nz; i++)
+  for (long q = 0; q < c->ncells; q++)
     for (int k = 0; k < n; k++) {
-      const double v = rs->phi[(size_t)i * n + k];
+      const double v = rs->phi[(size_t)q * n + k];
       if (!isfinite(v) || v < -c->phi_tol || v > 1 + c->phi_tol) {
+        const long i = q % c->nz, j = q / c->nz;
+        char where[64] = "";
+        if (c->nx > 1) snprintf(where, sizeof where, " of column %ld (x = %.6g)", j, (j + 0.5) * c->lx / c->nx);
         snprintf(rs->failure, sizeof rs->failure,
-                 "%s volume fraction %.17g at t = %.17g in cell %d (z = %.6g), species %s (allowed: [-%g, 1 + %g], solver.phi_tol)",
-                 isfinite(v) ? "out-of-range" : "non-finite", v, t, i, (i + 0.5) / c->nz, c->names[k], c->phi_tol,
-                 c->phi_tol);
+                 "%s volume fraction %.17g at t = %.17g in cell %ld (z = %.6g)%s, species %s (allowed: [-%g, 1 + %g], solver.phi_tol)",
+                 isfinite(v) ? "out-of-range" : "non-finite", v, t, i, (i + 0.5) / c->nz, where, c->names[k],
+                 c->phi_tol, c->phi_tol);
         return 1;
       }
     }
   return 0;
+}
+
+/* hands the output to the sink: the recorded column, and the field on a 2D grid */
+static int emit(run_state *rs, sc_output_sink sink, void *ctx, double t, char *err, size_t errlen) {
+  const sc_config *c = rs->cfg;
+  if (c->nx == 1) return sink(ctx, t, rs->phi, NULL, err, errlen);
+  sc_central_column(c, rs->phi, rs->col);
+  return sink(ctx, t, rs->col, rs->phi, err, errlen);
 }
 
 static void show_progress(run_state *rs, double t, long steps, int final) {
@@ -192,7 +220,7 @@ static void show_progress(run_state *rs, double t, long steps, int final) {
 
 static double max_sum_error(const sc_config *c, const double *phi) {
   double e = 0;
-  for (int i = 0; i < c->nz; i++) {
+  for (long i = 0; i < c->ncells; i++) {
     double s = 0;
     for (int k = 0; k < c->n; k++) s += phi[(size_t)i * c->n + k];
     if (fabs(s - 1) > e) e = fabs(s - 1);
@@ -203,8 +231,8 @@ static double max_sum_error(const sc_config *c, const double *phi) {
 static void species_mass(const sc_config *c, const double *phi, double *mass) {
   for (int k = 0; k < c->n; k++) {
     double s = 0;
-    for (int i = 0; i < c->nz; i++) s += phi[(size_t)i * c->n + k];
-    mass[k] = s / c->nz;
+    for (long i = 0; i < c->ncells; i++) s += phi[(size_t)i * c->n + k];
+    mass[k] = s / (double)c->ncells;
   }
 }
 
@@ -272,13 +300,14 @@ static int trigger_roots(double t, const double *y, double *g, void *ctx) {
   sc_operator_full_state(&R->rs->op, y, R->rs->phi);
   for (int r = 0; r < R->nroots; r++) {
     const sc_trigger *tr = &c->triggers[R->trig[r]];
-    if (tr->reversal) { /* u_s(t) / U of the cyclic profile */
-      g[r] = sin(M_PI * t / c->velocity_T);
+    if (tr->reversal) { /* the top plate's velocity u(1, t) */
+      g[r] = sc_velocity_u(&c->velocity, 1, t);
       continue;
     }
     const int nu = tr->species[R->slot[r]];
     double lmax = -HUGE_VAL;
-    for (int i = 0; i < c->nz; i++) lmax = fmax(lmax, sc_grain_load(c, R->rs->phi + (size_t)i * c->n, i, nu));
+    for (long q = 0; q < c->ncells; q++)
+      lmax = fmax(lmax, sc_grain_load(c, R->rs->phi + (size_t)q * c->n, (int)(q % c->nz), nu));
     g[r] = (lmax - tr->sigma[R->slot[r]]) / tr->sigma[R->slot[r]];
   }
   return 0;
@@ -342,7 +371,7 @@ static int heun_check(double t, const double *y, void *ctx) {
 static int runner_restart(runner *R, double t, char *ierr, size_t ierrlen) {
   const sc_config *c = R->c;
   const int m = sc_operator_m(&R->rs->op);
-  for (int i = 0; i < c->nz; i++) memcpy(R->y0 + (size_t)i * m, R->rs->phi + (size_t)i * c->n, (size_t)m * sizeof *R->y0);
+  for (long i = 0; i < c->ncells; i++) memcpy(R->y0 + (size_t)i * m, R->rs->phi + (size_t)i * c->n, (size_t)m * sizeof *R->y0);
   sc_integrator_stats old;
   sc_integrator_get_stats(*R->it, &old);
   add_stats(R->earlier, &old);
@@ -379,7 +408,7 @@ static int runner_advance(runner *R, double target, char *ierr, size_t ierrlen) 
         R->report->events++;
         for (int q = 0; q < rt->nspecies; q++) {
           R->report->volume_moved += moved[q];
-          if (R->event_sink && R->event_sink(R->sink_ctx, t, "reversal", rt->species[q], c->nz, moved[q], R->err, R->errlen))
+          if (R->event_sink && R->event_sink(R->sink_ctx, t, "reversal", rt->species[q], (int)c->ncells, moved[q], R->err, R->errlen))
             return 3;
         }
         continue;
@@ -414,11 +443,13 @@ sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_o
   rs.progress = !options->quiet && isatty(STDERR_FILENO);
   sc_integrator *it = NULL;
   double *y0 = NULL, *mass0 = malloc(2 * (size_t)n * sizeof *mass0);
-  rs.phi = malloc((size_t)c->nz * n * sizeof *rs.phi);
+  rs.phi = malloc((size_t)c->ncells * n * sizeof *rs.phi);
+  rs.col = c->nx > 1 ? malloc((size_t)c->nz * n * sizeof *rs.col) : rs.phi;
   sc_status st = SC_OK;
-  if (!mass0 || !rs.phi || sc_operator_init(&rs.op, c)) {
+  if (!mass0 || !rs.phi || !rs.col || sc_operator_init(&rs.op, c)) {
     snprintf(err, errlen, "out of memory setting up the operator");
     free(mass0);
+    if (rs.col != rs.phi) free(rs.col);
     free(rs.phi);
     return SC_ERR_RUN;
   }
@@ -448,7 +479,7 @@ sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_o
     goto done;
   }
   sc_operator_full_state(&rs.op, y0, rs.phi);
-  if (sink && sink(sink_ctx, 0.0, rs.phi, err, errlen)) {
+  if (sink && emit(&rs, sink, sink_ctx, 0.0, err, errlen)) {
     st = SC_ERR_IO;
     goto done;
   }
@@ -488,7 +519,7 @@ sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_o
         report->events++;
         for (int q = 0; q < ev->nparents; q++) {
           report->volume_moved += moved[q];
-          if (event_sink && event_sink(sink_ctx, treached, "scheduled", ev->parents[q], c->nz, moved[q], err, errlen)) {
+          if (event_sink && event_sink(sink_ctx, treached, "scheduled", ev->parents[q], (int)c->ncells, moved[q], err, errlen)) {
             st = SC_ERR_IO;
             snprintf(report->reason, sizeof report->reason, "%s", err);
             goto done_loop;
@@ -528,7 +559,7 @@ sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_o
     }
     report->t_final = tout;
     sc_operator_full_state(&rs.op, y, rs.phi);
-    if (sink && sink(sink_ctx, tout, rs.phi, err, errlen)) {
+    if (sink && emit(&rs, sink, sink_ctx, tout, err, errlen)) {
       st = SC_ERR_IO;
       snprintf(report->reason, sizeof report->reason, "%s", err);
       break;
@@ -560,10 +591,21 @@ done:
   if (st == SC_ERR_RUN && report->reason[0]) snprintf(err, errlen, "%s", report->reason);
   report->wall_seconds = now() - rs.wall0;
   report->status = st;
+  {
+    const char *names[2 * SC_MAX_TERMS + 3];
+    double share[2 * SC_MAX_TERMS + 3];
+    const int k = sc_operator_time_shares(&rs.op, names, share, &report->rhs_seconds_per_eval);
+    report->nterms = k < 16 ? k : 16;
+    for (int q = 0; q < report->nterms; q++) {
+      snprintf(report->term_names[q], sizeof report->term_names[q], "%s", names[q]);
+      report->term_share[q] = share[q];
+    }
+  }
   sc_integrator_free(&it);
   sc_operator_free(&rs.op);
   free(y0);
   free(mass0);
+  if (rs.col != rs.phi) free(rs.col);
   free(rs.phi);
   return st;
 }

@@ -9,9 +9,11 @@
 #include "scene/scene.h"
 #include "segcrush/segcrush.h"
 
-/* Receives each output: time and the full state phi (nz x n, cell-major).
+/* Receives each output: time and the recorded column phi (nz x n,
+ * cell-major: the central column of a 2D grid, model.md section 5), and on
+ * a 2D grid the whole field (nx * nz x n, column after column; else NULL).
  * Nonzero stops the run as an I/O failure (err set). */
-typedef int (*sc_output_sink)(void *ctx, double t, const double *phi, char *err, size_t errlen);
+typedef int (*sc_output_sink)(void *ctx, double t, const double *phi, const double *field, char *err, size_t errlen);
 
 /* An output sink that keeps every output in memory: set frame = nz * n and
  * the rest to zero; each output appends a frame and counts it. */
@@ -20,7 +22,7 @@ typedef struct sc_history {
   size_t len, cap, frame;
   long count;
 } sc_history;
-int sc_history_sink(void *ctx, double t, const double *phi, char *err, size_t errlen);
+int sc_history_sink(void *ctx, double t, const double *phi, const double *field, char *err, size_t errlen);
 
 /* Receives each applied breakage event and parent: the time reached, the
  * kind ("scheduled"), the parent, the number of cells and the volume moved. */
@@ -37,12 +39,15 @@ void sc_ode_from_operator(sc_operator *op, sc_ode *ode);
 sc_status sc_preflight(const sc_scene *scene, sc_operator *op, const double *y0, double *heun_limit, char *err,
                        size_t errlen);
 
-/* The evolved initial state of the scene (nz x m). */
+/* The evolved initial state of the scene (ncells x m). */
 void sc_initial_state(const sc_operator *op, const sc_config *cfg, double *y0);
 /* Heun's estimated explicit stability limit for the scene's initial state
  * (and its diffusion and convection parts). HUGE_VAL without terms; a
  * negative value when memory runs out. */
 double sc_scene_heun_limit(const sc_config *cfg, double *diffusion, double *convection);
+/* The recorded column of a full field (ncells x n) into col (nz x n): the
+ * middle column for odd nx, the mean of columns nx/2 - 1 and nx/2 for even. */
+void sc_central_column(const sc_config *cfg, const double *field, double *col);
 /* The pre-flight checks on their own, before any output exists. */
 sc_status sc_scene_check(const sc_scene *scene, double *heun_limit, char *err, size_t errlen);
 

@@ -65,6 +65,12 @@ typedef struct sc_run_report {
   double volume_moved;  /* total volume moved by them */
   double wall_seconds;
   double max_sum_error; /* max over outputs and cells of |sum phi - 1| */
+  /* the active RHS terms and each one's share of the RHS time (sampled on
+   * one evaluation in 8), and the mean seconds of a sampled evaluation */
+  int nterms;
+  char term_names[16][32];
+  double term_share[16];
+  double rhs_seconds_per_eval;
   char reason[1024];    /* "completed" or what went wrong, where and when */
 } sc_run_report;
 

@@ -28,9 +28,9 @@ static int jac_full(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *u
   } else {
     memset(it->blocks, 0, (size_t)it->ode.ncells * (2 * it->w + 1) * it->ode.m * it->ode.m * sizeof *it->blocks);
   }
-  int rc = it->ode.explicit_part(t, yv, it->fd_f0, it->ode.ctx);
+  int rc = it->ode.jacobian_explicit_part(t, yv, it->fd_f0, it->ode.ctx);
   if (rc == 0)
-    rc = sc_fd_block_jacobian(it->ode.explicit_part, it->ode.ctx, t, yv, it->fd_f0, it->ode.ncells, it->ode.m,
+    rc = sc_fd_block_jacobian(it->ode.jacobian_explicit_part, it->ode.ctx, t, yv, it->fd_f0, it->ode.ncells, it->ode.m,
                               it->w, it->fd_y, it->fd_f, it->blocks);
   it->fd_evals += 1 + (long)(2 * it->w + 1) * it->ode.m;
   if (rc) return rc;

@@ -18,6 +18,7 @@ typedef struct sc_ode {
   int ncells, m;
   sc_ode_rhs full;         /* the whole right-hand side */
   sc_ode_rhs explicit_part; /* convective and source terms (imex, bdf) */
+  sc_ode_rhs jacobian_explicit_part; /* the explicit part the bdf Newton matrix is built from (2D: without x-transport) */
   sc_ode_rhs implicit_part; /* diffusive terms; NULL when the scene has none */
   /* d(implicit part)/dy as banded blocks of half width w (see
    * sc_operator_implicit_jacobian); NULL when there is no implicit part */

@@ -13,6 +13,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "physics/diffusion.h"
 
@@ -22,6 +23,11 @@ static double minmod(double a, double b) {
   return 0;
 }
 
+static int add_timer(sc_operator *op, const char *name) {
+  op->timer[op->ntimers] = (sc_term_timer){name, 0};
+  return op->ntimers++;
+}
+
 int sc_operator_init(sc_operator *op, const sc_config *cfg) {
   memset(op, 0, sizeof *op);
   const int n = cfg->n;
@@ -29,13 +35,17 @@ int sc_operator_init(sc_operator *op, const sc_config *cfg) {
   op->phys = (sc_physics){n, m, cfg->B, cfg->C, cfg->D, cfg->P0};
   op->names = cfg->names;
   op->nz = cfg->nz;
+  op->nx = cfg->nx;
   op->dz = 1.0 / cfg->nz;
+  op->dx = cfg->lx / cfg->nx;
   op->renormalise = m == n;
-  const size_t nz = (size_t)cfg->nz;
-  op->phi = malloc(nz * n * sizeof *op->phi);
+  op->velocity = cfg->velocity;
+  op->t_shear = op->t_conv = op->t_diff0 = op->t_src0 = op->t_x = -1;
+  const size_t nz = (size_t)cfg->nz, nx = (size_t)cfg->nx;
+  op->phi = malloc(nx * nz * n * sizeof *op->phi);
   op->slope = malloc(nz * m * sizeof *op->slope);
-  op->H = malloc((nz + 1) * m * sizeof *op->H);
-  op->P = malloc((nz + 1) * m * sizeof *op->P);
+  op->H = malloc(nx * (nz + 1) * m * sizeof *op->H);
+  op->P = malloc(nx * (nz + 1) * m * sizeof *op->P);
   op->left = malloc(4 * (size_t)n * sizeof *op->left);
   if (!op->phi || !op->slope || !op->H || !op->P || !op->left) goto fail;
   op->right = op->left + n;
@@ -43,17 +53,48 @@ int sc_operator_init(sc_operator *op, const sc_config *cfg) {
   op->gr = op->gl + n;
 
   /* the terms this scene enables, and no others */
-  if (sc_pairwise_init(&op->pairwise, &op->phys, (int)cfg->local_speed)) goto fail;
-  op->convective = sc_pairwise_term(&op->pairwise);
+  if (cfg->shear_rate_B) {
+    op->shear_rate = 1;
+    op->B0 = cfg->B0;
+    op->bscale = malloc((nz + 1) * sizeof *op->bscale);
+    if (!op->bscale) goto fail;
+    op->bscale_time = NAN;
+    op->t_shear = add_timer(op, "shear_rate_B");
+  }
+  if (cfg->segregation == SC_SEGREGATION_ASYMMETRIC) {
+    sc_asymmetric_init(&op->asymmetric, &op->phys, cfg->kappa, cfg->A_kappa);
+    op->convective = sc_asymmetric_term(&op->asymmetric);
+  } else {
+    if (sc_pairwise_init(&op->pairwise, &op->phys, (int)cfg->local_speed)) goto fail;
+    op->convective = sc_pairwise_term(&op->pairwise);
+  }
   op->has_convective = 1;
+  op->t_conv = add_timer(op, op->convective.name);
   if (cfg->D > 0) op->diffusive[op->ndiffusive++] = sc_diffusion_term(&op->phys);
   if (cfg->pressure != SC_PRESSURE_OFF) {
     if (sc_pressure_init(&op->pressure, &op->phys, cfg->nz)) goto fail;
+    op->pressure.bscale = op->bscale;
     op->diffusive[op->ndiffusive++] = sc_pressure_term(&op->pressure, cfg->pressure == SC_PRESSURE_THESIS);
+  }
+  for (int k = 0; k < op->ndiffusive; k++) {
+    const int t = add_timer(op, op->diffusive[k].name);
+    if (k == 0) op->t_diff0 = t;
   }
   if (cfg->has_rates) {
     if (sc_rates_init(&op->rates, cfg, &op->phys)) goto fail;
     op->source[op->nsource++] = sc_rates_term(&op->rates);
+  }
+  for (int k = 0; k < op->nsource; k++) {
+    const int t = add_timer(op, op->source[k].name);
+    if (k == 0) op->t_src0 = t;
+  }
+  if (cfg->nx > 1 && cfg->velocity.kind != SC_VEL_NONE) {
+    op->has_x = 1;
+    op->ucell = malloc(nz * sizeof *op->ucell);
+    op->xslope = malloc(2 * nx * n * sizeof *op->xslope);
+    if (!op->ucell || !op->xslope) goto fail;
+    op->xflux = op->xslope + nx * n;
+    op->t_x = add_timer(op, "x_transport");
   }
   return 0;
 fail:
@@ -71,22 +112,54 @@ void sc_operator_free(sc_operator *op) {
   free(op->P);
   free(op->left);
   free(op->jac_da);
-  op->phi = op->slope = op->H = op->P = op->left = op->jac_da = NULL;
+  free(op->bscale);
+  free(op->ucell);
+  free(op->xslope);
+  op->phi = op->slope = op->H = op->P = op->left = op->jac_da = op->bscale = op->ucell = op->xslope = NULL;
 }
 
 void sc_operator_terms(const sc_operator *op, char *buf, size_t len) {
   size_t used = 0;
   buf[0] = 0;
-  if (op->has_convective) used += (size_t)snprintf(buf, len, "%s", op->convective.name);
-  for (int k = 0; k < op->ndiffusive && used < len; k++)
-    used += (size_t)snprintf(buf + used, len - used, "%s%s", used ? "," : "", op->diffusive[k].name);
-  for (int k = 0; k < op->nsource && used < len; k++)
-    used += (size_t)snprintf(buf + used, len - used, "%s%s", used ? "," : "", op->source[k].name);
+  for (int k = 0; k < op->ntimers && used < len; k++)
+    used += (size_t)snprintf(buf + used, len - used, "%s%s", used ? "," : "", op->timer[k].name);
+}
+
+int sc_operator_time_shares(const sc_operator *op, const char **names, double *share, double *seconds_per_eval) {
+  double total = 0;
+  for (int k = 0; k < op->ntimers; k++) total += op->timer[k].seconds;
+  for (int k = 0; k < op->ntimers; k++) {
+    names[k] = op->timer[k].name;
+    share[k] = total > 0 ? op->timer[k].seconds / total : 0;
+  }
+  *seconds_per_eval = op->timed_evals ? total / (double)op->timed_evals : 0;
+  return op->ntimers;
+}
+
+static double clock_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* B0 + sqrt(|du/dz|) at the faces, du/dz analytic (tables: their own differences) */
+void sc_operator_set_time(sc_operator *op, double t) {
+  if (!op->shear_rate || op->bscale_time == t) return;
+  op->bscale[0] = op->bscale[op->nz] = op->B0; /* boundary faces carry no flux */
+  for (int i = 1; i < op->nz; i++) op->bscale[i] = op->B0 + sqrt(fabs(sc_velocity_dudz(&op->velocity, i * op->dz, t)));
+  op->bscale_time = t;
+}
+
+void sc_operator_worst_bscale(sc_operator *op, double smax) {
+  if (!op->shear_rate) return;
+  for (int i = 0; i <= op->nz; i++) op->bscale[i] = smax;
+  op->bscale_time = NAN;
 }
 
 void sc_operator_full_state(const sc_operator *op, const double *y, double *phi) {
   const int n = op->phys.n, m = op->phys.m;
-  for (int i = 0; i < op->nz; i++) {
+  const long cells = sc_operator_cells(op);
+  for (long i = 0; i < cells; i++) {
     const double *yi = y + (size_t)i * m;
     double *p = phi + (size_t)i * n;
     double s = 0;
@@ -119,10 +192,10 @@ static int fail(sc_operator *op, const char *msg) {
   return -1;
 }
 
-static int convective_fluxes(sc_operator *op) {
+/* z-fluxes H of one column (cell states phi, nz x n) into H ((nz+1) x m) */
+static int convective_fluxes(sc_operator *op, const double *phi, double *H) {
   const int n = op->phys.n, m = op->phys.m, nz = op->nz;
   const double dz = op->dz, idz = 1 / dz;
-  const double *phi = op->phi;
   /* 1. slopes */
   for (int nu = 0; nu < m; nu++) {
     op->slope[nu] = 0;
@@ -136,7 +209,7 @@ static int convective_fluxes(sc_operator *op) {
     }
   /* 2.-4. interior interfaces */
   double *L = op->left, *R = op->right;
-  for (int nu = 0; nu < m; nu++) op->H[nu] = op->H[(size_t)nz * m + nu] = 0;
+  for (int nu = 0; nu < m; nu++) H[nu] = H[(size_t)nz * m + nu] = 0;
   for (int i = 0; i + 1 < nz; i++) {
     for (int nu = 0; nu < m; nu++) {
       L[nu] = phi[(size_t)i * n + nu] + dz / 2 * op->slope[(size_t)i * m + nu];
@@ -147,45 +220,125 @@ static int convective_fluxes(sc_operator *op) {
     const double al = op->convective.flux_speed(op->convective.self, L, op->gl);
     const double ar = op->convective.flux_speed(op->convective.self, R, op->gr);
     if (!(al >= 0) || !(ar >= 0)) return fail(op, "the local speed could not be computed (LAPACK dgeev failed)");
-    const double a = al > ar ? al : ar;
-    double *h = op->H + (size_t)(i + 1) * m;
-    for (int nu = 0; nu < m; nu++) h[nu] = (op->gr[nu] + op->gl[nu]) / 2 - a / 2 * (R[nu] - L[nu]);
+    double a = al > ar ? al : ar;
+    double *h = H + (size_t)(i + 1) * m;
+    if (op->shear_rate) {
+      /* g and its speed are linear in B: both scale by the face's factor */
+      const double s = op->bscale[i + 1];
+      a *= s;
+      for (int nu = 0; nu < m; nu++) h[nu] = s * (op->gr[nu] + op->gl[nu]) / 2 - a / 2 * (R[nu] - L[nu]);
+    } else {
+      for (int nu = 0; nu < m; nu++) h[nu] = (op->gr[nu] + op->gl[nu]) / 2 - a / 2 * (R[nu] - L[nu]);
+    }
   }
   return 0;
 }
 
+/* x-transport (model.md section 5, 2D): row by row, periodic minmod slopes
+ * in x, interface states renormalised in the all-n forms, flux phi u with
+ * local speed |u|; subtracts (F_{j+1/2} - F_{j-1/2})/dx from ydot. */
+static void x_transport(sc_operator *op, double t, double *ydot) {
+  const int n = op->phys.n, m = op->phys.m, nz = op->nz, nx = op->nx;
+  const double dx = op->dx, idx = 1 / dx;
+  const size_t col = (size_t)nz * n, ycol = (size_t)nz * m;
+  double *L = op->left, *R = op->right;
+  for (int i = 0; i < nz; i++) op->ucell[i] = sc_velocity_u(&op->velocity, (i + 0.5) * op->dz, t);
+  for (int i = 0; i < nz; i++) {
+    const double u = op->ucell[i], au = fabs(u);
+    const double *row = op->phi + (size_t)i * n; /* cell (j, i) at row + j * col */
+    for (int j = 0; j < nx; j++) {
+      const int jm = j == 0 ? nx - 1 : j - 1, jp = j == nx - 1 ? 0 : j + 1;
+      for (int nu = 0; nu < n; nu++) {
+        const double c = row[j * col + nu];
+        op->xslope[(size_t)j * n + nu] = minmod((row[jp * col + nu] - c) * idx, (c - row[jm * col + nu]) * idx);
+      }
+    }
+    for (int j = 0; j < nx; j++) { /* face j + 1/2 between j and j + 1 (mod nx) */
+      const int jp = j == nx - 1 ? 0 : j + 1;
+      for (int nu = 0; nu < n; nu++) {
+        L[nu] = row[j * col + nu] + dx / 2 * op->xslope[(size_t)j * n + nu];
+        R[nu] = row[jp * col + nu] - dx / 2 * op->xslope[(size_t)jp * n + nu];
+      }
+      complete_state(op, L);
+      complete_state(op, R);
+      double *F = op->xflux + (size_t)j * m;
+      for (int nu = 0; nu < m; nu++) F[nu] = u * (R[nu] + L[nu]) / 2 - au / 2 * (R[nu] - L[nu]);
+    }
+    for (int j = 0; j < nx; j++) {
+      const int jm = j == 0 ? nx - 1 : j - 1;
+      double *yd = ydot + j * ycol + (size_t)i * m;
+      for (int nu = 0; nu < m; nu++) yd[nu] -= (op->xflux[(size_t)j * m + nu] - op->xflux[(size_t)jm * m + nu]) * idx;
+    }
+  }
+}
+
+static void stop_timer(sc_operator *op, int timed, int which, double *t0) {
+  if (!timed || which < 0) return;
+  const double t1 = clock_now();
+  op->timer[which].seconds += t1 - *t0;
+  *t0 = t1;
+}
+
 int sc_operator_rhs(sc_operator *op, double t, const double *y, double *ydot, int parts) {
-  const int m = op->phys.m, nz = op->nz;
+  const int n = op->phys.n, m = op->phys.m, nz = op->nz, nx = op->nx;
   const double idz = 1 / op->dz;
-  const size_t size = (size_t)nz * m;
-  op->rhs_evals++;
+  const size_t size = (size_t)sc_operator_size(op), hcol = (size_t)(nz + 1) * m;
+  const int timed = op->rhs_evals++ % SC_TIMING_STRIDE == 0;
+  double t0 = timed ? clock_now() : 0;
+  if (timed) op->timed_evals++;
   sc_operator_full_state(op, y, op->phi);
   const int conv = (parts & SC_PART_EXPLICIT) && op->has_convective;
   const int diff = (parts & SC_PART_IMPLICIT) && op->ndiffusive > 0;
-  if (conv && convective_fluxes(op)) return -1;
-  if (diff) {
-    memset(op->P, 0, (size_t)(nz + 1) * m * sizeof *op->P);
-    for (int k = 0; k < op->ndiffusive; k++)
-      op->diffusive[k].add_flux(op->diffusive[k].self, nz, op->dz, op->phi, op->P);
+  if (conv || diff) {
+    sc_operator_set_time(op, t);
+    stop_timer(op, timed, op->t_shear, &t0);
   }
-  for (int i = 0; i < nz; i++)
-    for (int nu = 0; nu < m; nu++) {
-      const size_t lo = (size_t)i * m + nu, hi = lo + m;
-      double r = 0;
-      if (conv) r -= (op->H[hi] - op->H[lo]) * idz;
-      if (diff) r += (op->P[hi] - op->P[lo]) * idz;
-      ydot[lo] = r;
+  if (conv) {
+    for (int j = 0; j < nx; j++)
+      if (convective_fluxes(op, op->phi + (size_t)j * nz * n, op->H + j * hcol)) return -1;
+    stop_timer(op, timed, op->t_conv, &t0);
+  }
+  if (diff) {
+    memset(op->P, 0, nx * hcol * sizeof *op->P);
+    for (int k = 0; k < op->ndiffusive; k++) {
+      for (int j = 0; j < nx; j++)
+        op->diffusive[k].add_flux(op->diffusive[k].self, nz, op->dz, op->phi + (size_t)j * nz * n, op->P + j * hcol);
+      stop_timer(op, timed, op->t_diff0 + k, &t0);
     }
-  if (parts & SC_PART_EXPLICIT)
-    for (int k = 0; k < op->nsource; k++) op->source[k].add(op->source[k].self, t, nz, op->phi, ydot);
-  if (op->hook) op->hook(op->hook_data, t, parts, ydot, nz, m);
+  }
+  for (int j = 0; j < nx; j++) {
+    const double *H = op->H + j * hcol, *P = op->P + j * hcol;
+    double *yd = ydot + (size_t)j * nz * m;
+    for (int i = 0; i < nz; i++)
+      for (int nu = 0; nu < m; nu++) {
+        const size_t lo = (size_t)i * m + nu, hi = lo + m;
+        double r = 0;
+        if (conv) r -= (H[hi] - H[lo]) * idz;
+        if (diff) r += (P[hi] - P[lo]) * idz;
+        yd[lo] = r;
+      }
+  }
+  if (parts & SC_PART_EXPLICIT) {
+    for (int k = 0; k < op->nsource; k++) {
+      for (int j = 0; j < nx; j++)
+        op->source[k].add(op->source[k].self, t, nz, op->phi + (size_t)j * nz * n, ydot + (size_t)j * nz * m);
+      stop_timer(op, timed, op->t_src0 + k, &t0);
+    }
+    if (op->has_x && !(parts & SC_PART_NO_X)) {
+      x_transport(op, t, ydot);
+      stop_timer(op, timed, op->t_x, &t0);
+    }
+  }
+  if (op->hook) op->hook(op->hook_data, t, parts & SC_PART_ALL, ydot, (int)sc_operator_cells(op), m);
   for (size_t k = 0; k < size; k++)
     if (!isfinite(ydot[k])) {
-      char msg[200];
-      snprintf(msg, sizeof msg, "non-finite dphi/dt%s at t = %.17g in cell %zu (z = %.6g), species %s",
-               parts == SC_PART_IMPLICIT ? " (implicit part, in a Newton iteration)" : "", t, k / m,
-               ((double)(k / m) + 0.5) * op->dz, op->names[k % m]);
-      if (parts == SC_PART_IMPLICIT) {
+      char msg[240], where[64] = "";
+      const size_t cell = k / m, i = cell % (size_t)nz;
+      if (nx > 1) snprintf(where, sizeof where, " of column %zu (x = %.6g)", cell / nz, ((double)(cell / nz) + 0.5) * op->dx);
+      snprintf(msg, sizeof msg, "non-finite dphi/dt%s at t = %.17g in cell %zu (z = %.6g)%s, species %s",
+               (parts & SC_PART_ALL) == SC_PART_IMPLICIT ? " (implicit part, in a Newton iteration)" : "", t, i,
+               ((double)i + 0.5) * op->dz, where, op->names[k % m]);
+      if ((parts & SC_PART_ALL) == SC_PART_IMPLICIT) {
         /* recoverable: remember the last one, for the message if it persists */
         snprintf(op->failure, sizeof op->failure, "%s", msg);
         op->failed = 2;
@@ -196,21 +349,35 @@ int sc_operator_rhs(sc_operator *op, double t, const double *y, double *ydot, in
   return 0;
 }
 
+static void column_jacobian(const sc_operator *op, int w, double *blocks);
+
 int sc_operator_implicit_jacobian(sc_operator *op, double t, const double *y, int w, double *blocks) {
   const int m = op->phys.m, nz = op->nz, width = 2 * w + 1;
   const size_t mm = (size_t)m * m, nface = (size_t)(nz - 1) * mm;
-  (void)t;
   if (!op->jac_da) {
     op->jac_da = malloc(2 * nface * sizeof *op->jac_da);
     if (!op->jac_da) return -1;
     op->jac_db = op->jac_da + nface;
   }
-  memset(op->jac_da, 0, 2 * nface * sizeof *op->jac_da);
-  memset(blocks, 0, (size_t)nz * width * mm * sizeof *blocks);
+  memset(blocks, 0, (size_t)sc_operator_cells(op) * width * mm * sizeof *blocks);
   sc_operator_full_state(op, y, op->phi);
-  for (int k = 0; k < op->ndiffusive; k++)
-    op->diffusive[k].add_flux_jacobian(op->diffusive[k].self, nz, op->dz, op->phi, op->jac_da, op->jac_db);
-  /* ydot_i = (P_{i+1/2} - P_{i-1/2}) / dz; face i+1/2 has index i */
+  sc_operator_set_time(op, t);
+  for (int j = 0; j < op->nx; j++) {
+    /* column j: its cells' blocks follow those of the columns before it */
+    double *const cblocks = blocks + (size_t)j * nz * width * mm;
+    memset(op->jac_da, 0, 2 * nface * sizeof *op->jac_da);
+    for (int k = 0; k < op->ndiffusive; k++)
+      op->diffusive[k].add_flux_jacobian(op->diffusive[k].self, nz, op->dz, op->phi + (size_t)j * nz * op->phys.n,
+                                         op->jac_da, op->jac_db);
+    column_jacobian(op, w, cblocks);
+  }
+  return 0;
+}
+
+/* ydot_i = (P_{i+1/2} - P_{i-1/2}) / dz; face i+1/2 has index i */
+static void column_jacobian(const sc_operator *op, int w, double *blocks) {
+  const int m = op->phys.m, nz = op->nz, width = 2 * w + 1;
+  const size_t mm = (size_t)m * m;
   const double idz = 1 / op->dz;
   for (int i = 0; i < nz; i++) {
     double *lower = blocks + ((size_t)i * width + (size_t)(w - 1)) * mm;
@@ -230,29 +397,35 @@ int sc_operator_implicit_jacobian(sc_operator *op, double t, const double *y, in
       }
     }
   }
-  return 0;
 }
 
 void sc_operator_explicit_limits(sc_operator *op, const double *y, double *diffusion, double *convection) {
-  const int nz = op->nz;
+  const int nz = op->nz, n = op->phys.n;
   sc_operator_full_state(op, y, op->phi);
   double K = 0;
-  for (int k = 0; k < op->ndiffusive; k++)
-    K += op->diffusive[k].max_diffusivity(op->diffusive[k].self, nz, op->dz, op->phi);
+  for (int j = 0; j < op->nx; j++) {
+    double Kj = 0;
+    for (int k = 0; k < op->ndiffusive; k++)
+      Kj += op->diffusive[k].max_diffusivity(op->diffusive[k].self, nz, op->dz, op->phi + (size_t)j * nz * n);
+    if (Kj > K) K = Kj;
+  }
   *diffusion = K > 0 ? op->dz * op->dz / (2 * K) : HUGE_VAL;
   *convection = sc_operator_convective_step(op, y) / 2;
 }
 
 double sc_operator_convective_step(sc_operator *op, const double *y) {
-  const int n = op->phys.n, nz = op->nz;
+  const int n = op->phys.n;
   if (!op->has_convective) return HUGE_VAL;
   sc_operator_full_state(op, y, op->phi);
-  double a = 0;
-  for (int i = 0; i < nz; i++) {
+  double a = 0, smax = 1;
+  if (op->shear_rate)
+    for (int i = 1; i < op->nz; i++) smax = i == 1 || op->bscale[i] > smax ? op->bscale[i] : smax;
+  for (long i = 0; i < sc_operator_cells(op); i++) {
     memcpy(op->left, op->phi + (size_t)i * n, (size_t)n * sizeof *op->left);
     const double ai = op->convective.flux_speed(op->convective.self, op->left, op->gl);
     if (!(ai >= 0)) return NAN; /* LAPACK failed or the state is not finite */
     if (ai > a) a = ai;
   }
-  return a > 0 ? op->dz / a : HUGE_VAL;
+  const double rate = smax * a / op->dz + (op->has_x ? sc_velocity_max_speed(&op->velocity) / op->dx : 0);
+  return rate > 0 ? 1 / rate : HUGE_VAL;
 }

@@ -114,7 +114,9 @@ int sc_summary_write(const char *dir, const sc_summary *s, char *err, size_t err
     json_string(f, c->names[k]);
     fprintf(f, ", \"size\": %.17g}", c->sizes[k]);
   }
-  fprintf(f, "],\n  \"params\": {\"C\": %.17g, \"D\": %.17g, \"P0\": %.17g},\n", c->C, c->D, c->P0);
+  fprintf(f, "],\n  \"params\": {\"C\": %.17g, \"D\": %.17g, \"P0\": %.17g, \"from\": \"%s\"},\n", c->C, c->D, c->P0,
+          c->physical ? "physical" : "params");
+  fprintf(f, "  \"grid\": {\"nz\": %d, \"nx\": %d, \"lx\": %.17g},\n", c->nz, c->nx, c->lx);
   fprintf(f, "  \"nz\": %d,\n  \"t_end\": %.17g,\n  \"final_time\": %.17g,\n", c->nz, c->t_end, r->t_final);
   fprintf(f, "  \"steps\": %ld,\n  \"failed_steps\": %ld,\n  \"rhs_evals\": %ld,\n", r->steps, r->failed_steps,
           r->rhs_evals);
@@ -145,7 +147,10 @@ int sc_summary_write(const char *dir, const sc_summary *s, char *err, size_t err
     first = 0;
     p += len + (comma ? 1 : 0);
   }
-  fprintf(f, "],\n  \"exit_status\": %d,\n  \"reason\": ", (int)r->status);
+  /* per-term shares of the RHS wall time, sampled on one evaluation in 8 */
+  fprintf(f, "],\n  \"rhs_time\": {\"seconds_per_sampled_eval\": %.6g, \"share\": {", r->rhs_seconds_per_eval);
+  for (int k = 0; k < r->nterms; k++) fprintf(f, "%s\"%s\": %.4f", k ? ", " : "", r->term_names[k], r->term_share[k]);
+  fprintf(f, "}},\n  \"exit_status\": %d,\n  \"reason\": ", (int)r->status);
   json_string(f, r->reason);
   fprintf(f, "\n}\n");
   const int bad = ferror(f) | (fclose(f) != 0);

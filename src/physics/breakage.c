@@ -15,11 +15,11 @@ static double break_cell(const sc_config *cfg, int p, double f, double *cell) {
 }
 
 void sc_breakage_apply(const sc_config *cfg, const sc_event *ev, double *phi, double *moved) {
-  const int n = cfg->n, nz = cfg->nz;
+  const int n = cfg->n;
   for (int k = 0; k < ev->nparents; k++) {
     double total = 0;
-    for (int i = 0; i < nz; i++) total += break_cell(cfg, ev->parents[k], ev->fractions[k], phi + (size_t)i * n);
-    moved[k] = total / nz;
+    for (long i = 0; i < cfg->ncells; i++) total += break_cell(cfg, ev->parents[k], ev->fractions[k], phi + (size_t)i * n);
+    moved[k] = total / (double)cfg->ncells;
   }
 }
 
@@ -32,14 +32,14 @@ double sc_grain_load(const sc_config *cfg, const double *cell, int i, int nu) {
 }
 
 double sc_breakage_apply_loaded(const sc_config *cfg, int p, double f, double sigma, double *phi, int *cells) {
-  const int n = cfg->n, nz = cfg->nz;
+  const int n = cfg->n;
   double total = 0;
   *cells = 0;
-  for (int i = 0; i < nz; i++) {
-    double *cell = phi + (size_t)i * n;
-    if (sc_grain_load(cfg, cell, i, p) < sigma * (1 - 1e-12)) continue;
+  for (long q = 0; q < cfg->ncells; q++) { /* cell q % nz of column q / nz */
+    double *cell = phi + (size_t)q * n;
+    if (sc_grain_load(cfg, cell, (int)(q % cfg->nz), p) < sigma * (1 - 1e-12)) continue;
     total += break_cell(cfg, p, f, cell);
     (*cells)++;
   }
-  return total / nz;
+  return total / (double)cfg->ncells;
 }

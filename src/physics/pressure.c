@@ -4,34 +4,50 @@
  *     f^nu = phi_nu (1 + sum_mu B_num phi_mu); sum_nu f^nu = 1, so the fluxes sum to zero.
  *   thesis (eq. 2.24, drop-last as published):
  *     P_{i+1/2} += (1/C) p(z_{i+1/2}) delta_nu (c_nu(phi_i) + c_nu(phi_{i+1}))/2,
- *     c_nu = 1 + sum_mu B_num phi_mu, delta = (phi_{i+1} - phi_i)/dz. */
+ *     c_nu = 1 + sum_mu B_num phi_mu, delta = (phi_{i+1} - phi_i)/dz.
+ * With shear-rate B (eq. 3.8) B is s_{i+1/2} B at interface i+1/2, for both
+ * cells' states (model.md section 5): c_nu = 1 + s (B phi)_nu there. The
+ * cells keep (B phi) once; each face scales it by its own s. */
 #include "pressure.h"
 
 #include <stdlib.h>
 
-static double coefficient(const sc_physics *ph, const double *phi, int nu) {
+static double bphi_row(const sc_physics *ph, const double *phi, int nu) {
   const double *row = ph->B + (size_t)nu * ph->n;
-  double s = 1;
+  double s = 0;
   for (int mu = 0; mu < ph->n; mu++) s += row[mu] * phi[mu];
   return s;
 }
 
+static double coefficient(const sc_physics *ph, const double *phi, int nu) { return 1 + bphi_row(ph, phi, nu); }
+
 void sc_stress_partition(const sc_physics *ph, const double *phi, double *f) {
   for (int nu = 0; nu < ph->n; nu++) f[nu] = phi[nu] * coefficient(ph, phi, nu);
+}
+
+/* the factor of B at face i+1/2 (index i + 1 of bscale), 1 without shear-rate B */
+static double face_scale(const sc_pressure *p, int i) { return p->bscale ? p->bscale[i + 1] : 1; }
+
+/* (B phi)_nu of every cell, for the m species with fluxes */
+static void cell_bphi(const sc_pressure *p, int nz, const double *phi, int m) {
+  const int n = p->phys->n;
+  for (int i = 0; i < nz; i++)
+    for (int nu = 0; nu < m; nu++) p->cell[(size_t)i * n + nu] = bphi_row(p->phys, phi + (size_t)i * n, nu);
 }
 
 static void pressure_total_add(void *self, int nz, double dz, const double *phi, double *P) {
   const sc_pressure *p = self;
   const sc_physics *ph = p->phys;
   const int n = ph->n;
-  for (int i = 0; i < nz; i++) sc_stress_partition(ph, phi + (size_t)i * n, p->cell + (size_t)i * n);
+  cell_bphi(p, nz, phi, n);
   const double scale = 1 / (ph->C * dz);
   for (int i = 0; i + 1 < nz; i++) {
     const double zf = (i + 1) * dz;
-    const double c = scale * (ph->P0 + 1 - zf);
-    const double *fa = p->cell + (size_t)i * n, *fb = fa + n;
+    const double c = scale * (ph->P0 + 1 - zf), s = face_scale(p, i);
+    const double *a = phi + (size_t)i * n, *b = a + n;
+    const double *wa = p->cell + (size_t)i * n, *wb = wa + n;
     double *out = P + (size_t)(i + 1) * n;
-    for (int nu = 0; nu < n; nu++) out[nu] += c * (fb[nu] - fa[nu]);
+    for (int nu = 0; nu < n; nu++) out[nu] += c * (b[nu] * (1 + s * wb[nu]) - a[nu] * (1 + s * wa[nu]));
   }
 }
 
@@ -39,21 +55,20 @@ static void pressure_thesis_add(void *self, int nz, double dz, const double *phi
   const sc_pressure *p = self;
   const sc_physics *ph = p->phys;
   const int n = ph->n, m = ph->m;
-  for (int i = 0; i < nz; i++)
-    for (int nu = 0; nu < m; nu++) p->cell[(size_t)i * n + nu] = coefficient(ph, phi + (size_t)i * n, nu);
+  cell_bphi(p, nz, phi, m);
   const double scale = 1 / (ph->C * dz);
   for (int i = 0; i + 1 < nz; i++) {
     const double zf = (i + 1) * dz;
-    const double c = scale * (ph->P0 + 1 - zf);
+    const double c = scale * (ph->P0 + 1 - zf), s = face_scale(p, i);
     const double *a = phi + (size_t)i * n, *b = a + n;
-    const double *ca = p->cell + (size_t)i * n, *cb = ca + n;
+    const double *wa = p->cell + (size_t)i * n, *wb = wa + n;
     double *out = P + (size_t)(i + 1) * m;
-    for (int nu = 0; nu < m; nu++) out[nu] += c * (b[nu] - a[nu]) * (ca[nu] + cb[nu]) / 2;
+    for (int nu = 0; nu < m; nu++) out[nu] += c * (b[nu] - a[nu]) * ((1 + s * wa[nu]) + (1 + s * wb[nu])) / 2;
   }
 }
 
 /* total: dP/dy_i = -c F(phi_i), dP/dy_{i+1} = c F(phi_{i+1}),
- *   F_nu,k = df^nu/dphi_k = delta_nuk (1 + (B phi)_nu) + phi_nu B_nuk. */
+ *   F_nu,k = df^nu/dphi_k = delta_nuk (1 + s (B phi)_nu) + s phi_nu B_nuk. */
 static void pressure_total_add_jacobian(void *self, int nz, double dz, const double *phi, double *da, double *db) {
   const sc_pressure *p = self;
   const sc_physics *ph = p->phys;
@@ -61,21 +76,21 @@ static void pressure_total_add_jacobian(void *self, int nz, double dz, const dou
   const size_t mm = (size_t)n * n;
   const double scale = 1 / (ph->C * dz);
   for (int i = 0; i + 1 < nz; i++) {
-    const double c = scale * (ph->P0 + 1 - (i + 1) * dz);
+    const double c = scale * (ph->P0 + 1 - (i + 1) * dz), s = face_scale(p, i);
     for (int side = 0; side < 2; side++) {
       const double *x = phi + (size_t)(i + side) * n;
       double *out = (side ? db : da) + i * mm;
       const double sgn = side ? c : -c;
       for (int nu = 0; nu < n; nu++) {
         const double *row = ph->B + (size_t)nu * n;
-        for (int k = 0; k < n; k++) out[(size_t)nu * n + k] += sgn * x[nu] * row[k];
-        out[(size_t)nu * n + nu] += sgn * coefficient(ph, x, nu);
+        for (int k = 0; k < n; k++) out[(size_t)nu * n + k] += sgn * s * x[nu] * row[k];
+        out[(size_t)nu * n + nu] += sgn * (1 + s * bphi_row(ph, x, nu));
       }
     }
   }
 }
 
-/* thesis: P_nu = c (b_nu - a_nu)(c_nu(a) + c_nu(b))/2, dc_nu/dy_k = B_nuk - B_nun:
+/* thesis: P_nu = c (b_nu - a_nu)(c_nu(a) + c_nu(b))/2, dc_nu/dy_k = s (B_nuk - B_nun):
  *   dP_nu/db_k = c [delta_nuk (ca + cb)/2 + (b_nu - a_nu)/2 (B_nuk - B_nun)]
  *   dP_nu/da_k = c [-delta_nuk (ca + cb)/2 + (b_nu - a_nu)/2 (B_nuk - B_nun)] */
 static void pressure_thesis_add_jacobian(void *self, int nz, double dz, const double *phi, double *da, double *db) {
@@ -85,15 +100,15 @@ static void pressure_thesis_add_jacobian(void *self, int nz, double dz, const do
   const size_t mm = (size_t)m * m;
   const double scale = 1 / (ph->C * dz);
   for (int i = 0; i + 1 < nz; i++) {
-    const double c = scale * (ph->P0 + 1 - (i + 1) * dz);
+    const double c = scale * (ph->P0 + 1 - (i + 1) * dz), s = face_scale(p, i);
     const double *a = phi + (size_t)i * n, *b = a + n;
     double *oa = da + i * mm, *ob = db + i * mm;
     for (int nu = 0; nu < m; nu++) {
       const double *row = ph->B + (size_t)nu * n;
-      const double half_sum = (coefficient(ph, a, nu) + coefficient(ph, b, nu)) / 2;
+      const double half_sum = ((1 + s * bphi_row(ph, a, nu)) + (1 + s * bphi_row(ph, b, nu))) / 2;
       const double half_diff = (b[nu] - a[nu]) / 2;
       for (int k = 0; k < m; k++) {
-        const double cross = c * half_diff * (row[k] - row[n - 1]);
+        const double cross = c * s * half_diff * (row[k] - row[n - 1]);
         oa[(size_t)nu * m + k] += cross;
         ob[(size_t)nu * m + k] += cross;
       }
@@ -113,9 +128,10 @@ static double pressure_max(void *self, int nz, double dz, const double *phi) {
   double kmax = 0;
   for (int i = 0; i + 1 < nz; i++) {
     double cmax = 0;
+    const double s = face_scale(p, i);
     for (int side = 0; side < 2; side++)
       for (int nu = 0; nu < n; nu++) {
-        const double c = coefficient(ph, phi + (size_t)(i + side) * n, nu);
+        const double c = 1 + s * bphi_row(ph, phi + (size_t)(i + side) * n, nu);
         if (c > cmax) cmax = c;
       }
     const double k = (ph->P0 + 1 - (i + 1) * dz) * cmax / ph->C;
@@ -126,6 +142,7 @@ static double pressure_max(void *self, int nz, double dz, const double *phi) {
 
 int sc_pressure_init(sc_pressure *p, const sc_physics *phys, int nz) {
   p->phys = phys;
+  p->bscale = NULL;
   p->cell = malloc((size_t)nz * phys->n * sizeof *p->cell);
   return p->cell ? 0 : -1;
 }

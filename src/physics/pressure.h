@@ -7,7 +7,8 @@
 
 typedef struct sc_pressure {
   const sc_physics *phys;
-  double *cell; /* per-cell f^nu (total) or 1 + sum B phi (thesis), nz x n */
+  double *cell; /* per-cell (B phi)_nu, nz x n */
+  const double *bscale; /* shear-rate B: the factor of B at face i+1/2 in bscale[i + 1]; NULL: 1 */
 } sc_pressure;
 
 /* thesis: nonzero for the published drop-last form. Returns 0 or -1. */

@@ -2,6 +2,7 @@
  * defaults, --set overrides and the cross-field checks of the model
  * (model.md sections 2, 3 and 5). Every error names file:line:col, the key,
  * what is wrong and what is allowed; nothing here writes files. */
+#define _XOPEN_SOURCE 700 /* realpath */
 #include "scene.h"
 
 #include <ctype.h>
@@ -12,6 +13,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "csvgrid.h"
+#include "physics/asymmetric.h"
 #include "physics/bmatrix.h"
 
 typedef enum { K_STR, K_NUM, K_INT, K_ENUM, K_NUMLIST, K_STRLIST, K_MATRIX, K_MAP, K_MAPLIST, K_NUM_OR_LIST } key_type;
@@ -41,19 +44,46 @@ static const key_spec schema[] = {
   {"species.law.s0", K_NUM, 0, "4", 1, NOHI, NULL, "size ratio where segregation stops again (>= 1)"},
   {"species.B", K_MATRIX, 0, NULL, NOLO, NOHI, NULL, "explicit n x n antisymmetric segregation matrix (instead of law)"},
   {"flux", K_MAP, AUTOCREATE, NULL, 0, 0, NULL, "which flux terms"},
-  {"flux.segregation", K_ENUM, 0, "pairwise", 0, 0, "pairwise", "segregation flux (Thornton & Gray 2008)"},
+  {"flux.segregation", K_ENUM, 0, "pairwise", 0, 0, "pairwise|asymmetric",
+   "segregation flux: pairwise (Thornton & Gray 2008), or asymmetric (Gajjar & Gray 2014, bi-disperse only)"},
+  {"flux.kappa", K_NUM, HI_OPEN, "0", 0, 1, NULL, "asymmetric: kappa in [0, 1) (0: the symmetric flux)"},
+  {"flux.A_kappa", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL,
+   "asymmetric: amplitude A_kappa (default: the one that makes the flux maximum that of the symmetric flux, 1/4 B/C)"},
+  {"flux.shear_rate_B", K_MAP, 0, NULL, 0, 0, NULL, "shear-rate-dependent segregation, eq. 3.8: B = (B0 + sqrt|du/dz|) B_base at each face; needs a velocity"},
+  {"flux.shear_rate_B.B0", K_NUM, REQUIRED, NULL, 0, NOHI, NULL, "background factor B0 >= 0"},
   {"flux.pressure", K_ENUM, 0, "total", 0, 0, "total|thesis|off", "pressure-diffusion form (model.md section 3)"},
-  {"params", K_MAP, AUTOCREATE, NULL, 0, 0, NULL, "non-dimensional groups (eq. 2.25)"},
+  {"params", K_MAP, AUTOCREATE, NULL, 0, 0, NULL, "non-dimensional groups (eq. 2.25); or give physical instead"},
   {"params.C", K_NUM, LO_OPEN, "2", 0, NOHI, NULL, "inter-particle drag C > 0"},
   {"params.D", K_NUM, 0, "0", 0, NOHI, NULL, "diffusive remixing D >= 0"},
   {"params.P0", K_NUM, 0, "0", 0, NOHI, NULL, "confining pressure P0 >= 0"},
-  {"grid", K_MAP, REQUIRED, NULL, 0, 0, NULL, "the column's cells"},
+  {"physical", K_MAP, 0, NULL, 0, 0, NULL,
+   "dimensional input instead of params: C = s c / (T g), D = d / (g s), P0 = stress / (rho g s) (eq. 2.25); "
+   "the derived C, D, P0 are saved here in scene.resolved.yaml"},
+  {"physical.s", K_NUM, REQUIRED | LO_OPEN, NULL, 0, NOHI, NULL, "layer height s [m]"},
+  {"physical.T", K_NUM, REQUIRED | LO_OPEN, NULL, 0, NOHI, NULL, "shear period T [s] (the time scale)"},
+  {"physical.c", K_NUM, REQUIRED | LO_OPEN, NULL, 0, NOHI, NULL, "inter-particle drag c [1/s]"},
+  {"physical.d", K_NUM, 0, "0", 0, NOHI, NULL, "diffusivity d of eq. 2.25 (D = d / (g s))"},
+  {"physical.rho", K_NUM, REQUIRED | LO_OPEN, NULL, 0, NOHI, NULL, "bulk density rho [kg/m^3]"},
+  {"physical.stress", K_NUM, 0, "0", 0, NOHI, NULL, "confining normal stress on the top plate [Pa]"},
+  {"physical.g", K_NUM, LO_OPEN, "9.81", 0, NOHI, NULL, "gravity g [m/s^2]"},
+  {"physical.C", K_NUM, 0, NULL, NOLO, NOHI, NULL, "derived (written by segcrush); if given it must equal s c / (T g)"},
+  {"physical.D", K_NUM, 0, NULL, NOLO, NOHI, NULL, "derived (written by segcrush); if given it must equal d / (g s)"},
+  {"physical.P0", K_NUM, 0, NULL, NOLO, NOHI, NULL, "derived (written by segcrush); if given it must equal stress / (rho g s)"},
+  {"grid", K_MAP, REQUIRED, NULL, 0, 0, NULL, "the cells: nz over the height, nx columns over the periodic length lx"},
   {"grid.nz", K_INT, REQUIRED, NULL, 3, 10000000, NULL, "cells over the height, 3 <= nz <= 1e7"},
-  {"initial", K_MAP, REQUIRED, NULL, 0, 0, NULL, "initial volume fractions: phi or layers"},
+  {"grid.nx", K_INT, 0, "1", 1, 1000000, NULL, "columns in x (1: a single column; > 1: 2D, periodic in x, transported by the velocity)"},
+  {"grid.lx", K_NUM, LO_OPEN, "1", 0, NOHI, NULL, "periodic length in x"},
+  {"initial", K_MAP, REQUIRED, NULL, 0, 0, NULL, "initial volume fractions: phi, layers or field; patches on top of phi or layers"},
   {"initial.phi", K_NUMLIST, 0, NULL, 0, 1, NULL, "n fractions in [0,1] summing to 1, everywhere"},
   {"initial.layers", K_MAPLIST, 0, NULL, 0, 0, NULL, "bottom-up layers; a cell takes the first layer whose top is above its centre"},
   {"initial.layers[].top", K_NUM, REQUIRED | LO_OPEN, NULL, 0, 1, NULL, "layer top in (0, 1]"},
   {"initial.layers[].phi", K_NUMLIST, REQUIRED, NULL, 0, 1, NULL, "n fractions in [0,1] summing to 1"},
+  {"initial.field", K_STR, 0, NULL, 0, 0, NULL,
+   "CSV file (relative to the scene) with columns column, cell and one per species name: phi of every cell (column 0..nx-1, cell 0..nz-1 from the base), each once"},
+  {"initial.patches", K_MAPLIST, 0, NULL, 0, 0, NULL, "rectangles in x-z with their own phi, over phi or layers; a cell takes the last patch holding its centre"},
+  {"initial.patches[].x", K_NUMLIST, REQUIRED, NULL, NOLO, NOHI, NULL, "[x0, x1], x0 < x1 (within [0, lx])"},
+  {"initial.patches[].z", K_NUMLIST, REQUIRED, NULL, 0, 1, NULL, "[z0, z1], z0 < z1 (within [0, 1])"},
+  {"initial.patches[].phi", K_NUMLIST, REQUIRED, NULL, 0, 1, NULL, "n fractions in [0,1] summing to 1"},
   {"time", K_MAP, REQUIRED, NULL, 0, 0, NULL, "simulated time"},
   {"time.t_end", K_NUM, REQUIRED | LO_OPEN, NULL, 0, NOHI, NULL, "end time > 0"},
   {"time.output_dt", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL, "output interval (default solver.dt, or t_end/100 without dt)"},
@@ -72,8 +102,13 @@ static const key_spec schema[] = {
    "imex, bdf: steps between Newton-matrix (I - gamma J) updates and KLU refactorisations (0: the method's default, imex 1, bdf 20)"},
   {"solver.phi_tol", K_NUM, 0, "1e-6", 0, 1, NULL, "stop when a fraction leaves [-phi_tol, 1 + phi_tol]"},
   {"solver.max_steps", K_INT, 0, "10000000", 1, 1e15, NULL, "erk, imex, bdf: most steps between two outputs"},
-  {"velocity", K_MAP, AUTOCREATE, NULL, 0, 0, NULL, "the shear velocity u(z, t) (model.md section 4); in this version it drives reversal events only"},
-  {"velocity.profile", K_ENUM, 0, "none", 0, 0, "none|plug|hyperbolic|cyclic", "none; plug u = U; hyperbolic (steady); cyclic: u_s(t) = U sin(pi t / T), beta(t) = 5 cos(2 pi t / T) + 5.5"},
+  {"velocity", K_MAP, AUTOCREATE, NULL, 0, 0, NULL,
+   "the shear velocity u(z, t) (model.md section 4): x-transport on a 2D grid, shear-rate B, reversal events"},
+  {"velocity.profile", K_ENUM, 0, "none", 0, 0, "none|plug|hyperbolic|cyclic|table",
+   "none; plug u = U; hyperbolic u = U (tanh(beta/(pi z)) - 1)/(tanh(beta/pi) - 1); cyclic: the same with u_s(t) = U sin(pi t / T), beta(t) = 5 cos(2 pi t / T) + 5.5; table: from file"},
+  {"velocity.file", K_STR, 0, NULL, 0, 0, NULL,
+   "table: CSV relative to the scene; header t, z_1, ..., z_k (heights, increasing, in [0, 1]); each row a time (increasing) and u at those heights; bilinear"},
+  {"velocity.periodic", K_ENUM, 0, "false", 0, 0, "false|true", "table: repeat the table in t with period t_last - t_first"},
   {"velocity.U", K_NUM, 0, "1", NOLO, NOHI, NULL, "velocity scale"},
   {"velocity.beta", K_NUM, LO_OPEN, "1.0816", 0, NOHI, NULL, "hyperbolic profile shape (steady)"},
   {"velocity.T", K_NUM, LO_OPEN, "1", 0, NOHI, NULL, "cyclic period"},
@@ -105,6 +140,7 @@ static const key_spec schema[] = {
   {"output", K_MAP, AUTOCREATE, NULL, 0, 0, NULL, "where results go"},
   {"output.dir", K_STR, 0, NULL, 0, 0, NULL, "output directory (default out/NAME)"},
   {"output.format", K_ENUM, 0, "csv", 0, 0, "csv|netcdf|both", "column.csv, run.nc (CF-style NetCDF-4), or both"},
+  {"output.field", K_ENUM, 0, "false", 0, 0, "false|true", "2D: also write every cell at every output (field.csv; phi_field in run.nc)"},
 };
 static const size_t nschema = sizeof schema / sizeof schema[0];
 
@@ -506,6 +542,12 @@ static int is_multiple(double a, double b) {
 }
 
 static sc_status build_breakage(ctx_t *c, sc_scene *s);
+static sc_status build_params(ctx_t *c, sc_scene *s);
+static int push_origin(sc_scene *s, char *o);
+static sc_status build_flux(ctx_t *c, sc_scene *s, const sc_ynode *bsource);
+static sc_status build_velocity(ctx_t *c, sc_scene *s);
+static sc_status check_shear_rate(ctx_t *c, sc_scene *s, const sc_ynode *bsource);
+static sc_status build_initial(ctx_t *c, sc_scene *s);
 
 static sc_status build_config(ctx_t *c, sc_scene *s) {
   sc_ynode *root = s->tree;
@@ -591,74 +633,33 @@ static sc_status build_config(ctx_t *c, sc_scene *s) {
       return FAIL_AT(c, bsource, "the segregation matrix has a non-finite entry B[%zu][%zu] = %g (check the law and sizes)",
                      e / n + 1, e % n + 1, cfg->B[e]);
 
-  /* flux and params */
+  /* flux and params (or the physical block, eq. 2.25) */
   const sc_ynode *flux = sc_ynode_get(root, "flux");
   const char *pf = sc_ynode_get(flux, "pressure")->text;
   cfg->pressure = strcmp(pf, "total") == 0 ? SC_PRESSURE_TOTAL
                   : strcmp(pf, "thesis") == 0 ? SC_PRESSURE_THESIS : SC_PRESSURE_OFF;
-  const sc_ynode *params = sc_ynode_get(root, "params");
-  cfg->C = num(params, "C");
-  cfg->D = num(params, "D");
-  cfg->P0 = num(params, "P0");
+  sc_status st = build_params(c, s);
+  if (st) return st;
+  st = build_flux(c, s, bsource);
+  if (st) return st;
 
-  /* well-posedness of the pressure term (model.md section 3) */
-  if (cfg->pressure != SC_PRESSURE_OFF)
-    for (int i = 0; i < n; i++)
-      for (int j = i + 1; j < n; j++)
-        if (fabs(cfg->B[(size_t)i * n + j]) > 1)
-          return FAIL_AT(c, bsource,
-                         "|B| = %s > 1 for species %s and %s: with the pressure term on, the stress partition "
-                         "leaves [0,1] and the pressure diffusion can turn negative (allowed: every |B_num| <= 1, "
-                         "or flux.pressure: off)",
-                         nt(fabs(cfg->B[(size_t)i * n + j])).s, cfg->names[i], cfg->names[j]);
-
-  /* grid and initial state */
-  long nz;
-  parse_long(sc_ynode_get(sc_ynode_get(root, "grid"), "nz"), &nz);
+  /* grid, velocity (the shear-rate check needs both), initial state */
+  const sc_ynode *grid = sc_ynode_get(root, "grid");
+  long nz, nx;
+  parse_long(sc_ynode_get(grid, "nz"), &nz);
+  parse_long(sc_ynode_get(grid, "nx"), &nx);
   cfg->nz = (int)nz;
-  cfg->phi0 = malloc((size_t)nz * n * sizeof *cfg->phi0);
-  if (!cfg->phi0) return FAIL_AT(c, root, "out of memory");
-  const sc_ynode *init = sc_ynode_get(root, "initial");
-  const sc_ynode *phi = sc_ynode_get(init, "phi"), *layers = sc_ynode_get(init, "layers");
-  if (!!phi == !!layers) return FAIL_AT(c, init, "initial needs exactly one of phi and layers");
-  if (phi) {
-    sc_status st = read_phi(c, phi, n, "initial.phi", cfg->phi0);
-    if (st) return st;
-    for (long i = 1; i < nz; i++) memcpy(cfg->phi0 + i * n, cfg->phi0, (size_t)n * sizeof *cfg->phi0);
-  } else {
-    double *lphi = malloc(layers->len * (size_t)n * sizeof *lphi), *tops = malloc(layers->len * sizeof *tops);
-    if (!lphi || !tops) {
-      free(lphi);
-      free(tops);
-      return FAIL_AT(c, layers, "out of memory");
-    }
-    sc_status st = SC_OK;
-    for (size_t l = 0; l < layers->len && !st; l++) {
-      const sc_ynode *L = layers->items[l];
-      tops[l] = num(L, "top");
-      char what[64];
-      snprintf(what, sizeof what, "initial.layers[%zu].phi", l);
-      st = read_phi(c, sc_ynode_get(L, "phi"), n, what, lphi + l * n);
-      if (!st && l > 0 && !(tops[l] > tops[l - 1]))
-        st = FAIL_AT(c, sc_ynode_get(L, "top"), "initial.layers[%zu].top = %s must be above the layer below (%s); list layers bottom-up",
-                     l, nt(tops[l]).s, nt(tops[l - 1]).s);
-    }
-    if (!st && tops[layers->len - 1] < 1)
-      st = FAIL_AT(c, sc_ynode_get(layers->items[layers->len - 1], "top"),
-                   "the last layer's top is %s; it must reach the top plate (top: 1)", nt(tops[layers->len - 1]).s);
-    if (!st) {
-      const double dz = 1.0 / (double)nz;
-      for (long i = 0; i < nz; i++) {
-        const double zc = ((double)i + 0.5) * dz;
-        size_t l = 0;
-        while (!(tops[l] > zc)) l++; /* terminates: the last top is >= 1 > zc */
-        memcpy(cfg->phi0 + i * n, lphi + l * n, (size_t)n * sizeof *cfg->phi0);
-      }
-    }
-    free(lphi);
-    free(tops);
-    if (st) return st;
-  }
+  cfg->nx = (int)nx;
+  cfg->lx = num(grid, "lx");
+  if ((double)nz * (double)nx > 1e8)
+    return FAIL_AT(c, sc_ynode_get(grid, "nx"), "grid.nz * grid.nx = %s cells; at most 1e8 are allowed", nt((double)nz * (double)nx).s);
+  cfg->ncells = nz * nx;
+  st = build_velocity(c, s);
+  if (st) return st;
+  st = check_shear_rate(c, s, bsource);
+  if (st) return st;
+  st = build_initial(c, s);
+  if (st) return st;
 
   /* solver and time */
   sc_ynode *solver = sc_ynode_get(root, "solver");
@@ -732,11 +733,400 @@ static sc_status build_config(ctx_t *c, sc_scene *s) {
   const char *format = sc_ynode_get(out, "format")->text;
   cfg->write_csv = strcmp(format, "netcdf") != 0;
   cfg->write_netcdf = strcmp(format, "csv") != 0;
-  const sc_ynode *vel = sc_ynode_get(root, "velocity");
-  cfg->velocity_profile = sc_ynode_get(vel, "profile")->text;
+  cfg->write_field = !strcmp(sc_ynode_get(out, "field")->text, "true");
+  if (cfg->write_field && cfg->nx == 1)
+    return FAIL_AT(c, sc_ynode_get(out, "field"), "output.field: true needs a 2D grid (grid.nx > 1); a column's field is column.csv");
+  return build_breakage(c, s);
+}
+
+/* ---- params or physical (eq. 2.25) ---- */
+
+static sc_status build_params(ctx_t *c, sc_scene *s) {
+  sc_ynode *root = s->tree;
+  sc_config *cfg = &s->cfg;
+  sc_ynode *params = sc_ynode_get(root, "params"), *phys = sc_ynode_get(root, "physical");
+  if (!phys) {
+    cfg->C = num(params, "C");
+    cfg->D = num(params, "D");
+    cfg->P0 = num(params, "P0");
+    return SC_OK;
+  }
+  if (strcmp(params->origin, "default"))
+    return FAIL_AT(c, params, "give either params (C, D, P0) or physical (s, T, c, d, rho, stress, g), not both");
+  const double S = num(phys, "s"), T = num(phys, "T"), cd = num(phys, "c"), d = num(phys, "d"), rho = num(phys, "rho"),
+               stress = num(phys, "stress"), g = num(phys, "g");
+  const double derived[3] = {S * cd / (T * g), d / (g * S), stress / (rho * g * S)};
+  static const char *const key[3] = {"C", "D", "P0"};
+  for (int k = 0; k < 3; k++) {
+    if (!isfinite(derived[k]))
+      return FAIL_AT(c, phys, "physical gives a non-finite %s = %g; check the magnitudes", key[k], derived[k]);
+    const sc_ynode *given = sc_ynode_get(phys, key[k]);
+    double v;
+    if (given && !parse_double(given, &v) && fabs(v - derived[k]) > 1e-12 * fmax(fabs(derived[k]), 1e-300))
+      return FAIL_AT(c, given, "physical.%s = %s, but the block gives %s = %s; leave %s out (segcrush derives it)", key[k],
+                     given->text, key[k], nt(derived[k]).s, key[k]);
+    char buf[40];
+    snprintf(buf, sizeof buf, "%.17g", derived[k]);
+    sc_ynode *node = sc_ynode_new_scalar(buf, "derived", phys->line, phys->col);
+    if (!node || sc_ynode_put(phys, key[k], node)) return FAIL_AT(c, phys, "out of memory");
+  }
+  if (!(derived[0] > 0)) return FAIL_AT(c, phys, "physical gives C = %s; C must be > 0", nt(derived[0]).s);
+  cfg->C = derived[0];
+  cfg->D = derived[1];
+  cfg->P0 = derived[2];
+  cfg->physical = 1;
+  /* the resolved scene keeps the physical block with its derived groups, so it runs again as it is */
+  sc_ynode_remove(root, "params");
+  return SC_OK;
+}
+
+/* ---- flux: segregation form, shear-rate B ---- */
+
+static sc_status build_flux(ctx_t *c, sc_scene *s, const sc_ynode *bsource) {
+  sc_config *cfg = &s->cfg;
+  sc_ynode *flux = sc_ynode_get(s->tree, "flux");
+  (void)bsource;
+  cfg->segregation = strcmp(sc_ynode_get(flux, "segregation")->text, "asymmetric") ? SC_SEGREGATION_PAIRWISE
+                                                                                 : SC_SEGREGATION_ASYMMETRIC;
+  cfg->kappa = num(flux, "kappa");
+  const sc_ynode *A = sc_ynode_get(flux, "A_kappa");
+  if (cfg->segregation == SC_SEGREGATION_ASYMMETRIC) {
+    if (cfg->n != 2)
+      return FAIL_AT(c, sc_ynode_get(flux, "segregation"), "segregation: asymmetric is bi-disperse only; this scene has %d species", cfg->n);
+    if (cfg->pressure == SC_PRESSURE_THESIS)
+      return FAIL_AT(c, sc_ynode_get(flux, "segregation"), "segregation: asymmetric goes with flux.pressure total or off, not thesis");
+    cfg->A_kappa = A ? num(flux, "A_kappa") : sc_asymmetric_default_amplitude(cfg->kappa);
+    if (!A) {
+      char buf[40];
+      snprintf(buf, sizeof buf, "%.17g", cfg->A_kappa);
+      sc_ynode *node = sc_ynode_new_scalar(buf, "derived", flux->line, flux->col);
+      if (!node || sc_ynode_put(flux, "A_kappa", node)) return FAIL_AT(c, flux, "out of memory");
+    }
+  } else if (A || cfg->kappa != 0) {
+    return FAIL_AT(c, A ? A : sc_ynode_get(flux, "kappa"), "kappa and A_kappa belong to segregation: asymmetric");
+  }
+  const sc_ynode *sr = sc_ynode_get(flux, "shear_rate_B");
+  if (sr) {
+    cfg->shear_rate_B = 1;
+    cfg->B0 = num(sr, "B0");
+  }
+  return SC_OK;
+}
+
+/* ---- velocity ---- */
+
+/* A file named in the scene, relative to the scene file's directory (to the
+ * working directory for --set values and the built-in scene). The absolute
+ * path is written back, so that scene.resolved.yaml runs from anywhere. */
+static sc_status resolve_file(ctx_t *c, sc_scene *s, sc_ynode *map, const char *key, const char **out) {
+  sc_ynode *node = sc_ynode_get(map, key);
+  const char *o = node->origin;
+  const int from_file = strncmp(o, "--set", 5) && strcmp(o, "default") && strcmp(o, "derived") && o[0] != '<';
+  const char *slash = from_file ? strrchr(o, '/') : NULL;
+  const size_t dl = node->text[0] != '/' && slash ? (size_t)(slash - o) + 1 : 0;
+  char *joined = malloc(dl + strlen(node->text) + 1);
+  if (!joined) return FAIL_AT(c, node, "out of memory");
+  memcpy(joined, o, dl);
+  strcpy(joined + dl, node->text);
+  char *abs = realpath(joined, NULL);
+  if (!abs) {
+    const sc_status st = FAIL_AT(c, node, "%s: cannot open '%s' (%s)", key, joined, strerror(errno));
+    free(joined);
+    return st;
+  }
+  free(joined);
+  if (push_origin(s, abs)) {
+    free(abs);
+    return FAIL_AT(c, node, "out of memory");
+  }
+  sc_ynode *repl = sc_ynode_new_scalar(abs, node->origin, node->line, node->col);
+  if (!repl || sc_ynode_put(map, key, repl)) return FAIL_AT(c, map, "out of memory");
+  *out = abs;
+  return SC_OK;
+}
+
+static sc_status read_velocity_table(ctx_t *c, sc_scene *s, const sc_ynode *mark, const char *path) {
+  sc_velocity_table *tb = &s->vtable;
+  sc_csvgrid g;
+  if (sc_csvgrid_read(path, &g, c->err, c->errlen)) return SC_ERR_SCENE;
+  sc_status st = SC_OK;
+  const int nzt = g.ncols - 1;
+  if (nzt < 1 || g.nrows < 1) {
+    st = failf(c, path, 1, 1, "a velocity table needs a header t, z_1, ..., z_k and at least one row of t, u_1, ..., u_k");
+    goto done;
+  }
+  tb->nt = (int)g.nrows;
+  tb->nzt = nzt;
+  tb->t = malloc((size_t)tb->nt * sizeof *tb->t);
+  tb->z = malloc((size_t)nzt * sizeof *tb->z);
+  tb->u = malloc(2 * (size_t)tb->nt * nzt * sizeof *tb->u);
+  if (!tb->t || !tb->z || !tb->u) {
+    st = FAIL_AT(c, mark, "out of memory");
+    goto done;
+  }
+  tb->dudz = tb->u + (size_t)tb->nt * nzt;
+  for (int i = 0; i < nzt; i++) {
+    char *end;
+    tb->z[i] = strtod(g.header[i + 1], &end);
+    if (!g.header[i + 1][0] || *end || !(tb->z[i] >= 0 && tb->z[i] <= 1) || (i > 0 && !(tb->z[i] > tb->z[i - 1]))) {
+      st = failf(c, path, 1, 1, "header entry %d, '%s', must be a height in [0, 1] above the one before it", i + 2, g.header[i + 1]);
+      goto done;
+    }
+  }
+  for (int k = 0; k < tb->nt; k++) {
+    tb->t[k] = g.value[(size_t)k * g.ncols];
+    if (k > 0 && !(tb->t[k] > tb->t[k - 1])) {
+      st = failf(c, path, (int)g.line[k], 1, "t = %s is not after the row before (%s); times must increase", nt(tb->t[k]).s,
+                 nt(tb->t[k - 1]).s);
+      goto done;
+    }
+    memcpy(tb->u + (size_t)k * nzt, g.value + (size_t)k * g.ncols + 1, (size_t)nzt * sizeof *tb->u);
+  }
+  sc_velocity_table_derive(tb);
+done:
+  sc_csvgrid_free(&g);
+  return st;
+}
+
+static sc_status build_velocity(ctx_t *c, sc_scene *s) {
+  sc_config *cfg = &s->cfg;
+  sc_ynode *vel = sc_ynode_get(s->tree, "velocity");
+  const char *profile = sc_ynode_get(vel, "profile")->text;
+  cfg->velocity_profile = profile;
   cfg->velocity_U = num(vel, "U");
   cfg->velocity_T = num(vel, "T");
-  return build_breakage(c, s);
+  sc_velocity *v = &cfg->velocity;
+  v->kind = !strcmp(profile, "none")         ? SC_VEL_NONE
+            : !strcmp(profile, "plug")       ? SC_VEL_PLUG
+            : !strcmp(profile, "hyperbolic") ? SC_VEL_HYPERBOLIC
+            : !strcmp(profile, "cyclic")     ? SC_VEL_CYCLIC
+                                             : SC_VEL_TABLE;
+  v->U = cfg->velocity_U;
+  v->beta = num(vel, "beta");
+  v->T = cfg->velocity_T;
+  const sc_ynode *file = sc_ynode_get(vel, "file");
+  if (v->kind != SC_VEL_TABLE) {
+    if (file) return FAIL_AT(c, file, "velocity.file goes with profile: table (this profile is %s)", profile);
+    return SC_OK;
+  }
+  if (!file) return FAIL_AT(c, vel, "velocity: profile: table needs file (a CSV of u over t and z)");
+  const char *path;
+  sc_status st = resolve_file(c, s, vel, "file", &path);
+  if (st) return st;
+  file = sc_ynode_get(vel, "file");
+  st = read_velocity_table(c, s, file, path);
+  if (st) return st;
+  sc_velocity_table *tb = &s->vtable;
+  tb->periodic = !strcmp(sc_ynode_get(vel, "periodic")->text, "true");
+  if (tb->periodic && tb->nt < 2)
+    return FAIL_AT(c, sc_ynode_get(vel, "periodic"), "periodic: true needs at least two rows (the period is t_last - t_first)");
+  const double tend = num(sc_ynode_get(s->tree, "time"), "t_end");
+  if (!tb->periodic && (tb->t[0] > 0 || tb->t[tb->nt - 1] < tend * (1 - 1e-12)))
+    return FAIL_AT(c, file, "the table covers t in [%s, %s] but the run needs [0, %s]; extend it or set velocity.periodic: true",
+                   nt(tb->t[0]).s, nt(tb->t[tb->nt - 1]).s, nt(tend).s);
+  v->table = tb;
+  return SC_OK;
+}
+
+/* The largest factor B0 + sqrt|du/dz| at the faces: exact for steady
+ * profiles; sampled at 4096 times over one period for cyclic (|du/dz| has
+ * period T); at the table's nodes for tables (bilinear, so its extremes are
+ * there). Then the well-posedness bound of model.md section 3. */
+static sc_status check_shear_rate(ctx_t *c, sc_scene *s, const sc_ynode *bsource) {
+  sc_config *cfg = &s->cfg;
+  const int n = cfg->n;
+  double smax = 1;
+  if (cfg->shear_rate_B) {
+    const sc_ynode *sr = sc_ynode_get(sc_ynode_get(s->tree, "flux"), "shear_rate_B");
+    const sc_velocity *v = &cfg->velocity;
+    if (v->kind == SC_VEL_NONE)
+      return FAIL_AT(c, sr, "flux.shear_rate_B needs a velocity profile (velocity.profile is none)");
+    double rmax = 0;
+    if (v->kind == SC_VEL_TABLE) {
+      for (long k = 0; k < (long)v->table->nt * v->table->nzt; k++) rmax = fmax(rmax, fabs(v->table->dudz[k]));
+    } else {
+      const int ntimes = v->kind == SC_VEL_CYCLIC ? 4096 : 1;
+      for (int q = 0; q < ntimes; q++) {
+        const double t = v->T * q / ntimes;
+        for (int i = 1; i < cfg->nz; i++) rmax = fmax(rmax, fabs(sc_velocity_dudz(v, (double)i / cfg->nz, t)));
+      }
+    }
+    smax = cfg->B0 + sqrt(rmax);
+    cfg->bscale_max = smax;
+    bsource = sr;
+  }
+  if (cfg->pressure != SC_PRESSURE_OFF)
+    for (int i = 0; i < n; i++)
+      for (int j = i + 1; j < n; j++)
+        if (smax * fabs(cfg->B[(size_t)i * n + j]) > 1)
+          return FAIL_AT(c, bsource,
+                         "|B| = %s > 1 for species %s and %s%s: with the pressure term on, the stress partition "
+                         "leaves [0,1] and the pressure diffusion can turn negative (allowed: every |B_num| <= 1, "
+                         "or flux.pressure: off)",
+                         nt(smax * fabs(cfg->B[(size_t)i * n + j])).s, cfg->names[i], cfg->names[j],
+                         cfg->shear_rate_B ? " at the largest shear-rate factor B0 + sqrt|du/dz|" : "");
+  return SC_OK;
+}
+
+/* ---- initial state ---- */
+
+static sc_status read_initial_field(ctx_t *c, sc_scene *s, const sc_ynode *mark, const char *path) {
+  sc_config *cfg = &s->cfg;
+  const int n = cfg->n;
+  sc_csvgrid g;
+  if (sc_csvgrid_read(path, &g, c->err, c->errlen)) return SC_ERR_SCENE;
+  sc_status st = SC_OK;
+  int *col = malloc((size_t)(n + 2) * sizeof *col);
+  unsigned char *seen = calloc((size_t)cfg->ncells, 1);
+  if (!col || !seen) {
+    st = FAIL_AT(c, mark, "out of memory");
+    goto done;
+  }
+  col[0] = sc_csvgrid_column(&g, "column");
+  col[1] = sc_csvgrid_column(&g, "cell");
+  for (int k = 0; k < n; k++) col[k + 2] = sc_csvgrid_column(&g, cfg->names[k]);
+  for (int k = 0; k < n + 2; k++)
+    if (col[k] < 0) {
+      st = failf(c, path, 1, 1, "no column '%s'; the header needs column, cell and every species name", k == 0 ? "column" : k == 1 ? "cell" : cfg->names[k - 2]);
+      goto done;
+    }
+  for (long r = 0; r < g.nrows; r++) {
+    const double *row = g.value + (size_t)r * g.ncols;
+    const double j = row[col[0]], i = row[col[1]];
+    if (j != floor(j) || i != floor(i) || j < 0 || j >= cfg->nx || i < 0 || i >= cfg->nz) {
+      st = failf(c, path, (int)g.line[r], 1, "column %g, cell %g is not a cell of the grid (column 0..%d, cell 0..%d)", j, i,
+                 cfg->nx - 1, cfg->nz - 1);
+      goto done;
+    }
+    const long k = (long)j * cfg->nz + (long)i;
+    if (seen[k]) {
+      st = failf(c, path, (int)g.line[r], 1, "column %g, cell %g is given twice", j, i);
+      goto done;
+    }
+    seen[k] = 1;
+    double sum = 0;
+    for (int q = 0; q < n; q++) {
+      const double v = row[col[q + 2]];
+      if (!(v >= 0 && v <= 1)) {
+        st = failf(c, path, (int)g.line[r], 1, "%s = %s is outside [0, 1]", cfg->names[q], nt(v).s);
+        goto done;
+      }
+      cfg->phi0[(size_t)k * n + q] = v;
+      sum += v;
+    }
+    if (fabs(sum - 1) > 1e-9) {
+      st = failf(c, path, (int)g.line[r], 1, "the fractions sum to %s; they must sum to 1 within 1e-9", nt(sum).s);
+      goto done;
+    }
+  }
+  if (g.nrows != cfg->ncells)
+    st = failf(c, path, 1, 1, "%ld rows for %ld cells (nx %d x nz %d); every cell must be given once", g.nrows, cfg->ncells,
+               cfg->nx, cfg->nz);
+done:
+  free(col);
+  free(seen);
+  sc_csvgrid_free(&g);
+  return st;
+}
+
+static sc_status build_initial(ctx_t *c, sc_scene *s) {
+  sc_config *cfg = &s->cfg;
+  const int n = cfg->n, nz = cfg->nz;
+  cfg->phi0 = malloc((size_t)cfg->ncells * n * sizeof *cfg->phi0);
+  if (!cfg->phi0) return FAIL_AT(c, s->tree, "out of memory");
+  sc_ynode *init = sc_ynode_get(s->tree, "initial");
+  const sc_ynode *phi = sc_ynode_get(init, "phi"), *layers = sc_ynode_get(init, "layers");
+  const sc_ynode *field = sc_ynode_get(init, "field"), *patches = sc_ynode_get(init, "patches");
+  if (!!phi + !!layers + !!field != 1) return FAIL_AT(c, init, "initial needs exactly one of phi, layers and field");
+  if (field) {
+    if (patches) return FAIL_AT(c, patches, "initial.patches go over phi or layers, not over a field");
+    const char *path;
+    const sc_status st = resolve_file(c, s, init, "field", &path);
+    if (st) return st;
+    return read_initial_field(c, s, sc_ynode_get(init, "field"), path);
+  }
+  if (phi) {
+    sc_status st = read_phi(c, phi, n, "initial.phi", cfg->phi0);
+    if (st) return st;
+    for (long i = 1; i < nz; i++) memcpy(cfg->phi0 + i * n, cfg->phi0, (size_t)n * sizeof *cfg->phi0);
+  } else {
+    double *lphi = malloc(layers->len * (size_t)n * sizeof *lphi), *tops = malloc(layers->len * sizeof *tops);
+    if (!lphi || !tops) {
+      free(lphi);
+      free(tops);
+      return FAIL_AT(c, layers, "out of memory");
+    }
+    sc_status st = SC_OK;
+    for (size_t l = 0; l < layers->len && !st; l++) {
+      const sc_ynode *L = layers->items[l];
+      tops[l] = num(L, "top");
+      char what[64];
+      snprintf(what, sizeof what, "initial.layers[%zu].phi", l);
+      st = read_phi(c, sc_ynode_get(L, "phi"), n, what, lphi + l * n);
+      if (!st && l > 0 && !(tops[l] > tops[l - 1]))
+        st = FAIL_AT(c, sc_ynode_get(L, "top"), "initial.layers[%zu].top = %s must be above the layer below (%s); list layers bottom-up",
+                     l, nt(tops[l]).s, nt(tops[l - 1]).s);
+    }
+    if (!st && tops[layers->len - 1] < 1)
+      st = FAIL_AT(c, sc_ynode_get(layers->items[layers->len - 1], "top"),
+                   "the last layer's top is %s; it must reach the top plate (top: 1)", nt(tops[layers->len - 1]).s);
+    if (!st) {
+      const double dz = 1.0 / (double)nz;
+      for (long i = 0; i < nz; i++) {
+        const double zc = ((double)i + 0.5) * dz;
+        size_t l = 0;
+        while (!(tops[l] > zc)) l++; /* terminates: the last top is >= 1 > zc */
+        memcpy(cfg->phi0 + i * n, lphi + l * n, (size_t)n * sizeof *cfg->phi0);
+      }
+    }
+    free(lphi);
+    free(tops);
+    if (st) return st;
+  }
+  /* every column starts as the first */
+  for (long j = 1; j < cfg->nx; j++) memcpy(cfg->phi0 + j * nz * n, cfg->phi0, (size_t)nz * n * sizeof *cfg->phi0);
+  if (!patches) return SC_OK;
+  double *pphi = malloc((size_t)n * sizeof *pphi);
+  if (!pphi) return FAIL_AT(c, patches, "out of memory");
+  const double dz = 1.0 / nz, dx = cfg->lx / cfg->nx;
+  sc_status st = SC_OK;
+  for (size_t p = 0; p < patches->len && !st; p++) {
+    const sc_ynode *P = patches->items[p];
+    const sc_ynode *xs = sc_ynode_get(P, "x"), *zs = sc_ynode_get(P, "z");
+    double x[2], z[2];
+    if (xs->len != 2 || zs->len != 2) {
+      st = FAIL_AT(c, xs->len != 2 ? xs : zs, "initial.patches[%zu]: x and z are [low, high] pairs", p);
+      break;
+    }
+    for (int k = 0; k < 2; k++) {
+      parse_double(xs->items[k], &x[k]);
+      parse_double(zs->items[k], &z[k]);
+    }
+    if (!(x[0] < x[1]) || x[0] < 0 || x[1] > cfg->lx * (1 + 1e-12)) {
+      st = FAIL_AT(c, xs, "initial.patches[%zu].x = [%s, %s] must be an increasing pair within [0, lx = %s]", p, nt(x[0]).s,
+                   nt(x[1]).s, nt(cfg->lx).s);
+      break;
+    }
+    if (!(z[0] < z[1])) {
+      st = FAIL_AT(c, zs, "initial.patches[%zu].z = [%s, %s] must be an increasing pair within [0, 1]", p, nt(z[0]).s, nt(z[1]).s);
+      break;
+    }
+    char what[64];
+    snprintf(what, sizeof what, "initial.patches[%zu].phi", p);
+    st = read_phi(c, sc_ynode_get(P, "phi"), n, what, pphi);
+    long hits = 0;
+    for (long j = 0; j < cfg->nx && !st; j++)
+      for (long i = 0; i < nz; i++) {
+        const double xc = ((double)j + 0.5) * dx, zc = ((double)i + 0.5) * dz;
+        if (xc < x[0] || xc >= x[1] || zc < z[0] || zc >= z[1]) continue;
+        memcpy(cfg->phi0 + (j * nz + i) * n, pphi, (size_t)n * sizeof *pphi);
+        hits++;
+      }
+    if (!st && !hits)
+      st = FAIL_AT(c, P, "initial.patches[%zu] holds no cell centre (cells are %s wide and %s high)", p, nt(dx).s, nt(dz).s);
+  }
+  free(pphi);
+  return st;
 }
 
 /* ---- breakage (model.md section 6) ---- */
@@ -847,8 +1237,8 @@ static sc_status build_breakage(ctx_t *c, sc_scene *s) {
     if (when && !strcmp(when->text, "reversal")) {
       if (at || every || sc_ynode_get(ev, "species") || sc_ynode_get(ev, "strength"))
         return FAIL_AT(c, ev, "breakage.events[%zu]: when: reversal takes from and fraction (not at, every, species or strength)", e);
-      if (strcmp(cfg->velocity_profile, "cyclic"))
-        return FAIL_AT(c, when, "when: reversal needs a velocity with sign changes (velocity.profile: cyclic); this scene's is %s",
+      if (strcmp(cfg->velocity_profile, "cyclic") && strcmp(cfg->velocity_profile, "table"))
+        return FAIL_AT(c, when, "when: reversal needs a velocity with sign changes (velocity.profile: cyclic or table); this scene's is %s",
                        cfg->velocity_profile);
       if (!from) return FAIL_AT(c, ev, "breakage.events[%zu]: when: reversal needs from (the parents)", e);
       const int np = (int)from->len;
@@ -1071,6 +1461,9 @@ void sc_scene_free(sc_scene **scene) {
   free(s->cfg.strength);
   free(s->event_parents);
   free(s->event_fractions);
+  free(s->vtable.t);
+  free(s->vtable.z);
+  free(s->vtable.u);
   free(s);
   *scene = NULL;
 }

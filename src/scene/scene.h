@@ -3,12 +3,14 @@
 #ifndef SC_SCENE_H
 #define SC_SCENE_H
 
+#include "physics/velocity.h"
 #include "segcrush/segcrush.h"
 #include "ynode.h"
 
 typedef enum { SC_PRESSURE_TOTAL, SC_PRESSURE_THESIS, SC_PRESSURE_OFF } sc_pressure_form;
 typedef enum { SC_SPEED_EIGEN, SC_SPEED_GERSHGORIN, SC_SPEED_FIELD } sc_local_speed;
 typedef enum { SC_METHOD_HEUN, SC_METHOD_ERK, SC_METHOD_IMEX, SC_METHOD_BDF } sc_method;
+typedef enum { SC_SEGREGATION_PAIRWISE, SC_SEGREGATION_ASYMMETRIC } sc_segregation;
 
 /* One scheduled breakage event at one time (model.md section 6). */
 typedef struct sc_event {
@@ -40,8 +42,16 @@ typedef struct sc_config {
   double *B;           /* n x n, row-major, B[nu*n+mu] > 0: nu rises relative to mu */
   sc_pressure_form pressure;
   double C, D, P0;
-  int nz;
-  double *phi0;        /* nz x n, cell-major */
+  int physical;        /* C, D, P0 derived from the physical block (eq. 2.25) */
+  sc_segregation segregation;
+  double kappa, A_kappa; /* asymmetric flux: kappa, and A_kappa as used (default resolved) */
+  int shear_rate_B;    /* flux.shear_rate_B: B = (B0 + sqrt|du/dz|) B_base at the faces */
+  double B0;
+  double bscale_max;   /* the largest factor B0 + sqrt|du/dz| over faces and (sampled) times */
+  int nz, nx;          /* cells per column; columns */
+  double lx;
+  long ncells;         /* nx * nz */
+  double *phi0;        /* ncells x n, cell-major, column after column: phi0[((j*nz + i)*n + k] */
   double t_end, output_dt;
   sc_method method;
   double dt;           /* heun step; erk initial step (0: estimated) */
@@ -56,12 +66,14 @@ typedef struct sc_config {
   long lsetup_frequency; /* imex, bdf; 0: SUNDIALS default */
   const char *out_dir;
   int write_csv, write_netcdf; /* output.format */
+  int write_field;     /* output.field: the whole 2D field at every output */
   /* breakage (absent: nevents 0, fragments NULL) */
   int nevents;
   sc_event *events;     /* sorted by time, listing order at equal times */
   double *fragments;    /* n x n, b[receiver * n + parent]; each used column sums to 1 */
-  const char *velocity_profile; /* none, plug, hyperbolic, cyclic */
+  const char *velocity_profile; /* none, plug, hyperbolic, cyclic, table */
   double velocity_U, velocity_T;
+  sc_velocity velocity;
   int ntriggers;
   sc_trigger *triggers;
   int has_rates;        /* continuous breakage (breakage.rates) */
@@ -78,6 +90,7 @@ struct sc_scene {
   int *event_parents;      /* storage behind cfg.events */
   double *event_fractions;
   double *trigger_sigma;
+  sc_velocity_table vtable;
   sc_config cfg;
 };
 

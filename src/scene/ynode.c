@@ -105,6 +105,20 @@ int sc_ynode_put(sc_ynode *parent, const char *key, sc_ynode *child) {
   return 0;
 }
 
+void sc_ynode_remove(sc_ynode *map, const char *key) {
+  const long i = sc_ynode_find(map, key);
+  if (i < 0) return;
+  sc_ynode_free(map->items[i]);
+  free(map->keys[i]);
+  for (size_t k = (size_t)i + 1; k < map->len; k++) {
+    map->items[k - 1] = map->items[k];
+    map->keys[k - 1] = map->keys[k];
+    map->key_line[k - 1] = map->key_line[k];
+    map->key_col[k - 1] = map->key_col[k];
+  }
+  map->len--;
+}
+
 /* The tree is built from libyaml's event stream, not its document API, so
  * that a hostile file is refused as soon as it is: nesting deeper than
  * MAX_DEPTH, more than MAX_NODES nodes, an alias (whose expansion can grow

@@ -33,6 +33,8 @@ sc_ynode *sc_ynode_new_container(sc_ykind kind, const char *origin, int line, in
  * ownership of child. Returns 0 or -1 on memory failure. */
 int sc_ynode_put(sc_ynode *parent, const char *key, sc_ynode *child);
 sc_ynode *sc_ynode_get(const sc_ynode *map, const char *key);
+/* Removes key (and its subtree) from map, if there. */
+void sc_ynode_remove(sc_ynode *map, const char *key);
 /* Index of key in map, or -1. */
 long sc_ynode_find(const sc_ynode *map, const char *key);
 
