@@ -33,8 +33,8 @@ double *t_run(const sc_scene *scene, long *rhs_evals, long *steps) {
   const int m = op.phys.m, n = c->n;
   const long neq = sc_operator_size(&op);
   double *y0 = malloc((size_t)neq * sizeof *y0);
-  double *phi = malloc((size_t)c->nz * n * sizeof *phi);
-  for (int i = 0; i < c->nz; i++)
+  double *phi = malloc((size_t)c->ncells * n * sizeof *phi);
+  for (long i = 0; i < c->ncells; i++)
     for (int k = 0; k < m; k++) y0[(size_t)i * m + k] = c->phi0[(size_t)i * n + k];
   sc_integrator_config icfg;
   sc_integrator_config_from(c, &icfg);

@@ -33,11 +33,12 @@ int t_finish(const char *name);
 sc_scene *t_scene(const char *yaml, const char *const *sets, size_t nsets);
 
 /* Runs a scene to t_end with its own method and returns the full final
- * state (nz x n, caller frees). rhs_evals and steps may be NULL. */
+ * state (ncells x n, every column, caller frees). rhs_evals and steps may be NULL. */
 double *t_run(const sc_scene *scene, long *rhs_evals, long *steps);
 
 /* Runs a scene through the simulation core (all checks, no files) and
- * returns every output (nout x nz x n, caller frees); report may be NULL. */
+ * returns every output of the recorded column (nout x nz x n, caller
+ * frees); report may be NULL. */
 double *t_history(const sc_scene *scene, long *nout, sc_run_report *report);
 
 /* max |a - b| over len entries */

@@ -77,7 +77,7 @@ int sc_csvgrid_read(const char *path, sc_csvgrid *g, char *err, size_t errlen) {
       char *cell = trim(p), *end;
       errno = 0;
       row[k] = strtod(cell, &end);
-      if (!*cell || *end || errno || !isfinite(row[k])) {
+      if (!*cell || *end || (errno && fabs(row[k]) > 1) || !isfinite(row[k])) { /* underflow is fine */
         snprintf(err, errlen, "%s:%ld:%ld: error: '%s' is not a finite number (column '%s'; every data cell is a number)",
                  path, lineno, col, cell, g->header[k]);
         goto done;
