@@ -224,6 +224,81 @@ if [ $rc -eq 0 ] && [ "$(png_size wp/workprec.png)" = "1000x720" ]; then ok; els
 "$SEGCRUSH" workprec good.yaml --out wp2 --methods rk4 2> wp2.err; rc=$?
 if [ $rc -eq 2 ] && grep -q "unknown method 'rk4'" wp2.err && [ ! -e wp2 ]; then ok; else bad "workprec bad method: rc $rc"; fi
 
+# ---- shear-box keys (issue 4) ----
+bi_scene() {
+  cat <<'YAML'
+name: bi
+species: {sizes: [1.5, 1.0], names: [large, small]}
+params: {C: 2, D: 0.2, P0: 0.5}
+grid: {nz: 10, nx: 4, lx: 2}
+initial: {phi: [0.5, 0.5]}
+time: {t_end: 0.05, output_dt: 0.01}
+solver: {method: heun, dt: 0.0002}
+YAML
+}
+bi_scene | sed 's/names: \[large, small\]/sizes: [1.5, 1.2, 1.0]/; s/sizes: \[1.5, 1.0\], //; s/phi: \[0.5, 0.5\]/phi: [0.3, 0.3, 0.4]/' \
+  | sed '/^flux/d' | sed '2a flux: {segregation: asymmetric, kappa: 0.5}' \
+  | expect_error asym_three 3:21 "segregation: asymmetric is bi-disperse only; this scene has 3 species"
+bi_scene | sed '2a flux: {kappa: 0.5}' | expect_error kappa_alone 3:15 "kappa and A_kappa belong to segregation: asymmetric"
+bi_scene | sed '2a flux: {segregation: asymmetric, kappa: 1}' | expect_error kappa_one 3:40 "flux.kappa must be >= 0 and < 1 (got 1)"
+bi_scene | sed '2a flux: {shear_rate_B: {B0: 0.3}}' | expect_error srb_no_velocity 3:22 "flux.shear_rate_B needs a velocity profile (velocity.profile is none)"
+bi_scene | sed '2a flux: {shear_rate_B: {B0: 0.3}}' | sed '$a velocity: {profile: hyperbolic, U: 20}' \
+  | expect_error srb_too_big 3:22 "at the largest shear-rate factor B0 + sqrt|du/dz|"
+bi_scene | sed 's/params: {C: 2, D: 0.2, P0: 0.5}/params: {C: 2}\nphysical: {s: 0.1, T: 1, c: 100, rho: 1600}/' \
+  | expect_error both_params 3:9 "give either params (C, D, P0) or physical"
+bi_scene | sed 's/params: {C: 2, D: 0.2, P0: 0.5}/physical: {s: 0.1, T: 1, c: 100, rho: 1600, C: 3}/' \
+  | expect_error physical_C 3:48 "physical.C = 3, but the block gives C = "
+bi_scene | sed 's/params: {C: 2, D: 0.2, P0: 0.5}/physical: {s: 0.1, T: 1, rho: 1600}/' \
+  | expect_error physical_missing 3:11 "missing required key 'c'"
+bi_scene | sed 's/grid: {nz: 10, nx: 4, lx: 2}/grid: {nz: 10}/' | sed '$a output: {field: true}' \
+  | expect_error field_1d 8:17 "output.field: true needs a 2D grid (grid.nx > 1)"
+bi_scene | sed 's/initial: {phi: \[0.5, 0.5\]}/initial: {phi: [0.5, 0.5], patches: [{x: [1, 3], z: [0, 1], phi: [1, 0]}]}/' \
+  | expect_error patch_outside 5:42 "initial.patches[0].x = [1, 3] must be an increasing pair within [0, lx = 2]"
+bi_scene | sed 's/initial: {phi: \[0.5, 0.5\]}/initial: {phi: [0.5, 0.5], patches: [{x: [0.1, 0.2], z: [0, 1], phi: [1, 0]}]}/' \
+  | expect_error patch_empty 5:38 "initial.patches[0] holds no cell centre"
+bi_scene | sed '$a velocity: {profile: table}' | expect_error table_no_file 8:11 "velocity: profile: table needs file"
+bi_scene | sed '$a velocity: {profile: table, file: nothere.csv}' | expect_error table_missing 8:34 "file: cannot open"
+bi_scene | sed '$a velocity: {profile: plug, file: x.csv}' | expect_error file_not_table 8:33 "velocity.file goes with profile: table"
+printf 't,0,1\n0,0,1\n0.01,0,1\n' > short_table.csv
+bi_scene | sed '$a velocity: {profile: table, file: short_table.csv}' \
+  | expect_error table_short 8:34 "the table covers t in [0, 0.01] but the run needs [0, 0.05]; extend it or set velocity.periodic: true"
+# errors inside a CSV name the CSV's line and column, still exit 2 and write nothing
+expect_file_error() {
+  local name=$1 prefix=$2 want=$3
+  cat > "$name.yaml"
+  rm -rf "out_$name"
+  "$SEGCRUSH" run "$name.yaml" --out "out_$name" > /dev/null 2> "$name.stderr"
+  local rc=$? msg
+  msg=$(cat "$name.stderr")
+  if [ $rc -ne 2 ]; then bad "$name: exit $rc, expected 2 ($msg)"; return; fi
+  if [[ "$msg" != *"$prefix: error: "* ]]; then bad "$name: message '$msg' lacks '$prefix: error: '"; return; fi
+  if [[ "$msg" != *"$want"* ]]; then bad "$name: message '$msg' lacks '$want'"; return; fi
+  if [ -e "out_$name" ]; then bad "$name: output directory was created"; return; fi
+  ok
+}
+printf 't,0,0.5,1\n0,0,0.1,abc\n1,0,0.2,0.4\n' > bad_table.csv
+bi_scene | sed '$a velocity: {profile: table, file: bad_table.csv, periodic: true}' \
+  | expect_file_error table_bad_cell "bad_table.csv:2:9" "'abc' is not a finite number (column '1'"
+printf 't,0,0.5,1\n0,0,0.1,0.2\n0,0,0.2,0.4\n' > bad_times.csv
+bi_scene | sed '$a velocity: {profile: table, file: bad_times.csv, periodic: true}' \
+  | expect_file_error table_bad_time "bad_times.csv:3:1" "times must increase"
+printf 'column,cell,large,small\n0,0,0.5,0.5\n' > short_field.csv
+bi_scene | sed 's|initial: {phi: \[0.5, 0.5\]}|initial: {field: short_field.csv}|' \
+  | expect_file_error field_short "short_field.csv:1:1" "1 rows for 40 cells (nx 4 x nz 10); every cell must be given once"
+# a 2D run writes field.csv with every cell, and its summary names the active terms with their shares
+bi_scene | sed '$a velocity: {profile: cyclic, U: 0.5, T: 0.1}' | sed '$a output: {field: true}' > field2d.yaml
+if "$SEGCRUSH" run field2d.yaml --out out_field2d --quiet > /dev/null 2>&1 \
+   && [ "$(wc -l < out_field2d/field.csv)" -eq $((1 + 6 * 40)) ] \
+   && grep -q '"active_terms": \["segregation", "diffusion", "pressure", "x_transport"\]' out_field2d/summary.json \
+   && grep -q '"rhs_time": {"seconds_per_sampled_eval"' out_field2d/summary.json; then ok; else bad "field2d: field.csv rows or summary terms"; fi
+# physical input: the resolved scene carries the derived groups and reruns bit for bit
+bi_scene | sed 's/params: {C: 2, D: 0.2, P0: 0.5}/physical: {s: 0.1, T: 1, c: 196.2, d: 0.1962, rho: 1600, stress: 784.8}/' > phys.yaml
+if "$SEGCRUSH" run phys.yaml --out out_phys --quiet > /dev/null 2>&1 \
+   && grep -q '^  C: 2$' out_phys/scene.resolved.yaml && grep -q '"from": "physical"' out_phys/summary.json \
+   && ! grep -q '^params' out_phys/scene.resolved.yaml \
+   && "$SEGCRUSH" run out_phys/scene.resolved.yaml --out out_phys2 --quiet > /dev/null 2>&1 \
+   && cmp -s out_phys/column.csv out_phys2/column.csv; then ok; else bad "physical: resolved scene (derived C) or rerun differs"; fi
+
 pass=$(grep -c P "$work/results")
 fail=$(grep -c F "$work/results")
 echo "cli_test: $pass passed, $fail failed"
