@@ -51,6 +51,7 @@ add_library(segcrush_core STATIC
   src/workprec.c
   src/tribreak.c
   src/output/plot.c
+  src/output/lines.c
   src/output/netcdf.c)
 target_include_directories(segcrush_core
   PUBLIC ${CMAKE_SOURCE_DIR}/include

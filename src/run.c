@@ -1,6 +1,7 @@
 /* segcrush run: the simulation with its outputs written to files. The
  * output directory is created only after the scene and the pre-flight
  * checks have passed, so a bad scene leaves nothing behind. */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -14,6 +15,8 @@ typedef struct writers {
   sc_netcdf_writer *netcdf;  /* NULL when not asked for */
   FILE *events, *sizes;      /* breakage runs only */
   FILE *field;               /* output.field only */
+  FILE *distance;            /* segregation.csv */
+  int *by_size_desc;         /* species in descending size, for the segregated state */
   int *by_size;              /* species in ascending size, for sizes.csv */
 } writers;
 
@@ -35,6 +38,32 @@ static int write_sizes(const writers *w, double t, const double *phi, long ncell
     return -1;
   }
   return 0;
+}
+
+/* The segregation distance (thesis Fig. 3.8; docs/verification.md): half the
+ * L1 distance of the recorded column from the fully segregated state with
+ * the same volumes, the species stacked by size, largest on top:
+ *   d = 1/2 sum_nu sum_i |phi_nu,i - phi^seg_nu,i| dz, in [0, 1].
+ * phi^seg is taken cell-averaged (the part of cell i that species nu's band
+ * covers), so a column that is exactly the segregated state gives 0. */
+static double segregation_distance(const writers *w, const double *phi) {
+  const sc_config *c = w->cfg;
+  const int n = c->n, nz = c->nz;
+  const double dz = 1.0 / nz;
+  double top = 1, d = 0;
+  for (int r = 0; r < n; r++) {
+    const int q = w->by_size_desc[r];
+    double v = 0;
+    for (int i = 0; i < nz; i++) v += phi[(size_t)i * n + q] * dz;
+    const double lo = top - v; /* the band [lo, top] */
+    for (int i = 0; i < nz; i++) {
+      const double a = fmax(i * dz, lo), b = fmin((i + 1) * dz, top);
+      const double seg = b > a ? (b - a) / dz : 0;
+      d += fabs(phi[(size_t)i * n + q] - seg) * dz;
+    }
+    top = lo;
+  }
+  return d / 2;
 }
 
 /* field.csv: every cell of a 2D grid at every output */
@@ -61,6 +90,11 @@ static int output_sink(void *ctx, double t, const double *phi, const double *fie
   /* sizes: the whole grid's volumes */
   if (w->sizes && write_sizes(w, t, field ? field : phi, field ? w->cfg->ncells : w->cfg->nz, err, errlen)) return -1;
   if (w->field && write_field(w, t, field, err, errlen)) return -1;
+  fprintf(w->distance, "%.17g,%.17g\n", t, segregation_distance(w, phi));
+  if (fflush(w->distance) || ferror(w->distance)) {
+    snprintf(err, errlen, "segregation.csv: write failed");
+    return -1;
+  }
   return 0;
 }
 
@@ -130,7 +164,14 @@ sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_re
   sc_path_join(path, sizeof path, c->out_dir, "scene.resolved.yaml");
   sc_column_writer col = {0};
   sc_netcdf_writer nc = {.ncid = -1};
-  writers out = {c, c->write_csv ? &col : NULL, c->write_netcdf ? &nc : NULL, NULL, NULL, NULL, NULL};
+  writers out = {c, c->write_csv ? &col : NULL, c->write_netcdf ? &nc : NULL, NULL, NULL, NULL, NULL, NULL, NULL};
+  out.by_size_desc = malloc((size_t)c->n * sizeof *out.by_size_desc);
+  out.distance = out.by_size_desc ? open_table(c->out_dir, "segregation.csv", "t,segregation_distance", err, errlen) : NULL;
+  if (!out.distance) {
+    free(out.by_size_desc);
+    return SC_ERR_IO;
+  }
+  sc_species_by_size(c, out.by_size_desc, 1);
   if (c->write_field) {
     char header[4096];
     int k = snprintf(header, sizeof header, "t,column,cell,x,z");
@@ -179,6 +220,8 @@ sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_re
   if (out.events && fclose(out.events) && st == SC_OK) st = SC_ERR_IO;
   if (out.sizes && fclose(out.sizes) && st == SC_OK) st = SC_ERR_IO;
   if (out.field && fclose(out.field) && st == SC_OK) st = SC_ERR_IO;
+  if (fclose(out.distance) && st == SC_OK) st = SC_ERR_IO;
+  free(out.by_size_desc);
   free(out.by_size);
   char cerr[512];
   if (sc_column_close(&col, cerr, sizeof cerr) && st == SC_OK) {

@@ -299,6 +299,16 @@ if "$SEGCRUSH" run phys.yaml --out out_phys --quiet > /dev/null 2>&1 \
    && "$SEGCRUSH" run out_phys/scene.resolved.yaml --out out_phys2 --quiet > /dev/null 2>&1 \
    && cmp -s out_phys/column.csv out_phys2/column.csv; then ok; else bad "physical: resolved scene (derived C) or rerun differs"; fi
 
+# segregation distance: 0.6 for 30 % large wholly below the small, 0 for the fully segregated column
+for case in "inverted 0.6" "segregated 0"; do  # inverted: 0.3 of large at the base; bands 0.3 off each way: (0.6 + 0.6) / 2
+  set -- $case
+  if [ "$1" = inverted ]; then lay='[{top: 0.3, phi: [1, 0]}, {top: 1, phi: [0, 1]}]'; else lay='[{top: 0.7, phi: [0, 1]}, {top: 1, phi: [1, 0]}]'; fi
+  bi_scene | sed "s/grid: {nz: 10, nx: 4, lx: 2}/grid: {nz: 10}/; s/initial: {phi: \[0.5, 0.5\]}/initial: {layers: $lay}/" > dist_$1.yaml
+  "$SEGCRUSH" run dist_$1.yaml --out out_dist_$1 --quiet > /dev/null 2>&1
+  d0=$(sed -n 2p out_dist_$1/segregation.csv | cut -d, -f2)
+  if awk -v d="$d0" -v w="$2" 'BEGIN { exit !(d - w < 1e-12 && w - d < 1e-12) }'; then ok; else bad "segregation distance of the $1 column: $d0, expected $2"; fi
+done
+
 pass=$(grep -c P "$work/results")
 fail=$(grep -c F "$work/results")
 echo "cli_test: $pass passed, $fail failed"

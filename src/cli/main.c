@@ -6,6 +6,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "output/lines.h"
 #include "output/plot.h"
 #include "scene/scene.h"
 #include "tribreak.h"
@@ -15,6 +16,7 @@ static void usage(FILE *f) {
   fprintf(f,
           "usage: segcrush run [SCENE.yaml] [--out DIR] [--set key.path=value]... [--plot] [--quiet]\n"
           "       segcrush plot RUN_DIR [--diff OTHER_RUN_DIR] [--out DIR]\n"
+          "       segcrush distance OUT.png RUN_DIR...\n"
           "       segcrush check SCENE.yaml [--set key.path=value]...\n"
           "       segcrush workprec SCENE.yaml [--out DIR] [--methods heun,erk,imex,bdf]\n"
           "                [--tols 1e-3,1e-4,1e-5,1e-6] [--heun-dts 4] [--repeats 3] [--set ...]\n"
@@ -24,7 +26,8 @@ static void usage(FILE *f) {
           "\n"
           "  run     integrate the scene (without SCENE: the built-in default, the thesis'\n"
           "          10-species 'realistic' distribution) and write DIR/column.csv,\n"
-          "          DIR/summary.json and DIR/scene.resolved.yaml\n"
+          "          DIR/summary.json, DIR/scene.resolved.yaml and DIR/segregation.csv\n"
+          "          (2D grids: the central column; output.field: DIR/field.csv)\n"
           "  check   validate the scene and print where its output would go\n"
           "  workprec  error against wall time for each method: a tight bdf reference, then\n"
           "          each method at each tolerance (heun: its stable step, halved); writes\n"
@@ -33,6 +36,8 @@ static void usage(FILE *f) {
           "          a panel of all species in descending size (default DIR: RUN_DIR/plots);\n"
           "          --diff: the difference RUN - OTHER, species matched by name;\n"
           "          of a workprec directory: its work-precision picture\n"
+          "  distance  the segregation distance over time (each run's segregation.csv:\n"
+          "          half the L1 distance from the fully segregated state) of several runs\n"
           "  tribreak  the triangle toy model (thesis 5.2): counts per class and sides,\n"
           "          the cumulative size distribution and its picture\n"
           "  keys    list every scene key, its default and allowed values\n"
@@ -177,6 +182,19 @@ static int plot_command(int argc, char **argv) {
   return rc;
 }
 
+/* segcrush distance OUT.png RUN_DIR...: segregation distance over time */
+static int distance_command(int argc, char **argv) {
+  if (argc < 4) {
+    fprintf(stderr, "segcrush: distance needs OUT.png and at least one run directory\n");
+    return SC_ERR_SCENE;
+  }
+  char err[2048];
+  const int rc = sc_plot_distance(argv[2], (const char *const *)argv + 3, argc - 3, err, sizeof err);
+  if (rc) fprintf(stderr, "segcrush: distance: %s\n", err);
+  else fprintf(stderr, "segcrush: wrote %s\n", argv[2]);
+  return rc;
+}
+
 int main(int argc, char **argv) {
   if (argc < 2) {
     usage(stderr);
@@ -197,9 +215,10 @@ int main(int argc, char **argv) {
     return 0;
   }
   if (!strcmp(cmd, "plot")) return plot_command(argc, argv);
+  if (!strcmp(cmd, "distance")) return distance_command(argc, argv);
   if (!strcmp(cmd, "tribreak")) return tribreak_command(argc, argv);
   if (strcmp(cmd, "run") && strcmp(cmd, "check") && strcmp(cmd, "workprec")) {
-    fprintf(stderr, "segcrush: unknown command '%s' (allowed: run, check, workprec, plot, tribreak, keys)\n", cmd);
+    fprintf(stderr, "segcrush: unknown command '%s' (allowed: run, check, workprec, plot, distance, tribreak, keys)\n", cmd);
     return SC_ERR_SCENE;
   }
   const int check_only = !strcmp(cmd, "check");

@@ -10,4 +10,4 @@ params: {C: 10, D: 0, P0: 0.1}
 grid: {nz: 50}
 initial: {layers: [{top: 0.5, phi: [1, 0]}, {top: 1, phi: [0, 1]}]}
 time: {t_end: 30, output_dt: 0.1}
-solver: {method: erk, rtol: 1.0e-6, atol: 1.0e-9}
+solver: {method: erk, rtol: 1.0e-8, atol: 1.0e-11}

@@ -9,4 +9,4 @@ params: {C: 1, D: 7.6555023923444976e-4}
 grid: {nz: 100}
 initial: {layers: [{top: 0.5, phi: [1, 0]}, {top: 1, phi: [0, 1]}]}
 time: {t_end: 150, output_dt: 0.5}
-solver: {method: erk, rtol: 1.0e-6, atol: 1.0e-9}
+solver: {method: erk, rtol: 1.0e-8, atol: 1.0e-11}

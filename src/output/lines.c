@@ -1,0 +1,119 @@
+#include "lines.h"
+
+#include <math.h>
+#include <plplot/plplot.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct {
+  double *t, *d;
+  int n;
+  char label[64];
+} curve;
+
+static int read_curve(const char *dir, curve *c, char *err, size_t errlen) {
+  char path[4096];
+  snprintf(path, sizeof path, "%s/segregation.csv", dir);
+  FILE *f = fopen(path, "r");
+  if (!f) {
+    snprintf(err, errlen, "%s: cannot read (a directory that segcrush run wrote?)", path);
+    return -1;
+  }
+  char line[256];
+  int cap = 0;
+  c->n = 0;
+  c->t = c->d = NULL;
+  if (!fgets(line, sizeof line, f)) line[0] = 0; /* header */
+  while (fgets(line, sizeof line, f)) {
+    double t, d;
+    if (sscanf(line, "%lf,%lf", &t, &d) != 2 || !isfinite(t) || !isfinite(d)) continue;
+    if (c->n == cap) {
+      cap = cap ? 2 * cap : 256;
+      double *nt = realloc(c->t, (size_t)cap * sizeof *nt), *nd = nt ? realloc(c->d, (size_t)cap * sizeof *nd) : NULL;
+      if (!nt || !nd) {
+        if (nt) c->t = nt;
+        fclose(f);
+        snprintf(err, errlen, "out of memory");
+        return -1;
+      }
+      c->t = nt;
+      c->d = nd;
+    }
+    c->t[c->n] = t;
+    c->d[c->n++] = d;
+  }
+  fclose(f);
+  if (c->n < 2) {
+    snprintf(err, errlen, "%s: fewer than two outputs", path);
+    return -1;
+  }
+  const char *slash = strrchr(dir, '/');
+  while (slash && !slash[1] && slash > dir) { /* a trailing slash */
+    const char *p = slash - 1;
+    while (p > dir && *p != '/') p--;
+    slash = *p == '/' ? p : NULL;
+  }
+  snprintf(c->label, sizeof c->label, "%s", slash ? slash + 1 : dir);
+  char *ts = strchr(c->label, '/');
+  if (ts) *ts = 0;
+  return 0;
+}
+
+int sc_plot_distance(const char *png, const char *const *dirs, int ndirs, char *err, size_t errlen) {
+  curve *cv = calloc((size_t)ndirs, sizeof *cv);
+  if (!cv) return 3;
+  int rc = 0;
+  double tmax = 0, dmax = 0;
+  for (int k = 0; k < ndirs && !rc; k++) {
+    if (read_curve(dirs[k], &cv[k], err, errlen)) rc = 2;
+    for (int i = 0; !rc && i < cv[k].n; i++) tmax = fmax(tmax, cv[k].t[i]), dmax = fmax(dmax, cv[k].d[i]);
+  }
+  FILE *probe = rc ? NULL : fopen(png, "wb");
+  if (!rc && !probe) {
+    snprintf(err, errlen, "%s: cannot write", png);
+    rc = 3;
+  }
+  if (probe) fclose(probe);
+  if (!rc) {
+    plsdev("pngcairo");
+    plsfnam(png);
+    plsetopt("geometry", "1000x720");
+    plscol0(0, 255, 255, 255);
+    plscol0(15, 0, 0, 0);
+    plinit();
+    plcol0(15);
+    plenv(0, tmax > 0 ? tmax : 1, 0, dmax > 0 ? 1.05 * dmax : 1, 0, 0);
+    pllab("t", "segregation distance", "distance from the fully segregated state");
+    static const int colours[] = {1, 3, 9, 4, 8, 12, 13, 10, 2, 6, 7, 11};
+    enum { MAXL = 24 };
+    int opt[MAXL], tcol[MAXL], lcol[MAXL], lsty[MAXL];
+    double lwid[MAXL];
+    const char *text[MAXL];
+    const int nl = ndirs < MAXL ? ndirs : MAXL;
+    for (int k = 0; k < nl; k++) {
+      plcol0(colours[k % 12]);
+      pllsty(1 + (k / 12) % 8);
+      plwidth(2);
+      plline(cv[k].n, cv[k].t, cv[k].d);
+      opt[k] = PL_LEGEND_LINE;
+      tcol[k] = 15;
+      lcol[k] = colours[k % 12];
+      lsty[k] = 1 + (k / 12) % 8;
+      lwid[k] = 2;
+      text[k] = cv[k].label;
+    }
+    pllsty(1);
+    plwidth(1);
+    plcol0(15);
+    double lw, lh;
+    /* bottom left: the curves start at the top left and fall towards a plateau */
+    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_BOTTOM | PL_POSITION_LEFT | PL_POSITION_INSIDE,
+             0.02, 0.02, 0.08, 0, 15, 1, 0, 0, nl, opt, 1.0, 1.0, 2.0, 0.0, tcol, text, NULL, NULL, NULL, NULL, lcol, lsty,
+             lwid, NULL, NULL, NULL, NULL);
+    plend();
+  }
+  for (int k = 0; k < ndirs; k++) free(cv[k].t), free(cv[k].d);
+  free(cv);
+  return rc;
+}

@@ -1,0 +1,13 @@
+/* Line pictures on linear axes: the segregation distance over time of
+ * several runs (thesis Fig. 3.8). */
+#ifndef SC_LINES_H
+#define SC_LINES_H
+#include <stddef.h>
+
+/* Reads segregation.csv of every run directory and draws one line per run
+ * (labelled with the directory's last component) into png. Returns 0; 2
+ * when a directory has no readable segregation.csv (nothing written); 3
+ * when the picture cannot be written. */
+int sc_plot_distance(const char *png, const char *const *dirs, int ndirs, char *err, size_t errlen);
+
+#endif
