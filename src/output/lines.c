@@ -64,11 +64,15 @@ int sc_plot_distance(const char *png, const char *const *dirs, int ndirs, char *
   curve *cv = calloc((size_t)ndirs, sizeof *cv);
   if (!cv) return 3;
   int rc = 0;
-  double tmax = 0, dmax = 0;
+  double tmax = 0, dmax = -HUGE_VAL, dmin = HUGE_VAL;
   for (int k = 0; k < ndirs && !rc; k++) {
     if (read_curve(dirs[k], &cv[k], err, errlen)) rc = 2;
-    for (int i = 0; !rc && i < cv[k].n; i++) tmax = fmax(tmax, cv[k].t[i]), dmax = fmax(dmax, cv[k].d[i]);
+    for (int i = 0; !rc && i < cv[k].n; i++)
+      tmax = fmax(tmax, cv[k].t[i]), dmax = fmax(dmax, cv[k].d[i]), dmin = fmin(dmin, cv[k].d[i]);
   }
+  /* the data's range with a margin; from 0 when that is near */
+  const double pad = 0.05 * (dmax - dmin > 1e-3 ? dmax - dmin : 1e-3);
+  const double ylo = dmin - pad < 0.25 * dmax ? 0 : dmin - pad, yhi = dmax + pad;
   FILE *probe = rc ? NULL : fopen(png, "wb");
   if (!rc && !probe) {
     snprintf(err, errlen, "%s: cannot write", png);
@@ -83,7 +87,11 @@ int sc_plot_distance(const char *png, const char *const *dirs, int ndirs, char *
     plscol0(15, 0, 0, 0);
     plinit();
     plcol0(15);
-    plenv(0, tmax > 0 ? tmax : 1, 0, dmax > 0 ? 1.05 * dmax : 1, 0, 0);
+    /* the plot on the left, the legend outside it on the right: any curve may be anywhere */
+    pladv(0);
+    plvpor(0.11, 0.72, 0.1, 0.92);
+    plwind(0, tmax > 0 ? tmax : 1, ylo, yhi);
+    plbox("bcnst", 0, 0, "bcnstv", 0, 0);
     pllab("t", "segregation distance", "distance from the fully segregated state");
     static const int colours[] = {1, 3, 9, 4, 8, 12, 13, 10, 2, 6, 7, 11};
     enum { MAXL = 24 };
@@ -107,9 +115,8 @@ int sc_plot_distance(const char *png, const char *const *dirs, int ndirs, char *
     plwidth(1);
     plcol0(15);
     double lw, lh;
-    /* bottom left: the curves start at the top left and fall towards a plateau */
-    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_BOTTOM | PL_POSITION_LEFT | PL_POSITION_INSIDE,
-             0.02, 0.02, 0.08, 0, 15, 1, 0, 0, nl, opt, 1.0, 1.0, 2.0, 0.0, tcol, text, NULL, NULL, NULL, NULL, lcol, lsty,
+    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_RIGHT | PL_POSITION_OUTSIDE,
+             0.02, 0.0, 0.06, 0, 15, 1, 0, 0, nl, opt, 0.8, 0.8, 1.6, 0.0, tcol, text, NULL, NULL, NULL, NULL, lcol, lsty,
              lwid, NULL, NULL, NULL, NULL);
     plend();
   }
