@@ -86,7 +86,7 @@ static int write_field(const writers *w, double t, const double *field, char *er
 static int output_sink(void *ctx, double t, const double *phi, const double *field, char *err, size_t errlen) {
   const writers *w = ctx;
   if (w->csv && sc_column_write(w->csv, t, phi, err, errlen)) return -1;
-  if (w->netcdf && sc_netcdf_write(w->netcdf, t, phi, err, errlen)) return -1;
+  if (w->netcdf && sc_netcdf_write(w->netcdf, t, phi, field, err, errlen)) return -1;
   /* sizes: the whole grid's volumes */
   if (w->sizes && write_sizes(w, t, field ? field : phi, field ? w->cfg->ncells : w->cfg->nz, err, errlen)) return -1;
   if (w->field && write_field(w, t, field, err, errlen)) return -1;

@@ -1,5 +1,6 @@
 /* run.nc holds exactly what column.csv holds (bit for bit), with its
  * coordinates and species; while the run goes on only run.nc.tmp exists. */
+#include <math.h>
 #include <netcdf.h>
 #include <stdlib.h>
 #include <string.h>
@@ -7,6 +8,10 @@
 
 #include "segcrush/segcrush.h"
 #include "support.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
 
 static int checked_during_run = 0;
 
@@ -20,6 +25,68 @@ static void hook(void *data, double t, int part, double *ydot, int ncells, int m
     EXPECT(access(a, F_OK) != 0 && access(b, F_OK) == 0, "during the run only run.nc.tmp exists");
     checked_during_run = 1;
   }
+}
+
+/* 2D: phi_field(time, species, z, x) equals field.csv to the last bit, phi
+ * is the central column, and u(time, z) is the profile at the cell centres. */
+static void test_2d(void) {
+  const char *sets[] = {"output.dir=out_netcdf2d", "output.format=both", "output.field=true"};
+  sc_scene *s = t_scene("name: nc2\nspecies: {sizes: [1.5, 1.0], names: [L, S]}\nparams: {C: 2, D: 0.1, P0: 0.2}\n"
+                        "grid: {nz: 6, nx: 5, lx: 1}\ninitial: {phi: [0.2, 0.8], patches: [{x: [0, 0.4], z: [0, 0.5], phi: [0.9, 0.1]}]}\n"
+                        "velocity: {profile: cyclic, U: 0.5, T: 0.1}\n"
+                        "time: {t_end: 0.05, output_dt: 0.01}\nsolver: {method: heun, dt: 0.0005}\n",
+                        sets, 3);
+  const sc_config *c = sc_scene_config(s);
+  sc_run_options opt = {.quiet = 1};
+  sc_run_report rep;
+  char err[1024];
+  EXPECT(sc_run(s, &opt, &rep, err, sizeof err) == SC_OK, "%s", err);
+  int ncid, dim, var;
+  size_t nt = 0, nx = 0;
+  EXPECT(nc_open("out_netcdf2d/run.nc", NC_NOWRITE, &ncid) == NC_NOERR, "open 2D run.nc");
+  nc_inq_dimid(ncid, "time", &dim), nc_inq_dimlen(ncid, dim, &nt);
+  EXPECT(nc_inq_dimid(ncid, "x", &dim) == NC_NOERR && nc_inq_dimlen(ncid, dim, &nx) == NC_NOERR && nx == 5, "x dimension");
+  if (nt != 6 || nx != 5) {
+    nc_close(ncid);
+    sc_scene_free(&s);
+    return;
+  }
+  double field[6 * 2 * 6 * 5], col[6 * 2 * 6], u[6 * 6], t[6];
+  EXPECT(nc_inq_varid(ncid, "phi_field", &var) == NC_NOERR && nc_get_var_double(ncid, var, field) == NC_NOERR, "phi_field");
+  nc_inq_varid(ncid, "phi", &var), nc_get_var_double(ncid, var, col);
+  nc_inq_varid(ncid, "time", &var), nc_get_var_double(ncid, var, t);
+  EXPECT(nc_inq_varid(ncid, "u", &var) == NC_NOERR && nc_get_var_double(ncid, var, u) == NC_NOERR, "u");
+  nc_close(ncid);
+  long rows = 0, mismatches = 0;
+  FILE *f = fopen("out_netcdf2d/field.csv", "r");
+  char line[1024];
+  if (f && fgets(line, sizeof line, f))
+    while (fgets(line, sizeof line, f)) { /* t, column, cell, x, z, L, S */
+      char *end;
+      const double tv = strtod(line, &end);
+      const long j = strtol(end + 1, &end, 10), i = strtol(end + 1, &end, 10);
+      strtod(end + 1, &end), strtod(end + 1, &end);
+      const long k = rows / 30;
+      if (tv != t[k]) mismatches++;
+      for (int q = 0; q < 2; q++)
+        if (strtod(end + 1, &end) != field[(((size_t)k * 2 + q) * 6 + i) * 5 + j]) mismatches++;
+      rows++;
+    }
+  if (f) fclose(f);
+  printf("2D run.nc phi_field against field.csv: %ld rows, %ld values differ\n", rows, mismatches);
+  EXPECT(rows == 6 * 30 && mismatches == 0, "%ld rows, %ld mismatches", rows, mismatches);
+  /* odd nx: phi is column 2 exactly */
+  double worst = 0;
+  for (size_t e = 0; e < 6 * 2 * 6; e++) worst = fmax(worst, fabs(col[e] - field[e * 5 + 2]));
+  EXPECT(worst == 0, "phi is not the central column: %.3g", worst);
+  /* u at the cell centres: u_s(t) (1 - tanh(beta/(pi z)))/(1 - tanh(beta/pi)), written out here */
+  for (int k = 0; k < 6; k++)
+    for (int i = 0; i < 6; i++) {
+      const double z = (i + 0.5) / 6, us = 0.5 * sin(M_PI * t[k] / 0.1), beta = 5 * cos(2 * M_PI * t[k] / 0.1) + 5.5;
+      EXPECT_NEAR(u[k * 6 + i], us * (tanh(beta / (M_PI * z)) - 1) / (tanh(beta / M_PI) - 1), 1e-12);
+    }
+  (void)c;
+  sc_scene_free(&s);
 }
 
 int main(void) {
@@ -83,5 +150,6 @@ int main(void) {
   EXPECT(access("out_netcdf/run.nc.tmp", F_OK) != 0, "no temporary file left");
   free(phi);
   sc_scene_free(&s);
+  test_2d();
   return t_finish("test_netcdf");
 }

@@ -31,12 +31,15 @@ int sc_netcdf_open(sc_netcdf_writer *w, const char *dir, const sc_config *c, con
   w->ncid = -1;
   w->n = c->n;
   w->nz = c->nz;
+  w->nx = c->nx;
+  w->cfg = c;
+  w->u_var = w->field_var = -1;
   if (sc_path_join(w->path, sizeof w->path, dir, "run.nc") ||
       sc_path_join(w->tmp, sizeof w->tmp, dir, "run.nc.tmp")) {
     snprintf(err, errlen, "%s: path too long", dir);
     return -1;
   }
-  w->frame = malloc((size_t)c->n * c->nz * sizeof *w->frame);
+  w->frame = malloc((size_t)c->n * c->ncells * sizeof *w->frame);
   if (!w->frame) {
     snprintf(err, errlen, "out of memory");
     return -1;
@@ -64,6 +67,27 @@ int sc_netcdf_open(sc_netcdf_writer *w, const char *dir, const sc_config *c, con
   NC(nc_def_var(w->ncid, "phi", NC_DOUBLE, 3, dims, &w->phi_var));
   NC(put_text(w->ncid, w->phi_var, "long_name", "solids volume fraction"));
   NC(put_text(w->ncid, w->phi_var, "units", "1"));
+  if (c->nx > 1) NC(put_text(w->ncid, w->phi_var, "comment", "the recorded (central) column; phi_field holds every column"));
+  int vx = -1;
+  if (c->nx > 1) {
+    int dx;
+    NC(nc_def_dim(w->ncid, "x", (size_t)c->nx, &dx));
+    NC(nc_def_var(w->ncid, "x", NC_DOUBLE, 1, &dx, &vx));
+    NC(put_text(w->ncid, vx, "long_name", "horizontal position of the cell centre (non-dimensional, periodic)"));
+    NC(put_text(w->ncid, vx, "units", "1"));
+    NC(put_text(w->ncid, vx, "axis", "X"));
+    const int fdims[4] = {dt, ds, dz, dx};
+    NC(nc_def_var(w->ncid, "phi_field", NC_DOUBLE, 4, fdims, &w->field_var));
+    NC(put_text(w->ncid, w->field_var, "long_name", "solids volume fraction, every cell"));
+    NC(put_text(w->ncid, w->field_var, "units", "1"));
+  }
+  if (c->velocity.kind != SC_VEL_NONE) {
+    const int udims[2] = {dt, dz};
+    NC(nc_def_var(w->ncid, "u", NC_DOUBLE, 2, udims, &w->u_var));
+    NC(put_text(w->ncid, w->u_var, "long_name", "imposed shear velocity at the cell centres"));
+    NC(put_text(w->ncid, w->u_var, "units", "1"));
+    NC(put_text(w->ncid, w->u_var, "profile", c->velocity_profile));
+  }
   NC(put_text(w->ncid, NC_GLOBAL, "Conventions", "CF-1.8"));
   NC(put_text(w->ncid, NC_GLOBAL, "title", c->name));
   NC(put_text(w->ncid, NC_GLOBAL, "source", "segcrush " SC_VERSION));
@@ -79,17 +103,36 @@ int sc_netcdf_open(sc_netcdf_writer *w, const char *dir, const sc_config *c, con
   const double cell = 1.0 / c->nz; /* the same expression as column.csv */
   for (int i = 0; i < c->nz; i++) w->frame[i] = (i + 0.5) * cell;
   NC(nc_put_var_double(w->ncid, vz, w->frame));
+  if (vx >= 0) {
+    for (int j = 0; j < c->nx; j++) w->frame[j] = (j + 0.5) * (c->lx / c->nx); /* as field.csv */
+    NC(nc_put_var_double(w->ncid, vx, w->frame));
+  }
   NC(nc_put_var_double(w->ncid, vsize, c->sizes));
   NC(nc_put_var_string(w->ncid, vname, (const char **)c->names));
   return 0;
 }
 
-int sc_netcdf_write(sc_netcdf_writer *w, double t, const double *phi, char *err, size_t errlen) {
+int sc_netcdf_write(sc_netcdf_writer *w, double t, const double *phi, const double *field, char *err, size_t errlen) {
   for (int k = 0; k < w->n; k++)
     for (int i = 0; i < w->nz; i++) w->frame[(size_t)k * w->nz + i] = phi[(size_t)i * w->n + k];
   const size_t start[3] = {w->nrec, 0, 0}, count[3] = {1, (size_t)w->n, (size_t)w->nz};
   NC(nc_put_vara_double(w->ncid, w->phi_var, start, count, w->frame));
   NC(nc_put_vara_double(w->ncid, w->time_var, start, count, &t));
+  if (w->field_var >= 0 && field) {
+    /* (species, z, x) from the cell-major, column-after-column field */
+    for (int k = 0; k < w->n; k++)
+      for (int i = 0; i < w->nz; i++)
+        for (int j = 0; j < w->nx; j++)
+          w->frame[((size_t)k * w->nz + i) * w->nx + j] = field[((size_t)j * w->nz + i) * w->n + k];
+    const size_t s4[4] = {w->nrec, 0, 0, 0}, c4[4] = {1, (size_t)w->n, (size_t)w->nz, (size_t)w->nx};
+    NC(nc_put_vara_double(w->ncid, w->field_var, s4, c4, w->frame));
+  }
+  if (w->u_var >= 0) {
+    const double dz = 1.0 / w->nz;
+    for (int i = 0; i < w->nz; i++) w->frame[i] = sc_velocity_u(&w->cfg->velocity, (i + 0.5) * dz, t);
+    const size_t s2[2] = {w->nrec, 0}, c2[2] = {1, (size_t)w->nz};
+    NC(nc_put_vara_double(w->ncid, w->u_var, s2, c2, w->frame));
+  }
   w->nrec++;
   NC(nc_sync(w->ncid)); /* what is written stays written if the run fails later */
   return 0;

@@ -9,16 +9,20 @@
 
 typedef struct sc_netcdf_writer {
   int ncid, phi_var, time_var;
+  int u_var, field_var; /* -1 when absent: no velocity; a column */
   size_t nrec;
-  int n, nz;
-  double *frame; /* n x nz: phi(species, z) of one time */
+  int n, nz, nx;
+  const sc_config *cfg;
+  double *frame; /* n x nz x nx: phi(species, z[, x]) of one time */
   char tmp[4096], path[4096];
 } sc_netcdf_writer;
 
 /* scene_text: the resolved scene, kept as a global attribute. */
 int sc_netcdf_open(sc_netcdf_writer *w, const char *dir, const sc_config *cfg, const char *scene_text, char *err,
                    size_t errlen);
-int sc_netcdf_write(sc_netcdf_writer *w, double t, const double *phi, char *err, size_t errlen);
+/* phi: the recorded column (nz x n); field: every cell (ncells x n) on a 2D
+ * grid, else NULL. With a velocity, u(t, z) at the cell centres too. */
+int sc_netcdf_write(sc_netcdf_writer *w, double t, const double *phi, const double *field, char *err, size_t errlen);
 /* Closes and renames run.nc.tmp to run.nc. */
 int sc_netcdf_close(sc_netcdf_writer *w, char *err, size_t errlen);
 
