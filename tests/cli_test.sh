@@ -163,10 +163,10 @@ grep -q '"heun_dt_limit_estimate"' runA/summary.json && ok || bad "heun records 
 # plots: one PNG per species and the panel, at the sizes asked for (width and height from the IHDR chunk)
 png_size() { od -An -tu1 -j16 -N8 "$1" | awk '{ printf "%dx%d", $1*16777216+$2*65536+$3*256+$4, $5*16777216+$6*65536+$7*256+$8 }'; }
 "$SEGCRUSH" run good.yaml --out runP --quiet --plot; rc=$?
-if [ $rc -eq 0 ] && [ "$(ls runP/plots | tr '\n' ' ')" = "all_species.png phi_s1.png phi_s2.png phi_s3.png " ] \
+if [ $rc -eq 0 ] && [ "$(ls runP/plots | tr '\n' ' ')" = "all_species.png phi_s1.png phi_s2.png phi_s3.png terminal_profiles.png " ] \
    && [ "$(png_size runP/plots/phi_s2.png)" = "900x600" ] && [ "$(png_size runP/plots/all_species.png)" = "1800x400" ]; then ok; else bad "run --plot: rc $rc, $(ls runP/plots 2>&1 | tr '\n' ' ')"; fi
 "$SEGCRUSH" plot runA --out replot 2> plot.err; rc=$?
-if [ $rc -eq 0 ] && [ -s replot/all_species.png ] && [ "$(ls replot | wc -l)" -eq 4 ]; then ok; else bad "plot RUN_DIR: rc $rc"; fi
+if [ $rc -eq 0 ] && [ -s replot/all_species.png ] && [ "$(ls replot | wc -l)" -eq 5 ] && [ ! -e replot/sizes_cdf.png ]; then ok; else bad "plot RUN_DIR: rc $rc"; fi
 "$SEGCRUSH" plot nosuchdir 2> plot2.err; rc=$?
 if [ $rc -eq 2 ] && grep -q "nosuchdir/scene.resolved.yaml: cannot open" plot2.err && [ ! -e nosuchdir ]; then ok; else bad "plot of a missing run: rc $rc"; fi
 head -c 200 runA/column.csv > runBad.csv; mkdir -p runBad && cp runA/scene.resolved.yaml runBad/ && mv runBad.csv runBad/column.csv
@@ -196,6 +196,37 @@ if [ "$(wc -l < runBrk/events.csv)" -eq 11 ] && [ "$(head -1 runBrk/events.csv)"
    && [ "$(wc -l < runBrk/sizes.csv)" -eq $((1 + 6 * 3)) ] && grep -q '"breakage": {"events": 5,' runBrk/summary.json \
    && tail -1 runBrk/sizes.csv | awk -F, '{ d = $5 - 1; exit !(d < 1e-12 && d > -1e-12) }'; then ok; else bad "breakage outputs"; fi
 [ ! -e runA/events.csv ] && ok || bad "a run without breakage writes no events.csv"
+# sizes.csv is the depth-integrated volume per class (the mean of column.csv over the cells) and its running
+# sum in ascending size: per output, sizes ascending, volume = the column mean, cdf = the running sum of the
+# volumes, cdf non-decreasing and its last value 1 to 1e-12 (what sizes_cdf.png draws)
+awk -F, -v n=3 -v nz=10 '
+  FNR == 1 { file++; next }
+  file == 1 { for (k = 3; k <= NF; k++) mean[$1, k - 2] += $k / nz; next }
+  { j = (FNR - 2) % n; if (j == 0) { run = 0; last = -1; prev = -1e300 }
+    q = substr($2, 2) + 0   # species s<q>: its column in column.csv
+    d = $4 - mean[$1, q]; if (d < 0) d = -d; if (d > 1e-14) { print "volume of " $2 " at t " $1 " is " $4 ", column mean " mean[$1, q]; bad = 1 }
+    run += $4; d = $5 - run; if (d < 0) d = -d; if (d > 1e-14) { print "cdf of " $2 " at t " $1 " is " $5 ", running sum " run; bad = 1 }
+    if ($5 < last - 1e-15) { print "cdf falls at t " $1 " " $2; bad = 1 }
+    if ($3 + 0 < prev) { print "sizes not ascending at t " $1; bad = 1 }
+    last = $5; prev = $3 + 0
+    if (j == n - 1) { d = $5 - 1; if (d < 0) d = -d; if (d > 1e-12) { print "last cdf at t " $1 " is " $5; bad = 1 } ; rows++ } }
+  END { if (rows != 6) { print rows " outputs in sizes.csv"; bad = 1 } exit bad }' runBrk/column.csv runBrk/sizes.csv > cdf.err \
+  && ok || bad "sizes.csv CDF: $(head -3 cdf.err)"
+# a breakage run's pictures: the CDF and the terminal profiles, real PNGs (signature bytes 137 P N G 13 10 26 10)
+is_png() { [ -s "$1" ] && [ "$(od -An -tu1 -N8 "$1" | tr -s ' ')" = " 137 80 78 71 13 10 26 10" ]; }
+"$SEGCRUSH" plot runBrk 2> /dev/null; rc=$?
+if [ $rc -eq 0 ] && is_png runBrk/plots/sizes_cdf.png && is_png runBrk/plots/terminal_profiles.png \
+   && [ "$(png_size runBrk/plots/sizes_cdf.png)" = "1000x720" ] && [ "$(png_size runBrk/plots/terminal_profiles.png)" = "1000x720" ]; then ok; else bad "plot of a breakage run: rc $rc, $(ls runBrk/plots 2>&1 | tr '\n' ' ')"; fi
+printf 'not a png' > fake.png; ! is_png fake.png && ok || bad "is_png accepts a non-PNG"
+# --own-range: same pictures; a malformed sizes.csv is refused before anything is drawn
+"$SEGCRUSH" plot runBrk --own-range --out ownR 2> /dev/null; rc=$?
+if [ $rc -eq 0 ] && is_png ownR/all_species.png && is_png ownR/sizes_cdf.png && ! cmp -s ownR/all_species.png runBrk/plots/all_species.png; then ok; else bad "plot --own-range: rc $rc"; fi
+mkdir -p runBrkBad && cp runBrk/column.csv runBrk/scene.resolved.yaml runBrkBad/ && head -5 runBrk/sizes.csv > runBrkBad/sizes.csv
+"$SEGCRUSH" plot runBrkBad 2> bad_sizes.err; rc=$?
+if [ $rc -eq 2 ] && grep -q "sizes.csv: 4 rows is not a whole number of outputs of 3 classes" bad_sizes.err && [ ! -e runBrkBad/plots ]; then ok; else bad "plot with a truncated sizes.csv: rc $rc $(cat bad_sizes.err)"; fi
+sed '3s/,s2,/,s9,/; 3s/1.2,/1.7,/' runBrk/sizes.csv > runBrkBad/sizes.csv
+"$SEGCRUSH" plot runBrkBad 2> bad_sizes.err; rc=$?
+if [ $rc -eq 2 ] && grep -q "rows out of order" bad_sizes.err; then ok; else bad "plot with sizes out of order: rc $rc $(cat bad_sizes.err)"; fi
 good_scene > rates.yaml; printf 'breakage:\n  fragments: {to: s3}\n  rates: {k0: 0.5, strength: {sigma_ref: 1.2}}\n' >> rates.yaml
 "$SEGCRUSH" run rates.yaml --out runRates --quiet || bad "rates run"
 grep -q '"active_terms": \["segregation", "diffusion", "pressure", "breakage_rates"\]' runRates/summary.json && ok || bad "rates term listed"
@@ -206,6 +237,10 @@ good_scene | sed 's/^name: cli$/name: cli\nbreakage: {fragments: {to: s3}}/' | e
 if [ $rc -eq 0 ] && [ "$(head -1 tri/tribreak.csv)" = "step,class,size,sides,count" ] && [ "$(head -1 tri/cdf.csv)" = "step,size,cdf" ] \
    && [ "$(png_size tri/cdf.png)" = "1000x720" ] && [ "$(grep -c '^3,' tri/tribreak.csv)" -eq 12 ] \
    && awk -F, '$1 == 3 && $2 == 0 { n += $5 } END { exit !(n == 10) }' tri/tribreak.csv; then ok; else bad "tribreak outputs: rc $rc"; fi
+# the CDF's last value is all the area; segcrush plot on the directory draws cdf.png again from cdf.csv
+awk -F, 'NR > 1 { last[$1] = $3 } END { for (s in last) { d = last[s] - 1; if (d < 0) d = -d; if (d > 1e-12) exit 1 } }' tri/cdf.csv && ok || bad "tribreak cdf does not end at 1"
+rm tri/cdf.png; "$SEGCRUSH" plot tri 2> /dev/null; rc=$?
+if [ $rc -eq 0 ] && is_png tri/cdf.png && [ ! -e tri/plots ]; then ok; else bad "plot of a tribreak directory: rc $rc"; fi
 "$SEGCRUSH" tribreak --steps 3,10,100 --out tri2 2> tri2.err; rc=$?
 if [ $rc -eq 1 ] && grep -q "use --d10-filter or fewer steps" tri2.err && grep -q '^10,' tri2/tribreak.csv; then ok; else bad "tribreak without the filter: rc $rc"; fi
 "$SEGCRUSH" tribreak --p 1.5 --out tri3 2> tri3.err; rc=$?

@@ -14,7 +14,7 @@
 static void usage(FILE *f) {
   fprintf(f,
           "usage: segcrush run [SCENE.yaml] [--out DIR] [--set key.path=value]... [--plot] [--quiet]\n"
-          "       segcrush plot RUN_DIR [--diff OTHER_RUN_DIR] [--out DIR]\n"
+          "       segcrush plot RUN_DIR [--diff OTHER_RUN_DIR] [--own-range] [--out DIR]\n"
           "       segcrush check SCENE.yaml [--set key.path=value]...\n"
           "       segcrush workprec SCENE.yaml [--out DIR] [--methods heun,erk,imex,bdf]\n"
           "                [--tols 1e-3,1e-4,1e-5,1e-6] [--heun-dts 4] [--repeats 3] [--set ...]\n"
@@ -29,12 +29,19 @@ static void usage(FILE *f) {
           "  workprec  error against wall time for each method: a tight bdf reference, then\n"
           "          each method at each tolerance (heun: its stable step, halved); writes\n"
           "          DIR/workprec.csv, workprec.png, workprec.json (default DIR out/NAME/workprec)\n"
-          "  plot    heat maps of phi(z, t) from a run directory: one PNG per species and\n"
-          "          a panel of all species in descending size (default DIR: RUN_DIR/plots);\n"
-          "          --diff: the difference RUN - OTHER, species matched by name;\n"
-          "          of a workprec directory: its work-precision picture\n"
-          "  tribreak  the triangle toy model (thesis 5.2): counts per class and sides,\n"
-          "          the cumulative size distribution and its picture\n"
+          "  plot    pictures of a run directory (default DIR: RUN_DIR/plots): heat maps of\n"
+          "          phi(z, t), one PNG per species and all_species.png, a panel in\n"
+          "          descending size; terminal_profiles.png, every species' phi(z) at the\n"
+          "          last output (the first dashed); a breakage run also sizes_cdf.png,\n"
+          "          the cumulative volume over grain size from sizes.csv, one curve per\n"
+          "          distinct distribution (at most 8);\n"
+          "          --diff: only the difference maps RUN - OTHER, species matched by name;\n"
+          "          --own-range: each map's colour bar spans its own species' range;\n"
+          "          of a workprec directory: its work-precision picture; of a tribreak\n"
+          "          directory: cdf.png again from its cdf.csv (default DIR: the directory)\n"
+          "  tribreak  the triangle toy model (thesis 5.2): writes DIR/tribreak.csv (counts\n"
+          "          per class and sides), cdf.csv (step,size,cdf: area passing each size)\n"
+          "          and its picture cdf.png (default DIR out/tribreak)\n"
           "  keys    list every scene key, its default and allowed values\n"
           "\n"
           "  --out DIR            write into DIR (overrides output.dir)\n"
@@ -149,9 +156,11 @@ static int tribreak_command(int argc, char **argv) {
 
 static int plot_command(int argc, char **argv) {
   const char *run_dir = NULL, *out = NULL, *other = NULL;
+  sc_plot_options po = {0};
   for (int i = 2; i < argc; i++) {
     if (!strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
     else if (!strcmp(argv[i], "--diff") && i + 1 < argc) other = argv[++i];
+    else if (!strcmp(argv[i], "--own-range")) po.per_species_range = 1;
     else if (argv[i][0] == '-') {
       fprintf(stderr, "segcrush: plot: unknown option '%s' (see segcrush --help)\n", argv[i]);
       return SC_ERR_SCENE;
@@ -166,14 +175,24 @@ static int plot_command(int argc, char **argv) {
     return SC_ERR_SCENE;
   }
   char dir[4096], err[2048];
-  /* a workprec directory gets its work-precision picture */
+  /* a workprec directory gets its work-precision picture, a tribreak one its
+   * CDF; both are drawn next to their tables unless --out says otherwise */
   snprintf(dir, sizeof dir, "%s/workprec.csv", run_dir);
   const int is_workprec = access(dir, F_OK) == 0;
-  snprintf(dir, sizeof dir, is_workprec ? "%s" : "%s/plots", run_dir);
-  const int rc = is_workprec ? sc_plot_workprec(run_dir, out ? out : dir, err, sizeof err)
-                             : sc_plot_run(run_dir, other, out ? out : dir, err, sizeof err);
+  snprintf(dir, sizeof dir, "%s/tribreak.csv", run_dir);
+  const int is_tribreak = !is_workprec && access(dir, F_OK) == 0;
+  if ((is_workprec || is_tribreak) && (other || po.per_species_range)) {
+    fprintf(stderr, "segcrush: plot: --diff and --own-range are for run directories; %s is a %s directory\n", run_dir,
+            is_workprec ? "workprec" : "tribreak");
+    return SC_ERR_SCENE;
+  }
+  snprintf(dir, sizeof dir, is_workprec || is_tribreak ? "%s" : "%s/plots", run_dir);
+  const char *to = out ? out : dir;
+  const int rc = is_workprec   ? sc_plot_workprec(run_dir, to, err, sizeof err)
+                 : is_tribreak ? sc_plot_tribreak(run_dir, to, err, sizeof err)
+                               : sc_plot_run_with(run_dir, other, to, &po, err, sizeof err);
   if (rc) fprintf(stderr, "segcrush: plot: %s\n", err);
-  else fprintf(stderr, "segcrush: pictures in %s\n", out ? out : dir);
+  else fprintf(stderr, "segcrush: pictures in %s\n", to);
   return rc;
 }
 
@@ -320,7 +339,7 @@ int main(int argc, char **argv) {
         fprintf(stderr, "segcrush: plot: %s\n", err);
         st = SC_ERR_IO;
       } else if (!quiet) {
-        fprintf(stderr, "segcrush: pictures in %s (all_species.png and one per species)\n", dir);
+        fprintf(stderr, "segcrush: pictures in %s (all_species.png, one per species, terminal_profiles.png)\n", dir);
       }
     }
   } else if (st == SC_ERR_SCENE) {

@@ -3,6 +3,7 @@
 #include <math.h>
 #include <plplot/plplot.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static int have_pngcairo(void) {
@@ -15,8 +16,38 @@ static int have_pngcairo(void) {
   return 0;
 }
 
-static int plot_lines(const char *path, const char *title, const char *xlabel, const char *ylabel,
-                      const sc_plot_series *series, int nseries, int logy, char *err, size_t errlen) {
+/* ---- line plots ---- */
+
+enum { LEGEND_TOP_RIGHT, LEGEND_BOTTOM_RIGHT, LEGEND_OUTSIDE };
+
+/* How one line is drawn; colour is a cmap0 index. */
+typedef struct line_style {
+  int colour, dashes; /* dashes: pllsty 1 (solid) .. 8 */
+  double width;
+  const char *mark;   /* NULL: no symbols */
+  int in_legend;
+} line_style;
+
+typedef struct line_axes {
+  int logx, logy;
+  int fixed_x, fixed_y; /* use x0..x1 / y0..y1 instead of the data's range */
+  double x0, x1, y0, y1;
+  int legend;
+  int width, height;
+} line_axes;
+
+static const char *const marks[] = {"#(840)", "#(841)", "#(842)", "#(844)", "#(851)", "#(852)", "#(853)", "#(854)"};
+
+static int usable(const line_axes *a, double x, double y) {
+  return isfinite(x) && isfinite(y) && (!a->logx || x > 0) && (!a->logy || y > 0);
+}
+
+/* The generic picture behind every line plot: probes the file first because
+ * PLplot ends the process on its own errors. palette: n extra cmap0 colours
+ * from index 16 on (r, g, b in 0-255), or NULL. */
+static int draw_lines(const char *path, const char *title, const char *xlabel, const char *ylabel,
+                      const sc_plot_series *series, const line_style *style, int nseries, const line_axes *a,
+                      const unsigned char (*palette)[3], int npalette, char *err, size_t errlen) {
   if (!have_pngcairo()) {
     snprintf(err, errlen, "%s: PLplot has no pngcairo driver (install plplot-driver-cairo)", path);
     return -1;
@@ -30,71 +61,122 @@ static int plot_lines(const char *path, const char *title, const char *xlabel, c
   double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
   for (int s = 0; s < nseries; s++)
     for (int i = 0; i < series[s].n; i++) {
-      if (!(series[s].x[i] > 0) || !(series[s].y[i] > 0 || !logy) || !isfinite(series[s].x[i]) || !isfinite(series[s].y[i]))
-        continue;
-      xmin = fmin(xmin, log10(series[s].x[i]));
-      xmax = fmax(xmax, log10(series[s].x[i]));
-      ymin = fmin(ymin, logy ? log10(series[s].y[i]) : series[s].y[i]);
-      ymax = fmax(ymax, logy ? log10(series[s].y[i]) : series[s].y[i]);
+      const double x = series[s].x[i], y = series[s].y[i];
+      if (!usable(a, x, y)) continue;
+      xmin = fmin(xmin, a->logx ? log10(x) : x), xmax = fmax(xmax, a->logx ? log10(x) : x);
+      ymin = fmin(ymin, a->logy ? log10(y) : y), ymax = fmax(ymax, a->logy ? log10(y) : y);
     }
   if (!(xmin <= xmax) || !(ymin <= ymax)) {
-    snprintf(err, errlen, "%s: nothing to plot (no positive finite points)", path);
+    snprintf(err, errlen, "%s: nothing to plot (no %sfinite points)", path, a->logx || a->logy ? "positive " : "");
     return -1;
   }
-  /* whole decades around the data (linear y: a margin) */
-  xmin = floor(xmin - 0.05), xmax = ceil(xmax + 0.05);
-  if (logy) ymin = floor(ymin - 0.05), ymax = ceil(ymax + 0.05);
-  else {
-    const double pad = 0.05 * (ymax - ymin > 0 ? ymax - ymin : 1);
-    ymin -= pad, ymax += pad;
+  /* log axes: whole decades around the data; linear: a 5 % margin */
+  double *lo[2] = {&xmin, &ymin}, *hi[2] = {&xmax, &ymax};
+  const int logs[2] = {a->logx, a->logy};
+  for (int k = 0; k < 2; k++) {
+    if (logs[k]) {
+      *lo[k] = floor(*lo[k] - 0.05), *hi[k] = ceil(*hi[k] + 0.05);
+    } else {
+      const double pad = 0.05 * (*hi[k] - *lo[k] > 0 ? *hi[k] - *lo[k] : fmax(fabs(*hi[k]), 1));
+      *lo[k] -= pad, *hi[k] += pad;
+    }
   }
+  if (a->fixed_x) xmin = a->logx ? log10(a->x0) : a->x0, xmax = a->logx ? log10(a->x1) : a->x1;
+  if (a->fixed_y) ymin = a->logy ? log10(a->y0) : a->y0, ymax = a->logy ? log10(a->y1) : a->y1;
 
+  char geometry[32];
+  snprintf(geometry, sizeof geometry, "%dx%d", a->width, a->height);
   plsdev("pngcairo");
   plsfnam(path);
-  plsetopt("geometry", "1000x720");
+  plsetopt("geometry", geometry);
+  if (npalette > 0) plscmap0n(16 + npalette);
   plscol0(0, 255, 255, 255); /* white background, black axes */
   plscol0(15, 0, 0, 0);
+  for (int k = 0; k < npalette; k++) plscol0(16 + k, palette[k][0], palette[k][1], palette[k][2]);
   plinit();
+  pladv(0);
   plcol0(15);
-  plenv(xmin, xmax, ymin, ymax, 0, logy ? 30 : 10); /* 30: log x and log y; 10: log x */
+  /* an outside legend needs room on the right of the axes */
+  plvpor(0.10, a->legend == LEGEND_OUTSIDE ? 0.66 : 0.92, 0.12, 0.90);
+  plwind(xmin, xmax, ymin, ymax);
+  plbox(a->logx ? "bclnst" : "bcnst", 0, 0, a->logy ? "bclnstv" : "bcnstv", 0, 0);
   pllab(xlabel, ylabel, title);
-  static const int colours[] = {1, 3, 9, 4, 8, 12, 13, 10};
-  static const char *const marks[] = {"#(840)", "#(841)", "#(842)", "#(844)", "#(851)", "#(852)", "#(853)", "#(854)"};
-  int opt[16], tcol[16], lcol[16], lsty[16], scol[16], snum[16];
-  double lwid[16], sscale[16];
-  const char *text[16], *sym[16];
-  const int nl = nseries < 16 ? nseries : 16;
-  for (int s = 0; s < nl; s++) {
-    double lx[256], ly[256];
+  enum { MAX_LEGEND = 32 };
+  int opt[MAX_LEGEND], tcol[MAX_LEGEND], lcol[MAX_LEGEND], lsty[MAX_LEGEND], scol[MAX_LEGEND], snum[MAX_LEGEND];
+  double lwid[MAX_LEGEND], sscale[MAX_LEGEND];
+  const char *text[MAX_LEGEND], *sym[MAX_LEGEND];
+  int nl = 0;
+  double *lx, *ly;
+  int rc = 0;
+  for (int s = 0; s < nseries && !rc; s++) {
+    const line_style *ls = &style[s];
+    lx = malloc(sizeof *lx * (size_t)(series[s].n + 1));
+    ly = malloc(sizeof *ly * (size_t)(series[s].n + 1));
+    if (!lx || !ly) {
+      snprintf(err, errlen, "%s: out of memory", path);
+      rc = -1;
+    }
     int k = 0;
-    for (int i = 0; i < series[s].n && k < 256; i++)
-      if (series[s].x[i] > 0 && (series[s].y[i] > 0 || !logy) && isfinite(series[s].x[i]) && isfinite(series[s].y[i])) {
-        lx[k] = log10(series[s].x[i]);
-        ly[k++] = logy ? log10(series[s].y[i]) : series[s].y[i];
+    for (int i = 0; !rc && i < series[s].n; i++)
+      if (usable(a, series[s].x[i], series[s].y[i])) {
+        lx[k] = a->logx ? log10(series[s].x[i]) : series[s].x[i];
+        ly[k++] = a->logy ? log10(series[s].y[i]) : series[s].y[i];
       }
-    const int colour = colours[s % 8];
-    plcol0(colour);
-    plwidth(2);
+    plcol0(ls->colour);
+    plwidth(ls->width);
+    pllsty(ls->dashes);
     if (k > 1) plline(k, lx, ly);
-    plstring(k, lx, ly, marks[s % 8]);
-    opt[s] = PL_LEGEND_LINE | PL_LEGEND_SYMBOL;
-    tcol[s] = 15;
-    lcol[s] = scol[s] = colour;
-    lsty[s] = 1;
-    lwid[s] = 2;
-    sscale[s] = 1;
-    snum[s] = 1;
-    text[s] = series[s].label;
-    sym[s] = marks[s % 8];
+    pllsty(1);
+    if (ls->mark) {
+      /* at most about 12 symbols a line, staggered from line to line: on a
+       * fine grid, or where lines lie on one another, they would pile up */
+      const int stride = k > 12 ? (k + 11) / 12 : 1;
+      for (int i = nl % stride; i < k; i += stride) plstring(1, &lx[i], &ly[i], ls->mark);
+    }
+    free(lx), free(ly);
+    if (ls->in_legend && nl < MAX_LEGEND) {
+      opt[nl] = PL_LEGEND_LINE | (ls->mark ? PL_LEGEND_SYMBOL : 0);
+      tcol[nl] = 15;
+      lcol[nl] = scol[nl] = ls->colour;
+      lsty[nl] = ls->dashes;
+      lwid[nl] = ls->width;
+      sscale[nl] = 1;
+      snum[nl] = 1;
+      text[nl] = series[s].label;
+      sym[nl] = ls->mark ? ls->mark : "";
+      nl++;
+    }
   }
   plcol0(15);
   plwidth(1);
-  double lw, lh;
-  pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE,
-           0.02, 0.02, 0.08, 0, 15, 1, 0, 0, nl, opt, 1.0, 1.0, 2.0, 0.0, tcol, text, NULL, NULL, NULL, NULL, lcol,
-           lsty, lwid, scol, sscale, snum, sym);
+  if (nl && !rc) {
+    double lw, lh;
+    /* outside: in the page's free right-hand strip, level with the top of
+     * the axes (PLplot's own outside corner placement puts it above them) */
+    const int pos = a->legend == LEGEND_OUTSIDE       ? PL_POSITION_RIGHT | PL_POSITION_TOP | PL_POSITION_SUBPAGE
+                    : a->legend == LEGEND_BOTTOM_RIGHT ? PL_POSITION_RIGHT | PL_POSITION_BOTTOM | PL_POSITION_INSIDE
+                                                       : PL_POSITION_RIGHT | PL_POSITION_TOP | PL_POSITION_INSIDE;
+    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, pos, 0.02, a->legend == LEGEND_OUTSIDE ? 0.10 : 0.02,
+             a->legend == LEGEND_OUTSIDE ? 0.05 : 0.08, 0, 15, 1, 0, 0, nl, opt, 1.0,
+             a->legend == LEGEND_OUTSIDE ? 0.9 : 1.0, 2.0, 0.0, tcol, text, NULL, NULL, NULL, NULL, lcol, lsty, lwid,
+             scol, sscale, snum, sym);
+  }
   plend();
-  return 0;
+  return rc;
+}
+
+/* the workprec and triangle pictures: PLplot's own colours, one symbol each */
+static int plot_lines(const char *path, const char *title, const char *xlabel, const char *ylabel,
+                      const sc_plot_series *series, int nseries, int logy, char *err, size_t errlen) {
+  static const int colours[] = {1, 3, 9, 4, 8, 12, 13, 10};
+  line_style style[16];
+  const int n = nseries < 16 ? nseries : 16;
+  for (int s = 0; s < n; s++)
+    /* dashes from the second line on, so curves that coincide still show */
+    style[s] = (line_style){colours[s % 8], logy ? 1 : 1 + s % 4, 2, marks[s % 8], 1};
+  const line_axes a = {.logx = 1, .logy = logy, .legend = logy ? LEGEND_TOP_RIGHT : LEGEND_BOTTOM_RIGHT,
+                       .width = 1000, .height = 720};
+  return draw_lines(path, title, xlabel, ylabel, series, style, n, &a, NULL, 0, err, errlen);
 }
 
 int sc_plot_loglog(const char *path, const char *title, const char *xlabel, const char *ylabel,
@@ -107,15 +189,30 @@ int sc_plot_semilogx(const char *path, const char *title, const char *xlabel, co
   return plot_lines(path, title, xlabel, ylabel, series, nseries, 0, err, errlen);
 }
 
-/* ---- heat maps of a run ---- */
+/* n colours along viridis, dark to light, stopping short of its pale yellow
+ * end, which would vanish on white */
+static void viridis_steps(int n, unsigned char (*rgb)[3]) {
+  static const double r[9] = {68, 71, 59, 44, 33, 39, 92, 170, 253};
+  static const double g[9] = {1, 44, 81, 113, 144, 173, 200, 220, 231};
+  static const double b[9] = {84, 122, 139, 142, 141, 129, 99, 50, 37};
+  for (int k = 0; k < n; k++) {
+    const double u = (n > 1 ? 0.82 * k / (n - 1) : 0) * 8;
+    const int i = u >= 8 ? 7 : (int)u;
+    const double f = u - i;
+    rgb[k][0] = (unsigned char)lround(r[i] + f * (r[i + 1] - r[i]));
+    rgb[k][1] = (unsigned char)lround(g[i] + f * (g[i + 1] - g[i]));
+    rgb[k][2] = (unsigned char)lround(b[i] + f * (b[i + 1] - b[i]));
+  }
+}
 
-#include <stdlib.h>
+/* ---- heat maps of a run ---- */
 
 #include "output/writer.h"
 #include "scene/scene.h"
 
 typedef struct run_data {
   int n, nz, nt;
+  double *z;   /* nz cell centres, as column.csv gives them */
   double *t;   /* nt */
   double *phi; /* nt x nz x n */
 } run_data;
@@ -133,9 +230,10 @@ static int read_column(const char *path, const sc_config *c, run_data *d, char *
   d->nz = c->nz;
   d->nt = 0;
   d->t = malloc(cap * sizeof *d->t);
+  d->z = malloc((size_t)c->nz * sizeof *d->z);
   d->phi = malloc(cap * (size_t)c->nz * c->n * sizeof *d->phi);
   int rc = 0;
-  if (!line || !d->t || !d->phi || !fgets(line, (int)linecap, f) || strncmp(line, "t,z,", 4)) {
+  if (!line || !d->t || !d->z || !d->phi || !fgets(line, (int)linecap, f) || strncmp(line, "t,z,", 4)) {
     snprintf(err, errlen, "%s: not a segcrush column.csv (header t,z,<names>)", path);
     rc = 2;
   }
@@ -159,7 +257,8 @@ static int read_column(const char *path, const sc_config *c, run_data *d, char *
     if (end == p || *end != ',') rc = 2;
     d->t[k] = t;
     p = end + 1;
-    strtod(p, &end); /* z */
+    const double z = strtod(p, &end);
+    if (k == 0) d->z[i] = z;
     if (end == p || *end != ',') rc = 2;
     for (int q = 0; !rc && q < c->n; q++) {
       p = end + 1;
@@ -191,7 +290,6 @@ static void viridis(void) {
   plscmap1l(1, 9, pos, rr, gg, bb, NULL);
 }
 
-/* One map in the current subpage: t across, z up, phi in [0, 1]. */
 /* blue - white - red for signed differences */
 static void diverging(void) {
   static const double pos[3] = {0, 0.5, 1}, r[3] = {0.13, 1, 0.70}, g[3] = {0.40, 1, 0.09}, b[3] = {0.67, 1, 0.17};
@@ -199,10 +297,19 @@ static void diverging(void) {
   plscmap1l(1, 3, pos, r, g, b, NULL);
 }
 
+/* 1, 2 or 5 times a power of ten near r: colour-bar ticks that read well
+ * whatever the range */
+static double nice_step(double r) {
+  if (!(r > 0) || !isfinite(r)) return 0; /* PLplot chooses */
+  const double m = pow(10, floor(log10(r))), f = r / m;
+  return (f < 1.5 ? 1 : f < 3.5 ? 2 : f < 7.5 ? 5 : 10) * m;
+}
+
 typedef struct map_style {
   double vmin, vmax;
   const char *label;   /* colour-bar label */
   void (*colours)(void);
+  int per_species;     /* each map's own range instead of vmin..vmax */
 } map_style;
 
 /* One map in the current subpage: t across, z up, values in [vmin, vmax]. */
@@ -235,7 +342,7 @@ static void draw_map(const run_data *d, int species, const char *title, double c
   const char *axis_opts[] = {"bcvtm"};
   const char *labels[] = {st->label};
   int label_opts[] = {PL_COLORBAR_LABEL_TOP};
-  double ticks[] = {(st->vmax - st->vmin) / 5};
+  double ticks[] = {nice_step((st->vmax - st->vmin) / 5)};
   int sub_ticks[] = {5};
   int n_values[] = {2};
   const double range[] = {st->vmin, st->vmax};
@@ -247,6 +354,29 @@ static void draw_map(const run_data *d, int species, const char *title, double c
   plschr(0, 1);
   free(img);
   free(cells);
+}
+
+/* A species' own colour range (per_species): its min..max, or for a signed
+ * difference a symmetric +-max, so that a class that hardly moves, or a
+ * difference far below the largest one, still shows its pattern. */
+static map_style species_style(const run_data *d, int q, const map_style *st) {
+  map_style s = *st;
+  if (!st->per_species) return s;
+  double lo = INFINITY, hi = -INFINITY;
+  for (size_t cell = 0; cell < (size_t)d->nt * d->nz; cell++) {
+    lo = fmin(lo, d->phi[cell * d->n + q]);
+    hi = fmax(hi, d->phi[cell * d->n + q]);
+  }
+  if (st->vmin < 0) { /* signed */
+    const double m = fmax(fabs(lo), fabs(hi));
+    lo = -(m > 0 ? m : 1e-300), hi = -lo;
+  } else if (!(hi - lo > 1e-12 * fmax(1, fabs(hi)))) {
+    /* a constant field: a small band around it */
+    const double w = fmax(1e-6, 1e-3 * fabs(hi));
+    lo -= w, hi += w;
+  }
+  s.vmin = lo, s.vmax = hi;
+  return s;
 }
 
 static int begin_page(const char *path, int nx, int ny, int width, int height, const map_style *st, char *err,
@@ -287,7 +417,8 @@ static int draw_set(const run_data *d, const sc_config *c, const char *out_dir, 
     pladv(0);
     snprintf(title, sizeof title, "%s: %s of %s (d = %g)", c->name, what, c->names[k], c->sizes[k]);
     const double vp[4] = {0.14, 0.78, 0.16, 0.88};
-    draw_map(d, k, title, 1.0, st, vp);
+    const map_style sk = species_style(d, k, st);
+    draw_map(d, k, title, 1.0, &sk, vp);
     plend();
   }
   if (rc) return rc;
@@ -312,7 +443,8 @@ static int draw_set(const run_data *d, const sc_config *c, const char *out_dir, 
     const double vp[4] = {x0 + 0.14 / cols, x0 + 0.74 / cols, y0 + 0.20 / rows, y0 + 0.84 / rows};
     /* characters scale with the page: shrink them with the grid */
     const double chars = fmin(0.9, fmax(0.35, 1.3 / (cols > rows ? cols : rows)));
-    draw_map(d, order[p], title, chars, st, vp);
+    const map_style sk = species_style(d, order[p], st);
+    draw_map(d, order[p], title, chars, &sk, vp);
   }
   if (!rc) plend();
   free(order);
@@ -330,12 +462,209 @@ static int load_run(const char *run_dir, sc_scene **scene, run_data *d, char *er
   return read_column(path, sc_scene_config(*scene), d, err, errlen);
 }
 
+/* ---- terminal profiles (thesis Fig. 4.8) ---- */
+
+/* Every species' phi(z) at the last output time, z up, one line per species
+ * in descending size coloured along viridis, with the first output dashed
+ * in the same colours for comparison. */
+static int draw_profiles(const run_data *d, const sc_config *c, const char *path, char *err, size_t errlen) {
+  const int n = c->n, nz = d->nz, last = d->nt - 1;
+  const int dashed = d->nt > 1;
+  const int ns = n * (1 + dashed) + dashed;
+  sc_plot_series *series = calloc((size_t)ns, sizeof *series);
+  line_style *style = calloc((size_t)ns, sizeof *style);
+  double *x = malloc((size_t)nz * (n * (1 + dashed)) * sizeof *x);
+  int *order = malloc((size_t)n * sizeof *order);
+  char (*labels)[96] = malloc((size_t)(n + 1) * sizeof *labels);
+  unsigned char (*palette)[3] = malloc((size_t)n * sizeof *palette);
+  if (!series || !style || !x || !order || !labels || !palette) {
+    free(series), free(style), free(x), free(order), free(labels), free(palette);
+    snprintf(err, errlen, "out of memory");
+    return 3;
+  }
+  sc_species_by_size(c, order, 1);
+  viridis_steps(n, palette);
+  double lo = 0, hi = 0;
+  int s = 0;
+  for (int p = 0; p < n; p++) {
+    const int q = order[p];
+    for (int pass = 0; pass < 1 + dashed; pass++) {
+      const int k = pass ? 0 : last; /* solid: the end; dashed: the start */
+      double *xs = x + (size_t)s * nz;
+      for (int i = 0; i < nz; i++) {
+        xs[i] = d->phi[((size_t)k * nz + (size_t)i) * d->n + q];
+        lo = fmin(lo, xs[i]), hi = fmax(hi, xs[i]);
+      }
+      if (!pass) snprintf(labels[p], sizeof labels[p], "%s, d = %g", c->names[q], c->sizes[q]);
+      series[s] = (sc_plot_series){labels[p], nz, xs, d->z};
+      style[s] = pass ? (line_style){16 + p, 2, 1, NULL, 0} : (line_style){16 + p, 1, 2, marks[p % 8], 1};
+      s++;
+    }
+  }
+  if (dashed) {
+    /* a legend entry only: what the dashed lines are */
+    snprintf(labels[n], sizeof labels[n], "dashed: t = %g", d->t[0]);
+    series[s] = (sc_plot_series){labels[n], 0, x, d->z};
+    style[s] = (line_style){15, 2, 1, NULL, 1};
+  }
+  char title[256];
+  snprintf(title, sizeof title, "%s: #gf(z) at t = %g", c->name, d->t[last]);
+  const line_axes a = {.fixed_x = 1, .x0 = lo, .x1 = hi + 0.05 * (hi - lo > 0 ? hi - lo : 1), .fixed_y = 1, .y0 = 0,
+                       .y1 = 1, .legend = LEGEND_OUTSIDE, .width = 1000, .height = 720};
+  const int rc = draw_lines(path, title, "volume fraction #gf", "z", series, style, ns, &a,
+                            (const unsigned char(*)[3])palette, n, err, errlen);
+  free(series), free(style), free(x), free(order), free(labels), free(palette);
+  return rc ? 3 : 0;
+}
+
+/* ---- size distributions of a breakage run (thesis Fig. 5.5) ---- */
+
+typedef struct sizes_data {
+  int n, nt;
+  double *t;    /* nt */
+  double *size; /* n, ascending, as sizes.csv lists the classes */
+  double *cdf;  /* nt x n */
+} sizes_data;
+
+/* run_dir/sizes.csv (t,species,size,volume,cdf; n rows per output, classes
+ * in ascending size). Returns 0, 1 when the file is absent (not a breakage
+ * run), 2 when it is malformed. */
+static int read_sizes(const char *run_dir, int n, sizes_data *sz, char *err, size_t errlen) {
+  char path[4096];
+  if (sc_path_join(path, sizeof path, run_dir, "sizes.csv")) return 1;
+  FILE *f = fopen(path, "r");
+  if (!f) return 1;
+  char line[1024];
+  size_t cap = 64;
+  sz->n = n, sz->nt = 0;
+  sz->t = malloc(cap * sizeof *sz->t);
+  sz->size = malloc((size_t)n * sizeof *sz->size);
+  sz->cdf = malloc(cap * (size_t)n * sizeof *sz->cdf);
+  int rc = 0;
+  if (!sz->t || !sz->size || !sz->cdf || !fgets(line, sizeof line, f) || strncmp(line, "t,species,size,volume,cdf", 25)) {
+    snprintf(err, errlen, "%s: not a segcrush sizes.csv (header t,species,size,volume,cdf)", path);
+    rc = 2;
+  }
+  long row = 0;
+  while (!rc && fgets(line, sizeof line, f)) {
+    const long k = row / n, j = row % n;
+    if (k >= (long)cap) {
+      cap *= 2;
+      double *nt = realloc(sz->t, cap * sizeof *sz->t);
+      if (nt) sz->t = nt;
+      double *nc = nt ? realloc(sz->cdf, cap * (size_t)n * sizeof *sz->cdf) : NULL;
+      if (!nc) {
+        snprintf(err, errlen, "out of memory reading %s", path);
+        rc = 3;
+        break;
+      }
+      sz->cdf = nc;
+    }
+    char *p = line, *end;
+    const double t = strtod(p, &end);
+    const char *name_end = *end == ',' ? strchr(end + 1, ',') : NULL;
+    double size = NAN, cdf = NAN;
+    if (end != p && name_end) {
+      p = (char *)name_end + 1;
+      size = strtod(p, &end);
+      if (end != p && *end == ',') strtod(end + 1, &end); /* volume */
+      if (*end == ',') cdf = strtod(end + 1, &end);
+    }
+    if (!isfinite(t) || !isfinite(size) || !isfinite(cdf)) {
+      snprintf(err, errlen, "%s:%ld: malformed row", path, row + 2);
+      rc = 2;
+      break;
+    }
+    if (j == 0) sz->t[k] = t;
+    if (k == 0) sz->size[j] = size;
+    /* one time per block, the same classes in every block */
+    if (t != sz->t[k] || size != sz->size[j] || (k == 0 && j > 0 && size < sz->size[j - 1])) {
+      snprintf(err, errlen, "%s:%ld: rows out of order (expected %d classes per output, in ascending size)", path,
+               row + 2, n);
+      rc = 2;
+      break;
+    }
+    sz->cdf[(size_t)k * n + j] = cdf;
+    row++;
+  }
+  if (!rc && (row == 0 || row % n)) {
+    snprintf(err, errlen, "%s: %ld rows is not a whole number of outputs of %d classes", path, row, n);
+    rc = 2;
+  }
+  sz->nt = (int)(row / n);
+  fclose(f);
+  return rc;
+}
+
+/* One curve per distinct distribution: between events the depth-integrated
+ * volumes do not change (transport conserves each class), so consecutive
+ * outputs with the same CDF are one curve labelled with their time span.
+ * More than max_curves distributions (continuous rates): max_curves of them
+ * evenly spread, the first and the last always among them. */
+static int draw_sizes_cdf(const sizes_data *sz, const sc_config *c, const char *path, char *err, size_t errlen) {
+  enum { max_curves = 8 };
+  const int n = sz->n;
+  int *first = malloc((size_t)sz->nt * sizeof *first); /* output where each distribution begins */
+  if (!first) {
+    snprintf(err, errlen, "out of memory");
+    return 3;
+  }
+  int ngroups = 0;
+  for (int k = 0; k < sz->nt; k++) {
+    double dmax = k ? 0 : INFINITY;
+    for (int j = 0; k && j < n; j++)
+      dmax = fmax(dmax, fabs(sz->cdf[(size_t)k * n + j] - sz->cdf[(size_t)first[ngroups - 1] * n + j]));
+    if (dmax > 1e-9) first[ngroups++] = k;
+  }
+  const int ncurves = ngroups < max_curves ? ngroups : max_curves;
+  sc_plot_series series[max_curves];
+  line_style style[max_curves];
+  char labels[max_curves][96];
+  unsigned char palette[max_curves][3];
+  viridis_steps(ncurves, palette);
+  for (int s = 0; s < ncurves; s++) {
+    const int g = ncurves > 1 ? (int)lround((double)s * (ngroups - 1) / (ncurves - 1)) : 0;
+    const int k0 = first[g], k1 = g + 1 < ngroups ? first[g + 1] - 1 : sz->nt - 1;
+    if (k1 > k0) snprintf(labels[s], sizeof labels[s], "t = %g to %g", sz->t[k0], sz->t[k1]);
+    else snprintf(labels[s], sizeof labels[s], "t = %g", sz->t[k0]);
+    series[s] = (sc_plot_series){labels[s], n, sz->size, sz->cdf + (size_t)k0 * n};
+    style[s] = (line_style){16 + s, 1, 2, marks[s % 8], 1};
+  }
+  free(first);
+  /* a log size axis only when the classes span more than two decades;
+   * the thesis' sizes 1 and 10-19 read better on a linear one */
+  const int logx = sz->size[n - 1] > 100 * sz->size[0] && sz->size[0] > 0;
+  char title[256];
+  snprintf(title, sizeof title, "%s: cumulative volume by grain size%s", c->name,
+           ngroups > max_curves ? " (evenly spread outputs)" : "");
+  const line_axes a = {.logx = logx, .fixed_y = 1, .y0 = -0.02, .y1 = 1.02, .legend = LEGEND_OUTSIDE, .width = 1000,
+                       .height = 720};
+  return draw_lines(path, title, "grain size d", "volume fraction of grains of size <= d", series, style, ncurves, &a,
+                    (const unsigned char(*)[3])palette, ncurves, err, errlen)
+             ? 3
+             : 0;
+}
+
 int sc_plot_run(const char *run_dir, const char *other_dir, const char *out_dir, char *err, size_t errlen) {
+  return sc_plot_run_with(run_dir, other_dir, out_dir, NULL, err, errlen);
+}
+
+int sc_plot_run_with(const char *run_dir, const char *other_dir, const char *out_dir, const sc_plot_options *opt,
+                     char *err, size_t errlen) {
+  const int per_species = opt && opt->per_species_range;
   sc_scene *scene = NULL, *other = NULL;
   run_data d = {0}, e = {0};
+  sizes_data sz = {0};
+  int have_sizes = 0;
   int rc = load_run(run_dir, &scene, &d, err, errlen);
   if (!rc && other_dir) rc = load_run(other_dir, &other, &e, err, errlen);
   const sc_config *c = scene ? sc_scene_config(scene) : NULL;
+  if (!rc && !other) {
+    /* read before anything is drawn: a bad sizes.csv leaves nothing behind */
+    const int src = read_sizes(run_dir, c->n, &sz, err, errlen);
+    if (src == 0) have_sizes = 1;
+    else if (src != 1) rc = src;
+  }
   double dmax = 0;
   if (!rc && other) {
     /* the difference run - other, species matched by name */
@@ -374,14 +703,32 @@ int sc_plot_run(const char *run_dir, const char *other_dir, const char *out_dir,
   if (!rc) {
     if (other) {
       const double m = dmax > 0 ? dmax : 1e-300;
-      const map_style st = {-m, m, "#gDφ", diverging};
+      const map_style st = {-m, m, "#gDφ", diverging, per_species};
       rc = draw_set(&d, c, out_dir, "diff", "difference of #gf", &st, err, errlen);
     } else {
-      const map_style st = {0, 1, "#gf", viridis};
+      const map_style st = {0, 1, "#gf", viridis, per_species};
       rc = draw_set(&d, c, out_dir, "phi", "#gf", &st, err, errlen);
     }
   }
-  free(d.t), free(d.phi), free(e.t), free(e.phi);
+  char path[4096];
+  if (!rc && !other) {
+    if (sc_path_join(path, sizeof path, out_dir, "terminal_profiles.png")) {
+      snprintf(err, errlen, "%s: path too long", out_dir);
+      rc = 3;
+    } else {
+      rc = draw_profiles(&d, c, path, err, errlen);
+    }
+  }
+  if (!rc && have_sizes) {
+    if (sc_path_join(path, sizeof path, out_dir, "sizes_cdf.png")) {
+      snprintf(err, errlen, "%s: path too long", out_dir);
+      rc = 3;
+    } else {
+      rc = draw_sizes_cdf(&sz, c, path, err, errlen);
+    }
+  }
+  free(d.t), free(d.z), free(d.phi), free(e.t), free(e.z), free(e.phi);
+  free(sz.t), free(sz.size), free(sz.cdf);
   sc_scene_free(&scene);
   sc_scene_free(&other);
   return rc;
@@ -440,4 +787,65 @@ int sc_plot_workprec(const char *dir, const char *out_dir, char *err, size_t err
                         ns, err, errlen)
              ? 3
              : 0;
+}
+
+int sc_plot_tribreak(const char *dir, const char *out_dir, char *err, size_t errlen) {
+  enum { max_steps = 16 };
+  char path[4096];
+  if (sc_path_join(path, sizeof path, dir, "cdf.csv")) {
+    snprintf(err, errlen, "%s: path too long", dir);
+    return 2;
+  }
+  FILE *f = fopen(path, "r");
+  if (!f) {
+    snprintf(err, errlen, "%s: cannot open", path);
+    return 2;
+  }
+  static const int max_points = 256;
+  double(*xs)[256] = malloc(max_steps * sizeof *xs), (*ys)[256] = malloc(max_steps * sizeof *ys);
+  long steps[max_steps];
+  int counts[max_steps] = {0}, ns = 0, rc = 0;
+  char line[256];
+  if (!xs || !ys) {
+    snprintf(err, errlen, "out of memory");
+    rc = 3;
+  } else if (!fgets(line, sizeof line, f) || strncmp(line, "step,size,cdf", 13)) {
+    snprintf(err, errlen, "%s: not a segcrush tribreak cdf.csv (header step,size,cdf)", path);
+    rc = 2;
+  }
+  for (long row = 2; !rc && fgets(line, sizeof line, f); row++) {
+    long step;
+    double size, cdf;
+    if (sscanf(line, "%ld,%lf,%lf", &step, &size, &cdf) != 3) {
+      snprintf(err, errlen, "%s:%ld: malformed row", path, row);
+      rc = 2;
+      break;
+    }
+    if (!ns || steps[ns - 1] != step) {
+      if (ns == max_steps) break; /* the picture shows the first 16 steps asked for */
+      steps[ns] = step, counts[ns++] = 0;
+    }
+    if (counts[ns - 1] < max_points) xs[ns - 1][counts[ns - 1]] = size, ys[ns - 1][counts[ns - 1]++] = cdf;
+  }
+  fclose(f);
+  if (!rc && !ns) {
+    snprintf(err, errlen, "%s: no rows", path);
+    rc = 2;
+  }
+  sc_plot_series series[max_steps];
+  char labels[max_steps][32];
+  for (int s = 0; !rc && s < ns; s++) {
+    snprintf(labels[s], sizeof labels[s], "step %ld", steps[s]);
+    series[s] = (sc_plot_series){labels[s], counts[s], xs[s], ys[s]};
+  }
+  if (!rc && sc_mkdir_p(out_dir, err, errlen)) rc = 3;
+  if (!rc && sc_path_join(path, sizeof path, out_dir, "cdf.png")) {
+    snprintf(err, errlen, "%s: path too long", out_dir);
+    rc = 3;
+  }
+  if (!rc && sc_plot_semilogx(path, "triangle breakage (from cdf.csv)", "size", "area passing (CDF)", series, ns, err,
+                              errlen))
+    rc = 3;
+  free(xs), free(ys);
+  return rc;
 }
