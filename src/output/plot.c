@@ -339,7 +339,7 @@ static void draw_map(const run_data *d, int species, const char *title, double c
   plbox("bcnst", 0, 0, "bcnstv", 0, 0);
   pllab("t", "z", title);
   /* the colour bar beside the map */
-  const char *axis_opts[] = {"bcvtm"};
+  const char *axis_opts[] = {"bcvtmf"}; /* f: fixed point, no (x10^k) label crowding the title */
   const char *labels[] = {st->label};
   int label_opts[] = {PL_COLORBAR_LABEL_TOP};
   double ticks[] = {nice_step((st->vmax - st->vmin) / 5)};
@@ -348,7 +348,7 @@ static void draw_map(const run_data *d, int species, const char *title, double c
   const double range[] = {st->vmin, st->vmax};
   const double *values[] = {range};
   double w, h;
-  plcolorbar(&w, &h, PL_COLORBAR_IMAGE, PL_POSITION_RIGHT | PL_POSITION_VIEWPORT | PL_POSITION_OUTSIDE, 0.03, 0,
+  plcolorbar(&w, &h, PL_COLORBAR_IMAGE, PL_POSITION_RIGHT | PL_POSITION_VIEWPORT | PL_POSITION_OUTSIDE, 0.045, 0,
              0.04, 1.0, 0, 15, 1, 0, 0, 0, 0, 1, label_opts, labels, 1, axis_opts, ticks, sub_ticks, n_values,
              values);
   plschr(0, 1);
