@@ -21,11 +21,13 @@ for form in thesis total; do
   done
   wall[$form]=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
 done
-# the pictures of the thesis-form runs: only the panel and the profiles are kept, not one map per species
+# the pictures of the thesis-form runs: only the panel and the profiles are kept, not one map per species;
+# every fraction stays within about 0.1 +- 0.1, so each map gets its own species' colour range (on 0-1 most
+# maps would be one flat colour)
 start=$(date +%s.%N)
 for d in "$out"/thesis/*/; do
   name=$(basename "$d")
-  "$seg" plot "$d" --out "$out/.plots" 2> /dev/null
+  "$seg" plot "$d" --own-range --out "$out/.plots" 2> /dev/null
   mkdir -p "$out/$name"
   mv "$out/.plots/all_species.png" "$out/.plots/terminal_profiles.png" "$out/$name/"
   rm -rf "$out/.plots"
@@ -41,7 +43,7 @@ wall[all]=$(awk -v a="$script_start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f
   echo "|---|---|"
   echo "| thesis form | ${wall[thesis]} |"
   echo "| total form | ${wall[total]} |"
-  echo "| pictures of the 25 thesis-form runs (all_species.png, terminal_profiles.png) | ${wall[plots]} |"
+  echo "| pictures of the 25 thesis-form runs (all_species.png with each map's own colour range, terminal_profiles.png) | ${wall[plots]} |"
   echo "| the whole batch (50 runs and 25 pairs of pictures) | ${wall[all]} |"
   echo
   echo "The thesis: 3-5 days per batch on HPC."
