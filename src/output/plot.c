@@ -484,7 +484,7 @@ static int draw_profiles(const run_data *d, const sc_config *c, const char *path
   }
   sc_species_by_size(c, order, 1);
   viridis_steps(n, palette);
-  double lo = 0, hi = 0;
+  double lo = INFINITY, hi = -INFINITY;
   int s = 0;
   for (int p = 0; p < n; p++) {
     const int q = order[p];
@@ -509,8 +509,12 @@ static int draw_profiles(const run_data *d, const sc_config *c, const char *path
   }
   char title[256];
   snprintf(title, sizeof title, "%s: #gf(z) at t = %g", c->name, d->t[last]);
-  const line_axes a = {.fixed_x = 1, .x0 = lo, .x1 = hi + 0.05 * (hi - lo > 0 ? hi - lo : 1), .fixed_y = 1, .y0 = 0,
-                       .y1 = 1, .legend = LEGEND_OUTSIDE, .width = 1000, .height = 720};
+  /* the data's range with a margin, but not below 0 when no fraction is:
+   * fractions near 0.5 would otherwise hug the right-hand edge */
+  const double pad = 0.05 * (hi - lo > 0 ? hi - lo : fmax(fabs(hi), 0.01));
+  const double x0 = lo >= 0 && lo - pad < 0 ? 0 : lo - pad;
+  const line_axes a = {.fixed_x = 1, .x0 = x0, .x1 = hi + pad, .fixed_y = 1, .y0 = 0, .y1 = 1,
+                       .legend = LEGEND_OUTSIDE, .width = 1000, .height = 720};
   const int rc = draw_lines(path, title, "volume fraction #gf", "z", series, style, ns, &a,
                             (const unsigned char(*)[3])palette, n, err, errlen);
   free(series), free(style), free(x), free(order), free(labels), free(palette);
