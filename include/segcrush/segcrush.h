@@ -33,9 +33,11 @@ sc_status sc_scene_load_text(const char *text, size_t len, const char *origin,
 void sc_scene_free(sc_scene **scene);
 const char *sc_scene_name(const sc_scene *scene);
 const char *sc_scene_output_dir(const sc_scene *scene);
-/* Number of species and grid cells, for callers that inspect results. */
+/* Number of species, cells per column and columns (1 for a single column),
+ * for callers that inspect results. */
 int sc_scene_species(const sc_scene *scene);
 int sc_scene_cells(const sc_scene *scene);
+int sc_scene_columns(const sc_scene *scene);
 
 /* Which part of the right-hand side an evaluation computed. */
 enum { SC_RHS_EXPLICIT = 1, SC_RHS_IMPLICIT = 2, SC_RHS_FULL = 3 };

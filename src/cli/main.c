@@ -333,8 +333,11 @@ int main(int argc, char **argv) {
     return st;
   }
   if (check_only) {
-    printf("%s: ok (scene '%s', %d species, %d cells, output to %s)\n", scene_path, sc_scene_name(scene),
-           sc_scene_species(scene), sc_scene_cells(scene), sc_scene_output_dir(scene));
+    char grid[64];
+    if (sc_scene_columns(scene) > 1) snprintf(grid, sizeof grid, "%d x %d cells", sc_scene_cells(scene), sc_scene_columns(scene));
+    else snprintf(grid, sizeof grid, "%d cells", sc_scene_cells(scene));
+    printf("%s: ok (scene '%s', %d species, %s, output to %s)\n", scene_path, sc_scene_name(scene),
+           sc_scene_species(scene), grid, sc_scene_output_dir(scene));
     sc_scene_free(&scene);
     return 0;
   }
@@ -348,7 +351,7 @@ int main(int argc, char **argv) {
   st = sc_run(scene, &opt, &rep, err, sizeof err);
   if (st == SC_OK) {
     if (!quiet)
-      fprintf(stderr, "segcrush: %s: t = %g in %ld steps (%ld RHS evaluations, %.3g s); wrote %s/column.csv, summary.json, scene.resolved.yaml\n",
+      fprintf(stderr, "segcrush: %s: t = %g in %ld steps (%ld RHS evaluations, %.3g s); wrote %s/column.csv, summary.json, scene.resolved.yaml, segregation.csv\n",
               sc_scene_name(scene), rep.t_final, rep.steps, rep.rhs_evals, rep.wall_seconds, sc_scene_output_dir(scene));
     if (plot) {
       char dir[4096];

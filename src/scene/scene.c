@@ -1485,6 +1485,7 @@ const char *sc_scene_name(const sc_scene *scene) { return scene->cfg.name; }
 const char *sc_scene_output_dir(const sc_scene *scene) { return scene->cfg.out_dir; }
 int sc_scene_species(const sc_scene *scene) { return scene->cfg.n; }
 int sc_scene_cells(const sc_scene *scene) { return scene->cfg.nz; }
+int sc_scene_columns(const sc_scene *scene) { return scene->cfg.nx; }
 
 sc_status sc_scene_error_at(const sc_scene *s, const char *path, char *err, size_t errlen, const char *fmt, ...) {
   /* find the node of the dotted path, or the deepest map on it */
