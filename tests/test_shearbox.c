@@ -154,21 +154,26 @@ static double advect_error(const char *initial, int nx) {
   return e;
 }
 
+/* prints the error and, from the second grid on, the observed order, which must lie in [lo, hi] */
+static void check_order(const char *what, int nx, double e, double *prev, double lo, double hi) {
+  if (*prev > 0) {
+    const double order = log2(*prev / e);
+    printf("%s nx %d: L1 error %.4g, observed order %.3f\n", what, nx, e, order);
+    EXPECT(order > lo && order < hi, "%s order %.3f at nx %d", what, order, nx);
+  } else {
+    printf("%s nx %d: L1 error %.4g\n", what, nx, e);
+  }
+  *prev = e;
+}
+
 static void test_advection(void) {
   /* a rectangular patch: second-order TVD schemes converge at about 2/3 in L1 near jumps */
   const char *patch = "initial: {phi: [0, 1], patches: [{x: [0.25, 0.5], z: [0, 1], phi: [1, 0]}]}\n";
   double prev = 0;
   for (int nx = 32; nx <= 256; nx *= 2) {
     const double e = advect_error(patch, nx);
-    if (prev > 0) {
-      const double order = log2(prev / e);
-      printf("patch advection nx %d: L1 error %.4g, observed order %.3f\n", nx, e, order);
-      EXPECT(order > 0.5 && order < 1.2, "patch order %.3f at nx %d", order, nx);
-    } else {
-      printf("patch advection nx %d: L1 error %.4g\n", nx, e);
-    }
     EXPECT(e < 0.2, "patch error %.3g", e);
-    prev = e;
+    check_order("patch advection", nx, e, &prev, 0.5, 1.2);
   }
   /* a smooth field (initial.field): phi_large = 0.5 + 0.4 sin(2 pi x); minmod clips the extrema, so
    * the L1 order lies between 1.5 and 2 */
@@ -186,15 +191,7 @@ static void test_advection(void) {
       }
     fclose(f);
     snprintf(init, sizeof init, "initial: {field: %s}\n", path);
-    const double e = advect_error(init, nx);
-    if (prev > 0) {
-      const double order = log2(prev / e);
-      printf("smooth advection nx %d: L1 error %.4g, observed order %.3f\n", nx, e, order);
-      EXPECT(order > 1.4 && order < 2.3, "smooth order %.3f at nx %d", order, nx);
-    } else {
-      printf("smooth advection nx %d: L1 error %.4g\n", nx, e);
-    }
-    prev = e;
+    check_order("smooth advection", nx, advect_error(init, nx), &prev, 1.4, 2.3);
     remove(path);
   }
 }
