@@ -323,6 +323,35 @@ static void test_physical(void) {
   sc_scene_free(&sb);
 }
 
+/* when: reversal with a table: the top plate's u(1, t) is linear from 1 to
+ * -1 over t in [0, 1], so it changes sign at t = 0.5 exactly. */
+static void test_table_reversal(void) {
+  FILE *f = fopen("shearbox_rev.csv", "w");
+  fprintf(f, "t,0,1\n0,0,1\n1,0,-1\n");
+  fclose(f);
+  const char *sets[] = {"velocity={profile: table, file: shearbox_rev.csv}", "solver={method: erk, rtol: 1e-8}",
+                        "time={t_end: 0.8, output_dt: 0.1}",
+                        "breakage={fragments: {to: small}, events: [{when: reversal, from: [large], fraction: 0.1}]}"};
+  sc_scene *s = t_scene(base_scene, sets, 4);
+  const sc_config *c = sc_scene_config(s);
+  sc_run_report rep;
+  long nout;
+  double *h = t_history(s, &nout, &rep);
+  double v0 = 0, v1 = 0;
+  for (int i = 0; i < c->nz; i++) v0 += h[(size_t)i * 2], v1 += h[(size_t)(nout - 1) * c->nz * 2 + (size_t)i * 2];
+  printf("table reversal: %ld event(s), large volume %.17g -> %.17g\n", rep.events, v0 / c->nz, v1 / c->nz);
+  EXPECT(rep.events == 1, "%ld reversal events, expected 1 (u(1, t) = 1 - 2t changes sign once)", rep.events);
+  EXPECT_NEAR(v1, 0.9 * v0, 1e-12 * v0);
+  /* the event lands at t = 0.5: the output at 0.5 already shows the jump, the one at 0.4 does not */
+  double a4 = 0, a5 = 0;
+  for (int i = 0; i < c->nz; i++) a4 += h[(size_t)4 * c->nz * 2 + (size_t)i * 2], a5 += h[(size_t)5 * c->nz * 2 + (size_t)i * 2];
+  EXPECT_NEAR(a4, v0, 1e-12 * v0);
+  EXPECT_NEAR(a5, 0.9 * v0, 1e-12 * v0);
+  free(h);
+  sc_scene_free(&s);
+  remove("shearbox_rev.csv");
+}
+
 int main(void) {
   snprintf(table_path, sizeof table_path, "shearbox_cyclic.csv");
   write_cyclic_table(table_path, 0.3, 0.2, 81, 33);
@@ -333,6 +362,7 @@ int main(void) {
   test_shear_rate();
   test_asymmetric();
   test_physical();
+  test_table_reversal();
   remove(table_path);
   return t_finish("shearbox");
 }

@@ -38,6 +38,9 @@ const char *sc_scene_output_dir(const sc_scene *scene);
 int sc_scene_species(const sc_scene *scene);
 int sc_scene_cells(const sc_scene *scene);
 int sc_scene_columns(const sc_scene *scene);
+/* The non-dimensional groups the run uses; returns 1 when they were derived
+ * from the scene's physical block (eq. 2.25), 0 when given as params. */
+int sc_scene_groups(const sc_scene *scene, double *C, double *D, double *P0);
 
 /* Which part of the right-hand side an evaluation computed. */
 enum { SC_RHS_EXPLICIT = 1, SC_RHS_IMPLICIT = 2, SC_RHS_FULL = 3 };

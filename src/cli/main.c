@@ -332,6 +332,10 @@ int main(int argc, char **argv) {
     sc_scene_free(&scene);
     return st;
   }
+  double gC, gD, gP0;
+  if (sc_scene_groups(scene, &gC, &gD, &gP0) && (!quiet || check_only))
+    fprintf(check_only ? stdout : stderr, "segcrush: %s: the physical block gives C = %.17g, D = %.17g, P0 = %.17g (eq. 2.25)\n",
+            sc_scene_name(scene), gC, gD, gP0);
   if (check_only) {
     char grid[64];
     if (sc_scene_columns(scene) > 1) snprintf(grid, sizeof grid, "%d x %d cells", sc_scene_cells(scene), sc_scene_columns(scene));

@@ -1486,6 +1486,12 @@ const char *sc_scene_output_dir(const sc_scene *scene) { return scene->cfg.out_d
 int sc_scene_species(const sc_scene *scene) { return scene->cfg.n; }
 int sc_scene_cells(const sc_scene *scene) { return scene->cfg.nz; }
 int sc_scene_columns(const sc_scene *scene) { return scene->cfg.nx; }
+int sc_scene_groups(const sc_scene *scene, double *C, double *D, double *P0) {
+  *C = scene->cfg.C;
+  *D = scene->cfg.D;
+  *P0 = scene->cfg.P0;
+  return scene->cfg.physical;
+}
 
 sc_status sc_scene_error_at(const sc_scene *s, const char *path, char *err, size_t errlen, const char *fmt, ...) {
   /* find the node of the dotted path, or the deepest map on it */
