@@ -143,6 +143,100 @@ static char *read_text(const char *path) {
   return buf;
 }
 
+/* Every file a run writes into its directory. */
+static const char *const run_files[] = {"scene.resolved.yaml", "column.csv", "run.nc", "run.nc.tmp", "summary.json",
+                                        "summary.json.tmp", "segregation.csv", "field.csv", "events.csv", "sizes.csv"};
+
+static void remove_run_files(const char *dir) {
+  char path[4096];
+  for (size_t k = 0; k < sizeof run_files / sizeof run_files[0]; k++)
+    if (!sc_path_join(path, sizeof path, dir, run_files[k])) remove(path);
+}
+
+/* Opens every output of the run (scene.resolved.yaml written first, as
+ * run.nc keeps its text). 0, or -1 with err set; what was opened is closed
+ * by close_outputs either way. */
+static int open_outputs(const sc_scene *scene, writers *out, char *path, size_t pathlen, char *err, size_t errlen) {
+  const sc_config *c = out->cfg;
+  err[0] = 0;
+  if (sc_path_join(path, pathlen, c->out_dir, "scene.resolved.yaml") || sc_ynode_emit(scene->tree, path, err, errlen))
+    return -1;
+  out->by_size_desc = malloc((size_t)c->n * sizeof *out->by_size_desc);
+  out->by_size = malloc((size_t)c->n * sizeof *out->by_size);
+  if (!out->by_size_desc || !out->by_size) {
+    snprintf(err, errlen, "out of memory");
+    return -1;
+  }
+  sc_species_by_size(c, out->by_size_desc, 1);
+  sc_species_by_size(c, out->by_size, 0);
+  out->distance = open_table(c->out_dir, "segregation.csv", "t,segregation_distance", err, errlen);
+  if (!out->distance) return -1;
+  if (c->write_field) {
+    /* the header: t,column,cell,x,z and every species name */
+    size_t len = 32;
+    for (int q = 0; q < c->n; q++) len += strlen(c->names[q]) + 1;
+    char *header = malloc(len);
+    if (!header) {
+      snprintf(err, errlen, "out of memory");
+      return -1;
+    }
+    size_t k = (size_t)snprintf(header, len, "t,column,cell,x,z");
+    for (int q = 0; q < c->n; q++) k += (size_t)snprintf(header + k, len - k, ",%s", c->names[q]);
+    out->field = open_table(c->out_dir, "field.csv", header, err, errlen);
+    free(header);
+    if (!out->field) return -1;
+  }
+  if (c->nevents || c->ntriggers || c->has_rates) {
+    out->events = open_table(c->out_dir, "events.csv", "t,kind,species,cells,volume_moved", err, errlen);
+    if (!out->events) return -1;
+    out->sizes = open_table(c->out_dir, "sizes.csv", "t,species,size,volume,cdf", err, errlen);
+    if (!out->sizes) return -1;
+  }
+  if (out->csv && sc_column_open(out->csv, c->out_dir, c, err, errlen)) {
+    out->csv = NULL; /* nothing open to close */
+    return -1;
+  }
+  if (out->netcdf) {
+    char *text = read_text(path);
+    if (!text) {
+      snprintf(err, errlen, "%s: cannot read back", path);
+      return -1;
+    }
+    const int bad = sc_netcdf_open(out->netcdf, c->out_dir, c, text, err, errlen);
+    free(text);
+    if (bad) return -1;
+  }
+  return 0;
+}
+
+/* Closes and frees what open_outputs opened. 0, or -1 with err set (the first failure). */
+static int close_outputs(writers *out, char *err, size_t errlen) {
+  int rc = 0;
+  FILE **files[] = {&out->events, &out->sizes, &out->field, &out->distance};
+  for (size_t k = 0; k < sizeof files / sizeof files[0]; k++) {
+    if (*files[k] && fclose(*files[k]) && !rc) {
+      snprintf(err, errlen, "an output table could not be closed");
+      rc = -1;
+    }
+    *files[k] = NULL;
+  }
+  free(out->by_size_desc);
+  free(out->by_size);
+  out->by_size_desc = out->by_size = NULL;
+  char cerr[512];
+  if (out->csv && sc_column_close(out->csv, cerr, sizeof cerr) && !rc) {
+    snprintf(err, errlen, "%s", cerr);
+    rc = -1;
+  }
+  if (out->netcdf && sc_netcdf_close(out->netcdf, cerr, sizeof cerr) && !rc) {
+    snprintf(err, errlen, "%s", cerr);
+    rc = -1;
+  }
+  out->csv = NULL;
+  out->netcdf = NULL;
+  return rc;
+}
+
 sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_report *report, char *err,
                  size_t errlen) {
   const sc_config *c = sc_scene_config(scene);
@@ -154,81 +248,26 @@ sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_re
     return pre;
   }
   if (sc_mkdir_p(c->out_dir, err, errlen)) return SC_ERR_IO;
-  char path[4096];
-  if (sc_path_join(path, sizeof path, c->out_dir, "scene.resolved.yaml") ||
-      sc_ynode_emit(scene->tree, path, err, errlen))
-    return SC_ERR_IO;
-  /* a file of the other format left by an earlier run here would not match this one */
-  const char *stale = c->write_csv ? (c->write_netcdf ? NULL : "run.nc") : "column.csv";
-  if (stale && !sc_path_join(path, sizeof path, c->out_dir, stale)) remove(path);
-  sc_path_join(path, sizeof path, c->out_dir, "scene.resolved.yaml");
+  /* nothing of an earlier run here stays beside this one's files */
+  remove_run_files(c->out_dir);
   sc_column_writer col = {0};
   sc_netcdf_writer nc = {.ncid = -1};
   writers out = {c, c->write_csv ? &col : NULL, c->write_netcdf ? &nc : NULL, NULL, NULL, NULL, NULL, NULL, NULL};
-  out.by_size_desc = malloc((size_t)c->n * sizeof *out.by_size_desc);
-  out.distance = out.by_size_desc ? open_table(c->out_dir, "segregation.csv", "t,segregation_distance", err, errlen) : NULL;
-  if (!out.distance) {
-    free(out.by_size_desc);
+  char path[4096], terms[256] = "";
+  double *drift = NULL;
+  if (open_outputs(scene, &out, path, sizeof path, err, errlen) ||
+      !(drift = calloc((size_t)c->n, sizeof *drift))) {
+    if (!drift && !err[0]) snprintf(err, errlen, "out of memory");
+    char cerr[512];
+    close_outputs(&out, cerr, sizeof cerr);
+    remove_run_files(c->out_dir); /* a refused setup leaves no output */
+    report->status = SC_ERR_IO;
     return SC_ERR_IO;
-  }
-  sc_species_by_size(c, out.by_size_desc, 1);
-  if (c->write_field) {
-    char header[4096];
-    int k = snprintf(header, sizeof header, "t,column,cell,x,z");
-    for (int q = 0; q < c->n && k < (int)sizeof header; q++) k += snprintf(header + k, sizeof header - (size_t)k, ",%s", c->names[q]);
-    out.field = open_table(c->out_dir, "field.csv", header, err, errlen);
-    if (!out.field) return SC_ERR_IO;
-  } else if (!sc_path_join(path, sizeof path, c->out_dir, "field.csv")) {
-    remove(path); /* a stale field of an earlier run here */
-  }
-  sc_path_join(path, sizeof path, c->out_dir, "scene.resolved.yaml");
-  if (c->nevents || c->ntriggers || c->has_rates) {
-    out.events = open_table(c->out_dir, "events.csv", "t,kind,species,cells,volume_moved", err, errlen);
-    out.sizes = out.events ? open_table(c->out_dir, "sizes.csv", "t,species,size,volume,cdf", err, errlen) : NULL;
-    out.by_size = malloc((size_t)c->n * sizeof *out.by_size);
-    if (!out.events || !out.sizes || !out.by_size) {
-      if (out.events) fclose(out.events);
-      if (out.sizes) fclose(out.sizes);
-      free(out.by_size);
-      return SC_ERR_IO;
-    }
-    sc_species_by_size(c, out.by_size, 0);
-  }
-  if (out.csv && sc_column_open(&col, c->out_dir, c, err, errlen)) return SC_ERR_IO;
-  if (out.netcdf) {
-    char *text = read_text(path);
-    const int bad = !text || sc_netcdf_open(&nc, c->out_dir, c, text, err, errlen);
-    if (!text) snprintf(err, errlen, "%s: cannot read back", path);
-    free(text);
-    if (bad) {
-      char cerr[512];
-      sc_column_close(&col, cerr, sizeof cerr);
-      sc_netcdf_close(&nc, cerr, sizeof cerr);
-      return SC_ERR_IO;
-    }
-  }
-  char terms[256] = "";
-  double *drift = calloc((size_t)c->n, sizeof *drift);
-  if (!drift) {
-    sc_column_close(&col, err, errlen);
-    sc_netcdf_close(&nc, err, errlen);
-    snprintf(err, errlen, "out of memory");
-    return SC_ERR_RUN;
   }
   sc_status st = sc_simulate(scene, options, output_sink, out.events ? event_sink : NULL, &out, report, terms,
                              sizeof terms, drift, err, errlen);
-  if (out.events && fclose(out.events) && st == SC_OK) st = SC_ERR_IO;
-  if (out.sizes && fclose(out.sizes) && st == SC_OK) st = SC_ERR_IO;
-  if (out.field && fclose(out.field) && st == SC_OK) st = SC_ERR_IO;
-  if (fclose(out.distance) && st == SC_OK) st = SC_ERR_IO;
-  free(out.by_size_desc);
-  free(out.by_size);
   char cerr[512];
-  if (sc_column_close(&col, cerr, sizeof cerr) && st == SC_OK) {
-    st = SC_ERR_IO;
-    snprintf(err, errlen, "%s", cerr);
-  }
-  if (out.netcdf && sc_netcdf_close(&nc, cerr, sizeof cerr) && st == SC_OK) {
+  if (close_outputs(&out, cerr, sizeof cerr) && st == SC_OK) {
     st = SC_ERR_IO;
     snprintf(err, errlen, "%s", cerr);
   }

@@ -320,6 +320,26 @@ bi_scene | sed '$a velocity: {profile: table, file: bad_times.csv, periodic: tru
 printf 'column,cell,large,small\n0,0,0.5,0.5\n' > short_field.csv
 bi_scene | sed 's|initial: {phi: \[0.5, 0.5\]}|initial: {field: short_field.csv}|' \
   | expect_file_error field_short "short_field.csv:1:1" "1 rows for 40 cells (nx 4 x nz 10); every cell must be given once"
+printf 'column,cell,large,small\n0,0,0.5,0.5\n3,12,0.5,0.5\n' > bad_cell_field.csv
+bi_scene | sed 's|initial: {phi: \[0.5, 0.5\]}|initial: {field: bad_cell_field.csv}|' \
+  | expect_file_error field_bad_cell "bad_cell_field.csv:3:3" "column 3, cell 12 is not a cell of the grid (column 0..3, cell 0..9)"
+printf 'column,cell,large,small\n0,0,0.5,0.7\n' > bad_sum_field.csv
+bi_scene | sed 's|initial: {phi: \[0.5, 0.5\]}|initial: {field: bad_sum_field.csv}|' \
+  | expect_file_error field_bad_sum "bad_sum_field.csv:2:5" "the fractions sum to 1.2"
+printf 't,0,0.5,x\n0,0,0.1,0.2\n' > bad_header.csv
+bi_scene | sed '$a velocity: {profile: table, file: bad_header.csv, periodic: true}' \
+  | expect_file_error table_bad_header "bad_header.csv:1:9" "header entry 4, 'x', must be a height in [0, 1]"
+mkdir -p a_directory
+bi_scene | sed 's|initial: {phi: \[0.5, 0.5\]}|initial: {field: a_directory}|' \
+  | expect_error field_directory 5:18 "initial.field: $work/a_directory: cannot read: Is a directory"
+bi_scene | sed 's/params: {C: 2, D: 0.2, P0: 0.5}/physical: {s: 0.1, T: 1e300, c: 1e-10, rho: 1600}/' \
+  | expect_error physical_subnormal 3:11 "C must be a positive normal number"
+bi_scene | sed 's/C: 2,/C: 1e-310,/' | expect_error params_subnormal 3:13 "params.C must be a finite number (got '1e-310')"
+# check runs the pre-flight checks too (heun's stability limit)
+bi_scene | sed 's/dt: 0.0002/dt: 0.01/' > check_limit.yaml
+"$SEGCRUSH" check check_limit.yaml > /dev/null 2> check_limit.stderr
+rc=$?
+if [ $rc -eq 2 ] && grep -q 'exceeds the explicit diffusion limit' check_limit.stderr; then ok; else bad "check did not refuse heun's dt: exit $rc"; fi
 # a 2D run writes field.csv with every cell, and its summary names the active terms with their shares
 bi_scene | sed '$a velocity: {profile: cyclic, U: 0.5, T: 0.1}' | sed '$a output: {field: true}' > field2d.yaml
 if "$SEGCRUSH" run field2d.yaml --out out_field2d --quiet > /dev/null 2>&1 \
@@ -343,6 +363,14 @@ for case in "inverted 0.6" "segregated 0"; do  # inverted: 0.3 of large at the b
   d0=$(sed -n 2p out_dist_$1/segregation.csv | cut -d, -f2)
   if awk -v d="$d0" -v w="$2" 'BEGIN { exit !(d - w < 1e-12 && w - d < 1e-12) }'; then ok; else bad "segregation distance of the $1 column: $d0, expected $2"; fi
 done
+
+# an output that cannot be opened: exit 3, and neither this run's nor an earlier run's files stay
+bi_scene | sed '$a velocity: {profile: cyclic, U: 0.5, T: 0.1}' | sed '$a output: {field: true}' > blocked.yaml
+"$SEGCRUSH" run blocked.yaml --out out_blocked --quiet > /dev/null 2>&1
+rm out_blocked/field.csv && mkdir -p out_blocked/field.csv/x
+"$SEGCRUSH" run blocked.yaml --out out_blocked --quiet --set velocity.U=0.4 > /dev/null 2> blocked.stderr
+rc=$?
+if [ $rc -eq 3 ] && grep -q 'field.csv: cannot write' blocked.stderr && [ "$(ls out_blocked)" = field.csv ]; then ok; else bad "blocked output: exit $rc, left $(ls out_blocked | tr '\n' ' ')"; fi
 
 pass=$(grep -c P "$work/results")
 fail=$(grep -c F "$work/results")

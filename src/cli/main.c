@@ -9,6 +9,7 @@
 #include "output/lines.h"
 #include "output/plot.h"
 #include "scene/scene.h"
+#include "simulate.h"
 #include "tribreak.h"
 #include "segcrush/segcrush.h"
 
@@ -337,6 +338,14 @@ int main(int argc, char **argv) {
     fprintf(check_only ? stdout : stderr, "segcrush: %s: the physical block gives C = %.17g, D = %.17g, P0 = %.17g (eq. 2.25)\n",
             sc_scene_name(scene), gC, gD, gP0);
   if (check_only) {
+    /* the pre-flight checks a run makes before it writes anything */
+    double limit;
+    st = sc_scene_check(scene, &limit, err, sizeof err);
+    if (st) {
+      fprintf(stderr, "%s\n", err);
+      sc_scene_free(&scene);
+      return st;
+    }
     char grid[64];
     if (sc_scene_columns(scene) > 1) snprintf(grid, sizeof grid, "%d x %d cells", sc_scene_cells(scene), sc_scene_columns(scene));
     else snprintf(grid, sizeof grid, "%d cells", sc_scene_cells(scene));

@@ -106,7 +106,10 @@ double sc_velocity_dudz(const sc_velocity *v, double z, double t) {
   switch (v->kind) {
     case SC_VEL_NONE:
     case SC_VEL_PLUG: return 0;
-    case SC_VEL_TABLE: return table_eval(v->table, v->table->dudz, z, t);
+    case SC_VEL_TABLE:
+      /* u is held at its end values outside the table's heights, so it is flat there */
+      if (z < v->table->z[0] || z > v->table->z[v->table->nzt - 1]) return 0;
+      return table_eval(v->table, v->table->dudz, z, t);
     default: break;
   }
   double us, beta;

@@ -8,7 +8,8 @@ typedef enum { SC_VEL_NONE, SC_VEL_PLUG, SC_VEL_HYPERBOLIC, SC_VEL_CYCLIC, SC_VE
 
 /* u on a (t, z) grid: u[k * nzt + i] at time t[k], height z[i]; both
  * strictly increasing. Bilinear in between; periodic in t with period
- * t[nt-1] - t[0] when periodic, else t must stay within [t[0], t[nt-1]]. */
+ * t[nt-1] - t[0] when periodic, else t must stay within [t[0], t[nt-1]].
+ * Below z[0] and above z[nzt-1] u keeps its end value (and du/dz is 0). */
 typedef struct sc_velocity_table {
   int nt, nzt;
   double *t, *z, *u;

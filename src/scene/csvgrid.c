@@ -19,6 +19,8 @@ void sc_csvgrid_free(sc_csvgrid *g) {
   free(g->header);
   free(g->value);
   free(g->line);
+  free(g->header_col);
+  free(g->col);
   memset(g, 0, sizeof *g);
 }
 
@@ -35,6 +37,7 @@ int sc_csvgrid_read(const char *path, sc_csvgrid *g, char *err, size_t errlen) {
     snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
     return -1;
   }
+  int whole_file = 0; /* a failure of the file itself (not of a cell): the caller names where it was asked for */
   char *buf = NULL;
   size_t cap = 0;
   long lineno = 0, rowcap = 0;
@@ -48,14 +51,18 @@ int sc_csvgrid_read(const char *path, sc_csvgrid *g, char *err, size_t errlen) {
       int n = 1;
       for (char *p = s; *p; p++) n += *p == ',';
       g->header = calloc((size_t)n, sizeof *g->header);
-      if (!g->header) goto oom;
+      g->header_col = malloc((size_t)n * sizeof *g->header_col);
+      if (!g->header || !g->header_col) goto oom;
       g->ncols = n;
-      char *save = NULL, *tok = strtok_r(s, ",", &save);
-      for (int k = 0; k < n; k++) {
-        const char *name = tok ? trim(tok) : "";
+      char *p = s;
+      for (int k = 0; k < n; k++) { /* split at every comma: empty entries stay */
+        char *comma = strchr(p, ',');
+        if (comma) *comma = 0;
+        const char *name = trim(p);
+        g->header_col[k] = (int)(name - buf) + 1;
         g->header[k] = strdup(name);
         if (!g->header[k]) goto oom;
-        tok = strtok_r(NULL, ",", &save);
+        p = comma ? comma + 1 : p + strlen(p);
       }
       continue;
     }
@@ -67,6 +74,9 @@ int sc_csvgrid_read(const char *path, sc_csvgrid *g, char *err, size_t errlen) {
       long *l = realloc(g->line, (size_t)rowcap * sizeof *l);
       if (!l) goto oom;
       g->line = l;
+      int *cc = realloc(g->col, (size_t)rowcap * g->ncols * sizeof *cc);
+      if (!cc) goto oom;
+      g->col = cc;
     }
     double *row = g->value + (size_t)g->nrows * g->ncols;
     char *p = s;
@@ -75,6 +85,7 @@ int sc_csvgrid_read(const char *path, sc_csvgrid *g, char *err, size_t errlen) {
       char *comma = strchr(p, ',');
       if (comma) *comma = 0;
       char *cell = trim(p), *end;
+      g->col[(size_t)g->nrows * g->ncols + k] = (int)(cell - buf) + 1;
       errno = 0;
       row[k] = strtod(cell, &end);
       if (!*cell || *end || (errno && fabs(row[k]) > 1) || !isfinite(row[k])) { /* underflow is fine */
@@ -96,6 +107,11 @@ int sc_csvgrid_read(const char *path, sc_csvgrid *g, char *err, size_t errlen) {
     }
     g->line[g->nrows++] = lineno;
   }
+  if (ferror(f)) { /* e.g. a directory */
+    snprintf(err, errlen, "%s: cannot read: %s", path, strerror(errno));
+    whole_file = 1;
+    goto done;
+  }
   if (!g->header) {
     snprintf(err, errlen, "%s:1:1: error: the file is empty; it needs a header row and rows of numbers", path);
     goto done;
@@ -104,9 +120,10 @@ int sc_csvgrid_read(const char *path, sc_csvgrid *g, char *err, size_t errlen) {
   goto done;
 oom:
   snprintf(err, errlen, "%s: out of memory", path);
+  whole_file = 1;
 done:
   free(buf);
   fclose(f);
   if (rc) sc_csvgrid_free(g);
-  return rc;
+  return rc && whole_file ? -1 : rc ? -2 : 0;
 }

@@ -11,9 +11,13 @@ typedef struct sc_csvgrid {
   char **header;  /* ncols names */
   double *value;  /* nrows x ncols, row-major */
   long *line;     /* the file line of each data row, for messages */
+  int *header_col; /* ncols: the 1-based character column where each header entry starts */
+  int *col;       /* nrows x ncols: where each data cell starts */
 } sc_csvgrid;
 
-/* Reads path. On failure returns -1 with "path:line:col: error: ..." in err. */
+/* Reads path. Returns 0; -2 with "path:line:col: error: ..." in err for a
+ * fault in the file's text; -1 with "path: ..." when the file cannot be
+ * opened or read at all (the caller adds where it was named). */
 int sc_csvgrid_read(const char *path, sc_csvgrid *g, char *err, size_t errlen);
 void sc_csvgrid_free(sc_csvgrid *g);
 /* The column whose header is name, or -1. */

@@ -7,6 +7,7 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -71,7 +72,7 @@ static const key_spec schema[] = {
   {"physical.P0", K_NUM, 0, NULL, NOLO, NOHI, NULL, "derived (written by segcrush); if given it must equal stress / (rho g s)"},
   {"grid", K_MAP, REQUIRED, NULL, 0, 0, NULL, "the cells: nz over the height, nx columns over the periodic length lx"},
   {"grid.nz", K_INT, REQUIRED, NULL, 3, 10000000, NULL, "cells over the height, 3 <= nz <= 1e7"},
-  {"grid.nx", K_INT, 0, "1", 1, 1000000, NULL, "columns in x (1: a single column; > 1: 2D, periodic in x, transported by the velocity)"},
+  {"grid.nx", K_INT, 0, "1", 1, 1000000, NULL, "columns in x (1: a single column; > 1: 2D, periodic in x, transported by the velocity; without one the columns evolve apart)"},
   {"grid.lx", K_NUM, LO_OPEN, "1", 0, NOHI, NULL, "periodic length in x"},
   {"initial", K_MAP, REQUIRED, NULL, 0, 0, NULL, "initial volume fractions: phi, layers or field; patches on top of phi or layers"},
   {"initial.phi", K_NUMLIST, 0, NULL, 0, 1, NULL, "n fractions in [0,1] summing to 1, everywhere"},
@@ -79,7 +80,7 @@ static const key_spec schema[] = {
   {"initial.layers[].top", K_NUM, REQUIRED | LO_OPEN, NULL, 0, 1, NULL, "layer top in (0, 1]"},
   {"initial.layers[].phi", K_NUMLIST, REQUIRED, NULL, 0, 1, NULL, "n fractions in [0,1] summing to 1"},
   {"initial.field", K_STR, 0, NULL, 0, 0, NULL,
-   "CSV file (relative to the scene) with columns column, cell and one per species name: phi of every cell (column 0..nx-1, cell 0..nz-1 from the base), each once"},
+   "CSV file (relative to the scene) with columns column, cell and one per species name (others, e.g. x and z, are ignored): phi of every cell (column 0..nx-1, cell 0..nz-1 from the base), each once"},
   {"initial.patches", K_MAPLIST, 0, NULL, 0, 0, NULL, "rectangles in x-z with their own phi, over phi or layers; a cell takes the last patch holding its centre"},
   {"initial.patches[].x", K_NUMLIST, REQUIRED, NULL, NOLO, NOHI, NULL, "[x0, x1], x0 < x1 (within [0, lx])"},
   {"initial.patches[].z", K_NUMLIST, REQUIRED, NULL, 0, 1, NULL, "[z0, z1], z0 < z1 (within [0, 1])"},
@@ -107,7 +108,7 @@ static const key_spec schema[] = {
   {"velocity.profile", K_ENUM, 0, "none", 0, 0, "none|plug|hyperbolic|cyclic|table",
    "none; plug u = U; hyperbolic u = U (tanh(beta/(pi z)) - 1)/(tanh(beta/pi) - 1); cyclic: the same with u_s(t) = U sin(pi t / T), beta(t) = 5 cos(2 pi t / T) + 5.5; table: from file"},
   {"velocity.file", K_STR, 0, NULL, 0, 0, NULL,
-   "table: CSV relative to the scene; header t, z_1, ..., z_k (heights, increasing, in [0, 1]); each row a time (increasing) and u at those heights; bilinear"},
+   "table: CSV relative to the scene; header t, z_1, ..., z_k (heights, increasing, in [0, 1]; u is held at its end values beyond them); each row a time (increasing) and u at those heights; bilinear"},
   {"velocity.periodic", K_ENUM, 0, "false", 0, 0, "false|true", "table: repeat the table in t with period t_last - t_first"},
   {"velocity.U", K_NUM, 0, "1", NOLO, NOHI, NULL, "velocity scale"},
   {"velocity.beta", K_NUM, LO_OPEN, "1.0816", 0, NOHI, NULL, "hyperbolic profile shape (steady)"},
@@ -770,7 +771,9 @@ static sc_status build_params(ctx_t *c, sc_scene *s) {
     sc_ynode *node = sc_ynode_new_scalar(buf, "derived", phys->line, phys->col);
     if (!node || sc_ynode_put(phys, key[k], node)) return FAIL_AT(c, phys, "out of memory");
   }
-  if (!(derived[0] > 0)) return FAIL_AT(c, phys, "physical gives C = %s; C must be > 0", nt(derived[0]).s);
+  if (!(derived[0] >= DBL_MIN) || !isfinite(1 / derived[0]))
+    return FAIL_AT(c, phys, "physical gives C = s c / (T g) = %s; C must be a positive normal number (>= %g)",
+                   nt(derived[0]).s, DBL_MIN);
   cfg->C = derived[0];
   cfg->D = derived[1];
   cfg->P0 = derived[2];
@@ -845,10 +848,22 @@ static sc_status resolve_file(ctx_t *c, sc_scene *s, sc_ynode *map, const char *
   return SC_OK;
 }
 
+/* sc_csvgrid_read, with a failure of the file as a whole reported at the key that names it */
+static sc_status read_csv(ctx_t *c, const sc_ynode *mark, const char *key, const char *path, sc_csvgrid *g) {
+  char msg[1024];
+  const int rc = sc_csvgrid_read(path, g, msg, sizeof msg);
+  if (rc == -1) return FAIL_AT(c, mark, "%s: %s", key, msg);
+  if (rc) {
+    snprintf(c->err, c->errlen, "%s", msg); /* already path:line:col: error: ... */
+    return SC_ERR_SCENE;
+  }
+  return SC_OK;
+}
+
 static sc_status read_velocity_table(ctx_t *c, sc_scene *s, const sc_ynode *mark, const char *path) {
   sc_velocity_table *tb = &s->vtable;
   sc_csvgrid g;
-  if (sc_csvgrid_read(path, &g, c->err, c->errlen)) return SC_ERR_SCENE;
+  if (read_csv(c, mark, "velocity.file", path, &g)) return SC_ERR_SCENE;
   sc_status st = SC_OK;
   const int nzt = g.ncols - 1;
   if (nzt < 1 || g.nrows < 1) {
@@ -869,7 +884,8 @@ static sc_status read_velocity_table(ctx_t *c, sc_scene *s, const sc_ynode *mark
     char *end;
     tb->z[i] = strtod(g.header[i + 1], &end);
     if (!g.header[i + 1][0] || *end || !(tb->z[i] >= 0 && tb->z[i] <= 1) || (i > 0 && !(tb->z[i] > tb->z[i - 1]))) {
-      st = failf(c, path, 1, 1, "header entry %d, '%s', must be a height in [0, 1] above the one before it", i + 2, g.header[i + 1]);
+      st = failf(c, path, 1, g.header_col[i + 1], "header entry %d, '%s', must be a height in [0, 1] above the one before it",
+                 i + 2, g.header[i + 1]);
       goto done;
     }
   }
@@ -974,7 +990,7 @@ static sc_status read_initial_field(ctx_t *c, sc_scene *s, const sc_ynode *mark,
   sc_config *cfg = &s->cfg;
   const int n = cfg->n;
   sc_csvgrid g;
-  if (sc_csvgrid_read(path, &g, c->err, c->errlen)) return SC_ERR_SCENE;
+  if (read_csv(c, mark, "initial.field", path, &g)) return SC_ERR_SCENE;
   sc_status st = SC_OK;
   int *col = malloc((size_t)(n + 2) * sizeof *col);
   unsigned char *seen = calloc((size_t)cfg->ncells, 1);
@@ -987,20 +1003,23 @@ static sc_status read_initial_field(ctx_t *c, sc_scene *s, const sc_ynode *mark,
   for (int k = 0; k < n; k++) col[k + 2] = sc_csvgrid_column(&g, cfg->names[k]);
   for (int k = 0; k < n + 2; k++)
     if (col[k] < 0) {
-      st = failf(c, path, 1, 1, "no column '%s'; the header needs column, cell and every species name", k == 0 ? "column" : k == 1 ? "cell" : cfg->names[k - 2]);
+      st = failf(c, path, 1, 1, "no column '%s'; the header needs column, cell and every species name",
+                 k == 0 ? "column" : k == 1 ? "cell" : cfg->names[k - 2]);
       goto done;
     }
   for (long r = 0; r < g.nrows; r++) {
     const double *row = g.value + (size_t)r * g.ncols;
+    const int *where = g.col + (size_t)r * g.ncols; /* character columns of the cells */
     const double j = row[col[0]], i = row[col[1]];
-    if (j != floor(j) || i != floor(i) || j < 0 || j >= cfg->nx || i < 0 || i >= cfg->nz) {
-      st = failf(c, path, (int)g.line[r], 1, "column %g, cell %g is not a cell of the grid (column 0..%d, cell 0..%d)", j, i,
-                 cfg->nx - 1, cfg->nz - 1);
+    const int jbad = j != floor(j) || j < 0 || j >= cfg->nx;
+    if (jbad || i != floor(i) || i < 0 || i >= cfg->nz) {
+      st = failf(c, path, (int)g.line[r], where[col[jbad ? 0 : 1]],
+                 "column %g, cell %g is not a cell of the grid (column 0..%d, cell 0..%d)", j, i, cfg->nx - 1, cfg->nz - 1);
       goto done;
     }
     const long k = (long)j * cfg->nz + (long)i;
     if (seen[k]) {
-      st = failf(c, path, (int)g.line[r], 1, "column %g, cell %g is given twice", j, i);
+      st = failf(c, path, (int)g.line[r], where[col[0]], "column %g, cell %g is given twice", j, i);
       goto done;
     }
     seen[k] = 1;
@@ -1008,14 +1027,14 @@ static sc_status read_initial_field(ctx_t *c, sc_scene *s, const sc_ynode *mark,
     for (int q = 0; q < n; q++) {
       const double v = row[col[q + 2]];
       if (!(v >= 0 && v <= 1)) {
-        st = failf(c, path, (int)g.line[r], 1, "%s = %s is outside [0, 1]", cfg->names[q], nt(v).s);
+        st = failf(c, path, (int)g.line[r], where[col[q + 2]], "%s = %s is outside [0, 1]", cfg->names[q], nt(v).s);
         goto done;
       }
       cfg->phi0[(size_t)k * n + q] = v;
       sum += v;
     }
     if (fabs(sum - 1) > 1e-9) {
-      st = failf(c, path, (int)g.line[r], 1, "the fractions sum to %s; they must sum to 1 within 1e-9", nt(sum).s);
+      st = failf(c, path, (int)g.line[r], where[col[2]], "the fractions sum to %s; they must sum to 1 within 1e-9", nt(sum).s);
       goto done;
     }
   }
