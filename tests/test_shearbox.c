@@ -85,6 +85,17 @@ static void test_profiles(void) {
   sc_velocity_shape(&cyc, 6, &us, &beta); /* 3T/2: reversed */
   EXPECT_NEAR(us, -1.3, 1e-14);
   EXPECT_NEAR(beta, 0.5, 1e-14);
+  /* a table over z in [0.3, 0.7] only: u held at its ends beyond, so du/dz is 0 there */
+  double tz[3] = {0.3, 0.5, 0.7}, tt[1] = {0}, tu[6] = {0.3, 0.5, 0.7};
+  sc_velocity_table tb = {1, 3, tt, tz, tu, tu + 3, 0};
+  sc_velocity_table_derive(&tb);
+  const sc_velocity tv = {SC_VEL_TABLE, 1, 1, 1, &tb};
+  EXPECT_NEAR(sc_velocity_u(&tv, 0.1, 0), 0.3, 1e-15);
+  EXPECT_NEAR(sc_velocity_u(&tv, 0.9, 0), 0.7, 1e-15);
+  EXPECT(sc_velocity_dudz(&tv, 0.1, 0) == 0 && sc_velocity_dudz(&tv, 0.9, 0) == 0, "du/dz outside the table: %g, %g",
+         sc_velocity_dudz(&tv, 0.1, 0), sc_velocity_dudz(&tv, 0.9, 0));
+  EXPECT_NEAR(sc_velocity_dudz(&tv, 0.4, 0), 1, 1e-14);
+  EXPECT_NEAR(sc_velocity_u(&tv, 0.4, 0), 0.4, 1e-15);
   /* large beta, small z: no overflow, no NaN, and u in [0, u_s] */
   const sc_velocity steep = {SC_VEL_HYPERBOLIC, 1, 10.5, 1, NULL};
   for (double z = 1e-6; z <= 1; z *= 1.5) {
