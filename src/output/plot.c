@@ -217,6 +217,19 @@ typedef struct run_data {
   double *phi; /* nt x nz x n */
 } run_data;
 
+/* Doubles the room for output times: t (cap) and a frame of `frame` values per time. 0 or -1. */
+static int grow_times(size_t *cap, double **t, double **frames, size_t frame) {
+  const size_t nc = 2 * *cap;
+  double *nt = realloc(*t, nc * sizeof *nt);
+  if (!nt) return -1;
+  *t = nt;
+  double *nf = realloc(*frames, nc * frame * sizeof *nf);
+  if (!nf) return -1;
+  *frames = nf;
+  *cap = nc;
+  return 0;
+}
+
 static int read_column(const char *path, const sc_config *c, run_data *d, char *err, size_t errlen) {
   FILE *f = fopen(path, "r");
   if (!f) {
@@ -240,17 +253,10 @@ static int read_column(const char *path, const sc_config *c, run_data *d, char *
   long row = 0;
   while (!rc && fgets(line, (int)linecap, f)) {
     const long k = row / c->nz, i = row % c->nz;
-    if (k >= (long)cap) {
-      cap *= 2;
-      double *nt = realloc(d->t, cap * sizeof *d->t);
-      double *np = nt ? realloc(d->phi, cap * (size_t)c->nz * c->n * sizeof *d->phi) : NULL;
-      if (nt) d->t = nt;
-      if (!np) {
-        snprintf(err, errlen, "out of memory reading %s", path);
-        rc = 3;
-        break;
-      }
-      d->phi = np;
+    if (k >= (long)cap && grow_times(&cap, &d->t, &d->phi, (size_t)c->nz * c->n)) {
+      snprintf(err, errlen, "out of memory reading %s", path);
+      rc = 3;
+      break;
     }
     char *p = line, *end;
     const double t = strtod(p, &end);
@@ -552,17 +558,10 @@ static int read_sizes(const char *run_dir, int n, sizes_data *sz, char *err, siz
   long row = 0;
   while (!rc && fgets(line, sizeof line, f)) {
     const long k = row / n, j = row % n;
-    if (k >= (long)cap) {
-      cap *= 2;
-      double *nt = realloc(sz->t, cap * sizeof *sz->t);
-      if (nt) sz->t = nt;
-      double *nc = nt ? realloc(sz->cdf, cap * (size_t)n * sizeof *sz->cdf) : NULL;
-      if (!nc) {
-        snprintf(err, errlen, "out of memory reading %s", path);
-        rc = 3;
-        break;
-      }
-      sz->cdf = nc;
+    if (k >= (long)cap && grow_times(&cap, &sz->t, &sz->cdf, (size_t)n)) {
+      snprintf(err, errlen, "out of memory reading %s", path);
+      rc = 3;
+      break;
     }
     char *p = line, *end;
     const double t = strtod(p, &end);
@@ -738,18 +737,22 @@ int sc_plot_run_with(const char *run_dir, const char *other_dir, const char *out
   return rc;
 }
 
+/* dir/name opened for reading (its path in path), or NULL with err set */
+static FILE *open_in(const char *dir, const char *name, char *path, size_t pathlen, char *err, size_t errlen) {
+  if (sc_path_join(path, pathlen, dir, name)) {
+    snprintf(err, errlen, "%s: path too long", dir);
+    return NULL;
+  }
+  FILE *f = fopen(path, "r");
+  if (!f) snprintf(err, errlen, "%s: cannot open", path);
+  return f;
+}
+
 int sc_plot_workprec(const char *dir, const char *out_dir, char *err, size_t errlen) {
   static const char *const methods[] = {"heun", "erk", "imex", "bdf"};
   char path[4096];
-  if (sc_path_join(path, sizeof path, dir, "workprec.csv")) {
-    snprintf(err, errlen, "%s: path too long", dir);
-    return 2;
-  }
-  FILE *f = fopen(path, "r");
-  if (!f) {
-    snprintf(err, errlen, "%s: cannot open", path);
-    return 2;
-  }
+  FILE *f = open_in(dir, "workprec.csv", path, sizeof path, err, errlen);
+  if (!f) return 2;
   double xs[4][64], ys[4][64];
   int counts[4] = {0};
   char line[512];
@@ -796,15 +799,8 @@ int sc_plot_workprec(const char *dir, const char *out_dir, char *err, size_t err
 int sc_plot_tribreak(const char *dir, const char *out_dir, char *err, size_t errlen) {
   enum { max_steps = 16 };
   char path[4096];
-  if (sc_path_join(path, sizeof path, dir, "cdf.csv")) {
-    snprintf(err, errlen, "%s: path too long", dir);
-    return 2;
-  }
-  FILE *f = fopen(path, "r");
-  if (!f) {
-    snprintf(err, errlen, "%s: cannot open", path);
-    return 2;
-  }
+  FILE *f = open_in(dir, "cdf.csv", path, sizeof path, err, errlen);
+  if (!f) return 2;
   static const int max_points = 256;
   double(*xs)[256] = malloc(max_steps * sizeof *xs), (*ys)[256] = malloc(max_steps * sizeof *ys);
   long steps[max_steps];
