@@ -58,7 +58,7 @@ int sc_operator_init(sc_operator *op, const sc_config *cfg) {
     op->B0 = cfg->B0;
     op->bscale = malloc((nz + 1) * sizeof *op->bscale);
     if (!op->bscale) goto fail;
-    op->bscale_time = NAN;
+    sc_operator_worst_bscale(op, cfg->bscale_max); /* defined before the first RHS fills it for its time */
     op->t_shear = add_timer(op, "shear_rate_B");
   }
   if (cfg->segregation == SC_SEGREGATION_ASYMMETRIC) {
