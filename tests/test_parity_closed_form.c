@@ -2,10 +2,16 @@
  * and tri-disperse formulas written out by hand here (thesis pressure form,
  * species 1..n-1 evolved, phi_n = 1 - sum, exact local speed), both advanced
  * by the same Heun loop. The thesis compared its two codes to 1e-6; these
- * agree to round-off. C 2, D 0.2, P0 0.5, nz 20, dt 1e-3, 5000 steps. */
+ * agree to round-off. C 2, D 0.2, P0 0.5, nz 20, dt 1e-3, 5000 steps.
+ *
+ * With a directory argument (validation/parity.sh) it also writes both
+ * histories as run directories, DIR/<case>/general (segcrush run) and
+ * DIR/<case>/closed (the hand-written scheme, every 0.01), for
+ * `segcrush plot --diff`. */
 #include <stdlib.h>
 #include <string.h>
 
+#include "output/writer.h"
 #include "support.h"
 
 enum { NZ = 20 };
@@ -93,7 +99,50 @@ static void f3(const double *y, double *dy, const double *p) { rhs3(y, dy, p[0],
   "flux: {pressure: thesis}\nparams: {C: 2, D: 0.2, P0: 0.5}\ngrid: {nz: 20}\ntime: {t_end: 5, output_dt: 5}\n" \
   "solver: {method: heun, dt: 0.001, local_speed: eigen}\n"
 
-int main(void) {
+/* The general-n run as a run directory (output every 0.01), and the closed-form
+ * scheme's history beside it in the same format, with the same resolved scene. */
+static void write_pair(const char *dir, const char *name, const sc_scene *s, int m, const double *par,
+                       void (*f)(const double *, double *, const double *)) {
+  const sc_config *c = sc_scene_config(s);
+  const int n = c->n;
+  char gdir[1024], cdir[1024], set_dir[1100], path[1200], err[1024];
+  snprintf(gdir, sizeof gdir, "%s/%s/general", dir, name);
+  snprintf(cdir, sizeof cdir, "%s/%s/closed", dir, name);
+  snprintf(set_dir, sizeof set_dir, "output.dir=%s", gdir);
+  const char *sets[] = {set_dir, "time.output_dt=0.01"};
+  sc_scene *g = NULL;
+  sc_run_report rep;
+  const sc_run_options quiet = {.quiet = 1};
+  if (sc_scene_reload(s, sets, 2, &g, err, sizeof err) || sc_run(g, &quiet, &rep, err, sizeof err)) {
+    fprintf(stderr, "FAIL: %s\n", err);
+    exit(1);
+  }
+  if (sc_mkdir_p(cdir, err, sizeof err)) exit(1);
+  snprintf(path, sizeof path, "%s/scene.resolved.yaml", cdir);
+  if (sc_ynode_emit(g->tree, path, err, sizeof err)) exit(1);
+  snprintf(path, sizeof path, "%s/column.csv", cdir);
+  FILE *out = fopen(path, "w");
+  fprintf(out, "t,z");
+  for (int k = 0; k < n; k++) fprintf(out, ",%s", c->names[k]);
+  fprintf(out, "\n");
+  double y[3 * NZ];
+  for (int i = 0; i < NZ; i++)
+    for (int k = 0; k < m; k++) y[m * i + k] = c->phi0[n * i + k];
+  for (int o = 0; o <= 500; o++) {
+    if (o) heun(m * NZ, y, 10, f, par);
+    for (int i = 0; i < NZ; i++) {
+      double last = 1;
+      fprintf(out, "%.17g,%.17g", o * 0.01, (i + 0.5) * (1.0 / NZ));
+      for (int k = 0; k < m; k++) fprintf(out, ",%.17g", y[m * i + k]), last -= y[m * i + k];
+      fprintf(out, ",%.17g\n", last);
+    }
+  }
+  fclose(out);
+  sc_scene_free(&g);
+}
+
+int main(int argc, char **argv) {
+  const char *dir = argc > 1 ? argv[1] : NULL;
   /* bi-disperse, sizes [1.5, 1.0] (B = 0.625), layered so that every term acts */
   {
     sc_scene *s = t_scene("name: bi\nspecies: {sizes: [1.5, 1.0]}\n"
@@ -108,6 +157,7 @@ int main(void) {
     for (int i = 0; i < NZ; i++) d = fmax(d, fmax(fabs(lib[2 * i] - y[i]), fabs(lib[2 * i + 1] - (1 - y[i]))));
     printf("bi-disperse, 5000 steps: general-n code against the closed-form n = 2 scheme: max difference %.3g\n", d);
     EXPECT(d <= 1e-12, "bi-disperse parity %.3g", d);
+    if (dir) write_pair(dir, "bi", s, 1, par, f2);
     free(lib);
     sc_scene_free(&s);
   }
@@ -131,6 +181,7 @@ int main(void) {
     }
     printf("tri-disperse, 5000 steps: general-n code against the closed-form n = 3 scheme: max difference %.3g\n", d);
     EXPECT(d <= 1e-12, "tri-disperse parity %.3g", d);
+    if (dir) write_pair(dir, "tri", s, 2, par, f3);
     free(lib);
     sc_scene_free(&s);
   }

@@ -345,7 +345,10 @@ static void draw_map(const run_data *d, int species, const char *title, double c
   plbox("bcnst", 0, 0, "bcnstv", 0, 0);
   pllab("t", "z", title);
   /* the colour bar beside the map */
-  const char *axis_opts[] = {"bcvtmf"}; /* f: fixed point, no (x10^k) label crowding the title */
+  /* f: fixed point, no (x10^k) label crowding the title; but round-off-sized
+   * ranges (a parity difference of 1e-15) need the exponent */
+  const int tiny = fmax(fabs(st->vmin), fabs(st->vmax)) < 1e-3;
+  const char *axis_opts[] = {tiny ? "bcvtm" : "bcvtmf"};
   const char *labels[] = {st->label};
   int label_opts[] = {PL_COLORBAR_LABEL_TOP};
   double ticks[] = {nice_step((st->vmax - st->vmin) / 5)};
