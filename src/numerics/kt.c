@@ -418,8 +418,10 @@ double sc_operator_convective_step(sc_operator *op, const double *y) {
   if (!op->has_convective) return HUGE_VAL;
   sc_operator_full_state(op, y, op->phi);
   double a = 0, smax = 1;
-  if (op->shear_rate)
-    for (int i = 1; i < op->nz; i++) smax = i == 1 || op->bscale[i] > smax ? op->bscale[i] : smax;
+  if (op->shear_rate) { /* the largest factor over the interior faces */
+    smax = op->bscale[1];
+    for (int i = 2; i < op->nz; i++) smax = fmax(smax, op->bscale[i]);
+  }
   for (long i = 0; i < sc_operator_cells(op); i++) {
     memcpy(op->left, op->phi + (size_t)i * n, (size_t)n * sizeof *op->left);
     const double ai = op->convective.flux_speed(op->convective.self, op->left, op->gl);

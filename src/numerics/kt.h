@@ -63,7 +63,7 @@ typedef struct sc_operator {
   double *left, *right, *gl, *gr; /* n each */
   double *jac_da, *jac_db;        /* (nz-1) x m x m, interface flux derivatives */
   long rhs_evals;
-  /* timers: [0] shear-rate B, [1] convective, [2..] diffusive, then sources, x-transport */
+  /* one timer per active term, in the order they run; t_* index them (-1: absent) */
   int ntimers;
   sc_term_timer timer[2 * SC_MAX_TERMS + 3];
   int t_shear, t_conv, t_diff0, t_src0, t_x; /* timer indices, -1 when the term is absent */

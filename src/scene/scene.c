@@ -542,10 +542,21 @@ static int is_multiple(double a, double b) {
   return fabs(r - nearbyint(r)) <= fmax(1e-9, 1e-12 * r) && nearbyint(r) >= 1;
 }
 
+/* An n x n matrix (a list of n rows of n numbers, already type-checked) into out, row-major. */
+static sc_status read_square(ctx_t *c, const sc_ynode *m, const char *key, int n, double *out) {
+  if ((int)m->len != n) return FAIL_AT(c, m, "%s has %zu rows; it must be %d x %d", key, m->len, n, n);
+  for (int i = 0; i < n; i++) {
+    const sc_ynode *row = m->items[i];
+    if ((int)row->len != n) return FAIL_AT(c, row, "%s row %d has %zu entries; it must be %d x %d", key, i + 1, row->len, n, n);
+    for (int j = 0; j < n; j++) parse_double(row->items[j], &out[(size_t)i * n + j]);
+  }
+  return SC_OK;
+}
+
 static sc_status build_breakage(ctx_t *c, sc_scene *s);
 static sc_status build_params(ctx_t *c, sc_scene *s);
 static int push_origin(sc_scene *s, char *o);
-static sc_status build_flux(ctx_t *c, sc_scene *s, const sc_ynode *bsource);
+static sc_status build_flux(ctx_t *c, sc_scene *s);
 static sc_status build_velocity(ctx_t *c, sc_scene *s);
 static sc_status check_shear_rate(ctx_t *c, sc_scene *s, const sc_ynode *bsource);
 static sc_status build_initial(ctx_t *c, sc_scene *s);
@@ -605,13 +616,8 @@ static sc_status build_config(ctx_t *c, sc_scene *s) {
   const sc_ynode *bsource = Bn;
   if (law && Bn) return FAIL_AT(c, Bn, "species: give either law or B, not both");
   if (Bn) {
-    if ((int)Bn->len != n) return FAIL_AT(c, Bn, "species.B has %zu rows; it must be %d x %d", Bn->len, n, n);
-    for (int i = 0; i < n; i++) {
-      const sc_ynode *row = Bn->items[i];
-      if ((int)row->len != n)
-        return FAIL_AT(c, row, "species.B row %d has %zu entries; it must be %d x %d", i + 1, row->len, n, n);
-      for (int j = 0; j < n; j++) parse_double(row->items[j], &cfg->B[(size_t)i * n + j]);
-    }
+    const sc_status st = read_square(c, Bn, "species.B", n, cfg->B);
+    if (st) return st;
     for (int i = 0; i < n; i++)
       for (int j = 0; j <= i; j++)
         if (fabs(cfg->B[(size_t)i * n + j] + cfg->B[(size_t)j * n + i]) > 1e-12)
@@ -641,7 +647,7 @@ static sc_status build_config(ctx_t *c, sc_scene *s) {
                   : strcmp(pf, "thesis") == 0 ? SC_PRESSURE_THESIS : SC_PRESSURE_OFF;
   sc_status st = build_params(c, s);
   if (st) return st;
-  st = build_flux(c, s, bsource);
+  st = build_flux(c, s);
   if (st) return st;
 
   /* grid, velocity (the shear-rate check needs both), initial state */
@@ -785,10 +791,9 @@ static sc_status build_params(ctx_t *c, sc_scene *s) {
 
 /* ---- flux: segregation form, shear-rate B ---- */
 
-static sc_status build_flux(ctx_t *c, sc_scene *s, const sc_ynode *bsource) {
+static sc_status build_flux(ctx_t *c, sc_scene *s) {
   sc_config *cfg = &s->cfg;
   sc_ynode *flux = sc_ynode_get(s->tree, "flux");
-  (void)bsource;
   cfg->segregation = strcmp(sc_ynode_get(flux, "segregation")->text, "asymmetric") ? SC_SEGREGATION_PAIRWISE
                                                                                  : SC_SEGREGATION_ASYMMETRIC;
   cfg->kappa = num(flux, "kappa");
@@ -909,17 +914,15 @@ static sc_status build_velocity(ctx_t *c, sc_scene *s) {
   sc_ynode *vel = sc_ynode_get(s->tree, "velocity");
   const char *profile = sc_ynode_get(vel, "profile")->text;
   cfg->velocity_profile = profile;
-  cfg->velocity_U = num(vel, "U");
-  cfg->velocity_T = num(vel, "T");
   sc_velocity *v = &cfg->velocity;
   v->kind = !strcmp(profile, "none")         ? SC_VEL_NONE
             : !strcmp(profile, "plug")       ? SC_VEL_PLUG
             : !strcmp(profile, "hyperbolic") ? SC_VEL_HYPERBOLIC
             : !strcmp(profile, "cyclic")     ? SC_VEL_CYCLIC
                                              : SC_VEL_TABLE;
-  v->U = cfg->velocity_U;
+  v->U = num(vel, "U");
   v->beta = num(vel, "beta");
-  v->T = cfg->velocity_T;
+  v->T = num(vel, "T");
   const sc_ynode *file = sc_ynode_get(vel, "file");
   if (v->kind != SC_VEL_TABLE) {
     if (file) return FAIL_AT(c, file, "velocity.file goes with profile: table (this profile is %s)", profile);
@@ -1236,13 +1239,8 @@ static sc_status build_breakage(ctx_t *c, sc_scene *s) {
     receiver = species_index(cfg, to->text);
     if (receiver < 0) return FAIL_AT(c, to, "breakage.fragments.to: no species '%s' (give a name or a 1-based index)", to->text);
   } else {
-    if ((int)matrix->len != n) return FAIL_AT(c, matrix, "breakage.fragments.matrix has %zu rows; it must be %d x %d", matrix->len, n, n);
-    for (int r = 0; r < n; r++) {
-      const sc_ynode *row = matrix->items[r];
-      if ((int)row->len != n)
-        return FAIL_AT(c, row, "breakage.fragments.matrix row %d has %zu entries; it must be %d x %d", r + 1, row->len, n, n);
-      for (int q = 0; q < n; q++) parse_double(row->items[q], &cfg->fragments[(size_t)r * n + q]);
-    }
+    const sc_status st = read_square(c, matrix, "breakage.fragments.matrix", n, cfg->fragments);
+    if (st) return st;
   }
   /* the listed events, expanded into instances */
   size_t used = 0, ninst = 0, cap = 16;

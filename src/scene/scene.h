@@ -71,8 +71,7 @@ typedef struct sc_config {
   int nevents;
   sc_event *events;     /* sorted by time, listing order at equal times */
   double *fragments;    /* n x n, b[receiver * n + parent]; each used column sums to 1 */
-  const char *velocity_profile; /* none, plug, hyperbolic, cyclic, table */
-  double velocity_U, velocity_T;
+  const char *velocity_profile; /* its name: none, plug, hyperbolic, cyclic, table */
   sc_velocity velocity;
   int ntriggers;
   sc_trigger *triggers;
