@@ -28,9 +28,19 @@ file(WRITE ${CMAKE_BINARY_DIR}/generated/default_scene.h
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cases/default.yaml)
 
 add_library(segcrush_core STATIC
+  src/config/config.c
   src/scene/ynode.c
-  src/scene/scene.c
   src/scene/csvgrid.c
+  src/scene/keys.c
+  src/scene/check.c
+  src/scene/scene.c
+  src/scene/read_species.c
+  src/scene/read_flux_params.c
+  src/scene/read_grid_initial.c
+  src/scene/read_velocity.c
+  src/scene/read_solver_time.c
+  src/scene/read_output.c
+  src/scene/read_breakage.c
   src/physics/velocity.c
   src/physics/asymmetric.c
   src/physics/bmatrix.c

@@ -13,3 +13,5 @@ add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_
 add_executable(test_stiff test_stiff.c)
 target_link_libraries(test_stiff PRIVATE sc_test_support)
 add_test(NAME stiff COMMAND test_stiff ${CMAKE_SOURCE_DIR}/cases/stiff)
+
+add_test(NAME layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.sh)

@@ -8,6 +8,7 @@
 
 #include "output/lines.h"
 #include "output/plot.h"
+#include "output/writer.h"
 #include "scene/scene.h"
 #include "simulate.h"
 #include "tribreak.h"
@@ -160,6 +161,30 @@ static int tribreak_command(int argc, char **argv) {
   return st;
 }
 
+/* A run directory's run description, from the scene.resolved.yaml it holds. 0, or 2 with err set. */
+static int load_run_scene(const char *run_dir, sc_scene **scene, char *err, size_t errlen) {
+  char path[4096];
+  if (sc_path_join(path, sizeof path, run_dir, "scene.resolved.yaml")) {
+    snprintf(err, errlen, "%s: path too long", run_dir);
+    return 2;
+  }
+  return sc_scene_load(path, NULL, 0, scene, err, errlen) ? 2 : 0;
+}
+
+/* The pictures of a run directory (and with other_dir, the difference from it). Return codes of sc_plot_run. */
+static int plot_run_dir(const char *run_dir, const char *other_dir, const char *to, const sc_plot_options *po, char *err,
+                        size_t errlen) {
+  sc_scene *scene = NULL, *other = NULL;
+  int rc = load_run_scene(run_dir, &scene, err, errlen);
+  if (!rc && other_dir) rc = load_run_scene(other_dir, &other, err, errlen);
+  if (!rc)
+    rc = sc_plot_run(run_dir, sc_scene_config(scene), other_dir, other ? sc_scene_config(other) : NULL, to, po, err,
+                     errlen);
+  sc_scene_free(&scene);
+  sc_scene_free(&other);
+  return rc;
+}
+
 static int plot_command(int argc, char **argv) {
   const char *run_dir = NULL, *out = NULL, *other = NULL;
   sc_plot_options po = {0};
@@ -196,7 +221,7 @@ static int plot_command(int argc, char **argv) {
   const char *to = out ? out : dir;
   const int rc = is_workprec   ? sc_plot_workprec(run_dir, to, err, sizeof err)
                  : is_tribreak ? sc_plot_tribreak(run_dir, to, err, sizeof err)
-                               : sc_plot_run_with(run_dir, other, to, &po, err, sizeof err);
+                               : plot_run_dir(run_dir, other, to, &po, err, sizeof err);
   if (rc) fprintf(stderr, "segcrush: plot: %s\n", err);
   else fprintf(stderr, "segcrush: pictures in %s\n", to);
   return rc;
@@ -369,7 +394,7 @@ int main(int argc, char **argv) {
     if (plot) {
       char dir[4096];
       snprintf(dir, sizeof dir, "%s/plots", sc_scene_output_dir(scene));
-      const int prc = sc_plot_run(sc_scene_output_dir(scene), NULL, dir, err, sizeof err);
+      const int prc = sc_plot_run(sc_scene_output_dir(scene), sc_scene_config(scene), NULL, NULL, dir, NULL, err, sizeof err);
       if (prc) {
         fprintf(stderr, "segcrush: plot: %s\n", err);
         st = SC_ERR_IO;

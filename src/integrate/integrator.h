@@ -6,7 +6,7 @@
 
 #include <stddef.h>
 
-#include "scene/scene.h"
+#include "config/config.h"
 
 /* 0 success, > 0 recoverable (retry with a smaller step), < 0 fatal. */
 typedef int (*sc_ode_rhs)(double t, const double *y, double *ydot, void *ctx);

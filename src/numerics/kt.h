@@ -9,13 +9,13 @@
 #ifndef SC_KT_H
 #define SC_KT_H
 
+#include "config/config.h"
 #include "physics/asymmetric.h"
 #include "physics/pressure.h"
 #include "physics/rates.h"
 #include "physics/segregation.h"
 #include "physics/terms.h"
 #include "physics/velocity.h"
-#include "scene/scene.h"
 #include "segcrush/segcrush.h"
 
 /* SC_PART_NO_X leaves the x-transport out of an explicit evaluation (the

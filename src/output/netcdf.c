@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "physics/velocity.h"
 #include "writer.h"
 
 #define NC(call)                                                                  \

@@ -5,7 +5,7 @@
 
 #include <stddef.h>
 
-#include "scene/scene.h"
+#include "config/config.h"
 
 typedef struct sc_netcdf_writer {
   int ncid, phi_var, time_var;

@@ -207,8 +207,8 @@ static void viridis_steps(int n, unsigned char (*rgb)[3]) {
 
 /* ---- heat maps of a run ---- */
 
+#include "config/config.h"
 #include "output/writer.h"
-#include "scene/scene.h"
 
 typedef struct run_data {
   int n, nz, nt;
@@ -460,15 +460,13 @@ static int draw_set(const run_data *d, const sc_config *c, const char *out_dir, 
   return rc;
 }
 
-static int load_run(const char *run_dir, sc_scene **scene, run_data *d, char *err, size_t errlen) {
+static int load_run(const char *run_dir, const sc_config *c, run_data *d, char *err, size_t errlen) {
   char path[4096];
-  if (sc_path_join(path, sizeof path, run_dir, "scene.resolved.yaml")) {
+  if (sc_path_join(path, sizeof path, run_dir, "column.csv")) {
     snprintf(err, errlen, "%s: path too long", run_dir);
     return 2;
   }
-  if (sc_scene_load(path, NULL, 0, scene, err, errlen)) return 2;
-  sc_path_join(path, sizeof path, run_dir, "column.csv");
-  return read_column(path, sc_scene_config(*scene), d, err, errlen);
+  return read_column(path, c, d, err, errlen);
 }
 
 /* ---- terminal profiles (thesis Fig. 4.8) ---- */
@@ -651,30 +649,23 @@ static int draw_sizes_cdf(const sizes_data *sz, const sc_config *c, const char *
              : 0;
 }
 
-int sc_plot_run(const char *run_dir, const char *other_dir, const char *out_dir, char *err, size_t errlen) {
-  return sc_plot_run_with(run_dir, other_dir, out_dir, NULL, err, errlen);
-}
-
-int sc_plot_run_with(const char *run_dir, const char *other_dir, const char *out_dir, const sc_plot_options *opt,
-                     char *err, size_t errlen) {
+int sc_plot_run(const char *run_dir, const sc_config *c, const char *other_dir, const sc_config *o,
+                const char *out_dir, const sc_plot_options *opt, char *err, size_t errlen) {
   const int per_species = opt && opt->per_species_range;
-  sc_scene *scene = NULL, *other = NULL;
   run_data d = {0}, e = {0};
   sizes_data sz = {0};
   int have_sizes = 0;
-  int rc = load_run(run_dir, &scene, &d, err, errlen);
-  if (!rc && other_dir) rc = load_run(other_dir, &other, &e, err, errlen);
-  const sc_config *c = scene ? sc_scene_config(scene) : NULL;
-  if (!rc && !other) {
+  int rc = load_run(run_dir, c, &d, err, errlen);
+  if (!rc && o) rc = load_run(other_dir, o, &e, err, errlen);
+  if (!rc && !o) {
     /* read before anything is drawn: a bad sizes.csv leaves nothing behind */
     const int src = read_sizes(run_dir, c->n, &sz, err, errlen);
     if (src == 0) have_sizes = 1;
     else if (src != 1) rc = src;
   }
   double dmax = 0;
-  if (!rc && other) {
+  if (!rc && o) {
     /* the difference run - other, species matched by name */
-    const sc_config *o = sc_scene_config(other);
     if (o->nz != c->nz || o->n != c->n || e.nt != d.nt) {
       snprintf(err, errlen, "%s and %s differ in cells, species or output times (%d/%d, %d/%d, %d/%d)", run_dir,
                other_dir, c->nz, o->nz, c->n, o->n, d.nt, e.nt);
@@ -707,7 +698,7 @@ int sc_plot_run_with(const char *run_dir, const char *other_dir, const char *out
   }
   if (!rc && sc_mkdir_p(out_dir, err, errlen)) rc = 3;
   if (!rc) {
-    if (other) {
+    if (o) {
       const double m = dmax > 0 ? dmax : 1e-300;
       const map_style st = {-m, m, "#gDφ", diverging, per_species};
       rc = draw_set(&d, c, out_dir, "diff", "difference of #gf", &st, err, errlen);
@@ -717,7 +708,7 @@ int sc_plot_run_with(const char *run_dir, const char *other_dir, const char *out
     }
   }
   char path[4096];
-  if (!rc && !other) {
+  if (!rc && !o) {
     if (sc_path_join(path, sizeof path, out_dir, "terminal_profiles.png")) {
       snprintf(err, errlen, "%s: path too long", out_dir);
       rc = 3;
@@ -735,8 +726,6 @@ int sc_plot_run_with(const char *run_dir, const char *other_dir, const char *out
   }
   free(d.t), free(d.z), free(d.phi), free(e.t), free(e.z), free(e.phi);
   free(sz.t), free(sz.size), free(sz.cdf);
-  sc_scene_free(&scene);
-  sc_scene_free(&other);
   return rc;
 }
 

@@ -4,6 +4,8 @@
 
 #include <stddef.h>
 
+#include "config/config.h"
+
 typedef struct sc_plot_series {
   const char *label;
   int n;
@@ -21,29 +23,28 @@ int sc_plot_loglog(const char *path, const char *title, const char *xlabel, cons
 int sc_plot_semilogx(const char *path, const char *title, const char *xlabel, const char *ylabel,
                      const sc_plot_series *series, int nseries, char *err, size_t errlen);
 
-/* Pictures of a run directory (its column.csv and scene.resolved.yaml):
- * heat maps of phi_nu(z, t), out_dir/phi_<name>.png per species and
- * out_dir/all_species.png with every species in descending size, t across,
- * z up, viridis, colour bar 0-1; out_dir/terminal_profiles.png, every
- * species' phi(z) at the last output (the first dashed; thesis Fig. 4.8);
- * and for a breakage run (with sizes.csv) out_dir/sizes_cdf.png, the
- * cumulative volume over grain size, one curve per distinct distribution
- * (thesis Fig. 5.5). With other_dir, only the difference run - other
- * (species matched by name, so runs in another species order compare) with
- * a symmetric colour bar: diff_<name>.png and all_species_diff.png. Returns
- * 0; 2 when a run directory cannot be read or the runs do not match (nothing
- * written); 3 when writing fails. */
-int sc_plot_run(const char *run_dir, const char *other_dir, const char *out_dir, char *err, size_t errlen);
-
 typedef struct sc_plot_options {
   /* every map's colour bar spans that species' own range (differences:
    * +-its own largest), not 0-1 (or +-the largest over all species) */
   int per_species_range;
 } sc_plot_options;
 
-/* sc_plot_run with options (NULL: the defaults). */
-int sc_plot_run_with(const char *run_dir, const char *other_dir, const char *out_dir, const sc_plot_options *opt,
-                     char *err, size_t errlen);
+/* Pictures of a run directory (its column.csv, and sizes.csv if there),
+ * whose run description cfg the caller read from its scene.resolved.yaml:
+ * heat maps of phi_nu(z, t), out_dir/phi_<name>.png per species and
+ * out_dir/all_species.png with every species in descending size, t across,
+ * z up, viridis, colour bar 0-1; out_dir/terminal_profiles.png, every
+ * species' phi(z) at the last output (the first dashed; thesis Fig. 4.8);
+ * and for a breakage run (with sizes.csv) out_dir/sizes_cdf.png, the
+ * cumulative volume over grain size, one curve per distinct distribution
+ * (thesis Fig. 5.5). With other (other_dir's description), only the
+ * difference run - other (species matched by name, so runs in another
+ * species order compare) with a symmetric colour bar: diff_<name>.png and
+ * all_species_diff.png. opt may be NULL (the defaults). Returns 0; 2 when a
+ * run directory cannot be read or the runs do not match (nothing written);
+ * 3 when writing fails. */
+int sc_plot_run(const char *run_dir, const sc_config *cfg, const char *other_dir, const sc_config *other,
+                const char *out_dir, const sc_plot_options *opt, char *err, size_t errlen);
 
 /* The triangle model's picture (out_dir/cdf.png) again from a tribreak
  * directory's cdf.csv. Same return codes. */

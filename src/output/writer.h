@@ -5,7 +5,8 @@
 
 #include <stdio.h>
 
-#include "scene/scene.h"
+#include "config/config.h"
+#include "segcrush/segcrush.h"
 
 /* mkdir -p; 0 or -1 with err set. */
 int sc_mkdir_p(const char *path, char *err, size_t errlen);

@@ -4,7 +4,7 @@
 #ifndef SC_BREAKAGE_H
 #define SC_BREAKAGE_H
 
-#include "scene/scene.h"
+#include "config/config.h"
 
 /* Applies one event to the full cell states phi (nz x n, cell-major) and
  * writes the volume moved from each of its parents (sum over cells of the

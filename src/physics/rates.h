@@ -6,7 +6,7 @@
 #ifndef SC_RATES_H
 #define SC_RATES_H
 
-#include "scene/scene.h"
+#include "config/config.h"
 #include "terms.h"
 
 typedef struct sc_rates {

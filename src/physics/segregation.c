@@ -12,7 +12,7 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "scene/scene.h"
+#include "config/config.h"
 
 static void bphi(const sc_physics *ph, const double *phi, double *Bphi) {
   const int n = ph->n;

@@ -4,24 +4,7 @@
 #ifndef SC_VELOCITY_H
 #define SC_VELOCITY_H
 
-typedef enum { SC_VEL_NONE, SC_VEL_PLUG, SC_VEL_HYPERBOLIC, SC_VEL_CYCLIC, SC_VEL_TABLE } sc_velocity_kind;
-
-/* u on a (t, z) grid: u[k * nzt + i] at time t[k], height z[i]; both
- * strictly increasing. Bilinear in between; periodic in t with period
- * t[nt-1] - t[0] when periodic, else t must stay within [t[0], t[nt-1]].
- * Below z[0] and above z[nzt-1] u keeps its end value (and du/dz is 0). */
-typedef struct sc_velocity_table {
-  int nt, nzt;
-  double *t, *z, *u;
-  double *dudz; /* nt x nzt: nodal shear rates (one-sided at the ends, central inside) */
-  int periodic;
-} sc_velocity_table;
-
-typedef struct sc_velocity {
-  sc_velocity_kind kind;
-  double U, beta, T;
-  const sc_velocity_table *table;
-} sc_velocity;
+#include "config/config.h" /* sc_velocity, sc_velocity_table */
 
 /* The hyperbolic shape at time t: surface velocity u_s and shape beta
  * (steady: U and beta; cyclic: U sin(pi t/T) and 5 cos(2 pi t/T) + 5.5). */

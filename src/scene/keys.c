@@ -1,0 +1,229 @@
+/* The scene's key table: every key with its type, default, range and
+ * meaning (style.md: the schema is a table; unknown keys are errors), the
+ * lookups the generic checks make in it (check.c), and `segcrush keys`,
+ * which prints it (as docs/scenes.md with --markdown). */
+#include <stdio.h>
+#include <string.h>
+
+#include "reader.h"
+
+static const key_spec schema[] = {
+  {"name", K_STR, REQUIRED, NULL, 0, 0, NULL, "scene name (letters, digits, _ . + -)"},
+  {"species", K_MAP, REQUIRED, NULL, 0, 0, NULL, "the grain-size classes"},
+  {"species.sizes", K_NUMLIST, REQUIRED | LO_OPEN, NULL, 0, NOHI, NULL, "grain diameters d_nu > 0, any order, n >= 2"},
+  {"species.names", K_STRLIST, 0, NULL, 0, 0, NULL, "n unique names (default s1..sn)"},
+  {"species.law", K_MAP, 0, NULL, 0, 0, NULL, "cubic size-ratio law Bf(s) = alpha (s - s0)^2 (s - 1) (default; eq. 4.1)"},
+  {"species.law.alpha", K_NUM, 0, "0.2", NOLO, NOHI, NULL, "law prefactor"},
+  {"species.law.s0", K_NUM, 0, "4", 1, NOHI, NULL, "size ratio where segregation stops again (>= 1)"},
+  {"species.B", K_MATRIX, 0, NULL, NOLO, NOHI, NULL, "explicit n x n antisymmetric segregation matrix (instead of law)"},
+  {"flux", K_MAP, AUTOCREATE, NULL, 0, 0, NULL, "which flux terms"},
+  {"flux.segregation", K_ENUM, 0, "pairwise", 0, 0, "pairwise|asymmetric",
+   "segregation flux: pairwise (Thornton & Gray 2008), or asymmetric (Gajjar & Gray 2014, bi-disperse only)"},
+  {"flux.kappa", K_NUM, HI_OPEN, "0", 0, 1, NULL, "asymmetric: kappa in [0, 1) (0: the symmetric flux)"},
+  {"flux.A_kappa", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL,
+   "asymmetric: amplitude A_kappa (default: the one that makes the flux maximum that of the symmetric flux, 1/4 B/C)"},
+  {"flux.shear_rate_B", K_MAP, 0, NULL, 0, 0, NULL, "shear-rate-dependent segregation, eq. 3.8: B = (B0 + sqrt|du/dz|) B_base at each face; needs a velocity"},
+  {"flux.shear_rate_B.B0", K_NUM, REQUIRED, NULL, 0, NOHI, NULL, "background factor B0 >= 0"},
+  {"flux.pressure", K_ENUM, 0, "total", 0, 0, "total|thesis|off", "pressure-diffusion form (model.md section 3)"},
+  {"params", K_MAP, AUTOCREATE, NULL, 0, 0, NULL, "non-dimensional groups (eq. 2.25); or give physical instead"},
+  {"params.C", K_NUM, LO_OPEN, "2", 0, NOHI, NULL, "inter-particle drag C > 0"},
+  {"params.D", K_NUM, 0, "0", 0, NOHI, NULL, "diffusive remixing D >= 0"},
+  {"params.P0", K_NUM, 0, "0", 0, NOHI, NULL, "confining pressure P0 >= 0"},
+  {"physical", K_MAP, 0, NULL, 0, 0, NULL,
+   "dimensional input instead of params: C = s c / (T g), D = d / (g s), P0 = stress / (rho g s) (eq. 2.25); "
+   "the derived C, D, P0 are saved here in scene.resolved.yaml"},
+  {"physical.s", K_NUM, REQUIRED | LO_OPEN, NULL, 0, NOHI, NULL, "layer height s [m]"},
+  {"physical.T", K_NUM, REQUIRED | LO_OPEN, NULL, 0, NOHI, NULL, "shear period T [s] (the time scale)"},
+  {"physical.c", K_NUM, REQUIRED | LO_OPEN, NULL, 0, NOHI, NULL, "inter-particle drag c [1/s]"},
+  {"physical.d", K_NUM, 0, "0", 0, NOHI, NULL, "diffusivity d of eq. 2.25 (D = d / (g s))"},
+  {"physical.rho", K_NUM, REQUIRED | LO_OPEN, NULL, 0, NOHI, NULL, "bulk density rho [kg/m^3]"},
+  {"physical.stress", K_NUM, 0, "0", 0, NOHI, NULL, "confining normal stress on the top plate [Pa]"},
+  {"physical.g", K_NUM, LO_OPEN, "9.81", 0, NOHI, NULL, "gravity g [m/s^2]"},
+  {"physical.C", K_NUM, 0, NULL, NOLO, NOHI, NULL, "derived (written by segcrush); if given it must equal s c / (T g)"},
+  {"physical.D", K_NUM, 0, NULL, NOLO, NOHI, NULL, "derived (written by segcrush); if given it must equal d / (g s)"},
+  {"physical.P0", K_NUM, 0, NULL, NOLO, NOHI, NULL, "derived (written by segcrush); if given it must equal stress / (rho g s)"},
+  {"grid", K_MAP, REQUIRED, NULL, 0, 0, NULL, "the cells: nz over the height, nx columns over the periodic length lx"},
+  {"grid.nz", K_INT, REQUIRED, NULL, 3, 10000000, NULL, "cells over the height, 3 <= nz <= 1e7"},
+  {"grid.nx", K_INT, 0, "1", 1, 1000000, NULL, "columns in x (1: a single column; > 1: 2D, periodic in x, transported by the velocity; without one the columns evolve apart)"},
+  {"grid.lx", K_NUM, LO_OPEN, "1", 0, NOHI, NULL, "periodic length in x"},
+  {"initial", K_MAP, REQUIRED, NULL, 0, 0, NULL, "initial volume fractions: phi, layers or field; patches on top of phi or layers"},
+  {"initial.phi", K_NUMLIST, 0, NULL, 0, 1, NULL, "n fractions in [0,1] summing to 1, everywhere"},
+  {"initial.layers", K_MAPLIST, 0, NULL, 0, 0, NULL, "bottom-up layers; a cell takes the first layer whose top is above its centre"},
+  {"initial.layers[].top", K_NUM, REQUIRED | LO_OPEN, NULL, 0, 1, NULL, "layer top in (0, 1]"},
+  {"initial.layers[].phi", K_NUMLIST, REQUIRED, NULL, 0, 1, NULL, "n fractions in [0,1] summing to 1"},
+  {"initial.field", K_STR, 0, NULL, 0, 0, NULL,
+   "CSV file (relative to the scene) with columns column, cell and one per species name (others, e.g. x and z, are ignored): phi of every cell (column 0..nx-1, cell 0..nz-1 from the base), each once"},
+  {"initial.patches", K_MAPLIST, 0, NULL, 0, 0, NULL, "rectangles in x-z with their own phi, over phi or layers; a cell takes the last patch holding its centre"},
+  {"initial.patches[].x", K_NUMLIST, REQUIRED, NULL, NOLO, NOHI, NULL, "[x0, x1], x0 < x1 (within [0, lx])"},
+  {"initial.patches[].z", K_NUMLIST, REQUIRED, NULL, 0, 1, NULL, "[z0, z1], z0 < z1 (within [0, 1])"},
+  {"initial.patches[].phi", K_NUMLIST, REQUIRED, NULL, 0, 1, NULL, "n fractions in [0,1] summing to 1"},
+  {"time", K_MAP, REQUIRED, NULL, 0, 0, NULL, "simulated time"},
+  {"time.t_end", K_NUM, REQUIRED | LO_OPEN, NULL, 0, NOHI, NULL, "end time > 0"},
+  {"time.output_dt", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL, "output interval (default solver.dt, or t_end/100 without dt)"},
+  {"solver", K_MAP, AUTOCREATE, NULL, 0, 0, NULL, "time integration"},
+  {"solver.method", K_ENUM, 0, "heun", 0, 0, "heun|erk|imex|bdf",
+   "heun: fixed-step parity scheme; erk: adaptive explicit Runge-Kutta; imex: ARK with implicit diffusion (Newton + KLU); bdf: CVODE BDF (Newton + KLU)"},
+  {"solver.dt", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL, "heun: the fixed step (required); others: first step (default: estimated)"},
+  {"solver.rtol", K_NUM, LO_OPEN, "1e-6", 0, 1, NULL, "relative tolerance (erk, imex, bdf)"},
+  {"solver.atol", K_NUM, LO_OPEN, "1e-9", 0, 1, NULL, "absolute tolerance (erk, imex, bdf)"},
+  {"solver.local_speed", K_ENUM, 0, "eigen", 0, 0, "eigen|gershgorin|field", "Kurganov-Tadmor local speed (model.md section 5 step 3)"},
+  {"solver.erk_table", K_ENUM, 0, "dormand_prince", 0, 0, "heun_euler|bogacki_shampine|dormand_prince|verner", "erk Butcher table: orders 2, 3, 5, 6"},
+  {"solver.imex_table", K_ENUM, 0, "ark324", 0, 0, "ark324|ark436|ark548", "imex ARK pair (Kennedy-Carpenter ARK3(2)4L[2]SA, ARK4(3)6L[2]SA, ARK5(4)8L[2]SA)"},
+  {"solver.predictor", K_INT, 0, "0", 0, 3, NULL, "imex: ARKODE's implicit-stage predictor (0 trivial, 1 maximum order, 2 variable order, 3 cutoff)"},
+  {"solver.bdf_max_order", K_INT, 0, "5", 1, 5, NULL, "bdf: highest BDF order"},
+  {"solver.lsetup_frequency", K_INT, 0, "0", 0, 1000000, NULL,
+   "imex, bdf: steps between Newton-matrix (I - gamma J) updates and KLU refactorisations (0: the method's default, imex 1, bdf 20)"},
+  {"solver.phi_tol", K_NUM, 0, "1e-6", 0, 1, NULL, "stop when a fraction leaves [-phi_tol, 1 + phi_tol]"},
+  {"solver.max_steps", K_INT, 0, "10000000", 1, 1e15, NULL, "erk, imex, bdf: most steps between two outputs"},
+  {"velocity", K_MAP, AUTOCREATE, NULL, 0, 0, NULL,
+   "the shear velocity u(z, t) (model.md section 4): x-transport on a 2D grid, shear-rate B, reversal events"},
+  {"velocity.profile", K_ENUM, 0, "none", 0, 0, "none|plug|hyperbolic|cyclic|table",
+   "none; plug u = U; hyperbolic u = U (tanh(beta/(pi z)) - 1)/(tanh(beta/pi) - 1); cyclic: the same with u_s(t) = U sin(pi t / T), beta(t) = 5 cos(2 pi t / T) + 5.5; table: from file"},
+  {"velocity.file", K_STR, 0, NULL, 0, 0, NULL,
+   "table: CSV relative to the scene; header t, z_1, ..., z_k (heights, increasing, in [0, 1]; u is held at its end values beyond them); each row a time (increasing) and u at those heights; bilinear"},
+  {"velocity.periodic", K_ENUM, 0, "false", 0, 0, "false|true", "table: repeat the table in t with period t_last - t_first"},
+  {"velocity.U", K_NUM, 0, "1", NOLO, NOHI, NULL, "velocity scale"},
+  {"velocity.beta", K_NUM, LO_OPEN, "1.0816", 0, NOHI, NULL, "hyperbolic profile shape (steady)"},
+  {"velocity.T", K_NUM, LO_OPEN, "1", 0, NOHI, NULL, "cyclic period"},
+  {"breakage", K_MAP, 0, NULL, 0, 0, NULL, "crushing: volume moved from coarse classes to finer ones at scheduled times (model.md section 6)"},
+  {"breakage.fragments", K_MAP, REQUIRED, NULL, 0, 0, NULL, "where broken volume goes: to one class, or a fragment matrix"},
+  {"breakage.fragments.to", K_STR, 0, NULL, 0, 0, NULL, "the receiving class (name or 1-based index), finer than every parent"},
+  {"breakage.fragments.matrix", K_MATRIX, 0, NULL, 0, 1, NULL, "b[receiver][parent]: each parent's column sums to 1, receivers finer than the parent"},
+  {"breakage.events", K_MAPLIST, 0, NULL, 0, 0, NULL, "scheduled events; events at one time apply in the order listed"},
+  {"breakage.events[].at", K_NUMLIST, 0, NULL, 0, NOHI, NULL, "event times in (0, t_end] (or every)"},
+  {"breakage.events[].every", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL, "period: events at from_time, from_time + every, ... up to until"},
+  {"breakage.events[].from_time", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL, "first time of a periodic event (default every)"},
+  {"breakage.events[].until", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL, "last time of a periodic event, inclusive (default t_end)"},
+  {"breakage.events[].from", K_STRLIST, 0, NULL, 0, 0, NULL, "scheduled: parent classes by name or 1-based index"},
+  {"breakage.events[].when", K_ENUM, 0, NULL, 0, 0, "load|reversal",
+   "state-triggered: load, when the load per grain of a species first exceeds its strength; reversal, at each zero crossing of the top-plate velocity u_s(t)"},
+  {"breakage.events[].species", K_STRLIST, 0, NULL, 0, 0, NULL, "when: load: the classes watched (and broken, where the load exceeds the strength)"},
+  {"breakage.events[].strength", K_MAP, 0, NULL, 0, 0, NULL, "when: load: sigma_nu = sigma_ref (d_nu/d_ref)^(-3/weibull_m)"},
+  {"breakage.events[].strength.sigma_ref", K_NUM, REQUIRED | LO_OPEN, NULL, 0, NOHI, NULL, "strength of the reference size"},
+  {"breakage.events[].strength.d_ref", K_NUM, LO_OPEN, "1", 0, NOHI, NULL, "reference size"},
+  {"breakage.events[].strength.weibull_m", K_NUM, LO_OPEN, "3", 0, NOHI, NULL, "Weibull modulus m"},
+  {"breakage.events[].fraction", K_NUM_OR_LIST, REQUIRED | HI_OPEN, NULL, 0, 1, NULL, "fraction of each parent broken, in [0, 1): one number or one per parent"},
+  {"breakage.rates", K_MAP, 0, NULL, 0, 0, NULL, "continuous breakage S = b K phi - K phi, k_nu = k0 max(0, load_nu/sigma_nu - 1)^exponent (model.md section 6)"},
+  {"breakage.rates.k0", K_NUM, REQUIRED, NULL, 0, NOHI, NULL, "rate scale k0 >= 0"},
+  {"breakage.rates.exponent", K_NUM, 0, "1", 0, NOHI, NULL, "exponent >= 0 (0: k = k0 everywhere)"},
+  {"breakage.rates.strength", K_MAP, REQUIRED, NULL, 0, 0, NULL, "grain strength sigma_nu = sigma_ref (d_nu/d_ref)^(-3/weibull_m)"},
+  {"breakage.rates.strength.sigma_ref", K_NUM, REQUIRED | LO_OPEN, NULL, 0, NOHI, NULL, "strength of the reference size"},
+  {"breakage.rates.strength.d_ref", K_NUM, LO_OPEN, "1", 0, NOHI, NULL, "reference size"},
+  {"breakage.rates.strength.weibull_m", K_NUM, LO_OPEN, "3", 0, NOHI, NULL, "Weibull modulus m"},
+  {"output", K_MAP, AUTOCREATE, NULL, 0, 0, NULL, "where results go"},
+  {"output.dir", K_STR, 0, NULL, 0, 0, NULL, "output directory (default out/NAME)"},
+  {"output.format", K_ENUM, 0, "csv", 0, 0, "csv|netcdf|both", "column.csv, run.nc (CF-style NetCDF-4), or both"},
+  {"output.field", K_ENUM, 0, "false", 0, 0, "false|true", "2D: also write every cell at every output (field.csv; phi_field in run.nc)"},
+};
+static const size_t nschema = sizeof schema / sizeof schema[0];
+
+const key_spec *sc_scene_keys(size_t *count) {
+  *count = nschema;
+  return schema;
+}
+
+static const char *type_name(key_type t) {
+  switch (t) {
+    case K_STR: return "a string";
+    case K_NUM: return "a number";
+    case K_INT: return "a whole number";
+    case K_ENUM: return "one of the listed words";
+    case K_NUMLIST: return "a list of numbers";
+    case K_STRLIST: return "a list of strings";
+    case K_MATRIX: return "a list of lists of numbers";
+    case K_MAP: return "a mapping of keys";
+    case K_MAPLIST: return "a list of mappings";
+    case K_NUM_OR_LIST: return "a number or a list of numbers";
+  }
+  return "?";
+}
+/* The direct children of a section: "grid" has "grid.nz", "" has "name". */
+static int is_child(const char *path, const char *section) {
+  const size_t sl = strlen(section);
+  if (sl && (strncmp(path, section, sl) || path[sl] != '.')) return 0;
+  return strchr(path + (sl ? sl + 1 : 0), '.') == NULL;
+}
+
+void sc_scene_print_schema_markdown(void *stream) {
+  FILE *f = stream;
+  fprintf(f, "# Scene keys\n\n"
+             "Generated by `segcrush keys --markdown` from the parser's own key table\n"
+             "(`src/scene/keys.c`); `tests/cli_test.sh` checks that this file is that output,\n"
+             "so the reference cannot drift from the parser. Unknown keys are errors;\n"
+             "`[]` marks the entries of a list of mappings.\n");
+  for (long sec = -1; sec < (long)nschema; sec++) {
+    if (sec >= 0 && schema[sec].type != K_MAP && schema[sec].type != K_MAPLIST) continue;
+    char section[96] = "";
+    if (sec >= 0)
+      snprintf(section, sizeof section, "%s%s", schema[sec].path, schema[sec].type == K_MAPLIST ? "[]" : "");
+    if (sec < 0) fprintf(f, "\n## top level\n\n");
+    else
+      fprintf(f, "\n## `%s`%s\n\n%s.\n\n", schema[sec].path, (schema[sec].flags & REQUIRED) ? " (required)" : "",
+              schema[sec].help);
+    int header = 0;
+    for (size_t i = 0; i < nschema; i++) {
+      const key_spec *k = &schema[i];
+      if (k->type == K_MAP || k->type == K_MAPLIST || !is_child(k->path, section)) continue;
+      if (!header) fprintf(f, "| key | type | default | allowed | meaning |\n|---|---|---|---|---|\n");
+      header = 1;
+      char allowed[128] = "";
+      if (k->choices) snprintf(allowed, sizeof allowed, "%s", k->choices);
+      else if (k->type == K_NUM || k->type == K_INT || k->type == K_NUMLIST || k->type == K_MATRIX)
+        sc_scene_range_text(k, allowed, sizeof allowed);
+      for (char *p = allowed; *p; p++)
+        if (*p == '|') *p = '/';
+      fprintf(f, "| `%s` | %s | %s | %s | %s |\n", k->path, type_name(k->type),
+              k->defval ? k->defval : ((k->flags & REQUIRED) ? "required" : "-"), allowed[0] ? allowed : "-",
+              k->help);
+    }
+    if (!header) fprintf(f, "(only the sections below)\n");
+  }
+}
+
+void sc_scene_print_schema(void *stream) {
+  FILE *f = stream;
+  fprintf(f, "Scene keys (YAML). Unknown keys are errors.\n");
+  for (size_t i = 0; i < nschema; i++) {
+    const key_spec *k = &schema[i];
+    if (k->type == K_MAP) {
+      fprintf(f, "\n  %s%s: %s\n", k->path, (k->flags & REQUIRED) ? " (required)" : "", k->help);
+      continue;
+    }
+    fprintf(f, "    %-24s %s: %s", k->path, type_name(k->type), k->help);
+    if (k->choices) fprintf(f, "; one of %s", k->choices);
+    if (k->defval) fprintf(f, "; default %s", k->defval);
+    if (k->flags & REQUIRED) fprintf(f, "; required");
+    fputc('\n', f);
+  }
+}
+/* ---- lookups ---- */
+
+const key_spec *sc_scene_find_key(const char *parent, const char *key) {
+  const size_t pl = strlen(parent);
+  for (size_t i = 0; i < nschema; i++) {
+    const char *p = schema[i].path;
+    if (pl) {
+      if (strncmp(p, parent, pl) || p[pl] != '.') continue;
+      p += pl + 1;
+    }
+    if (strcmp(p, key) == 0) return &schema[i];
+  }
+  return NULL;
+}
+
+void sc_scene_allowed_keys(const char *parent, char *buf, size_t len) {
+  const size_t pl = strlen(parent);
+  size_t used = 0;
+  buf[0] = 0;
+  for (size_t i = 0; i < nschema; i++) {
+    const char *p = schema[i].path;
+    if (pl) {
+      if (strncmp(p, parent, pl) || p[pl] != '.') continue;
+      p += pl + 1;
+    }
+    if (strchr(p, '.')) continue;
+    int k = snprintf(buf + used, len - used, "%s%s", used ? ", " : "", p);
+    if (k < 0 || (size_t)k >= len - used) break;
+    used += (size_t)k;
+  }
+}

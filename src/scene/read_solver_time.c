@@ -1,0 +1,66 @@
+/* The solver and time sections: the method and its settings, the end time
+ * and the output interval, with the whole-step checks heun needs. */
+#include <stdio.h>
+#include <string.h>
+
+#include "reader.h"
+
+sc_status sc_read_solver_time(sc_read_ctx *c, sc_scene *s) {
+  sc_ynode *root = s->tree;
+  sc_config *cfg = &s->cfg;
+  sc_ynode *solver = sc_ynode_get(root, "solver");
+  const char *method = sc_ynode_get(solver, "method")->text;
+  cfg->method = strcmp(method, "heun") == 0   ? SC_METHOD_HEUN
+                : strcmp(method, "erk") == 0  ? SC_METHOD_ERK
+                : strcmp(method, "imex") == 0 ? SC_METHOD_IMEX
+                                              : SC_METHOD_BDF;
+  const char *ls = sc_ynode_get(solver, "local_speed")->text;
+  cfg->local_speed = strcmp(ls, "eigen") == 0 ? SC_SPEED_EIGEN
+                     : strcmp(ls, "gershgorin") == 0 ? SC_SPEED_GERSHGORIN : SC_SPEED_FIELD;
+  cfg->erk_table = sc_ynode_get(solver, "erk_table")->text;
+  cfg->imex_table = sc_ynode_get(solver, "imex_table")->text;
+  long lv;
+  sc_scene_parse_long(sc_ynode_get(solver, "predictor"), &lv);
+  cfg->predictor = (int)lv;
+  sc_scene_parse_long(sc_ynode_get(solver, "bdf_max_order"), &lv);
+  cfg->bdf_max_order = (int)lv;
+  sc_scene_parse_long(sc_ynode_get(solver, "lsetup_frequency"), &cfg->lsetup_frequency);
+  cfg->rtol = sc_scene_num(solver, "rtol");
+  cfg->atol = sc_scene_num(solver, "atol");
+  cfg->phi_tol = sc_scene_num(solver, "phi_tol");
+  sc_scene_parse_long(sc_ynode_get(solver, "max_steps"), &cfg->max_steps);
+  const sc_ynode *dtn = sc_ynode_get(solver, "dt");
+  cfg->dt = dtn ? sc_scene_num(solver, "dt") : 0;
+  if (cfg->method == SC_METHOD_HEUN && !dtn)
+    return FAIL_AT(c, solver, "in solver: missing required key 'dt': method heun takes a fixed step");
+
+  sc_ynode *time = sc_ynode_get(root, "time");
+  cfg->t_end = sc_scene_num(time, "t_end");
+  sc_ynode *odt = sc_ynode_get(time, "output_dt");
+  if (odt) {
+    cfg->output_dt = sc_scene_num(time, "output_dt");
+  } else {
+    char buf[40];
+    cfg->output_dt = dtn ? cfg->dt : cfg->t_end / 100;
+    snprintf(buf, sizeof buf, "%.17g", cfg->output_dt);
+    odt = sc_ynode_new_scalar(buf, "default", time->line, time->col);
+    if (!odt || sc_ynode_put(time, "output_dt", odt)) return FAIL_AT(c, time, "out of memory");
+  }
+  /* keep counts representable and runs finite */
+  if (cfg->t_end / cfg->output_dt > 1e7)
+    return FAIL_AT(c, odt, "time.t_end / time.output_dt = %s outputs; at most 1e7 are allowed",
+                   sc_nt(cfg->t_end / cfg->output_dt).s);
+  if (cfg->method == SC_METHOD_HEUN && cfg->t_end / cfg->dt > 1e12)
+    return FAIL_AT(c, sc_ynode_get(solver, "dt"), "time.t_end / solver.dt = %s heun steps; at most 1e12 are allowed",
+                   sc_nt(cfg->t_end / cfg->dt).s);
+  if (cfg->method == SC_METHOD_HEUN) {
+    if (!sc_is_multiple(cfg->output_dt, cfg->dt))
+      return FAIL_AT(c, odt, "time.output_dt = %s is not a whole multiple of solver.dt = %s (method heun writes at step boundaries)",
+                     sc_nt(cfg->output_dt).s, sc_nt(cfg->dt).s);
+    if (!sc_is_multiple(cfg->t_end, cfg->dt))
+      return FAIL_AT(c, sc_ynode_get(time, "t_end"), "time.t_end = %s is not a whole multiple of solver.dt = %s (method heun takes whole steps)",
+                     sc_nt(cfg->t_end).s, sc_nt(cfg->dt).s);
+  }
+
+  return SC_OK;
+}

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# The layering of src/ (README "Layout"): the run description (src/config)
+# includes nothing of the project; physics, numerics, integrators and outputs
+# never include the YAML layer (src/scene) or libyaml; only src/scene reads
+# YAML and only src/integrate includes SUNDIALS.
+set -u
+src="$(cd "$(dirname "$0")/../src" && pwd)"
+pass=0 fail=0
+check() { # description, offending lines (empty: pass)
+  if [ -z "$2" ]; then pass=$((pass + 1)); else fail=$((fail + 1)); printf 'FAIL: %s:\n%s\n' "$1" "$2"; fi
+}
+lower="$src/config $src/physics $src/numerics $src/integrate $src/output"
+check "a lower layer includes src/scene" "$(grep -nE '#include +"(\.\./)?(scene/|ynode\.h|reader\.h|csvgrid\.h)' -r $lower)"
+check "a lower layer includes libyaml" "$(grep -nE '#include +<yaml\.h>' -r $lower)"
+check "src/config includes project headers" "$(grep -nE '#include +"' -r "$src/config" | grep -v '"config\.h"')"
+check "libyaml outside src/scene" "$(grep -nE '#include +<yaml\.h>' -r "$src" | grep -v "^$src/scene/")"
+check "SUNDIALS outside src/integrate" "$(grep -nE '#include +<(arkode|cvode|sundials|sunlinsol|sunmatrix|nvector)/' -r "$src" | grep -v "^$src/integrate/")"
+echo "layers_test: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
