@@ -241,13 +241,19 @@ sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_re
                  size_t errlen) {
   const sc_config *c = sc_scene_config(scene);
   memset(report, 0, sizeof *report);
-  /* pre-flight first: nothing is written for a refused scene */
-  const sc_status pre = sc_scene_check(scene, &report->heun_dt_limit, err, errlen);
+  /* the operator and the pre-flight checks first: nothing is written for a refused scene */
+  sc_setup setup;
+  const sc_status pre = sc_setup_init(&setup, scene, err, errlen);
+  report->heun_dt_limit = setup.heun_limit;
   if (pre) {
+    sc_setup_free(&setup);
     report->status = pre;
     return pre;
   }
-  if (sc_mkdir_p(c->out_dir, err, errlen)) return SC_ERR_IO;
+  if (sc_mkdir_p(c->out_dir, err, errlen)) {
+    sc_setup_free(&setup);
+    return SC_ERR_IO;
+  }
   /* nothing of an earlier run here stays beside this one's files */
   remove_run_files(c->out_dir);
   sc_column_writer col = {0};
@@ -261,11 +267,13 @@ sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_re
     char cerr[512];
     close_outputs(&out, cerr, sizeof cerr);
     remove_run_files(c->out_dir); /* a refused setup leaves no output */
+    sc_setup_free(&setup);
     report->status = SC_ERR_IO;
     return SC_ERR_IO;
   }
-  sc_status st = sc_simulate(scene, options, output_sink, out.events ? event_sink : NULL, &out, report, terms,
-                             sizeof terms, drift, err, errlen);
+  sc_status st = sc_simulate_setup(&setup, options, output_sink, out.events ? event_sink : NULL, &out, report, terms,
+                                   sizeof terms, drift, err, errlen);
+  sc_setup_free(&setup);
   char cerr[512];
   if (close_outputs(&out, cerr, sizeof cerr) && st == SC_OK) {
     st = SC_ERR_IO;

@@ -116,28 +116,10 @@ double sc_scene_heun_limit(const sc_config *c, double *ldiff, double *lconv) {
   return limit;
 }
 
-sc_status sc_scene_check(const sc_scene *scene, double *limit, char *err, size_t errlen) {
-  const sc_config *c = sc_scene_config(scene);
-  sc_operator op;
-  if (sc_operator_init(&op, c)) {
-    snprintf(err, errlen, "out of memory");
-    return SC_ERR_RUN;
-  }
-  double *y0 = malloc((size_t)sc_operator_size(&op) * sizeof *y0);
-  sc_status st = SC_ERR_RUN;
-  if (y0) {
-    sc_initial_state(&op, c, y0);
-    st = sc_preflight(scene, &op, y0, limit, err, errlen);
-  } else {
-    snprintf(err, errlen, "out of memory");
-  }
-  free(y0);
-  sc_operator_free(&op);
-  return st;
-}
-
-sc_status sc_preflight(const sc_scene *scene, sc_operator *op, const double *y0, double *heun_limit_out, char *err,
-                       size_t errlen) {
+/* Heun's explicit stability limit against its dt, on the initial state;
+ * other methods pass. A scene error (file:line:col) or SC_OK. */
+static sc_status preflight(const sc_scene *scene, sc_operator *op, const double *y0, double *heun_limit_out, char *err,
+                           size_t errlen) {
   const sc_config *c = sc_scene_config(scene);
   *heun_limit_out = HUGE_VAL;
   if (c->method != SC_METHOD_HEUN) return SC_OK;
@@ -157,9 +139,41 @@ sc_status sc_preflight(const sc_scene *scene, sc_operator *op, const double *y0,
                            diffusive ? "imex" : "erk");
 }
 
+sc_status sc_setup_init(sc_setup *setup, const sc_scene *scene, char *err, size_t errlen) {
+  const sc_config *c = sc_scene_config(scene);
+  *setup = (sc_setup){.cfg = c, .heun_limit = HUGE_VAL};
+  if (sc_operator_init(&setup->op, c)) {
+    snprintf(err, errlen, "out of memory setting up the operator");
+    return SC_ERR_RUN;
+  }
+  setup->have_op = 1;
+  setup->y0 = malloc((size_t)sc_operator_size(&setup->op) * sizeof *setup->y0);
+  if (!setup->y0) {
+    snprintf(err, errlen, "out of memory");
+    return SC_ERR_RUN;
+  }
+  sc_initial_state(&setup->op, c, setup->y0);
+  return preflight(scene, &setup->op, setup->y0, &setup->heun_limit, err, errlen);
+}
+
+void sc_setup_free(sc_setup *setup) {
+  if (setup->have_op) sc_operator_free(&setup->op);
+  setup->have_op = 0;
+  free(setup->y0);
+  setup->y0 = NULL;
+}
+
+sc_status sc_scene_check(const sc_scene *scene, double *limit, char *err, size_t errlen) {
+  sc_setup setup;
+  const sc_status st = sc_setup_init(&setup, scene, err, errlen);
+  *limit = setup.heun_limit;
+  sc_setup_free(&setup);
+  return st;
+}
+
 typedef struct run_state {
   const sc_config *cfg;
-  sc_operator op;
+  sc_operator *op; /* the setup's */
   double *phi; /* ncells x n full states, scratch */
   double *col; /* nz x n: the recorded column (2D: its own buffer; 1D: phi) */
   char failure[512];
@@ -178,7 +192,7 @@ static int check_state(double t, const double *y, void *ctx) {
   run_state *rs = ctx;
   const sc_config *c = rs->cfg;
   const int n = c->n;
-  sc_operator_full_state(&rs->op, y, rs->phi);
+  sc_operator_full_state(rs->op, y, rs->phi);
   for (long q = 0; q < c->ncells; q++)
     for (int k = 0; k < n; k++) {
       const double v = rs->phi[(size_t)q * n + k];
@@ -297,7 +311,7 @@ static int trigger_roots(double t, const double *y, double *g, void *ctx) {
   runner *R = ctx;
   const sc_config *c = R->c;
   (void)t;
-  sc_operator_full_state(&R->rs->op, y, R->rs->phi);
+  sc_operator_full_state(R->rs->op, y, R->rs->phi);
   for (int r = 0; r < R->nroots; r++) {
     const sc_trigger *tr = &c->triggers[R->trig[r]];
     if (tr->reversal) { /* the top plate's velocity u(1, t) */
@@ -370,7 +384,7 @@ static int heun_check(double t, const double *y, void *ctx) {
 /* A fresh integrator from rs->phi at time t, its roots armed as they are. */
 static int runner_restart(runner *R, double t, char *ierr, size_t ierrlen) {
   const sc_config *c = R->c;
-  const int m = sc_operator_m(&R->rs->op);
+  const int m = sc_operator_m(R->rs->op);
   for (long i = 0; i < c->ncells; i++) memcpy(R->y0 + (size_t)i * m, R->rs->phi + (size_t)i * c->n, (size_t)m * sizeof *R->y0);
   sc_integrator_stats old;
   sc_integrator_get_stats(*R->it, &old);
@@ -396,7 +410,7 @@ static int runner_advance(runner *R, double target, char *ierr, size_t ierrlen) 
     if (rc != 2) return rc;
     const double t = sc_integrator_time(*R->it);
     if (R->icfg->method != SC_METHOD_HEUN) sc_integrator_root_info(*R->it, R->info);
-    sc_operator_full_state(&R->rs->op, sc_integrator_state(*R->it), R->rs->phi);
+    sc_operator_full_state(R->rs->op, sc_integrator_state(*R->it), R->rs->phi);
     for (int r = 0; r < R->nroots; r++) {
       const sc_trigger *rt = &c->triggers[R->trig[r]];
       if (rt->reversal) {
@@ -431,54 +445,45 @@ static int runner_advance(runner *R, double target, char *ierr, size_t ierrlen) 
   }
 }
 
-sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_output_sink sink,
-                      sc_event_sink event_sink, void *sink_ctx, sc_run_report *report, char *terms, size_t terms_len,
-                      double *mass_drift, char *err, size_t errlen) {
+sc_status sc_simulate_setup(sc_setup *setup, const sc_run_options *options, sc_output_sink sink,
+                            sc_event_sink event_sink, void *sink_ctx, sc_run_report *report, char *terms,
+                            size_t terms_len, double *mass_drift, char *err, size_t errlen) {
   static const sc_run_options no_options;
   if (!options) options = &no_options;
-  const sc_config *c = sc_scene_config(scene);
+  const sc_config *c = setup->cfg;
   memset(report, 0, sizeof *report);
+  report->heun_dt_limit = setup->heun_limit;
   const int n = c->n;
-  run_state rs = {.cfg = c, .wall0 = now()};
+  run_state rs = {.cfg = c, .op = &setup->op, .wall0 = now()};
   rs.progress = !options->quiet && isatty(STDERR_FILENO);
   sc_integrator *it = NULL;
-  double *y0 = NULL, *mass0 = malloc(2 * (size_t)n * sizeof *mass0);
+  double *const y0 = setup->y0; /* the initial state, then the restarts' scratch */
+  double *mass0 = malloc(2 * (size_t)n * sizeof *mass0);
   rs.phi = malloc((size_t)c->ncells * n * sizeof *rs.phi);
   rs.col = c->nx > 1 ? malloc((size_t)c->nz * n * sizeof *rs.col) : rs.phi;
   sc_status st = SC_OK;
-  if (!mass0 || !rs.phi || !rs.col || sc_operator_init(&rs.op, c)) {
-    snprintf(err, errlen, "out of memory setting up the operator");
+  if (!mass0 || !rs.phi || !rs.col) {
+    snprintf(err, errlen, "out of memory setting up the run");
     free(mass0);
     if (rs.col != rs.phi) free(rs.col);
     free(rs.phi);
     return SC_ERR_RUN;
   }
   double *mass1 = mass0 + n;
-  rs.op.hook = options->rhs_hook;
-  rs.op.hook_data = options->hook_data;
-  if (terms) sc_operator_terms(&rs.op, terms, terms_len);
-
-  const long neq = sc_operator_size(&rs.op);
-  y0 = malloc((size_t)neq * sizeof *y0);
-  if (!y0) {
-    snprintf(err, errlen, "out of memory");
-    st = SC_ERR_RUN;
-    goto done;
-  }
-  sc_initial_state(&rs.op, c, y0);
+  rs.op->hook = options->rhs_hook;
+  rs.op->hook_data = options->hook_data;
+  if (terms) sc_operator_terms(rs.op, terms, terms_len);
   species_mass(c, c->phi0, mass0);
-  st = sc_preflight(scene, &rs.op, y0, &report->heun_dt_limit, err, errlen);
-  if (st) goto done;
 
   sc_integrator_config icfg;
   sc_integrator_config_from(c, &icfg);
   sc_ode ode;
-  sc_ode_from_operator(&rs.op, &ode);
+  sc_ode_from_operator(rs.op, &ode);
   if (sc_integrator_create(&icfg, &ode, 0.0, y0, &it, err, errlen)) {
     st = SC_ERR_RUN;
     goto done;
   }
-  sc_operator_full_state(&rs.op, y0, rs.phi);
+  sc_operator_full_state(rs.op, y0, rs.phi);
   if (sink && emit(&rs, sink, sink_ctx, 0.0, err, errlen)) {
     st = SC_ERR_IO;
     goto done;
@@ -512,7 +517,7 @@ sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_o
         rc = 1;
         break;
       }
-      sc_operator_full_state(&rs.op, sc_integrator_state(it), rs.phi);
+      sc_operator_full_state(rs.op, sc_integrator_state(it), rs.phi);
       for (; next_event < c->nevents && c->events[next_event].t == te; next_event++) {
         const sc_event *ev = &c->events[next_event];
         sc_breakage_apply(c, ev, rs.phi, moved);
@@ -550,15 +555,15 @@ sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_o
       st = SC_ERR_RUN;
       if (rs.failure[0])
         snprintf(report->reason, sizeof report->reason, "%s", rs.failure);
-      else if (rs.op.failed == 1 || (rs.op.failed == 2 && sc_integrator_rhs_failed(it)))
+      else if (rs.op->failed == 1 || (rs.op->failed == 2 && sc_integrator_rhs_failed(it)))
         /* a recoverable implicit failure is named only when the integrator gave up on it */
-        snprintf(report->reason, sizeof report->reason, "%.200s; %.300s", rs.op.failure, ierr);
+        snprintf(report->reason, sizeof report->reason, "%.200s; %.300s", rs.op->failure, ierr);
       else
         snprintf(report->reason, sizeof report->reason, "%s", ierr);
       break;
     }
     report->t_final = tout;
-    sc_operator_full_state(&rs.op, y, rs.phi);
+    sc_operator_full_state(rs.op, y, rs.phi);
     if (sink && emit(&rs, sink, sink_ctx, tout, err, errlen)) {
       st = SC_ERR_IO;
       snprintf(report->reason, sizeof report->reason, "%s", err);
@@ -581,7 +586,7 @@ done:
   if (mass_drift) {
     const double *yend = it ? sc_integrator_state(it) : y0;
     if (yend) {
-      sc_operator_full_state(&rs.op, yend, rs.phi);
+      sc_operator_full_state(rs.op, yend, rs.phi);
       species_mass(c, rs.phi, mass1);
       for (int k = 0; k < n; k++) mass_drift[k] = mass0[k] > 0 ? (mass1[k] - mass0[k]) / mass0[k] : mass1[k];
     } else {
@@ -594,7 +599,7 @@ done:
   {
     const char *names[2 * SC_MAX_TERMS + 3];
     double share[2 * SC_MAX_TERMS + 3];
-    const int k = sc_operator_time_shares(&rs.op, names, share, &report->rhs_seconds_per_eval);
+    const int k = sc_operator_time_shares(rs.op, names, share, &report->rhs_seconds_per_eval);
     report->nterms = k < 16 ? k : 16;
     for (int q = 0; q < report->nterms; q++) {
       snprintf(report->term_names[q], sizeof report->term_names[q], "%s", names[q]);
@@ -602,10 +607,27 @@ done:
     }
   }
   sc_integrator_free(&it);
-  sc_operator_free(&rs.op);
-  free(y0);
   free(mass0);
   if (rs.col != rs.phi) free(rs.col);
   free(rs.phi);
+  return st;
+}
+
+sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_output_sink sink,
+                      sc_event_sink event_sink, void *sink_ctx, sc_run_report *report, char *terms, size_t terms_len,
+                      double *mass_drift, char *err, size_t errlen) {
+  sc_setup setup;
+  sc_status st = sc_setup_init(&setup, scene, err, errlen);
+  if (st == SC_OK) {
+    st = sc_simulate_setup(&setup, options, sink, event_sink, sink_ctx, report, terms, terms_len, mass_drift, err,
+                           errlen);
+  } else {
+    memset(report, 0, sizeof *report);
+    report->status = st;
+    report->heun_dt_limit = setup.heun_limit;
+    snprintf(report->reason, sizeof report->reason, "%s", err);
+    if (mass_drift) memset(mass_drift, 0, (size_t)sc_scene_config(scene)->n * sizeof *mass_drift);
+  }
+  sc_setup_free(&setup);
   return st;
 }

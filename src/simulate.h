@@ -34,11 +34,6 @@ void sc_integrator_config_from(const sc_config *cfg, sc_integrator_config *icfg)
 /* The ODE seen by the integrators, backed by the operator (ctx = op). */
 void sc_ode_from_operator(sc_operator *op, sc_ode *ode);
 
-/* Pre-flight checks that need the operator (heun's explicit stability
- * limit); a scene error (SC_ERR_SCENE, file:line:col) or SC_OK. */
-sc_status sc_preflight(const sc_scene *scene, sc_operator *op, const double *y0, double *heun_limit, char *err,
-                       size_t errlen);
-
 /* The evolved initial state of the scene (ncells x m). */
 void sc_initial_state(const sc_operator *op, const sc_config *cfg, double *y0);
 /* Heun's estimated explicit stability limit for the scene's initial state
@@ -48,11 +43,34 @@ double sc_scene_heun_limit(const sc_config *cfg, double *diffusion, double *conv
 /* The recorded column of a full field (ncells x n) into col (nz x n): the
  * middle column for odd nx, the mean of columns nx/2 - 1 and nx/2 for even. */
 void sc_central_column(const sc_config *cfg, const double *field, double *col);
+/* What a run is built from, once per run: the operator of the terms the
+ * scene enables, its evolved initial state, and the pre-flight checks
+ * (heun's explicit stability limit against its dt). One setup serves one
+ * simulation, which uses y0 as scratch for its restarts. */
+typedef struct sc_setup {
+  const sc_config *cfg;
+  sc_operator op;
+  int have_op;       /* op was built (sc_setup_free frees it) */
+  double *y0;        /* ncells x m */
+  double heun_limit; /* heun: the estimated limit checked against dt; else HUGE_VAL */
+} sc_setup;
+
+/* Builds the setup and runs the pre-flight checks: SC_OK; SC_ERR_SCENE with
+ * file:line:col (nothing is written); SC_ERR_RUN when memory runs out. Free
+ * it with sc_setup_free in every case. */
+sc_status sc_setup_init(sc_setup *setup, const sc_scene *scene, char *err, size_t errlen);
+void sc_setup_free(sc_setup *setup);
+
 /* The pre-flight checks on their own, before any output exists. */
 sc_status sc_scene_check(const sc_scene *scene, double *heun_limit, char *err, size_t errlen);
 
-/* Runs the scene. terms (may be NULL) receives the active terms,
+/* Runs a prepared setup. terms (may be NULL) receives the active terms,
  * mass_drift (may be NULL) n relative drifts. The report is always filled. */
+sc_status sc_simulate_setup(sc_setup *setup, const sc_run_options *options, sc_output_sink sink,
+                            sc_event_sink event_sink, void *sink_ctx, sc_run_report *report, char *terms,
+                            size_t terms_len, double *mass_drift, char *err, size_t errlen);
+
+/* sc_setup_init, sc_simulate_setup and sc_setup_free in one, for runs kept in memory. */
 sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_output_sink sink,
                       sc_event_sink event_sink, void *sink_ctx, sc_run_report *report, char *terms, size_t terms_len,
                       double *mass_drift, char *err, size_t errlen);
