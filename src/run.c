@@ -1,16 +1,23 @@
 /* segcrush run: the simulation with its outputs written to files. The
  * output directory is created only after the scene and the pre-flight
  * checks have passed, so a bad scene leaves nothing behind. */
+#include <errno.h>
 #include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
+#include "output/checkpoint.h"
 #include "output/netcdf.h"
 #include "output/writer.h"
 #include "simulate.h"
 
 typedef struct writers {
   const sc_config *cfg;
+  const char *scene_text;    /* scene.resolved.yaml as written, for the checkpoints */
+  long outputs, event_rows;  /* what the tables hold beyond their headers */
   sc_column_writer *csv;     /* NULL when not asked for */
   sc_netcdf_writer *netcdf;  /* NULL when not asked for */
   FILE *events, *sizes;      /* breakage runs only */
@@ -84,7 +91,7 @@ static int write_field(const writers *w, double t, const double *field, char *er
 }
 
 static int output_sink(void *ctx, double t, const double *phi, const double *field, char *err, size_t errlen) {
-  const writers *w = ctx;
+  writers *w = ctx;
   if (w->csv && sc_column_write(w->csv, t, phi, err, errlen)) return -1;
   if (w->netcdf && sc_netcdf_write(w->netcdf, t, phi, field, err, errlen)) return -1;
   /* sizes: the whole grid's volumes */
@@ -95,18 +102,63 @@ static int output_sink(void *ctx, double t, const double *phi, const double *fie
     snprintf(err, errlen, "segregation.csv: write failed");
     return -1;
   }
+  w->outputs++;
   return 0;
 }
 
 static int event_sink(void *ctx, double t, const char *kind, int species, int cells, double volume, char *err,
                       size_t errlen) {
-  const writers *w = ctx;
+  writers *w = ctx;
   fprintf(w->events, "%.17g,%s,%s,%d,%.17g\n", t, kind, w->cfg->names[species], cells, volume);
   if (fflush(w->events) || ferror(w->events)) {
     snprintf(err, errlen, "events.csv: write failed");
     return -1;
   }
+  w->event_rows++;
   return 0;
+}
+
+/* The output tables a run writes, in the order checkpoints list them, with
+ * the lines each holds (header included). */
+typedef struct table_ref {
+  const char *name;
+  FILE *f;
+  long rows;
+} table_ref;
+
+static int list_tables(const writers *w, table_ref *t) {
+  const sc_config *c = w->cfg;
+  int k = 0;
+  if (w->csv) t[k++] = (table_ref){"column.csv", w->csv->f, 1 + (long)c->nz * w->outputs};
+  t[k++] = (table_ref){"segregation.csv", w->distance, 1 + w->outputs};
+  if (w->field) t[k++] = (table_ref){"field.csv", w->field, 1 + c->ncells * w->outputs};
+  if (w->events) t[k++] = (table_ref){"events.csv", w->events, 1 + w->event_rows};
+  if (w->sizes) t[k++] = (table_ref){"sizes.csv", w->sizes, 1 + (long)c->n * w->outputs};
+  return k;
+}
+
+/* A checkpoint: every output made durable first (flushed and synced), its
+ * length recorded, then checkpoint.nc; so after a crash the checkpoint
+ * never names rows a file does not hold. */
+static int checkpoint_sink(void *ctx, sc_checkpoint *ck, char *err, size_t errlen) {
+  writers *w = ctx;
+  table_ref t[SC_CHECKPOINT_FILES];
+  ck->nfiles = list_tables(w, t);
+  for (int k = 0; k < ck->nfiles; k++) {
+    const long bytes = fflush(t[k].f) ? -1 : ftell(t[k].f);
+    if (bytes < 0 || fsync(fileno(t[k].f))) {
+      snprintf(err, errlen, "%s/%s: cannot make it durable for the checkpoint: %s", w->cfg->out_dir, t[k].name,
+               strerror(errno));
+      return -1;
+    }
+    snprintf(ck->file_name[k], sizeof ck->file_name[k], "%s", t[k].name);
+    ck->file_rows[k] = t[k].rows;
+    ck->file_bytes[k] = bytes;
+  }
+  ck->netcdf_records = w->netcdf ? (long)w->netcdf->nrec : -1;
+  if (w->netcdf && sc_netcdf_sync(w->netcdf, err, errlen)) return -1;
+  ck->scene_text = w->scene_text;
+  return sc_checkpoint_write(w->cfg->out_dir, ck, err, errlen);
 }
 
 static FILE *open_table(const char *dir, const char *name, const char *header, char *err, size_t errlen) {
@@ -144,8 +196,10 @@ static char *read_text(const char *path) {
 }
 
 /* Every file a run writes into its directory. */
-static const char *const run_files[] = {"scene.resolved.yaml", "column.csv", "run.nc", "run.nc.tmp", "summary.json",
-                                        "summary.json.tmp", "segregation.csv", "field.csv", "events.csv", "sizes.csv"};
+static const char *const run_files[] = {"scene.resolved.yaml", "column.csv",     "run.nc",           "run.nc.tmp",
+                                        "run.nc.prev",         "summary.json",   "summary.json.tmp", "segregation.csv",
+                                        "field.csv",           "events.csv",     "sizes.csv",        "checkpoint.nc",
+                                        "checkpoint.nc.tmp"};
 
 static void remove_run_files(const char *dir) {
   char path[4096];
@@ -153,14 +207,48 @@ static void remove_run_files(const char *dir) {
     if (!sc_path_join(path, sizeof path, dir, run_files[k])) remove(path);
 }
 
+/* The bytes a checkpoint records for one of its files; -1 when it lists none. */
+static long checkpoint_bytes(const sc_checkpoint *ck, const char *name) {
+  for (int k = 0; k < ck->nfiles; k++)
+    if (!strcmp(ck->file_name[k], name)) return ck->file_bytes[k];
+  return -1;
+}
+
+static long checkpoint_rows(const sc_checkpoint *ck, const char *name) {
+  for (int k = 0; k < ck->nfiles; k++)
+    if (!strcmp(ck->file_name[k], name)) return ck->file_rows[k];
+  return -1;
+}
+
+/* A table: new with its header, or for a resumed run (ck) the earlier one cut back to the checkpoint. */
+static FILE *table(const char *dir, const sc_checkpoint *ck, const char *name, const char *header, char *err,
+                   size_t errlen) {
+  if (!ck) return open_table(dir, name, header, err, errlen);
+  char path[4096];
+  if (sc_path_join(path, sizeof path, dir, name)) {
+    snprintf(err, errlen, "%s: path too long", dir);
+    return NULL;
+  }
+  return sc_table_reopen(path, checkpoint_bytes(ck, name), err, errlen);
+}
+
 /* Opens every output of the run (scene.resolved.yaml written first, as
- * run.nc keeps its text). 0, or -1 with err set; what was opened is closed
- * by close_outputs either way. */
-static int open_outputs(const sc_scene *scene, writers *out, char *path, size_t pathlen, char *err, size_t errlen) {
+ * run.nc and the checkpoints keep its text); a resumed run (ck) cuts the
+ * earlier run's files back to the checkpoint and appends, and carries
+ * run.nc's records over from prev_nc. 0, or -1 with err set; what was
+ * opened is closed by close_outputs either way. */
+static int open_outputs(const sc_scene *scene, writers *out, const sc_checkpoint *ck, const char *prev_nc, char *path,
+                        size_t pathlen, char *err, size_t errlen) {
   const sc_config *c = out->cfg;
   err[0] = 0;
   if (sc_path_join(path, pathlen, c->out_dir, "scene.resolved.yaml") || sc_ynode_emit(scene->tree, path, err, errlen))
     return -1;
+  char *text = read_text(path);
+  if (!text) {
+    snprintf(err, errlen, "%s: cannot read back", path);
+    return -1;
+  }
+  out->scene_text = text;
   out->by_size_desc = malloc((size_t)c->n * sizeof *out->by_size_desc);
   out->by_size = malloc((size_t)c->n * sizeof *out->by_size);
   if (!out->by_size_desc || !out->by_size) {
@@ -169,7 +257,11 @@ static int open_outputs(const sc_scene *scene, writers *out, char *path, size_t 
   }
   sc_species_by_size(c, out->by_size_desc, 1);
   sc_species_by_size(c, out->by_size, 0);
-  out->distance = open_table(c->out_dir, "segregation.csv", "t,segregation_distance", err, errlen);
+  if (ck) {
+    out->outputs = checkpoint_rows(ck, "segregation.csv") - 1;
+    out->event_rows = checkpoint_rows(ck, "events.csv") - 1;
+  }
+  out->distance = table(c->out_dir, ck, "segregation.csv", "t,segregation_distance", err, errlen);
   if (!out->distance) return -1;
   if (c->write_field) {
     /* the header: t,column,cell,x,z and every species name */
@@ -182,29 +274,26 @@ static int open_outputs(const sc_scene *scene, writers *out, char *path, size_t 
     }
     size_t k = (size_t)snprintf(header, len, "t,column,cell,x,z");
     for (int q = 0; q < c->n; q++) k += (size_t)snprintf(header + k, len - k, ",%s", c->names[q]);
-    out->field = open_table(c->out_dir, "field.csv", header, err, errlen);
+    out->field = table(c->out_dir, ck, "field.csv", header, err, errlen);
     free(header);
     if (!out->field) return -1;
   }
   if (c->nevents || c->ntriggers || c->has_rates) {
-    out->events = open_table(c->out_dir, "events.csv", "t,kind,species,cells,volume_moved", err, errlen);
+    out->events = table(c->out_dir, ck, "events.csv", "t,kind,species,cells,volume_moved", err, errlen);
     if (!out->events) return -1;
-    out->sizes = open_table(c->out_dir, "sizes.csv", "t,species,size,volume,cdf", err, errlen);
+    out->sizes = table(c->out_dir, ck, "sizes.csv", "t,species,size,volume,cdf", err, errlen);
     if (!out->sizes) return -1;
   }
-  if (out->csv && sc_column_open(out->csv, c->out_dir, c, err, errlen)) {
+  if (out->csv && (ck ? sc_column_reopen(out->csv, c->out_dir, c, checkpoint_bytes(ck, "column.csv"), err, errlen)
+                      : sc_column_open(out->csv, c->out_dir, c, err, errlen))) {
     out->csv = NULL; /* nothing open to close */
     return -1;
   }
   if (out->netcdf) {
-    char *text = read_text(path);
-    if (!text) {
-      snprintf(err, errlen, "%s: cannot read back", path);
+    if (sc_netcdf_open(out->netcdf, c->out_dir, c, text, err, errlen)) return -1;
+    if (ck && ck->netcdf_records > 0 &&
+        sc_netcdf_copy_records(out->netcdf, prev_nc, (size_t)ck->netcdf_records, err, errlen))
       return -1;
-    }
-    const int bad = sc_netcdf_open(out->netcdf, c->out_dir, c, text, err, errlen);
-    free(text);
-    if (bad) return -1;
   }
   return 0;
 }
@@ -222,7 +311,9 @@ static int close_outputs(writers *out, char *err, size_t errlen) {
   }
   free(out->by_size_desc);
   free(out->by_size);
+  free((char *)out->scene_text);
   out->by_size_desc = out->by_size = NULL;
+  out->scene_text = NULL;
   char cerr[512];
   if (out->csv && sc_column_close(out->csv, cerr, sizeof cerr) && !rc) {
     snprintf(err, errlen, "%s", cerr);
@@ -235,6 +326,50 @@ static int close_outputs(writers *out, char *err, size_t errlen) {
   out->csv = NULL;
   out->netcdf = NULL;
   return rc;
+}
+
+/* The run proper, from a prepared setup into an existing directory: the
+ * outputs opened (fresh, or cut back to ck), the simulation, the outputs
+ * closed and summary.json. A setup failure removes what it wrote (fresh
+ * runs only: a resumed run's earlier files are never removed). */
+static sc_status run_with_outputs(const sc_scene *scene, sc_setup *setup, const sc_checkpoint *ck, const char *prev_nc,
+                                  const sc_run_options *options, sc_run_report *report, char *err, size_t errlen) {
+  const sc_config *c = sc_scene_config(scene);
+  sc_column_writer col = {0};
+  sc_netcdf_writer nc = {.ncid = -1};
+  writers out = {.cfg = c, .csv = c->write_csv ? &col : NULL, .netcdf = c->write_netcdf ? &nc : NULL};
+  char path[4096], terms[256] = "";
+  double *drift = NULL;
+  if (open_outputs(scene, &out, ck, prev_nc, path, sizeof path, err, errlen) ||
+      !(drift = calloc((size_t)c->n, sizeof *drift))) {
+    if (!drift && !err[0]) snprintf(err, errlen, "out of memory");
+    char cerr[512];
+    close_outputs(&out, cerr, sizeof cerr);
+    if (!ck) remove_run_files(c->out_dir); /* a refused setup leaves no output */
+    report->status = SC_ERR_IO;
+    return SC_ERR_IO;
+  }
+  if (prev_nc && ck && ck->netcdf_records >= 0) remove(prev_nc); /* its records are carried over */
+  const sc_sim_io io = {.sink = output_sink,
+                        .event_sink = out.events ? event_sink : NULL,
+                        .checkpoint_sink = checkpoint_sink,
+                        .ctx = &out,
+                        .resume = ck};
+  sc_status st = sc_simulate_setup(setup, options, &io, report, terms, sizeof terms, drift, err, errlen);
+  char cerr[512];
+  if (close_outputs(&out, cerr, sizeof cerr) && (st == SC_OK || st == SC_INTERRUPTED)) {
+    st = SC_ERR_IO;
+    snprintf(err, errlen, "%s", cerr);
+  }
+  report->status = st;
+  const sc_summary sum = {c, terms, report, drift};
+  if (sc_summary_write(c->out_dir, &sum, cerr, sizeof cerr) && (st == SC_OK || st == SC_INTERRUPTED)) {
+    st = SC_ERR_IO;
+    snprintf(err, errlen, "%s", cerr);
+  }
+  report->status = st;
+  free(drift);
+  return st;
 }
 
 sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_report *report, char *err,
@@ -256,36 +391,159 @@ sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_re
   }
   /* nothing of an earlier run here stays beside this one's files */
   remove_run_files(c->out_dir);
-  sc_column_writer col = {0};
-  sc_netcdf_writer nc = {.ncid = -1};
-  writers out = {c, c->write_csv ? &col : NULL, c->write_netcdf ? &nc : NULL, NULL, NULL, NULL, NULL, NULL, NULL};
-  char path[4096], terms[256] = "";
-  double *drift = NULL;
-  if (open_outputs(scene, &out, path, sizeof path, err, errlen) ||
-      !(drift = calloc((size_t)c->n, sizeof *drift))) {
-    if (!drift && !err[0]) snprintf(err, errlen, "out of memory");
-    char cerr[512];
-    close_outputs(&out, cerr, sizeof cerr);
-    remove_run_files(c->out_dir); /* a refused setup leaves no output */
-    sc_setup_free(&setup);
-    report->status = SC_ERR_IO;
-    return SC_ERR_IO;
-  }
-  sc_status st = sc_simulate_setup(&setup, options, output_sink, out.events ? event_sink : NULL, &out, report, terms,
-                                   sizeof terms, drift, err, errlen);
+  const sc_status st = run_with_outputs(scene, &setup, NULL, NULL, options, report, err, errlen);
   sc_setup_free(&setup);
-  char cerr[512];
-  if (close_outputs(&out, cerr, sizeof cerr) && st == SC_OK) {
-    st = SC_ERR_IO;
-    snprintf(err, errlen, "%s", cerr);
+  return st;
+}
+
+/* ---- segcrush resume ---- */
+
+/* The keys a resume may change: none of them changes the model. */
+static const char *const resume_keys[] = {"time.t_end", "time.output_dt", "output.checkpoint_every", "solver.max_steps"};
+
+static sc_status refuse(char *err, size_t errlen, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static sc_status refuse(char *err, size_t errlen, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(err, errlen, fmt, ap);
+  va_end(ap);
+  return SC_ERR_SCENE;
+}
+
+/* The earlier run's run.nc, in the order a resume looks for it: one that a
+ * resume was carrying over when it stopped, one a killed run left, a
+ * finished one. NULL when none exists. */
+static const char *earlier_netcdf(const char *dir, char *path, size_t len) {
+  static const char *const names[] = {"run.nc.prev", "run.nc.tmp", "run.nc"};
+  for (size_t k = 0; k < 3; k++)
+    if (!sc_path_join(path, len, dir, names[k]) && access(path, F_OK) == 0) return path;
+  return NULL;
+}
+
+/* Every check a resume makes before it touches a file. */
+static sc_status check_resume(const char *dir, const sc_scene *scene, const sc_setup *setup, const sc_checkpoint *ck,
+                              const char *nc_path, char *err, size_t errlen) {
+  const sc_config *c = sc_scene_config(scene);
+  if (ck->n != c->n || ck->ncells != c->ncells || ck->m != sc_operator_m(&setup->op))
+    return refuse(err, errlen, "%s/checkpoint.nc: holds %d species x %ld cells (%d unknowns each) but the scene has %d x %ld (%d)",
+                  dir, ck->n, ck->ncells, ck->m, c->n, c->ncells, sc_operator_m(&setup->op));
+  int nroots = 0;
+  for (int t = 0; t < c->ntriggers; t++) nroots += c->triggers[t].reversal ? 1 : c->triggers[t].nspecies;
+  if (ck->nroots != nroots || ck->next_event > c->nevents)
+    return refuse(err, errlen, "%s/checkpoint.nc: its breakage schedule (%d triggers, next event %d) does not fit the scene's (%d, %d events)",
+                  dir, ck->nroots, ck->next_event, nroots, c->nevents);
+  if (!(ck->t < c->t_end * (1 - 1e-12)))
+    return refuse(err, errlen, "%s: the checkpoint is at t = %.17g and time.t_end is %.17g: nothing is left to run (give --set time.t_end=T with T > %.17g)",
+                  dir, ck->t, c->t_end, ck->t);
+  const int want_csv[] = {c->write_csv, 1, c->write_field, c->nevents || c->ntriggers || c->has_rates,
+                          c->nevents || c->ntriggers || c->has_rates};
+  static const char *const names[] = {"column.csv", "segregation.csv", "field.csv", "events.csv", "sizes.csv"};
+  for (int k = 0; k < 5; k++) {
+    if (!want_csv[k]) continue;
+    const long bytes = checkpoint_bytes(ck, names[k]);
+    char path[4096];
+    FILE *f = sc_path_join(path, sizeof path, dir, names[k]) ? NULL : fopen(path, "rb");
+    long have = -1;
+    if (f && fseek(f, 0, SEEK_END) == 0) have = ftell(f);
+    if (f) fclose(f);
+    if (bytes < 0 || have < bytes)
+      return refuse(err, errlen, "%s/%s: %s; the checkpoint needs its first %ld bytes", dir, names[k],
+                    have < 0 ? "missing" : "shorter than the checkpoint says", bytes);
   }
-  report->status = st;
-  const sc_summary sum = {c, terms, report, drift};
-  if (sc_summary_write(c->out_dir, &sum, cerr, sizeof cerr) && st == SC_OK) {
-    st = SC_ERR_IO;
-    snprintf(err, errlen, "%s", cerr);
+  if (c->write_netcdf && ck->netcdf_records > 0) {
+    const long have = nc_path ? sc_netcdf_records(nc_path) : -1;
+    if (have < 0)
+      return refuse(err, errlen, "%s: no readable run.nc (or run.nc.tmp) to carry %ld records over from", dir,
+                    ck->netcdf_records);
+    if (have < ck->netcdf_records)
+      return refuse(err, errlen, "%s: holds %ld records; the checkpoint needs %ld", nc_path, have, ck->netcdf_records);
   }
+  return SC_OK;
+}
+
+sc_status sc_resume(const char *dir, const char *const *sets, size_t nsets, const sc_run_options *options,
+                    sc_run_report *report, char *err, size_t errlen) {
+  memset(report, 0, sizeof *report);
+  report->status = SC_ERR_SCENE;
+  for (size_t i = 0; i < nsets; i++) {
+    const char *eq = strchr(sets[i], '=');
+    const size_t kl = eq ? (size_t)(eq - sets[i]) : strlen(sets[i]);
+    int ok = 0;
+    for (size_t k = 0; k < sizeof resume_keys / sizeof resume_keys[0]; k++)
+      ok |= strlen(resume_keys[k]) == kl && !strncmp(resume_keys[k], sets[i], kl);
+    if (!ok)
+      return refuse(err, errlen,
+                    "--set %.*s:1:1: error: %.*s cannot change on resume: the checkpoint's state belongs to the model "
+                    "and outputs as they were (allowed: time.t_end, time.output_dt, output.checkpoint_every, "
+                    "solver.max_steps)",
+                    (int)kl, sets[i], (int)kl, sets[i]);
+  }
+  char path[4096], scene_path[4096];
+  if (sc_path_join(path, sizeof path, dir, "checkpoint.nc") || sc_path_join(scene_path, sizeof scene_path, dir, "scene.resolved.yaml"))
+    return refuse(err, errlen, "%s: path too long", dir);
+  sc_checkpoint ck;
+  if (sc_checkpoint_read(path, &ck, err, errlen)) {
+    sc_checkpoint_free(&ck);
+    return SC_ERR_SCENE;
+  }
+  /* the scene must be the one the checkpoint was written with */
+  char *text = read_text(scene_path);
+  if (!text || sc_crc32(text, strlen(text)) != ck.scene_crc || strcmp(text, ck.scene_text)) {
+    const sc_status st = refuse(err, errlen, "%s: %s the scene the checkpoint was written with; resume continues that scene only (change it with --set for the keys a resume allows)",
+                                scene_path, text ? "is not" : "is missing, so it cannot be checked against");
+    free(text);
+    sc_checkpoint_free(&ck);
+    return st;
+  }
+  free(text);
+  /* the scene again, in this directory, with the allowed changes */
+  const size_t nall = nsets + 1;
+  const char **all = malloc(nall * sizeof *all);
+  char *dirset = malloc(2 * strlen(dir) + 16);
+  if (!all || !dirset) {
+    free(all);
+    free(dirset);
+    sc_checkpoint_free(&ck);
+    return refuse(err, errlen, "out of memory");
+  }
+  for (size_t i = 0; i < nsets; i++) all[i] = sets[i];
+  /* a single-quoted YAML string takes any directory name (as run's --out) */
+  char *p = dirset + sprintf(dirset, "output.dir='");
+  for (const char *q = dir; *q; q++) {
+    if (*q == '\'') *p++ = '\'';
+    *p++ = *q;
+  }
+  strcpy(p, "'");
+  all[nsets] = dirset;
+  sc_scene *scene = NULL;
+  sc_status st = sc_scene_load(scene_path, all, nall, &scene, err, errlen);
+  free(all);
+  free(dirset);
+  sc_setup setup = {0};
+  char nc_buf[4096];
+  const char *nc_path = earlier_netcdf(dir, nc_buf, sizeof nc_buf);
+  if (!st) st = sc_setup_init(&setup, scene, err, errlen);
+  if (!st) st = check_resume(dir, scene, &setup, &ck, nc_path, err, errlen);
+  if (st) {
+    report->status = st;
+    sc_setup_free(&setup);
+    sc_scene_free(&scene);
+    sc_checkpoint_free(&ck);
+    return st;
+  }
+  /* from here on files change: run.nc's records move aside to be carried over */
+  char prev[4096] = "";
+  if (sc_scene_config(scene)->write_netcdf && ck.netcdf_records >= 0 && nc_path) {
+    sc_path_join(prev, sizeof prev, dir, "run.nc.prev");
+    if (strcmp(nc_path, prev) && rename(nc_path, prev)) {
+      snprintf(err, errlen, "%s: cannot move aside to %s: %s", nc_path, prev, strerror(errno));
+      st = SC_ERR_IO;
+    }
+  }
+  if (!st) st = run_with_outputs(scene, &setup, &ck, prev[0] ? prev : NULL, options, report, err, errlen);
   report->status = st;
-  free(drift);
+  sc_setup_free(&setup);
+  sc_scene_free(&scene);
+  sc_checkpoint_free(&ck);
   return st;
 }

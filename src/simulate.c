@@ -302,6 +302,8 @@ typedef struct runner {
   int *armed, *dirs, *info;
   double *g, *gprev;
   double *moved; /* n: volume moved per parent of an event (the loop's buffer) */
+  double *mass0; /* n: initial volumes, for checkpoints */
+  const volatile sig_atomic_t *stop; /* nonzero: a signal asks the run to stop */
   char *err;
   size_t errlen;
 } runner;
@@ -341,7 +343,7 @@ static int runner_arm(runner *R, const double *y) {
   return sc_integrator_set_roots(*R->it, R->nroots, trigger_roots, R, R->dirs, R->err, R->errlen);
 }
 
-static int runner_roots(runner *R) {
+static int runner_roots(runner *R, double t0, const sc_checkpoint *ck) {
   const sc_config *c = R->c;
   for (int t = 0; t < c->ntriggers; t++) R->nroots += c->triggers[t].reversal ? 1 : c->triggers[t].nspecies;
   const size_t nr = (size_t)R->nroots;
@@ -353,17 +355,28 @@ static int runner_roots(runner *R) {
   int r = 0;
   for (int t = 0; t < c->ntriggers; t++)
     for (int k = 0; k < (c->triggers[t].reversal ? 1 : c->triggers[t].nspecies); k++, r++) R->trig[r] = t, R->slot[r] = k;
-  /* armed where the criterion starts below zero: only an upward crossing fires */
-  trigger_roots(0, sc_integrator_state(*R->it), R->gprev, R);
-  for (r = 0; r < R->nroots; r++) R->armed[r] = R->gprev[r] < 0;
-  return runner_arm(R, sc_integrator_state(*R->it));
+  /* armed where the criterion starts below zero: only an upward crossing
+   * fires; a resumed run takes the flags and last values it had */
+  trigger_roots(t0, sc_integrator_state(*R->it), R->gprev, R);
+  for (r = 0; r < R->nroots; r++) R->armed[r] = ck ? ck->armed[r] : R->gprev[r] < 0;
+  const int rc = runner_arm(R, sc_integrator_state(*R->it));
+  if (ck) memcpy(R->gprev, ck->gprev, nr * sizeof *R->gprev);
+  return rc;
+}
+
+static int stop_asked(const runner *R) { return R->stop && *R->stop; }
+
+/* the adaptive methods' check after each step: only whether to stop */
+static int stop_check(double t, const double *y, void *ctx) {
+  (void)t, (void)y;
+  return stop_asked(ctx) ? 4 : 0;
 }
 
 /* heun: the state check, then the criteria, compared with the last step */
 static int heun_check(double t, const double *y, void *ctx) {
   runner *R = ctx;
   if (check_state(t, y, R->rs)) return 1;
-  if (!R->nroots) return 0;
+  if (!R->nroots) return stop_asked(R) ? 4 : 0;
   trigger_roots(t, y, R->g, R);
   int hit = 0;
   for (int r = 0; r < R->nroots; r++) {
@@ -378,7 +391,7 @@ static int heun_check(double t, const double *y, void *ctx) {
     if (!R->armed[r] && R->gprev[r] >= 0 && R->g[r] < 0) R->info[r] = -1, hit = 1;
     R->gprev[r] = R->g[r];
   }
-  return hit ? 2 : 0;
+  return hit ? 2 : stop_asked(R) ? 4 : 0;
 }
 
 /* A fresh integrator from rs->phi at time t, its roots armed as they are. */
@@ -405,8 +418,8 @@ static int runner_restart(runner *R, double t, char *ierr, size_t ierrlen) {
 static int runner_advance(runner *R, double target, char *ierr, size_t ierrlen) {
   const sc_config *c = R->c;
   for (;;) {
-    const int rc = sc_integrator_advance(*R->it, target, R->icfg->method == SC_METHOD_HEUN ? heun_check : NULL, R,
-                                         ierr, ierrlen);
+    const sc_step_check check = R->icfg->method == SC_METHOD_HEUN ? heun_check : R->stop ? stop_check : NULL;
+    const int rc = sc_integrator_advance(*R->it, target, check, R, ierr, ierrlen);
     if (rc != 2) return rc;
     const double t = sc_integrator_time(*R->it);
     if (R->icfg->method != SC_METHOD_HEUN) sc_integrator_root_info(*R->it, R->info);
@@ -445,14 +458,87 @@ static int runner_advance(runner *R, double target, char *ierr, size_t ierrlen) 
   }
 }
 
-sc_status sc_simulate_setup(sc_setup *setup, const sc_run_options *options, sc_output_sink sink,
-                            sc_event_sink event_sink, void *sink_ctx, sc_run_report *report, char *terms,
-                            size_t terms_len, double *mass_drift, char *err, size_t errlen) {
+/* The next checkpoint time after t: the next multiple of every. */
+static double next_checkpoint(double t, double every) {
+  return every > 0 ? (floor(t / every * (1 + 1e-12)) + 1) * every : HUGE_VAL;
+}
+
+static const char *method_name(sc_method m) {
+  static const char *const names[] = {"heun", "erk", "imex", "bdf"};
+  return names[m];
+}
+
+/* Where the output series stands: output k at t_base + (k - k_base) dt. */
+typedef struct series {
+  double t_base, dt;
+  long k_base;
+} series;
+
+static double series_time(const series *sr, long k) { return sr->t_base + (double)(k - sr->k_base) * sr->dt; }
+
+/* Fills a checkpoint record at the integrator's time and hands it to the
+ * sink; next_k is the index of the next output to write. 0, or -1 (err set). */
+static int take_checkpoint(runner *R, const sc_sim_io *io, const series *sr, long next_k, int next_event, int signal,
+                           double wall0, const sc_checkpoint *resumed) {
+  const sc_config *c = R->c;
+  sc_run_report *rep = R->report;
+  copy_stats(*R->it, R->earlier, rep);
+  rep->checkpoints++;
+  rep->t_checkpoint = sc_integrator_time(*R->it);
+  sc_checkpoint ck = {
+      .t = sc_integrator_time(*R->it),
+      .output_dt = sr->dt,
+      .t_base = sr->t_base,
+      .k_base = sr->k_base,
+      .next_k = next_k,
+      .next_event = next_event,
+      .nroots = R->nroots,
+      .armed = R->armed,
+      .gprev = R->gprev,
+      .ncells = c->ncells,
+      .m = sc_operator_m(R->rs->op),
+      .n = c->n,
+      .y = (double *)sc_integrator_state(*R->it),
+      .mass0 = R->mass0,
+      .steps = rep->steps,
+      .error_test_fails = rep->error_test_fails,
+      .conv_fails = rep->conv_fails,
+      .rhs_explicit = rep->rhs_explicit,
+      .rhs_implicit = rep->rhs_implicit,
+      .newton_iters = rep->newton_iters,
+      .lin_setups = rep->lin_setups,
+      .jac_evals = rep->jac_evals,
+      .klu_factorizations = rep->klu_factorizations,
+      .last_step = rep->last_step,
+      .events = rep->events,
+      .volume_moved = rep->volume_moved,
+      .max_sum_error = rep->max_sum_error,
+      .wall_seconds = now() - wall0 + (resumed ? resumed->wall_seconds : 0),
+      .checkpoints = rep->checkpoints,
+      .signal = signal,
+      .dt = c->dt,
+      .rtol = c->rtol,
+      .atol = c->atol,
+  };
+  snprintf(ck.method, sizeof ck.method, "%s", method_name(c->method));
+  return io->checkpoint_sink(io->ctx, &ck, R->err, R->errlen) ? -1 : 0;
+}
+
+sc_status sc_simulate_setup(sc_setup *setup, const sc_run_options *options, const sc_sim_io *io,
+                            sc_run_report *report, char *terms, size_t terms_len, double *mass_drift, char *err,
+                            size_t errlen) {
   static const sc_run_options no_options;
+  static const sc_sim_io no_io;
   if (!options) options = &no_options;
+  if (!io) io = &no_io;
+  const sc_output_sink sink = io->sink;
+  const sc_event_sink event_sink = io->event_sink;
+  void *const sink_ctx = io->ctx;
+  const sc_checkpoint *ck = io->resume;
   const sc_config *c = setup->cfg;
   memset(report, 0, sizeof *report);
   report->heun_dt_limit = setup->heun_limit;
+  report->t_checkpoint = ck ? ck->t : -1;
   const int n = c->n;
   run_state rs = {.cfg = c, .op = &setup->op, .wall0 = now()};
   rs.progress = !options->quiet && isatty(STDERR_FILENO);
@@ -473,39 +559,71 @@ sc_status sc_simulate_setup(sc_setup *setup, const sc_run_options *options, sc_o
   rs.op->hook = options->rhs_hook;
   rs.op->hook_data = options->hook_data;
   if (terms) sc_operator_terms(rs.op, terms, terms_len);
-  species_mass(c, c->phi0, mass0);
+
+  /* where the run starts: t = 0, or a checkpoint with its state and counters */
+  sc_integrator_stats earlier = {0};
+  double t0 = 0;
+  int next_event = 0;
+  if (ck) {
+    t0 = ck->t;
+    memcpy(y0, ck->y, (size_t)ck->ncells * ck->m * sizeof *y0);
+    memcpy(mass0, ck->mass0, (size_t)n * sizeof *mass0);
+    earlier = (sc_integrator_stats){ck->steps, ck->error_test_fails, ck->conv_fails, ck->rhs_explicit, ck->rhs_implicit,
+                                    ck->newton_iters, ck->lin_setups, ck->jac_evals, ck->klu_factorizations,
+                                    ck->last_step};
+    report->events = ck->events;
+    report->volume_moved = ck->volume_moved;
+    report->max_sum_error = ck->max_sum_error;
+    report->checkpoints = ck->checkpoints;
+    next_event = ck->next_event;
+  } else {
+    species_mass(c, c->phi0, mass0);
+  }
+  report->t_final = t0;
 
   sc_integrator_config icfg;
   sc_integrator_config_from(c, &icfg);
   sc_ode ode;
   sc_ode_from_operator(rs.op, &ode);
-  if (sc_integrator_create(&icfg, &ode, 0.0, y0, &it, err, errlen)) {
+  if (sc_integrator_create(&icfg, &ode, t0, y0, &it, err, errlen)) {
     st = SC_ERR_RUN;
     goto done;
   }
   sc_operator_full_state(rs.op, y0, rs.phi);
-  if (sink && emit(&rs, sink, sink_ctx, 0.0, err, errlen)) {
-    st = SC_ERR_IO;
-    goto done;
+  if (!ck) {
+    if (sink && emit(&rs, sink, sink_ctx, 0.0, err, errlen)) {
+      st = SC_ERR_IO;
+      goto done;
+    }
+    report->max_sum_error = max_sum_error(c, rs.phi);
   }
-  report->max_sum_error = max_sum_error(c, rs.phi);
 
-  /* outputs at k * output_dt and at t_end; breakage events stop the
-   * integrator at their time, change the state and start it again there */
-  const long nout = (long)floor(c->t_end / c->output_dt * (1 + 1e-12));
-  const int extra = nout * c->output_dt < c->t_end * (1 - 1e-12);
-  sc_integrator_stats earlier = {0};
-  int next_event = 0;
+  /* outputs at t_base + (k - k_base) output_dt and at t_end (the series
+   * starts at 0; a resume keeps it, or starts a new one at its time when
+   * the interval changed); breakage events stop the integrator at their
+   * time, change the state and start it again there */
+  series sr = {0, c->output_dt, 0};
+  long k_first = 1;
+  if (ck && ck->output_dt == c->output_dt) {
+    sr.t_base = ck->t_base, sr.k_base = ck->k_base;
+    k_first = ck->next_k;
+  } else if (ck) {
+    sr.t_base = ck->t;
+  }
+  const long nout = sr.k_base + (long)floor((c->t_end - sr.t_base) / c->output_dt * (1 + 1e-12));
+  const int extra = series_time(&sr, nout) < c->t_end * (1 - 1e-12);
+  double next_ck = next_checkpoint(t0, c->checkpoint_every);
   double *moved = c->nevents || c->ntriggers ? malloc((size_t)n * sizeof *moved) : NULL; /* per parent of one event */
-  runner R = {&rs, c, &it, &icfg, &ode, y0, &earlier, report, event_sink, sink_ctx, 0, NULL, NULL, NULL, NULL, NULL, NULL,
-              NULL, moved, err, errlen};
-  if (c->ntriggers && runner_roots(&R)) {
+  runner R = {.rs = &rs, .c = c, .it = &it, .icfg = &icfg, .ode = &ode, .y0 = y0, .earlier = &earlier, .report = report,
+              .event_sink = event_sink, .sink_ctx = sink_ctx, .moved = moved, .mass0 = mass0, .stop = options->stop,
+              .err = err, .errlen = errlen};
+  if (c->ntriggers && runner_roots(&R, t0, ck)) {
     snprintf(err, errlen, "out of memory");
     st = SC_ERR_RUN;
     goto done_loop;
   }
-  for (long k = 1; k <= nout + extra; k++) {
-    const double tout = k <= nout ? (double)k * c->output_dt : c->t_end;
+  for (long k = k_first; k <= nout + extra; k++) {
+    const double tout = k <= nout ? series_time(&sr, k) : c->t_end;
     char ierr[768];
     int rc = 0;
     while (rc == 0 && next_event < c->nevents && c->events[next_event].t <= tout * (1 + 1e-12)) {
@@ -546,6 +664,13 @@ sc_status sc_simulate_setup(sc_setup *setup, const sc_run_options *options, sc_o
     }
     const double *y = sc_integrator_state(it);
     report->t_final = sc_integrator_time(it);
+    if (rc == 4) {
+      /* a signal between two outputs: the step is done, the state is whole */
+      st = SC_INTERRUPTED;
+      if (io->checkpoint_sink && take_checkpoint(&R, io, &sr, k, next_event, (int)*options->stop, rs.wall0, ck))
+        st = SC_ERR_IO;
+      break;
+    }
     if (rc == 0 && check_state(tout, y, &rs)) {
       st = SC_ERR_RUN;
       snprintf(report->reason, sizeof report->reason, "%s", rs.failure);
@@ -572,6 +697,27 @@ sc_status sc_simulate_setup(sc_setup *setup, const sc_run_options *options, sc_o
     const double e = max_sum_error(c, rs.phi);
     if (e > report->max_sum_error) report->max_sum_error = e;
     copy_stats(it, &earlier, report);
+    /* a checkpoint at the first output at or after each multiple of
+     * checkpoint_every, at the end, and where a signal asks to stop */
+    const int last = k == nout + extra, stop = stop_asked(&R);
+    if (io->checkpoint_sink && (stop || (c->checkpoint_every > 0 && (tout >= next_ck * (1 - 1e-12) || last)))) {
+      next_ck = next_checkpoint(tout, c->checkpoint_every);
+      if (take_checkpoint(&R, io, &sr, k <= nout ? k + 1 : nout + 1, next_event, stop ? (int)*options->stop : 0,
+                          rs.wall0, ck)) {
+        st = SC_ERR_IO;
+        snprintf(report->reason, sizeof report->reason, "%s", err);
+        break;
+      }
+    }
+    if (options->restart_at > 0 && tout == options->restart_at && !last && runner_restart(&R, tout, ierr, sizeof ierr)) {
+      st = SC_ERR_RUN;
+      snprintf(report->reason, sizeof report->reason, "%s", ierr);
+      break;
+    }
+    if (stop && !last) {
+      st = SC_INTERRUPTED;
+      break;
+    }
     show_progress(&rs, tout, report->steps, 0);
   }
 done_loop:
@@ -582,7 +728,11 @@ done_loop:
 
 done:
   if (st == SC_OK) snprintf(report->reason, sizeof report->reason, "completed");
+  else if (st == SC_INTERRUPTED)
+    snprintf(report->reason, sizeof report->reason, "interrupted by signal %d at t = %.17g", (int)*options->stop,
+             report->t_final);
   else if (!report->reason[0]) snprintf(report->reason, sizeof report->reason, "%s", err);
+  if (st == SC_INTERRUPTED) report->signal = (int)*options->stop;
   if (mass_drift) {
     const double *yend = it ? sc_integrator_state(it) : y0;
     if (yend) {
@@ -594,7 +744,7 @@ done:
     }
   }
   if (st == SC_ERR_RUN && report->reason[0]) snprintf(err, errlen, "%s", report->reason);
-  report->wall_seconds = now() - rs.wall0;
+  report->wall_seconds = now() - rs.wall0 + (ck ? ck->wall_seconds : 0);
   report->status = st;
   {
     const char *names[2 * SC_MAX_TERMS + 3];
@@ -619,8 +769,8 @@ sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_o
   sc_setup setup;
   sc_status st = sc_setup_init(&setup, scene, err, errlen);
   if (st == SC_OK) {
-    st = sc_simulate_setup(&setup, options, sink, event_sink, sink_ctx, report, terms, terms_len, mass_drift, err,
-                           errlen);
+    const sc_sim_io io = {.sink = sink, .event_sink = event_sink, .ctx = sink_ctx};
+    st = sc_simulate_setup(&setup, options, &io, report, terms, terms_len, mass_drift, err, errlen);
   } else {
     memset(report, 0, sizeof *report);
     report->status = st;

@@ -6,6 +6,7 @@
 
 #include "integrate/integrator.h"
 #include "numerics/kt.h"
+#include "output/checkpoint.h"
 #include "scene/scene.h"
 #include "segcrush/segcrush.h"
 
@@ -28,6 +29,20 @@ int sc_history_sink(void *ctx, double t, const double *phi, const double *field,
  * kind ("scheduled"), the parent, the number of cells and the volume moved. */
 typedef int (*sc_event_sink)(void *ctx, double t, const char *kind, int species, int cells, double volume,
                              char *err, size_t errlen);
+
+/* Receives a checkpoint record filled with where the run stands (its
+ * arrays valid for the call only); the receiver adds what its files hold
+ * and writes it. Nonzero stops the run as an I/O failure (err set). */
+typedef int (*sc_checkpoint_sink)(void *ctx, sc_checkpoint *ck, char *err, size_t errlen);
+
+/* Where a simulation's results go, and where it starts. */
+typedef struct sc_sim_io {
+  sc_output_sink sink;                 /* may be NULL */
+  sc_event_sink event_sink;            /* may be NULL */
+  sc_checkpoint_sink checkpoint_sink;  /* NULL: no checkpoints */
+  void *ctx;                           /* handed to all three */
+  const sc_checkpoint *resume;         /* continue from this record (its state, time, counters), not t = 0 */
+} sc_sim_io;
 
 /* The integrator settings a scene asks for. */
 void sc_integrator_config_from(const sc_config *cfg, sc_integrator_config *icfg);
@@ -65,10 +80,13 @@ void sc_setup_free(sc_setup *setup);
 sc_status sc_scene_check(const sc_scene *scene, double *heun_limit, char *err, size_t errlen);
 
 /* Runs a prepared setup. terms (may be NULL) receives the active terms,
- * mass_drift (may be NULL) n relative drifts. The report is always filled. */
-sc_status sc_simulate_setup(sc_setup *setup, const sc_run_options *options, sc_output_sink sink,
-                            sc_event_sink event_sink, void *sink_ctx, sc_run_report *report, char *terms,
-                            size_t terms_len, double *mass_drift, char *err, size_t errlen);
+ * mass_drift (may be NULL) n relative drifts. The report is always filled.
+ * Checkpoints go to io->checkpoint_sink at the first output time at or
+ * after each multiple of output.checkpoint_every and at the end, and
+ * whenever options->stop asks to stop (then SC_INTERRUPTED). */
+sc_status sc_simulate_setup(sc_setup *setup, const sc_run_options *options, const sc_sim_io *io,
+                            sc_run_report *report, char *terms, size_t terms_len, double *mass_drift, char *err,
+                            size_t errlen);
 
 /* sc_setup_init, sc_simulate_setup and sc_setup_free in one, for runs kept in memory. */
 sc_status sc_simulate(const sc_scene *scene, const sc_run_options *options, sc_output_sink sink,

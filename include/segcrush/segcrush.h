@@ -7,6 +7,7 @@
 #ifndef SEGCRUSH_H
 #define SEGCRUSH_H
 
+#include <signal.h>
 #include <stddef.h>
 
 #define SC_VERSION "0.1.0"
@@ -16,7 +17,8 @@ typedef enum {
   SC_OK = 0,
   SC_ERR_RUN = 1,   /* the run went wrong: NaN, negative fraction, solver failure */
   SC_ERR_SCENE = 2, /* bad scene or command line: nothing was written */
-  SC_ERR_IO = 3     /* an output file could not be written */
+  SC_ERR_IO = 3,    /* an output file could not be written */
+  SC_INTERRUPTED = 4 /* stopped by a signal after writing a checkpoint; the command line exits 128 + the signal */
 } sc_status;
 
 typedef struct sc_scene sc_scene;
@@ -55,6 +57,14 @@ typedef struct sc_run_options {
   int quiet;           /* no progress line */
   sc_rhs_hook rhs_hook;
   void *hook_data;
+  /* When *stop becomes nonzero (a signal handler sets it to the signal's
+   * number), the run finishes its step, writes a checkpoint and stops with
+   * SC_INTERRUPTED. NULL: never. */
+  const volatile sig_atomic_t *stop;
+  /* For tests: restart the integrator after the output at this time (> 0)
+   * exactly as a resume from a checkpoint there does, so that a resumed run
+   * can be compared bit for bit. 0: never. */
+  double restart_at;
 } sc_run_options;
 
 typedef struct sc_run_report {
@@ -76,6 +86,9 @@ typedef struct sc_run_report {
   char term_names[16][32];
   double term_share[16];
   double rhs_seconds_per_eval;
+  long checkpoints;     /* checkpoints written by this run and the runs it resumes */
+  double t_checkpoint;  /* time of the last one (-1: none) */
+  int signal;           /* status SC_INTERRUPTED: the signal that stopped the run */
   char reason[1024];    /* "completed" or what went wrong, where and when */
 } sc_run_report;
 
@@ -84,6 +97,16 @@ typedef struct sc_run_report {
  * says why in report->reason and summary.json. */
 sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_report *report,
                  char *err, size_t errlen);
+
+/* Continues the run in dir from its checkpoint.nc (docs/checkpoint.md):
+ * every output file is cut back to what it held at the checkpoint and
+ * appended to. sets may change only time.t_end, time.output_dt,
+ * output.checkpoint_every and solver.max_steps; anything else, a checkpoint
+ * that is missing or corrupt, or one whose scene is not dir's
+ * scene.resolved.yaml, is refused with SC_ERR_SCENE before any file is
+ * touched. */
+sc_status sc_resume(const char *dir, const char *const *sets, size_t nsets, const sc_run_options *options,
+                    sc_run_report *report, char *err, size_t errlen);
 
 /* segcrush workprec: what accuracy costs in time for each method. */
 typedef struct sc_workprec_options {

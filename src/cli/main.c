@@ -1,6 +1,8 @@
 /* segcrush command line. Exit status: 0 success, 1 the run went wrong (its
  * output so far is kept), 2 bad scene or command line (nothing written),
- * 3 an output file could not be written. */
+ * 3 an output file could not be written, 128 + N stopped by signal N after
+ * writing a checkpoint (SIGINT 130, SIGTERM 143, SIGUSR1 138). */
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,11 +16,116 @@
 #include "tribreak.h"
 #include "segcrush/segcrush.h"
 
+/* The signal that asks a run to stop. The one variable at file scope: a
+ * signal handler reaches the program through nothing else. The run polls it
+ * through sc_run_options.stop. */
+static volatile sig_atomic_t stop_signal;
+
+static void on_signal(int sig) {
+  if (stop_signal) { /* a second signal while stopping: stop at once, as the signal would */
+    signal(sig, SIG_DFL);
+    raise(sig);
+    return;
+  }
+  stop_signal = sig;
+}
+
+/* SIGINT, SIGTERM and SIGUSR1 (which schedulers send before a time limit)
+ * stop a run cleanly: it finishes its step, writes a checkpoint and its
+ * outputs, and exits 128 + the signal. */
+static void catch_stop_signals(void) {
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  const int sigs[] = {SIGINT, SIGTERM, SIGUSR1};
+  for (size_t k = 0; k < sizeof sigs / sizeof sigs[0]; k++) sigaction(sigs[k], &sa, NULL);
+}
+
+/* What the command line says when a run ends other than completed; the exit status. */
+static int report_end(const char *name, const char *dir, sc_status st, const sc_run_report *rep, const char *err) {
+  if (st == SC_ERR_SCENE) {
+    fprintf(stderr, "%s\n", err); /* file:line:col: error: ... */
+    return st;
+  }
+  if (st == SC_INTERRUPTED) {
+    fprintf(stderr, "segcrush: %s: stopped by signal %d at t = %.17g; checkpoint written (%s/checkpoint.nc); continue with: segcrush resume %s\n",
+            name, rep->signal, rep->t_final, dir, dir);
+    return 128 + rep->signal;
+  }
+  fprintf(stderr, "segcrush: %s: %s\n", name, err);
+  if (st == SC_ERR_RUN) fprintf(stderr, "segcrush: output up to t = %.17g kept in %s\n", rep->t_final, dir);
+  return st;
+}
+
+/* segcrush resume DIR [--set key=value]... [--checkpoint-every T] [--quiet] */
+static int resume_command(int argc, char **argv) {
+  const char *dir = NULL;
+  int quiet = 0;
+  const char **sets = calloc((size_t)argc + 1, sizeof *sets);
+  char *every_set = NULL;
+  size_t nsets = 0;
+  if (!sets) return SC_ERR_RUN;
+  int rc = -1;
+  for (int i = 2; i < argc && rc < 0; i++) {
+    const char *a = argv[i];
+    if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
+      quiet = 1;
+    } else if (!strcmp(a, "--set") || !strcmp(a, "--checkpoint-every")) {
+      if (i + 1 >= argc) {
+        fprintf(stderr, "segcrush: resume: %s needs a value\n", a);
+        rc = SC_ERR_SCENE;
+      } else if (!strcmp(a, "--set")) {
+        sets[nsets++] = argv[++i];
+      } else if (!every_set) {
+        const char *v = argv[++i];
+        every_set = malloc(strlen(v) + 32);
+        if (!every_set) rc = SC_ERR_RUN;
+        else sprintf(every_set, "output.checkpoint_every=%s", v), sets[nsets++] = every_set;
+      } else {
+        fprintf(stderr, "segcrush: resume: --checkpoint-every given twice\n");
+        rc = SC_ERR_SCENE;
+      }
+    } else if (a[0] == '-' && a[1]) {
+      fprintf(stderr, "segcrush: resume: unknown option '%s' (see segcrush --help)\n", a);
+      rc = SC_ERR_SCENE;
+    } else if (!dir) {
+      dir = a;
+    } else {
+      fprintf(stderr, "segcrush: resume: more than one run directory ('%s' and '%s')\n", dir, a);
+      rc = SC_ERR_SCENE;
+    }
+  }
+  if (rc < 0 && !dir) {
+    fprintf(stderr, "segcrush: resume needs a run directory (one that holds checkpoint.nc)\n");
+    rc = SC_ERR_SCENE;
+  }
+  if (rc < 0) {
+    catch_stop_signals();
+    const sc_run_options opt = {.quiet = quiet, .stop = &stop_signal};
+    sc_run_report rep;
+    char err[2048];
+    const sc_status st = sc_resume(dir, sets, nsets, &opt, &rep, err, sizeof err);
+    if (st == SC_OK) {
+      if (!quiet)
+        fprintf(stderr, "segcrush: %s: resumed to t = %g (%ld steps, %ld RHS evaluations in all); outputs appended\n",
+                dir, rep.t_final, rep.steps, rep.rhs_evals);
+      rc = 0;
+    } else {
+      rc = report_end(dir, dir, st, &rep, err);
+    }
+  }
+  free(sets);
+  free(every_set);
+  return rc;
+}
+
 static void usage(FILE *f) {
   fprintf(f,
-          "usage: segcrush run [SCENE.yaml] [--out DIR] [--set key.path=value]... [--plot] [--quiet]\n"
+          "usage: segcrush run [SCENE.yaml] [--out DIR] [--set key.path=value]... [--checkpoint-every T] [--plot] [--quiet]\n"
           "       segcrush plot RUN_DIR [--diff OTHER_RUN_DIR] [--own-range] [--out DIR]\n"
           "       segcrush distance OUT.png RUN_DIR...\n"
+          "       segcrush resume RUN_DIR [--set key.path=value]... [--checkpoint-every T] [--quiet]\n"
           "       segcrush check SCENE.yaml [--set key.path=value]...\n"
           "       segcrush workprec SCENE.yaml [--out DIR] [--methods heun,erk,imex,bdf]\n"
           "                [--tols 1e-3,1e-4,1e-5,1e-6] [--heun-dts 4] [--repeats 3] [--set ...]\n"
@@ -30,6 +137,11 @@ static void usage(FILE *f) {
           "          10-species 'realistic' distribution) and write DIR/column.csv,\n"
           "          DIR/summary.json, DIR/scene.resolved.yaml and DIR/segregation.csv\n"
           "          (2D grids: the central column; output.field: DIR/field.csv)\n"
+          "  resume  continue a run from RUN_DIR/checkpoint.nc (written every T of simulated\n"
+          "          time with --checkpoint-every T or output.checkpoint_every, at the end, and\n"
+          "          when SIGINT, SIGTERM or SIGUSR1 stops a run): every output is cut back to\n"
+          "          the checkpoint and appended to; --set may change time.t_end,\n"
+          "          time.output_dt, output.checkpoint_every and solver.max_steps only\n"
           "  check   validate the scene and print where its output would go\n"
           "  workprec  error against wall time for each method: a tight bdf reference, then\n"
           "          each method at each tolerance (heun: its stable step, halved); writes\n"
@@ -56,8 +168,11 @@ static void usage(FILE *f) {
           "  --plot               run: draw the heat maps into DIR/plots at the end\n"
           "  --quiet              no progress line on stderr\n"
           "\n"
+          "  --checkpoint-every T  run: write RUN_DIR/checkpoint.nc every T of simulated time\n"
+          "\n"
           "exit status: 0 done, 1 the run went wrong (output so far kept), 2 bad scene or\n"
-          "command line (nothing written), 3 output could not be written\n");
+          "command line (nothing written), 3 output could not be written, 128 + N stopped\n"
+          "by signal N (130 SIGINT, 143 SIGTERM, 138 SIGUSR1) with a checkpoint to resume from\n");
 }
 
 static int parse_count(const char *v, long *out, const char *what) {
@@ -262,8 +377,9 @@ int main(int argc, char **argv) {
   if (!strcmp(cmd, "plot")) return plot_command(argc, argv);
   if (!strcmp(cmd, "distance")) return distance_command(argc, argv);
   if (!strcmp(cmd, "tribreak")) return tribreak_command(argc, argv);
+  if (!strcmp(cmd, "resume")) return resume_command(argc, argv);
   if (strcmp(cmd, "run") && strcmp(cmd, "check") && strcmp(cmd, "workprec")) {
-    fprintf(stderr, "segcrush: unknown command '%s' (allowed: run, check, workprec, plot, distance, tribreak, keys)\n", cmd);
+    fprintf(stderr, "segcrush: unknown command '%s' (allowed: run, resume, check, workprec, plot, distance, tribreak, keys)\n", cmd);
     return SC_ERR_SCENE;
   }
   const int check_only = !strcmp(cmd, "check");
@@ -273,7 +389,7 @@ int main(int argc, char **argv) {
   const char *scene_path = NULL, *out = NULL;
   int quiet = 0, plot = 0;
   const char **sets = calloc((size_t)argc + 1, sizeof *sets);
-  char *out_set = NULL;
+  char *out_set = NULL, *every_set = NULL;
   size_t nsets = 0;
   if (!sets) return SC_ERR_RUN;
   for (int i = 2; i < argc; i++) {
@@ -286,6 +402,21 @@ int main(int argc, char **argv) {
       quiet = 1;
     } else if (!strcmp(a, "--plot") && !workprec && !check_only) {
       plot = 1;
+    } else if (!strcmp(a, "--checkpoint-every") && !workprec && !check_only) {
+      if (i + 1 >= argc || every_set) {
+        fprintf(stderr, "segcrush: --checkpoint-every %s\n", every_set ? "given twice" : "needs a value");
+        free(sets);
+        free(every_set);
+        return SC_ERR_SCENE;
+      }
+      const char *v = argv[++i];
+      every_set = malloc(strlen(v) + 32);
+      if (!every_set) {
+        free(sets);
+        return SC_ERR_RUN;
+      }
+      sprintf(every_set, "output.checkpoint_every=%s", v);
+      sets[nsets++] = every_set;
     } else if (!strcmp(a, "--set") || !strcmp(a, "--out") ||
                (workprec && (!strcmp(a, "--methods") || !strcmp(a, "--tols") || !strcmp(a, "--heun-dts") ||
                              !strcmp(a, "--repeats")))) {
@@ -341,6 +472,7 @@ int main(int argc, char **argv) {
   sc_status st = sc_scene_load(scene_path, sets, nsets, &scene, err, sizeof err);
   free(sets);
   free(out_set);
+  free(every_set);
   if (st) {
     fprintf(stderr, "%s\n", err);
     return st;
@@ -384,7 +516,8 @@ int main(int argc, char **argv) {
     sc_scene_free(&scene);
     return SC_ERR_SCENE;
   }
-  sc_run_options opt = {.quiet = quiet};
+  catch_stop_signals();
+  sc_run_options opt = {.quiet = quiet, .stop = &stop_signal};
   sc_run_report rep;
   st = sc_run(scene, &opt, &rep, err, sizeof err);
   if (st == SC_OK) {
@@ -402,12 +535,10 @@ int main(int argc, char **argv) {
         fprintf(stderr, "segcrush: pictures in %s (all_species.png, one per species, terminal_profiles.png)\n", dir);
       }
     }
-  } else if (st == SC_ERR_SCENE) {
-    fprintf(stderr, "%s\n", err); /* file:line:col: error: ... */
-  } else {
-    fprintf(stderr, "segcrush: %s: %s\n", sc_scene_name(scene), err);
-    if (st == SC_ERR_RUN) fprintf(stderr, "segcrush: output up to t = %.17g kept in %s\n", rep.t_final, sc_scene_output_dir(scene));
+    sc_scene_free(&scene);
+    return st;
   }
+  const int rc = report_end(sc_scene_name(scene), sc_scene_output_dir(scene), st, &rep, err);
   sc_scene_free(&scene);
-  return st;
+  return rc;
 }

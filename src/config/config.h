@@ -96,6 +96,7 @@ typedef struct sc_config {
   const char *out_dir;
   int write_csv, write_netcdf; /* output.format */
   int write_field;     /* output.field: the whole 2D field at every output */
+  double checkpoint_every; /* output.checkpoint_every; 0: checkpoints only at a signal */
   /* breakage (absent: nevents 0, fragments NULL) */
   int nevents;
   sc_event *events;     /* sorted by time, listing order at equal times */

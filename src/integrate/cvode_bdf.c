@@ -87,12 +87,17 @@ static const char *explain(int flag) {
   }
 }
 
-int sc_cvode_advance(sc_integrator *it, double tout, char *err, size_t errlen) {
+int sc_cvode_advance(sc_integrator *it, double tout, sc_step_check check, void *check_ctx, char *err, size_t errlen) {
   if (!(tout > it->t)) return 0;
   sunrealtype t = it->t;
   int flag = CVodeSetStopTime(it->mem, tout);
-  if (flag == 0) flag = CVode(it->mem, tout, it->y, &t, CV_NORMAL);
-  it->t = t;
+  /* with a check, one step at a time, as in sc_integrator_advance */
+  while (flag == CV_SUCCESS) {
+    flag = CVode(it->mem, tout, it->y, &t, check ? CV_ONE_STEP : CV_NORMAL);
+    it->t = t;
+    if (flag < 0 || flag == CV_ROOT_RETURN || !check || flag == CV_TSTOP_RETURN || !(t < tout)) break;
+    if (check(t, N_VGetArrayPointer(it->y), check_ctx) == 4) return 4;
+  }
   if (flag == CV_ROOT_RETURN) return 2;
   if (flag < 0) {
     it->rhs_failed = flag == CV_RHSFUNC_FAIL || flag == CV_REPTD_RHSFUNC_ERR || flag == CV_UNREC_RHSFUNC_ERR;

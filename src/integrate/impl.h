@@ -49,7 +49,7 @@ void sc_sparse_fill(sc_integrator *it);
 void sc_sun_err_handler(int code, const char *module, const char *function, char *msg, void *user_data);
 
 int sc_cvode_create(sc_integrator *it, const double *y0, char *err, size_t errlen);
-int sc_cvode_advance(sc_integrator *it, double tout, char *err, size_t errlen);
+int sc_cvode_advance(sc_integrator *it, double tout, sc_step_check check, void *check_ctx, char *err, size_t errlen);
 void sc_cvode_stats(const sc_integrator *it, sc_integrator_stats *s);
 void sc_cvode_free(sc_integrator *it);
 int sc_cvode_set_roots(sc_integrator *it, int *directions);

@@ -184,7 +184,7 @@ static int fail_step(sc_integrator *it, int flag, char *err, size_t errlen) {
 
 int sc_integrator_advance(sc_integrator *it, double tout, sc_step_check check, void *check_ctx, char *err,
                           size_t errlen) {
-  if (it->is_cvode) return sc_cvode_advance(it, tout, err, errlen);
+  if (it->is_cvode) return sc_cvode_advance(it, tout, check, check_ctx, err, errlen);
   sunrealtype t = it->t;
   if (it->cfg.method == SC_METHOD_HEUN) {
     const long target = lround((tout - it->t0) / it->cfg.dt);
@@ -195,7 +195,7 @@ int sc_integrator_advance(sc_integrator *it, double tout, sc_step_check check, v
       if (flag < 0) return fail_step(it, flag, err, errlen);
       it->steps_taken++;
       const int c = check ? check(t, N_VGetArrayPointer(it->y), check_ctx) : 0;
-      if (c == 2) return 2; /* the caller's criterion crossed zero at this step boundary */
+      if (c == 2 || c == 4) return c; /* a criterion crossed zero at this step boundary; a stop was asked for */
       if (c) {
         snprintf(err, errlen, "stopped by the state check");
         return 1;
@@ -206,10 +206,16 @@ int sc_integrator_advance(sc_integrator *it, double tout, sc_step_check check, v
   if (!(tout > it->t)) return 0;
   int flag = ARKStepSetStopTime(it->mem, tout);
   if (flag != 0) return fail_step(it, flag, err, errlen);
-  flag = ARKStepEvolve(it->mem, tout, it->y, &t, ARK_NORMAL);
-  it->t = t;
-  if (flag < 0) return fail_step(it, flag, err, errlen);
-  return flag == ARK_ROOT_RETURN ? 2 : 0;
+  /* with a check, one step at a time (the same steps: the stop time bounds
+   * each), so that a stop asked for between outputs is honoured at once */
+  for (;;) {
+    flag = ARKStepEvolve(it->mem, tout, it->y, &t, check ? ARK_ONE_STEP : ARK_NORMAL);
+    it->t = t;
+    if (flag < 0) return fail_step(it, flag, err, errlen);
+    if (flag == ARK_ROOT_RETURN) return 2;
+    if (!check || flag == ARK_TSTOP_RETURN || !(t < tout)) return 0;
+    if (check(t, N_VGetArrayPointer(it->y), check_ctx) == 4) return 4;
+  }
 }
 
 static int root_adapter(sunrealtype t, N_Vector y, sunrealtype *g, void *user_data) {

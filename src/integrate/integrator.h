@@ -10,7 +10,10 @@
 
 /* 0 success, > 0 recoverable (retry with a smaller step), < 0 fatal. */
 typedef int (*sc_ode_rhs)(double t, const double *y, double *ydot, void *ctx);
-/* Called after every accepted fixed step (heun); nonzero stops the run. */
+/* Called after every accepted step: heun's state and criteria check (1
+ * stops the run as failed, 2 reports a criterion crossing at this step);
+ * for the adaptive methods only 4 counts, and means the caller asks to
+ * stop here (a signal): sc_integrator_advance then returns 4. */
 typedef int (*sc_step_check)(double t, const double *y, void *ctx);
 
 /* The ODE as the integrators see it: nz cells of m unknowns, cell-major. */
@@ -54,8 +57,10 @@ int sc_integrator_create(const sc_integrator_config *cfg, const sc_ode *ode, dou
                          sc_integrator **out, char *err, size_t errlen);
 /* Advances to tout exactly: heun takes whole steps up to step number
  * round((tout - t0)/dt), calling check after each; the others stop at tout as
- * their stop time (no interpolation). On failure returns nonzero with err
- * naming the time, the step size and what failed. */
+ * their stop time (no interpolation), calling check (if not NULL) after each
+ * step. Returns 0 at tout, 2 at a root or crossing, 4 when check asked to
+ * stop; on failure another nonzero value with err naming the time, the step
+ * size and what failed. */
 int sc_integrator_advance(sc_integrator *it, double tout, sc_step_check check, void *check_ctx,
                           char *err, size_t errlen);
 /* Rootfinding on nroots functions g (erk, imex, bdf; heun has none, its

@@ -135,8 +135,58 @@ int sc_netcdf_write(sc_netcdf_writer *w, double t, const double *phi, const doub
     NC(nc_put_vara_double(w->ncid, w->u_var, s2, c2, w->frame));
   }
   w->nrec++;
-  NC(nc_sync(w->ncid)); /* what is written stays written if the run fails later */
   return 0;
+}
+
+int sc_netcdf_sync(sc_netcdf_writer *w, char *err, size_t errlen) {
+  NC(nc_sync(w->ncid));
+  return 0;
+}
+
+long sc_netcdf_records(const char *path) {
+  int ncid, dim;
+  size_t len = 0;
+  if (nc_open(path, NC_NOWRITE, &ncid) != NC_NOERR) return -1;
+  const int bad = nc_inq_dimid(ncid, "time", &dim) != NC_NOERR || nc_inq_dimlen(ncid, dim, &len) != NC_NOERR;
+  nc_close(ncid);
+  return bad ? -1 : (long)len;
+}
+
+int sc_netcdf_copy_records(sc_netcdf_writer *w, const char *from, size_t nrec, char *err, size_t errlen) {
+  int old;
+  const int st = nc_open(from, NC_NOWRITE, &old);
+  if (st != NC_NOERR) {
+    snprintf(err, errlen, "%s: NetCDF: %s (reading the earlier run's records)", from, nc_strerror(st));
+    return -1;
+  }
+  /* every record variable, one record at a time through the frame buffer */
+  static const char *const names[] = {"time", "phi", "u", "phi_field"};
+  const int vars[] = {w->time_var, w->phi_var, w->u_var, w->field_var};
+  int rc = 0;
+  for (int q = 0; q < 4 && !rc; q++) {
+    if (vars[q] < 0) continue;
+    int ov, nd;
+    if (nc_inq_varid(old, names[q], &ov) != NC_NOERR || nc_inq_varndims(old, ov, &nd) != NC_NOERR || nd < 1 || nd > 4) {
+      snprintf(err, errlen, "%s: has no variable %s to carry over", from, names[q]);
+      rc = -1;
+      break;
+    }
+    /* time(time), phi(time, species, z), u(time, z), phi_field(time, species, z, x) */
+    size_t start[4] = {0}, count[4] = {1, (size_t)w->n, (size_t)w->nz, (size_t)w->nx};
+    if (q == 2) count[1] = (size_t)w->nz;
+    for (size_t r = 0; r < nrec && !rc; r++) {
+      start[0] = r;
+      int e = nc_get_vara_double(old, ov, start, count, w->frame);
+      if (e == NC_NOERR) e = nc_put_vara_double(w->ncid, vars[q], start, count, w->frame);
+      if (e != NC_NOERR) {
+        snprintf(err, errlen, "%s: NetCDF: %s (carrying over record %zu of %s)", from, nc_strerror(e), r, names[q]);
+        rc = -1;
+      }
+    }
+  }
+  nc_close(old);
+  if (!rc) w->nrec = nrec;
+  return rc;
 }
 
 int sc_netcdf_close(sc_netcdf_writer *w, char *err, size_t errlen) {

@@ -23,6 +23,14 @@ int sc_netcdf_open(sc_netcdf_writer *w, const char *dir, const sc_config *cfg, c
 /* phi: the recorded column (nz x n); field: every cell (ncells x n) on a 2D
  * grid, else NULL. With a velocity, u(t, z) at the cell centres too. */
 int sc_netcdf_write(sc_netcdf_writer *w, double t, const double *phi, const double *field, char *err, size_t errlen);
+/* Makes what is written so far durable (at checkpoints and at the end; not
+ * after every output, which made NetCDF output several times slower). */
+int sc_netcdf_sync(sc_netcdf_writer *w, char *err, size_t errlen);
+/* The records (output times) a run.nc holds; -1 when it cannot be read. */
+long sc_netcdf_records(const char *path);
+/* A resumed run: copies the first nrec records of every record variable
+ * from the earlier run's file into the freshly opened w. */
+int sc_netcdf_copy_records(sc_netcdf_writer *w, const char *from, size_t nrec, char *err, size_t errlen);
 /* Closes and renames run.nc.tmp to run.nc. */
 int sc_netcdf_close(sc_netcdf_writer *w, char *err, size_t errlen);
 

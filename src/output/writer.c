@@ -3,6 +3,7 @@
 #include <errno.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 int sc_path_join(char *buf, size_t len, const char *dir, const char *name) {
   const int k = snprintf(buf, len, "%s/%s", dir, name);
@@ -51,6 +52,27 @@ int sc_column_open(sc_column_writer *w, const char *dir, const sc_config *cfg, c
   for (int k = 0; k < cfg->n; k++) fprintf(w->f, ",%s", cfg->names[k]);
   fputc('\n', w->f);
   return 0;
+}
+
+FILE *sc_table_reopen(const char *path, long bytes, char *err, size_t errlen) {
+  FILE *f = fopen(path, "r+");
+  if (!f || ftruncate(fileno(f), (off_t)bytes) != 0 || fseek(f, 0, SEEK_END) != 0) {
+    snprintf(err, errlen, "%s: cannot cut back to %ld bytes for the resumed run: %s", path, bytes, strerror(errno));
+    if (f) fclose(f);
+    return NULL;
+  }
+  return f;
+}
+
+int sc_column_reopen(sc_column_writer *w, const char *dir, const sc_config *cfg, long bytes, char *err, size_t errlen) {
+  w->n = cfg->n;
+  w->nz = cfg->nz;
+  if (sc_path_join(w->path, sizeof w->path, dir, "column.csv")) {
+    snprintf(err, errlen, "%s: path too long", dir);
+    return -1;
+  }
+  w->f = sc_table_reopen(w->path, bytes, err, errlen);
+  return w->f ? 0 : -1;
 }
 
 int sc_column_write(sc_column_writer *w, double t, const double *phi, char *err, size_t errlen) {
@@ -150,7 +172,19 @@ int sc_summary_write(const char *dir, const sc_summary *s, char *err, size_t err
   /* per-term shares of the RHS wall time, sampled on one evaluation in 8 */
   fprintf(f, "],\n  \"rhs_time\": {\"seconds_per_sampled_eval\": %.6g, \"share\": {", r->rhs_seconds_per_eval);
   for (int k = 0; k < r->nterms; k++) fprintf(f, "%s\"%s\": %.4f", k ? ", " : "", r->term_names[k], r->term_share[k]);
-  fprintf(f, "}},\n  \"exit_status\": %d,\n  \"reason\": ", (int)r->status);
+  const char *status = r->status == SC_OK ? "completed" : r->status == SC_INTERRUPTED ? "interrupted" : "failed";
+  fprintf(f, "}},\n  \"checkpoints\": %ld,\n  \"last_checkpoint_time\": ", r->checkpoints);
+  if (r->t_checkpoint >= 0) fprintf(f, "%.17g", r->t_checkpoint);
+  else fprintf(f, "null");
+  fprintf(f, ",\n  \"status\": \"%s\",\n", status);
+  if (r->status == SC_INTERRUPTED) {
+    fprintf(f, "  \"signal\": %d,\n  \"resume\": ", r->signal);
+    char how[4200];
+    snprintf(how, sizeof how, "segcrush resume %s", dir);
+    json_string(f, how);
+    fprintf(f, ",\n");
+  }
+  fprintf(f, "  \"exit_status\": %d,\n  \"reason\": ", r->status == SC_INTERRUPTED ? 128 + r->signal : (int)r->status);
   json_string(f, r->reason);
   fprintf(f, "\n}\n");
   const int bad = ferror(f) | (fclose(f) != 0);

@@ -20,6 +20,10 @@ typedef struct sc_column_writer {
 } sc_column_writer;
 
 int sc_column_open(sc_column_writer *w, const char *dir, const sc_config *cfg, char *err, size_t errlen);
+/* Opens an existing column.csv of a resumed run, cut back to its first bytes. */
+int sc_column_reopen(sc_column_writer *w, const char *dir, const sc_config *cfg, long bytes, char *err, size_t errlen);
+/* path cut back to its first bytes and opened for appending; NULL with err set. */
+FILE *sc_table_reopen(const char *path, long bytes, char *err, size_t errlen);
 /* Writes the rows of one output time (phi: nz x n, cell-major) and flushes,
  * so that a run that fails later keeps what it wrote. */
 int sc_column_write(sc_column_writer *w, double t, const double *phi, char *err, size_t errlen);

@@ -114,6 +114,8 @@ static const key_spec schema[] = {
   {"output.dir", K_STR, 0, NULL, 0, 0, NULL, "output directory (default out/NAME)"},
   {"output.format", K_ENUM, 0, "csv", 0, 0, "csv|netcdf|both", "column.csv, run.nc (CF-style NetCDF-4), or both"},
   {"output.field", K_ENUM, 0, "false", 0, 0, "false|true", "2D: also write every cell at every output (field.csv; phi_field in run.nc)"},
+  {"output.checkpoint_every", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL,
+   "simulated time between checkpoints (DIR/checkpoint.nc, written at the first output time at or after each multiple, and at the end), from which segcrush resume continues (docs/checkpoint.md); default none"},
 };
 static const size_t nschema = sizeof schema / sizeof schema[0];
 

@@ -1,5 +1,5 @@
-/* The output section: the directory (default out/NAME), the format, and
- * whether a 2D run writes its whole field. */
+/* The output section: the directory (default out/NAME), the format,
+ * whether a 2D run writes its whole field, and how often it checkpoints. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -27,5 +27,7 @@ sc_status sc_read_output(sc_read_ctx *c, sc_scene *s) {
   cfg->write_field = !strcmp(sc_ynode_get(out, "field")->text, "true");
   if (cfg->write_field && cfg->nx == 1)
     return FAIL_AT(c, sc_ynode_get(out, "field"), "output.field: true needs a 2D grid (grid.nx > 1); a column's field is column.csv");
+  const sc_ynode *ck = sc_ynode_get(out, "checkpoint_every");
+  cfg->checkpoint_every = ck ? sc_scene_num(out, "checkpoint_every") : 0;
   return SC_OK;
 }

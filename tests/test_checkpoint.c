@@ -1,0 +1,237 @@
+/* Checkpoints and resume (docs/checkpoint.md). A 2D cyclic shear box with
+ * every kind of breakage event (every, when: reversal, when: load) is run
+ * once uninterrupted, and once in a child process that kills itself with
+ * SIGKILL between its second and third checkpoint, leaving rows past the
+ * checkpoint in every file and run.nc under its temporary name; then
+ * sc_resume continues it.
+ *   heun: every output file equals the uninterrupted run's byte for byte
+ *         (run.nc: every record variable equal to the bit).
+ *   erk, imex (events found by rootfinding): the resumed run equals an
+ *         uninterrupted run that restarted its integrator at the checkpoint
+ *         time byte for byte, and the plain uninterrupted run within the
+ *         tolerance's reach (the measured difference is printed and bounded). */
+#include <netcdf.h>
+#include <signal.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "output/checkpoint.h"
+#include "support.h"
+
+static const char *box =
+    "name: ckbox\n"
+    "species: {sizes: [1.5, 1.0, 0.5], names: [L, M, D]}\n"
+    "params: {C: 2, D: 0.1, P0: 0.5}\n"
+    "grid: {nz: 12, nx: 4, lx: 1}\n"
+    "initial: {layers: [{top: 0.5, phi: [0.2, 0.3, 0.5]}, {top: 1, phi: [0.6, 0.3, 0.1]}]}\n"
+    "velocity: {profile: cyclic, U: 0.5, T: 2.5}\n"
+    "time: {t_end: 4, output_dt: 0.1}\n"
+    "solver: {method: heun, dt: 0.001, rtol: 1e-8, atol: 1e-11}\n"
+    "output: {field: true, format: both, checkpoint_every: 1}\n"
+    "breakage:\n"
+    "  fragments: {to: D}\n"
+    "  events:\n"
+    "    - {every: 0.5, from_time: 0.25, from: [L], fraction: 0.05}\n"
+    "    - {when: reversal, from: [M], fraction: 0.02}\n"
+    "    - {when: load, species: [M], strength: {sigma_ref: 1.73}, fraction: 0.1}\n";
+
+static const char *const tables[] = {"column.csv", "segregation.csv", "field.csv", "events.csv", "sizes.csv"};
+
+static sc_scene *box_scene(const char *method, const char *dir) {
+  char m[64], d[512];
+  snprintf(m, sizeof m, "solver.method=%s", method);
+  snprintf(d, sizeof d, "output.dir=%s", dir);
+  const char *sets[] = {m, d};
+  return t_scene(box, sets, 2);
+}
+
+static char *slurp(const char *dir, const char *name, long *len) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/%s", dir, name);
+  FILE *f = fopen(path, "rb");
+  *len = -1;
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  *len = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *b = malloc((size_t)*len + 1);
+  if (fread(b, 1, (size_t)*len, f) != (size_t)*len) *len = -1;
+  b[*len > 0 ? *len : 0] = 0;
+  fclose(f);
+  return b;
+}
+
+static int same_file(const char *a, const char *b, const char *name) {
+  long la, lb;
+  char *x = slurp(a, name, &la), *y = slurp(b, name, &lb);
+  const int same = x && y && la == lb && memcmp(x, y, (size_t)la) == 0;
+  free(x);
+  free(y);
+  return same;
+}
+
+/* Every number of a CSV table after its header (text columns skipped). */
+static double *numbers(const char *dir, const char *name, size_t *count) {
+  long len;
+  char *text = slurp(dir, name, &len);
+  size_t cap = 1024, n = 0;
+  double *v = malloc(cap * sizeof *v);
+  char *p = text ? strchr(text, '\n') : NULL;
+  while (p && *p) {
+    char *end;
+    const double x = strtod(p + 1, &end);
+    if (end != p + 1) {
+      if (n == cap) v = realloc(v, (cap *= 2) * sizeof *v);
+      v[n++] = x;
+    }
+    p = strpbrk(end == p + 1 ? p + 1 : end, ",\n");
+  }
+  free(text);
+  *count = n;
+  return v;
+}
+
+/* max |a - b| over the numbers of a table in two directories (INFINITY if they differ in shape) */
+static double table_diff(const char *a, const char *b, const char *name) {
+  size_t na, nb;
+  double *x = numbers(a, name, &na), *y = numbers(b, name, &nb);
+  const double d = na == nb && na > 0 ? t_maxdiff(x, y, na) : INFINITY;
+  free(x);
+  free(y);
+  return d;
+}
+
+/* The values of a variable and their count; NULL when it is not there. */
+static double *read_var(int ncid, const char *name, size_t *count) {
+  int v, nd, dims[4];
+  if (nc_inq_varid(ncid, name, &v) || nc_inq_varndims(ncid, v, &nd) || nd > 4 || nc_inq_vardimid(ncid, v, dims))
+    return NULL;
+  *count = 1;
+  for (int d = 0; d < nd; d++) {
+    size_t len;
+    nc_inq_dimlen(ncid, dims[d], &len);
+    *count *= len;
+  }
+  double *x = malloc((*count + 1) * sizeof *x);
+  if (nc_get_var_double(ncid, v, x)) {
+    free(x);
+    return NULL;
+  }
+  return x;
+}
+
+/* every record variable of two run.nc files equal to the bit */
+static int same_netcdf(const char *a, const char *b) {
+  static const char *const vars[] = {"time", "phi", "phi_field", "u"};
+  char pa[1024], pb[1024];
+  snprintf(pa, sizeof pa, "%s/run.nc", a);
+  snprintf(pb, sizeof pb, "%s/run.nc", b);
+  int na, nb, same = 1;
+  if (nc_open(pa, NC_NOWRITE, &na)) return 0;
+  if (nc_open(pb, NC_NOWRITE, &nb)) {
+    nc_close(na);
+    return 0;
+  }
+  for (int q = 0; q < 4 && same; q++) {
+    size_t ca = 0, cb = 0;
+    double *x = read_var(na, vars[q], &ca), *y = read_var(nb, vars[q], &cb);
+    same = x && y && ca == cb && memcmp(x, y, ca * sizeof *x) == 0;
+    free(x);
+    free(y);
+  }
+  nc_close(na);
+  nc_close(nb);
+  return same;
+}
+
+static double kill_time;
+static void kill_hook(void *data, double t, int part, double *ydot, int ncells, int m) {
+  (void)data, (void)part, (void)ydot, (void)ncells, (void)m;
+  if (t >= kill_time) raise(SIGKILL); /* as kill -9 or a power cut: no clean-up at all */
+}
+
+/* sc_run in a child that kills itself at t_kill; 1 when it died of SIGKILL */
+static int run_killed(const sc_scene *s, double t_kill) {
+  fflush(NULL);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    kill_time = t_kill;
+    sc_run_options opt = {.quiet = 1, .rhs_hook = kill_hook};
+    sc_run_report rep;
+    char err[1024];
+    sc_run(s, &opt, &rep, err, sizeof err);
+    _exit(0); /* not reached when the kill comes */
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
+}
+
+static void check_method(const char *method) {
+  char a[256], b[256], r[256];
+  snprintf(a, sizeof a, "ck_%s_whole", method);
+  snprintf(b, sizeof b, "ck_%s_killed", method);
+  snprintf(r, sizeof r, "ck_%s_restarted", method);
+  char err[2048];
+  sc_run_report rep;
+  const sc_run_options quiet = {.quiet = 1};
+  sc_scene *sa = box_scene(method, a), *sb = box_scene(method, b), *sr = box_scene(method, r);
+  EXPECT(sc_run(sa, &quiet, &rep, err, sizeof err) == SC_OK, "%s: uninterrupted: %s", method, err);
+  const long events_whole = rep.events;
+  EXPECT(run_killed(sb, 2.45), "%s: the child did not die of SIGKILL", method);
+
+  /* what the kill left: rows beyond the checkpoint, run.nc unfinished */
+  char path[512];
+  snprintf(path, sizeof path, "%s/checkpoint.nc", b);
+  sc_checkpoint ck;
+  EXPECT(sc_checkpoint_read(path, &ck, err, sizeof err) == 0, "%s: %s", method, err);
+  EXPECT(fabs(ck.t - 2) < 1e-9, "%s: the last checkpoint is at t = %.17g, not 2", method, ck.t);
+  long len;
+  free(slurp(b, "column.csv", &len));
+  long at_ck = -1;
+  for (int k = 0; k < ck.nfiles; k++)
+    if (!strcmp(ck.file_name[k], "column.csv")) at_ck = ck.file_bytes[k];
+  EXPECT(at_ck > 0 && len > at_ck, "%s: column.csv has %ld bytes, the checkpoint %ld: the kill left no rows past it",
+         method, len, at_ck);
+  sc_checkpoint_free(&ck);
+  snprintf(path, sizeof path, "%s/run.nc.tmp", b);
+  EXPECT(access(path, F_OK) == 0, "%s: the killed run left no run.nc.tmp", method);
+
+  EXPECT(sc_resume(b, NULL, 0, &quiet, &rep, err, sizeof err) == SC_OK, "%s: resume: %s", method, err);
+  EXPECT(rep.events == events_whole, "%s: %ld events resumed, %ld uninterrupted", method, rep.events, events_whole);
+  if (!strcmp(method, "heun")) {
+    for (size_t k = 0; k < sizeof tables / sizeof tables[0]; k++)
+      EXPECT(same_file(a, b, tables[k]), "heun: resumed %s differs from the uninterrupted run's", tables[k]);
+    EXPECT(same_netcdf(a, b), "heun: resumed run.nc differs from the uninterrupted run's");
+  } else {
+    const sc_run_options restart = {.quiet = 1, .restart_at = 2}; /* erk, imex: outputs land on t = 2 exactly */
+    EXPECT(sc_run(sr, &restart, &rep, err, sizeof err) == SC_OK, "%s: restarted: %s", method, err);
+    for (size_t k = 0; k < sizeof tables / sizeof tables[0]; k++)
+      EXPECT(same_file(r, b, tables[k]), "%s: resumed %s differs from the run restarted at t = 2", method, tables[k]);
+    EXPECT(same_netcdf(r, b), "%s: resumed run.nc differs from the run restarted at t = 2", method);
+    const double d = table_diff(a, b, "column.csv");
+    printf("%s: resumed against uninterrupted: max |difference| in column.csv %.3g (rtol 1e-8)\n", method, d);
+    EXPECT(d > 0 && d < 2e-8, "%s: resumed and uninterrupted runs differ by %.3g", method, d);
+  }
+  {
+    /* the uninterrupted run had events of every kind */
+    long el;
+    char *ev = slurp(a, "events.csv", &el);
+    EXPECT(ev && strstr(ev, ",scheduled,") && strstr(ev, ",reversal,") && strstr(ev, ",load,"),
+           "%s: events.csv lacks a kind of event:\n%s", method, ev ? ev : "(missing)");
+    free(ev);
+  }
+  sc_scene_free(&sa);
+  sc_scene_free(&sb);
+  sc_scene_free(&sr);
+}
+
+int main(void) {
+  check_method("heun");
+  check_method("erk");
+  check_method("imex");
+  return t_finish("test_checkpoint");
+}
