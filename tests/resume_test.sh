@@ -1,0 +1,94 @@
+#!/usr/bin/env bash
+# segcrush resume and signals, as a user meets them (docs/checkpoint.md):
+#  - SIGTERM to a running process: exit 143, summary.json valid JSON with
+#    status interrupted, run.nc readable by ncdump; resume to the end gives
+#    the uninterrupted run's bytes (heun);
+#  - refusals (a model key changed, the scene edited, a corrupt or missing
+#    checkpoint): exit 2 with the reason, and no file in the directory changes;
+#  - a later t_end extends a finished run without a gap or a duplicate.
+set -u
+bin="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
+cases="$(cd "$(dirname "$0")/../cases" && pwd)"
+py=/usr/bin/python3
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+pass=0 fail=0
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); printf 'FAIL: %s\n' "$*"; }
+sums() { (cd "$1" && find . -type f | sort | xargs sha256sum); }
+
+scene="$cases/thesis/parity_bi.yaml"
+long=(--set time.t_end=40 --set output.format=both --checkpoint-every 5)
+
+# the uninterrupted reference
+"$bin" run "$scene" --out ref "${long[@]}" --quiet || bad "reference run failed"
+
+# SIGTERM while it runs
+"$bin" run "$scene" --out term "${long[@]}" --quiet &
+pid=$!
+for _ in $(seq 1 200); do [ -f term/checkpoint.nc ] && break; sleep 0.05; done
+sleep 0.3
+kill -TERM "$pid"
+wait "$pid"
+rc=$?
+[ "$rc" = 143 ] && ok || bad "SIGTERM: exit $rc, not 143"
+if $py -c 'import json,sys; d=json.load(open(sys.argv[1])); sys.exit(0 if d["status"]=="interrupted" and d["signal"]==15 and d["exit_status"]==143 and "resume" in d else 1)' term/summary.json; then ok; else bad "SIGTERM: summary.json is not valid JSON saying interrupted by signal 15"; fi
+ncdump -h term/run.nc > /dev/null 2>&1 && ok || bad "SIGTERM: run.nc is not readable by ncdump"
+[ ! -e term/run.nc.tmp ] && ok || bad "SIGTERM: run.nc.tmp left behind"
+t_stop=$($py -c 'import json; print(json.load(open("term/summary.json"))["final_time"])')
+$py -c "import sys; sys.exit(0 if 0 < $t_stop < 40 else 1)" && ok || bad "SIGTERM: stopped at t = $t_stop, not inside the run"
+"$bin" resume term --quiet && ok || bad "resume after SIGTERM failed"
+for f in column.csv segregation.csv; do cmp -s ref/$f term/$f && ok || bad "resumed $f differs from the uninterrupted run"; done
+[ "$(ncdump -v phi,time ref/run.nc | sed -n '/^data:/,$p')" = "$(ncdump -v phi,time term/run.nc | sed -n '/^data:/,$p')" ] && ok || bad "resumed run.nc data differ"
+$py -c 'import json,sys; d=json.load(open(sys.argv[1])); sys.exit(0 if d["status"]=="completed" and d["final_time"]==40 else 1)' term/summary.json && ok || bad "resumed summary.json does not say completed at t = 40"
+
+# refusals: exit 2, a reason, nothing changed
+refuse() { # what, expected words, resume arguments...
+  local what="$1" words="$2"
+  shift 2
+  local before after out rc
+  before=$(sums ref)
+  out=$("$bin" resume ref "$@" 2>&1)
+  rc=$?
+  after=$(sums ref)
+  [ "$rc" = 2 ] && ok || bad "$what: exit $rc, not 2 ($out)"
+  case "$out" in *"$words"*) ok ;; *) bad "$what: message lacks '$words': $out" ;; esac
+  [ "$before" = "$after" ] && ok || bad "$what: the directory changed"
+}
+refuse "changed B" "cannot change on resume" --set 'species.B=[[0, 0.5], [-0.5, 0]]' --set time.t_end=50
+refuse "changed nz" "cannot change on resume" --set grid.nz=40 --set time.t_end=50
+refuse "nothing left" "nothing is left to run"
+cp ref/scene.resolved.yaml "$work/scene.keep"
+sed -i 's/C: 2/C: 3/' ref/scene.resolved.yaml
+refuse "edited scene" "is not the scene the checkpoint was written with" --set time.t_end=50
+cp "$work/scene.keep" ref/scene.resolved.yaml
+cp ref/checkpoint.nc "$work/ck.keep"
+# one byte of the stored state flipped (found by its bytes in the file)
+$py - ref/checkpoint.nc <<'PY'
+import sys, subprocess, struct
+path = sys.argv[1]
+cdl = subprocess.run(["ncdump", "-p", "17,17", "-v", "state", path], capture_output=True, text=True).stdout
+vals = [float(x) for x in cdl.split("state =")[1].split(";")[0].replace("\n", " ").split(",")]
+blob = open(path, "rb").read()
+at = blob.find(struct.pack("<%dd" % len(vals), *vals))
+assert at >= 0, "state bytes not found"
+b = bytearray(blob)
+b[at + 3] ^= 0x10
+open(path, "wb").write(bytes(b))
+PY
+refuse "corrupt checkpoint" "corrupt" --set time.t_end=50
+mv "$work/ck.keep" ref/checkpoint.nc
+mv ref/checkpoint.nc "$work/ck.keep"
+refuse "missing checkpoint" "no checkpoint" --set time.t_end=50
+mv "$work/ck.keep" ref/checkpoint.nc
+
+# a later t_end extends the finished run: the same as one run to the later end
+"$bin" run "$scene" --out longer --set time.t_end=60 --set output.format=both --checkpoint-every 5 --quiet || bad "the longer run failed"
+"$bin" resume ref --set time.t_end=60 --quiet && ok || bad "resume --set time.t_end=60 failed"
+for f in column.csv segregation.csv; do cmp -s ref/$f longer/$f && ok || bad "extended $f differs from one run to t = 60"; done
+rows=$($py -c "import csv; t=[float(r['t']) for r in csv.DictReader(open('ref/segregation.csv'))]; d=[b-a for a,b in zip(t,t[1:])]; print(len(t), min(d) > 0.0099 and max(d) < 0.0101)")
+[ "$rows" = "6001 True" ] && ok || bad "extended segregation.csv: $rows (want 6001 rows 0.01 apart)"
+
+echo "resume_test: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
