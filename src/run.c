@@ -38,7 +38,9 @@ static int write_sizes(const writers *w, double t, const double *phi, long ncell
     for (long i = 0; i < ncells; i++) v += phi[(size_t)i * c->n + q];
     v /= (double)ncells;
     cdf += v;
-    fprintf(w->sizes, "%.17g,%s,%.17g,%.17g,%.17g\n", t, c->names[q], c->sizes[q], v, cdf);
+    fprintf(w->sizes, "%.17g,%s,%.17g,%.17g,%.17g", t, c->names[q], c->sizes[q], v, cdf);
+    if (c->time_scale > 0) fprintf(w->sizes, ",%.17g", t * c->time_scale);
+    fputc('\n', w->sizes);
   }
   if (fflush(w->sizes) || ferror(w->sizes)) {
     snprintf(err, errlen, "sizes.csv: write failed");
@@ -81,6 +83,9 @@ static int write_field(const writers *w, double t, const double *field, char *er
     const long j = q / c->nz, i = q % c->nz;
     fprintf(w->field, "%.17g,%ld,%ld,%.17g,%.17g", t, j, i, (j + 0.5) * dx, (i + 0.5) * dz);
     for (int k = 0; k < c->n; k++) fprintf(w->field, ",%.17g", field[(size_t)q * c->n + k]);
+    if (c->time_scale > 0)
+      fprintf(w->field, ",%.17g,%.17g,%.17g", t * c->time_scale, (j + 0.5) * dx * c->length_scale,
+              (i + 0.5) * dz * c->length_scale);
     fputc('\n', w->field);
   }
   if (fflush(w->field) || ferror(w->field)) {
@@ -97,7 +102,9 @@ static int output_sink(void *ctx, double t, const double *phi, const double *fie
   /* sizes: the whole grid's volumes */
   if (w->sizes && write_sizes(w, t, field ? field : phi, field ? w->cfg->ncells : w->cfg->nz, err, errlen)) return -1;
   if (w->field && write_field(w, t, field, err, errlen)) return -1;
-  fprintf(w->distance, "%.17g,%.17g\n", t, segregation_distance(w, phi));
+  fprintf(w->distance, "%.17g,%.17g", t, segregation_distance(w, phi));
+  if (w->cfg->time_scale > 0) fprintf(w->distance, ",%.17g", t * w->cfg->time_scale);
+  fputc('\n', w->distance);
   if (fflush(w->distance) || ferror(w->distance)) {
     snprintf(err, errlen, "segregation.csv: write failed");
     return -1;
@@ -109,7 +116,9 @@ static int output_sink(void *ctx, double t, const double *phi, const double *fie
 static int event_sink(void *ctx, double t, const char *kind, int species, int cells, double volume, char *err,
                       size_t errlen) {
   writers *w = ctx;
-  fprintf(w->events, "%.17g,%s,%s,%d,%.17g\n", t, kind, w->cfg->names[species], cells, volume);
+  fprintf(w->events, "%.17g,%s,%s,%d,%.17g", t, kind, w->cfg->names[species], cells, volume);
+  if (w->cfg->time_scale > 0) fprintf(w->events, ",%.17g", t * w->cfg->time_scale);
+  fputc('\n', w->events);
   if (fflush(w->events) || ferror(w->events)) {
     snprintf(err, errlen, "events.csv: write failed");
     return -1;
@@ -261,11 +270,13 @@ static int open_outputs(const sc_scene *scene, writers *out, const sc_checkpoint
     out->outputs = checkpoint_rows(ck, "segregation.csv") - 1;
     out->event_rows = checkpoint_rows(ck, "events.csv") - 1;
   }
-  out->distance = table(c->out_dir, ck, "segregation.csv", "t,segregation_distance", err, errlen);
+  /* physical scenes: time in seconds (and z, x in metres) at the end of each row */
+  const int dim = c->time_scale > 0;
+  out->distance = table(c->out_dir, ck, "segregation.csv", dim ? "t,segregation_distance,t_s" : "t,segregation_distance", err, errlen);
   if (!out->distance) return -1;
   if (c->write_field) {
     /* the header: t,column,cell,x,z and every species name */
-    size_t len = 32;
+    size_t len = 48;
     for (int q = 0; q < c->n; q++) len += strlen(c->names[q]) + 1;
     char *header = malloc(len);
     if (!header) {
@@ -274,14 +285,17 @@ static int open_outputs(const sc_scene *scene, writers *out, const sc_checkpoint
     }
     size_t k = (size_t)snprintf(header, len, "t,column,cell,x,z");
     for (int q = 0; q < c->n; q++) k += (size_t)snprintf(header + k, len - k, ",%s", c->names[q]);
+    if (dim) snprintf(header + k, len - k, ",t_s,x_m,z_m");
     out->field = table(c->out_dir, ck, "field.csv", header, err, errlen);
     free(header);
     if (!out->field) return -1;
   }
   if (c->nevents || c->ntriggers || c->has_rates) {
-    out->events = table(c->out_dir, ck, "events.csv", "t,kind,species,cells,volume_moved", err, errlen);
+    out->events = table(c->out_dir, ck, "events.csv",
+                        dim ? "t,kind,species,cells,volume_moved,t_s" : "t,kind,species,cells,volume_moved", err, errlen);
     if (!out->events) return -1;
-    out->sizes = table(c->out_dir, ck, "sizes.csv", "t,species,size,volume,cdf", err, errlen);
+    out->sizes = table(c->out_dir, ck, "sizes.csv", dim ? "t,species,size,volume,cdf,t_s" : "t,species,size,volume,cdf",
+                       err, errlen);
     if (!out->sizes) return -1;
   }
   if (out->csv && (ck ? sc_column_reopen(out->csv, c->out_dir, c, checkpoint_bytes(ck, "column.csv"), err, errlen)

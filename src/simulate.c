@@ -179,6 +179,7 @@ typedef struct run_state {
   char failure[512];
   int progress;
   double wall0, last_progress;
+  double t_start; /* where this process started: 0, or a checkpoint's time */
 } run_state;
 
 static double now(void) {
@@ -218,16 +219,20 @@ static int emit(run_state *rs, sc_output_sink sink, void *ctx, double t, char *e
   return sink(ctx, t, rs->col, rs->phi, err, errlen);
 }
 
-static void show_progress(run_state *rs, double t, long steps, int final) {
+/* One line, rewritten in place: the time reached, the steps, the wall
+ * time, the simulated time per wall second, the ETA and the last checkpoint. */
+static void show_progress(run_state *rs, double t, long steps, double t_checkpoint, int final) {
   if (!rs->progress) return;
   const double w = now() - rs->wall0;
   if (!final && (w < 1 || w - rs->last_progress < 0.2)) return;
   if (final && rs->last_progress == 0) return; /* never shown: stay quiet */
   rs->last_progress = w;
-  const double frac = t / rs->cfg->t_end;
+  const double done = t - rs->t_start, frac = done / (rs->cfg->t_end - rs->t_start);
   const double eta = frac > 0 ? w * (1 - frac) / frac : 0;
-  fprintf(stderr, "\rsegcrush: t = %-10.4g of %g (%3.0f%%), %ld steps, %.1f s, ETA %.1f s   ", t, rs->cfg->t_end,
-          100 * frac, steps, w, eta);
+  char ck[48] = "";
+  if (t_checkpoint >= 0) snprintf(ck, sizeof ck, ", checkpoint t = %.4g", t_checkpoint);
+  fprintf(stderr, "\rsegcrush: t = %-10.4g of %g (%3.0f%%), %ld steps, %.1f s, %.3g time/s, ETA %.1f s%s   ", t,
+          rs->cfg->t_end, 100 * t / rs->cfg->t_end, steps, w, w > 0 ? done / w : 0, eta, ck);
   if (final) fputc('\n', stderr);
   fflush(stderr);
 }
@@ -580,6 +585,7 @@ sc_status sc_simulate_setup(sc_setup *setup, const sc_run_options *options, cons
     species_mass(c, c->phi0, mass0);
   }
   report->t_final = t0;
+  rs.t_start = t0;
 
   sc_integrator_config icfg;
   sc_integrator_config_from(c, &icfg);
@@ -718,13 +724,13 @@ sc_status sc_simulate_setup(sc_setup *setup, const sc_run_options *options, cons
       st = SC_INTERRUPTED;
       break;
     }
-    show_progress(&rs, tout, report->steps, 0);
+    show_progress(&rs, tout, report->steps, report->t_checkpoint, 0);
   }
 done_loop:
   free(moved);
   runner_free(&R);
   if (it) copy_stats(it, &earlier, report);
-  show_progress(&rs, report->t_final, report->steps, 1);
+  show_progress(&rs, report->t_final, report->steps, report->t_checkpoint, 1);
 
 done:
   if (st == SC_OK) snprintf(report->reason, sizeof report->reason, "completed");

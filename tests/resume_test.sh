@@ -5,7 +5,8 @@
 #    the uninterrupted run's bytes (heun);
 #  - refusals (a model key changed, the scene edited, a corrupt or missing
 #    checkpoint): exit 2 with the reason, and no file in the directory changes;
-#  - a later t_end extends a finished run without a gap or a duplicate.
+#  - a later t_end extends a finished run without a gap or a duplicate;
+#  - a physical scene's outputs carry time in seconds and heights in metres.
 set -u
 bin="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
 cases="$(cd "$(dirname "$0")/../cases" && pwd)"
@@ -89,6 +90,35 @@ mv "$work/ck.keep" ref/checkpoint.nc
 for f in column.csv segregation.csv; do cmp -s ref/$f longer/$f && ok || bad "extended $f differs from one run to t = 60"; done
 rows=$($py -c "import csv; t=[float(r['t']) for r in csv.DictReader(open('ref/segregation.csv'))]; d=[b-a for a,b in zip(t,t[1:])]; print(len(t), min(d) > 0.0099 and max(d) < 0.0101)")
 [ "$rows" = "6001 True" ] && ok || bad "extended segregation.csv: $rows (want 6001 rows 0.01 apart)"
+
+# a physical scene carries time in seconds and heights in metres beside the
+# non-dimensional ones: t_s = T t, z_m = s z (here T = 2 s, s = 0.25 m)
+cat > phys.yaml <<'YAML'
+name: phys
+species: {sizes: [1.5, 1.0]}
+physical: {s: 0.25, T: 2, c: 80, d: 0.5, rho: 1600, stress: 2000}
+grid: {nz: 8}
+initial: {phi: [0.5, 0.5]}
+time: {t_end: 1, output_dt: 0.25}
+solver: {method: erk}
+breakage: {fragments: {to: s2}, events: [{at: [0.5], from: [s1], fraction: 0.1}]}
+output: {format: both}
+YAML
+"$bin" run phys.yaml --out phys --quiet || bad "physical run failed"
+$py - phys <<'PY' && ok || bad "physical scene: t_s / z_m columns wrong"
+import csv, sys
+d = sys.argv[1]
+col = list(csv.DictReader(open(d + "/column.csv")))
+assert col and all(abs(float(r["t_s"]) - 2 * float(r["t"])) <= 1e-15 * max(1, float(r["t_s"])) for r in col)
+assert all(abs(float(r["z_m"]) - 0.25 * float(r["z"])) <= 1e-16 for r in col)
+for name in ("segregation.csv", "events.csv", "sizes.csv"):
+    rows = list(csv.DictReader(open(d + "/" + name)))
+    assert rows and all(float(r["t_s"]) == 2 * float(r["t"]) for r in rows), name
+PY
+ncdump -v time_seconds,z_metres phys/run.nc | grep -q 'time_seconds = 0, 0.5, 1, 1.5, 2 ;' && ok || bad "run.nc time_seconds wrong"
+ncdump -h phys/run.nc | grep -q 'z_metres:units = "m"' && ok || bad "run.nc z_metres has no unit m"
+"$bin" run "$scene" --out nophys --set time.t_end=0.1 --quiet
+head -1 nophys/column.csv | grep -q '_s' && bad "a non-physical scene has dimensional columns" || ok
 
 echo "resume_test: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

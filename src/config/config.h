@@ -69,6 +69,7 @@ typedef struct sc_config {
   sc_pressure_form pressure;
   double C, D, P0;
   int physical;        /* C, D, P0 derived from the physical block (eq. 2.25) */
+  double time_scale, length_scale; /* physical: T [s] and s [m], t and z times these are dimensional; else 0 */
   sc_segregation segregation;
   double kappa, A_kappa; /* asymmetric flux: kappa, and A_kappa as used (default resolved) */
   int shear_rate_B;    /* flux.shear_rate_B: B = (B0 + sqrt|du/dz|) B_base at the faces */

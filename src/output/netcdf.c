@@ -34,7 +34,7 @@ int sc_netcdf_open(sc_netcdf_writer *w, const char *dir, const sc_config *c, con
   w->nz = c->nz;
   w->nx = c->nx;
   w->cfg = c;
-  w->u_var = w->field_var = -1;
+  w->u_var = w->field_var = w->time_s_var = -1;
   if (sc_path_join(w->path, sizeof w->path, dir, "run.nc") ||
       sc_path_join(w->tmp, sizeof w->tmp, dir, "run.nc.tmp")) {
     snprintf(err, errlen, "%s: path too long", dir);
@@ -89,6 +89,23 @@ int sc_netcdf_open(sc_netcdf_writer *w, const char *dir, const sc_config *c, con
     NC(put_text(w->ncid, w->u_var, "units", "1"));
     NC(put_text(w->ncid, w->u_var, "profile", c->velocity_profile));
   }
+  int vz_m = -1, vx_m = -1;
+  if (c->time_scale > 0) {
+    /* a physical scene: the same axes in seconds and metres (physical.T, physical.s) */
+    NC(nc_def_var(w->ncid, "time_seconds", NC_DOUBLE, 1, &dt, &w->time_s_var));
+    NC(put_text(w->ncid, w->time_s_var, "long_name", "time (physical.T times the non-dimensional time)"));
+    NC(put_text(w->ncid, w->time_s_var, "units", "s"));
+    NC(nc_def_var(w->ncid, "z_metres", NC_DOUBLE, 1, &dz, &vz_m));
+    NC(put_text(w->ncid, vz_m, "long_name", "height of the cell centre above the base (physical.s times z)"));
+    NC(put_text(w->ncid, vz_m, "units", "m"));
+    if (c->nx > 1) {
+      int dx;
+      NC(nc_inq_dimid(w->ncid, "x", &dx));
+      NC(nc_def_var(w->ncid, "x_metres", NC_DOUBLE, 1, &dx, &vx_m));
+      NC(put_text(w->ncid, vx_m, "long_name", "horizontal position of the cell centre (physical.s times x)"));
+      NC(put_text(w->ncid, vx_m, "units", "m"));
+    }
+  }
   NC(put_text(w->ncid, NC_GLOBAL, "Conventions", "CF-1.8"));
   NC(put_text(w->ncid, NC_GLOBAL, "title", c->name));
   NC(put_text(w->ncid, NC_GLOBAL, "source", "segcrush " SC_VERSION));
@@ -104,9 +121,17 @@ int sc_netcdf_open(sc_netcdf_writer *w, const char *dir, const sc_config *c, con
   const double cell = 1.0 / c->nz; /* the same expression as column.csv */
   for (int i = 0; i < c->nz; i++) w->frame[i] = (i + 0.5) * cell;
   NC(nc_put_var_double(w->ncid, vz, w->frame));
+  if (vz_m >= 0) {
+    for (int i = 0; i < c->nz; i++) w->frame[i] = (i + 0.5) * cell * c->length_scale; /* as column.csv's z_m */
+    NC(nc_put_var_double(w->ncid, vz_m, w->frame));
+  }
   if (vx >= 0) {
     for (int j = 0; j < c->nx; j++) w->frame[j] = (j + 0.5) * (c->lx / c->nx); /* as field.csv */
     NC(nc_put_var_double(w->ncid, vx, w->frame));
+  }
+  if (vx_m >= 0) {
+    for (int j = 0; j < c->nx; j++) w->frame[j] = (j + 0.5) * (c->lx / c->nx) * c->length_scale;
+    NC(nc_put_var_double(w->ncid, vx_m, w->frame));
   }
   NC(nc_put_var_double(w->ncid, vsize, c->sizes));
   NC(nc_put_var_string(w->ncid, vname, (const char **)c->names));
@@ -119,6 +144,10 @@ int sc_netcdf_write(sc_netcdf_writer *w, double t, const double *phi, const doub
   const size_t start[3] = {w->nrec, 0, 0}, count[3] = {1, (size_t)w->n, (size_t)w->nz};
   NC(nc_put_vara_double(w->ncid, w->phi_var, start, count, w->frame));
   NC(nc_put_vara_double(w->ncid, w->time_var, start, count, &t));
+  if (w->time_s_var >= 0) {
+    const double ts = t * w->cfg->time_scale;
+    NC(nc_put_vara_double(w->ncid, w->time_s_var, start, count, &ts));
+  }
   if (w->field_var >= 0 && field) {
     /* (species, z, x) from the cell-major, column-after-column field */
     for (int k = 0; k < w->n; k++)
@@ -160,10 +189,10 @@ int sc_netcdf_copy_records(sc_netcdf_writer *w, const char *from, size_t nrec, c
     return -1;
   }
   /* every record variable, one record at a time through the frame buffer */
-  static const char *const names[] = {"time", "phi", "u", "phi_field"};
-  const int vars[] = {w->time_var, w->phi_var, w->u_var, w->field_var};
+  static const char *const names[] = {"time", "phi", "u", "phi_field", "time_seconds"};
+  const int vars[] = {w->time_var, w->phi_var, w->u_var, w->field_var, w->time_s_var};
   int rc = 0;
-  for (int q = 0; q < 4 && !rc; q++) {
+  for (int q = 0; q < 5 && !rc; q++) {
     if (vars[q] < 0) continue;
     int ov, nd;
     if (nc_inq_varid(old, names[q], &ov) != NC_NOERR || nc_inq_varndims(old, ov, &nd) != NC_NOERR || nd < 1 || nd > 4) {
@@ -171,7 +200,7 @@ int sc_netcdf_copy_records(sc_netcdf_writer *w, const char *from, size_t nrec, c
       rc = -1;
       break;
     }
-    /* time(time), phi(time, species, z), u(time, z), phi_field(time, species, z, x) */
+    /* time(time), phi(time, species, z), u(time, z), phi_field(time, species, z, x), time_seconds(time) */
     size_t start[4] = {0}, count[4] = {1, (size_t)w->n, (size_t)w->nz, (size_t)w->nx};
     if (q == 2) count[1] = (size_t)w->nz;
     for (size_t r = 0; r < nrec && !rc; r++) {

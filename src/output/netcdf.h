@@ -10,6 +10,7 @@
 typedef struct sc_netcdf_writer {
   int ncid, phi_var, time_var;
   int u_var, field_var; /* -1 when absent: no velocity; a column */
+  int time_s_var;       /* physical scenes: time in seconds; else -1 */
   size_t nrec;
   int n, nz, nx;
   const sc_config *cfg;

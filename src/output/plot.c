@@ -236,7 +236,7 @@ static int read_column(const char *path, const sc_config *c, run_data *d, char *
     snprintf(err, errlen, "%s: cannot open (is this a run directory?)", path);
     return 2;
   }
-  const size_t linecap = 64 + (size_t)c->n * 32;
+  const size_t linecap = 160 + (size_t)c->n * 32; /* t, z, n fractions and a physical scene's t_s, z_m */
   char *line = malloc(linecap);
   size_t cap = 64;
   d->n = c->n;

@@ -39,6 +39,8 @@ int sc_mkdir_p(const char *path, char *err, size_t errlen) {
 int sc_column_open(sc_column_writer *w, const char *dir, const sc_config *cfg, char *err, size_t errlen) {
   w->n = cfg->n;
   w->nz = cfg->nz;
+  w->t_scale = cfg->time_scale;
+  w->z_scale = cfg->length_scale;
   if (sc_path_join(w->path, sizeof w->path, dir, "column.csv")) {
     snprintf(err, errlen, "%s: path too long", dir);
     return -1;
@@ -50,6 +52,7 @@ int sc_column_open(sc_column_writer *w, const char *dir, const sc_config *cfg, c
   }
   fputs("t,z", w->f);
   for (int k = 0; k < cfg->n; k++) fprintf(w->f, ",%s", cfg->names[k]);
+  if (w->t_scale > 0) fputs(",t_s,z_m", w->f); /* seconds and metres (physical.T, physical.s) */
   fputc('\n', w->f);
   return 0;
 }
@@ -67,6 +70,8 @@ FILE *sc_table_reopen(const char *path, long bytes, char *err, size_t errlen) {
 int sc_column_reopen(sc_column_writer *w, const char *dir, const sc_config *cfg, long bytes, char *err, size_t errlen) {
   w->n = cfg->n;
   w->nz = cfg->nz;
+  w->t_scale = cfg->time_scale;
+  w->z_scale = cfg->length_scale;
   if (sc_path_join(w->path, sizeof w->path, dir, "column.csv")) {
     snprintf(err, errlen, "%s: path too long", dir);
     return -1;
@@ -80,6 +85,7 @@ int sc_column_write(sc_column_writer *w, double t, const double *phi, char *err,
   for (int i = 0; i < w->nz; i++) {
     fprintf(w->f, "%.17g,%.17g", t, (i + 0.5) * dz);
     for (int k = 0; k < w->n; k++) fprintf(w->f, ",%.17g", phi[(size_t)i * w->n + k]);
+    if (w->t_scale > 0) fprintf(w->f, ",%.17g,%.17g", t * w->t_scale, (i + 0.5) * dz * w->z_scale);
     fputc('\n', w->f);
   }
   if (fflush(w->f) != 0 || ferror(w->f)) {

@@ -16,6 +16,7 @@ int sc_path_join(char *buf, size_t len, const char *dir, const char *name);
 typedef struct sc_column_writer {
   FILE *f;
   int n, nz;
+  double t_scale, z_scale; /* physical scenes: also t in s and z in m at the end of each row; else 0 */
   char path[4096];
 } sc_column_writer;
 

@@ -35,7 +35,7 @@ static const key_spec schema[] = {
   {"physical.s", K_NUM, REQUIRED | LO_OPEN, NULL, 0, NOHI, NULL, "layer height s [m]"},
   {"physical.T", K_NUM, REQUIRED | LO_OPEN, NULL, 0, NOHI, NULL, "shear period T [s] (the time scale)"},
   {"physical.c", K_NUM, REQUIRED | LO_OPEN, NULL, 0, NOHI, NULL, "inter-particle drag c [1/s]"},
-  {"physical.d", K_NUM, 0, "0", 0, NOHI, NULL, "diffusivity d of eq. 2.25 (D = d / (g s))"},
+  {"physical.d", K_NUM, 0, "0", 0, NOHI, NULL, "diffusivity d of eq. 2.25 [m^2/s^2, as D = d / (g s) is non-dimensional]"},
   {"physical.rho", K_NUM, REQUIRED | LO_OPEN, NULL, 0, NOHI, NULL, "bulk density rho [kg/m^3]"},
   {"physical.stress", K_NUM, 0, "0", 0, NOHI, NULL, "confining normal stress on the top plate [Pa]"},
   {"physical.g", K_NUM, LO_OPEN, "9.81", 0, NOHI, NULL, "gravity g [m/s^2]"},

@@ -49,6 +49,8 @@ static sc_status read_params(sc_read_ctx *c, sc_scene *s) {
   cfg->D = derived[1];
   cfg->P0 = derived[2];
   cfg->physical = 1;
+  cfg->time_scale = T;
+  cfg->length_scale = S;
   /* the resolved scene keeps the physical block with its derived groups, so it runs again as it is */
   sc_ynode_remove(root, "params");
   return SC_OK;
