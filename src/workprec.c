@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "output/json.h"
 #include "output/plot.h"
 #include "output/writer.h"
 #include "simulate.h"
@@ -182,14 +183,17 @@ sc_status sc_workprec(const sc_scene *scene, const sc_workprec_options *o, char 
   }
   /* workprec.json: the reference and how good it is */
   sc_path_join(path, sizeof path, o->out_dir, "workprec.json");
-  f = fopen(path, "w");
-  if (f) {
-    fprintf(f,
-            "{\n  \"scene\": \"%s\",\n  \"reference\": {\"method\": \"bdf\", \"rtol\": %.17g, \"atol\": %.17g},\n"
-            "  \"reference_check\": {\"rtol\": %.17g, \"max_difference\": %.17g, \"rms_difference\": %.17g},\n"
-            "  \"repeats\": %d,\n  \"atol_over_rtol\": 1e-3\n}\n",
-            c->name, rtol_ref, rtol_ref * 1e-3, rtol_ref / 10, ref_max, ref_rms, o->repeats);
-    fclose(f);
+  {
+    json_t *notes = json_object();
+    json_t *root = json_pack("{s:s, s:{s:s, s:f, s:f}, s:{s:f, s:o, s:o}, s:i, s:f}", "scene", c->name, "reference",
+                             "method", "bdf", "rtol", rtol_ref, "atol", rtol_ref * 1e-3, "reference_check", "rtol",
+                             rtol_ref / 10, "max_difference", sc_json_real(ref_max, "reference_check.max_difference", notes),
+                             "rms_difference", sc_json_real(ref_rms, "reference_check.rms_difference", notes), "repeats",
+                             o->repeats, "atol_over_rtol", 1e-3);
+    if (json_object_size(notes)) json_object_set_new(root, "notes", notes);
+    else json_decref(notes);
+    char jerr[512];
+    if (sc_json_write_file(path, root, jerr, sizeof jerr) && !o->quiet) fprintf(stderr, "workprec: %s\n", jerr);
   }
   /* workprec.png: error against wall time, a line per method */
   {

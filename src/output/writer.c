@@ -1,5 +1,7 @@
 #include "writer.h"
 
+#include "json.h"
+
 #include <errno.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -103,101 +105,86 @@ int sc_column_close(sc_column_writer *w, char *err, size_t errlen) {
   return bad ? -1 : 0;
 }
 
-static void json_string(FILE *f, const char *s) {
-  fputc('"', f);
-  for (; *s; s++) {
-    const unsigned char c = (unsigned char)*s;
-    if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
-    else if (c < 0x20) fprintf(f, "\\u%04x", c);
-    else fputc(c, f);
-  }
-  fputc('"', f);
-}
-
 static const char *method_name(sc_method m) {
   static const char *const names[] = {"heun", "erk", "imex", "bdf"};
   return names[m];
 }
 
 int sc_summary_write(const char *dir, const sc_summary *s, char *err, size_t errlen) {
-  char path[4096], tmp[4100];
+  char path[4096];
   if (sc_path_join(path, sizeof path, dir, "summary.json")) {
     snprintf(err, errlen, "%s: path too long", dir);
     return -1;
   }
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  FILE *f = fopen(tmp, "w");
-  if (!f) {
-    snprintf(err, errlen, "%s: cannot write: %s", tmp, strerror(errno));
-    return -1;
-  }
   const sc_config *c = s->cfg;
   const sc_run_report *r = s->report;
-  fprintf(f, "{\n  \"scene\": ");
-  json_string(f, c->name);
-  fprintf(f, ",\n  \"segcrush_version\": \"%s\",\n  \"method\": \"%s\",\n", SC_VERSION, method_name(c->method));
-  fprintf(f, "  \"species\": [");
-  for (int k = 0; k < c->n; k++) {
-    fprintf(f, "%s{\"name\": ", k ? ", " : "");
-    json_string(f, c->names[k]);
-    fprintf(f, ", \"size\": %.17g}", c->sizes[k]);
-  }
-  fprintf(f, "],\n  \"params\": {\"C\": %.17g, \"D\": %.17g, \"P0\": %.17g, \"from\": \"%s\"},\n", c->C, c->D, c->P0,
-          c->physical ? "physical" : "params");
-  fprintf(f, "  \"grid\": {\"nz\": %d, \"nx\": %d, \"lx\": %.17g},\n", c->nz, c->nx, c->lx);
-  fprintf(f, "  \"nz\": %d,\n  \"t_end\": %.17g,\n  \"final_time\": %.17g,\n", c->nz, c->t_end, r->t_final);
-  fprintf(f, "  \"steps\": %ld,\n  \"failed_steps\": %ld,\n  \"rhs_evals\": %ld,\n", r->steps, r->failed_steps,
-          r->rhs_evals);
-  fprintf(f,
-          "  \"integrator\": {\"error_test_fails\": %ld, \"convergence_fails\": %ld, \"rhs_explicit\": %ld, "
-          "\"rhs_implicit\": %ld, \"newton_iters\": %ld, \"linear_solver_setups\": %ld, \"jacobian_evals\": %ld, "
-          "\"klu_factorizations\": %ld, \"last_step\": %.17g",
-          r->error_test_fails, r->conv_fails, r->rhs_explicit, r->rhs_implicit, r->newton_iters, r->lin_setups,
-          r->jac_evals, r->klu_factorizations, r->last_step);
-  if (c->method == SC_METHOD_HEUN) fprintf(f, ", \"heun_dt_limit_estimate\": %.17g", r->heun_dt_limit);
-  fprintf(f, "},\n");
-  fprintf(f, "  \"wall_seconds\": %.6g,\n  \"max_abs_sum_phi_minus_1\": %.17g,\n", r->wall_seconds,
-          r->max_sum_error);
-  if (c->nevents || c->ntriggers || c->has_rates) fprintf(f, "  \"breakage\": {\"events\": %ld, \"volume_moved\": %.17g},\n", r->events, r->volume_moved);
-  fprintf(f, "  \"mass_drift_relative\": {");
-  for (int k = 0; k < c->n; k++) {
-    fprintf(f, "%s", k ? ", " : "");
-    json_string(f, c->names[k]);
-    fprintf(f, ": %.17g", s->mass_drift[k]);
-  }
-  fprintf(f, "},\n  \"active_terms\": [");
-  const char *p = s->terms;
-  int first = 1;
-  while (*p) {
+  json_t *root = json_object(), *notes = json_object();
+  json_object_set_new(root, "scene", json_string(c->name));
+  json_object_set_new(root, "segcrush_version", json_string(SC_VERSION));
+  json_object_set_new(root, "method", json_string(method_name(c->method)));
+  json_t *species = json_array();
+  for (int k = 0; k < c->n; k++)
+    json_array_append_new(species, json_pack("{s:s, s:o}", "name", c->names[k], "size",
+                                             sc_json_real(c->sizes[k], "species.size", notes)));
+  json_object_set_new(root, "species", species);
+  json_object_set_new(root, "params",
+                      json_pack("{s:o, s:o, s:o, s:s}", "C", sc_json_real(c->C, "params.C", notes), "D",
+                                sc_json_real(c->D, "params.D", notes), "P0", sc_json_real(c->P0, "params.P0", notes),
+                                "from", c->physical ? "physical" : "params"));
+  json_object_set_new(root, "grid", json_pack("{s:i, s:i, s:o}", "nz", c->nz, "nx", c->nx, "lx", json_real(c->lx)));
+  json_object_set_new(root, "nz", json_integer(c->nz));
+  json_object_set_new(root, "t_end", json_real(c->t_end));
+  json_object_set_new(root, "final_time", sc_json_real(r->t_final, "final_time", notes));
+  json_object_set_new(root, "steps", json_integer(r->steps));
+  json_object_set_new(root, "failed_steps", json_integer(r->failed_steps));
+  json_object_set_new(root, "rhs_evals", json_integer(r->rhs_evals));
+  json_t *integ = json_pack("{s:I, s:I, s:I, s:I, s:I, s:I, s:I, s:I, s:o}", "error_test_fails",
+                            (json_int_t)r->error_test_fails, "convergence_fails", (json_int_t)r->conv_fails,
+                            "rhs_explicit", (json_int_t)r->rhs_explicit, "rhs_implicit", (json_int_t)r->rhs_implicit,
+                            "newton_iters", (json_int_t)r->newton_iters, "linear_solver_setups",
+                            (json_int_t)r->lin_setups, "jacobian_evals", (json_int_t)r->jac_evals,
+                            "klu_factorizations", (json_int_t)r->klu_factorizations, "last_step",
+                            sc_json_real(r->last_step, "integrator.last_step", notes));
+  if (c->method == SC_METHOD_HEUN)
+    json_object_set_new(integ, "heun_dt_limit_estimate",
+                        sc_json_real(r->heun_dt_limit, "integrator.heun_dt_limit_estimate", notes));
+  json_object_set_new(root, "integrator", integ);
+  json_object_set_new(root, "wall_seconds", json_real(r->wall_seconds));
+  json_object_set_new(root, "max_abs_sum_phi_minus_1", sc_json_real(r->max_sum_error, "max_abs_sum_phi_minus_1", notes));
+  if (c->nevents || c->ntriggers || c->has_rates)
+    json_object_set_new(root, "breakage", json_pack("{s:I, s:o}", "events", (json_int_t)r->events, "volume_moved",
+                                                    sc_json_real(r->volume_moved, "breakage.volume_moved", notes)));
+  json_t *drift = json_object();
+  for (int k = 0; k < c->n; k++)
+    json_object_set_new(drift, c->names[k], sc_json_real(s->mass_drift[k], "mass_drift_relative", notes));
+  json_object_set_new(root, "mass_drift_relative", drift);
+  json_t *terms = json_array();
+  for (const char *p = s->terms; *p;) {
     const char *comma = strchr(p, ',');
     const size_t len = comma ? (size_t)(comma - p) : strlen(p);
-    fprintf(f, "%s\"%.*s\"", first ? "" : ", ", (int)len, p);
-    first = 0;
+    json_array_append_new(terms, json_stringn(p, len));
     p += len + (comma ? 1 : 0);
   }
+  json_object_set_new(root, "active_terms", terms);
   /* per-term shares of the RHS wall time, sampled on one evaluation in 8 */
-  fprintf(f, "],\n  \"rhs_time\": {\"seconds_per_sampled_eval\": %.6g, \"share\": {", r->rhs_seconds_per_eval);
-  for (int k = 0; k < r->nterms; k++) fprintf(f, "%s\"%s\": %.4f", k ? ", " : "", r->term_names[k], r->term_share[k]);
+  json_t *share = json_object();
+  for (int k = 0; k < r->nterms; k++) json_object_set_new(share, r->term_names[k], json_real(r->term_share[k]));
+  json_object_set_new(root, "rhs_time", json_pack("{s:o, s:o}", "seconds_per_sampled_eval",
+                                                  json_real(r->rhs_seconds_per_eval), "share", share));
+  json_object_set_new(root, "checkpoints", json_integer(r->checkpoints));
+  json_object_set_new(root, "last_checkpoint_time", r->t_checkpoint >= 0 ? json_real(r->t_checkpoint) : json_null());
   const char *status = r->status == SC_OK ? "completed" : r->status == SC_INTERRUPTED ? "interrupted" : "failed";
-  fprintf(f, "}},\n  \"checkpoints\": %ld,\n  \"last_checkpoint_time\": ", r->checkpoints);
-  if (r->t_checkpoint >= 0) fprintf(f, "%.17g", r->t_checkpoint);
-  else fprintf(f, "null");
-  fprintf(f, ",\n  \"status\": \"%s\",\n", status);
+  json_object_set_new(root, "status", json_string(status));
   if (r->status == SC_INTERRUPTED) {
-    fprintf(f, "  \"signal\": %d,\n  \"resume\": ", r->signal);
     char how[4200];
     snprintf(how, sizeof how, "segcrush resume %s", dir);
-    json_string(f, how);
-    fprintf(f, ",\n");
+    json_object_set_new(root, "signal", json_integer(r->signal));
+    json_object_set_new(root, "resume", json_string(how));
   }
-  fprintf(f, "  \"exit_status\": %d,\n  \"reason\": ", r->status == SC_INTERRUPTED ? 128 + r->signal : (int)r->status);
-  json_string(f, r->reason);
-  fprintf(f, "\n}\n");
-  const int bad = ferror(f) | (fclose(f) != 0);
-  if (bad || rename(tmp, path) != 0) {
-    remove(tmp);
-    snprintf(err, errlen, "%s: cannot write", path);
-    return -1;
-  }
-  return 0;
+  json_object_set_new(root, "exit_status",
+                      json_integer(r->status == SC_INTERRUPTED ? 128 + r->signal : (int)r->status));
+  json_object_set_new(root, "reason", json_string(r->reason));
+  if (json_object_size(notes)) json_object_set_new(root, "notes", notes);
+  else json_decref(notes);
+  return sc_json_write_file(path, root, err, errlen);
 }
