@@ -95,10 +95,16 @@ void sc_central_column(const sc_config *c, const double *field, double *col) {
   for (size_t k = 0; k < len; k++) col[k] = (a[k] + b[k]) / 2;
 }
 
-/* both act at once: 1/limit = 1/diffusion + 1/convection */
-static double heun_limit(sc_operator *op, const sc_config *c, const double *y0, double *ldiff, double *lconv) {
+/* both act at once: 1/limit = 1/diffusion + 1/convection. Where the
+ * state's own speeds are all zero (a uniform bi-disperse mixture sits at the
+ * flux's maximum) they say nothing about the states to come: then the
+ * convective part comes from the speed bound over the whole simplex. */
+static double heun_limit(sc_operator *op, const sc_config *c, const double *y0, double *ldiff, double *lconv,
+                         int *bound_used) {
   sc_operator_worst_bscale(op, c->bscale_max); /* shear-rate B: its largest factor over the run */
   sc_operator_explicit_limits(op, y0, ldiff, lconv);
+  *bound_used = *lconv == HUGE_VAL;
+  if (*bound_used) *lconv = sc_operator_convective_step_bound(op, c->shear_rate_B ? c->bscale_max : 1) / 2;
   return 1 / (1 / *ldiff + 1 / *lconv);
 }
 
@@ -109,7 +115,8 @@ double sc_scene_heun_limit(const sc_config *c, double *ldiff, double *lconv) {
   double limit = -1;
   if (y0) {
     sc_initial_state(&op, c, y0);
-    limit = heun_limit(&op, c, y0, ldiff, lconv);
+    int bound_used;
+    limit = heun_limit(&op, c, y0, ldiff, lconv, &bound_used);
   }
   free(y0);
   sc_operator_free(&op);
@@ -124,7 +131,8 @@ static sc_status preflight(const sc_scene *scene, sc_operator *op, const double 
   *heun_limit_out = HUGE_VAL;
   if (c->method != SC_METHOD_HEUN) return SC_OK;
   double ldiff, lconv;
-  const double limit = heun_limit(op, c, y0, &ldiff, &lconv);
+  int setup_bound_used;
+  const double limit = heun_limit(op, c, y0, &ldiff, &lconv, &setup_bound_used);
   *heun_limit_out = limit;
   if (isnan(limit))
     return sc_scene_error_at(scene, "species", err, errlen,
@@ -134,8 +142,9 @@ static sc_status preflight(const sc_scene *scene, sc_operator *op, const double 
   const int diffusive = ldiff < lconv;
   return sc_scene_error_at(scene, "solver.dt", err, errlen,
                            "dt = %g exceeds the explicit %s limit %.3g of heun at P0 = %g, nz = %d (estimated on the "
-                           "initial state: diffusion %.3g, convection %.3g); use a dt below it, or solver.method: %s",
+                           "initial state: diffusion %.3g, convection %.3g%s); use a dt below it, or solver.method: %s",
                            c->dt, diffusive ? "diffusion" : "convective", limit, c->P0, c->nz, ldiff, lconv,
+                           setup_bound_used ? ", from the speed bound over all states, as the initial one's are zero" : "",
                            diffusive ? "imex" : "erk");
 }
 
@@ -180,6 +189,8 @@ typedef struct run_state {
   int progress;
   double wall0, last_progress;
   double t_start; /* where this process started: 0, or a checkpoint's time */
+  long heun_steps;   /* steps since the last stability re-check */
+  long heun_recheck; /* re-check every this many steps (heun) */
 } run_state;
 
 static double now(void) {
@@ -377,10 +388,40 @@ static int stop_check(double t, const double *y, void *ctx) {
   return stop_asked(ctx) ? 4 : 0;
 }
 
-/* heun: the state check, then the criteria, compared with the last step */
+/* heun's limit is re-checked on the state as the run goes: the speeds of the
+ * states it reaches can exceed those of its start. A step below the
+ * convective limit of the speed bound over the whole simplex can only lose
+ * stability through the (slowly changing) diffusivity: every 16 steps; a
+ * step above it relies on the state's speeds staying small: every step. One
+ * check costs about half an RHS evaluation (every 16 steps: some 1.5 %). */
+enum { HEUN_RECHECK = 16 };
+
+/* heun: dt against the explicit limit on the current state (the factors of
+ * shear-rate B as the last RHS left them); 1 with rs->failure set when dt
+ * exceeds it, before the instability can take any fraction out of range. */
+static int heun_stable(double t, const double *y, run_state *rs) {
+  const sc_config *c = rs->cfg;
+  double ldiff, lconv;
+  sc_operator_explicit_limits(rs->op, y, &ldiff, &lconv);
+  if (lconv == HUGE_VAL) lconv = sc_operator_convective_step_bound(rs->op, c->shear_rate_B ? c->bscale_max : 1) / 2;
+  const double limit = 1 / (1 / ldiff + 1 / lconv);
+  if (!(c->dt > limit * (1 + 1e-9))) return 0;
+  snprintf(rs->failure, sizeof rs->failure,
+           "heun's step dt = %g exceeds its explicit %s limit %.3g at t = %.17g (estimated on the state reached: "
+           "diffusion %.3g, convection %.3g; the states of the run need a smaller step than its start did); use a "
+           "dt below it, or solver.method: %s",
+           c->dt, ldiff < lconv ? "diffusion" : "convective", limit, t, ldiff, lconv, ldiff < lconv ? "imex" : "erk");
+  return 1;
+}
+
+/* heun: the state check, the stability re-check, then the criteria, compared with the last step */
 static int heun_check(double t, const double *y, void *ctx) {
   runner *R = ctx;
   if (check_state(t, y, R->rs)) return 1;
+  if (++R->rs->heun_steps >= R->rs->heun_recheck) {
+    R->rs->heun_steps = 0;
+    if (heun_stable(t, y, R->rs)) return 1;
+  }
   if (!R->nroots) return stop_asked(R) ? 4 : 0;
   trigger_roots(t, y, R->g, R);
   int hit = 0;
@@ -585,6 +626,12 @@ sc_status sc_simulate_setup(sc_setup *setup, const sc_run_options *options, cons
     species_mass(c, c->phi0, mass0);
   }
   report->t_final = t0;
+  if (c->method == SC_METHOD_HEUN) {
+    double ldiff, lconv;
+    sc_operator_explicit_limits(rs.op, y0, &ldiff, &lconv);
+    const double lbound = sc_operator_convective_step_bound(rs.op, c->shear_rate_B ? c->bscale_max : 1) / 2;
+    rs.heun_recheck = c->dt > 1 / (1 / ldiff + 1 / lbound) ? 1 : HEUN_RECHECK;
+  }
   rs.t_start = t0;
 
   sc_integrator_config icfg;

@@ -413,6 +413,13 @@ void sc_operator_explicit_limits(sc_operator *op, const double *y, double *diffu
   *convection = sc_operator_convective_step(op, y) / 2;
 }
 
+double sc_operator_convective_step_bound(const sc_operator *op, double smax) {
+  if (!op->has_convective) return HUGE_VAL;
+  const double a = op->convective.speed_bound(op->convective.self);
+  const double rate = smax * a / op->dz + (op->has_x ? sc_velocity_max_speed(&op->velocity) / op->dx : 0);
+  return rate > 0 ? 1 / rate : HUGE_VAL;
+}
+
 double sc_operator_convective_step(sc_operator *op, const double *y) {
   const int n = op->phys.n;
   if (!op->has_convective) return HUGE_VAL;

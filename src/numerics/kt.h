@@ -106,6 +106,10 @@ void sc_operator_explicit_limits(sc_operator *op, const double *y, double *diffu
 /* 1 / (a_max/dz + max|u|/dx) at the cell states of y: the convective step
  * at CFL number 1 (HUGE_VAL without a convective term). */
 double sc_operator_convective_step(sc_operator *op, const double *y);
+/* The same with the term's speed bound over the whole simplex and the
+ * shear-rate factor smax (1 without shear-rate B): a step that no state
+ * can make unstable. */
+double sc_operator_convective_step_bound(const sc_operator *op, double smax);
 
 /* Shear-rate B: bscale at time t (a no-op when it holds t already or the
  * term is off). */

@@ -38,6 +38,17 @@ void sc_asymmetric_init(sc_asymmetric *a, const sc_physics *phys, double kappa, 
   a->A = A > 0 ? A : sc_asymmetric_default_amplitude(kappa);
 }
 
+/* g_small = -(B/C) A h(phi), h = phi (1 - phi)(1 - k phi); on [0, 1]
+ * h' = 1 - 2(1 + k) phi + 3 k phi^2 lies in [-1, 1] (1 at phi = 0, k - 1 at
+ * phi = 1, 1 - (1 + k)^2/(3k) >= -1/3 at its vertex), and each partial
+ * derivative of g over (phi_small, phi_large) is at most (B/C) A phi_l or
+ * (B/C) A phi_s in size, their sum (B/C) A: so (B/C) A bounds the exact
+ * speed and the Jacobian's row sums alike. */
+static double asymmetric_speed_bound(void *self) {
+  const sc_asymmetric *a = self;
+  return a->B / a->phys->C * a->A;
+}
+
 sc_convective_term sc_asymmetric_term(sc_asymmetric *a) {
-  return (sc_convective_term){"segregation_asymmetric", asymmetric_flux_speed, a};
+  return (sc_convective_term){"segregation_asymmetric", asymmetric_flux_speed, asymmetric_speed_bound, a};
 }

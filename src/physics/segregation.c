@@ -104,6 +104,25 @@ void sc_pairwise_free(sc_pairwise *p) {
   p->eig = NULL;
 }
 
+/* With Bmax = max |B_num| and phi on the simplex (B_nunu = 0):
+ *   |w_nu| = (1/C)|sum_mu B_num phi_mu| <= (Bmax/C)(1 - phi_nu) <= Bmax/C,
+ *   row nu of |A|: (1/C) sqrt(phi_nu) sum_mu |B_num| sqrt(phi_mu)
+ *     <= (Bmax/C) sqrt(phi_nu) sqrt((n - 1)(1 - phi_nu)) <= (Bmax/C) sqrt(n - 1)/2,
+ * so the field bound of model.md section 5 (which bounds the exact
+ * eigenvalues too) is at most (Bmax/C) sqrt(1 + (n - 1)/4). Gershgorin's
+ * row sums: n x n, (1/C)(|w_nu| + phi_nu sum_mu |B_num|) <= (Bmax/C) max(1, n - 1);
+ * reduced (thesis form, phi_n = 1 - sum), with one more |J_nu,n| per entry,
+ * <= (Bmax/C)(1 + phi_nu (2n - 4)) <= (Bmax/C) max(1, 2n - 3). */
+static double pairwise_speed_bound(void *self) {
+  const sc_pairwise *p = self;
+  const sc_physics *ph = p->phys;
+  const int n = ph->n;
+  double bmax = 0;
+  for (int k = 0; k < n * n; k++) bmax = fmax(bmax, fabs(ph->B[k]));
+  if (p->mode != SC_SPEED_GERSHGORIN) return bmax / ph->C * sqrt(1 + (n - 1) / 4.0);
+  return bmax / ph->C * fmax(1, ph->m == n ? n - 1 : 2 * n - 3);
+}
+
 sc_convective_term sc_pairwise_term(sc_pairwise *p) {
-  return (sc_convective_term){"segregation", pairwise_flux_speed, p};
+  return (sc_convective_term){"segregation", pairwise_flux_speed, pairwise_speed_bound, p};
 }

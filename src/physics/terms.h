@@ -15,6 +15,10 @@
 typedef struct sc_convective_term {
   const char *name;
   double (*flux_speed)(void *self, const double *phi, double *g);
+  /* A rigorous bound on the speed flux_speed returns, over every state of
+   * the simplex (phi >= 0, sum 1), from B and C alone: heun's stability
+   * check falls back on it where a state's own speeds say nothing. */
+  double (*speed_bound)(void *self);
   void *self;
 } sc_convective_term;
 
