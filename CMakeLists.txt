@@ -66,7 +66,8 @@ add_library(segcrush_core STATIC
   src/output/lines.c
   src/output/netcdf.c
   src/output/checkpoint.c
-  src/output/json.c)
+  src/output/json.c
+  src/output/manifest.c)
 target_include_directories(segcrush_core
   PUBLIC ${CMAKE_SOURCE_DIR}/include
   PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)

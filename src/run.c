@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "output/checkpoint.h"
+#include "output/manifest.h"
 #include "output/netcdf.h"
 #include "output/writer.h"
 #include "simulate.h"
@@ -204,16 +205,37 @@ static char *read_text(const char *path) {
   return buf;
 }
 
-/* Every file a run writes into its directory. */
-static const char *const run_files[] = {"scene.resolved.yaml", "column.csv",     "run.nc",           "run.nc.tmp",
-                                        "run.nc.prev",         "summary.json",   "summary.json.tmp", "segregation.csv",
-                                        "field.csv",           "events.csv",     "sizes.csv",        "checkpoint.nc",
-                                        "checkpoint.nc.tmp"};
+/* The files this run may write into its directory (those it does not
+ * create are simply absent); they go into the directory's manifest, which
+ * is all a later run removes (output/manifest.h). */
+static int run_files(const sc_config *c, const char **names) {
+  int k = 0;
+  names[k++] = "scene.resolved.yaml";
+  names[k++] = "summary.json";
+  names[k++] = "summary.json.tmp";
+  names[k++] = "segregation.csv";
+  names[k++] = "checkpoint.nc";
+  names[k++] = "checkpoint.nc.tmp";
+  if (c->write_csv) names[k++] = "column.csv";
+  if (c->write_netcdf) names[k++] = "run.nc", names[k++] = "run.nc.tmp", names[k++] = "run.nc.prev";
+  if (c->write_field) names[k++] = "field.csv";
+  if (c->nevents || c->ntriggers || c->has_rates) names[k++] = "events.csv", names[k++] = "sizes.csv";
+  return k;
+}
 
-static void remove_run_files(const char *dir) {
-  char path[4096];
-  for (size_t k = 0; k < sizeof run_files / sizeof run_files[0]; k++)
-    if (!sc_path_join(path, sizeof path, dir, run_files[k])) remove(path);
+/* A scene whose input file is one this run would write over is refused at the key that names it. */
+static sc_status check_inputs(const sc_scene *scene, char *err, size_t errlen) {
+  const sc_config *c = sc_scene_config(scene);
+  const char *names[16];
+  const int n = run_files(c, names);
+  static const char *const keys[2] = {"initial.field", "velocity.file"};
+  for (int i = 0; i < 2; i++)
+    for (int k = 0; c->input_files[i] && k < n; k++)
+      if (sc_manifest_is_input(c->out_dir, names[k], &c->input_files[i], 1))
+        return sc_scene_error_at(scene, keys[i], err, errlen,
+                                 "%s is %s/%s, which this run writes; move it or choose another output.dir", keys[i],
+                                 c->out_dir, names[k]);
+  return SC_OK;
 }
 
 /* The bytes a checkpoint records for one of its files; -1 when it lists none. */
@@ -359,7 +381,7 @@ static sc_status run_with_outputs(const sc_scene *scene, sc_setup *setup, const 
     if (!drift && !err[0]) snprintf(err, errlen, "out of memory");
     char cerr[512];
     close_outputs(&out, cerr, sizeof cerr);
-    if (!ck) remove_run_files(c->out_dir); /* a refused setup leaves no output */
+    if (!ck) sc_manifest_clear(c->out_dir, c->input_files, 2); /* a refused setup leaves no output */
     report->status = SC_ERR_IO;
     return SC_ERR_IO;
   }
@@ -392,8 +414,9 @@ sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_re
   memset(report, 0, sizeof *report);
   /* the operator and the pre-flight checks first: nothing is written for a refused scene */
   sc_setup setup;
-  const sc_status pre = sc_setup_init(&setup, scene, err, errlen);
+  sc_status pre = sc_setup_init(&setup, scene, err, errlen);
   report->heun_dt_limit = setup.heun_limit;
+  if (!pre) pre = check_inputs(scene, err, errlen);
   if (pre) {
     sc_setup_free(&setup);
     report->status = pre;
@@ -403,8 +426,15 @@ sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_re
     sc_setup_free(&setup);
     return SC_ERR_IO;
   }
-  /* nothing of an earlier run here stays beside this one's files */
-  remove_run_files(c->out_dir);
+  /* nothing of an earlier run here stays beside this one's files; nothing
+   * else here is touched */
+  sc_manifest_clear(c->out_dir, c->input_files, 2);
+  const char *names[16];
+  if (sc_manifest_add(c->out_dir, names, run_files(c, names), err, errlen)) {
+    sc_setup_free(&setup);
+    report->status = SC_ERR_IO;
+    return SC_ERR_IO;
+  }
   const sc_status st = run_with_outputs(scene, &setup, NULL, NULL, options, report, err, errlen);
   sc_setup_free(&setup);
   return st;

@@ -6,9 +6,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "output/lines.h"
+#include "output/manifest.h"
 #include "output/plot.h"
 #include "output/writer.h"
 #include "scene/scene.h"
@@ -527,7 +529,17 @@ int main(int argc, char **argv) {
     if (plot) {
       char dir[4096];
       snprintf(dir, sizeof dir, "%s/plots", sc_scene_output_dir(scene));
-      const int prc = sc_plot_run(sc_scene_output_dir(scene), sc_scene_config(scene), NULL, NULL, dir, NULL, err, sizeof err);
+      /* the pictures go into the run's manifest, so the next run replaces them; file times
+       * come from the kernel's coarse clock, so the same clock says what was written since */
+      struct timespec since;
+#ifdef CLOCK_REALTIME_COARSE
+      clock_gettime(CLOCK_REALTIME_COARSE, &since);
+#else
+      clock_gettime(CLOCK_REALTIME, &since);
+      since.tv_sec -= 1;
+#endif
+      int prc = sc_plot_run(sc_scene_output_dir(scene), sc_scene_config(scene), NULL, NULL, dir, NULL, err, sizeof err);
+      if (!prc && sc_manifest_add_written_since(sc_scene_output_dir(scene), "plots", &since, err, sizeof err)) prc = 3;
       if (prc) {
         fprintf(stderr, "segcrush: plot: %s\n", err);
         st = SC_ERR_IO;

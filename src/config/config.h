@@ -93,6 +93,8 @@ typedef struct sc_config {
   int bdf_max_order;
   int predictor;         /* imex */
   long lsetup_frequency; /* imex, bdf; 0: SUNDIALS default */
+  /* the files the scene reads (initial.field, velocity.file), absolute; NULL when not used */
+  const char *input_files[2];
   /* output */
   const char *out_dir;
   int write_csv, write_netcdf; /* output.format */

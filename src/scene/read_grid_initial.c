@@ -103,6 +103,7 @@ sc_status sc_read_initial(sc_read_ctx *c, sc_scene *s) {
     const char *path;
     const sc_status st = sc_scene_resolve_file(c, s, init, "field", &path);
     if (st) return st;
+    cfg->input_files[0] = path;
     return read_initial_field(c, s, sc_ynode_get(init, "field"), path);
   }
   if (phi) {

@@ -75,6 +75,7 @@ static sc_status read_profile(sc_read_ctx *c, sc_scene *s) {
   const char *path;
   sc_status st = sc_scene_resolve_file(c, s, vel, "file", &path);
   if (st) return st;
+  cfg->input_files[1] = path;
   file = sc_ynode_get(vel, "file");
   st = read_velocity_table(c, s, file, path);
   if (st) return st;

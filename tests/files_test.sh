@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# A run removes only what segcrush wrote (its manifest), never a user's
+# file or an input, and a new run's pictures replace an earlier run's.
+set -u
+bin="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+pass=0 fail=0
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); printf 'FAIL: %s\n' "$*"; }
+
+# the scene reads field.csv from the directory it writes into
+cat > s.yaml <<'YAML'
+name: files
+species: {sizes: [1.5, 1.0]}
+params: {C: 2, D: 0.1}
+grid: {nz: 4, nx: 2}
+initial: {field: field.csv}
+time: {t_end: 0.1, output_dt: 0.05}
+solver: {method: erk}
+output: {dir: .}
+YAML
+{ echo column,cell,s1,s2; for j in 0 1; do for i in 0 1 2 3; do echo "$j,$i,0.5,0.5"; done; done; } > field.csv
+echo "my notes" > notes.txt
+cp field.csv field.keep
+"$bin" run s.yaml --quiet && ok || bad "first run failed"
+"$bin" run s.yaml --quiet && ok || bad "second run failed"
+cmp -s field.csv field.keep && ok || bad "the run changed or removed its own input field.csv"
+[ "$(cat notes.txt 2>/dev/null)" = "my notes" ] && ok || bad "the run removed a file it did not write"
+grep -qx column.csv segcrush.manifest && ! grep -qx field.csv segcrush.manifest && ok || bad "manifest: $(tr '\n' ' ' < segcrush.manifest)"
+
+# a run that would write over its input is refused at the key, nothing written
+rm -f column.csv
+out=$("$bin" run s.yaml --quiet --set output.field=true 2>&1)
+rc=$?
+[ "$rc" = 2 ] && ok || bad "output over the input: exit $rc"
+case "$out" in "s.yaml:5:18: error: initial.field is ./field.csv, which this run writes"*) ok ;; *) bad "message: $out" ;; esac
+[ ! -e column.csv ] && cmp -s field.csv field.keep && ok || bad "the refused run wrote or changed files"
+
+# pictures: a 3-species run's, then a 2-species run's in the same directory
+cat > t.yaml <<'YAML'
+name: pics
+species: {sizes: [1.5, 1.2, 1.0], names: [a, b, c]}
+grid: {nz: 6}
+initial: {phi: [0.3, 0.3, 0.4]}
+time: {t_end: 0.2, output_dt: 0.1}
+solver: {method: erk}
+YAML
+echo keep > mine.png
+mkdir -p pics/plots && cp mine.png pics/plots/mine.png
+"$bin" run t.yaml --out pics --plot --quiet && [ -f pics/plots/phi_c.png ] && ok || bad "3-species pictures missing"
+"$bin" run t.yaml --out pics --plot --quiet --set 'species.sizes=[1.5, 1.0]' --set 'species.names=[a, b]' \
+  --set 'initial.phi=[0.5, 0.5]' && ok || bad "2-species run failed"
+[ ! -e pics/plots/phi_c.png ] && ok || bad "the earlier run's phi_c.png is still beside the new pictures"
+[ -f pics/plots/phi_a.png ] && [ -f pics/plots/all_species.png ] && ok || bad "the new pictures are missing"
+cmp -s pics/plots/mine.png mine.png && ok || bad "a picture the user put into plots/ was removed"
+
+echo "files_test: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
