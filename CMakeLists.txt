@@ -50,6 +50,7 @@ add_library(segcrush_core STATIC
   src/physics/breakage.c
   src/physics/rates.c
   src/numerics/speed.c
+  src/numerics/hqr.c
   src/numerics/kt.c
   src/numerics/fdjac.c
   src/integrate/integrator.c

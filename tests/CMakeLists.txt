@@ -15,3 +15,7 @@ target_link_libraries(test_stiff PRIVATE sc_test_support)
 add_test(NAME stiff COMMAND test_stiff ${CMAKE_SOURCE_DIR}/cases/stiff)
 
 add_test(NAME layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.sh)
+
+add_executable(test_hqr test_hqr.c)
+target_link_libraries(test_hqr PRIVATE sc_test_support)
+add_test(NAME hqr COMMAND test_hqr ${CMAKE_SOURCE_DIR}/cases/thesis)

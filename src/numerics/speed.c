@@ -1,6 +1,9 @@
 #include "speed.h"
 
 #include <lapacke.h>
+#include <string.h>
+
+#include "hqr.h"
 #include <math.h>
 #include <stdlib.h>
 
@@ -8,6 +11,7 @@ struct sc_eigen_work {
   int k;
   lapack_int lwork;
   double *wr, *wi, *work;
+  double *h; /* k x k copy for hqr (k <= SC_HQR_MAX) */
 };
 
 sc_eigen_work *sc_eigen_work_new(int k) {
@@ -16,6 +20,7 @@ sc_eigen_work *sc_eigen_work_new(int k) {
   w->k = k;
   w->wr = malloc((size_t)k * sizeof *w->wr);
   w->wi = malloc((size_t)k * sizeof *w->wi);
+  w->h = malloc((size_t)k * k * sizeof *w->h);
   double *A = calloc((size_t)k * k, sizeof *A);
   double query = 0;
   lapack_int info = -1;
@@ -27,7 +32,7 @@ sc_eigen_work *sc_eigen_work_new(int k) {
     if (w->lwork < 4 * k) w->lwork = 4 * k;
     w->work = malloc((size_t)w->lwork * sizeof *w->work);
   }
-  if (!w->work) {
+  if (!w->work || !w->h) {
     sc_eigen_work_free(w);
     return NULL;
   }
@@ -39,6 +44,7 @@ void sc_eigen_work_free(sc_eigen_work *w) {
   free(w->wr);
   free(w->wi);
   free(w->work);
+  free(w->h);
   free(w);
 }
 
@@ -52,6 +58,16 @@ double sc_spectral_radius(sc_eigen_work *w, double *A) {
     if (disc < 0) return sqrt(fabs(det)); /* complex pair: |lambda|^2 = det */
     return fabs(half_tr) + sqrt(disc);
   }
+  if (k <= SC_HQR_MAX) {
+    memcpy(w->h, A, (size_t)k * k * sizeof *A);
+    const double r = sc_hqr_spectral_radius(k, w->h);
+    if (r >= 0) return r;
+  }
+  return sc_spectral_radius_dgeev(w, A); /* larger, or hqr did not converge */
+}
+
+double sc_spectral_radius_dgeev(sc_eigen_work *w, double *A) {
+  const int k = w->k;
   const lapack_int info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'N', k, A, k, w->wr, w->wi, NULL, 1, NULL, 1,
                                              w->work, w->lwork);
   if (info != 0) return -1;
