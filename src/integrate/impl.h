@@ -37,6 +37,7 @@ struct sc_integrator {
   sc_root_fn root_fn;  /* rootfinding, when set */
   void *root_ctx;
   int nroots;
+  int weights_set;     /* heun: the constant error weights are in place */
 };
 
 /* Builds it->A (pattern only) and it->blocks for half width w. 0 or -1. */

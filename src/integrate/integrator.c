@@ -39,6 +39,17 @@ static int jac_adapter(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void
   return 0;
 }
 
+/* Error weights for fixed explicit steps: 0 once, then left alone. */
+static int unit_weights(N_Vector y, N_Vector ewt, void *user_data) {
+  sc_integrator *it = user_data;
+  (void)y;
+  if (!it->weights_set) {
+    N_VConst(0, ewt);
+    it->weights_set = 1;
+  }
+  return 0;
+}
+
 void sc_sun_err_handler(int code, const char *module, const char *function, char *msg, void *user_data) {
   sc_integrator *it = user_data;
   (void)code;
@@ -112,6 +123,21 @@ int sc_integrator_create(const sc_integrator_config *cfg, const sc_ode *ode, dou
   if (cfg->method == SC_METHOD_HEUN) {
     CHECK(ARKStepSetTableNum(it->mem, ARKODE_DIRK_NONE, ARKODE_HEUN_EULER_2_1_2), "ARKStepSetTableNum(HEUN_EULER_2_1_2)");
     CHECK(ARKStepSetFixedStep(it->mem, cfg->dt), "ARKStepSetFixedStep");
+    /* What a fixed explicit step does not need (SUNDIALS 6.4.1 cannot switch
+     * interpolation off; ARK_INTERP_NONE comes later): the Lagrange module
+     * of the lowest degree keeps one copy of y per step, where Hermite keeps
+     * y and f(y) and makes ARKODE evaluate the full RHS at the end of each
+     * step into a separate vector (copied into the next step's first stage);
+     * and the error weights, which no fixed explicit step reads (no error
+     * test, no Newton solve; ARKODE's "too much accuracy" norm is ignored at
+     * a fixed step), are set to 0 once instead of recomputed from y after
+     * every step (0 also halves the cost of that norm). Results are
+     * bit-for-bit those of the default settings: column.csv of eight heun
+     * scenes compared byte for byte (docs/performance.md), and the hand-loop
+     * comparison and RHS count of tests/test_heun_parity.c. */
+    CHECK(ARKStepSetInterpolantType(it->mem, ARK_INTERP_LAGRANGE), "ARKStepSetInterpolantType");
+    CHECK(ARKStepSetInterpolantDegree(it->mem, 0), "ARKStepSetInterpolantDegree");
+    CHECK(ARKStepWFtolerances(it->mem, unit_weights), "ARKStepWFtolerances");
     *out = it;
     return 0;
   }
