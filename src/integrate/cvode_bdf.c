@@ -18,10 +18,8 @@ static int f_full(sunrealtype t, N_Vector y, N_Vector ydot, void *user_data) {
   return it->ode.full(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), it->ode.ctx);
 }
 
-static int jac_full(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user_data, N_Vector t1, N_Vector t2,
-                    N_Vector t3) {
-  sc_integrator *it = user_data;
-  (void)fy, (void)J, (void)t1, (void)t2, (void)t3;
+/* J into it->blocks */
+static int jac_blocks(sc_integrator *it, sunrealtype t, N_Vector y) {
   const double *yv = N_VGetArrayPointer(y);
   if (it->ode.implicit_jacobian) {
     if (it->ode.implicit_jacobian(t, yv, it->w, it->blocks, it->ode.ctx)) return -1;
@@ -33,8 +31,24 @@ static int jac_full(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *u
     rc = sc_fd_block_jacobian(it->ode.jacobian_explicit_part, it->ode.ctx, t, yv, it->fd_f0, it->ode.ncells, it->ode.m,
                               it->w, it->fd_y, it->fd_f, it->blocks);
   it->fd_evals += 1 + (long)(2 * it->w + 1) * it->ode.m;
-  if (rc) return rc;
-  sc_sparse_fill(it);
+  return rc;
+}
+
+/* The Newton matrix I - gamma J straight into KLU's matrix; with jok the
+ * Jacobian of an earlier setup (it->blocks) is reused, as CVODE allows. */
+static int linsys_full(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix A, sunbooleantype jok, sunbooleantype *jcur,
+                       sunrealtype gamma, void *user_data, N_Vector t1, N_Vector t2, N_Vector t3) {
+  sc_integrator *it = user_data;
+  (void)fy, (void)A, (void)t1, (void)t2, (void)t3;
+  if (jok) {
+    *jcur = SUNFALSE;
+  } else {
+    const int rc = jac_blocks(it, t, y);
+    if (rc) return rc;
+    it->jac_evals++;
+    *jcur = SUNTRUE;
+  }
+  sc_sparse_fill_newton(it, gamma);
   return 0;
 }
 
@@ -67,7 +81,7 @@ int sc_cvode_create(sc_integrator *it, const double *y0, char *err, size_t errle
   it->LS = SUNLinSol_KLU(it->y, it->A, it->ctx);
   CHECK(it->LS == NULL, "SUNLinSol_KLU");
   CHECK(CVodeSetLinearSolver(it->mem, it->LS, it->A), "CVodeSetLinearSolver");
-  CHECK(CVodeSetJacFn(it->mem, jac_full), "CVodeSetJacFn");
+  CHECK(CVodeSetLinSysFn(it->mem, linsys_full), "CVodeSetLinSysFn");
   if (cfg->lsetup_frequency > 0) CHECK(CVodeSetLSetupFrequency(it->mem, cfg->lsetup_frequency), "CVodeSetLSetupFrequency");
   return 0;
 }
@@ -117,7 +131,7 @@ void sc_cvode_stats(const sc_integrator *it, sc_integrator_stats *s) {
   CVodeGetNumNonlinSolvIters(it->mem, &s->newton_iters);
   CVodeGetNumNonlinSolvConvFails(it->mem, &s->conv_fails);
   CVodeGetNumLinSolvSetups(it->mem, &s->lin_setups);
-  CVodeGetNumJacEvals(it->mem, &s->jac_evals);
+  s->jac_evals = it->jac_evals; /* the linear-system function's own count */
   s->rhs_explicit = nfe + it->fd_evals; /* full evaluations, plus the explicit part for the Jacobian */
   s->klu_factorizations = s->lin_setups;
   s->last_step = h;

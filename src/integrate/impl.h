@@ -38,6 +38,7 @@ struct sc_integrator {
   void *root_ctx;
   int nroots;
   int weights_set;     /* heun: the constant error weights are in place */
+  long jac_evals;      /* Jacobians built by the linear-system functions */
 };
 
 /* Builds it->A (pattern only) and it->blocks for half width w. 0 or -1. */
@@ -45,6 +46,8 @@ int sc_sparse_create(sc_integrator *it, int w);
 /* Copies it->blocks into the values of it->A (same pattern every time, so
  * that KLU can reuse its symbolic analysis). */
 void sc_sparse_fill(sc_integrator *it);
+/* Writes I - gamma J (J: it->blocks) into it->A, pattern and values. */
+void sc_sparse_fill_newton(sc_integrator *it, double gamma);
 
 /* Keeps SUNDIALS' last message in it->sun_msg (user data: the integrator). */
 void sc_sun_err_handler(int code, const char *module, const char *function, char *msg, void *user_data);

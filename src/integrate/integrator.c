@@ -8,7 +8,8 @@
  * erk: ARKStep in explicit mode, adaptive, with a named table.
  * imex: ARKStep with the convective and source terms explicit and the
  *   diffusive terms implicit; Newton with the analytic block-tridiagonal
- *   Jacobian of the implicit part, solved by KLU. ARKStepSetLinear is not
+ *   Jacobian of the implicit part, solved by KLU; the Newton matrix
+ *   I - gamma J is written by our linear-system function (sparse.c). ARKStepSetLinear is not
  *   used: the pressure-diffusion coefficient depends on phi.
  * Every output time is a stop time, so outputs are ends of real steps. */
 #include <arkode/arkode_arkstep.h>
@@ -30,12 +31,21 @@ static int fi_adapter(sunrealtype t, N_Vector y, N_Vector ydot, void *user_data)
   return it->ode.implicit_part(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), it->ode.ctx);
 }
 
-static int jac_adapter(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user_data, N_Vector t1,
-                       N_Vector t2, N_Vector t3) {
+/* The Newton matrix I - gamma J straight into KLU's matrix. jok: SUNDIALS
+ * allows the Jacobian of an earlier setup (it->blocks) to be reused. */
+static int linsys_adapter(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix A, SUNMatrix M, sunbooleantype jok,
+                          sunbooleantype *jcur, sunrealtype gamma, void *user_data, N_Vector t1, N_Vector t2,
+                          N_Vector t3) {
   sc_integrator *it = user_data;
-  (void)fy, (void)J, (void)t1, (void)t2, (void)t3;
-  if (it->ode.implicit_jacobian(t, N_VGetArrayPointer(y), it->w, it->blocks, it->ode.ctx)) return -1;
-  sc_sparse_fill(it);
+  (void)fy, (void)A, (void)M, (void)t1, (void)t2, (void)t3;
+  if (jok) {
+    *jcur = SUNFALSE;
+  } else {
+    if (it->ode.implicit_jacobian(t, N_VGetArrayPointer(y), it->w, it->blocks, it->ode.ctx)) return -1;
+    it->jac_evals++;
+    *jcur = SUNTRUE;
+  }
+  sc_sparse_fill_newton(it, gamma);
   return 0;
 }
 
@@ -155,7 +165,7 @@ int sc_integrator_create(const sc_integrator_config *cfg, const sc_ode *ode, dou
       it->LS = SUNLinSol_KLU(it->y, it->A, it->ctx);
       CHECK(it->LS == NULL, "SUNLinSol_KLU");
       CHECK(ARKStepSetLinearSolver(it->mem, it->LS, it->A), "ARKStepSetLinearSolver");
-      CHECK(ARKStepSetJacFn(it->mem, jac_adapter), "ARKStepSetJacFn");
+      CHECK(ARKStepSetLinSysFn(it->mem, linsys_adapter), "ARKStepSetLinSysFn");
       CHECK(ARKStepSetPredictorMethod(it->mem, cfg->predictor), "ARKStepSetPredictorMethod");
       /* Take fi(z_j) of each solved stage from the stage equation instead of
        * evaluating it: an evaluation multiplies the Newton error by h |J|,
@@ -289,7 +299,7 @@ void sc_integrator_get_stats(const sc_integrator *it, sc_integrator_stats *s) {
     ARKStepGetNumNonlinSolvIters(it->mem, &s->newton_iters);
     ARKStepGetNumNonlinSolvConvFails(it->mem, &s->conv_fails);
     ARKStepGetNumLinSolvSetups(it->mem, &s->lin_setups);
-    ARKStepGetNumJacEvals(it->mem, &s->jac_evals);
+    s->jac_evals = it->jac_evals; /* the linear-system function's own count */
     s->klu_factorizations = s->lin_setups;
   }
 }

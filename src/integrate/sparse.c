@@ -1,6 +1,13 @@
 /* The Newton matrix in compressed sparse columns: all entries of the blocks
  * of cells i, j with |i - j| <= w, structural zeros included, so the pattern
- * never changes and KLU keeps its symbolic factorisation. */
+ * never changes and KLU keeps its symbolic factorisation.
+ *
+ * It is written straight from the Jacobian blocks, I - gamma J in one pass
+ * (sc_sparse_fill_newton, called from the linear-system functions of ARKODE
+ * and CVODE): SUNDIALS no longer zeroes a saved Jacobian, copies it into the
+ * matrix, scans it for its diagonal and scales it. The arithmetic is that of
+ * SUNMatScaleAddI_Sparse, (-gamma) J_ij then + 1 on the diagonal, so the
+ * factorised values are the same bits as before. */
 #include <stdlib.h>
 
 #include "impl.h"
@@ -20,9 +27,10 @@ int sc_sparse_create(sc_integrator *it, int w) {
   return 0;
 }
 
-/* Writes the pattern as well as the values: SUNDIALS zeroes a sparse matrix
- * (SUNMatZero clears its index arrays too) before it asks for a Jacobian. */
-void sc_sparse_fill(sc_integrator *it) {
+/* Writes the pattern as well as the values (c J + d I): a sparse matrix
+ * handed to SUNDIALS may have been zeroed (SUNMatZero clears its index
+ * arrays too). */
+static void fill(sc_integrator *it, double cj, double d) {
   const int nz = it->ode.ncells, m = it->ode.m, w = it->w, width = 2 * w + 1;
   const size_t mm = (size_t)m * m;
   sunindextype *colptr = SUNSparseMatrix_IndexPointers(it->A), *rowval = SUNSparseMatrix_IndexValues(it->A);
@@ -30,16 +38,22 @@ void sc_sparse_fill(sc_integrator *it) {
   long k = 0;
   for (int j = 0; j < nz; j++) {
     const int lo = j - w < 0 ? 0 : j - w, hi = j + w >= nz ? nz - 1 : j + w;
-    for (int c = 0; c < m; c++) {
-      colptr[(long)j * m + c] = k;
+    for (int col = 0; col < m; col++) {
+      colptr[(long)j * m + col] = k;
       for (int i = lo; i <= hi; i++) {
         const double *blk = it->blocks + ((size_t)i * width + (size_t)(j - i + w)) * mm;
         for (int r = 0; r < m; r++) {
           rowval[k] = (long)i * m + r;
-          val[k++] = blk[(size_t)r * m + c];
+          val[k] = cj * blk[(size_t)r * m + col];
+          if (i == j && r == col) val[k] += d;
+          k++;
         }
       }
     }
   }
   colptr[it->neq] = k;
 }
+
+void sc_sparse_fill(sc_integrator *it) { fill(it, 1, 0); }
+
+void sc_sparse_fill_newton(sc_integrator *it, double gamma) { fill(it, -gamma, 1); }
