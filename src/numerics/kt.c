@@ -91,9 +91,10 @@ int sc_operator_init(sc_operator *op, const sc_config *cfg) {
   if (cfg->nx > 1 && cfg->velocity.kind != SC_VEL_NONE) {
     op->has_x = 1;
     op->ucell = malloc(nz * sizeof *op->ucell);
-    op->xslope = malloc(2 * nx * n * sizeof *op->xslope);
+    /* three slope columns (nz x n) and two face-flux columns (nz x m) */
+    op->xslope = malloc((3 * (size_t)nz * n + 2 * (size_t)nz * m) * sizeof *op->xslope);
     if (!op->ucell || !op->xslope) goto fail;
-    op->xflux = op->xslope + nx * n;
+    op->xflux = op->xslope + 3 * (size_t)nz * n;
     op->t_x = add_timer(op, "x_transport");
   }
   return 0;
@@ -234,41 +235,74 @@ static int convective_fluxes(sc_operator *op, const double *phi, double *H) {
   return 0;
 }
 
-/* x-transport (model.md section 5, 2D): row by row, periodic minmod slopes
- * in x, interface states renormalised in the all-n forms, flux phi u with
- * local speed |u|; subtracts (F_{j+1/2} - F_{j-1/2})/dx from ydot. */
-static void x_transport(sc_operator *op, double t, double *ydot) {
-  const int n = op->phys.n, m = op->phys.m, nz = op->nz, nx = op->nx;
-  const double dx = op->dx, idx = 1 / dx;
-  const size_t col = (size_t)nz * n, ycol = (size_t)nz * m;
+/* x-slopes of column j (all nz cells): periodic minmod against the columns
+ * either side. phi columns are contiguous (nz x n each). */
+static void x_slopes(const sc_operator *op, int j, double *slope) {
+  const int n = op->phys.n, nz = op->nz, nx = op->nx;
+  const double idx = 1 / op->dx;
+  const size_t col = (size_t)nz * n;
+  const int jm = j == 0 ? nx - 1 : j - 1, jp = j == nx - 1 ? 0 : j + 1;
+  const double *pc = op->phi + j * col, *pm = op->phi + jm * col, *pp = op->phi + jp * col;
+  for (size_t k = 0; k < col; k++) {
+    const double c = pc[k];
+    slope[k] = minmod((pp[k] - c) * idx, (c - pm[k]) * idx);
+  }
+}
+
+/* x-fluxes F (nz x m) through the face between columns j and jp, from their
+ * slopes sj, sp: interface states renormalised in the all-n forms, flux
+ * phi u with local speed |u|. */
+static void x_face(sc_operator *op, int j, int jp, const double *sj, const double *sp, double *F) {
+  const int n = op->phys.n, m = op->phys.m, nz = op->nz;
+  const double dx = op->dx;
+  const size_t col = (size_t)nz * n;
+  const double *pj = op->phi + j * col, *pp = op->phi + jp * col;
   double *L = op->left, *R = op->right;
-  for (int i = 0; i < nz; i++) op->ucell[i] = sc_velocity_u(&op->velocity, (i + 0.5) * op->dz, t);
   for (int i = 0; i < nz; i++) {
     const double u = op->ucell[i], au = fabs(u);
-    const double *row = op->phi + (size_t)i * n; /* cell (j, i) at row + j * col */
-    for (int j = 0; j < nx; j++) {
-      const int jm = j == 0 ? nx - 1 : j - 1, jp = j == nx - 1 ? 0 : j + 1;
-      for (int nu = 0; nu < n; nu++) {
-        const double c = row[j * col + nu];
-        op->xslope[(size_t)j * n + nu] = minmod((row[jp * col + nu] - c) * idx, (c - row[jm * col + nu]) * idx);
-      }
+    const size_t c = (size_t)i * n;
+    for (int nu = 0; nu < n; nu++) {
+      L[nu] = pj[c + nu] + dx / 2 * sj[c + nu];
+      R[nu] = pp[c + nu] - dx / 2 * sp[c + nu];
     }
-    for (int j = 0; j < nx; j++) { /* face j + 1/2 between j and j + 1 (mod nx) */
-      const int jp = j == nx - 1 ? 0 : j + 1;
-      for (int nu = 0; nu < n; nu++) {
-        L[nu] = row[j * col + nu] + dx / 2 * op->xslope[(size_t)j * n + nu];
-        R[nu] = row[jp * col + nu] - dx / 2 * op->xslope[(size_t)jp * n + nu];
-      }
-      complete_state(op, L);
-      complete_state(op, R);
-      double *F = op->xflux + (size_t)j * m;
-      for (int nu = 0; nu < m; nu++) F[nu] = u * (R[nu] + L[nu]) / 2 - au / 2 * (R[nu] - L[nu]);
+    complete_state(op, L);
+    complete_state(op, R);
+    double *f = F + (size_t)i * m;
+    for (int nu = 0; nu < m; nu++) f[nu] = u * (R[nu] + L[nu]) / 2 - au / 2 * (R[nu] - L[nu]);
+  }
+}
+
+/* x-transport (model.md section 5, 2D): periodic minmod slopes in x,
+ * subtracts (F_{j+1/2} - F_{j-1/2})/dx from ydot. Column after column, so
+ * that memory is read in order (the state is column-major): three slope
+ * columns (column 0's kept for the wrap-around face) and two face-flux
+ * columns in flight. Every value is computed by the same expressions as the
+ * row-by-row sweep it replaces, so the result is the same bits. */
+static void x_transport(sc_operator *op, double t, double *ydot) {
+  const int n = op->phys.n, m = op->phys.m, nz = op->nz, nx = op->nx;
+  const double idx = 1 / op->dx;
+  const size_t scol = (size_t)nz * n, ycol = (size_t)nz * m;
+  for (int i = 0; i < nz; i++) op->ucell[i] = sc_velocity_u(&op->velocity, (i + 0.5) * op->dz, t);
+  double *s0 = op->xslope, *sb = s0 + scol, *sc = sb + scol;
+  double *fprev = op->xflux, *fcur = fprev + ycol;
+  x_slopes(op, 0, s0);
+  x_slopes(op, nx - 1, sc);
+  x_face(op, nx - 1, 0, sc, s0, fprev); /* face -1/2 = face nx - 1/2 */
+  double *cur = s0;
+  for (int j = 0; j < nx; j++) {
+    const int jp = j == nx - 1 ? 0 : j + 1;
+    double *next = s0;
+    if (jp != 0) {
+      next = cur == sb ? sc : sb;
+      x_slopes(op, jp, next);
     }
-    for (int j = 0; j < nx; j++) {
-      const int jm = j == 0 ? nx - 1 : j - 1;
-      double *yd = ydot + j * ycol + (size_t)i * m;
-      for (int nu = 0; nu < m; nu++) yd[nu] -= (op->xflux[(size_t)j * m + nu] - op->xflux[(size_t)jm * m + nu]) * idx;
-    }
+    x_face(op, j, jp, cur, next, fcur);
+    double *yd = ydot + j * ycol;
+    for (size_t k = 0; k < ycol; k++) yd[k] -= (fcur[k] - fprev[k]) * idx;
+    double *tmp = fprev;
+    fprev = fcur;
+    fcur = tmp;
+    cur = next;
   }
 }
 

@@ -45,7 +45,7 @@ typedef struct sc_operator {
   double bscale_time; /* the time bscale holds */
   int has_x;       /* x-transport: nx > 1 and a velocity */
   double *ucell;   /* nz: u at the cell centres (x-transport only) */
-  double *xslope, *xflux; /* nx x m, one row (x-transport only) */
+  double *xslope, *xflux; /* 3 x nz x n slope columns, 2 x nz x m face fluxes (x-transport only) */
   sc_pairwise pairwise;
   sc_asymmetric asymmetric;
   sc_pressure pressure;
