@@ -69,6 +69,7 @@ typedef struct sc_config {
   sc_pressure_form pressure;
   double C, D, P0;
   int physical;        /* C, D, P0 derived from the physical block (eq. 2.25) */
+  double time_scale, length_scale; /* physical: T [s] and s [m], t and z times these are dimensional; else 0 */
   sc_segregation segregation;
   double kappa, A_kappa; /* asymmetric flux: kappa, and A_kappa as used (default resolved) */
   int shear_rate_B;    /* flux.shear_rate_B: B = (B0 + sqrt|du/dz|) B_base at the faces */
@@ -96,6 +97,7 @@ typedef struct sc_config {
   const char *out_dir;
   int write_csv, write_netcdf; /* output.format */
   int write_field;     /* output.field: the whole 2D field at every output */
+  double checkpoint_every; /* output.checkpoint_every; 0: checkpoints only at a signal */
   /* breakage (absent: nevents 0, fragments NULL) */
   int nevents;
   sc_event *events;     /* sorted by time, listing order at equal times */

@@ -16,10 +16,15 @@ int sc_path_join(char *buf, size_t len, const char *dir, const char *name);
 typedef struct sc_column_writer {
   FILE *f;
   int n, nz;
+  double t_scale, z_scale; /* physical scenes: also t in s and z in m at the end of each row; else 0 */
   char path[4096];
 } sc_column_writer;
 
 int sc_column_open(sc_column_writer *w, const char *dir, const sc_config *cfg, char *err, size_t errlen);
+/* Opens an existing column.csv of a resumed run, cut back to its first bytes. */
+int sc_column_reopen(sc_column_writer *w, const char *dir, const sc_config *cfg, long bytes, char *err, size_t errlen);
+/* path cut back to its first bytes and opened for appending; NULL with err set. */
+FILE *sc_table_reopen(const char *path, long bytes, char *err, size_t errlen);
 /* Writes the rows of one output time (phi: nz x n, cell-major) and flushes,
  * so that a run that fails later keeps what it wrote. */
 int sc_column_write(sc_column_writer *w, double t, const double *phi, char *err, size_t errlen);
