@@ -17,3 +17,7 @@ add_test(NAME stiff COMMAND test_stiff ${CMAKE_SOURCE_DIR}/cases/stiff)
 add_test(NAME layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.sh)
 add_test(NAME resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.sh $<TARGET_FILE:segcrush>)
 add_test(NAME files COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/files_test.sh $<TARGET_FILE:segcrush>)
+
+add_executable(test_hqr test_hqr.c)
+target_link_libraries(test_hqr PRIVATE sc_test_support)
+add_test(NAME hqr COMMAND test_hqr ${CMAKE_SOURCE_DIR}/cases/thesis)

@@ -174,7 +174,8 @@ head -c 200 runA/column.csv > runBad.csv; mkdir -p runBad && cp runA/scene.resol
 if [ $rc -eq 2 ] && grep -q "column.csv" plot3.err && [ ! -e runBad/plots ]; then ok; else bad "plot of a truncated run: rc $rc $(cat plot3.err)"; fi
 
 # NetCDF: ncdump -h shows the CF structure
-cp runA/column.csv stale.csv; mkdir -p runN && cp stale.csv runN/column.csv
+# (an earlier csv run's column.csv there is removed: the run's manifest lists it)
+"$SEGCRUSH" run good.yaml --out runN --quiet || bad "csv run before the netcdf run"
 "$SEGCRUSH" run good.yaml --out runN --quiet --set output.format=netcdf || bad "netcdf run"
 "$SEGCRUSH" run good.yaml --out runNP --quiet --plot --set output.format=netcdf 2> np.err; rc=$?
 if [ $rc -eq 2 ] && grep -q "plot draws from column.csv" np.err && [ ! -e runNP ]; then ok; else bad "--plot with netcdf only: rc $rc"; fi

@@ -8,7 +8,8 @@
  * erk: ARKStep in explicit mode, adaptive, with a named table.
  * imex: ARKStep with the convective and source terms explicit and the
  *   diffusive terms implicit; Newton with the analytic block-tridiagonal
- *   Jacobian of the implicit part, solved by KLU. ARKStepSetLinear is not
+ *   Jacobian of the implicit part, solved by KLU; the Newton matrix
+ *   I - gamma J is written by our linear-system function (sparse.c). ARKStepSetLinear is not
  *   used: the pressure-diffusion coefficient depends on phi.
  * Every output time is a stop time, so outputs are ends of real steps. */
 #include <arkode/arkode_arkstep.h>
@@ -30,12 +31,32 @@ static int fi_adapter(sunrealtype t, N_Vector y, N_Vector ydot, void *user_data)
   return it->ode.implicit_part(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), it->ode.ctx);
 }
 
-static int jac_adapter(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user_data, N_Vector t1,
-                       N_Vector t2, N_Vector t3) {
+/* The Newton matrix I - gamma J straight into KLU's matrix. jok: SUNDIALS
+ * allows the Jacobian of an earlier setup (it->blocks) to be reused. */
+static int linsys_adapter(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix A, SUNMatrix M, sunbooleantype jok,
+                          sunbooleantype *jcur, sunrealtype gamma, void *user_data, N_Vector t1, N_Vector t2,
+                          N_Vector t3) {
   sc_integrator *it = user_data;
-  (void)fy, (void)J, (void)t1, (void)t2, (void)t3;
-  if (it->ode.implicit_jacobian(t, N_VGetArrayPointer(y), it->w, it->blocks, it->ode.ctx)) return -1;
-  sc_sparse_fill(it);
+  (void)fy, (void)A, (void)M, (void)t1, (void)t2, (void)t3;
+  if (jok) {
+    *jcur = SUNFALSE;
+  } else {
+    if (it->ode.implicit_jacobian(t, N_VGetArrayPointer(y), it->w, it->blocks, it->ode.ctx)) return -1;
+    it->jac_evals++;
+    *jcur = SUNTRUE;
+  }
+  sc_sparse_fill_newton(it, gamma);
+  return 0;
+}
+
+/* Error weights for fixed explicit steps: 0 once, then left alone. */
+static int unit_weights(N_Vector y, N_Vector ewt, void *user_data) {
+  sc_integrator *it = user_data;
+  (void)y;
+  if (!it->weights_set) {
+    N_VConst(0, ewt);
+    it->weights_set = 1;
+  }
   return 0;
 }
 
@@ -112,6 +133,21 @@ int sc_integrator_create(const sc_integrator_config *cfg, const sc_ode *ode, dou
   if (cfg->method == SC_METHOD_HEUN) {
     CHECK(ARKStepSetTableNum(it->mem, ARKODE_DIRK_NONE, ARKODE_HEUN_EULER_2_1_2), "ARKStepSetTableNum(HEUN_EULER_2_1_2)");
     CHECK(ARKStepSetFixedStep(it->mem, cfg->dt), "ARKStepSetFixedStep");
+    /* What a fixed explicit step does not need (SUNDIALS 6.4.1 cannot switch
+     * interpolation off; ARK_INTERP_NONE comes later): the Lagrange module
+     * of the lowest degree keeps one copy of y per step, where Hermite keeps
+     * y and f(y) and makes ARKODE evaluate the full RHS at the end of each
+     * step into a separate vector (copied into the next step's first stage);
+     * and the error weights, which no fixed explicit step reads (no error
+     * test, no Newton solve; ARKODE's "too much accuracy" norm is ignored at
+     * a fixed step), are set to 0 once instead of recomputed from y after
+     * every step (0 also halves the cost of that norm). Results are
+     * bit-for-bit those of the default settings: column.csv of eight heun
+     * scenes compared byte for byte (docs/performance.md), and the hand-loop
+     * comparison and RHS count of tests/test_heun_parity.c. */
+    CHECK(ARKStepSetInterpolantType(it->mem, ARK_INTERP_LAGRANGE), "ARKStepSetInterpolantType");
+    CHECK(ARKStepSetInterpolantDegree(it->mem, 0), "ARKStepSetInterpolantDegree");
+    CHECK(ARKStepWFtolerances(it->mem, unit_weights), "ARKStepWFtolerances");
     *out = it;
     return 0;
   }
@@ -129,7 +165,7 @@ int sc_integrator_create(const sc_integrator_config *cfg, const sc_ode *ode, dou
       it->LS = SUNLinSol_KLU(it->y, it->A, it->ctx);
       CHECK(it->LS == NULL, "SUNLinSol_KLU");
       CHECK(ARKStepSetLinearSolver(it->mem, it->LS, it->A), "ARKStepSetLinearSolver");
-      CHECK(ARKStepSetJacFn(it->mem, jac_adapter), "ARKStepSetJacFn");
+      CHECK(ARKStepSetLinSysFn(it->mem, linsys_adapter), "ARKStepSetLinSysFn");
       CHECK(ARKStepSetPredictorMethod(it->mem, cfg->predictor), "ARKStepSetPredictorMethod");
       /* Take fi(z_j) of each solved stage from the stage equation instead of
        * evaluating it: an evaluation multiplies the Newton error by h |J|,
@@ -269,7 +305,7 @@ void sc_integrator_get_stats(const sc_integrator *it, sc_integrator_stats *s) {
     ARKStepGetNumNonlinSolvIters(it->mem, &s->newton_iters);
     ARKStepGetNumNonlinSolvConvFails(it->mem, &s->conv_fails);
     ARKStepGetNumLinSolvSetups(it->mem, &s->lin_setups);
-    ARKStepGetNumJacEvals(it->mem, &s->jac_evals);
+    s->jac_evals = it->jac_evals; /* the linear-system function's own count */
     s->klu_factorizations = s->lin_setups;
   }
 }
