@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "output/checkpoint.h"
@@ -19,6 +20,7 @@ typedef struct writers {
   const sc_config *cfg;
   const char *scene_text;    /* scene.resolved.yaml as written, for the checkpoints */
   long outputs, event_rows;  /* what the tables hold beyond their headers */
+  long good[SC_CHECKPOINT_FILES]; /* each table's bytes after the last complete output (list_tables' order) */
   sc_column_writer *csv;     /* NULL when not asked for */
   sc_netcdf_writer *netcdf;  /* NULL when not asked for */
   FILE *events, *sizes;      /* breakage runs only */
@@ -27,6 +29,13 @@ typedef struct writers {
   int *by_size_desc;         /* species in descending size, for the segregated state */
   int *by_size;              /* species in ascending size, for sizes.csv */
 } writers;
+
+/* "DIR/NAME: write failed: <the cause>", saying so plainly when the disk is full */
+static void write_failed(const char *dir, const char *name, char *err, size_t errlen) {
+  const int e = errno;
+  snprintf(err, errlen, "%s/%s: write failed: %s%s", dir, name, strerror(e),
+           e == ENOSPC ? " (the disk is full; every output is cut back to its last complete output time)" : "");
+}
 
 /* sizes.csv: depth-integrated volume of every class and its cumulative
  * distribution over size (thesis Fig. 5.5), at every output time. */
@@ -44,7 +53,7 @@ static int write_sizes(const writers *w, double t, const double *phi, long ncell
     fputc('\n', w->sizes);
   }
   if (fflush(w->sizes) || ferror(w->sizes)) {
-    snprintf(err, errlen, "sizes.csv: write failed");
+    write_failed(c->out_dir, "sizes.csv", err, errlen);
     return -1;
   }
   return 0;
@@ -90,11 +99,13 @@ static int write_field(const writers *w, double t, const double *field, char *er
     fputc('\n', w->field);
   }
   if (fflush(w->field) || ferror(w->field)) {
-    snprintf(err, errlen, "field.csv: write failed");
+    write_failed(c->out_dir, "field.csv", err, errlen);
     return -1;
   }
   return 0;
 }
+
+static void mark_complete(writers *w);
 
 static int output_sink(void *ctx, double t, const double *phi, const double *field, char *err, size_t errlen) {
   writers *w = ctx;
@@ -107,10 +118,11 @@ static int output_sink(void *ctx, double t, const double *phi, const double *fie
   if (w->cfg->time_scale > 0) fprintf(w->distance, ",%.17g", t * w->cfg->time_scale);
   fputc('\n', w->distance);
   if (fflush(w->distance) || ferror(w->distance)) {
-    snprintf(err, errlen, "segregation.csv: write failed");
+    write_failed(w->cfg->out_dir, "segregation.csv", err, errlen);
     return -1;
   }
   w->outputs++;
+  mark_complete(w);
   return 0;
 }
 
@@ -121,7 +133,7 @@ static int event_sink(void *ctx, double t, const char *kind, int species, int ce
   if (w->cfg->time_scale > 0) fprintf(w->events, ",%.17g", t * w->cfg->time_scale);
   fputc('\n', w->events);
   if (fflush(w->events) || ferror(w->events)) {
-    snprintf(err, errlen, "events.csv: write failed");
+    write_failed(w->cfg->out_dir, "events.csv", err, errlen);
     return -1;
   }
   w->event_rows++;
@@ -145,6 +157,36 @@ static int list_tables(const writers *w, table_ref *t) {
   if (w->events) t[k++] = (table_ref){"events.csv", w->events, 1 + w->event_rows};
   if (w->sizes) t[k++] = (table_ref){"sizes.csv", w->sizes, 1 + (long)c->n * w->outputs};
   return k;
+}
+
+/* Every table's length now, as the point a write failure cuts back to (all
+ * are flushed: each writer flushes after its rows). */
+static void mark_complete(writers *w) {
+  table_ref t[SC_CHECKPOINT_FILES];
+  const int n = list_tables(w, t);
+  for (int k = 0; k < n; k++) {
+    struct stat st; /* what is on disk: a failed flush leaves less there than the stream has taken */
+    w->good[k] = fstat(fileno(t[k].f), &st) ? 0 : (long)st.st_size;
+  }
+}
+
+/* After a write failure: every table closed and cut back to its length at
+ * the last complete output, so none ends inside a row (closing first: the
+ * stream may still hold part of a row that a later flush would append). */
+static void cut_back(writers *w) {
+  table_ref t[SC_CHECKPOINT_FILES];
+  const int n = list_tables(w, t);
+  FILE **files[] = {&w->events, &w->sizes, &w->field, &w->distance};
+  for (size_t k = 0; k < sizeof files / sizeof files[0]; k++)
+    if (*files[k]) fclose(*files[k]), *files[k] = NULL;
+  if (w->csv && w->csv->f) fclose(w->csv->f), w->csv->f = NULL;
+  for (int k = 0; k < n; k++) {
+    char path[4096];
+    if (w->good[k] >= 0 && !sc_path_join(path, sizeof path, w->cfg->out_dir, t[k].name)) {
+      const int rc = truncate(path, (off_t)w->good[k]);
+      (void)rc; /* nothing more to do if it cannot be cut: the message already says the write failed */
+    }
+  }
 }
 
 /* A checkpoint: every output made durable first (flushed and synced), its
@@ -335,8 +377,9 @@ static int open_outputs(const sc_scene *scene, writers *out, const sc_checkpoint
 }
 
 /* Closes and frees what open_outputs opened. 0, or -1 with err set (the first failure). */
-static int close_outputs(writers *out, char *err, size_t errlen) {
+static int close_outputs(writers *out, int failed_write, char *err, size_t errlen) {
   int rc = 0;
+  if (failed_write) cut_back(out);
   FILE **files[] = {&out->events, &out->sizes, &out->field, &out->distance};
   for (size_t k = 0; k < sizeof files / sizeof files[0]; k++) {
     if (*files[k] && fclose(*files[k]) && !rc) {
@@ -355,7 +398,7 @@ static int close_outputs(writers *out, char *err, size_t errlen) {
     snprintf(err, errlen, "%s", cerr);
     rc = -1;
   }
-  if (out->netcdf && sc_netcdf_close(out->netcdf, cerr, sizeof cerr) && !rc) {
+  if (out->netcdf && sc_netcdf_close(out->netcdf, !failed_write, cerr, sizeof cerr) && !rc) {
     snprintf(err, errlen, "%s", cerr);
     rc = -1;
   }
@@ -376,16 +419,23 @@ static sc_status run_with_outputs(const sc_scene *scene, sc_setup *setup, const 
   writers out = {.cfg = c, .csv = c->write_csv ? &col : NULL, .netcdf = c->write_netcdf ? &nc : NULL};
   char path[4096], terms[256] = "";
   double *drift = NULL;
-  if (open_outputs(scene, &out, ck, prev_nc, path, sizeof path, err, errlen) ||
+  if (sc_summary_reserve(c->out_dir, err, errlen) ||
+      open_outputs(scene, &out, ck, prev_nc, path, sizeof path, err, errlen) ||
       !(drift = calloc((size_t)c->n, sizeof *drift))) {
     if (!drift && !err[0]) snprintf(err, errlen, "out of memory");
     char cerr[512];
-    close_outputs(&out, cerr, sizeof cerr);
+    close_outputs(&out, 0, cerr, sizeof cerr);
     if (!ck) sc_manifest_clear(c->out_dir, c->input_files, 2); /* a refused setup leaves no output */
     report->status = SC_ERR_IO;
     return SC_ERR_IO;
   }
   if (prev_nc && ck && ck->netcdf_records >= 0) remove(prev_nc); /* its records are carried over */
+  {
+    table_ref t[SC_CHECKPOINT_FILES];
+    const int n = list_tables(&out, t);
+    for (int k = 0; k < n; k++) fflush(t[k].f); /* the headers: the first point a failure cuts back to */
+    mark_complete(&out);
+  }
   const sc_sim_io io = {.sink = output_sink,
                         .event_sink = out.events ? event_sink : NULL,
                         .checkpoint_sink = checkpoint_sink,
@@ -393,9 +443,10 @@ static sc_status run_with_outputs(const sc_scene *scene, sc_setup *setup, const 
                         .resume = ck};
   sc_status st = sc_simulate_setup(setup, options, &io, report, terms, sizeof terms, drift, err, errlen);
   char cerr[512];
-  if (close_outputs(&out, cerr, sizeof cerr) && (st == SC_OK || st == SC_INTERRUPTED)) {
+  if (close_outputs(&out, st == SC_ERR_IO, cerr, sizeof cerr) && (st == SC_OK || st == SC_INTERRUPTED)) {
     st = SC_ERR_IO;
     snprintf(err, errlen, "%s", cerr);
+    snprintf(report->reason, sizeof report->reason, "%s", cerr);
   }
   report->status = st;
   const sc_summary sum = {c, terms, report, drift};

@@ -21,3 +21,5 @@ add_test(NAME files COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/files_test.sh $<TAR
 add_executable(test_hqr test_hqr.c)
 target_link_libraries(test_hqr PRIVATE sc_test_support)
 add_test(NAME hqr COMMAND test_hqr ${CMAKE_SOURCE_DIR}/cases/thesis)
+add_test(NAME diskfull COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/diskfull_test.sh $<TARGET_FILE:segcrush>)
+set_tests_properties(diskfull PROPERTIES SKIP_RETURN_CODE 77)

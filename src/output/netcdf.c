@@ -1,5 +1,6 @@
 #include "netcdf.h"
 
+#include <errno.h>
 #include <netcdf.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -8,14 +9,21 @@
 #include "physics/velocity.h"
 #include "writer.h"
 
-#define NC(call)                                                                  \
-  do {                                                                            \
-    const int nc_status_ = (call);                                                \
-    if (nc_status_ != NC_NOERR) {                                                 \
-      snprintf(err, errlen, "%s: NetCDF: %s", w->tmp, nc_strerror(nc_status_)); \
-      return -1;                                                                  \
-    }                                                                             \
+/* a NetCDF failure, naming the file, what was being done, and the system's
+ * cause where there is one (HDF5 says only "HDF error" for a full disk) */
+static int nc_failed(const sc_netcdf_writer *w, int status, const char *what, char *err, size_t errlen) {
+  const int e = errno;
+  snprintf(err, errlen, "%s: %s failed: %s%s%s%s", w->tmp, what, nc_strerror(status), e ? ": " : "", e ? strerror(e) : "",
+           e == ENOSPC ? " (the disk is full; run.nc keeps its temporary name)" : "");
+  return -1;
+}
+#define NCOP(call, what)                                                     \
+  do {                                                                       \
+    errno = 0;                                                               \
+    const int nc_status_ = (call);                                           \
+    if (nc_status_ != NC_NOERR) return nc_failed(w, nc_status_, what, err, errlen); \
   } while (0)
+#define NC(call) NCOP(call, "setting up run.nc")
 
 static int put_text(int ncid, int var, const char *name, const char *value) {
   return nc_put_att_text(ncid, var, name, strlen(value), value);
@@ -142,11 +150,11 @@ int sc_netcdf_write(sc_netcdf_writer *w, double t, const double *phi, const doub
   for (int k = 0; k < w->n; k++)
     for (int i = 0; i < w->nz; i++) w->frame[(size_t)k * w->nz + i] = phi[(size_t)i * w->n + k];
   const size_t start[3] = {w->nrec, 0, 0}, count[3] = {1, (size_t)w->n, (size_t)w->nz};
-  NC(nc_put_vara_double(w->ncid, w->phi_var, start, count, w->frame));
-  NC(nc_put_vara_double(w->ncid, w->time_var, start, count, &t));
+  NCOP(nc_put_vara_double(w->ncid, w->phi_var, start, count, w->frame), "writing an output of phi");
+  NCOP(nc_put_vara_double(w->ncid, w->time_var, start, count, &t), "writing an output time");
   if (w->time_s_var >= 0) {
     const double ts = t * w->cfg->time_scale;
-    NC(nc_put_vara_double(w->ncid, w->time_s_var, start, count, &ts));
+    NCOP(nc_put_vara_double(w->ncid, w->time_s_var, start, count, &ts), "writing an output time");
   }
   if (w->field_var >= 0 && field) {
     /* (species, z, x) from the cell-major, column-after-column field */
@@ -155,20 +163,20 @@ int sc_netcdf_write(sc_netcdf_writer *w, double t, const double *phi, const doub
         for (int j = 0; j < w->nx; j++)
           w->frame[((size_t)k * w->nz + i) * w->nx + j] = field[((size_t)j * w->nz + i) * w->n + k];
     const size_t s4[4] = {w->nrec, 0, 0, 0}, c4[4] = {1, (size_t)w->n, (size_t)w->nz, (size_t)w->nx};
-    NC(nc_put_vara_double(w->ncid, w->field_var, s4, c4, w->frame));
+    NCOP(nc_put_vara_double(w->ncid, w->field_var, s4, c4, w->frame), "writing an output of phi_field");
   }
   if (w->u_var >= 0) {
     const double dz = 1.0 / w->nz;
     for (int i = 0; i < w->nz; i++) w->frame[i] = sc_velocity_u(&w->cfg->velocity, (i + 0.5) * dz, t);
     const size_t s2[2] = {w->nrec, 0}, c2[2] = {1, (size_t)w->nz};
-    NC(nc_put_vara_double(w->ncid, w->u_var, s2, c2, w->frame));
+    NCOP(nc_put_vara_double(w->ncid, w->u_var, s2, c2, w->frame), "writing an output of u");
   }
   w->nrec++;
   return 0;
 }
 
 int sc_netcdf_sync(sc_netcdf_writer *w, char *err, size_t errlen) {
-  NC(nc_sync(w->ncid));
+  NCOP(nc_sync(w->ncid), "syncing to disk");
   return 0;
 }
 
@@ -218,18 +226,25 @@ int sc_netcdf_copy_records(sc_netcdf_writer *w, const char *from, size_t nrec, c
   return rc;
 }
 
-int sc_netcdf_close(sc_netcdf_writer *w, char *err, size_t errlen) {
+int sc_netcdf_close(sc_netcdf_writer *w, int finish, char *err, size_t errlen) {
   free(w->frame);
   w->frame = NULL;
   if (w->ncid < 0) return 0;
+  if (!finish) {
+    /* a write failed (a full disk): closing would have HDF5 write its
+     * metadata into no space, fail, and leave the library to crash at exit
+     * (seen with Debian's HDF5 1.10). Abort instead: the file keeps its
+     * temporary name and what the last sync made durable. */
+    nc_abort(w->ncid);
+    w->ncid = -1;
+    return 0;
+  }
+  errno = 0;
   const int st = nc_close(w->ncid);
   w->ncid = -1;
-  if (st != NC_NOERR) {
-    snprintf(err, errlen, "%s: NetCDF: %s", w->tmp, nc_strerror(st));
-    return -1;
-  }
-  if (rename(w->tmp, w->path) != 0) {
-    snprintf(err, errlen, "%s: cannot rename to %s", w->tmp, w->path);
+  if (st != NC_NOERR) return nc_failed(w, st, "closing", err, errlen);
+  if (finish && rename(w->tmp, w->path) != 0) {
+    snprintf(err, errlen, "%s: cannot rename to %s: %s", w->tmp, w->path, strerror(errno));
     return -1;
   }
   return 0;

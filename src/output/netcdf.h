@@ -32,7 +32,8 @@ long sc_netcdf_records(const char *path);
 /* A resumed run: copies the first nrec records of every record variable
  * from the earlier run's file into the freshly opened w. */
 int sc_netcdf_copy_records(sc_netcdf_writer *w, const char *from, size_t nrec, char *err, size_t errlen);
-/* Closes and renames run.nc.tmp to run.nc. */
-int sc_netcdf_close(sc_netcdf_writer *w, char *err, size_t errlen);
+/* Closes run.nc.tmp and, with finish, renames it to run.nc; without (a
+ * write failed) it keeps its temporary name, as it may be incomplete. */
+int sc_netcdf_close(sc_netcdf_writer *w, int finish, char *err, size_t errlen);
 
 #endif

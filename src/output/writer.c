@@ -4,6 +4,7 @@
 
 #include <errno.h>
 #include <string.h>
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -91,7 +92,8 @@ int sc_column_write(sc_column_writer *w, double t, const double *phi, char *err,
     fputc('\n', w->f);
   }
   if (fflush(w->f) != 0 || ferror(w->f)) {
-    snprintf(err, errlen, "%s: write failed: %s", w->path, strerror(errno));
+    snprintf(err, errlen, "%s: write failed: %s%s", w->path, strerror(errno),
+             errno == ENOSPC ? " (the disk is full; every output is cut back to its last complete output time)" : "");
     return -1;
   }
   return 0;
@@ -108,6 +110,23 @@ int sc_column_close(sc_column_writer *w, char *err, size_t errlen) {
 static const char *method_name(sc_method m) {
   static const char *const names[] = {"heun", "erk", "imex", "bdf"};
   return names[m];
+}
+
+int sc_summary_reserve(const char *dir, char *err, size_t errlen) {
+  char path[4096];
+  if (sc_path_join(path, sizeof path, dir, "summary.json.tmp")) {
+    snprintf(err, errlen, "%s: path too long", dir);
+    return -1;
+  }
+  const int fd = open(path, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+  const int rc = fd < 0 ? errno : posix_fallocate(fd, 0, 16384);
+  if (fd >= 0) close(fd);
+  if (rc && rc != EOPNOTSUPP && rc != EINVAL) { /* a file system without fallocate reserves nothing, and that is all */
+    snprintf(err, errlen, "%s: cannot reserve room for the summary: %s%s", path, strerror(rc),
+             rc == ENOSPC ? " (the disk is full)" : "");
+    return -1;
+  }
+  return 0;
 }
 
 int sc_summary_write(const char *dir, const sc_summary *s, char *err, size_t errlen) {

@@ -37,6 +37,9 @@ typedef struct sc_summary {
   const double *mass_drift; /* n relative drifts */
 } sc_summary;
 
+/* Reserves room for summary.json on the disk (its temporary file, 16 KiB
+ * allocated), so that a run stopped by a full disk can still say why. */
+int sc_summary_reserve(const char *dir, char *err, size_t errlen);
 /* Writes DIR/summary.json through a temporary file and a rename. */
 int sc_summary_write(const char *dir, const sc_summary *s, char *err, size_t errlen);
 
