@@ -19,6 +19,12 @@ pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 pkg_check_modules(NETCDF REQUIRED IMPORTED_TARGET netcdf)
+pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
+# MPI is optional: with it, `mpirun -n N segcrush sweep ...` deals members to ranks.
+option(SEGCRUSH_MPI "build the MPI dealer of segcrush sweep when MPI is found" ON)
+if(SEGCRUSH_MPI)
+  find_package(MPI COMPONENTS C)
+endif()
 
 # The default scene is cases/default.yaml, compiled in as bytes.
 file(READ ${CMAKE_SOURCE_DIR}/cases/default.yaml SC_DEFAULT_HEX HEX)
@@ -41,6 +47,7 @@ add_library(segcrush_core STATIC
   src/scene/read_solver_time.c
   src/scene/read_output.c
   src/scene/read_breakage.c
+  src/scene/read_sweep.c
   src/physics/velocity.c
   src/physics/asymmetric.c
   src/physics/bmatrix.c
@@ -62,16 +69,25 @@ add_library(segcrush_core STATIC
   src/tribreak.c
   src/output/plot.c
   src/output/lines.c
-  src/output/netcdf.c)
+  src/output/netcdf.c
+  src/sweep/sweep.c)
+if(MPI_C_FOUND)
+  target_sources(segcrush_core PRIVATE src/sweep/sweep_mpi.c)
+  target_compile_definitions(segcrush_core PUBLIC SC_HAVE_MPI=1)
+  target_link_libraries(segcrush_core PUBLIC MPI::MPI_C)
+  message(STATUS "segcrush: MPI found (${MPI_C_LIB_NAMES}): segcrush sweep deals members to MPI ranks")
+else()
+  message(STATUS "segcrush: MPI not found: segcrush sweep runs on one machine only")
+endif()
 target_include_directories(segcrush_core
   PUBLIC ${CMAKE_SOURCE_DIR}/include
   PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
 target_compile_definitions(segcrush_core PUBLIC _POSIX_C_SOURCE=200809L)
 target_link_libraries(segcrush_core
   PUBLIC SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::sunlinsolklu SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial
-         PkgConfig::YAML PkgConfig::LAPACKE PkgConfig::PLPLOT PkgConfig::NETCDF m)
+         PkgConfig::YAML PkgConfig::LAPACKE PkgConfig::PLPLOT PkgConfig::NETCDF PkgConfig::JANSSON m)
 
-add_executable(segcrush src/cli/main.c)
+add_executable(segcrush src/cli/main.c src/cli/sweep_cmd.c)
 target_include_directories(segcrush PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(segcrush PRIVATE segcrush_core)
 

@@ -15,3 +15,8 @@ target_link_libraries(test_stiff PRIVATE sc_test_support)
 add_test(NAME stiff COMMAND test_stiff ${CMAKE_SOURCE_DIR}/cases/stiff)
 
 add_test(NAME layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.sh)
+
+add_test(NAME sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:segcrush>)
+if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
+  add_test(NAME sweep_mpi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:segcrush> --mpi ${MPIEXEC_EXECUTABLE})
+endif()

@@ -10,6 +10,7 @@
 #include "output/plot.h"
 #include "output/writer.h"
 #include "scene/scene.h"
+#include "sweep_cmd.h"
 #include "simulate.h"
 #include "tribreak.h"
 #include "segcrush/segcrush.h"
@@ -20,6 +21,7 @@ static void usage(FILE *f) {
           "       segcrush plot RUN_DIR [--diff OTHER_RUN_DIR] [--own-range] [--out DIR]\n"
           "       segcrush distance OUT.png RUN_DIR...\n"
           "       segcrush check SCENE.yaml [--set key.path=value]...\n"
+          "       segcrush sweep SWEEP.yaml [--out DIR] [-j N] [--set key.path=value]... [--plot] [--quiet]\n"
           "       segcrush workprec SCENE.yaml [--out DIR] [--methods heun,erk,imex,bdf]\n"
           "                [--tols 1e-3,1e-4,1e-5,1e-6] [--heun-dts 4] [--repeats 3] [--set ...]\n"
           "       segcrush tribreak [--triangles 10] [--p 0.8] [--steps 3,10,100] [--seed 1] [--d10-filter] [--out DIR]\n"
@@ -31,6 +33,11 @@ static void usage(FILE *f) {
           "          DIR/summary.json, DIR/scene.resolved.yaml and DIR/segregation.csv\n"
           "          (2D grids: the central column; output.field: DIR/field.csv)\n"
           "  check   validate the scene and print where its output would go\n"
+          "  sweep   run every member of a sweep file (docs/sweeps.md), each into\n"
+          "          DIR/members/NAME, N at a time (-j; or dealt to MPI ranks under\n"
+          "          mpirun), and write DIR/sweep.csv and DIR/sweep.json (default DIR\n"
+          "          out/NAME); a rerun skips members completed with the same scene;\n"
+          "          exit 0 all completed, 1 a member failed, 2 bad sweep file\n"
           "  workprec  error against wall time for each method: a tight bdf reference, then\n"
           "          each method at each tolerance (heun: its stable step, halved); writes\n"
           "          DIR/workprec.csv, workprec.png, workprec.json (default DIR out/NAME/workprec)\n"
@@ -262,8 +269,9 @@ int main(int argc, char **argv) {
   if (!strcmp(cmd, "plot")) return plot_command(argc, argv);
   if (!strcmp(cmd, "distance")) return distance_command(argc, argv);
   if (!strcmp(cmd, "tribreak")) return tribreak_command(argc, argv);
+  if (!strcmp(cmd, "sweep")) return sc_cli_sweep(argc, argv);
   if (strcmp(cmd, "run") && strcmp(cmd, "check") && strcmp(cmd, "workprec")) {
-    fprintf(stderr, "segcrush: unknown command '%s' (allowed: run, check, workprec, plot, distance, tribreak, keys)\n", cmd);
+    fprintf(stderr, "segcrush: unknown command '%s' (allowed: run, check, sweep, workprec, plot, distance, tribreak, keys)\n", cmd);
     return SC_ERR_SCENE;
   }
   const int check_only = !strcmp(cmd, "check");

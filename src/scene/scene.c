@@ -13,7 +13,56 @@
 
 #include "reader.h"
 
-/* ---- --set overrides ---- */
+/* ---- overrides: --set key=value and values given as YAML nodes ---- */
+
+/* Puts v (owned) at the dotted path of root, creating maps along it. Errors
+ * at (origin, line, col + offset of the failing key); with mark_keys the
+ * created maps and the leaf's key take that mark too (else --set's 1:1). */
+static sc_status put_at_path(sc_read_ctx *c, sc_ynode *root, const char *path, size_t kl, sc_ynode *v,
+                             const char *origin, int line, int col, int mark_keys) {
+  sc_ynode *map = root;
+  const char *p = path, *end = path + kl;
+  while (1) {
+    const char *dot = memchr(p, '.', (size_t)(end - p));
+    const char *endk = dot ? dot : end;
+    char key[128];
+    const size_t len = (size_t)(endk - p);
+    const int kcol = col + (int)(p - path);
+    if (len == 0 || len >= sizeof key) {
+      sc_ynode_free(v);
+      return sc_scene_failf(c, origin, line, kcol, "empty or over-long key in '%.*s'", (int)kl, path);
+    }
+    memcpy(key, p, len);
+    key[len] = 0;
+    if (!dot) {
+      if (sc_ynode_put(map, key, v)) {
+        sc_ynode_free(v);
+        return sc_scene_failf(c, origin, line, col, "out of memory");
+      }
+      if (mark_keys) {
+        const long i = sc_ynode_find(map, key);
+        map->key_line[i] = line;
+        map->key_col[i] = kcol;
+      }
+      return SC_OK;
+    }
+    sc_ynode *next = sc_ynode_get(map, key);
+    if (!next) {
+      next = sc_ynode_new_container(SC_YMAP, origin, line, mark_keys ? kcol : 1);
+      if (!next || sc_ynode_put(map, key, next)) {
+        sc_ynode_free(next);
+        sc_ynode_free(v);
+        return sc_scene_failf(c, origin, line, col, "out of memory");
+      }
+    } else if (next->kind != SC_YMAP) {
+      sc_ynode_free(v);
+      return sc_scene_failf(c, origin, line, kcol, "'%s' is not a mapping, so '%.*s' cannot be set", key, (int)kl,
+                            path);
+    }
+    map = next;
+    p = dot + 1;
+  }
+}
 
 static sc_status apply_set(sc_read_ctx *c, sc_ynode *root, const char *set, char **origin_out) {
   const char *eq = strchr(set, '=');
@@ -30,43 +79,21 @@ static sc_status apply_set(sc_read_ctx *c, sc_ynode *root, const char *set, char
     if (!*val) return sc_scene_failf(c, origin, 1, (int)kl + 2, "empty value");
     return SC_ERR_SCENE;
   }
-  /* walk and create maps along the dotted path */
-  sc_ynode *map = root;
-  const char *p = set;
-  while (1) {
-    const char *dot = memchr(p, '.', (size_t)(eq - p));
-    const char *endk = dot ? dot : eq;
-    char key[128];
-    const size_t len = (size_t)(endk - p);
-    if (len == 0 || len >= sizeof key) {
-      sc_ynode_free(v);
-      return sc_scene_failf(c, origin, 1, (int)(p - set) + 1, "empty or over-long key in '%.*s'", (int)kl, set);
-    }
-    memcpy(key, p, len);
-    key[len] = 0;
-    if (!dot) {
-      if (sc_ynode_put(map, key, v)) {
-        sc_ynode_free(v);
-        return sc_scene_failf(c, origin, 1, 1, "out of memory");
-      }
-      return SC_OK;
-    }
-    sc_ynode *next = sc_ynode_get(map, key);
-    if (!next) {
-      next = sc_ynode_new_container(SC_YMAP, origin, 1, 1);
-      if (!next || sc_ynode_put(map, key, next)) {
-        sc_ynode_free(next);
-        sc_ynode_free(v);
-        return sc_scene_failf(c, origin, 1, 1, "out of memory");
-      }
-    } else if (next->kind != SC_YMAP) {
-      sc_ynode_free(v);
-      return sc_scene_failf(c, origin, 1, (int)(p - set) + 1, "'%s' is not a mapping, so '%.*s' cannot be set", key,
-                   (int)kl, set);
-    }
-    map = next;
-    p = dot + 1;
+  return put_at_path(c, root, set, kl, v, origin, 1, 1, 0);
+}
+
+/* An override given as a node: a copy of its value, marked where it was
+ * written, at the dotted key (whose own mark is key_line:key_col). */
+static sc_status apply_override(sc_read_ctx *c, sc_scene *s, const sc_scene_override *o) {
+  char *origin = malloc(strlen(o->value->origin) + 1);
+  if (!origin || sc_scene_push_origin(s, origin)) {
+    free(origin);
+    return sc_scene_failf(c, o->value->origin, o->key_line, o->key_col, "out of memory");
   }
+  strcpy(origin, o->value->origin);
+  sc_ynode *v = sc_ynode_clone(o->value, origin);
+  if (!v) return sc_scene_failf(c, origin, o->key_line, o->key_col, "out of memory");
+  return put_at_path(c, s->tree, o->key, strlen(o->key), v, origin, o->key_line, o->key_col, 1);
 }
 
 /* ---- the sections ---- */
@@ -153,7 +180,8 @@ int sc_scene_push_origin(sc_scene *s, char *o) {
 }
 
 /* The common end of loading: --set overrides, the key table, the config. */
-static sc_status finish(sc_read_ctx *c, sc_scene *s, sc_status st, const char *const *sets, size_t nsets, sc_scene **out) {
+static sc_status finish(sc_read_ctx *c, sc_scene *s, sc_status st, const char *const *sets, size_t nsets,
+                        const sc_scene_override *ov, size_t nov, sc_scene **out) {
   for (size_t i = 0; !st && i < nsets; i++) {
     char *so = NULL;
     st = apply_set(c, s->tree, sets[i], &so);
@@ -162,6 +190,7 @@ static sc_status finish(sc_read_ctx *c, sc_scene *s, sc_status st, const char *c
       st = sc_scene_failf(c, "--set", 1, 1, "out of memory");
     }
   }
+  for (size_t i = 0; !st && i < nov; i++) st = apply_override(c, s, &ov[i]);
   if (!st) st = sc_scene_check_map(c, s->tree, "");
   if (!st) st = build_config(c, s);
   if (st) {
@@ -172,8 +201,8 @@ static sc_status finish(sc_read_ctx *c, sc_scene *s, sc_status st, const char *c
   return SC_OK;
 }
 
-sc_status sc_scene_load_text(const char *text, size_t len, const char *origin, const char *const *sets,
-                             size_t nsets, sc_scene **out, char *err, size_t errlen) {
+static sc_status load_text(const char *text, size_t len, const char *origin, const char *const *sets, size_t nsets,
+                           const sc_scene_override *ov, size_t nov, sc_scene **out, char *err, size_t errlen) {
   sc_read_ctx c = {err, errlen};
   *out = NULL;
   sc_scene *s = calloc(1, sizeof *s);
@@ -190,7 +219,12 @@ sc_status sc_scene_load_text(const char *text, size_t len, const char *origin, c
   if (!s->tree) st = SC_ERR_SCENE;
   else if (s->tree->kind != SC_YMAP)
     st = FAIL_AT(&c, s->tree, "a scene is a mapping of keys (name, species, params, grid, initial, time, solver, output)");
-  return finish(&c, s, st, sets, nsets, out);
+  return finish(&c, s, st, sets, nsets, ov, nov, out);
+}
+
+sc_status sc_scene_load_text(const char *text, size_t len, const char *origin, const char *const *sets,
+                             size_t nsets, sc_scene **out, char *err, size_t errlen) {
+  return load_text(text, len, origin, sets, nsets, NULL, 0, out, err, errlen);
 }
 
 sc_status sc_scene_reload(const sc_scene *base, const char *const *sets, size_t nsets, sc_scene **out, char *err,
@@ -210,16 +244,21 @@ sc_status sc_scene_reload(const sc_scene *base, const char *const *sets, size_t 
   sc_status st = SC_OK;
   s->tree = sc_ynode_clone(base->tree, o);
   if (!s->tree) st = sc_scene_failf(&c, o, 1, 1, "out of memory");
-  return finish(&c, s, st, sets, nsets, out);
+  return finish(&c, s, st, sets, nsets, NULL, 0, out);
 }
 
 #include "default_scene.h" /* generated from cases/default.yaml */
 
 sc_status sc_scene_load(const char *path, const char *const *sets, size_t nsets, sc_scene **out, char *err,
                         size_t errlen) {
+  return sc_scene_load_with(path, sets, nsets, NULL, 0, out, err, errlen);
+}
+
+sc_status sc_scene_load_with(const char *path, const char *const *sets, size_t nsets, const sc_scene_override *ov,
+                             size_t nov, sc_scene **out, char *err, size_t errlen) {
   if (!path)
-    return sc_scene_load_text((const char *)sc_default_scene, sizeof sc_default_scene, "<default scene: cases/default.yaml>", sets, nsets, out, err,
-                              errlen);
+    return load_text((const char *)sc_default_scene, sizeof sc_default_scene, "<default scene: cases/default.yaml>",
+                     sets, nsets, ov, nov, out, err, errlen);
   *out = NULL;
   FILE *f = fopen(path, "rb");
   if (!f) {
@@ -237,7 +276,7 @@ sc_status sc_scene_load(const char *path, const char *const *sets, size_t nsets,
     snprintf(err, errlen, "%s: %s", path, too_big ? "scene file larger than 16 MiB" : "cannot read the scene file");
     return SC_ERR_SCENE;
   }
-  sc_status st = sc_scene_load_text(buf, len, path, sets, nsets, out, err, errlen);
+  sc_status st = load_text(buf, len, path, sets, nsets, ov, nov, out, err, errlen);
   free(buf);
   return st;
 }

@@ -28,6 +28,19 @@ const sc_config *sc_scene_config(const sc_scene *scene);
 sc_status sc_scene_reload(const sc_scene *base, const char *const *sets, size_t nsets, sc_scene **out, char *err,
                           size_t errlen);
 
+/* An override given as a YAML node (a sweep member's value): applied like
+ * --set key=value, with the value's own marks, so that errors point at
+ * where it was written; key_line:key_col is the mark of the key itself. */
+typedef struct sc_scene_override {
+  const char *key; /* dotted */
+  const sc_ynode *value;
+  int key_line, key_col;
+} sc_scene_override;
+
+/* sc_scene_load with further overrides applied after the --set ones. */
+sc_status sc_scene_load_with(const char *path, const char *const *sets, size_t nsets, const sc_scene_override *ov,
+                             size_t nov, sc_scene **out, char *err, size_t errlen);
+
 /* A scene error found after loading (e.g. by the run's pre-flight checks),
  * at the mark of the dotted key path. Returns SC_ERR_SCENE. */
 sc_status sc_scene_error_at(const sc_scene *scene, const char *path, char *err, size_t errlen, const char *fmt, ...)

@@ -355,3 +355,37 @@ done_file:
   if (rc && !err[0]) snprintf(err, errlen, "%s: cannot write the resolved scene", path);
   return rc;
 }
+
+/* ---- flow text ---- */
+
+static void flow_put(char *buf, size_t len, size_t *k, const char *s) {
+  for (; *s; s++, (*k)++)
+    if (*k + 1 < len) buf[*k] = *s;
+  if (len) buf[*k + 1 < len ? *k : len - 1] = 0;
+}
+
+static void flow_node(const sc_ynode *n, char *buf, size_t len, size_t *k) {
+  if (n->kind == SC_YSCALAR) {
+    if (n->quoted) flow_put(buf, len, k, "'");
+    flow_put(buf, len, k, n->text);
+    if (n->quoted) flow_put(buf, len, k, "'");
+    return;
+  }
+  flow_put(buf, len, k, n->kind == SC_YSEQ ? "[" : "{");
+  for (size_t i = 0; i < n->len; i++) {
+    if (i) flow_put(buf, len, k, ", ");
+    if (n->kind == SC_YMAP) {
+      flow_put(buf, len, k, n->keys[i]);
+      flow_put(buf, len, k, ": ");
+    }
+    flow_node(n->items[i], buf, len, k);
+  }
+  flow_put(buf, len, k, n->kind == SC_YSEQ ? "]" : "}");
+}
+
+size_t sc_ynode_flow(const sc_ynode *node, char *buf, size_t len) {
+  size_t k = 0;
+  if (len) buf[0] = 0;
+  flow_node(node, buf, len, &k);
+  return k;
+}

@@ -41,6 +41,10 @@ long sc_ynode_find(const sc_ynode *map, const char *key);
 /* A deep copy whose nodes all name `origin` (which the caller keeps alive). */
 sc_ynode *sc_ynode_clone(const sc_ynode *node, const char *origin);
 
+/* The node as one line of flow YAML ("[1, 1.5]", "{C: 2, D: 0.1}") into buf
+ * (truncated to len); returns the length the whole text needs. */
+size_t sc_ynode_flow(const sc_ynode *node, char *buf, size_t len);
+
 /* Writes the tree as block YAML through libyaml's emitter. Returns 0 on success. */
 int sc_ynode_emit(const sc_ynode *root, const char *path, char *err, size_t errlen);
 

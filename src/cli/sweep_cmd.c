@@ -1,0 +1,132 @@
+/* segcrush sweep: the command line of src/sweep/. Under mpirun (and with
+ * MPI built in) every rank loads and validates the sweep, rank 0 deals the
+ * members and writes the tables. Exit status: 0 every member completed, 1
+ * a member failed (the others ran), 2 bad sweep file or command line
+ * (nothing written), 3 the sweep's files could not be written. */
+#include "sweep_cmd.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifdef SC_HAVE_MPI
+#include <mpi.h>
+#endif
+
+#include "scene/sweep.h"
+#include "simulate.h"
+#include "sweep/sweep.h"
+
+/* Validation of a member beyond its keys: the pre-flight checks of a run
+ * (heun's stability limit), with solver.dt: auto resolved first. */
+static sc_status prepare_member(sc_scene **scene, char *err, size_t errlen) {
+  double limit;
+  return sc_scene_check(*scene, &limit, err, errlen);
+}
+
+static int under_mpirun(void) {
+  return getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMI_SIZE") || getenv("PMIX_RANK");
+}
+
+int sc_cli_sweep(int argc, char **argv) {
+  const char *path = NULL, *out = NULL;
+  sc_sweep_options o = {.jobs = 1, .mpi_size = 1};
+  const char **sets = calloc((size_t)argc + 1, sizeof *sets);
+  size_t nsets = 0;
+  int jobs_given = 0;
+  if (!sets) return 1;
+  for (int i = 2; i < argc; i++) {
+    const char *a = argv[i];
+    if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
+      o.quiet = 1;
+    } else if (!strcmp(a, "--plot")) {
+      o.plot = 1;
+    } else if (!strcmp(a, "--set") || !strcmp(a, "--out") || !strcmp(a, "-j")) {
+      if (i + 1 >= argc) {
+        fprintf(stderr, "segcrush: sweep: %s needs a value\n", a);
+        free(sets);
+        return 2;
+      }
+      const char *v = argv[++i];
+      if (!strcmp(a, "--set")) sets[nsets++] = v;
+      else if (!strcmp(a, "--out")) out = v;
+      else {
+        char *end;
+        const long n = strtol(v, &end, 10);
+        if (*end || n < 1 || n > 1024) {
+          fprintf(stderr, "segcrush: sweep: -j takes a whole number from 1 to 1024 (got '%s')\n", v);
+          free(sets);
+          return 2;
+        }
+        o.jobs = (int)n;
+        jobs_given = 1;
+      }
+    } else if (a[0] == '-' && a[1]) {
+      fprintf(stderr, "segcrush: sweep: unknown option '%s' (see segcrush --help)\n", a);
+      free(sets);
+      return 2;
+    } else if (!path) {
+      path = a;
+    } else {
+      fprintf(stderr, "segcrush: sweep: more than one sweep file given ('%s' and '%s')\n", path, a);
+      free(sets);
+      return 2;
+    }
+  }
+  if (!path) {
+    fprintf(stderr, "segcrush: sweep needs a sweep file (see docs/sweeps.md)\n");
+    free(sets);
+    return 2;
+  }
+  if (under_mpirun()) {
+#ifdef SC_HAVE_MPI
+    MPI_Init(&argc, &argv);
+    MPI_Comm_rank(MPI_COMM_WORLD, &o.mpi_rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &o.mpi_size);
+#else
+    const char *n = getenv("OMPI_COMM_WORLD_SIZE");
+    if (n && strcmp(n, "1")) {
+      fprintf(stderr, "segcrush: sweep: started by mpirun, but this segcrush was built without MPI "
+                      "(install libopenmpi-dev and rebuild)\n");
+      free(sets);
+      return 2;
+    }
+#endif
+  }
+  int rc = 0;
+  if (o.mpi_size > 1 && jobs_given && o.jobs > 1) {
+    if (o.mpi_rank == 0) fprintf(stderr, "segcrush: sweep: -j and mpirun do not combine; start more ranks instead\n");
+    rc = 2;
+  }
+  char err[4096];
+  sc_sweep *sw = NULL;
+  if (!rc && sc_sweep_load(path, sets, nsets, out, prepare_member, &sw, err, sizeof err)) {
+    if (o.mpi_rank == 0) fprintf(stderr, "%s\n", err);
+    rc = 2;
+  }
+  if (!rc) {
+    if (!o.quiet && o.mpi_rank == 0)
+      fprintf(stderr, "segcrush: sweep %s: %zu members, all validated; writing %s\n", sw->name, sw->nmembers,
+              sw->out_dir);
+    o.sets = sets;
+    o.nsets = nsets;
+    err[0] = 0;
+    rc = sc_sweep_execute(sw, &o, err, sizeof err);
+    if (rc == 3) fprintf(stderr, "segcrush: sweep %s: %s\n", sw->name, err);
+    else if (o.mpi_rank == 0 && !o.quiet)
+      fprintf(stderr, "segcrush: sweep %s: %s; wrote %s/sweep.csv, sweep.json\n", sw->name,
+              rc ? "some members failed (see sweep.csv)" : "every member completed", sw->out_dir);
+  }
+  sc_sweep_free(&sw);
+  free(sets);
+#ifdef SC_HAVE_MPI
+  if (o.mpi_size > 1 || under_mpirun()) {
+    /* every rank leaves with the sweep's status */
+    int all = rc;
+    MPI_Allreduce(&rc, &all, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    MPI_Finalize();
+    rc = all;
+  }
+#endif
+  return rc;
+}

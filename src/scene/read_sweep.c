@@ -1,0 +1,431 @@
+/* Reading a sweep file (sweep.h): the base scene, the varied keys and the
+ * explicit members, expanded into member scenes that are each loaded like
+ * `segcrush run BASE --set key=value ...` and validated before anything
+ * runs. Errors read like a scene's: file:line:col of the sweep file. */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "reader.h"
+#include "sweep.h"
+
+enum { MAX_MEMBERS = 100000 };
+
+static char *dup_str(const char *s) {
+  char *d = malloc(strlen(s) + 1);
+  if (d) strcpy(d, s);
+  return d;
+}
+
+static sc_status read_text(const char *path, char **text, size_t *len, char *err, size_t errlen) {
+  FILE *f = fopen(path, "rb");
+  if (!f) {
+    snprintf(err, errlen, "%s: cannot open the sweep file: %s", path, strerror(errno));
+    return SC_ERR_SCENE;
+  }
+  const size_t cap = 4u << 20;
+  char *buf = malloc(cap + 1);
+  *len = buf ? fread(buf, 1, cap, f) : 0;
+  const int bad = !buf || ferror(f) || *len == cap;
+  fclose(f);
+  if (bad) {
+    free(buf);
+    snprintf(err, errlen, "%s: cannot read the sweep file (or it is larger than 4 MiB)", path);
+    return SC_ERR_SCENE;
+  }
+  buf[*len] = 0;
+  *text = buf;
+  return SC_OK;
+}
+
+/* The key mark of map's i-th entry. */
+#define KEY_FAIL(c, map, i, ...) sc_scene_failf((c), (map)->items[i]->origin, (map)->key_line[i], (map)->key_col[i], __VA_ARGS__)
+
+static sc_status check_keys(sc_read_ctx *c, const sc_ynode *map, const char *where, const char *const *allowed) {
+  for (size_t i = 0; i < map->len; i++) {
+    int ok = 0;
+    for (const char *const *a = allowed; *a; a++) ok |= !strcmp(*a, map->keys[i]);
+    if (!ok) {
+      char list[256] = "";
+      for (const char *const *a = allowed; *a; a++)
+        snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", a == allowed ? "" : ", ", *a);
+      return KEY_FAIL(c, map, i, "%sunknown key '%s' (allowed: %s)", where, map->keys[i], list);
+    }
+  }
+  return SC_OK;
+}
+
+/* The node at a dotted path of a scene tree, or NULL. */
+static const sc_ynode *at_path(const sc_ynode *root, const char *path) {
+  const sc_ynode *n = root;
+  char key[128];
+  for (const char *p = path; n && *p;) {
+    const char *dot = strchr(p, '.');
+    const size_t len = dot ? (size_t)(dot - p) : strlen(p);
+    if (len >= sizeof key || n->kind != SC_YMAP) return NULL;
+    memcpy(key, p, len);
+    key[len] = 0;
+    n = sc_ynode_get(n, key);
+    p += len + (dot ? 1 : 0);
+  }
+  return n;
+}
+
+/* A value as a piece of a member name: letters, digits and . + - only. */
+static void name_piece(const char *key, const sc_ynode *label, const sc_ynode *value, char *buf, size_t len) {
+  char text[256];
+  size_t k = 0;
+  if (label) {
+    snprintf(text, sizeof text, "%s", label->text);
+  } else {
+    const char *last = strrchr(key, '.');
+    k = (size_t)snprintf(buf, len, "%s-", last ? last + 1 : key);
+    if (k >= len) k = len - 1;
+    sc_ynode_flow(value, text, sizeof text);
+  }
+  for (const char *p = text; *p && k + 1 < len; p++) {
+    const char ch = *p;
+    if ((ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || strchr("._+-", ch))
+      buf[k++] = ch;
+    else if (ch == ',') buf[k++] = '+';
+    else if (ch == ':') buf[k++] = '-';
+    else if (ch == ' ' || strchr("[]{}'\"", ch)) continue;
+    else buf[k++] = '_';
+  }
+  buf[k] = 0;
+}
+
+typedef struct member_spec {
+  const sc_ynode *name; /* explicit members: their name node (may be NULL) */
+  char gen[512];        /* the generated name */
+  sc_scene_override *ov;
+  size_t nov;
+} member_spec;
+
+static void append_note(char *err, size_t errlen, const char *path, const sc_ynode *mark, const char *member) {
+  const size_t k = strlen(err);
+  if (k < errlen)
+    snprintf(err + k, errlen - k, "\n%s:%d:%d: note: in sweep member '%s'", path, mark->line, mark->col, member);
+}
+
+void sc_sweep_free(sc_sweep **sweep) {
+  if (!sweep || !*sweep) return;
+  sc_sweep *s = *sweep;
+  for (size_t i = 0; i < s->nmembers; i++) {
+    sc_sweep_member *m = &s->members[i];
+    free(m->name);
+    sc_scene_free(&m->scene);
+    for (size_t k = 0; m->values && k < s->nkeys; k++) free(m->values[k]);
+    for (size_t k = 0; m->labels && k < s->nkeys; k++) free(m->labels[k]);
+    free(m->values);
+    free(m->labels);
+  }
+  free(s->members);
+  for (size_t k = 0; k < s->nkeys; k++) free(s->keys[k]);
+  free(s->keys);
+  free(s->name);
+  free(s->path);
+  free(s->text);
+  free(s->out_dir);
+  free(s->plot_species);
+  free(s);
+  *sweep = NULL;
+}
+
+static long key_index(const sc_sweep *s, const char *key) {
+  for (size_t k = 0; k < s->nkeys; k++)
+    if (!strcmp(s->keys[k], key)) return (long)k;
+  return -1;
+}
+
+static int add_key(sc_sweep *s, const char *key) {
+  if (key_index(s, key) >= 0) return 0;
+  char **k = realloc(s->keys, (s->nkeys + 1) * sizeof *k);
+  if (!k) return -1;
+  s->keys = k;
+  if (!(s->keys[s->nkeys] = dup_str(key))) return -1;
+  s->nkeys++;
+  return 0;
+}
+
+/* The top level of the sweep file: name, scene, combine, vary, labels,
+ * members, plot; fills s and the nodes the expansion reads. */
+typedef struct sweep_nodes {
+  const sc_ynode *vary, *labels, *members, *plot;
+  int zip;
+  size_t ncombos;
+  char *base;
+} sweep_nodes;
+
+static sc_status read_top(sc_read_ctx *c, sc_sweep *s, const sc_ynode *tree, const char *out_dir, sweep_nodes *nd) {
+  static const char *const top[] = {"name", "scene", "vary", "combine", "labels", "members", "plot", NULL};
+  sc_status st = check_keys(c, tree, "", top);
+  if (st) return st;
+  const sc_ynode *name = sc_ynode_get(tree, "name");
+  if (name) {
+    if (name->kind != SC_YSCALAR || !name->text[0]) return FAIL_AT(c, name, "name must be a non-empty string");
+    for (const char *p = name->text; *p; p++)
+      if (!((*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z') || (*p >= '0' && *p <= '9') || strchr("_.+-", *p)))
+        return FAIL_AT(c, name, "name '%s' has '%c'; a name may contain letters, digits and _ . + -", name->text, *p);
+    if (strspn(name->text, ".") == strlen(name->text)) return FAIL_AT(c, name, "name '%s' is only dots", name->text);
+    s->name = dup_str(name->text);
+  } else {
+    const char *b = strrchr(s->path, '/');
+    b = b ? b + 1 : s->path;
+    s->name = dup_str(b);
+    if (s->name) {
+      char *dot = strrchr(s->name, '.');
+      if (dot && dot != s->name) *dot = 0;
+    }
+  }
+  s->out_dir = out_dir ? dup_str(out_dir) : malloc(strlen(s->name ? s->name : "") + 8);
+  if (!s->name || !s->out_dir) return FAIL_AT(c, tree, "out of memory");
+  if (!out_dir) sprintf(s->out_dir, "out/%s", s->name);
+
+  const sc_ynode *scene = sc_ynode_get(tree, "scene");
+  if (!scene) return FAIL_AT(c, tree, "missing required key 'scene': the base scene, relative to this file");
+  if (scene->kind != SC_YSCALAR || !scene->text[0])
+    return FAIL_AT(c, scene, "scene must be the path of a scene file, relative to this sweep file");
+  const char *slash = strrchr(s->path, '/');
+  const size_t dl = scene->text[0] != '/' && slash ? (size_t)(slash - s->path) + 1 : 0;
+  nd->base = malloc(dl + strlen(scene->text) + 1);
+  if (!nd->base) return FAIL_AT(c, scene, "out of memory");
+  memcpy(nd->base, s->path, dl);
+  strcpy(nd->base + dl, scene->text);
+  FILE *f = fopen(nd->base, "rb");
+  if (!f) return FAIL_AT(c, scene, "scene: cannot open '%s' (%s)", nd->base, strerror(errno));
+  fclose(f);
+
+  const sc_ynode *combine = sc_ynode_get(tree, "combine");
+  if (combine && (combine->kind != SC_YSCALAR || (strcmp(combine->text, "grid") && strcmp(combine->text, "zip"))))
+    return FAIL_AT(c, combine, "combine: '%s' is not allowed (allowed: grid, every combination of the vary lists; "
+                   "zip, the lists side by side)", combine->kind == SC_YSCALAR ? combine->text : "a container");
+  nd->zip = combine && !strcmp(combine->text, "zip");
+
+  nd->vary = sc_ynode_get(tree, "vary");
+  nd->ncombos = 0;
+  if (nd->vary) {
+    if (nd->vary->kind != SC_YMAP || !nd->vary->len)
+      return FAIL_AT(c, nd->vary, "vary must map dotted scene keys to lists of values, e.g. params.D: [0.1, 0.2]");
+    nd->ncombos = 1;
+    for (size_t i = 0; i < nd->vary->len; i++) {
+      const sc_ynode *v = nd->vary->items[i];
+      if (v->kind != SC_YSEQ || !v->len)
+        return FAIL_AT(c, v, "vary.%s must be a non-empty list of values (a list value in a list: [[1, 1.5], [1, 2]])",
+                       nd->vary->keys[i]);
+      if (nd->zip && v->len != nd->vary->items[0]->len)
+        return FAIL_AT(c, v, "combine: zip takes lists of equal length; vary.%s has %zu values, vary.%s %zu",
+                       nd->vary->keys[i], v->len, nd->vary->keys[0], nd->vary->items[0]->len);
+      if (nd->zip) nd->ncombos = v->len;
+      else if ((nd->ncombos *= v->len) > MAX_MEMBERS)
+        return FAIL_AT(c, v, "the grid has more than %d members", MAX_MEMBERS);
+      if (add_key(s, nd->vary->keys[i])) return FAIL_AT(c, v, "out of memory");
+    }
+  }
+  nd->labels = sc_ynode_get(tree, "labels");
+  if (nd->labels) {
+    if (nd->labels->kind != SC_YMAP)
+      return FAIL_AT(c, nd->labels, "labels must map varied keys to lists of names, one per value");
+    for (size_t i = 0; i < nd->labels->len; i++) {
+      const sc_ynode *l = nd->labels->items[i];
+      const sc_ynode *v = nd->vary ? sc_ynode_get(nd->vary, nd->labels->keys[i]) : NULL;
+      if (!v) return KEY_FAIL(c, nd->labels, i, "labels.%s: not a key of vary", nd->labels->keys[i]);
+      if (l->kind != SC_YSEQ || l->len != v->len)
+        return FAIL_AT(c, l, "labels.%s must be a list of %zu names, one per value of vary.%s", nd->labels->keys[i],
+                       v->len, nd->labels->keys[i]);
+      for (size_t j = 0; j < l->len; j++)
+        if (l->items[j]->kind != SC_YSCALAR || !l->items[j]->text[0])
+          return FAIL_AT(c, l->items[j], "labels.%s[%zu] must be a non-empty name", nd->labels->keys[i], j);
+    }
+  }
+  nd->members = sc_ynode_get(tree, "members");
+  if (nd->members) {
+    static const char *const mkeys[] = {"name", "set", NULL};
+    if (nd->members->kind != SC_YSEQ)
+      return FAIL_AT(c, nd->members, "members must be a list of {name: ..., set: {key: value, ...}}");
+    if (nd->ncombos + nd->members->len > MAX_MEMBERS)
+      return FAIL_AT(c, nd->members, "more than %d members", MAX_MEMBERS);
+    for (size_t j = 0; j < nd->members->len; j++) {
+      const sc_ynode *m = nd->members->items[j];
+      if (m->kind != SC_YMAP) return FAIL_AT(c, m, "members[%zu] must be a mapping {name: ..., set: {...}}", j);
+      if ((st = check_keys(c, m, "in members: ", mkeys))) return st;
+      const sc_ynode *nm = sc_ynode_get(m, "name"), *set = sc_ynode_get(m, "set");
+      if (nm && (nm->kind != SC_YSCALAR || !nm->text[0]))
+        return FAIL_AT(c, nm, "members[%zu].name must be a non-empty name", j);
+      if (set && set->kind != SC_YMAP)
+        return FAIL_AT(c, set, "members[%zu].set must map dotted scene keys to values", j);
+      if (!nm && (!set || !set->len))
+        return FAIL_AT(c, m, "members[%zu] needs a name or a set to be named by", j);
+      for (size_t i = 0; set && i < set->len; i++)
+        if (add_key(s, set->keys[i])) return FAIL_AT(c, set, "out of memory");
+    }
+  }
+  if (!nd->ncombos && !(nd->members && nd->members->len))
+    return FAIL_AT(c, tree, "a sweep needs vary (keys with lists of values) or members (each with a set)");
+  s->plot_rows = s->plot_cols = -1;
+  nd->plot = sc_ynode_get(tree, "plot");
+  if (nd->plot) {
+    static const char *const pkeys[] = {"species", "rows", "columns", NULL};
+    if (nd->plot->kind != SC_YMAP)
+      return FAIL_AT(c, nd->plot, "plot must be a mapping {species: NAME, rows: KEY, columns: KEY}");
+    if ((st = check_keys(c, nd->plot, "in plot: ", pkeys))) return st;
+    const sc_ynode *sp = sc_ynode_get(nd->plot, "species");
+    if (sp) {
+      if (sp->kind != SC_YSCALAR) return FAIL_AT(c, sp, "plot.species must be a species name");
+      if (!(s->plot_species = dup_str(sp->text))) return FAIL_AT(c, sp, "out of memory");
+    }
+    const char *which[2] = {"rows", "columns"};
+    int *dst[2] = {&s->plot_rows, &s->plot_cols};
+    for (int w = 0; w < 2; w++) {
+      const sc_ynode *k = sc_ynode_get(nd->plot, which[w]);
+      if (!k) continue;
+      const long idx = k->kind == SC_YSCALAR ? key_index(s, k->text) : -1;
+      if (idx < 0) return FAIL_AT(c, k, "plot.%s must be one of the varied keys", which[w]);
+      *dst[w] = (int)idx;
+    }
+  }
+  return SC_OK;
+}
+
+/* The overrides and generated name of grid/zip combination idx. */
+static int combo_spec(const sweep_nodes *nd, size_t idx, member_spec *m) {
+  const sc_ynode *vary = nd->vary;
+  m->ov = calloc(vary->len + 2, sizeof *m->ov);
+  if (!m->ov) return -1;
+  size_t rest = idx, k = 0;
+  /* grid: the first key varies slowest, like nested loops in the listed order */
+  size_t *pick = calloc(vary->len, sizeof *pick);
+  if (!pick) return -1;
+  for (size_t i = vary->len; i-- > 0;) {
+    const size_t L = vary->items[i]->len;
+    pick[i] = nd->zip ? idx : rest % L;
+    rest = nd->zip ? rest : rest / L;
+  }
+  for (size_t i = 0; i < vary->len; i++) {
+    const sc_ynode *v = vary->items[i]->items[pick[i]];
+    const sc_ynode *lab = nd->labels ? sc_ynode_get(nd->labels, vary->keys[i]) : NULL;
+    m->ov[m->nov++] = (sc_scene_override){vary->keys[i], v, vary->key_line[i], vary->key_col[i]};
+    char piece[256];
+    name_piece(vary->keys[i], lab ? lab->items[pick[i]] : NULL, v, piece, sizeof piece);
+    k += (size_t)snprintf(m->gen + k, k < sizeof m->gen ? sizeof m->gen - k : 0, "%s%s", i ? "_" : "", piece);
+    if (k >= sizeof m->gen) k = sizeof m->gen - 1;
+  }
+  free(pick);
+  return 0;
+}
+
+static int member_spec_of(const sc_ynode *mnode, member_spec *m) {
+  const sc_ynode *set = sc_ynode_get(mnode, "set");
+  m->name = sc_ynode_get(mnode, "name");
+  m->ov = calloc((set ? set->len : 0) + 2, sizeof *m->ov);
+  if (!m->ov) return -1;
+  size_t k = 0;
+  for (size_t i = 0; set && i < set->len; i++) {
+    m->ov[m->nov++] = (sc_scene_override){set->keys[i], set->items[i], set->key_line[i], set->key_col[i]};
+    char piece[256];
+    name_piece(set->keys[i], NULL, set->items[i], piece, sizeof piece);
+    k += (size_t)snprintf(m->gen + k, k < sizeof m->gen ? sizeof m->gen - k : 0, "%s%s", i ? "_" : "", piece);
+    if (k >= sizeof m->gen) k = sizeof m->gen - 1;
+  }
+  return 0;
+}
+
+/* Loads member j's scene (base + sets + its overrides + name and output.dir). */
+static sc_status load_member(sc_read_ctx *c, sc_sweep *s, const sweep_nodes *nd, const sc_ynode *tree,
+                             const char *const *sets, size_t nsets, member_spec *spec, size_t j,
+                             sc_sweep_check_fn prepare) {
+  sc_sweep_member *m = &s->members[j];
+  const char *name = spec->name ? spec->name->text : spec->gen;
+  /* generated names that collide take their index */
+  char uniq[600];
+  snprintf(uniq, sizeof uniq, "%s", name);
+  for (size_t i = 0; i < j; i++)
+    if (!strcmp(s->members[i].name, uniq)) {
+      if (spec->name) return FAIL_AT(c, spec->name, "member name '%s' is used twice (also member %zu)", name, i + 1);
+      snprintf(uniq, sizeof uniq, "%.500s-%zu", name, j + 1);
+      i = (size_t)-1; /* check again */
+    }
+  if (!(m->name = dup_str(uniq))) return FAIL_AT(c, tree, "out of memory");
+  const sc_ynode *mark = spec->name ? spec->name : (spec->nov ? spec->ov[0].value : tree);
+  char *dir = malloc(strlen(s->out_dir) + strlen(uniq) + 16);
+  sc_ynode *nn = sc_ynode_new_scalar(uniq, s->path, mark->line, mark->col);
+  sc_ynode *dn = dir ? sc_ynode_new_scalar("", s->path, tree->line, tree->col) : NULL;
+  sc_status st = SC_OK;
+  if (!dir || !nn || !dn) st = FAIL_AT(c, tree, "out of memory");
+  if (!st) {
+    sprintf(dir, "%s/members/%s", s->out_dir, uniq);
+    free(dn->text);
+    dn->text = dir;
+    dir = NULL;
+    nn->quoted = dn->quoted = 1;
+    spec->ov[spec->nov++] = (sc_scene_override){"name", nn, mark->line, mark->col};
+    spec->ov[spec->nov++] = (sc_scene_override){"output.dir", dn, tree->line, tree->col};
+    st = sc_scene_load_with(nd->base, sets, nsets, spec->ov, spec->nov, &m->scene, c->err, c->errlen);
+    if (!st && prepare) st = prepare(&m->scene, c->err, c->errlen);
+    if (st) append_note(c->err, c->errlen, s->path, mark, uniq);
+  }
+  free(dir);
+  sc_ynode_free(nn);
+  sc_ynode_free(dn);
+  if (st) return st;
+  m->values = calloc(s->nkeys + 1, sizeof *m->values);
+  m->labels = calloc(s->nkeys + 1, sizeof *m->labels);
+  if (!m->values || !m->labels) return FAIL_AT(c, tree, "out of memory");
+  for (size_t k = 0; k < s->nkeys; k++) {
+    const sc_ynode *v = at_path(m->scene->tree, s->keys[k]);
+    char buf[4096] = "";
+    if (v) sc_ynode_flow(v, buf, sizeof buf);
+    const char *label = buf;
+    /* a label given for this member's value of a vary key */
+    const sc_ynode *lab = nd->labels ? sc_ynode_get(nd->labels, s->keys[k]) : NULL;
+    const sc_ynode *vl = nd->vary ? sc_ynode_get(nd->vary, s->keys[k]) : NULL;
+    for (size_t q = 0; lab && vl && q < spec->nov; q++)
+      if (!strcmp(spec->ov[q].key, s->keys[k]))
+        for (size_t i = 0; i < vl->len; i++)
+          if (vl->items[i] == spec->ov[q].value) label = lab->items[i]->text;
+    if (!(m->values[k] = dup_str(buf)) || !(m->labels[k] = dup_str(label))) return FAIL_AT(c, tree, "out of memory");
+  }
+  return SC_OK;
+}
+
+sc_status sc_sweep_load(const char *path, const char *const *sets, size_t nsets, const char *out_dir,
+                        sc_sweep_check_fn prepare, sc_sweep **out, char *err, size_t errlen) {
+  sc_read_ctx c = {err, errlen};
+  *out = NULL;
+  sc_sweep *s = calloc(1, sizeof *s);
+  if (!s || !(s->path = dup_str(path))) {
+    free(s);
+    snprintf(err, errlen, "%s: out of memory", path);
+    return SC_ERR_SCENE;
+  }
+  size_t len;
+  sc_status st = read_text(path, &s->text, &len, err, errlen);
+  sc_ynode *tree = st ? NULL : sc_ynode_parse(s->text, len, s->path, err, errlen);
+  if (!st && !tree) st = SC_ERR_SCENE;
+  if (!st && tree->kind != SC_YMAP)
+    st = FAIL_AT(&c, tree, "a sweep file is a mapping of keys (name, scene, vary, combine, labels, members, plot)");
+  sweep_nodes nd = {0};
+  if (!st) st = read_top(&c, s, tree, out_dir, &nd);
+  const size_t nexplicit = !st && nd.members ? nd.members->len : 0;
+  const size_t total = st ? 0 : nd.ncombos + nexplicit;
+  member_spec *specs = total ? calloc(total, sizeof *specs) : NULL;
+  if (!st && !(s->members = calloc(total, sizeof *s->members)))
+    st = FAIL_AT(&c, tree, "out of memory");
+  for (size_t j = 0; !st && j < total; j++) {
+    if (!specs || (j < nd.ncombos ? combo_spec(&nd, j, &specs[j]) : member_spec_of(nd.members->items[j - nd.ncombos], &specs[j])))
+      st = FAIL_AT(&c, tree, "out of memory");
+    s->nmembers = j + 1;
+    if (!st) st = load_member(&c, s, &nd, tree, sets, nsets, &specs[j], j, prepare);
+  }
+  for (size_t j = 0; specs && j < total; j++) free(specs[j].ov);
+  free(specs);
+  free(nd.base);
+  sc_ynode_free(tree);
+  if (st) {
+    sc_sweep_free(&s);
+    return st;
+  }
+  *out = s;
+  return SC_OK;
+}

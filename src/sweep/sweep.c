@@ -1,0 +1,385 @@
+/* The sweep runner (sweep.h): resume, dealing, the table of results.
+ *
+ * -j N forks one child per member, N at a time, dealt as children finish:
+ * a member is a whole sc_run, with its own SUNDIALS context, operator and
+ * files, and nothing shared; PLplot (not thread-safe) is only ever called by
+ * the parent after every member is done. A process per member also keeps a
+ * member that crashes or runs out of memory from taking the sweep with it.
+ * Threads would save the fork (about a millisecond) and nothing else. */
+#include "sweep.h"
+
+#include <errno.h>
+#include <jansson.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "output/writer.h"
+#include "segcrush/segcrush.h"
+
+double sc_sweep_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void sc_sweep_progress_show(sc_sweep_progress *p, int final) {
+  if (p->quiet) return;
+  const double now = sc_sweep_now(), el = now - p->t0;
+  /* on a terminal the line is redrawn at every change; into a file (a
+   * batch job's log) a line at most every 10 s, and the last one */
+  if (!p->tty && !final && now - p->last < 10) return;
+  p->last = now;
+  const size_t ran = p->done - p->skipped;
+  char eta[32] = "-";
+  if (ran > 0 && p->done < p->total)
+    snprintf(eta, sizeof eta, "%.0f s", el / (double)ran * (double)(p->total - p->done));
+  else if (p->done == p->total) snprintf(eta, sizeof eta, "0 s");
+  fprintf(stderr, "%ssweep %s: %zu/%zu done, %zu running, %zu failed, %zu skipped; %.1f s elapsed, ETA %s%s",
+          p->tty ? "\r" : "", p->name, p->done, p->total, p->running, p->failed, p->skipped, el, eta,
+          p->tty && !final ? "   " : "\n");
+  fflush(stderr);
+}
+
+int sc_sweep_run_member(const sc_sweep *sw, size_t i) {
+  const sc_sweep_member *m = &sw->members[i];
+  sc_run_options opt = {.quiet = 1};
+  sc_run_report rep;
+  char err[2048];
+  const sc_status st = sc_run(m->scene, &opt, &rep, err, sizeof err);
+  if (st) fprintf(stderr, "segcrush: sweep: member %s: %s\n", m->name, err);
+  return (int)st;
+}
+
+/* ---- resume ---- */
+
+static int files_equal(const char *a, const char *b) {
+  FILE *fa = fopen(a, "rb"), *fb = fopen(b, "rb");
+  int eq = fa && fb;
+  while (eq) {
+    const int ca = fgetc(fa), cb = fgetc(fb);
+    if (ca != cb) eq = 0;
+    if (ca == EOF) break;
+  }
+  if (fa) fclose(fa);
+  if (fb) fclose(fb);
+  return eq;
+}
+
+/* The member completed before with the scene it has now. */
+static int already_done(const sc_sweep *sw, size_t i) {
+  const sc_sweep_member *m = &sw->members[i];
+  const char *dir = sc_scene_output_dir(m->scene);
+  char path[4096], tmp[4096], err[512];
+  if (sc_path_join(path, sizeof path, dir, "summary.json")) return 0;
+  json_error_t je;
+  json_t *j = json_load_file(path, 0, &je);
+  const char *reason = j ? json_string_value(json_object_get(j, "reason")) : NULL;
+  const int completed = reason && !strcmp(reason, "completed") &&
+                        json_integer_value(json_object_get(j, "exit_status")) == 0;
+  json_decref(j);
+  if (!completed) return 0;
+  if (sc_path_join(path, sizeof path, dir, "scene.resolved.yaml") ||
+      sc_path_join(tmp, sizeof tmp, dir, ".scene.resume-check.yaml"))
+    return 0;
+  const int same = !sc_ynode_emit(m->scene->tree, tmp, err, sizeof err) && files_equal(path, tmp);
+  remove(tmp);
+  return same;
+}
+
+/* ---- the local dealers ---- */
+
+static void record(sc_sweep_progress *p, int *status, size_t i, int st) {
+  status[i] = st;
+  p->done++;
+  if (st) p->failed++;
+  sc_sweep_progress_show(p, 0);
+}
+
+static int run_serial(const sc_sweep *sw, const size_t *todo, size_t ntodo, int *status, sc_sweep_progress *p) {
+  for (size_t k = 0; k < ntodo; k++) {
+    p->running = 1;
+    sc_sweep_progress_show(p, 0);
+    const int st = sc_sweep_run_member(sw, todo[k]);
+    p->running = 0;
+    record(p, status, todo[k], st);
+  }
+  return 0;
+}
+
+static int run_forked(const sc_sweep *sw, const size_t *todo, size_t ntodo, int jobs, int *status,
+                      sc_sweep_progress *p, char *err, size_t errlen) {
+  pid_t *pids = calloc((size_t)jobs, sizeof *pids);
+  size_t *which = calloc((size_t)jobs, sizeof *which);
+  if (!pids || !which) {
+    free(pids);
+    free(which);
+    snprintf(err, errlen, "out of memory");
+    return -1;
+  }
+  size_t next = 0;
+  int rc = 0;
+  while (next < ntodo || p->running) {
+    while (!rc && (int)p->running < jobs && next < ntodo) {
+      int slot = 0;
+      while (pids[slot]) slot++;
+      fflush(NULL); /* nothing buffered is written twice */
+      const pid_t pid = fork();
+      if (pid < 0) {
+        snprintf(err, errlen, "fork: %s", strerror(errno));
+        rc = -1;
+        break;
+      }
+      if (pid == 0) {
+        const int st = sc_sweep_run_member(sw, todo[next]);
+        fflush(NULL);
+        _exit(st);
+      }
+      pids[slot] = pid;
+      which[slot] = todo[next++];
+      p->running++;
+      sc_sweep_progress_show(p, 0);
+    }
+    if (!p->running) break;
+    int ws;
+    const pid_t pid = waitpid(-1, &ws, 0);
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      snprintf(err, errlen, "waitpid: %s", strerror(errno));
+      rc = -1;
+      break;
+    }
+    for (int s = 0; s < jobs; s++)
+      if (pids[s] == pid) {
+        pids[s] = 0;
+        p->running--;
+        /* a member killed by a signal counts as a failed run */
+        const int st = WIFEXITED(ws) ? WEXITSTATUS(ws) : SC_ERR_RUN;
+        if (!WIFEXITED(ws))
+          fprintf(stderr, "segcrush: sweep: member %s: killed by signal %d\n", sw->members[which[s]].name,
+                  WIFSIGNALED(ws) ? WTERMSIG(ws) : 0);
+        record(p, status, which[s], st);
+      }
+  }
+  free(pids);
+  free(which);
+  return rc;
+}
+
+/* ---- the table ---- */
+
+typedef struct row {
+  int exit;
+  int have_summary;
+  char reason[1024];
+  double wall, dist, sum_error, drift;
+  long steps, rhs, events;
+} row;
+
+static void read_row(const sc_sweep_member *m, int exit_status, row *r) {
+  memset(r, 0, sizeof *r);
+  r->exit = exit_status;
+  r->dist = NAN;
+  r->sum_error = NAN;
+  r->drift = NAN;
+  r->wall = NAN;
+  const char *dir = sc_scene_output_dir(m->scene);
+  char path[4096];
+  json_error_t je;
+  json_t *j = sc_path_join(path, sizeof path, dir, "summary.json") ? NULL : json_load_file(path, 0, &je);
+  if (j) {
+    r->have_summary = 1;
+    const char *reason = json_string_value(json_object_get(j, "reason"));
+    snprintf(r->reason, sizeof r->reason, "%s", reason ? reason : "");
+    r->wall = json_number_value(json_object_get(j, "wall_seconds"));
+    r->steps = (long)json_integer_value(json_object_get(j, "steps"));
+    r->rhs = (long)json_integer_value(json_object_get(j, "rhs_evals"));
+    r->sum_error = json_number_value(json_object_get(j, "max_abs_sum_phi_minus_1"));
+    r->events = (long)json_integer_value(json_object_get(json_object_get(j, "breakage"), "events"));
+    const char *k;
+    json_t *v;
+    double d = 0;
+    json_object_foreach(json_object_get(j, "mass_drift_relative"), k, v) d = fmax(d, fabs(json_number_value(v)));
+    r->drift = d;
+    if (r->exit == SC_MEMBER_TODO) r->exit = (int)json_integer_value(json_object_get(j, "exit_status"));
+    json_decref(j);
+  } else {
+    snprintf(r->reason, sizeof r->reason, "no summary.json (the run exited with %d)", exit_status);
+  }
+  /* the last line of segregation.csv */
+  FILE *f = sc_path_join(path, sizeof path, dir, "segregation.csv") ? NULL : fopen(path, "r");
+  if (f) {
+    char line[256];
+    double t, d;
+    while (fgets(line, sizeof line, f))
+      if (sscanf(line, "%lf,%lf", &t, &d) == 2) r->dist = d;
+    fclose(f);
+  }
+}
+
+static void csv_field(FILE *f, const char *s) {
+  if (!strpbrk(s, ",\"\n")) {
+    fputs(s, f);
+    return;
+  }
+  fputc('"', f);
+  for (; *s; s++) {
+    if (*s == '"') fputc('"', f);
+    fputc(*s, f);
+  }
+  fputc('"', f);
+}
+
+static void csv_num(FILE *f, double v) {
+  if (isnan(v)) fputs(",", f);
+  else fprintf(f, ",%.17g", v);
+}
+
+static int write_tables(const sc_sweep *sw, const row *rows, const char *const *sets, size_t nsets, char *err,
+                        size_t errlen) {
+  char path[4096], tmp[4200];
+  /* sweep.csv */
+  if (sc_path_join(path, sizeof path, sw->out_dir, "sweep.csv")) goto toolong;
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  FILE *f = fopen(tmp, "w");
+  if (!f) {
+    snprintf(err, errlen, "%s: cannot write: %s", tmp, strerror(errno));
+    return -1;
+  }
+  fputs("member", f);
+  for (size_t k = 0; k < sw->nkeys; k++) fputc(',', f), csv_field(f, sw->keys[k]);
+  fputs(",status,exit,reason,dir,wall_s,steps,rhs_evals,segregation_distance,max_sum_error,max_mass_drift,events\n", f);
+  for (size_t i = 0; i < sw->nmembers; i++) {
+    const row *r = &rows[i];
+    const sc_sweep_member *m = &sw->members[i];
+    csv_field(f, m->name);
+    for (size_t k = 0; k < sw->nkeys; k++) fputc(',', f), csv_field(f, m->values[k]);
+    fprintf(f, ",%s,%d,", r->exit == 0 ? "completed" : "failed", r->exit);
+    csv_field(f, r->reason);
+    fprintf(f, ",members/");
+    csv_field(f, m->name);
+    csv_num(f, r->wall);
+    fprintf(f, ",%ld,%ld", r->steps, r->rhs);
+    csv_num(f, r->dist);
+    csv_num(f, r->sum_error);
+    csv_num(f, r->drift);
+    fprintf(f, ",%ld\n", r->events);
+  }
+  if ((ferror(f) | fclose(f)) || rename(tmp, path)) {
+    remove(tmp);
+    snprintf(err, errlen, "%s: cannot write", path);
+    return -1;
+  }
+  /* sweep.json: the same, and the sweep file's text with the --set given */
+  json_t *root = json_object(), *members = json_array(), *keys = json_array(), *setv = json_array();
+  for (size_t k = 0; k < sw->nkeys; k++) json_array_append_new(keys, json_string(sw->keys[k]));
+  for (size_t k = 0; k < nsets; k++) json_array_append_new(setv, json_string(sets[k]));
+  size_t ncompleted = 0;
+  for (size_t i = 0; i < sw->nmembers; i++) {
+    const row *r = &rows[i];
+    const sc_sweep_member *m = &sw->members[i];
+    json_t *vals = json_object();
+    for (size_t k = 0; k < sw->nkeys; k++) json_object_set_new(vals, sw->keys[k], json_string(m->values[k]));
+    char dir[4096];
+    snprintf(dir, sizeof dir, "members/%s", m->name);
+    json_t *o = json_pack("{s:s, s:o, s:s, s:i, s:s, s:s, s:I, s:I, s:I}", "member", m->name, "values", vals,
+                          "status", r->exit == 0 ? "completed" : "failed", "exit", r->exit, "reason", r->reason, "dir",
+                          dir, "steps", (json_int_t)r->steps, "rhs_evals", (json_int_t)r->rhs, "events",
+                          (json_int_t)r->events);
+    const char *nk[] = {"wall_s", "segregation_distance", "max_sum_error", "max_mass_drift"};
+    const double nv[] = {r->wall, r->dist, r->sum_error, r->drift};
+    for (int q = 0; q < 4; q++) json_object_set_new(o, nk[q], isnan(nv[q]) ? json_null() : json_real(nv[q]));
+    json_array_append_new(members, o);
+    ncompleted += r->exit == 0;
+  }
+  json_object_set_new(root, "sweep", json_string(sw->name));
+  json_object_set_new(root, "sweep_file", json_string(sw->path));
+  json_object_set_new(root, "sweep_text", json_string(sw->text));
+  json_object_set_new(root, "set", setv);
+  json_object_set_new(root, "keys", keys);
+  json_object_set_new(root, "total", json_integer((json_int_t)sw->nmembers));
+  json_object_set_new(root, "completed", json_integer((json_int_t)ncompleted));
+  json_object_set_new(root, "failed", json_integer((json_int_t)(sw->nmembers - ncompleted)));
+  json_object_set_new(root, "members", members);
+  if (sc_path_join(path, sizeof path, sw->out_dir, "sweep.json")) {
+    json_decref(root);
+    goto toolong;
+  }
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  const int bad = json_dump_file(root, tmp, JSON_INDENT(2) | JSON_REAL_PRECISION(17) | JSON_PRESERVE_ORDER);
+  json_decref(root);
+  if (bad || rename(tmp, path)) {
+    remove(tmp);
+    snprintf(err, errlen, "%s: cannot write", path);
+    return -1;
+  }
+  return 0;
+toolong:
+  snprintf(err, errlen, "%s: path too long", sw->out_dir);
+  return -1;
+}
+
+int sc_sweep_execute(const sc_sweep *sw, const sc_sweep_options *o, char *err, size_t errlen) {
+  const int manager = o->mpi_size <= 1 || o->mpi_rank == 0;
+  int *status = malloc((sw->nmembers + 1) * sizeof *status);
+  size_t *todo = malloc((sw->nmembers + 1) * sizeof *todo);
+  row *rows = calloc(sw->nmembers + 1, sizeof *rows);
+  if (!status || !todo || !rows) {
+    free(status);
+    free(todo);
+    free(rows);
+    snprintf(err, errlen, "out of memory");
+    return SC_ERR_IO;
+  }
+  sc_sweep_progress p = {.total = sw->nmembers, .t0 = sc_sweep_now(), .last = sc_sweep_now(), .quiet = o->quiet || !manager,
+                         .tty = isatty(2), .name = sw->name};
+  size_t ntodo = 0;
+  int rc = 0;
+  char members[4096];
+  err[0] = 0;
+  if (manager) {
+    snprintf(members, sizeof members, "%s/members", sw->out_dir);
+    if (sc_mkdir_p(members, err, errlen)) rc = SC_ERR_IO;
+    for (size_t i = 0; !rc && i < sw->nmembers; i++) {
+      status[i] = SC_MEMBER_TODO;
+      if (already_done(sw, i)) {
+        p.done++;
+        p.skipped++;
+      } else {
+        todo[ntodo++] = i;
+      }
+    }
+    if (!rc && p.skipped && !p.quiet)
+      fprintf(stderr, "segcrush: sweep %s: %zu of %zu members completed before with the same scene; skipped\n",
+              sw->name, p.skipped, sw->nmembers);
+  }
+  if (!rc) {
+    int drc;
+#ifdef SC_HAVE_MPI
+    if (o->mpi_size > 1) drc = sc_sweep_mpi_deal(sw, todo, ntodo, status, o->mpi_rank, o->mpi_size, &p);
+    else
+#endif
+      drc = o->jobs > 1 ? run_forked(sw, todo, ntodo, o->jobs, status, &p, err, errlen)
+                        : run_serial(sw, todo, ntodo, status, &p);
+    if (drc) {
+      if (!err[0]) snprintf(err, errlen, "dealing the members failed");
+      rc = SC_ERR_IO;
+    }
+  }
+  if (!rc && manager) {
+    sc_sweep_progress_show(&p, 1);
+    for (size_t i = 0; i < sw->nmembers; i++) read_row(&sw->members[i], status[i], &rows[i]);
+    if (write_tables(sw, rows, o->sets, o->nsets, err, errlen)) rc = SC_ERR_IO;
+    if (!rc)
+      for (size_t i = 0; i < sw->nmembers; i++)
+        if (rows[i].exit) rc = SC_ERR_RUN;
+  }
+  free(status);
+  free(todo);
+  free(rows);
+  return rc;
+}

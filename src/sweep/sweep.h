@@ -1,0 +1,55 @@
+/* Running a sweep (src/scene/sweep.h describes its members): every member
+ * an ordinary run directory DIR/members/NAME written by sc_run, then
+ * DIR/sweep.csv and DIR/sweep.json from the members' summary.json and
+ * segregation.csv. How the members are executed is a separate choice that
+ * never changes what they write (style.md, DifferentialEquations.jl
+ * ensembles): in this process one after another (-j 1), in N forked
+ * children dealt one member at a time (-j N), or dealt to MPI ranks by
+ * rank 0 (sweep_mpi.c). */
+#ifndef SC_SWEEP_RUN_H
+#define SC_SWEEP_RUN_H
+
+#include "scene/sweep.h"
+
+typedef struct sc_sweep_options {
+  int jobs;     /* members at a time on this machine (1: in this process) */
+  int quiet;    /* no progress line */
+  int plot;     /* the sweep's pictures into DIR/plots */
+  int mpi_rank, mpi_size; /* mpi_size > 1: deal through MPI (sweep_mpi.c) */
+  const char *const *sets; /* the command line's --set, recorded in sweep.json */
+  size_t nsets;
+} sc_sweep_options;
+
+/* What a member's run is recorded as. */
+enum { SC_MEMBER_TODO = -1 };
+
+/* Runs the sweep. Returns 0 when every member completed, 1 when any
+ * failed (recorded in sweep.csv; the others ran), 3 when the sweep's own
+ * files cannot be written. */
+int sc_sweep_execute(const sc_sweep *sweep, const sc_sweep_options *options, char *err, size_t errlen);
+
+/* ---- shared with the MPI dealer ---- */
+
+/* Runs member i in this process; its exit status (0, 1, 3; 2 cannot happen
+ * after validation). */
+int sc_sweep_run_member(const sc_sweep *sweep, size_t i);
+
+/* The progress line: done, running and failed of the total. */
+typedef struct sc_sweep_progress {
+  size_t total, done, running, failed, skipped;
+  double t0, last; /* start; the last line shown */
+  int quiet, tty;
+  const char *name;
+} sc_sweep_progress;
+void sc_sweep_progress_show(sc_sweep_progress *p, int final);
+double sc_sweep_now(void);
+
+#ifdef SC_HAVE_MPI
+/* Rank 0 deals the indices todo[0..ntodo) to ranks 1.. as they ask and
+ * writes each member's exit status into status[]; the other ranks run
+ * what they are dealt. 0, or -1 on an MPI failure. */
+int sc_sweep_mpi_deal(const sc_sweep *sweep, const size_t *todo, size_t ntodo, int *status, int rank, int size,
+                      sc_sweep_progress *progress);
+#endif
+
+#endif

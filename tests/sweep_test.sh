@@ -1,0 +1,220 @@
+#!/usr/bin/env bash
+# segcrush sweep: grid and zip expansion (counts, names, values in the
+# member scenes); members bit-identical to `segcrush run` of their resolved
+# scenes; a failing member is recorded, the others run, exit 1; resume skips
+# completed unchanged members and reruns changed and failed ones; a bad key
+# in one member is refused before anything runs, at its file:line:col;
+# -j 2 writes what -j 1 writes. With --mpi MPIEXEC only: 3 MPI ranks write
+# what -j 1 writes.
+#   sweep_test.sh path/to/segcrush [--mpi path/to/mpiexec]
+set -u
+SEGCRUSH=$(realpath "${1:?usage: sweep_test.sh path/to/segcrush [--mpi mpiexec]}")
+MPIEXEC=
+[ "${2:-}" = "--mpi" ] && MPIEXEC=${3:?--mpi needs the mpiexec path}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work" || exit 1
+: > "$work/results"
+ok() { echo P >> "$work/results"; }
+bad() { echo F >> "$work/results"; echo "FAIL: $*" >&2; }
+check() { if eval "$2"; then ok; else bad "$1"; fi; }
+py() { /usr/bin/python3 -c "$@"; }
+summary() {
+  pass=$(grep -c P "$work/results"); fail=$(grep -c F "$work/results")
+  echo "sweep_test: $pass passed, $fail failed"
+  [ "$fail" -eq 0 ]
+}
+
+
+mkdir -p cases/sub
+cat > cases/sub/base.yaml <<'YAML'
+name: tiny
+species: {sizes: [1.5, 1.0], names: [large, small]}
+params: {C: 2, D: 0.2, P0: 0.5}
+grid: {nz: 20}
+initial: {phi: [0.5, 0.5]}
+time: {t_end: 0.1, output_dt: 0.02}
+solver: {method: heun, dt: 0.001}
+YAML
+# the base scene relative to the sweep file; a grid of 2 x 3, two explicit
+# members (one with a list value), one of them failing at run time (exit 1)
+cat > cases/grid.yaml <<'YAML'
+name: g
+scene: sub/base.yaml
+vary:
+  params.D: [0.1, 0.3]
+  params.P0: [0.1, 0.2, 0.5]
+members:
+  - {name: wide, set: {params.C: 4, species.sizes: [2, 1]}}
+  - {name: stops, set: {solver.method: erk, solver.max_steps: 2}}
+YAML
+
+# ---- grid expansion, -j 1 ----
+"$SEGCRUSH" sweep cases/grid.yaml --out j1 --quiet 2> j1.stderr
+rc=$?
+check "grid sweep with a failing member exits 1 (got $rc: $(cat j1.stderr))" '[ $rc -eq 1 ]'
+check "the failing member says why on stderr" 'grep -q "member stops: .*max_steps" j1.stderr'
+members=$(cd j1/members 2>/dev/null && ls | tr '\n' ' ')
+check "grid: 6 + 2 members, named by their values (got: $members)" \
+  '[ "$members" = "D-0.1_P0-0.1 D-0.1_P0-0.2 D-0.1_P0-0.5 D-0.3_P0-0.1 D-0.3_P0-0.2 D-0.3_P0-0.5 stops wide " ]'
+check "grid: member D-0.3_P0-0.2 runs D = 0.3, P0 = 0.2" \
+  'grep -q "^  D: 0.3$" j1/members/D-0.3_P0-0.2/scene.resolved.yaml && grep -q "^  P0: 0.2$" j1/members/D-0.3_P0-0.2/scene.resolved.yaml'
+check "explicit member: its set (a list value too) is in its scene" \
+  'grep -q "^  C: 4$" j1/members/wide/scene.resolved.yaml && grep -q "sizes: \[2, 1\]" j1/members/wide/scene.resolved.yaml'
+check "a member's scene name is the member name" 'grep -q "^name: \"D-0.1_P0-0.5\"" j1/members/D-0.1_P0-0.5/scene.resolved.yaml'
+py '
+import csv, json, sys
+rows = list(csv.DictReader(open("j1/sweep.csv")))
+want = ["member", "params.D", "params.P0", "params.C", "species.sizes", "solver.method", "solver.max_steps",
+        "status", "exit", "reason", "dir", "wall_s", "steps", "rhs_evals", "segregation_distance",
+        "max_sum_error", "max_mass_drift", "events"]
+assert list(rows[0].keys()) == want, list(rows[0].keys())
+assert len(rows) == 8
+by = {r["member"]: r for r in rows}
+assert by["D-0.3_P0-0.5"]["params.D"] == "0.3" and by["D-0.3_P0-0.5"]["params.P0"] == "0.5"
+assert by["wide"]["species.sizes"] == "[2, 1]" and by["wide"]["params.D"] == "0.2"
+assert by["stops"]["status"] == "failed" and by["stops"]["exit"] == "1" and "max_steps" in by["stops"]["reason"]
+for m, r in by.items():
+    if m != "stops":
+        assert r["status"] == "completed" and r["exit"] == "0" and r["reason"] == "completed", r
+        assert r["steps"] == "100" and r["dir"] == "members/" + m, r
+        assert 0 < float(r["segregation_distance"]) < 1 and float(r["max_sum_error"]) < 1e-12
+j = json.load(open("j1/sweep.json"))
+assert j["total"] == 8 and j["completed"] == 7 and j["failed"] == 1 and len(j["members"]) == 8
+assert j["members"][0]["values"]["params.D"] == "0.1" and "vary:" in j["sweep_text"]
+' 2> py.err
+check "sweep.csv and sweep.json: columns, rows, values, statuses ($(tail -1 py.err))" '[ ! -s py.err ]'
+
+# ---- every member is bit-identical to segcrush run of its resolved scene ----
+same=0
+for m in D-0.1_P0-0.1 D-0.3_P0-0.5 wide; do
+  "$SEGCRUSH" run "j1/members/$m/scene.resolved.yaml" --out "single_$m" --quiet &&
+    cmp -s "j1/members/$m/column.csv" "single_$m/column.csv" &&
+    cmp -s "j1/members/$m/segregation.csv" "single_$m/segregation.csv" && same=$((same + 1))
+done
+check "members bit-identical to single runs ($same of 3)" '[ $same -eq 3 ]'
+
+# ---- -j 2 writes what -j 1 writes ----
+# compare_dirs A B: every member's files and sweep.csv apart from wall_s
+compare_dirs() {
+  local a=$1 b=$2 n=0 m f
+  for m in $(cd "$a/members" && ls); do
+    for f in column.csv segregation.csv; do
+      cmp -s "$a/members/$m/$f" "$b/members/$m/$f" && n=$((n + 1))
+    done
+    diff -q <(sed 's#^  dir: .*##' "$a/members/$m/scene.resolved.yaml") \
+            <(sed 's#^  dir: .*##' "$b/members/$m/scene.resolved.yaml") > /dev/null && n=$((n + 1))
+  done
+  py '
+import csv, sys
+a, b = (list(csv.DictReader(open(p + "/sweep.csv"))) for p in sys.argv[1:3])
+for r in a + b: r.pop("wall_s")
+sys.exit(0 if a == b else 1)' "$a" "$b" && n=$((n + 1))
+  echo $n
+}
+# ---- MPI: 3 ranks write what -j 1 writes ----
+if [ -n "$MPIEXEC" ]; then
+  "$MPIEXEC" --allow-run-as-root --oversubscribe -n 3 "$SEGCRUSH" sweep cases/grid.yaml --out mpi --quiet 2> mpi.stderr
+  rc=$?
+  check "mpirun -n 3 exits 1 for the failing member (got $rc: $(head -3 mpi.stderr))" '[ $rc -eq 1 ]'
+  n=$(compare_dirs j1 mpi)
+  check "MPI, 3 ranks: the same member files and sweep.csv as -j 1 ($n of 25)" '[ "$n" -eq 25 ]'
+  summary
+  exit
+fi
+
+
+"$SEGCRUSH" sweep cases/grid.yaml --out j2 -j 2 --quiet 2> j2.stderr
+rc=$?
+check "-j 2 exits 1 too (got $rc)" '[ $rc -eq 1 ]'
+n=$(compare_dirs j1 j2)
+check "-j 2: the same member files and sweep.csv as -j 1 ($n of 25)" '[ "$n" -eq 25 ]'
+
+# ---- resume: completed unchanged members are skipped, changed and failed ones rerun ----
+stamp() { stat -c %Y.%y "j1/members/$1/column.csv"; }
+before_a=$(stamp D-0.1_P0-0.1) before_w=$(stamp wide)
+sleep 0.01
+sed -i 's/params.C: 4/params.C: 5/' cases/grid.yaml
+"$SEGCRUSH" sweep cases/grid.yaml --out j1 2> resume.stderr
+rc=$?
+check "resume: exit 1 (the failing member reran and failed again; got $rc)" '[ $rc -eq 1 ]'
+check "resume: 6 of 8 skipped ($(grep skipped resume.stderr | head -1))" 'grep -q "6 of 8 members completed before" resume.stderr'
+check "resume: an unchanged member is not rerun" '[ "$(stamp D-0.1_P0-0.1)" = "$before_a" ]'
+check "resume: the changed member is rerun with its new value" \
+  '[ "$(stamp wide)" != "$before_w" ] && grep -q "^  C: 5$" j1/members/wide/scene.resolved.yaml'
+check "resume: the progress line counts the skipped" 'grep -q "8/8 done, 0 running, 1 failed, 6 skipped" resume.stderr'
+
+# ---- zip ----
+cat > cases/zip.yaml <<'YAML'
+name: z
+scene: sub/base.yaml
+vary:
+  params.D: [0.1, 0.2, 0.4]
+  initial.phi: [[0.5, 0.5], [0.25, 0.75], [0.75, 0.25]]
+combine: zip
+labels: {initial.phi: [even, small_rich, large_rich]}
+YAML
+"$SEGCRUSH" sweep cases/zip.yaml --out zip --quiet 2> zip.stderr
+rc=$?
+members=$(cd zip/members 2>/dev/null && ls | tr '\n' ' ')
+check "zip: 3 members named by value and label, exit 0 (rc $rc, got: $members)" \
+  '[ $rc -eq 0 ] && [ "$members" = "D-0.1_even D-0.2_small_rich D-0.4_large_rich " ]'
+check "zip: member D-0.4_large_rich runs D = 0.4 and phi [0.75, 0.25]" \
+  'grep -q "^  D: 0.4$" zip/members/D-0.4_large_rich/scene.resolved.yaml && grep -q "phi: \[0.75, 0.25\]" zip/members/D-0.4_large_rich/scene.resolved.yaml'
+
+# ---- bad sweep files: exit 2, file:line:col, nothing written ----
+# expect_bad NAME 'file:line:col: error: substring' < sweep
+expect_bad() {
+  cat > "cases/$1.yaml"
+  "$SEGCRUSH" sweep "cases/$1.yaml" --out "out_$1" > /dev/null 2> "$1.stderr"
+  local rc=$?
+  if [ $rc -eq 2 ] && grep -qF -- "$2" "$1.stderr" && [ ! -e "out_$1" ]; then ok
+  else bad "$1: exit $rc, wanted 2 and '$2' and no output; got: $(cat "$1.stderr")"; fi
+}
+expect_bad member_typo "cases/member_typo.yaml:6:31: error: in params: unknown key 'Cx' (allowed: C, D, P0)" <<'YAML'
+name: t
+scene: sub/base.yaml
+vary: {params.D: [0.1, 0.2]}
+members:
+  - {name: fine, set: {params.C: 4}}
+  - {name: typo, set: {params.Cx: 4}}
+YAML
+check "the refused member is named in a note" 'grep -q "cases/member_typo.yaml:6:12: note: in sweep member .typo." member_typo.stderr'
+expect_bad vary_range "cases/vary_range.yaml:3:24: error: params.D must be >= 0 (got -1)" <<'YAML'
+name: r
+scene: sub/base.yaml
+vary: {params.D: [0.1, -1]}
+YAML
+expect_bad zip_lengths "cases/zip_lengths.yaml:3:36: error: combine: zip takes lists of equal length" <<'YAML'
+name: r
+scene: sub/base.yaml
+vary: {params.D: [0.1], params.P0: [1, 2]}
+combine: zip
+YAML
+expect_bad top_key "cases/top_key.yaml:3:1: error: unknown key 'vari'" <<'YAML'
+name: r
+scene: sub/base.yaml
+vari: {params.D: [0.1]}
+YAML
+expect_bad no_scene "cases/no_scene.yaml:2:8: error: scene: cannot open 'cases/nothere.yaml'" <<'YAML'
+name: r
+scene: nothere.yaml
+vary: {params.D: [0.1]}
+YAML
+expect_bad heun_limit "cases/heun_limit.yaml:4:19: note: in sweep member 'D-50'" <<'YAML'
+name: r
+scene: sub/base.yaml
+vary:
+  params.D: [0.1, 50]
+YAML
+expect_bad dup_name "cases/dup_name.yaml:5:12: error: member name 'a' is used twice" <<'YAML'
+name: r
+scene: sub/base.yaml
+members:
+  - {name: a, set: {params.C: 3}}
+  - {name: a, set: {params.C: 4}}
+YAML
+"$SEGCRUSH" sweep cases/grid.yaml --out bad_j -j 0 2> /dev/null
+check "-j 0 is refused with exit 2" '[ $? -eq 2 ] && [ ! -e bad_j ]'
+
+summary
