@@ -64,6 +64,7 @@ add_library(segcrush_core STATIC
   src/integrate/sparse.c
   src/output/writer.c
   src/simulate.c
+  src/auto_dt.c
   src/run.c
   src/workprec.c
   src/tribreak.c

@@ -123,6 +123,8 @@ static sc_status preflight(const sc_scene *scene, sc_operator *op, const double 
   const sc_config *c = sc_scene_config(scene);
   *heun_limit_out = HUGE_VAL;
   if (c->method != SC_METHOD_HEUN) return SC_OK;
+  if (c->dt_auto)
+    return sc_scene_error_at(scene, "solver.dt", err, errlen, "solver.dt: auto is resolved before a run (sc_scene_resolve_dt)");
   double ldiff, lconv;
   const double limit = heun_limit(op, c, y0, &ldiff, &lconv);
   *heun_limit_out = limit;

@@ -144,6 +144,33 @@ check "resume: the changed member is rerun with its new value" \
   '[ "$(stamp wide)" != "$before_w" ] && grep -q "^  C: 5$" j1/members/wide/scene.resolved.yaml'
 check "resume: the progress line counts the skipped" 'grep -q "8/8 done, 0 running, 1 failed, 6 skipped" resume.stderr'
 
+# ---- solver.dt: auto (heun): a P0 sweep that a fixed dt of 0.001 cannot run ----
+cat > cases/auto.yaml <<'YAML'
+name: a
+scene: sub/base.yaml
+vary: {params.P0: [0.5, 20]}
+YAML
+"$SEGCRUSH" sweep cases/auto.yaml --out fixed --quiet 2> fixed.stderr
+check "fixed dt 0.001 at P0 = 20 is refused before anything runs" \
+  '[ $? -eq 2 ] && grep -q "exceeds the explicit diffusion limit" fixed.stderr && [ ! -e fixed ]'
+"$SEGCRUSH" sweep cases/auto.yaml --out auto --set solver.dt=auto --quiet 2> auto.stderr
+check "--set solver.dt=auto: the sweep completes ($(cat auto.stderr))" '[ $? -eq 0 ]'
+py '
+import json, re
+for m in ["P0-0.5", "P0-20"]:
+    y = open("auto/members/%s/scene.resolved.yaml" % m).read()
+    dt = float(re.search(r"^  dt: (\S+)$", y, re.M).group(1))
+    s = json.load(open("auto/members/%s/summary.json" % m))
+    lim = s["integrator"]["heun_dt_limit_estimate"]
+    k = 0.02 / dt
+    assert abs(k - round(k)) < 1e-9, (m, dt, k)              # output_dt a whole number of steps
+    assert dt <= 0.9 * lim and 0.02 / (round(k) - 1) > 0.9 * lim, (m, dt, lim)   # the largest such step
+    assert s["steps"] == round(0.1 / dt), (m, s["steps"], dt)
+' 2> py.err
+check "dt: auto is the largest step below 0.9 x the limit dividing output_dt ($(tail -1 py.err))" '[ ! -s py.err ]'
+"$SEGCRUSH" run auto/members/P0-20/scene.resolved.yaml --out auto_single --quiet
+check "dt: auto member bit-identical to segcrush run of its resolved scene" 'cmp -s auto/members/P0-20/column.csv auto_single/column.csv'
+
 # ---- zip ----
 cat > cases/zip.yaml <<'YAML'
 name: z

@@ -11,6 +11,7 @@
 #include "output/writer.h"
 #include "scene/scene.h"
 #include "sweep_cmd.h"
+#include "auto_dt.h"
 #include "simulate.h"
 #include "tribreak.h"
 #include "segcrush/segcrush.h"
@@ -349,8 +350,10 @@ int main(int argc, char **argv) {
   sc_status st = sc_scene_load(scene_path, sets, nsets, &scene, err, sizeof err);
   free(sets);
   free(out_set);
+  if (!st) st = sc_scene_resolve_dt(scene, err, sizeof err); /* solver.dt: auto */
   if (st) {
     fprintf(stderr, "%s\n", err);
+    sc_scene_free(&scene);
     return st;
   }
   if (workprec) {

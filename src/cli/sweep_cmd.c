@@ -13,6 +13,7 @@
 #include <mpi.h>
 #endif
 
+#include "auto_dt.h"
 #include "scene/sweep.h"
 #include "simulate.h"
 #include "sweep/sweep.h"
@@ -21,7 +22,8 @@
  * (heun's stability limit), with solver.dt: auto resolved first. */
 static sc_status prepare_member(sc_scene **scene, char *err, size_t errlen) {
   double limit;
-  return sc_scene_check(*scene, &limit, err, errlen);
+  const sc_status st = sc_scene_resolve_dt(*scene, err, errlen);
+  return st ? st : sc_scene_check(*scene, &limit, err, errlen);
 }
 
 static int under_mpirun(void) {

@@ -95,6 +95,9 @@ static sc_status check_value(sc_read_ctx *c, const key_spec *k, sc_ynode *v, con
       if (v->kind != SC_YSCALAR) return FAIL_AT(c, v, "%s must be a string", path);
       return SC_OK;
     case K_NUM: return check_number(c, k, path, v, 0);
+    case K_NUM_OR_AUTO:
+      if (v->kind == SC_YSCALAR && !v->quoted && !strcmp(v->text, "auto")) return SC_OK;
+      return check_number(c, k, path, v, 0);
     case K_INT: return check_number(c, k, path, v, 1);
     case K_ENUM: {
       if (v->kind == SC_YSCALAR) {

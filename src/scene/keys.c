@@ -63,7 +63,9 @@ static const key_spec schema[] = {
   {"solver", K_MAP, AUTOCREATE, NULL, 0, 0, NULL, "time integration"},
   {"solver.method", K_ENUM, 0, "heun", 0, 0, "heun|erk|imex|bdf",
    "heun: fixed-step parity scheme; erk: adaptive explicit Runge-Kutta; imex: ARK with implicit diffusion (Newton + KLU); bdf: CVODE BDF (Newton + KLU)"},
-  {"solver.dt", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL, "heun: the fixed step (required); others: first step (default: estimated)"},
+  {"solver.dt", K_NUM_OR_AUTO, LO_OPEN, NULL, 0, NOHI, NULL,
+   "heun: the fixed step (required); auto: the largest step below 0.9 x the estimated stability limit that divides "
+   "time.output_dt (the resolved scene records it); others: first step (default and auto: estimated)"},
   {"solver.rtol", K_NUM, LO_OPEN, "1e-6", 0, 1, NULL, "relative tolerance (erk, imex, bdf)"},
   {"solver.atol", K_NUM, LO_OPEN, "1e-9", 0, 1, NULL, "absolute tolerance (erk, imex, bdf)"},
   {"solver.local_speed", K_ENUM, 0, "eigen", 0, 0, "eigen|gershgorin|field", "Kurganov-Tadmor local speed (model.md section 5 step 3)"},
@@ -134,6 +136,7 @@ static const char *type_name(key_type t) {
     case K_MAP: return "a mapping of keys";
     case K_MAPLIST: return "a list of mappings";
     case K_NUM_OR_LIST: return "a number or a list of numbers";
+    case K_NUM_OR_AUTO: return "a number or auto";
   }
   return "?";
 }
@@ -170,6 +173,10 @@ void sc_scene_print_schema_markdown(void *stream) {
       if (k->choices) snprintf(allowed, sizeof allowed, "%s", k->choices);
       else if (k->type == K_NUM || k->type == K_INT || k->type == K_NUMLIST || k->type == K_MATRIX)
         sc_scene_range_text(k, allowed, sizeof allowed);
+      else if (k->type == K_NUM_OR_AUTO) {
+        sc_scene_range_text(k, allowed, sizeof allowed);
+        snprintf(allowed + strlen(allowed), sizeof allowed - strlen(allowed), ", or auto");
+      }
       for (char *p = allowed; *p; p++)
         if (*p == '|') *p = '/';
       fprintf(f, "| `%s` | %s | %s | %s | %s |\n", k->path, type_name(k->type),

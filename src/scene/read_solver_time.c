@@ -30,7 +30,10 @@ sc_status sc_read_solver_time(sc_read_ctx *c, sc_scene *s) {
   cfg->phi_tol = sc_scene_num(solver, "phi_tol");
   sc_scene_parse_long(sc_ynode_get(solver, "max_steps"), &cfg->max_steps);
   const sc_ynode *dtn = sc_ynode_get(solver, "dt");
-  cfg->dt = dtn ? sc_scene_num(solver, "dt") : 0;
+  const int is_auto = dtn && dtn->kind == SC_YSCALAR && !strcmp(dtn->text, "auto");
+  cfg->dt = dtn && !is_auto ? sc_scene_num(solver, "dt") : 0;
+  cfg->dt_auto = is_auto && cfg->method == SC_METHOD_HEUN;
+  if (is_auto && !cfg->dt_auto) dtn = NULL; /* other methods: the first step estimated, as without dt */
   if (cfg->method == SC_METHOD_HEUN && !dtn)
     return FAIL_AT(c, solver, "in solver: missing required key 'dt': method heun takes a fixed step");
 
@@ -41,7 +44,7 @@ sc_status sc_read_solver_time(sc_read_ctx *c, sc_scene *s) {
     cfg->output_dt = sc_scene_num(time, "output_dt");
   } else {
     char buf[40];
-    cfg->output_dt = dtn ? cfg->dt : cfg->t_end / 100;
+    cfg->output_dt = dtn && !cfg->dt_auto ? cfg->dt : cfg->t_end / 100;
     snprintf(buf, sizeof buf, "%.17g", cfg->output_dt);
     odt = sc_ynode_new_scalar(buf, "default", time->line, time->col);
     if (!odt || sc_ynode_put(time, "output_dt", odt)) return FAIL_AT(c, time, "out of memory");
@@ -50,6 +53,15 @@ sc_status sc_read_solver_time(sc_read_ctx *c, sc_scene *s) {
   if (cfg->t_end / cfg->output_dt > 1e7)
     return FAIL_AT(c, odt, "time.t_end / time.output_dt = %s outputs; at most 1e7 are allowed",
                    sc_nt(cfg->t_end / cfg->output_dt).s);
+  if (cfg->dt_auto) {
+    /* the step is chosen later (sc_scene_resolve_dt) as output_dt / k, so
+     * every output is a whole number of steps when t_end is one of them */
+    if (!sc_is_multiple(cfg->t_end, cfg->output_dt))
+      return FAIL_AT(c, sc_ynode_get(time, "t_end"),
+                     "time.t_end = %s is not a whole multiple of time.output_dt = %s (solver.dt: auto divides "
+                     "output_dt into whole heun steps)", sc_nt(cfg->t_end).s, sc_nt(cfg->output_dt).s);
+    return SC_OK;
+  }
   if (cfg->method == SC_METHOD_HEUN && cfg->t_end / cfg->dt > 1e12)
     return FAIL_AT(c, sc_ynode_get(solver, "dt"), "time.t_end / solver.dt = %s heun steps; at most 1e12 are allowed",
                    sc_nt(cfg->t_end / cfg->dt).s);

@@ -17,7 +17,7 @@
 
 /* ---- the key table (keys.c) ---- */
 
-typedef enum { K_STR, K_NUM, K_INT, K_ENUM, K_NUMLIST, K_STRLIST, K_MATRIX, K_MAP, K_MAPLIST, K_NUM_OR_LIST } key_type;
+typedef enum { K_STR, K_NUM, K_INT, K_ENUM, K_NUMLIST, K_STRLIST, K_MATRIX, K_MAP, K_MAPLIST, K_NUM_OR_LIST, K_NUM_OR_AUTO } key_type;
 
 enum { REQUIRED = 1, AUTOCREATE = 2, LO_OPEN = 4, HI_OPEN = 8 };
 

@@ -308,6 +308,24 @@ void sc_scene_free(sc_scene **scene) {
 
 const sc_config *sc_scene_config(const sc_scene *scene) { return &scene->cfg; }
 
+sc_status sc_scene_set_dt(sc_scene *s, double dt, char *err, size_t errlen) {
+  sc_ynode *solver = sc_ynode_get(s->tree, "solver");
+  sc_ynode *old = solver ? sc_ynode_get(solver, "dt") : NULL;
+  if (!old) {
+    snprintf(err, errlen, "the scene has no solver.dt to set");
+    return SC_ERR_RUN;
+  }
+  sc_ynode *v = sc_ynode_new_scalar(sc_nt(dt).s, old->origin, old->line, old->col);
+  if (!v || sc_ynode_put(solver, "dt", v)) {
+    sc_ynode_free(v);
+    snprintf(err, errlen, "out of memory");
+    return SC_ERR_RUN;
+  }
+  s->cfg.dt = dt;
+  s->cfg.dt_auto = 0;
+  return SC_OK;
+}
+
 const char *sc_scene_name(const sc_scene *scene) { return scene->cfg.name; }
 const char *sc_scene_output_dir(const sc_scene *scene) { return scene->cfg.out_dir; }
 int sc_scene_species(const sc_scene *scene) { return scene->cfg.n; }

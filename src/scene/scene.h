@@ -41,6 +41,11 @@ typedef struct sc_scene_override {
 sc_status sc_scene_load_with(const char *path, const char *const *sets, size_t nsets, const sc_scene_override *ov,
                              size_t nov, sc_scene **out, char *err, size_t errlen);
 
+/* Sets solver.dt to a number chosen after loading (solver.dt: auto; see
+ * auto_dt.h), in the tree (so scene.resolved.yaml records it) and the run
+ * description. SC_OK, or SC_ERR_RUN when memory runs out. */
+sc_status sc_scene_set_dt(sc_scene *scene, double dt, char *err, size_t errlen);
+
 /* A scene error found after loading (e.g. by the run's pre-flight checks),
  * at the mark of the dotted key path. Returns SC_ERR_SCENE. */
 sc_status sc_scene_error_at(const sc_scene *scene, const char *path, char *err, size_t errlen, const char *fmt, ...)
