@@ -189,6 +189,28 @@ check "zip: 3 members named by value and label, exit 0 (rc $rc, got: $members)" 
 check "zip: member D-0.4_large_rich runs D = 0.4 and phi [0.75, 0.25]" \
   'grep -q "^  D: 0.4$" zip/members/D-0.4_large_rich/scene.resolved.yaml && grep -q "phi: \[0.75, 0.25\]" zip/members/D-0.4_large_rich/scene.resolved.yaml'
 
+# ---- pictures: the distance of every member, the small multiples of one species ----
+cat >> cases/zip.yaml <<'YAML'
+plot: {species: small, columns: initial.phi}
+YAML
+"$SEGCRUSH" sweep cases/zip.yaml --out zip --plot --quiet 2> plot.stderr
+rc=$?
+pngs=0
+for f in zip/plots/segregation_distance.png zip/plots/small_multiples_small.png; do
+  [ "$(head -c 4 "$f" 2> /dev/null | od -An -c | tr -d ' ')" = "211PNG" ] && pngs=$((pngs + 1))
+done
+check "--plot: segregation_distance.png and small_multiples_small.png (rc $rc, $pngs of 2; $(cat plot.stderr))" \
+  '[ $rc -eq 0 ] && [ $pngs -eq 2 ]'
+cat > cases/plot_bad.yaml <<'YAML'
+name: p
+scene: sub/base.yaml
+vary: {params.D: [0.1]}
+plot: {rows: params.C}
+YAML
+"$SEGCRUSH" sweep cases/plot_bad.yaml --out plot_bad 2> plot_bad.stderr
+check "plot.rows must be a varied key" \
+  '[ $? -eq 2 ] && grep -q "cases/plot_bad.yaml:4:14: error: plot.rows must be one of the varied keys" plot_bad.stderr'
+
 # ---- bad sweep files: exit 2, file:line:col, nothing written ----
 # expect_bad NAME 'file:line:col: error: substring' < sweep
 expect_bad() {

@@ -10,4 +10,11 @@
  * when the picture cannot be written. */
 int sc_plot_distance(const char *png, const char *const *dirs, int ndirs, char *err, size_t errlen);
 
+/* The same for a sweep's members, each curve labelled (labels NULL: the
+ * directory names) and drawn in a colour-blind-safe colour with its own
+ * dash pattern and marker, so that curves are told apart in grey too. At
+ * most 64 curves. Same return codes. */
+int sc_plot_sweep_distance(const char *png, const char *title, const char *const *dirs, const char *const *labels,
+                           int ndirs, char *err, size_t errlen);
+
 #endif

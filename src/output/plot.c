@@ -841,3 +841,73 @@ int sc_plot_tribreak(const char *dir, const char *out_dir, char *err, size_t err
   free(xs), free(ys);
   return rc;
 }
+
+/* ---- small multiples of one species over several runs (sweeps; thesis
+ * Fig. 3.7, Appendix D) ---- */
+
+int sc_plot_small_multiples(const char *png, const char *title, const char *species, const sc_plot_panel *panels,
+                            int npanels, int rows, int cols, char *err, size_t errlen) {
+  if (rows < 1 || cols < 1 || npanels < 1) {
+    snprintf(err, errlen, "%s: nothing to draw", png);
+    return 2;
+  }
+  run_data *d = calloc((size_t)npanels, sizeof *d);
+  int *q = calloc((size_t)npanels, sizeof *q);
+  if (!d || !q) {
+    free(d);
+    free(q);
+    snprintf(err, errlen, "out of memory");
+    return 3;
+  }
+  int rc = 0;
+  /* one colour range for every panel, so that they compare */
+  double lo = INFINITY, hi = -INFINITY;
+  for (int p = 0; !rc && p < npanels; p++) {
+    const sc_config *c = panels[p].cfg;
+    q[p] = -1;
+    for (int k = 0; k < c->n; k++)
+      if (!strcmp(c->names[k], species)) q[p] = k;
+    if (q[p] < 0) {
+      snprintf(err, errlen, "%s: no species '%s' (its species: %s, ...)", panels[p].run_dir, species, c->names[0]);
+      rc = 2;
+      break;
+    }
+    rc = load_run(panels[p].run_dir, c, &d[p], err, errlen);
+    for (size_t cell = 0; !rc && cell < (size_t)d[p].nt * d[p].nz; cell++) {
+      lo = fmin(lo, d[p].phi[cell * d[p].n + q[p]]);
+      hi = fmax(hi, d[p].phi[cell * d[p].n + q[p]]);
+    }
+  }
+  if (!rc && !have_pngcairo()) {
+    snprintf(err, errlen, "PLplot has no pngcairo driver (install plplot-driver-cairo)");
+    rc = 3;
+  }
+  if (!rc && !(hi - lo > 1e-12)) lo -= 1e-6, hi += 1e-6;
+  char label[96];
+  snprintf(label, sizeof label, "#gf %s", species);
+  const map_style st = {lo, hi, label, viridis, 0};
+  const int width = cols * 460 < 8000 ? cols * 460 : 8000, height = rows * 330 < 8000 ? rows * 330 + 80 : 8000;
+  if (!rc) rc = begin_page(png, 1, 1, width, height, &st, err, errlen);
+  if (!rc) {
+    pladv(0);
+    const double top = 1 - 80.0 / height; /* room for the page title */
+    const double chars = fmin(0.8, fmax(0.35, 1.2 / (cols > rows ? cols : rows)));
+    plschr(0, fmin(1.0, 1.5 * chars));
+    plvpor(0, 1, top, 1);
+    plwind(0, 1, 0, 1);
+    plcol0(15);
+    plptex(0.5, 0.3, 1, 0, 0.5, title);
+    for (int p = 0; p < npanels; p++) {
+      const int r = panels[p].row, c = panels[p].col;
+      if (r < 0 || r >= rows || c < 0 || c >= cols) continue;
+      const double x0 = (double)c / cols, y0 = top - (double)(r + 1) / rows * top;
+      const double vp[4] = {x0 + 0.15 / cols, x0 + 0.74 / cols, y0 + 0.20 * top / rows, y0 + 0.82 * top / rows};
+      draw_map(&d[p], q[p], panels[p].title, chars, &st, vp);
+    }
+    plend();
+  }
+  for (int p = 0; p < npanels; p++) free(d[p].t), free(d[p].z), free(d[p].phi);
+  free(d);
+  free(q);
+  return rc;
+}

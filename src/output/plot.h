@@ -53,4 +53,20 @@ int sc_plot_tribreak(const char *dir, const char *out_dir, char *err, size_t err
 /* The work-precision picture (out_dir/workprec.png) from a workprec
  * directory's workprec.csv. Same return codes. */
 int sc_plot_workprec(const char *dir, const char *out_dir, char *err, size_t errlen);
+/* One panel of a page of small multiples: a run directory, its description,
+ * its place (row, col from 0) and its title. */
+typedef struct sc_plot_panel {
+  const char *run_dir;
+  const sc_config *cfg;
+  int row, col;
+  const char *title;
+} sc_plot_panel;
+
+/* One species' heat map phi(z, t) per run on one page (png) of rows x cols
+ * panels, one colour range over all of them (viridis), titled title (a
+ * sweep's small multiples: thesis Fig. 3.7, Appendix D). Returns 0; 2 when
+ * a run cannot be read or lacks the species (nothing written); 3 when the
+ * picture cannot be written. */
+int sc_plot_small_multiples(const char *png, const char *title, const char *species, const sc_plot_panel *panels,
+                            int npanels, int rows, int cols, char *err, size_t errlen);
 #endif

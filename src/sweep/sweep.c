@@ -18,6 +18,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "output/lines.h"
+#include "output/plot.h"
 #include "output/writer.h"
 #include "segcrush/segcrush.h"
 
@@ -323,6 +325,100 @@ toolong:
   return -1;
 }
 
+/* ---- pictures (after every member is done: PLplot runs in this process only) ---- */
+
+/* The position of member i's label of key k among the distinct labels of
+ * the completed members, in order of first appearance. */
+static int label_index(const sc_sweep *sw, const row *rows, size_t i, int k, int *count) {
+  int idx = -1, n = 0;
+  for (size_t j = 0; j < sw->nmembers; j++) {
+    if (rows[j].exit) continue;
+    int seen = 0;
+    for (size_t q = 0; q < j && !seen; q++)
+      seen = !rows[q].exit && !strcmp(sw->members[q].labels[k], sw->members[j].labels[k]);
+    if (!seen) {
+      if (!strcmp(sw->members[j].labels[k], sw->members[i].labels[k])) idx = n;
+      n++;
+    }
+  }
+  *count = n;
+  return idx;
+}
+
+/* DIR/plots/segregation_distance.png: every completed member's curve;
+ * DIR/plots/small_multiples_<species>.png: the chosen species' map per
+ * member, rows and columns following plot.rows and plot.columns. */
+static int draw_pictures(const sc_sweep *sw, const row *rows, char *err, size_t errlen) {
+  char dir[4096], png[4400], title[512];
+  snprintf(dir, sizeof dir, "%s/plots", sw->out_dir);
+  if (sc_mkdir_p(dir, err, errlen)) return -1;
+  const char **dirs = calloc(sw->nmembers + 1, sizeof *dirs), **labels = calloc(sw->nmembers + 1, sizeof *labels);
+  sc_plot_panel *panels = calloc(sw->nmembers + 1, sizeof *panels);
+  int rc = 0, n = 0;
+  if (!dirs || !labels || !panels) {
+    snprintf(err, errlen, "out of memory");
+    rc = -1;
+  }
+  for (size_t i = 0; !rc && i < sw->nmembers; i++)
+    if (!rows[i].exit) {
+      dirs[n] = sc_scene_output_dir(sw->members[i].scene);
+      labels[n] = sw->members[i].name;
+      panels[n] = (sc_plot_panel){dirs[n], sc_scene_config(sw->members[i].scene), -1, -1, sw->members[i].name};
+      n++;
+    }
+  if (!rc && n == 0) {
+    snprintf(err, errlen, "no member completed: no pictures");
+    rc = -1;
+  }
+  if (!rc) {
+    snprintf(png, sizeof png, "%s/segregation_distance.png", dir);
+    snprintf(title, sizeof title, "sweep %s: distance from the fully segregated state", sw->name);
+    if (sc_plot_sweep_distance(png, title, dirs, labels, n, err, errlen)) rc = -1;
+  }
+  if (!rc) {
+    int nrows = 0, ncols = 0;
+    if (sw->plot_rows >= 0 || sw->plot_cols >= 0) {
+      int p = 0;
+      for (size_t i = 0; i < sw->nmembers; i++) {
+        if (rows[i].exit) continue;
+        int cnt = 1;
+        panels[p].row = sw->plot_rows >= 0 ? label_index(sw, rows, i, sw->plot_rows, &cnt) : 0;
+        nrows = cnt;
+        cnt = 1;
+        panels[p].col = sw->plot_cols >= 0 ? label_index(sw, rows, i, sw->plot_cols, &cnt) : p;
+        ncols = sw->plot_cols >= 0 ? cnt : n;
+        if (sw->plot_rows < 0) nrows = 1;
+        /* a cell that two members would share keeps the first */
+        for (int q = 0; q < p; q++)
+          if (panels[q].row == panels[p].row && panels[q].col == panels[p].col) panels[p].row = -1;
+        p++;
+      }
+    } else {
+      ncols = (int)ceil(sqrt((double)n));
+      nrows = (n + ncols - 1) / ncols;
+      for (int p = 0; p < n; p++) panels[p].row = p / ncols, panels[p].col = p % ncols;
+    }
+    const sc_config *c0 = panels[0].cfg;
+    const char *species = sw->plot_species;
+    if (!species) {
+      /* default: the largest species of the first member */
+      int big = 0;
+      for (int k = 1; k < c0->n; k++)
+        if (c0->sizes[k] > c0->sizes[big]) big = k;
+      species = c0->names[big];
+    }
+    snprintf(png, sizeof png, "%s/small_multiples_%s.png", dir, species);
+    snprintf(title, sizeof title, "sweep %s: #gf of %s%s%s%s%s", sw->name, species,
+             sw->plot_rows >= 0 ? "; rows: " : "", sw->plot_rows >= 0 ? sw->keys[sw->plot_rows] : "",
+             sw->plot_cols >= 0 ? "; columns: " : "", sw->plot_cols >= 0 ? sw->keys[sw->plot_cols] : "");
+    if (sc_plot_small_multiples(png, title, species, panels, n, nrows, ncols, err, errlen)) rc = -1;
+  }
+  free(dirs);
+  free(labels);
+  free(panels);
+  return rc;
+}
+
 int sc_sweep_execute(const sc_sweep *sw, const sc_sweep_options *o, char *err, size_t errlen) {
   const int manager = o->mpi_size <= 1 || o->mpi_rank == 0;
   int *status = malloc((sw->nmembers + 1) * sizeof *status);
@@ -374,6 +470,7 @@ int sc_sweep_execute(const sc_sweep *sw, const sc_sweep_options *o, char *err, s
     sc_sweep_progress_show(&p, 1);
     for (size_t i = 0; i < sw->nmembers; i++) read_row(&sw->members[i], status[i], &rows[i]);
     if (write_tables(sw, rows, o->sets, o->nsets, err, errlen)) rc = SC_ERR_IO;
+    if (!rc && o->plot && draw_pictures(sw, rows, err, errlen)) rc = SC_ERR_IO;
     if (!rc)
       for (size_t i = 0; i < sw->nmembers; i++)
         if (rows[i].exit) rc = SC_ERR_RUN;
