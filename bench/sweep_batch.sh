@@ -4,7 +4,7 @@
 # member scenes, with the eigen and the field local speed. Not a test: wall
 # times on a shared machine are noisy, so every figure is the minimum of
 # REPEATS runs (default 2) and is printed with the load average it met.
-#   bench/sweep_batch.sh [path/to/segcrush] [REPEATS]
+#   [SPEEDS="eigen field"] bench/sweep_batch.sh [path/to/segcrush] [REPEATS]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 seg=$(realpath "${1:-$here/build/segcrush}")
@@ -15,7 +15,7 @@ batch=$here/cases/thesis/batch.yaml
 now() { date +%s.%N; }
 load() { cut -d' ' -f1-3 /proc/loadavg; }
 echo "# bench/sweep_batch.sh: $(nproc) cores, $(lscpu | sed -n 's/^Model name: *//p'); min of $repeats"
-for speed in eigen field; do
+for speed in ${SPEEDS:-eigen field}; do
   # the member scenes, resolved once (validation only: --set time.t_end would change them)
   "$seg" sweep "$batch" --out "$work/ref_$speed" --set solver.local_speed=$speed --quiet -j 2
   declare -A best=()
