@@ -35,7 +35,7 @@ done
 {
   echo "# Sweep cases"
   echo
-  echo "load before: $(cut -d' ' -f1-3 /proc/loadavg) (2 shared cores; wall times are noisy)"
+  echo "load average at the end: $(cut -d' ' -f1-3 /proc/loadavg) (2 shared cores; wall times are noisy)"
   echo
   echo "| sweep | members | -j 2 wall | members identical to their case files |"
   echo "|---|---|---|---|"
