@@ -21,6 +21,11 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 pkg_check_modules(NETCDF REQUIRED IMPORTED_TARGET netcdf)
 pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)
 pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
+# MPI is optional: with it, `mpirun -n N segcrush sweep ...` deals members to ranks.
+option(SEGCRUSH_MPI "build the MPI dealer of segcrush sweep when MPI is found" ON)
+if(SEGCRUSH_MPI)
+  find_package(MPI COMPONENTS C)
+endif()
 
 # The default scene is cases/default.yaml, compiled in as bytes.
 file(READ ${CMAKE_SOURCE_DIR}/cases/default.yaml SC_DEFAULT_HEX HEX)
@@ -43,6 +48,7 @@ add_library(segcrush_core STATIC
   src/scene/read_solver_time.c
   src/scene/read_output.c
   src/scene/read_breakage.c
+  src/scene/read_sweep.c
   src/physics/velocity.c
   src/physics/asymmetric.c
   src/physics/bmatrix.c
@@ -60,6 +66,7 @@ add_library(segcrush_core STATIC
   src/integrate/sparse.c
   src/output/writer.c
   src/simulate.c
+  src/auto_dt.c
   src/run.c
   src/workprec.c
   src/tribreak.c
@@ -68,7 +75,16 @@ add_library(segcrush_core STATIC
   src/output/netcdf.c
   src/output/checkpoint.c
   src/output/json.c
-  src/output/manifest.c)
+  src/output/manifest.c
+  src/sweep/sweep.c)
+if(MPI_C_FOUND)
+  target_sources(segcrush_core PRIVATE src/sweep/sweep_mpi.c)
+  target_compile_definitions(segcrush_core PUBLIC SC_HAVE_MPI=1)
+  target_link_libraries(segcrush_core PUBLIC MPI::MPI_C)
+  message(STATUS "segcrush: MPI found (${MPI_C_LIB_NAMES}): segcrush sweep deals members to MPI ranks")
+else()
+  message(STATUS "segcrush: MPI not found: segcrush sweep runs on one machine only")
+endif()
 target_include_directories(segcrush_core
   PUBLIC ${CMAKE_SOURCE_DIR}/include
   PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
@@ -77,7 +93,7 @@ target_link_libraries(segcrush_core
   PUBLIC SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::sunlinsolklu SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial
          PkgConfig::YAML PkgConfig::LAPACKE PkgConfig::PLPLOT PkgConfig::NETCDF PkgConfig::ZLIB PkgConfig::JANSSON m)
 
-add_executable(segcrush src/cli/main.c)
+add_executable(segcrush src/cli/main.c src/cli/sweep_cmd.c)
 target_include_directories(segcrush PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(segcrush PRIVATE segcrush_core)
 

@@ -23,3 +23,8 @@ target_link_libraries(test_hqr PRIVATE sc_test_support)
 add_test(NAME hqr COMMAND test_hqr ${CMAKE_SOURCE_DIR}/cases/thesis)
 add_test(NAME diskfull COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/diskfull_test.sh $<TARGET_FILE:segcrush>)
 set_tests_properties(diskfull PROPERTIES SKIP_RETURN_CODE 77)
+
+add_test(NAME sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:segcrush>)
+if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
+  add_test(NAME sweep_mpi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:segcrush> --mpi ${MPIEXEC_EXECUTABLE})
+endif()

@@ -16,6 +16,8 @@
 #include "output/plot.h"
 #include "output/writer.h"
 #include "scene/scene.h"
+#include "sweep_cmd.h"
+#include "auto_dt.h"
 #include "simulate.h"
 #include "tribreak.h"
 #include "segcrush/segcrush.h"
@@ -144,6 +146,7 @@ static void usage(FILE *f) {
           "       segcrush distance OUT.png RUN_DIR...\n"
           "       segcrush resume RUN_DIR [--set key.path=value]... [--checkpoint-every T] [--quiet]\n"
           "       segcrush check SCENE.yaml [--set key.path=value]...\n"
+          "       segcrush sweep SWEEP.yaml [--out DIR] [-j N] [--set key.path=value]... [--plot] [--quiet]\n"
           "       segcrush workprec SCENE.yaml [--out DIR] [--methods heun,erk,imex,bdf]\n"
           "                [--tols 1e-3,1e-4,1e-5,1e-6] [--heun-dts 4] [--repeats 3] [--set ...]\n"
           "       segcrush tribreak [--triangles 10] [--p 0.8] [--steps 3,10,100] [--seed 1] [--d10-filter] [--out DIR]\n"
@@ -160,6 +163,11 @@ static void usage(FILE *f) {
           "          the checkpoint and appended to; --set may change time.t_end,\n"
           "          time.output_dt, output.checkpoint_every and solver.max_steps only\n"
           "  check   validate the scene and print where its output would go\n"
+          "  sweep   run every member of a sweep file (docs/sweeps.md), each into\n"
+          "          DIR/members/NAME, N at a time (-j; or dealt to MPI ranks under\n"
+          "          mpirun), and write DIR/sweep.csv and DIR/sweep.json (default DIR\n"
+          "          out/NAME); a rerun skips members completed with the same scene;\n"
+          "          exit 0 all completed, 1 a member failed, 2 bad sweep file\n"
           "  workprec  error against wall time for each method: a tight bdf reference, then\n"
           "          each method at each tolerance (heun: its stable step, halved); writes\n"
           "          DIR/workprec.csv, workprec.png, workprec.json (default DIR out/NAME/workprec)\n"
@@ -396,8 +404,9 @@ int main(int argc, char **argv) {
   if (!strcmp(cmd, "distance")) return distance_command(argc, argv);
   if (!strcmp(cmd, "tribreak")) return tribreak_command(argc, argv);
   if (!strcmp(cmd, "resume")) return resume_command(argc, argv);
+  if (!strcmp(cmd, "sweep")) return sc_cli_sweep(argc, argv);
   if (strcmp(cmd, "run") && strcmp(cmd, "check") && strcmp(cmd, "workprec")) {
-    fprintf(stderr, "segcrush: unknown command '%s' (allowed: run, resume, check, workprec, plot, distance, tribreak, keys)\n", cmd);
+    fprintf(stderr, "segcrush: unknown command '%s' (allowed: run, resume, check, sweep, workprec, plot, distance, tribreak, keys)\n", cmd);
     return SC_ERR_SCENE;
   }
   const int check_only = !strcmp(cmd, "check");
@@ -491,8 +500,10 @@ int main(int argc, char **argv) {
   free(sets);
   free(out_set);
   free(every_set);
+  if (!st) st = sc_scene_resolve_dt(scene, err, sizeof err); /* solver.dt: auto */
   if (st) {
     fprintf(stderr, "%s\n", err);
+    sc_scene_free(&scene);
     return st;
   }
   if (workprec) {
