@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Order (in)dependence (thesis section 4.5): the 10-species broad-spectrum
-# case run with its species listed smallest-first and largest-first, in the
-# thesis' pressure form and in the total form. Reports the max difference of
+# case run with its species listed largest-first (as the thesis numbers them,
+# and as cases/thesis/ lists them) and smallest-first, in the thesis' pressure
+# form and in the total form. Reports the max difference of
 # each pair (species matched by name) and draws the difference maps.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -10,8 +11,9 @@ out=validation/out/order_dependence
 rm -rf "$out"
 mkdir -p "$out"
 scene=cases/thesis/ten_broad_D0.1_P0.1.yaml
-reversed=(--set 'species.sizes=[3.4, 3.1125, 2.825, 2.5375, 2.25, 1.9625, 1.675, 1.3875, 1.1, 1]'
-          --set 'species.names=[s10, s9, s8, s7, s6, s5, s4, s3, s2, s1]')
+# the same species smallest first (s1 is the largest in both)
+ascending=(--set 'species.sizes=[1, 1.1, 1.3875, 1.675, 1.9625, 2.25, 2.5375, 2.825, 3.1125, 3.4]'
+           --set 'species.names=[s10, s9, s8, s7, s6, s5, s4, s3, s2, s1]')
 # the largest max |a - b| over matching columns of two column.csv files
 maxdiff() {
   awk -F, 'NR == FNR { if (FNR == 1) for (k = 1; k <= NF; k++) col[$k] = k; else for (k = 1; k <= NF; k++) a[FNR, k] = $k; next }
@@ -22,15 +24,15 @@ maxdiff() {
 {
   echo "# Order (in)dependence: $scene"
   echo
-  echo "Species listed smallest-first (as in the thesis) and largest-first; max over t, z and species of the difference."
+  echo "Species listed largest-first (as in the thesis) and smallest-first; max over t, z and species of the difference."
   echo
   echo "| pressure form | max difference | picture |"
   echo "|---|---|---|"
   for form in thesis total; do
     "$seg" run "$scene" --quiet --out "$out/$form/as_listed" --set flux.pressure=$form
-    "$seg" run "$scene" --quiet --out "$out/$form/reversed" --set flux.pressure=$form "${reversed[@]}"
-    "$seg" plot "$out/$form/as_listed" --diff "$out/$form/reversed" --out "$out/$form/diff" 2> /dev/null
-    echo "| $form | $(maxdiff "$out/$form/as_listed/column.csv" "$out/$form/reversed/column.csv") | [$form/diff/all_species_diff.png]($form/diff/all_species_diff.png) |"
+    "$seg" run "$scene" --quiet --out "$out/$form/ascending" --set flux.pressure=$form "${ascending[@]}"
+    "$seg" plot "$out/$form/as_listed" --diff "$out/$form/ascending" --out "$out/$form/diff" 2> /dev/null
+    echo "| $form | $(maxdiff "$out/$form/as_listed/column.csv" "$out/$form/ascending/column.csv") | [$form/diff/all_species_diff.png]($form/diff/all_species_diff.png) |"
   done
   echo
   echo "The thesis form solves for species 1..n-1 and drops the cross terms of the stress partition's chain rule, so the"

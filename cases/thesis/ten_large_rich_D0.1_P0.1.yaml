@@ -1,10 +1,13 @@
 # Thesis sections 4.4-4.5, Tables 4.1/4.2: Large grain rich distribution,
-# sizes [1, linspace(2.6, 2.9, 9)], D = 0.1, P0 = 0.1, phi = 0.1 each,
-# t in [0, 2.4] in 2400 steps. The thesis' pressure form (drop-last);
-# --set flux.pressure=total for the corrected, order-independent one.
+# sizes [reversed(linspace(2.6, 2.9, 9)), 1]: largest first, as the thesis numbers
+# them (s1 = its phi_1, the largest; s10 = phi_10, the dust, size 1);
+# D = 0.1, P0 = 0.1, phi = 0.1 each,
+# t in [0, 2.4] in 2400 steps. The thesis' pressure form, which evolves
+# s1..s9 and takes the dust as 1 - sum, so the order matters (model.md
+# sections 3 and 7); --set flux.pressure=total for the order-independent one.
 name: ten_large_rich_D0.1_P0.1
 species:
-  sizes: [1, 2.6, 2.6375, 2.675, 2.7125, 2.75, 2.7875, 2.825, 2.8625, 2.9]
+  sizes: [2.9, 2.8625, 2.825, 2.7875, 2.75, 2.7125, 2.675, 2.6375, 2.6, 1]
   law: {alpha: 0.2, s0: 4}
 flux: {segregation: pairwise, pressure: thesis}
 params: {C: 2, D: 0.1, P0: 0.1}
