@@ -15,3 +15,6 @@ target_link_libraries(test_stiff PRIVATE sc_test_support)
 add_test(NAME stiff COMMAND test_stiff ${CMAKE_SOURCE_DIR}/cases/stiff)
 
 add_test(NAME layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.sh)
+
+add_test(NAME python_example COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_example_test.sh $<TARGET_FILE:segcrush> ${CMAKE_SOURCE_DIR})
+set_tests_properties(python_example PROPERTIES SKIP_RETURN_CODE 77)

@@ -180,7 +180,7 @@ cp runA/column.csv stale.csv; mkdir -p runN && cp stale.csv runN/column.csv
 if [ $rc -eq 2 ] && grep -q "plot draws from column.csv" np.err && [ ! -e runNP ]; then ok; else bad "--plot with netcdf only: rc $rc"; fi
 hdr=$(ncdump -h runN/run.nc 2>&1)
 if [ ! -e runN/column.csv ] && [[ "$hdr" == *"time = UNLIMITED ; // (6 currently)"* ]] && [[ "$hdr" == *"double phi(time, species, z)"* ]] \
-   && [[ "$hdr" == *"string species_name(species)"* ]] && [[ "$hdr" == *':Conventions = "CF-1.8"'* ]] && [[ "$hdr" == *":P0 = 0.5"* ]]; then ok; else bad "ncdump -h: $hdr"; fi
+   && [[ "$hdr" == *"string species(species)"* ]] && [[ "$hdr" == *'phi:coordinates = "species_size"'* ]] && [[ "$hdr" == *':Conventions = "CF-1.8"'* ]] && [[ "$hdr" == *":P0 = 0.5"* ]]; then ok; else bad "ncdump -h: $hdr"; fi
 
 # difference maps: species matched by name, mismatched runs refused before anything is written
 "$SEGCRUSH" plot runA --diff runB --out diffAB 2> /dev/null; rc=$?

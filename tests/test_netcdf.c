@@ -117,7 +117,7 @@ int main(void) {
   nc_inq_varid(ncid, "z", &var), nc_get_var_double(ncid, var, z);
   nc_inq_varid(ncid, "species_size", &var), nc_get_var_double(ncid, var, sizes);
   char *names[3];
-  nc_inq_varid(ncid, "species_name", &var), nc_get_var_string(ncid, var, names);
+  nc_inq_varid(ncid, "species", &var), nc_get_var_string(ncid, var, names);
   EXPECT(!strcmp(names[0], "L") && !strcmp(names[2], "S") && sizes[1] == 1.2, "species %s %s %g", names[0], names[2],
          sizes[1]);
   nc_free_string(3, names);

@@ -60,14 +60,17 @@ int sc_netcdf_open(sc_netcdf_writer *w, const char *dir, const sc_config *c, con
   NC(put_text(w->ncid, vz, "units", "1"));
   NC(put_text(w->ncid, vz, "positive", "up"));
   NC(put_text(w->ncid, vz, "axis", "Z"));
+  /* the species dimension's coordinate variable holds the names (xarray: .sel(species="s1")); the sizes are an
+     auxiliary coordinate, named in the data variables' "coordinates" attribute (CF) */
+  NC(nc_def_var(w->ncid, "species", NC_STRING, 1, &ds, &vname));
+  NC(put_text(w->ncid, vname, "long_name", "species name"));
   NC(nc_def_var(w->ncid, "species_size", NC_DOUBLE, 1, &ds, &vsize));
   NC(put_text(w->ncid, vsize, "long_name", "grain diameter of the species"));
-  NC(nc_def_var(w->ncid, "species_name", NC_STRING, 1, &ds, &vname));
-  NC(put_text(w->ncid, vname, "long_name", "species name"));
   const int dims[3] = {dt, ds, dz};
   NC(nc_def_var(w->ncid, "phi", NC_DOUBLE, 3, dims, &w->phi_var));
   NC(put_text(w->ncid, w->phi_var, "long_name", "solids volume fraction"));
   NC(put_text(w->ncid, w->phi_var, "units", "1"));
+  NC(put_text(w->ncid, w->phi_var, "coordinates", "species_size"));
   if (c->nx > 1) NC(put_text(w->ncid, w->phi_var, "comment", "the recorded (central) column; phi_field holds every column"));
   int vx = -1;
   if (c->nx > 1) {
@@ -81,6 +84,7 @@ int sc_netcdf_open(sc_netcdf_writer *w, const char *dir, const sc_config *c, con
     NC(nc_def_var(w->ncid, "phi_field", NC_DOUBLE, 4, fdims, &w->field_var));
     NC(put_text(w->ncid, w->field_var, "long_name", "solids volume fraction, every cell"));
     NC(put_text(w->ncid, w->field_var, "units", "1"));
+    NC(put_text(w->ncid, w->field_var, "coordinates", "species_size"));
   }
   if (c->velocity.kind != SC_VEL_NONE) {
     const int udims[2] = {dt, dz};
