@@ -279,7 +279,7 @@ static void test_asymmetric(void) {
   const sc_physics ph = {2, 2, B, 2, 0, 0};
   for (double k = 0; k < 0.95; k += 0.3) {
     sc_asymmetric as;
-    sc_asymmetric_init(&as, &ph, k, 0);
+    sc_asymmetric_init(&as, &ph, k, 0, SC_SPEED_EIGEN);
     sc_convective_term term = sc_asymmetric_term(&as);
     double gmax = 0, g[2], gp[2], gm[2];
     const int N = 200000;

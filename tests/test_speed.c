@@ -1,8 +1,12 @@
 /* Local speeds (model.md section 5 step 3): the exact spectral radius equals
  * the closed form for two species, and the Gershgorin and field-of-values
- * bounds are bounds on random mixtures of 3-11 species under eq. 4.1. */
+ * bounds are bounds on random mixtures of 3-11 species under eq. 4.1; the
+ * asymmetric flux's speed in each mode against its finite-difference
+ * Jacobian (gershgorin: the row sums of the form's Jacobian; eigen and field:
+ * the exact spectral radius). */
 #include <stdlib.h>
 
+#include "physics/asymmetric.h"
 #include "physics/bmatrix.h"
 #include "physics/segregation.h"
 #include "support.h"
@@ -88,5 +92,48 @@ int main(void) {
   qsort(rg, (size_t)trials, sizeof *rg, cmp);
   printf("median bound / rho over %d mixtures: field %.3f, gershgorin %.3f\n", trials, rf[trials / 2], rg[trials / 2]);
   EXPECT(rf[trials / 2] < rg[trials / 2], "field is the tighter bound");
+  /* asymmetric flux: every mode against the central-difference Jacobian of the form */
+  {
+    const double B[4] = {0, 0.625, -0.625, 0}; /* species 0 large */
+    const double kappa = 0.6, h = 1e-6;
+    double worst = 0, loosest = 1;
+    for (int thesis = 0; thesis < 2; thesis++) {
+      const sc_physics ph = {2, thesis ? 1 : 2, B, 2.0, 0, 0};
+      for (int mode = SC_SPEED_EIGEN; mode <= SC_SPEED_FIELD; mode++) {
+        sc_asymmetric as;
+        sc_asymmetric_init(&as, &ph, kappa, 0, mode);
+        sc_convective_term term = sc_asymmetric_term(&as);
+        for (double pl = 0.05; pl < 1; pl += 0.1) {
+          const double phi[2] = {pl, 1 - pl};
+          double g[2], gp[2], gm[2], J[4], speed = term.flux_speed(term.self, phi, g);
+          const int m = ph.m;
+          for (int j = 0; j < m; j++) { /* column j: d g / d phi_j (thesis: phi_1 = 1 - phi_0 moves too) */
+            double xp[2] = {phi[0], phi[1]}, xm[2] = {phi[0], phi[1]};
+            xp[j] += h, xm[j] -= h;
+            if (m == 1) xp[1] -= h, xm[1] += h;
+            term.flux_speed(term.self, xp, gp);
+            term.flux_speed(term.self, xm, gm);
+            for (int i = 0; i < m; i++) J[i * m + j] = (gp[i] - gm[i]) / (2 * h);
+          }
+          double rho, rowmax = 0;
+          if (m == 1) {
+            rho = rowmax = fabs(J[0]);
+          } else { /* eigenvalues 0 and the trace (the columns are opposite) */
+            rho = fabs(J[0] + J[3]);
+            for (int i = 0; i < 2; i++) rowmax = fmax(rowmax, fabs(J[i * 2]) + fabs(J[i * 2 + 1]));
+          }
+          const double want = mode == SC_SPEED_GERSHGORIN ? rowmax : rho;
+          worst = fmax(worst, fabs(speed - want));
+          EXPECT(fabs(speed - want) <= 1e-8, "asymmetric, %s form, mode %d, phi_l %g: speed %.12g, from the Jacobian %.12g",
+                 thesis ? "thesis" : "total", mode, pl, speed, want);
+          if (mode == SC_SPEED_GERSHGORIN && m == 2 && rho > 0) loosest = fmin(loosest, rho / speed);
+        }
+      }
+    }
+    /* the total form's bound is loose somewhere (else the test could not tell the modes apart) */
+    EXPECT(loosest < 0.5, "gershgorin never looser than 2 x rho: %g", loosest);
+    printf("asymmetric flux: speeds within %.2g of the finite-difference Jacobian; gershgorin/rho up to %.3g\n", worst,
+           1 / loosest);
+  }
   return t_finish("test_speed");
 }

@@ -62,7 +62,7 @@ int sc_operator_init(sc_operator *op, const sc_config *cfg) {
     op->t_shear = add_timer(op, "shear_rate_B");
   }
   if (cfg->segregation == SC_SEGREGATION_ASYMMETRIC) {
-    sc_asymmetric_init(&op->asymmetric, &op->phys, cfg->kappa, cfg->A_kappa);
+    sc_asymmetric_init(&op->asymmetric, &op->phys, cfg->kappa, cfg->A_kappa, (int)cfg->local_speed);
     op->convective = sc_asymmetric_term(&op->asymmetric);
   } else {
     if (sc_pairwise_init(&op->pairwise, &op->phys, (int)cfg->local_speed)) goto fail;
