@@ -146,7 +146,7 @@ sc_status sc_tribreak_run(const sc_tribreak_options *o, char *err, size_t errlen
     }
     if (nseries < 16) {
       snprintf(labels[nseries], sizeof labels[0], "step %ld", step);
-      series[nseries] = (sc_plot_series){labels[nseries], k, xs[nseries], ys[nseries]};
+      series[nseries] = (sc_plot_series){labels[nseries], k, xs[nseries], ys[nseries], NULL};
       nseries++;
     }
   }

@@ -194,17 +194,25 @@ sc_status sc_workprec(const sc_scene *scene, const sc_workprec_options *o, char 
   /* workprec.png: error against wall time, a line per method */
   {
     double xs[4][64], ys[4][64];
+    char texts[4][64][24];
+    const char *point_labels[4][64];
     sc_plot_series series[4];
+    static const char *const legend[4] = {"heun (labels: dt)", "erk (labels: rtol)", "imex (labels: rtol)",
+                                          "bdf (labels: rtol)"};
     int ns = 0;
     for (int m = 0; m < 4; m++) {
       int n = 0;
       for (int k = 0; k < nrows && n < 64; k++)
         if (rows[k].method == m && rows[k].ok) {
           xs[ns][n] = rows[k].wall;
+          /* the text beside the point: the tolerance, or heun's step */
+          const char *eq = strchr(rows[k].setting, '=');
+          snprintf(texts[ns][n], sizeof texts[ns][n], "%.3g", eq ? atof(eq + 1) : 0.0);
+          point_labels[ns][n] = texts[ns][n];
           ys[ns][n++] = rows[k].err_max;
         }
       if (n) {
-        series[ns] = (sc_plot_series){method_names[m], n, xs[ns], ys[ns]};
+        series[ns] = (sc_plot_series){legend[m], n, xs[ns], ys[ns], point_labels[ns]};
         ns++;
       }
     }

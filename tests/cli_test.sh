@@ -164,7 +164,7 @@ grep -q '"heun_dt_limit_estimate"' runA/summary.json && ok || bad "heun records 
 png_size() { od -An -tu1 -j16 -N8 "$1" | awk '{ printf "%dx%d", $1*16777216+$2*65536+$3*256+$4, $5*16777216+$6*65536+$7*256+$8 }'; }
 "$SEGCRUSH" run good.yaml --out runP --quiet --plot; rc=$?
 if [ $rc -eq 0 ] && [ "$(ls runP/plots | tr '\n' ' ')" = "all_species.png phi_s1.png phi_s2.png phi_s3.png terminal_profiles.png " ] \
-   && [ "$(png_size runP/plots/phi_s2.png)" = "900x600" ] && [ "$(png_size runP/plots/all_species.png)" = "1800x400" ]; then ok; else bad "run --plot: rc $rc, $(ls runP/plots 2>&1 | tr '\n' ' ')"; fi
+   && [ "$(png_size runP/plots/phi_s2.png)" = "900x600" ] && [ "$(png_size runP/plots/all_species.png)" = "1800x460" ]; then ok; else bad "run --plot: rc $rc, $(ls runP/plots 2>&1 | tr '\n' ' ')"; fi
 "$SEGCRUSH" plot runA --out replot 2> plot.err; rc=$?
 if [ $rc -eq 0 ] && [ -s replot/all_species.png ] && [ "$(ls replot | wc -l)" -eq 5 ] && [ ! -e replot/sizes_cdf.png ]; then ok; else bad "plot RUN_DIR: rc $rc"; fi
 "$SEGCRUSH" plot nosuchdir 2> plot2.err; rc=$?
@@ -218,9 +218,14 @@ is_png() { [ -s "$1" ] && [ "$(od -An -tu1 -N8 "$1" | tr -s ' ')" = " 137 80 78 
 if [ $rc -eq 0 ] && is_png runBrk/plots/sizes_cdf.png && is_png runBrk/plots/terminal_profiles.png \
    && [ "$(png_size runBrk/plots/sizes_cdf.png)" = "1000x720" ] && [ "$(png_size runBrk/plots/terminal_profiles.png)" = "1000x720" ]; then ok; else bad "plot of a breakage run: rc $rc, $(ls runBrk/plots 2>&1 | tr '\n' ' ')"; fi
 printf 'not a png' > fake.png; ! is_png fake.png && ok || bad "is_png accepts a non-PNG"
-# --own-range: same pictures; a malformed sizes.csv is refused before anything is drawn
+# own colour ranges by default (--own-range: the same, accepted as before); --common-range: the shared 0-1 bar,
+# a different picture; both together refused; a malformed sizes.csv is refused before anything is drawn
 "$SEGCRUSH" plot runBrk --own-range --out ownR 2> /dev/null; rc=$?
-if [ $rc -eq 0 ] && is_png ownR/all_species.png && is_png ownR/sizes_cdf.png && ! cmp -s ownR/all_species.png runBrk/plots/all_species.png; then ok; else bad "plot --own-range: rc $rc"; fi
+"$SEGCRUSH" plot runBrk --common-range --out commonR 2> /dev/null; rc2=$?
+if [ $rc -eq 0 ] && [ $rc2 -eq 0 ] && is_png ownR/all_species.png && is_png ownR/sizes_cdf.png && cmp -s ownR/all_species.png runBrk/plots/all_species.png \
+   && is_png commonR/all_species.png && ! cmp -s commonR/all_species.png runBrk/plots/all_species.png; then ok; else bad "plot --own-range/--common-range: rc $rc $rc2"; fi
+"$SEGCRUSH" plot runBrk --own-range --common-range --out bothR 2> both.err; rc=$?
+if [ $rc -eq 2 ] && grep -q "contradict" both.err && [ ! -e bothR ]; then ok; else bad "--own-range --common-range: rc $rc"; fi
 mkdir -p runBrkBad && cp runBrk/column.csv runBrk/scene.resolved.yaml runBrkBad/ && head -5 runBrk/sizes.csv > runBrkBad/sizes.csv
 "$SEGCRUSH" plot runBrkBad 2> bad_sizes.err; rc=$?
 if [ $rc -eq 2 ] && grep -q "sizes.csv: 4 rows is not a whole number of outputs of 3 classes" bad_sizes.err && [ ! -e runBrkBad/plots ]; then ok; else bad "plot with a truncated sizes.csv: rc $rc $(cat bad_sizes.err)"; fi

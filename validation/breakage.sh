@@ -42,14 +42,14 @@ awk '/^breakage:/ { skip = 1; next } skip && /^[^ #]/ { skip = 0 } !skip' "$quad
 "$seg" run "$out/quad_no_breakage.yaml" --quiet --out "$out/quad/without"
 "$seg" plot "$out/quad/without" --out "$out/quad/without/plots" 2> /dev/null
 "$seg" plot "$out/quad/with" --out "$out/quad/with/plots" 2> /dev/null
-"$seg" plot "$out/quad/with" --diff "$out/quad/without" --out "$out/quad/diff" 2> /dev/null
+"$seg" plot "$out/quad/with" --diff "$out/quad/without" --common-range --out "$out/quad/diff" 2> /dev/null
 # the same with each species' own symmetric range: the coarse classes' pattern, 2-3 times smaller than the dust's
-"$seg" plot "$out/quad/with" --diff "$out/quad/without" --own-range --out "$out/quad/diff_own" 2> /dev/null
+"$seg" plot "$out/quad/with" --diff "$out/quad/without" --out "$out/quad/diff_own" 2> /dev/null
 
 # Figs. 5.5/5.6: ten classes wearing into dust; the fractions stay near 0.1, so each map gets its own range
 ten=cases/thesis/ten_breakage.yaml
 "$seg" run "$ten" --quiet --out "$out/ten"
-"$seg" plot "$out/ten" --own-range --out "$out/ten/plots" 2> /dev/null
+"$seg" plot "$out/ten" --out "$out/ten/plots" 2> /dev/null
 
 # Fig. 5.2: the triangle toy model with the D10 filter (without it, 100 steps would need more than 1e8 shapes)
 "$seg" tribreak --triangles 10 --p 0.8 --steps 3,10,100 --seed 1 --d10-filter --out "$out/triangles" 2> /dev/null

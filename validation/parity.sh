@@ -25,7 +25,7 @@ maxdiff() {
   echo "| case | max difference over 501 outputs | picture |"
   echo "|---|---|---|"
   for c in bi tri; do
-    "$seg" plot "$out/$c/general" --diff "$out/$c/closed" --own-range --out "$out/$c/diff" 2> /dev/null
+    "$seg" plot "$out/$c/general" --diff "$out/$c/closed" --out "$out/$c/diff" 2> /dev/null
     "$seg" plot "$out/$c/general" --out "$out/$c/plots" 2> /dev/null
     echo "| $c | $(maxdiff "$out/$c/general/column.csv" "$out/$c/closed/column.csv") | [difference]($c/diff/all_species_diff.png), [general-n run]($c/plots/all_species.png) |"
   done

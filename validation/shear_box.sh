@@ -32,10 +32,10 @@ start=$(date +%s.%N)
   for c in a a_srb b b_srb c d e f g h; do
     d="$out/fig3_6/$c"
     "$seg" run "$cases/$c.yaml" --quiet --out "$d" --plot > /dev/null 2>&1
-    "$seg" plot "$d" --own-range --out "$d/plots_own" 2> /dev/null  # the modulation is a few per cent of 0-1
+    "$seg" plot "$d" --common-range --out "$d/plots_common" 2> /dev/null  # plots/: own ranges (the modulation is a few per cent of 0-1)
     vel=$(sed -n 's/^velocity: {profile: \([a-z]*\).*/\1/p' "$cases/$c.yaml")
     srb=$(grep -q shear_rate_B "$cases/$c.yaml" && echo "B0 0.3" || echo "-")
-    echo "| $c | $vel | $srb | $(field "$d/summary.json" wall_seconds) | $(field "$d/summary.json" steps) | $(last_distance "$d") | $(field "$d/summary.json" max_abs_sum_phi_minus_1) | $(drift "$d") | $(shares "$d") | [0-1](fig3_6/$c/plots/all_species.png), [own range](fig3_6/$c/plots_own/all_species.png) |"
+    echo "| $c | $vel | $srb | $(field "$d/summary.json" wall_seconds) | $(field "$d/summary.json" steps) | $(last_distance "$d") | $(field "$d/summary.json" max_abs_sum_phi_minus_1) | $(drift "$d") | $(shares "$d") | [0-1](fig3_6/$c/plots_common/all_species.png), [own range](fig3_6/$c/plots/all_species.png) |"
   done
   "$seg" distance "$out/fig3_6_distance.png" "$out"/fig3_6/* 2> /dev/null
   echo

@@ -27,7 +27,7 @@ done
 start=$(date +%s.%N)
 for d in "$out"/thesis/*/; do
   name=$(basename "$d")
-  "$seg" plot "$d" --own-range --out "$out/.plots" 2> /dev/null
+  "$seg" plot "$d" --out "$out/.plots" 2> /dev/null
   mkdir -p "$out/$name"
   mv "$out/.plots/all_species.png" "$out/.plots/terminal_profiles.png" "$out/$name/"
   rm -rf "$out/.plots"

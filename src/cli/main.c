@@ -17,7 +17,7 @@
 static void usage(FILE *f) {
   fprintf(f,
           "usage: segcrush run [SCENE.yaml] [--out DIR] [--set key.path=value]... [--plot] [--quiet]\n"
-          "       segcrush plot RUN_DIR [--diff OTHER_RUN_DIR] [--own-range] [--out DIR]\n"
+          "       segcrush plot RUN_DIR [--diff OTHER_RUN_DIR] [--common-range] [--out DIR]\n"
           "       segcrush distance OUT.png RUN_DIR...\n"
           "       segcrush check SCENE.yaml [--set key.path=value]...\n"
           "       segcrush workprec SCENE.yaml [--out DIR] [--methods heun,erk,imex,bdf]\n"
@@ -41,7 +41,9 @@ static void usage(FILE *f) {
           "          the cumulative volume over grain size from sizes.csv, one curve per\n"
           "          distinct distribution (at most 8);\n"
           "          --diff: only the difference maps RUN - OTHER, species matched by name;\n"
-          "          --own-range: each map's colour bar spans its own species' range;\n"
+          "          each map's colour bar spans its own species' range (differences:\n"
+          "          +-its own largest); --common-range: one shared bar, 0-1 (differences:\n"
+          "          +-the largest of all); --own-range: the default, accepted as before;\n"
           "          of a workprec directory: its work-precision picture; of a tribreak\n"
           "          directory: cdf.png again from its cdf.csv (default DIR: the directory)\n"
           "  distance  the segregation distance over time (each run's segregation.csv:\n"
@@ -188,10 +190,12 @@ static int plot_run_dir(const char *run_dir, const char *other_dir, const char *
 static int plot_command(int argc, char **argv) {
   const char *run_dir = NULL, *out = NULL, *other = NULL;
   sc_plot_options po = {0};
+  int own_range = 0;
   for (int i = 2; i < argc; i++) {
     if (!strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
     else if (!strcmp(argv[i], "--diff") && i + 1 < argc) other = argv[++i];
-    else if (!strcmp(argv[i], "--own-range")) po.per_species_range = 1;
+    else if (!strcmp(argv[i], "--common-range")) po.common_range = 1;
+    else if (!strcmp(argv[i], "--own-range")) own_range = 1; /* the default now; kept so old commands run */
     else if (argv[i][0] == '-') {
       fprintf(stderr, "segcrush: plot: unknown option '%s' (see segcrush --help)\n", argv[i]);
       return SC_ERR_SCENE;
@@ -212,8 +216,12 @@ static int plot_command(int argc, char **argv) {
   const int is_workprec = access(dir, F_OK) == 0;
   snprintf(dir, sizeof dir, "%s/tribreak.csv", run_dir);
   const int is_tribreak = !is_workprec && access(dir, F_OK) == 0;
-  if ((is_workprec || is_tribreak) && (other || po.per_species_range)) {
-    fprintf(stderr, "segcrush: plot: --diff and --own-range are for run directories; %s is a %s directory\n", run_dir,
+  if (own_range && po.common_range) {
+    fprintf(stderr, "segcrush: plot: --own-range and --common-range contradict each other\n");
+    return SC_ERR_SCENE;
+  }
+  if ((is_workprec || is_tribreak) && (other || po.common_range || own_range)) {
+    fprintf(stderr, "segcrush: plot: --diff, --common-range and --own-range are for run directories; %s is a %s directory\n", run_dir,
             is_workprec ? "workprec" : "tribreak");
     return SC_ERR_SCENE;
   }

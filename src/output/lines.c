@@ -12,6 +12,19 @@ typedef struct {
   char label[64];
 } curve;
 
+/* The legend text: the last `parts` components of the directory's path (1: its name). */
+static void set_label(curve *c, const char *dir, int parts) {
+  size_t end = strlen(dir);
+  while (end > 1 && dir[end - 1] == '/') end--; /* trailing slashes */
+  size_t start = end;
+  for (int k = 0; k < parts; k++) {
+    if (k) start--; /* step over the slash */
+    while (start > 0 && dir[start - 1] != '/') start--;
+    if (start == 0) break;
+  }
+  snprintf(c->label, sizeof c->label, "%.*s", (int)(end - start), dir + start);
+}
+
 static int read_curve(const char *dir, curve *c, char *err, size_t errlen) {
   char path[4096];
   snprintf(path, sizeof path, "%s/segregation.csv", dir);
@@ -48,15 +61,7 @@ static int read_curve(const char *dir, curve *c, char *err, size_t errlen) {
     snprintf(err, errlen, "%s: fewer than two outputs", path);
     return -1;
   }
-  const char *slash = strrchr(dir, '/');
-  while (slash && !slash[1] && slash > dir) { /* a trailing slash */
-    const char *p = slash - 1;
-    while (p > dir && *p != '/') p--;
-    slash = *p == '/' ? p : NULL;
-  }
-  snprintf(c->label, sizeof c->label, "%s", slash ? slash + 1 : dir);
-  char *ts = strchr(c->label, '/');
-  if (ts) *ts = 0;
+  set_label(c, dir, 1);
   return 0;
 }
 
@@ -69,6 +74,14 @@ int sc_plot_distance(const char *png, const char *const *dirs, int ndirs, char *
     if (read_curve(dirs[k], &cv[k], err, errlen)) rc = 2;
     for (int i = 0; !rc && i < cv[k].n; i++)
       tmax = fmax(tmax, cv[k].t[i]), dmax = fmax(dmax, cv[k].d[i]), dmin = fmin(dmin, cv[k].d[i]);
+  }
+  /* runs in directories of one name (out/a/case, out/b/case) are told apart by their parents */
+  for (int parts = 2; !rc && parts <= 4; parts++) {
+    int clash = 0;
+    for (int k = 0; k < ndirs && !clash; k++)
+      for (int j = 0; j < k && !clash; j++) clash = !strcmp(cv[k].label, cv[j].label);
+    if (!clash) break;
+    for (int k = 0; k < ndirs; k++) set_label(&cv[k], dirs[k], parts);
   }
   /* the data's range with a margin; from 0 when that is near */
   const double pad = 0.05 * (dmax - dmin > 1e-3 ? dmax - dmin : 1e-3);
@@ -83,32 +96,48 @@ int sc_plot_distance(const char *png, const char *const *dirs, int ndirs, char *
     plsdev("pngcairo");
     plsfnam(png);
     plsetopt("geometry", "1000x720");
+    plscmap0n(16 + 7);
     plscol0(0, 255, 255, 255);
     plscol0(15, 0, 0, 0);
+    /* Okabe-Ito (colour-blind safe, no yellow) from cmap0 index 16 */
+    static const unsigned char okabe_ito[7][3] = {{0, 0, 0},     {230, 159, 0}, {86, 180, 233}, {0, 158, 115},
+                                                  {0, 114, 178}, {213, 94, 0},  {204, 121, 167}};
+    for (int k = 0; k < 7; k++) plscol0(16 + k, okabe_ito[k][0], okabe_ito[k][1], okabe_ito[k][2]);
     plinit();
+    static const char *const marks[] = {"#(840)", "#(841)", "#(842)", "#(844)", "#(851)", "#(852)", "#(853)", "#(854)"};
     plcol0(15);
     /* the plot on the left, the legend outside it on the right: any curve may be anywhere */
     pladv(0);
-    plvpor(0.11, 0.72, 0.1, 0.92);
+    plvpor(0.14, 0.58, 0.1, 0.90);
     plwind(0, tmax > 0 ? tmax : 1, ylo, yhi);
-    plbox("bcnst", 0, 0, "bcnstv", 0, 0);
-    pllab("t", "segregation distance", "distance from the fully segregated state");
-    static const int colours[] = {1, 3, 9, 4, 8, 12, 13, 10, 2, 6, 7, 11};
+    /* f: fixed-point labels, no (x10^k) factor above the axis where the title would clip it */
+    plbox("bcnst", 0, 0, "bcnstvf", 0, 0);
+    pllab("t", "", "distance from the fully segregated state");
+    plmtex("l", 7.0, 0.5, 0.5, "segregation distance"); /* clear of five-digit tick labels */
     enum { MAXL = 24 };
-    int opt[MAXL], tcol[MAXL], lcol[MAXL], lsty[MAXL];
-    double lwid[MAXL];
-    const char *text[MAXL];
+    int opt[MAXL], tcol[MAXL], lcol[MAXL], lsty[MAXL], scol[MAXL], snum[MAXL];
+    double lwid[MAXL], sscale[MAXL];
+    const char *text[MAXL], *sym[MAXL];
     const int nl = ndirs < MAXL ? ndirs : MAXL;
     for (int k = 0; k < nl; k++) {
-      plcol0(colours[k % 12]);
-      pllsty(1 + (k / 12) % 8);
+      /* colour, dash pattern and symbol all change from curve to curve: apart in grey too */
+      const int colour = 16 + k % 7, style = 1 + k % 4;
+      plcol0(colour);
+      pllsty(style);
       plwidth(2);
       plline(cv[k].n, cv[k].t, cv[k].d);
-      opt[k] = PL_LEGEND_LINE;
+      pllsty(1);
+      const int stride = cv[k].n > 10 ? cv[k].n / 10 : 1; /* about 10 symbols a curve, staggered */
+      for (int i = (k * stride) / (nl > 0 ? nl : 1) % stride; i < cv[k].n; i += stride)
+        plstring(1, &cv[k].t[i], &cv[k].d[i], marks[k % 8]);
+      opt[k] = PL_LEGEND_LINE | PL_LEGEND_SYMBOL;
       tcol[k] = 15;
-      lcol[k] = colours[k % 12];
-      lsty[k] = 1 + (k / 12) % 8;
+      lcol[k] = scol[k] = colour;
+      lsty[k] = style;
       lwid[k] = 2;
+      sscale[k] = 1;
+      snum[k] = 1;
+      sym[k] = marks[k % 8];
       text[k] = cv[k].label;
     }
     pllsty(1);
@@ -116,8 +145,8 @@ int sc_plot_distance(const char *png, const char *const *dirs, int ndirs, char *
     plcol0(15);
     double lw, lh;
     pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_RIGHT | PL_POSITION_OUTSIDE,
-             0.02, 0.0, 0.06, 0, 15, 1, 0, 0, nl, opt, 0.8, 0.8, 1.6, 0.0, tcol, text, NULL, NULL, NULL, NULL, lcol, lsty,
-             lwid, NULL, NULL, NULL, NULL);
+             0.02, 0.0, 0.06, 0, 15, 1, 0, 0, nl, opt, 0.8, 0.6, 1.6, 0.0, tcol, text, NULL, NULL, NULL, NULL, lcol, lsty,
+             lwid, scol, sscale, snum, sym);
     plend();
   }
   for (int k = 0; k < ndirs; k++) free(cv[k].t), free(cv[k].d);

@@ -133,6 +133,19 @@ static int draw_lines(const char *path, const char *title, const char *xlabel, c
       const int stride = k > 12 ? (k + 11) / 12 : 1;
       for (int i = nl % stride; i < k; i += stride) plstring(1, &lx[i], &ly[i], ls->mark);
     }
+    if (series[s].point_labels && k == series[s].n) {
+      /* each point's text just right of it and a little above, smaller than the axis labels */
+      PLFLT xmin, xmax, ymin, ymax;
+      plgvpw(&xmin, &xmax, &ymin, &ymax);
+      plschr(0, 0.55);
+      for (int i = 0; i < k; i++) {
+        /* near the right-hand edge the text goes left of the point, where the axes do not clip it */
+        const int left = lx[i] > xmax - 0.15 * (xmax - xmin);
+        plptex(lx[i] + (left ? -0.012 : 0.012) * (xmax - xmin), ly[i] + 0.012 * (ymax - ymin), 1, 0, left ? 1 : 0,
+               series[s].point_labels[i]);
+      }
+      plschr(0, 1.0);
+    }
     free(lx), free(ly);
     if (ls->in_legend && nl < MAX_LEGEND) {
       opt[nl] = PL_LEGEND_LINE | (ls->mark ? PL_LEGEND_SYMBOL : 0);
@@ -165,18 +178,18 @@ static int draw_lines(const char *path, const char *title, const char *xlabel, c
   return rc;
 }
 
-/* the workprec and triangle pictures: PLplot's own colours, one symbol each */
+/* the workprec and triangle pictures: Okabe-Ito colours (colour-blind safe,
+ * no yellow), and each line its own dash pattern and symbol as well, so they
+ * stay apart in grey; the legend outside the axes */
 static int plot_lines(const char *path, const char *title, const char *xlabel, const char *ylabel,
                       const sc_plot_series *series, int nseries, int logy, char *err, size_t errlen) {
-  static const int colours[] = {1, 3, 9, 4, 8, 12, 13, 10};
+  static const unsigned char okabe_ito[7][3] = {{0, 0, 0},     {230, 159, 0}, {86, 180, 233}, {0, 158, 115},
+                                                {0, 114, 178}, {213, 94, 0},  {204, 121, 167}};
   line_style style[16];
   const int n = nseries < 16 ? nseries : 16;
-  for (int s = 0; s < n; s++)
-    /* dashes from the second line on, so curves that coincide still show */
-    style[s] = (line_style){colours[s % 8], logy ? 1 : 1 + s % 4, 2, marks[s % 8], 1};
-  const line_axes a = {.logx = 1, .logy = logy, .legend = logy ? LEGEND_TOP_RIGHT : LEGEND_BOTTOM_RIGHT,
-                       .width = 1000, .height = 720};
-  return draw_lines(path, title, xlabel, ylabel, series, style, n, &a, NULL, 0, err, errlen);
+  for (int s = 0; s < n; s++) style[s] = (line_style){16 + s % 7, 1 + s % 4, 2, marks[s % 8], 1};
+  const line_axes a = {.logx = 1, .logy = logy, .legend = LEGEND_OUTSIDE, .width = 1000, .height = 720};
+  return draw_lines(path, title, xlabel, ylabel, series, style, n, &a, okabe_ito, 7, err, errlen);
 }
 
 int sc_plot_loglog(const char *path, const char *title, const char *xlabel, const char *ylabel,
@@ -318,6 +331,16 @@ typedef struct map_style {
   int per_species;     /* each map's own range instead of vmin..vmax */
 } map_style;
 
+/* A line of text centred across the whole page at height y (normalised page
+ * coordinates), characters scaled by char_scale. */
+static void figure_heading(const char *text, double y, double char_scale) {
+  plschr(0, char_scale);
+  plvpor(0, 1, 0, 1);
+  plwind(0, 1, 0, 1);
+  plcol0(15);
+  plptex(0.5, y, 1, 0, 0.5, text);
+}
+
 /* One map in the current subpage: t across, z up, values in [vmin, vmax]. */
 /* vp: the map's viewport in normalised page coordinates {x0, x1, y0, y1}. One
  * page with explicit viewports, not PLplot subpages: plcolorbar placed every
@@ -409,13 +432,21 @@ static int begin_page(const char *path, int nx, int ny, int width, int height, c
   return 0;
 }
 
+/* "NAME (D 0.1, P0 0.1, thesis pressure form)": what every picture of a run names */
+static void case_label(const sc_config *c, char *buf, size_t len) {
+  const char *form = c->pressure == SC_PRESSURE_THESIS ? "thesis pressure form"
+                     : c->pressure == SC_PRESSURE_TOTAL ? "total pressure form"
+                                                        : "no pressure term";
+  snprintf(buf, len, "%s (D %g, P0 %g, %s)", c->name, c->D, c->P0, form);
+}
+
 /* prefix_<name>.png per species and prefix_all_species.png (or all_species.png) */
 static int draw_set(const run_data *d, const sc_config *c, const char *out_dir, const char *prefix,
-                    const char *what, const map_style *st, char *err, size_t errlen) {
+                    const char *what, const char *figure_title, const map_style *st, char *err, size_t errlen) {
   char path[4096];
   int rc = 0;
   for (int k = 0; !rc && k < c->n; k++) {
-    char name[512], title[256];
+    char name[512], title[768];
     snprintf(name, sizeof name, "%s_%s.png", prefix, c->names[k]);
     if (sc_path_join(path, sizeof path, out_dir, name)) {
       snprintf(err, errlen, "%s: path too long", out_dir);
@@ -424,8 +455,9 @@ static int draw_set(const run_data *d, const sc_config *c, const char *out_dir, 
     rc = begin_page(path, 1, 1, 900, 600, st, err, errlen);
     if (rc) break;
     pladv(0);
-    snprintf(title, sizeof title, "%s: %s of %s (d = %g)", c->name, what, c->names[k], c->sizes[k]);
-    const double vp[4] = {0.14, 0.78, 0.16, 0.88};
+    snprintf(title, sizeof title, "%s of %s (d = %g)", what, c->names[k], c->sizes[k]);
+    const double vp[4] = {0.14, 0.78, 0.16, 0.84};
+    figure_heading(figure_title, 0.955, 0.8);
     const map_style sk = species_style(d, k, st);
     draw_map(d, k, title, 1.0, &sk, vp);
     plend();
@@ -442,14 +474,19 @@ static int draw_set(const run_data *d, const sc_config *c, const char *out_dir, 
   char name[512];
   snprintf(name, sizeof name, "%s.png", strcmp(prefix, "phi") ? "all_species_diff" : "all_species");
   sc_path_join(path, sizeof path, out_dir, name);
-  rc = begin_page(path, 1, 1, 600 * cols, 400 * rows, st, err, errlen);
-  if (!rc) pladv(0);
+  rc = begin_page(path, 1, 1, 600 * cols, 400 * rows + 60, st, err, errlen);
+  /* the panels below a 60-pixel band that names the case */
+  const double top = (400.0 * rows) / (400.0 * rows + 60);
+  if (!rc) {
+    pladv(0);
+    figure_heading(figure_title, top + 0.4 * (1 - top), 1.6 * fmin(0.9, fmax(0.35, 1.3 / (cols > rows ? cols : rows))));
+  }
   for (int p = 0; !rc && p < c->n; p++) {
     char title[256];
     snprintf(title, sizeof title, "(%c) %s, d = %g", p < 26 ? 'a' + p : '?', c->names[order[p]], c->sizes[order[p]]);
     const int col = p % cols, row = p / cols;
-    const double x0 = (double)col / cols, y0 = 1 - (double)(row + 1) / rows;
-    const double vp[4] = {x0 + 0.14 / cols, x0 + 0.74 / cols, y0 + 0.20 / rows, y0 + 0.84 / rows};
+    const double x0 = (double)col / cols, y0 = top * (1 - (double)(row + 1) / rows);
+    const double vp[4] = {x0 + 0.14 / cols, x0 + 0.74 / cols, y0 + top * 0.20 / rows, y0 + top * 0.84 / rows};
     /* characters scale with the page: shrink them with the grid */
     const double chars = fmin(0.9, fmax(0.35, 1.3 / (cols > rows ? cols : rows)));
     const map_style sk = species_style(d, order[p], st);
@@ -503,7 +540,7 @@ static int draw_profiles(const run_data *d, const sc_config *c, const char *path
         lo = fmin(lo, xs[i]), hi = fmax(hi, xs[i]);
       }
       if (!pass) snprintf(labels[p], sizeof labels[p], "%s, d = %g", c->names[q], c->sizes[q]);
-      series[s] = (sc_plot_series){labels[p], nz, xs, d->z};
+      series[s] = (sc_plot_series){labels[p], nz, xs, d->z, NULL};
       style[s] = pass ? (line_style){16 + p, 2, 1, NULL, 0} : (line_style){16 + p, 1, 2, marks[p % 8], 1};
       s++;
     }
@@ -511,11 +548,12 @@ static int draw_profiles(const run_data *d, const sc_config *c, const char *path
   if (dashed) {
     /* a legend entry only: what the dashed lines are */
     snprintf(labels[n], sizeof labels[n], "dashed: t = %g", d->t[0]);
-    series[s] = (sc_plot_series){labels[n], 0, x, d->z};
+    series[s] = (sc_plot_series){labels[n], 0, x, d->z, NULL};
     style[s] = (line_style){15, 2, 1, NULL, 1};
   }
-  char title[256];
-  snprintf(title, sizeof title, "%s: #gf(z) at t = %g", c->name, d->t[last]);
+  char title[768], label[512];
+  case_label(c, label, sizeof label);
+  snprintf(title, sizeof title, "%s: #gf(z) at t = %g", label, d->t[last]);
   /* the data's range with a margin, but not below 0 when no fraction is:
    * fractions near 0.5 would otherwise hug the right-hand edge */
   const double pad = 0.05 * (hi - lo > 0 ? hi - lo : fmax(fabs(hi), 0.01));
@@ -631,15 +669,16 @@ static int draw_sizes_cdf(const sizes_data *sz, const sc_config *c, const char *
     const int k0 = first[g], k1 = g + 1 < ngroups ? first[g + 1] - 1 : sz->nt - 1;
     if (k1 > k0) snprintf(labels[s], sizeof labels[s], "t = %g to %g", sz->t[k0], sz->t[k1]);
     else snprintf(labels[s], sizeof labels[s], "t = %g", sz->t[k0]);
-    series[s] = (sc_plot_series){labels[s], n, sz->size, sz->cdf + (size_t)k0 * n};
+    series[s] = (sc_plot_series){labels[s], n, sz->size, sz->cdf + (size_t)k0 * n, NULL};
     style[s] = (line_style){16 + s, 1, 2, marks[s % 8], 1};
   }
   free(first);
   /* a log size axis only when the classes span more than two decades;
    * the thesis' sizes 1 and 10-19 read better on a linear one */
   const int logx = sz->size[n - 1] > 100 * sz->size[0] && sz->size[0] > 0;
-  char title[256];
-  snprintf(title, sizeof title, "%s: cumulative volume by grain size%s", c->name,
+  char title[768], label[512];
+  case_label(c, label, sizeof label);
+  snprintf(title, sizeof title, "%s: cumulative volume by grain size%s", label,
            ngroups > max_curves ? " (evenly spread outputs)" : "");
   const line_axes a = {.logx = logx, .fixed_y = 1, .y0 = -0.02, .y1 = 1.02, .legend = LEGEND_OUTSIDE, .width = 1000,
                        .height = 720};
@@ -651,7 +690,9 @@ static int draw_sizes_cdf(const sizes_data *sz, const sc_config *c, const char *
 
 int sc_plot_run(const char *run_dir, const sc_config *c, const char *other_dir, const sc_config *o,
                 const char *out_dir, const sc_plot_options *opt, char *err, size_t errlen) {
-  const int per_species = opt && opt->per_species_range;
+  const int per_species = !(opt && opt->common_range);
+  char label[512], heading[1100];
+  case_label(c, label, sizeof label);
   run_data d = {0}, e = {0};
   sizes_data sz = {0};
   int have_sizes = 0;
@@ -700,11 +741,16 @@ int sc_plot_run(const char *run_dir, const sc_config *c, const char *other_dir, 
   if (!rc) {
     if (o) {
       const double m = dmax > 0 ? dmax : 1e-300;
+      char other_label[512];
+      case_label(o, other_label, sizeof other_label);
+      if (strcmp(label, other_label)) snprintf(heading, sizeof heading, "%s minus %s", label, other_label);
+      else snprintf(heading, sizeof heading, "%s: %.280s minus %.280s", label, run_dir, other_dir);
       const map_style st = {-m, m, "#gDφ", diverging, per_species};
-      rc = draw_set(&d, c, out_dir, "diff", "difference of #gf", &st, err, errlen);
+      rc = draw_set(&d, c, out_dir, "diff", "difference of #gf", heading, &st, err, errlen);
     } else {
+      snprintf(heading, sizeof heading, "%s%s", label, per_species ? ", each map on its own colour range" : "");
       const map_style st = {0, 1, "#gf", viridis, per_species};
-      rc = draw_set(&d, c, out_dir, "phi", "#gf", &st, err, errlen);
+      rc = draw_set(&d, c, out_dir, "phi", "#gf", heading, &st, err, errlen);
     }
   }
   char path[4096];
@@ -742,10 +788,14 @@ static FILE *open_in(const char *dir, const char *name, char *path, size_t pathl
 
 int sc_plot_workprec(const char *dir, const char *out_dir, char *err, size_t errlen) {
   static const char *const methods[] = {"heun", "erk", "imex", "bdf"};
+  static const char *const legend[] = {"heun (labels: dt)", "erk (labels: rtol)", "imex (labels: rtol)",
+                                       "bdf (labels: rtol)"};
   char path[4096];
   FILE *f = open_in(dir, "workprec.csv", path, sizeof path, err, errlen);
   if (!f) return 2;
   double xs[4][64], ys[4][64];
+  char settings[4][64][24];
+  const char *point_labels[4][64];
   int counts[4] = {0};
   char line[512];
   int rc = 0;
@@ -764,6 +814,10 @@ int sc_plot_workprec(const char *dir, const char *out_dir, char *err, size_t err
     for (int m = 0; m < 4; m++)
       if (!strcmp(method, methods[m]) && counts[m] < 64) {
         xs[m][counts[m]] = wall;
+        /* "rtol=1e-05" -> "1e-05", "dt=0.000555556" -> "0.000556": the text beside the point */
+        const char *eq = strchr(setting, '=');
+        snprintf(settings[m][counts[m]], sizeof settings[m][0], "%.3g", eq ? atof(eq + 1) : 0.0);
+        point_labels[m][counts[m]] = settings[m][counts[m]];
         ys[m][counts[m]++] = emax;
       }
   }
@@ -773,7 +827,7 @@ int sc_plot_workprec(const char *dir, const char *out_dir, char *err, size_t err
   int ns = 0;
   for (int m = 0; m < 4; m++)
     if (counts[m]) {
-      series[ns] = (sc_plot_series){methods[m], counts[m], xs[m], ys[m]};
+      series[ns] = (sc_plot_series){legend[m], counts[m], xs[m], ys[m], point_labels[m]};
       ns++;
     }
   if (!ns) {
@@ -828,7 +882,7 @@ int sc_plot_tribreak(const char *dir, const char *out_dir, char *err, size_t err
   char labels[max_steps][32];
   for (int s = 0; !rc && s < ns; s++) {
     snprintf(labels[s], sizeof labels[s], "step %ld", steps[s]);
-    series[s] = (sc_plot_series){labels[s], counts[s], xs[s], ys[s]};
+    series[s] = (sc_plot_series){labels[s], counts[s], xs[s], ys[s], NULL};
   }
   if (!rc && sc_mkdir_p(out_dir, err, errlen)) rc = 3;
   if (!rc && sc_path_join(path, sizeof path, out_dir, "cdf.png")) {

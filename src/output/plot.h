@@ -9,10 +9,12 @@
 typedef struct sc_plot_series {
   const char *label;
   int n;
-  const double *x, *y; /* positive: both axes are logarithmic */
+  const double *x, *y;               /* positive: both axes are logarithmic */
+  const char *const *point_labels;   /* NULL, or n short texts written beside the points */
 } sc_plot_series;
 
-/* A log-log line plot with one labelled line per series. Returns 0, or -1
+/* A log-log line plot with one labelled line per series (Okabe-Ito colours,
+ * each line its own dash pattern and symbol, the legend outside the axes). Returns 0, or -1
  * with err set (no pngcairo driver, file not writable). PLplot ends the
  * process on its own internal errors, so everything it could refuse is
  * checked first. */
@@ -24,16 +26,18 @@ int sc_plot_semilogx(const char *path, const char *title, const char *xlabel, co
                      const sc_plot_series *series, int nseries, char *err, size_t errlen);
 
 typedef struct sc_plot_options {
-  /* every map's colour bar spans that species' own range (differences:
-   * +-its own largest), not 0-1 (or +-the largest over all species) */
-  int per_species_range;
+  /* 0 (the default): every map's colour bar spans that species' own range
+   * (differences: +-its own largest); 1: one shared bar, 0-1 (differences:
+   * +-the largest over all species) */
+  int common_range;
 } sc_plot_options;
 
 /* Pictures of a run directory (its column.csv, and sizes.csv if there),
  * whose run description cfg the caller read from its scene.resolved.yaml:
  * heat maps of phi_nu(z, t), out_dir/phi_<name>.png per species and
  * out_dir/all_species.png with every species in descending size, t across,
- * z up, viridis, colour bar 0-1; out_dir/terminal_profiles.png, every
+ * z up, viridis, colour bar over each species' own range (opt->common_range:
+ * 0-1), titles naming the case, D, P0 and pressure form; out_dir/terminal_profiles.png, every
  * species' phi(z) at the last output (the first dashed; thesis Fig. 4.8);
  * and for a breakage run (with sizes.csv) out_dir/sizes_cdf.png, the
  * cumulative volume over grain size, one curve per distinct distribution
