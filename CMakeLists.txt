@@ -59,6 +59,7 @@ add_library(segcrush_core STATIC
   src/simulate.c
   src/run.c
   src/workprec.c
+  src/convergence.c
   src/tribreak.c
   src/output/plot.c
   src/output/lines.c

@@ -377,6 +377,30 @@ rm out_blocked/field.csv && mkdir -p out_blocked/field.csv/x
 rc=$?
 if [ $rc -eq 3 ] && grep -q 'field.csv: cannot write' blocked.stderr && [ "$(ls out_blocked)" = field.csv ]; then ok; else bad "blocked output: exit $rc, left $(ls out_blocked | tr '\n' ' ')"; fi
 
+# convergence: the logistic steady state (smooth; B 0.625, D 0.05, no pressure) on nz 25..200. Against the finest
+# grid the L1 error falls at second order (25 -> 50), and Richardson's order from consecutive differences, which
+# needs no reference, is near 2 too (the minmod limiter keeps second order on this monotone profile: test_logistic
+# measures 1.95-1.98 against the exact cell averages)
+cat > conv.yaml <<'YAML'
+name: logistic
+species: {sizes: [1.5, 1.0]}
+flux: {pressure: off}
+params: {C: 2, D: 0.05}
+grid: {nz: 25}
+initial: {layers: [{top: 0.4, phi: [1, 0]}, {top: 1, phi: [0, 1]}]}
+time: {t_end: 30, output_dt: 30}
+solver: {method: heun, dt: 1e-3}
+YAML
+"$SEGCRUSH" convergence conv.yaml --nz 25,50,100,200 --out convOut --quiet; rc=$?
+if [ $rc -eq 0 ] && [ "$(head -1 convOut/convergence.csv)" = "nz,err_max,err_l1,observed_order,richardson_order" ] && is_png convOut/convergence.png \
+   && awk -F, 'NR == 2 { o1 = $4; r1 = $5; e25 = $3 } NR == 3 { r2 = $5; e50 = $3 } NR == 5 { last = $3 }
+       END { exit !(o1 > 1.85 && o1 < 2.15 && r1 > 1.8 && r1 < 2.2 && r2 > 1.8 && r2 < 2.2 && e25 > e50 && last == 0) }' convOut/convergence.csv
+then ok; else bad "convergence: rc $rc, $(cat convOut/convergence.csv 2>&1 | tr '\n' ' ')"; fi
+"$SEGCRUSH" convergence conv.yaml --nz 25,40,100 --out convBad --quiet 2> conv.err; rc=$?
+if [ $rc -eq 2 ] && grep -q 'multiple of the first' conv.err && [ ! -e convBad ]; then ok; else bad "convergence --nz 25,40,100: rc $rc"; fi
+"$SEGCRUSH" convergence conv.yaml --nz 25,x --out convBad --quiet 2> conv.err; rc=$?
+if [ $rc -eq 2 ] && grep -q 'segcrush: convergence: --nz' conv.err && [ ! -e convBad ]; then ok; else bad "convergence --nz 25,x: rc $rc"; fi
+
 pass=$(grep -c P "$work/results")
 fail=$(grep -c F "$work/results")
 echo "cli_test: $pass passed, $fail failed"

@@ -98,6 +98,17 @@ typedef struct sc_workprec_options {
 
 sc_status sc_workprec(const sc_scene *scene, const sc_workprec_options *options, char *err, size_t errlen);
 
+/* segcrush convergence: the spatial error against nz (src/convergence.c). */
+typedef struct sc_convergence_options {
+  const char *out_dir; /* writes convergence.csv and convergence.png */
+  const int *nz;       /* ascending, each a multiple of the first; 3 to 16 of them */
+  int nnz;
+  double rtol;         /* of the adaptive method (atol = 1e-3 rtol): the time error kept negligible */
+  int quiet;
+} sc_convergence_options;
+
+sc_status sc_convergence(const sc_scene *scene, const sc_convergence_options *options, char *err, size_t errlen);
+
 /* Prints the scene keys, their types, defaults and allowed values. */
 void sc_scene_print_schema(void *stream);
 /* The same as a Markdown reference (docs/scenes.md). */

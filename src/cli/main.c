@@ -22,6 +22,7 @@ static void usage(FILE *f) {
           "       segcrush check SCENE.yaml [--set key.path=value]...\n"
           "       segcrush workprec SCENE.yaml [--out DIR] [--methods heun,erk,imex,bdf]\n"
           "                [--tols 1e-3,1e-4,1e-5,1e-6] [--heun-dts 4] [--repeats 3] [--set ...]\n"
+          "       segcrush convergence SCENE.yaml [--nz 20,40,80,160] [--rtol 1e-9] [--out DIR] [--set ...]\n"
           "       segcrush tribreak [--triangles 10] [--p 0.8] [--steps 3,10,100] [--seed 1] [--d10-filter] [--out DIR]\n"
           "       segcrush keys [--markdown]\n"
           "       segcrush --help | --version\n"
@@ -34,6 +35,10 @@ static void usage(FILE *f) {
           "  workprec  error against wall time for each method: a tight bdf reference, then\n"
           "          each method at each tolerance (heun: its stable step, halved); writes\n"
           "          DIR/workprec.csv, workprec.png, workprec.json (default DIR out/NAME/workprec)\n"
+          "  convergence  the spatial error: the scene at each nz (its erk, imex or bdf, or erk\n"
+          "          for heun, at rtol; atol 1e-3 rtol), final states averaged onto the coarsest\n"
+          "          grid, against the finest and by Richardson; writes DIR/convergence.csv\n"
+          "          and convergence.png (default DIR out/NAME/convergence)\n"
           "  plot    pictures of a run directory (default DIR: RUN_DIR/plots): heat maps of\n"
           "          phi(z, t), one PNG per species and all_species.png, a panel in\n"
           "          descending size; terminal_profiles.png, every species' phi(z) at the\n"
@@ -235,6 +240,75 @@ static int plot_command(int argc, char **argv) {
   return rc;
 }
 
+/* segcrush convergence SCENE [--nz 20,40,80,160] [--rtol 1e-9] [--out DIR] [--set k=v]... [--quiet] */
+static int convergence_command(int argc, char **argv) {
+  const char *scene_path = NULL, *out = NULL, *nz_text = "20,40,80,160";
+  double rtol = 1e-9;
+  int quiet = 0;
+  const char **sets = calloc((size_t)argc + 1, sizeof *sets);
+  size_t nsets = 0;
+  if (!sets) return SC_ERR_RUN;
+  int rc = 0;
+  for (int i = 2; i < argc && !rc; i++) {
+    const char *a = argv[i];
+    if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) quiet = 1;
+    else if ((!strcmp(a, "--nz") || !strcmp(a, "--out") || !strcmp(a, "--rtol") || !strcmp(a, "--set")) && i + 1 >= argc) {
+      fprintf(stderr, "segcrush: convergence: %s needs a value\n", a);
+      rc = SC_ERR_SCENE;
+    } else if (!strcmp(a, "--nz")) nz_text = argv[++i];
+    else if (!strcmp(a, "--out")) out = argv[++i];
+    else if (!strcmp(a, "--set")) sets[nsets++] = argv[++i];
+    else if (!strcmp(a, "--rtol")) {
+      char *end;
+      rtol = strtod(argv[++i], &end);
+      if (*end || !(rtol > 0 && rtol < 1)) {
+        fprintf(stderr, "segcrush: convergence: --rtol takes a number in (0, 1) (got '%s')\n", argv[i]);
+        rc = SC_ERR_SCENE;
+      }
+    } else if (a[0] == '-' && a[1]) {
+      fprintf(stderr, "segcrush: convergence: unknown option '%s' (see segcrush --help)\n", a);
+      rc = SC_ERR_SCENE;
+    } else if (!scene_path) scene_path = a;
+    else {
+      fprintf(stderr, "segcrush: convergence: more than one scene given ('%s' and '%s')\n", scene_path, a);
+      rc = SC_ERR_SCENE;
+    }
+  }
+  int nz[16], nnz = 0;
+  for (const char *q = nz_text; !rc && *q;) {
+    char *end;
+    const long v = strtol(q, &end, 10);
+    if (end == q || (*end && *end != ',') || v < 3 || v > 10000000 || nnz == 16) {
+      fprintf(stderr, "segcrush: convergence: --nz takes 3 to 16 whole numbers >= 3, e.g. 20,40,80,160 (got '%s')\n",
+              nz_text);
+      rc = SC_ERR_SCENE;
+      break;
+    }
+    nz[nnz++] = (int)v;
+    q = *end ? end + 1 : end;
+  }
+  if (!rc && !scene_path) {
+    fprintf(stderr, "segcrush: convergence needs a scene file\n");
+    rc = SC_ERR_SCENE;
+  }
+  char err[2048];
+  sc_scene *scene = NULL;
+  if (!rc) {
+    rc = sc_scene_load(scene_path, sets, nsets, &scene, err, sizeof err);
+    if (rc) fprintf(stderr, "%s\n", err);
+  }
+  free(sets);
+  if (rc) return rc;
+  char dir[4096];
+  snprintf(dir, sizeof dir, "%s/convergence", sc_scene_output_dir(scene));
+  const sc_convergence_options co = {out ? out : dir, nz, nnz, rtol, quiet};
+  rc = sc_convergence(scene, &co, err, sizeof err);
+  if (rc) fprintf(stderr, "segcrush: convergence: %s\n", err);
+  else if (!quiet) fprintf(stderr, "segcrush: convergence: wrote %s/convergence.csv, convergence.png\n", co.out_dir);
+  sc_scene_free(&scene);
+  return rc;
+}
+
 /* segcrush distance OUT.png RUN_DIR...: segregation distance over time */
 static int distance_command(int argc, char **argv) {
   if (argc < 4) {
@@ -270,8 +344,9 @@ int main(int argc, char **argv) {
   if (!strcmp(cmd, "plot")) return plot_command(argc, argv);
   if (!strcmp(cmd, "distance")) return distance_command(argc, argv);
   if (!strcmp(cmd, "tribreak")) return tribreak_command(argc, argv);
+  if (!strcmp(cmd, "convergence")) return convergence_command(argc, argv);
   if (strcmp(cmd, "run") && strcmp(cmd, "check") && strcmp(cmd, "workprec")) {
-    fprintf(stderr, "segcrush: unknown command '%s' (allowed: run, check, workprec, plot, distance, tribreak, keys)\n", cmd);
+    fprintf(stderr, "segcrush: unknown command '%s' (allowed: run, check, workprec, convergence, plot, distance, tribreak, keys)\n", cmd);
     return SC_ERR_SCENE;
   }
   const int check_only = !strcmp(cmd, "check");
