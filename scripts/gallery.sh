@@ -45,4 +45,18 @@ cp "$tmp/stiff/plots/phi_large.png" "$img/stiff_bi_large.png"
 cp "$tmp/small_rich/plots/terminal_profiles.png" "$img/small_rich_terminal_profiles.png"
 "$seg" tribreak --triangles 10 --p 0.8 --steps 3,10 --seed 1 --out "$tmp/tribreak" 2> /dev/null
 cp "$tmp/tribreak/cdf.png" "$img/tribreak_cdf.png"
+cat > "$tmp/snap.yaml" <<'YAML'
+name: bi_patch
+species: {sizes: [1.5, 1.0], names: [large, small]}
+params: {C: 2, D: 0.2, P0: 0.5}
+grid: {nz: 20, nx: 20, lx: 2}
+initial: {phi: [0.5, 0.5], patches: [{x: [0, 1], z: [0, 1], phi: [0.8, 0.2]}]}
+time: {t_end: 0.5, output_dt: 0.05}
+solver: {method: heun, dt: 0.0002}
+velocity: {profile: plug, U: 1}
+output: {field: true}
+YAML
+"$seg" run "$tmp/snap.yaml" --quiet --out "$tmp/snap"
+"$seg" plot "$tmp/snap" --snapshots 0.25 --out "$tmp/snap/plots" 2> /dev/null
+cp "$tmp/snap/plots/snapshot_t0.25.png" "$img/snapshot_plug_patch.png"
 step "done: $(ls "$img" | wc -l) pictures in $img"

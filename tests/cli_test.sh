@@ -401,6 +401,23 @@ if [ $rc -eq 2 ] && grep -q 'multiple of the first' conv.err && [ ! -e convBad ]
 "$SEGCRUSH" convergence conv.yaml --nz 25,x --out convBad --quiet 2> conv.err; rc=$?
 if [ $rc -eq 2 ] && grep -q 'segcrush: convergence: --nz' conv.err && [ ! -e convBad ]; then ok; else bad "convergence --nz 25,x: rc $rc"; fi
 
+# x-z snapshots of a 2D run: a patch of large grains in the first half of the box, plug advection; one picture per
+# time asked for (the nearest output), every output as a frame with --frames; a 1D run and a run without
+# field.csv are refused with nothing written
+bi_scene | sed 's/initial: {phi: \[0.5, 0.5\]}/initial: {phi: [0.5, 0.5], patches: [{x: [0, 1], z: [0, 1], phi: [0.8, 0.2]}]}/' \
+  | sed '$a velocity: {profile: plug, U: 1}' | sed '$a output: {field: true}' > snap.yaml
+"$SEGCRUSH" run snap.yaml --out runSnap --quiet || bad "2D field run"
+"$SEGCRUSH" plot runSnap --snapshots 0,0.031,1 --frames --out snapOut 2> snap.err; rc=$?
+if [ $rc -eq 0 ] && is_png snapOut/snapshot_t0.png && is_png snapOut/snapshot_t0.03.png && is_png snapOut/snapshot_t0.05.png \
+   && [ "$(ls snapOut | grep -c '^snapshot_')" -eq 3 ] && [ "$(ls snapOut/frames | wc -l)" -eq 6 ] && is_png snapOut/frames/frame_0005.png \
+   && grep -q 'ffmpeg -framerate 10 -i snapOut/frames/frame_%04d.png' snap.err \
+   && [ "$(png_size snapOut/snapshot_t0.png)" = "1200x460" ] && ! cmp -s snapOut/snapshot_t0.png snapOut/snapshot_t0.05.png; then ok
+else bad "plot --snapshots: rc $rc, $(ls snapOut 2>&1 | tr '\n' ' ')"; fi
+"$SEGCRUSH" plot runA --snapshots 0 --out snap1D 2> snap1.err; rc=$?
+if [ $rc -eq 2 ] && grep -q '1D run' snap1.err && [ ! -e snap1D ]; then ok; else bad "--snapshots of a 1D run: rc $rc"; fi
+"$SEGCRUSH" plot runSnap --snapshots 0,x --out snapBad 2> snapb.err; rc=$?
+if [ $rc -eq 2 ] && grep -q 'snapshots takes' snapb.err && [ ! -e snapBad ]; then ok; else bad "--snapshots 0,x: rc $rc"; fi
+
 pass=$(grep -c P "$work/results")
 fail=$(grep -c F "$work/results")
 echo "cli_test: $pass passed, $fail failed"

@@ -1,6 +1,7 @@
 /* segcrush command line. Exit status: 0 success, 1 the run went wrong (its
  * output so far is kept), 2 bad scene or command line (nothing written),
  * 3 an output file could not be written. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -18,6 +19,7 @@ static void usage(FILE *f) {
   fprintf(f,
           "usage: segcrush run [SCENE.yaml] [--out DIR] [--set key.path=value]... [--plot] [--quiet]\n"
           "       segcrush plot RUN_DIR [--diff OTHER_RUN_DIR] [--common-range] [--out DIR]\n"
+          "                [--snapshots t1,t2,...] [--frames]\n"
           "       segcrush distance OUT.png RUN_DIR...\n"
           "       segcrush check SCENE.yaml [--set key.path=value]...\n"
           "       segcrush workprec SCENE.yaml [--out DIR] [--methods heun,erk,imex,bdf]\n"
@@ -49,6 +51,9 @@ static void usage(FILE *f) {
           "          each map's colour bar spans its own species' range (differences:\n"
           "          +-its own largest); --common-range: one shared bar, 0-1 (differences:\n"
           "          +-the largest of all); --own-range: the default, accepted as before;\n"
+          "          --snapshots t1,t2,...: only x-z maps of every species of a 2D run at\n"
+          "          the outputs nearest those times (needs output.field: true; field.csv);\n"
+          "          --frames: every output as DIR/frames/frame_NNNN.png for an animation;\n"
           "          of a workprec directory: its work-precision picture; of a tribreak\n"
           "          directory: cdf.png again from its cdf.csv (default DIR: the directory)\n"
           "  distance  the segregation distance over time (each run's segregation.csv:\n"
@@ -195,11 +200,14 @@ static int plot_run_dir(const char *run_dir, const char *other_dir, const char *
 static int plot_command(int argc, char **argv) {
   const char *run_dir = NULL, *out = NULL, *other = NULL;
   sc_plot_options po = {0};
-  int own_range = 0;
+  int own_range = 0, frames = 0;
+  const char *snapshots = NULL;
   for (int i = 2; i < argc; i++) {
     if (!strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
     else if (!strcmp(argv[i], "--diff") && i + 1 < argc) other = argv[++i];
     else if (!strcmp(argv[i], "--common-range")) po.common_range = 1;
+    else if (!strcmp(argv[i], "--snapshots") && i + 1 < argc) snapshots = argv[++i];
+    else if (!strcmp(argv[i], "--frames")) frames = 1;
     else if (!strcmp(argv[i], "--own-range")) own_range = 1; /* the default now; kept so old commands run */
     else if (argv[i][0] == '-') {
       fprintf(stderr, "segcrush: plot: unknown option '%s' (see segcrush --help)\n", argv[i]);
@@ -232,6 +240,39 @@ static int plot_command(int argc, char **argv) {
   }
   snprintf(dir, sizeof dir, is_workprec || is_tribreak ? "%s" : "%s/plots", run_dir);
   const char *to = out ? out : dir;
+  if (snapshots || frames) {
+    /* x-z snapshots (and frames) of a 2D run, in place of the other pictures */
+    double times[64];
+    int ntimes = 0;
+    for (const char *q = snapshots; q && *q;) {
+      char *end;
+      const double v = strtod(q, &end);
+      if (end == q || (*end && *end != ',') || !isfinite(v) || ntimes == 64) {
+        fprintf(stderr, "segcrush: plot: --snapshots takes up to 64 times, e.g. 0,10,20 (got '%s')\n", snapshots);
+        return SC_ERR_SCENE;
+      }
+      times[ntimes++] = v;
+      q = *end ? end + 1 : end;
+    }
+    if (is_workprec || is_tribreak || other) {
+      fprintf(stderr, "segcrush: plot: --snapshots and --frames are for a 2D run directory, without --diff\n");
+      return SC_ERR_SCENE;
+    }
+    sc_scene *scene = NULL;
+    int rc = load_run_scene(run_dir, &scene, err, sizeof err);
+    if (!rc && sc_scene_config(scene)->nx < 2) {
+      snprintf(err, sizeof err, "%s is a 1D run (nx 1): snapshots are x-z maps of a 2D one", run_dir);
+      rc = SC_ERR_SCENE;
+    }
+    if (!rc) rc = sc_plot_snapshots(run_dir, sc_scene_config(scene), times, ntimes, frames, &po, to, err, sizeof err);
+    sc_scene_free(&scene);
+    if (rc) fprintf(stderr, "segcrush: plot: %s\n", err);
+    else if (frames)
+      fprintf(stderr, "segcrush: pictures in %s; join the frames with\n  ffmpeg -framerate 10 -i %s/frames/frame_%%04d.png -pix_fmt yuv420p %s/animation.mp4\n"
+              "  (or: convert -delay 10 %s/frames/frame_*.png %s/animation.gif)\n", to, to, to, to, to);
+    else fprintf(stderr, "segcrush: pictures in %s\n", to);
+    return rc;
+  }
   const int rc = is_workprec   ? sc_plot_workprec(run_dir, to, err, sizeof err)
                  : is_tribreak ? sc_plot_tribreak(run_dir, to, err, sizeof err)
                                : plot_run_dir(run_dir, other, to, &po, err, sizeof err);

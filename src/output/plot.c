@@ -228,6 +228,7 @@ typedef struct run_data {
   double *z;   /* nz cell centres, as column.csv gives them */
   double *t;   /* nt */
   double *phi; /* nt x nz x n */
+  const char *xlabel; /* the maps' horizontal axis: NULL is t */
 } run_data;
 
 /* Doubles the room for output times: t (cap) and a frame of `frame` values per time. 0 or -1. */
@@ -366,7 +367,7 @@ static void draw_map(const run_data *d, int species, const char *title, double c
   plimagefr((const double *const *)img, nt, nz, t0, t1, 0, 1, st->vmin, st->vmax, st->vmin, st->vmax, NULL, NULL);
   plcol0(15);
   plbox("bcnst", 0, 0, "bcnstv", 0, 0);
-  pllab("t", "z", title);
+  pllab(d->xlabel ? d->xlabel : "t", "z", title);
   /* the colour bar beside the map */
   /* f: fixed point, no (x10^k) label crowding the title; but round-off-sized
    * ranges (a parity difference of 1e-15) need the exponent */
@@ -893,5 +894,173 @@ int sc_plot_tribreak(const char *dir, const char *out_dir, char *err, size_t err
                               errlen))
     rc = 3;
   free(xs), free(ys);
+  return rc;
+}
+
+/* ---- x-z snapshots of a 2D run (field.csv) ---- */
+
+/* One page: every species' x-z map at output k of field (nt x nx x nz x n). */
+static int draw_snapshot(const double *field, const double *t, int k, const sc_config *c, const double *lo,
+                         const double *hi, const char *label, const char *path, char *err, size_t errlen) {
+  const int n = c->n, nx = c->nx, nz = c->nz;
+  const int cols = n <= 3 ? n : 3, rows = (n + cols - 1) / cols;
+  const map_style base = {0, 1, "#gf", viridis, 0};
+  int rc = begin_page(path, 1, 1, 600 * cols, 400 * rows + 60, &base, err, errlen);
+  if (rc) return rc;
+  const double top = (400.0 * rows) / (400.0 * rows + 60);
+  const double chars = fmin(0.9, fmax(0.35, 1.3 / (cols > rows ? cols : rows)));
+  pladv(0);
+  char heading[768];
+  snprintf(heading, sizeof heading, "%s, t = %g", label, t[k]);
+  figure_heading(heading, top + 0.4 * (1 - top), 1.6 * chars);
+  double *xs = malloc((size_t)nx * sizeof *xs), *slice = malloc((size_t)nx * nz * n * sizeof *slice);
+  if (!xs || !slice) {
+    free(xs), free(slice);
+    plend();
+    snprintf(err, errlen, "out of memory");
+    return 3;
+  }
+  for (int ix = 0; ix < nx; ix++) xs[ix] = (ix + 0.5) * c->lx / nx;
+  memcpy(slice, field + (size_t)k * nx * nz * n, (size_t)nx * nz * n * sizeof *slice);
+  /* draw_map's run_data with x in place of t: "outputs" are the columns */
+  const run_data d = {n, nz, nx, NULL, xs, slice, "x"};
+  int *order = malloc((size_t)n * sizeof *order);
+  if (order) sc_species_by_size(c, order, 1);
+  for (int p = 0; order && p < n; p++) {
+    char title[256];
+    snprintf(title, sizeof title, "(%c) %s, d = %g", p < 26 ? 'a' + p : '?', c->names[order[p]], c->sizes[order[p]]);
+    const int col = p % cols, row = p / cols;
+    const double x0 = (double)col / cols, y0 = top * (1 - (double)(row + 1) / rows);
+    const double vp[4] = {x0 + 0.14 / cols, x0 + 0.74 / cols, y0 + top * 0.20 / rows, y0 + top * 0.84 / rows};
+    map_style sk = base;
+    sk.vmin = lo[order[p]], sk.vmax = hi[order[p]];
+    draw_map(&d, order[p], title, chars, &sk, vp);
+  }
+  plend();
+  free(order), free(xs), free(slice);
+  return 0;
+}
+
+int sc_plot_snapshots(const char *run_dir, const sc_config *c, const double *times, int ntimes, int frames,
+                      const sc_plot_options *opt, const char *out_dir, char *err, size_t errlen) {
+  const int n = c->n, nx = c->nx, nz = c->nz;
+  char path[4096];
+  if (sc_path_join(path, sizeof path, run_dir, "field.csv")) {
+    snprintf(err, errlen, "%s: path too long", run_dir);
+    return 2;
+  }
+  FILE *f = fopen(path, "r");
+  if (!f) {
+    snprintf(err, errlen, "%s: cannot open (snapshots need a 2D run with output.field: true)", path);
+    return 2;
+  }
+  /* header t,column,cell,x,z,<names in order> */
+  char line[8192];
+  int rc = 0;
+  if (!fgets(line, sizeof line, f) || strncmp(line, "t,column,cell,x,z,", 18)) {
+    snprintf(err, errlen, "%s: not a segcrush field.csv (header t,column,cell,x,z,...)", path);
+    rc = 2;
+  } else {
+    char *p = line + 18;
+    for (int q = 0; q < n && !rc; q++) {
+      const size_t len = strlen(c->names[q]);
+      if (strncmp(p, c->names[q], len) || (p[len] != ',' && p[len] != '\n' && p[len] != '\r' && p[len])) {
+        snprintf(err, errlen, "%s: species columns do not match the run's scene (expected %s)", path, c->names[q]);
+        rc = 2;
+      }
+      p += len + 1;
+    }
+  }
+  size_t cap = 0, rows = 0, frame = (size_t)nx * nz;
+  double *field = NULL, *t = NULL;
+  while (!rc && fgets(line, sizeof line, f)) {
+    if (rows % frame == 0 && rows / frame >= cap) {
+      cap = cap ? 2 * cap : 64;
+      double *nf = realloc(field, cap * frame * n * sizeof *nf), *nt = nf ? realloc(t, cap * sizeof *nt) : NULL;
+      if (nf) field = nf;
+      if (!nf || !nt) {
+        snprintf(err, errlen, "out of memory reading %s", path);
+        rc = 3;
+        break;
+      }
+      t = nt;
+    }
+    char *p = line, *end;
+    const double tv = strtod(p, &end);
+    long col = -1, cell = -1;
+    if (*end == ',') col = strtol(end + 1, &end, 10);
+    if (*end == ',') cell = strtol(end + 1, &end, 10);
+    if (*end == ',') strtod(end + 1, &end); /* x */
+    if (*end == ',') strtod(end + 1, &end); /* z */
+    const size_t k = rows / frame, r = rows % frame;
+    if (col != (long)(r / nz) || cell != (long)(r % nz) || !isfinite(tv) || (r && tv != t[k])) {
+      snprintf(err, errlen, "%s:%zu: malformed or out-of-order row", path, rows + 2);
+      rc = 2;
+      break;
+    }
+    if (r == 0) t[k] = tv;
+    for (int q = 0; q < n; q++) {
+      const double v = *end == ',' ? strtod(end + 1, &end) : NAN;
+      if (!isfinite(v)) {
+        snprintf(err, errlen, "%s:%zu: malformed row", path, rows + 2);
+        rc = 2;
+        break;
+      }
+      /* stored as (output, column, cell, species): column after column, the layout draw_map reads */
+      field[(k * frame + r) * n + q] = v;
+    }
+    rows++;
+  }
+  fclose(f);
+  if (!rc && (rows == 0 || rows % frame)) {
+    snprintf(err, errlen, "%s: %zu rows is not a whole number of outputs of %zu cells", path, rows, frame);
+    rc = 2;
+  }
+  const int nt = (int)(rows / frame);
+  double *lo = malloc((size_t)n * sizeof *lo), *hi = malloc((size_t)n * sizeof *hi);
+  if (!rc && (!lo || !hi)) {
+    snprintf(err, errlen, "out of memory");
+    rc = 3;
+  }
+  /* colour ranges over every output (so frames and snapshots compare): own per species, or 0-1 */
+  for (int q = 0; !rc && q < n; q++) {
+    lo[q] = INFINITY, hi[q] = -INFINITY;
+    for (size_t cell = 0; cell < (size_t)nt * frame; cell++) {
+      lo[q] = fmin(lo[q], field[cell * n + q]);
+      hi[q] = fmax(hi[q], field[cell * n + q]);
+    }
+    if (opt && opt->common_range) lo[q] = 0, hi[q] = 1;
+    else if (!(hi[q] - lo[q] > 1e-12 * fmax(1, fabs(hi[q])))) {
+      const double w = fmax(1e-6, 1e-3 * fabs(hi[q]));
+      lo[q] -= w, hi[q] += w;
+    }
+  }
+  if (!rc && !have_pngcairo()) {
+    snprintf(err, errlen, "PLplot has no pngcairo driver (install plplot-driver-cairo)");
+    rc = 3;
+  }
+  char label[512];
+  case_label(c, label, sizeof label);
+  if (!rc && sc_mkdir_p(out_dir, err, errlen)) rc = 3;
+  for (int s = 0; !rc && s < ntimes; s++) {
+    int best = 0; /* the output nearest the time asked for */
+    for (int k = 1; k < nt; k++)
+      if (fabs(t[k] - times[s]) < fabs(t[best] - times[s])) best = k;
+    char name[128];
+    snprintf(name, sizeof name, "snapshot_t%g.png", t[best]);
+    if (sc_path_join(path, sizeof path, out_dir, name)) rc = 3, snprintf(err, errlen, "%s: path too long", out_dir);
+    else rc = draw_snapshot(field, t, best, c, lo, hi, label, path, err, errlen);
+  }
+  if (!rc && frames) {
+    char dir[4096];
+    if (sc_path_join(dir, sizeof dir, out_dir, "frames") || sc_mkdir_p(dir, err, errlen)) rc = 3;
+    for (int k = 0; !rc && k < nt; k++) {
+      char name[64];
+      snprintf(name, sizeof name, "frame_%04d.png", k);
+      if (sc_path_join(path, sizeof path, dir, name)) rc = 3, snprintf(err, errlen, "%s: path too long", dir);
+      else rc = draw_snapshot(field, t, k, c, lo, hi, label, path, err, errlen);
+    }
+  }
+  free(field), free(t), free(lo), free(hi);
   return rc;
 }

@@ -50,6 +50,15 @@ typedef struct sc_plot_options {
 int sc_plot_run(const char *run_dir, const sc_config *cfg, const char *other_dir, const sc_config *other,
                 const char *out_dir, const sc_plot_options *opt, char *err, size_t errlen);
 
+/* x-z snapshots of a 2D run from its field.csv (output.field: true): for
+ * each time, the output nearest it as out_dir/snapshot_t<T>.png, every
+ * species' map over x (across) and z (up); with frames, every output as
+ * out_dir/frames/frame_NNNN.png (join them with ffmpeg or convert). Colour
+ * ranges over all outputs, per species (opt->common_range: 0-1). Same
+ * return codes as sc_plot_run. */
+int sc_plot_snapshots(const char *run_dir, const sc_config *cfg, const double *times, int ntimes, int frames,
+                      const sc_plot_options *opt, const char *out_dir, char *err, size_t errlen);
+
 /* The triangle model's picture (out_dir/cdf.png) again from a tribreak
  * directory's cdf.csv. Same return codes. */
 int sc_plot_tribreak(const char *dir, const char *out_dir, char *err, size_t errlen);
