@@ -69,6 +69,7 @@ add_library(segcrush_core STATIC
   src/auto_dt.c
   src/run.c
   src/workprec.c
+  src/convergence.c
   src/tribreak.c
   src/output/plot.c
   src/output/lines.c

@@ -28,3 +28,6 @@ add_test(NAME sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TAR
 if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
   add_test(NAME sweep_mpi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:segcrush> --mpi ${MPIEXEC_EXECUTABLE})
 endif()
+
+add_test(NAME python_example COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_example_test.sh $<TARGET_FILE:segcrush> ${CMAKE_SOURCE_DIR})
+set_tests_properties(python_example PROPERTIES SKIP_RETURN_CODE 77)

@@ -164,7 +164,7 @@ grep -q '"heun_dt_limit_estimate"' runA/summary.json && ok || bad "heun records 
 png_size() { od -An -tu1 -j16 -N8 "$1" | awk '{ printf "%dx%d", $1*16777216+$2*65536+$3*256+$4, $5*16777216+$6*65536+$7*256+$8 }'; }
 "$SEGCRUSH" run good.yaml --out runP --quiet --plot; rc=$?
 if [ $rc -eq 0 ] && [ "$(ls runP/plots | tr '\n' ' ')" = "all_species.png phi_s1.png phi_s2.png phi_s3.png terminal_profiles.png " ] \
-   && [ "$(png_size runP/plots/phi_s2.png)" = "900x600" ] && [ "$(png_size runP/plots/all_species.png)" = "1800x400" ]; then ok; else bad "run --plot: rc $rc, $(ls runP/plots 2>&1 | tr '\n' ' ')"; fi
+   && [ "$(png_size runP/plots/phi_s2.png)" = "900x600" ] && [ "$(png_size runP/plots/all_species.png)" = "1800x460" ]; then ok; else bad "run --plot: rc $rc, $(ls runP/plots 2>&1 | tr '\n' ' ')"; fi
 "$SEGCRUSH" plot runA --out replot 2> plot.err; rc=$?
 if [ $rc -eq 0 ] && [ -s replot/all_species.png ] && [ "$(ls replot | wc -l)" -eq 5 ] && [ ! -e replot/sizes_cdf.png ]; then ok; else bad "plot RUN_DIR: rc $rc"; fi
 "$SEGCRUSH" plot nosuchdir 2> plot2.err; rc=$?
@@ -181,7 +181,7 @@ if [ $rc -eq 2 ] && grep -q "column.csv" plot3.err && [ ! -e runBad/plots ]; the
 if [ $rc -eq 2 ] && grep -q "plot draws from column.csv" np.err && [ ! -e runNP ]; then ok; else bad "--plot with netcdf only: rc $rc"; fi
 hdr=$(ncdump -h runN/run.nc 2>&1)
 if [ ! -e runN/column.csv ] && [[ "$hdr" == *"time = UNLIMITED ; // (6 currently)"* ]] && [[ "$hdr" == *"double phi(time, species, z)"* ]] \
-   && [[ "$hdr" == *"string species_name(species)"* ]] && [[ "$hdr" == *':Conventions = "CF-1.8"'* ]] && [[ "$hdr" == *":P0 = 0.5"* ]]; then ok; else bad "ncdump -h: $hdr"; fi
+   && [[ "$hdr" == *"string species(species)"* ]] && [[ "$hdr" == *'phi:coordinates = "species_size"'* ]] && [[ "$hdr" == *':Conventions = "CF-1.8"'* ]] && [[ "$hdr" == *":P0 = 0.5"* ]]; then ok; else bad "ncdump -h: $hdr"; fi
 
 # difference maps: species matched by name, mismatched runs refused before anything is written
 "$SEGCRUSH" plot runA --diff runB --out diffAB 2> /dev/null; rc=$?
@@ -219,9 +219,14 @@ is_png() { [ -s "$1" ] && [ "$(od -An -tu1 -N8 "$1" | tr -s ' ')" = " 137 80 78 
 if [ $rc -eq 0 ] && is_png runBrk/plots/sizes_cdf.png && is_png runBrk/plots/terminal_profiles.png \
    && [ "$(png_size runBrk/plots/sizes_cdf.png)" = "1000x720" ] && [ "$(png_size runBrk/plots/terminal_profiles.png)" = "1000x720" ]; then ok; else bad "plot of a breakage run: rc $rc, $(ls runBrk/plots 2>&1 | tr '\n' ' ')"; fi
 printf 'not a png' > fake.png; ! is_png fake.png && ok || bad "is_png accepts a non-PNG"
-# --own-range: same pictures; a malformed sizes.csv is refused before anything is drawn
+# own colour ranges by default (--own-range: the same, accepted as before); --common-range: the shared 0-1 bar,
+# a different picture; both together refused; a malformed sizes.csv is refused before anything is drawn
 "$SEGCRUSH" plot runBrk --own-range --out ownR 2> /dev/null; rc=$?
-if [ $rc -eq 0 ] && is_png ownR/all_species.png && is_png ownR/sizes_cdf.png && ! cmp -s ownR/all_species.png runBrk/plots/all_species.png; then ok; else bad "plot --own-range: rc $rc"; fi
+"$SEGCRUSH" plot runBrk --common-range --out commonR 2> /dev/null; rc2=$?
+if [ $rc -eq 0 ] && [ $rc2 -eq 0 ] && is_png ownR/all_species.png && is_png ownR/sizes_cdf.png && cmp -s ownR/all_species.png runBrk/plots/all_species.png \
+   && is_png commonR/all_species.png && ! cmp -s commonR/all_species.png runBrk/plots/all_species.png; then ok; else bad "plot --own-range/--common-range: rc $rc $rc2"; fi
+"$SEGCRUSH" plot runBrk --own-range --common-range --out bothR 2> both.err; rc=$?
+if [ $rc -eq 2 ] && grep -q "contradict" both.err && [ ! -e bothR ]; then ok; else bad "--own-range --common-range: rc $rc"; fi
 mkdir -p runBrkBad && cp runBrk/column.csv runBrk/scene.resolved.yaml runBrkBad/ && head -5 runBrk/sizes.csv > runBrkBad/sizes.csv
 "$SEGCRUSH" plot runBrkBad 2> bad_sizes.err; rc=$?
 if [ $rc -eq 2 ] && grep -q "sizes.csv: 4 rows is not a whole number of outputs of 3 classes" bad_sizes.err && [ ! -e runBrkBad/plots ]; then ok; else bad "plot with a truncated sizes.csv: rc $rc $(cat bad_sizes.err)"; fi
@@ -372,6 +377,47 @@ rm out_blocked/field.csv && mkdir -p out_blocked/field.csv/x
 "$SEGCRUSH" run blocked.yaml --out out_blocked --quiet --set velocity.U=0.4 > /dev/null 2> blocked.stderr
 rc=$?
 if [ $rc -eq 3 ] && grep -q 'field.csv: cannot write' blocked.stderr && [ "$(ls out_blocked)" = field.csv ]; then ok; else bad "blocked output: exit $rc, left $(ls out_blocked | tr '\n' ' ')"; fi
+
+# convergence: the logistic steady state (smooth; B 0.625, D 0.05, no pressure) on nz 25..200. Against the finest
+# grid the L1 error falls at second order (25 -> 50), and Richardson's order from consecutive differences, which
+# needs no reference, is near 2 too (the minmod limiter keeps second order on this monotone profile: test_logistic
+# measures 1.95-1.98 against the exact cell averages)
+cat > conv.yaml <<'YAML'
+name: logistic
+species: {sizes: [1.5, 1.0]}
+flux: {pressure: off}
+params: {C: 2, D: 0.05}
+grid: {nz: 25}
+initial: {layers: [{top: 0.4, phi: [1, 0]}, {top: 1, phi: [0, 1]}]}
+time: {t_end: 30, output_dt: 30}
+solver: {method: heun, dt: 1e-3}
+YAML
+"$SEGCRUSH" convergence conv.yaml --nz 25,50,100,200 --out convOut --quiet; rc=$?
+if [ $rc -eq 0 ] && [ "$(head -1 convOut/convergence.csv)" = "nz,err_max,err_l1,observed_order,richardson_order" ] && is_png convOut/convergence.png \
+   && awk -F, 'NR == 2 { o1 = $4; r1 = $5; e25 = $3 } NR == 3 { r2 = $5; e50 = $3 } NR == 5 { last = $3 }
+       END { exit !(o1 > 1.85 && o1 < 2.15 && r1 > 1.8 && r1 < 2.2 && r2 > 1.8 && r2 < 2.2 && e25 > e50 && last == 0) }' convOut/convergence.csv
+then ok; else bad "convergence: rc $rc, $(cat convOut/convergence.csv 2>&1 | tr '\n' ' ')"; fi
+"$SEGCRUSH" convergence conv.yaml --nz 25,40,100 --out convBad --quiet 2> conv.err; rc=$?
+if [ $rc -eq 2 ] && grep -q 'multiple of the first' conv.err && [ ! -e convBad ]; then ok; else bad "convergence --nz 25,40,100: rc $rc"; fi
+"$SEGCRUSH" convergence conv.yaml --nz 25,x --out convBad --quiet 2> conv.err; rc=$?
+if [ $rc -eq 2 ] && grep -q 'segcrush: convergence: --nz' conv.err && [ ! -e convBad ]; then ok; else bad "convergence --nz 25,x: rc $rc"; fi
+
+# x-z snapshots of a 2D run: a patch of large grains in the first half of the box, plug advection; one picture per
+# time asked for (the nearest output), every output as a frame with --frames; a 1D run and a run without
+# field.csv are refused with nothing written
+bi_scene | sed 's/initial: {phi: \[0.5, 0.5\]}/initial: {phi: [0.5, 0.5], patches: [{x: [0, 1], z: [0, 1], phi: [0.8, 0.2]}]}/' \
+  | sed '$a velocity: {profile: plug, U: 1}' | sed '$a output: {field: true}' > snap.yaml
+"$SEGCRUSH" run snap.yaml --out runSnap --quiet || bad "2D field run"
+"$SEGCRUSH" plot runSnap --snapshots 0,0.031,1 --frames --out snapOut 2> snap.err; rc=$?
+if [ $rc -eq 0 ] && is_png snapOut/snapshot_t0.png && is_png snapOut/snapshot_t0.03.png && is_png snapOut/snapshot_t0.05.png \
+   && [ "$(ls snapOut | grep -c '^snapshot_')" -eq 3 ] && [ "$(ls snapOut/frames | wc -l)" -eq 6 ] && is_png snapOut/frames/frame_0005.png \
+   && grep -q 'ffmpeg -framerate 10 -i snapOut/frames/frame_%04d.png' snap.err \
+   && [ "$(png_size snapOut/snapshot_t0.png)" = "1200x460" ] && ! cmp -s snapOut/snapshot_t0.png snapOut/snapshot_t0.05.png; then ok
+else bad "plot --snapshots: rc $rc, $(ls snapOut 2>&1 | tr '\n' ' ')"; fi
+"$SEGCRUSH" plot runA --snapshots 0 --out snap1D 2> snap1.err; rc=$?
+if [ $rc -eq 2 ] && grep -q '1D run' snap1.err && [ ! -e snap1D ]; then ok; else bad "--snapshots of a 1D run: rc $rc"; fi
+"$SEGCRUSH" plot runSnap --snapshots 0,x --out snapBad 2> snapb.err; rc=$?
+if [ $rc -eq 2 ] && grep -q 'snapshots takes' snapb.err && [ ! -e snapBad ]; then ok; else bad "--snapshots 0,x: rc $rc"; fi
 
 pass=$(grep -c P "$work/results")
 fail=$(grep -c F "$work/results")

@@ -20,7 +20,7 @@ bad() { fail=$((fail + 1)); printf 'FAIL: %s\n' "$*"; }
 sums() { (cd "$1" && find . -type f | sort | xargs sha256sum); }
 
 scene="$cases/thesis/parity_bi.yaml"
-long=(--set time.t_end=40 --set output.format=both --checkpoint-every 5)
+long=(--set time.t_end=80 --set output.format=both --checkpoint-every 5)
 
 # the uninterrupted reference
 "$bin" run "$scene" --out ref "${long[@]}" --quiet || bad "reference run failed"
@@ -28,9 +28,8 @@ long=(--set time.t_end=40 --set output.format=both --checkpoint-every 5)
 # SIGTERM while it runs
 "$bin" run "$scene" --out term "${long[@]}" --quiet &
 pid=$!
-for _ in $(seq 1 200); do [ -f term/checkpoint.nc ] && break; sleep 0.05; done
-sleep 0.3
-kill -TERM "$pid"
+for _ in $(seq 1 400); do [ -f term/checkpoint.nc ] && break; sleep 0.02; done
+kill -TERM "$pid" # right after its first checkpoint: well inside the run
 wait "$pid"
 rc=$?
 [ "$rc" = 143 ] && ok || bad "SIGTERM: exit $rc, not 143"
@@ -38,11 +37,11 @@ if $py -c 'import json,sys; d=json.load(open(sys.argv[1])); sys.exit(0 if d["sta
 ncdump -h term/run.nc > /dev/null 2>&1 && ok || bad "SIGTERM: run.nc is not readable by ncdump"
 [ ! -e term/run.nc.tmp ] && ok || bad "SIGTERM: run.nc.tmp left behind"
 t_stop=$($py -c 'import json; print(json.load(open("term/summary.json"))["final_time"])')
-$py -c "import sys; sys.exit(0 if 0 < $t_stop < 40 else 1)" && ok || bad "SIGTERM: stopped at t = $t_stop, not inside the run"
+$py -c "import sys; sys.exit(0 if 0 < $t_stop < 80 else 1)" && ok || bad "SIGTERM: stopped at t = $t_stop, not inside the run"
 "$bin" resume term --quiet && ok || bad "resume after SIGTERM failed"
 for f in column.csv segregation.csv; do cmp -s ref/$f term/$f && ok || bad "resumed $f differs from the uninterrupted run"; done
 [ "$(ncdump -v phi,time ref/run.nc | sed -n '/^data:/,$p')" = "$(ncdump -v phi,time term/run.nc | sed -n '/^data:/,$p')" ] && ok || bad "resumed run.nc data differ"
-$py -c 'import json,sys; d=json.load(open(sys.argv[1])); sys.exit(0 if d["status"]=="completed" and d["final_time"]==40 else 1)' term/summary.json && ok || bad "resumed summary.json does not say completed at t = 40"
+$py -c 'import json,sys; d=json.load(open(sys.argv[1])); sys.exit(0 if d["status"]=="completed" and d["final_time"]==80 else 1)' term/summary.json && ok || bad "resumed summary.json does not say completed at t = 80"
 
 # refusals: exit 2, a reason, nothing changed
 refuse() { # what, expected words, resume arguments...
@@ -57,12 +56,12 @@ refuse() { # what, expected words, resume arguments...
   case "$out" in *"$words"*) ok ;; *) bad "$what: message lacks '$words': $out" ;; esac
   [ "$before" = "$after" ] && ok || bad "$what: the directory changed"
 }
-refuse "changed B" "cannot change on resume" --set 'species.B=[[0, 0.5], [-0.5, 0]]' --set time.t_end=50
-refuse "changed nz" "cannot change on resume" --set grid.nz=40 --set time.t_end=50
+refuse "changed B" "cannot change on resume" --set 'species.B=[[0, 0.5], [-0.5, 0]]' --set time.t_end=90
+refuse "changed nz" "cannot change on resume" --set grid.nz=40 --set time.t_end=90
 refuse "nothing left" "nothing is left to run"
 cp ref/scene.resolved.yaml "$work/scene.keep"
 sed -i 's/C: 2/C: 3/' ref/scene.resolved.yaml
-refuse "edited scene" "is not the scene the checkpoint was written with" --set time.t_end=50
+refuse "edited scene" "is not the scene the checkpoint was written with" --set time.t_end=90
 cp "$work/scene.keep" ref/scene.resolved.yaml
 cp ref/checkpoint.nc "$work/ck.keep"
 # one byte of the stored state flipped (found by its bytes in the file)
@@ -78,18 +77,18 @@ b = bytearray(blob)
 b[at + 3] ^= 0x10
 open(path, "wb").write(bytes(b))
 PY
-refuse "corrupt checkpoint" "corrupt" --set time.t_end=50
+refuse "corrupt checkpoint" "corrupt" --set time.t_end=90
 mv "$work/ck.keep" ref/checkpoint.nc
 mv ref/checkpoint.nc "$work/ck.keep"
-refuse "missing checkpoint" "no checkpoint" --set time.t_end=50
+refuse "missing checkpoint" "no checkpoint" --set time.t_end=90
 mv "$work/ck.keep" ref/checkpoint.nc
 
 # a later t_end extends the finished run: the same as one run to the later end
-"$bin" run "$scene" --out longer --set time.t_end=60 --set output.format=both --checkpoint-every 5 --quiet || bad "the longer run failed"
-"$bin" resume ref --set time.t_end=60 --quiet && ok || bad "resume --set time.t_end=60 failed"
-for f in column.csv segregation.csv; do cmp -s ref/$f longer/$f && ok || bad "extended $f differs from one run to t = 60"; done
+"$bin" run "$scene" --out longer --set time.t_end=100 --set output.format=both --checkpoint-every 5 --quiet || bad "the longer run failed"
+"$bin" resume ref --set time.t_end=100 --quiet && ok || bad "resume --set time.t_end=100 failed"
+for f in column.csv segregation.csv; do cmp -s ref/$f longer/$f && ok || bad "extended $f differs from one run to t = 100"; done
 rows=$($py -c "import csv; t=[float(r['t']) for r in csv.DictReader(open('ref/segregation.csv'))]; d=[b-a for a,b in zip(t,t[1:])]; print(len(t), min(d) > 0.0099 and max(d) < 0.0101)")
-[ "$rows" = "6001 True" ] && ok || bad "extended segregation.csv: $rows (want 6001 rows 0.01 apart)"
+[ "$rows" = "10001 True" ] && ok || bad "extended segregation.csv: $rows (want 10001 rows 0.01 apart)"
 
 # a physical scene carries time in seconds and heights in metres beside the
 # non-dimensional ones: t_s = T t, z_m = s z (here T = 2 s, s = 0.25 m)

@@ -88,11 +88,12 @@ static void check_pairwise_bounds(void) {
 
 static void check_asymmetric_bounds(void) {
   const double B[4] = {0, 0.8, -0.8, 0}; /* species 0 large */
-  for (int q = 0; q < 4; q++) {
-    const double kappa = 0.3 * q;
+  for (int q = 0; q < 8; q++) {
+    const double kappa = 0.3 * (q % 4);
+    const int mode = q < 4 ? SC_SPEED_EIGEN : SC_SPEED_GERSHGORIN;
     const sc_physics ph = {2, 2, B, 1.5, 0, 0};
     sc_asymmetric a;
-    sc_asymmetric_init(&a, &ph, kappa, 0);
+    sc_asymmetric_init(&a, &ph, kappa, 0, mode);
     const sc_convective_term term = sc_asymmetric_term(&a);
     const double bound = term.speed_bound(term.self);
     double worst = 0;
@@ -101,8 +102,9 @@ static void check_asymmetric_bounds(void) {
       double g[2];
       worst = fmax(worst, term.flux_speed(term.self, phi, g));
     }
-    EXPECT(worst <= bound * (1 + 1e-12), "asymmetric kappa %g: speed %.17g above the bound %.17g", kappa, worst, bound);
-    EXPECT(worst >= 0.5 * bound, "asymmetric kappa %g: bound %.3g, largest speed %.3g", kappa, bound, worst);
+    EXPECT(worst <= bound * (1 + 1e-12), "asymmetric kappa %g mode %d: speed %.17g above the bound %.17g", kappa, mode,
+           worst, bound);
+    EXPECT(worst >= 0.5 * bound, "asymmetric kappa %g mode %d: bound %.3g, largest speed %.3g", kappa, mode, bound, worst);
   }
 }
 

@@ -4,6 +4,7 @@
  * writing a checkpoint (SIGINT 130, SIGTERM 143, SIGUSR1 138). */
 #define _GNU_SOURCE /* RTLD_DEFAULT */
 #include <dlfcn.h>
+#include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -142,13 +143,15 @@ static int resume_command(int argc, char **argv) {
 static void usage(FILE *f) {
   fprintf(f,
           "usage: segcrush run [SCENE.yaml] [--out DIR] [--set key.path=value]... [--checkpoint-every T] [--plot] [--quiet]\n"
-          "       segcrush plot RUN_DIR [--diff OTHER_RUN_DIR] [--own-range] [--out DIR]\n"
+          "       segcrush plot RUN_DIR [--diff OTHER_RUN_DIR] [--common-range] [--out DIR]\n"
+          "                [--snapshots t1,t2,...] [--frames]\n"
           "       segcrush distance OUT.png RUN_DIR...\n"
           "       segcrush resume RUN_DIR [--set key.path=value]... [--checkpoint-every T] [--quiet]\n"
           "       segcrush check SCENE.yaml [--set key.path=value]...\n"
           "       segcrush sweep SWEEP.yaml [--out DIR] [-j N] [--set key.path=value]... [--plot] [--quiet]\n"
           "       segcrush workprec SCENE.yaml [--out DIR] [--methods heun,erk,imex,bdf]\n"
           "                [--tols 1e-3,1e-4,1e-5,1e-6] [--heun-dts 4] [--repeats 3] [--set ...]\n"
+          "       segcrush convergence SCENE.yaml [--nz 20,40,80,160] [--rtol 1e-9] [--out DIR] [--set ...]\n"
           "       segcrush tribreak [--triangles 10] [--p 0.8] [--steps 3,10,100] [--seed 1] [--d10-filter] [--out DIR]\n"
           "       segcrush keys [--markdown]\n"
           "       segcrush --help | --version\n"
@@ -171,6 +174,10 @@ static void usage(FILE *f) {
           "  workprec  error against wall time for each method: a tight bdf reference, then\n"
           "          each method at each tolerance (heun: its stable step, halved); writes\n"
           "          DIR/workprec.csv, workprec.png, workprec.json (default DIR out/NAME/workprec)\n"
+          "  convergence  the spatial error: the scene at each nz (its erk, imex or bdf, or erk\n"
+          "          for heun, at rtol; atol 1e-3 rtol), final states averaged onto the coarsest\n"
+          "          grid, against the finest and by Richardson; writes DIR/convergence.csv\n"
+          "          and convergence.png (default DIR out/NAME/convergence)\n"
           "  plot    pictures of a run directory (default DIR: RUN_DIR/plots): heat maps of\n"
           "          phi(z, t), one PNG per species and all_species.png, a panel in\n"
           "          descending size; terminal_profiles.png, every species' phi(z) at the\n"
@@ -178,7 +185,12 @@ static void usage(FILE *f) {
           "          the cumulative volume over grain size from sizes.csv, one curve per\n"
           "          distinct distribution (at most 8);\n"
           "          --diff: only the difference maps RUN - OTHER, species matched by name;\n"
-          "          --own-range: each map's colour bar spans its own species' range;\n"
+          "          each map's colour bar spans its own species' range (differences:\n"
+          "          +-its own largest); --common-range: one shared bar, 0-1 (differences:\n"
+          "          +-the largest of all); --own-range: the default, accepted as before;\n"
+          "          --snapshots t1,t2,...: only x-z maps of every species of a 2D run at\n"
+          "          the outputs nearest those times (needs output.field: true; field.csv);\n"
+          "          --frames: every output as DIR/frames/frame_NNNN.png for an animation;\n"
           "          of a workprec directory: its work-precision picture; of a tribreak\n"
           "          directory: cdf.png again from its cdf.csv (default DIR: the directory)\n"
           "  distance  the segregation distance over time (each run's segregation.csv:\n"
@@ -328,10 +340,15 @@ static int plot_run_dir(const char *run_dir, const char *other_dir, const char *
 static int plot_command(int argc, char **argv) {
   const char *run_dir = NULL, *out = NULL, *other = NULL;
   sc_plot_options po = {0};
+  int own_range = 0, frames = 0;
+  const char *snapshots = NULL;
   for (int i = 2; i < argc; i++) {
     if (!strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
     else if (!strcmp(argv[i], "--diff") && i + 1 < argc) other = argv[++i];
-    else if (!strcmp(argv[i], "--own-range")) po.per_species_range = 1;
+    else if (!strcmp(argv[i], "--common-range")) po.common_range = 1;
+    else if (!strcmp(argv[i], "--snapshots") && i + 1 < argc) snapshots = argv[++i];
+    else if (!strcmp(argv[i], "--frames")) frames = 1;
+    else if (!strcmp(argv[i], "--own-range")) own_range = 1; /* the default now; kept so old commands run */
     else if (argv[i][0] == '-') {
       fprintf(stderr, "segcrush: plot: unknown option '%s' (see segcrush --help)\n", argv[i]);
       return SC_ERR_SCENE;
@@ -352,18 +369,124 @@ static int plot_command(int argc, char **argv) {
   const int is_workprec = access(dir, F_OK) == 0;
   snprintf(dir, sizeof dir, "%s/tribreak.csv", run_dir);
   const int is_tribreak = !is_workprec && access(dir, F_OK) == 0;
-  if ((is_workprec || is_tribreak) && (other || po.per_species_range)) {
-    fprintf(stderr, "segcrush: plot: --diff and --own-range are for run directories; %s is a %s directory\n", run_dir,
+  if (own_range && po.common_range) {
+    fprintf(stderr, "segcrush: plot: --own-range and --common-range contradict each other\n");
+    return SC_ERR_SCENE;
+  }
+  if ((is_workprec || is_tribreak) && (other || po.common_range || own_range)) {
+    fprintf(stderr, "segcrush: plot: --diff, --common-range and --own-range are for run directories; %s is a %s directory\n", run_dir,
             is_workprec ? "workprec" : "tribreak");
     return SC_ERR_SCENE;
   }
   snprintf(dir, sizeof dir, is_workprec || is_tribreak ? "%s" : "%s/plots", run_dir);
   const char *to = out ? out : dir;
+  if (snapshots || frames) {
+    /* x-z snapshots (and frames) of a 2D run, in place of the other pictures */
+    double times[64];
+    int ntimes = 0;
+    for (const char *q = snapshots; q && *q;) {
+      char *end;
+      const double v = strtod(q, &end);
+      if (end == q || (*end && *end != ',') || !isfinite(v) || ntimes == 64) {
+        fprintf(stderr, "segcrush: plot: --snapshots takes up to 64 times, e.g. 0,10,20 (got '%s')\n", snapshots);
+        return SC_ERR_SCENE;
+      }
+      times[ntimes++] = v;
+      q = *end ? end + 1 : end;
+    }
+    if (is_workprec || is_tribreak || other) {
+      fprintf(stderr, "segcrush: plot: --snapshots and --frames are for a 2D run directory, without --diff\n");
+      return SC_ERR_SCENE;
+    }
+    sc_scene *scene = NULL;
+    int rc = load_run_scene(run_dir, &scene, err, sizeof err);
+    if (!rc && sc_scene_config(scene)->nx < 2) {
+      snprintf(err, sizeof err, "%s is a 1D run (nx 1): snapshots are x-z maps of a 2D one", run_dir);
+      rc = SC_ERR_SCENE;
+    }
+    if (!rc) rc = sc_plot_snapshots(run_dir, sc_scene_config(scene), times, ntimes, frames, &po, to, err, sizeof err);
+    sc_scene_free(&scene);
+    if (rc) fprintf(stderr, "segcrush: plot: %s\n", err);
+    else if (frames)
+      fprintf(stderr, "segcrush: pictures in %s; join the frames with\n  ffmpeg -framerate 10 -i %s/frames/frame_%%04d.png -pix_fmt yuv420p %s/animation.mp4\n"
+              "  (or: convert -delay 10 %s/frames/frame_*.png %s/animation.gif)\n", to, to, to, to, to);
+    else fprintf(stderr, "segcrush: pictures in %s\n", to);
+    return rc;
+  }
   const int rc = is_workprec   ? sc_plot_workprec(run_dir, to, err, sizeof err)
                  : is_tribreak ? sc_plot_tribreak(run_dir, to, err, sizeof err)
                                : plot_run_dir(run_dir, other, to, &po, err, sizeof err);
   if (rc) fprintf(stderr, "segcrush: plot: %s\n", err);
   else fprintf(stderr, "segcrush: pictures in %s\n", to);
+  return rc;
+}
+
+/* segcrush convergence SCENE [--nz 20,40,80,160] [--rtol 1e-9] [--out DIR] [--set k=v]... [--quiet] */
+static int convergence_command(int argc, char **argv) {
+  const char *scene_path = NULL, *out = NULL, *nz_text = "20,40,80,160";
+  double rtol = 1e-9;
+  int quiet = 0;
+  const char **sets = calloc((size_t)argc + 1, sizeof *sets);
+  size_t nsets = 0;
+  if (!sets) return SC_ERR_RUN;
+  int rc = 0;
+  for (int i = 2; i < argc && !rc; i++) {
+    const char *a = argv[i];
+    if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) quiet = 1;
+    else if ((!strcmp(a, "--nz") || !strcmp(a, "--out") || !strcmp(a, "--rtol") || !strcmp(a, "--set")) && i + 1 >= argc) {
+      fprintf(stderr, "segcrush: convergence: %s needs a value\n", a);
+      rc = SC_ERR_SCENE;
+    } else if (!strcmp(a, "--nz")) nz_text = argv[++i];
+    else if (!strcmp(a, "--out")) out = argv[++i];
+    else if (!strcmp(a, "--set")) sets[nsets++] = argv[++i];
+    else if (!strcmp(a, "--rtol")) {
+      char *end;
+      rtol = strtod(argv[++i], &end);
+      if (*end || !(rtol > 0 && rtol < 1)) {
+        fprintf(stderr, "segcrush: convergence: --rtol takes a number in (0, 1) (got '%s')\n", argv[i]);
+        rc = SC_ERR_SCENE;
+      }
+    } else if (a[0] == '-' && a[1]) {
+      fprintf(stderr, "segcrush: convergence: unknown option '%s' (see segcrush --help)\n", a);
+      rc = SC_ERR_SCENE;
+    } else if (!scene_path) scene_path = a;
+    else {
+      fprintf(stderr, "segcrush: convergence: more than one scene given ('%s' and '%s')\n", scene_path, a);
+      rc = SC_ERR_SCENE;
+    }
+  }
+  int nz[16], nnz = 0;
+  for (const char *q = nz_text; !rc && *q;) {
+    char *end;
+    const long v = strtol(q, &end, 10);
+    if (end == q || (*end && *end != ',') || v < 3 || v > 10000000 || nnz == 16) {
+      fprintf(stderr, "segcrush: convergence: --nz takes 3 to 16 whole numbers >= 3, e.g. 20,40,80,160 (got '%s')\n",
+              nz_text);
+      rc = SC_ERR_SCENE;
+      break;
+    }
+    nz[nnz++] = (int)v;
+    q = *end ? end + 1 : end;
+  }
+  if (!rc && !scene_path) {
+    fprintf(stderr, "segcrush: convergence needs a scene file\n");
+    rc = SC_ERR_SCENE;
+  }
+  char err[2048];
+  sc_scene *scene = NULL;
+  if (!rc) {
+    rc = sc_scene_load(scene_path, sets, nsets, &scene, err, sizeof err);
+    if (rc) fprintf(stderr, "%s\n", err);
+  }
+  free(sets);
+  if (rc) return rc;
+  char dir[4096];
+  snprintf(dir, sizeof dir, "%s/convergence", sc_scene_output_dir(scene));
+  const sc_convergence_options co = {out ? out : dir, nz, nnz, rtol, quiet};
+  rc = sc_convergence(scene, &co, err, sizeof err);
+  if (rc) fprintf(stderr, "segcrush: convergence: %s\n", err);
+  else if (!quiet) fprintf(stderr, "segcrush: convergence: wrote %s/convergence.csv, convergence.png\n", co.out_dir);
+  sc_scene_free(&scene);
   return rc;
 }
 
@@ -405,8 +528,9 @@ int main(int argc, char **argv) {
   if (!strcmp(cmd, "tribreak")) return tribreak_command(argc, argv);
   if (!strcmp(cmd, "resume")) return resume_command(argc, argv);
   if (!strcmp(cmd, "sweep")) return sc_cli_sweep(argc, argv);
+  if (!strcmp(cmd, "convergence")) return convergence_command(argc, argv);
   if (strcmp(cmd, "run") && strcmp(cmd, "check") && strcmp(cmd, "workprec")) {
-    fprintf(stderr, "segcrush: unknown command '%s' (allowed: run, resume, check, sweep, workprec, plot, distance, tribreak, keys)\n", cmd);
+    fprintf(stderr, "segcrush: unknown command '%s' (allowed: run, resume, check, sweep, workprec, convergence, plot, distance, tribreak, keys)\n", cmd);
     return SC_ERR_SCENE;
   }
   const int check_only = !strcmp(cmd, "check");
