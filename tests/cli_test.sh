@@ -115,7 +115,7 @@ good_scene | expect_error set_unknown2 "--set params.E:1:1" "in params: unknown 
 
 # missing file and bad options: exit 2, nothing written
 "$SEGCRUSH" run nosuch.yaml --out out_nosuch 2> nosuch.err; rc=$?
-if [ $rc -eq 2 ] && grep -q "nosuch.yaml: cannot open the scene file" nosuch.err && [ ! -e out_nosuch ]; then ok; else bad "missing file: rc $rc"; fi
+if [ $rc -eq 2 ] && grep -q "^segcrush: command line: the scene file 'nosuch.yaml' cannot be opened" nosuch.err && [ ! -e out_nosuch ]; then ok; else bad "missing file: rc $rc"; fi
 "$SEGCRUSH" run --frobnicate 2> opt.err; rc=$?
 if [ $rc -eq 2 ] && grep -q "unknown option '--frobnicate'" opt.err; then ok; else bad "unknown option: rc $rc"; fi
 "$SEGCRUSH" --help > help.out; rc=$?
@@ -340,7 +340,7 @@ bi_scene | sed 's|initial: {phi: \[0.5, 0.5\]}|initial: {field: a_directory}|' \
   | expect_error field_directory 5:18 "initial.field: $work/a_directory: cannot read: Is a directory"
 bi_scene | sed 's/params: {C: 2, D: 0.2, P0: 0.5}/physical: {s: 0.1, T: 1e300, c: 1e-10, rho: 1600}/' \
   | expect_error physical_subnormal 3:11 "C must be a positive normal number"
-bi_scene | sed 's/C: 2,/C: 1e-310,/' | expect_error params_subnormal 3:13 "params.C must be a finite number (got '1e-310')"
+bi_scene | sed 's/C: 2,/C: 1e-310,/' | expect_error params_subnormal 3:13 "params.C = 1e-310 is below the smallest normal number"
 # check runs the pre-flight checks too (heun's stability limit)
 bi_scene | sed 's/dt: 0.0002/dt: 0.01/' > check_limit.yaml
 "$SEGCRUSH" check check_limit.yaml > /dev/null 2> check_limit.stderr
@@ -418,6 +418,37 @@ else bad "plot --snapshots: rc $rc, $(ls snapOut 2>&1 | tr '\n' ' ')"; fi
 if [ $rc -eq 2 ] && grep -q '1D run' snap1.err && [ ! -e snap1D ]; then ok; else bad "--snapshots of a 1D run: rc $rc"; fi
 "$SEGCRUSH" plot runSnap --snapshots 0,x --out snapBad 2> snapb.err; rc=$?
 if [ $rc -eq 2 ] && grep -q 'snapshots takes' snapb.err && [ ! -e snapBad ]; then ok; else bad "--snapshots 0,x: rc $rc"; fi
+
+# failure modes found by an audit: refusals at a place the user wrote, saying what is wrong
+cat > audit.yaml <<'YAML'
+name: audit
+species: {sizes: [8, 1], names: [big, dust]}
+grid: {nz: 10}
+initial: {phi: [0.5, 0.5]}
+time: {t_end: 0.1}
+solver: {method: erk}
+YAML
+# |B| > 1 from the default law: at species.sizes, not at an implicit node
+expect_error audit_B 2:18 "|B| = 22.4" < audit.yaml
+# heun by default without dt: at the scene, not at a default node
+sed 's/solver: {method: erk}/flux: {pressure: off}/' audit.yaml | expect_error audit_dt 1:1 "method heun (the default) takes a fixed step"
+# an every schedule with no time in it
+sed 's/solver: {method: erk}/solver: {method: erk}\nflux: {pressure: off}\nbreakage: {fragments: {to: dust}, events: [{every: 0.01, from_time: 0.08, until: 0.02, from: [big], fraction: 0.1}]}/' audit.yaml \
+  | expect_error audit_empty 8:52 "gives no event time (from_time is after until)"
+# species named like the tables' columns
+sed 's/names: \[big, dust\]/names: [big, z]/' audit.yaml | expect_error audit_name 2:39 "species name 'z' is a column of the output tables"
+sed 's/names: \[big, dust\]/names: [cell, dust]/' audit.yaml | expect_error audit_name2 2:34 "species name 'cell' is a column"
+# subnormal numbers say so
+sed 's/time: {t_end: 0.1}/time: {t_end: 1e-320}/' audit.yaml | expect_error audit_subnormal 5:15 "t_end = 1e-320 is below the smallest normal number"
+# --out with a newline
+"$SEGCRUSH" run audit.yaml --out "$(printf 'a\nb')" --set flux.pressure=off 2> nl.err; rc=$?
+if [ $rc -eq 2 ] && grep -q -- "--out: a directory name with a newline is not allowed" nl.err && [ ! -e a ]; then ok; else bad "--out with a newline: rc $rc $(cat nl.err)"; fi
+# a missing scene file and a directory given as one: said as the command line's
+"$SEGCRUSH" check no_such_scene.yaml 2> ns.err; rc=$?
+if [ $rc -eq 2 ] && grep -q "^segcrush: command line: the scene file 'no_such_scene.yaml' cannot be opened: No such file or directory" ns.err; then ok; else bad "missing scene: rc $rc $(cat ns.err)"; fi
+mkdir -p adir
+"$SEGCRUSH" run adir 2> dir.err; rc=$?
+if [ $rc -eq 2 ] && grep -q "^segcrush: command line: the scene file 'adir' is a directory" dir.err; then ok; else bad "directory as scene: rc $rc $(cat dir.err)"; fi
 
 pass=$(grep -c P "$work/results")
 fail=$(grep -c F "$work/results")

@@ -9,6 +9,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <errno.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -61,7 +63,12 @@ static int report_end(const char *name, const char *dir, sc_status st, const sc_
     return 128 + rep->signal;
   }
   fprintf(stderr, "segcrush: %s: %s\n", name, err);
-  if (st == SC_ERR_RUN) fprintf(stderr, "segcrush: output up to t = %.17g kept in %s\n", rep->t_final, dir);
+  char written[4200];
+  snprintf(written, sizeof written, "%s/scene.resolved.yaml", dir);
+  if (st == SC_ERR_RUN && access(written, F_OK) == 0)
+    fprintf(stderr, "segcrush: output up to t = %.17g kept in %s\n", rep->t_final, dir);
+  else if (st == SC_ERR_RUN)
+    fprintf(stderr, "segcrush: nothing was written (the run stopped before its outputs were opened)\n");
   return st;
 }
 
@@ -602,6 +609,12 @@ int main(int argc, char **argv) {
     free(sets);
     return SC_ERR_SCENE;
   }
+  if (out && strchr(out, '\n')) {
+    fprintf(stderr, "segcrush: --out: a directory name with a newline is not allowed\n");
+    free(sets);
+    free(every_set);
+    return SC_ERR_SCENE;
+  }
   if (out && !workprec) {
     /* a single-quoted YAML string takes any directory name */
     const size_t len = strlen(out);
@@ -620,6 +633,19 @@ int main(int argc, char **argv) {
   }
   char err[2048];
   sc_scene *scene = NULL;
+  struct stat sst;
+  const int missing = scene_path && stat(scene_path, &sst) != 0;
+  if (missing || (scene_path && S_ISDIR(sst.st_mode))) {
+    /* the place is the command line: say so (a scene's own errors carry file:line:col) */
+    if (missing)
+      fprintf(stderr, "segcrush: command line: the scene file '%s' cannot be opened: %s\n", scene_path, strerror(errno));
+    else
+      fprintf(stderr, "segcrush: command line: the scene file '%s' is a directory, not a scene (a YAML file)\n", scene_path);
+    free(sets);
+    free(out_set);
+    free(every_set);
+    return SC_ERR_SCENE;
+  }
   sc_status st = sc_scene_load(scene_path, sets, nsets, &scene, err, sizeof err);
   free(sets);
   free(out_set);

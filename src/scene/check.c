@@ -4,6 +4,7 @@
  * and small readers that more than one section uses. */
 #include <ctype.h>
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -15,6 +16,8 @@
 /* ---- error reporting ---- */
 
 sc_status sc_scene_failf(sc_read_ctx *c, const char *origin, int line, int col, const char *fmt, ...) {
+  if (c->fallback && (!strcmp(origin, "default") || !strcmp(origin, "derived")))
+    origin = c->fallback->origin, line = c->fallback->line, col = c->fallback->col;
   int k = snprintf(c->err, c->errlen, "%s:%d:%d: error: ", origin, line, col);
   if (k < 0) k = 0;
   if ((size_t)k < c->errlen) {
@@ -73,9 +76,16 @@ void sc_scene_range_text(const key_spec *k, char *buf, size_t len) {
 static sc_status check_number(sc_read_ctx *c, const key_spec *k, const char *path, const sc_ynode *n, int integer) {
   double v;
   long iv;
-  if (integer ? sc_scene_parse_long(n, &iv) : sc_scene_parse_double(n, &v))
+  if (integer ? sc_scene_parse_long(n, &iv) : sc_scene_parse_double(n, &v)) {
+    /* a number strtod reads as below the smallest normal double (1e-308, 1e-320): say so */
+    const double tiny = n->kind == SC_YSCALAR && !n->quoted ? strtod(n->text, NULL) : 0;
+    if (!integer && fabs(tiny) < DBL_MIN && tiny != 0 && isfinite(tiny))
+      return FAIL_AT(c, n, "%s = %s is below the smallest normal number (%g): too small to compute with; use 0 or a "
+                           "larger value",
+                     path, n->text, DBL_MIN);
     return FAIL_AT(c, n, "%s must be %s (got '%s')", path, integer ? "a whole number" : "a finite number",
                    n->kind == SC_YSCALAR ? n->text : (n->kind == SC_YSEQ ? "a list" : "a mapping"));
+  }
   if (integer) v = (double)iv;
   const int below = (k->flags & LO_OPEN) ? !(v > k->lo) : !(v >= k->lo);
   const int above = (k->flags & HI_OPEN) ? !(v < k->hi) : v > k->hi;

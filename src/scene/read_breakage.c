@@ -159,6 +159,11 @@ sc_status sc_read_breakage(sc_read_ctx *c, sc_scene *s) {
       const double count = floor((until - start) / step * (1 + 1e-12) + 1e-9) + 1;
       if (count > 1e6) return FAIL_AT(c, every, "breakage.events[%zu] would fire %s times; at most 1e6", e, sc_nt(count).s);
       nt_ = count > 0 ? (size_t)count : 0;
+      if (!nt_)
+        return FAIL_AT(c, every,
+                       "breakage.events[%zu]: every %s from from_time %s until %s gives no event time (from_time is after "
+                       "until); give an until at or after from_time, or leave the event out",
+                       e, sc_nt(step).s, sc_nt(start).s, sc_nt(until).s);
     } else {
       nt_ = at->len;
     }

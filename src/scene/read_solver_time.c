@@ -35,7 +35,8 @@ sc_status sc_read_solver_time(sc_read_ctx *c, sc_scene *s) {
   cfg->dt_auto = is_auto && cfg->method == SC_METHOD_HEUN;
   if (is_auto && !cfg->dt_auto) dtn = NULL; /* other methods: the first step estimated, as without dt */
   if (cfg->method == SC_METHOD_HEUN && !dtn)
-    return FAIL_AT(c, solver, "in solver: missing required key 'dt': method heun takes a fixed step");
+    return FAIL_AT(c, solver, "in solver: missing required key 'dt': method heun%s takes a fixed step",
+                   strcmp(sc_ynode_get(solver, "method")->origin, "default") ? "" : " (the default)");
 
   sc_ynode *time = sc_ynode_get(root, "time");
   cfg->t_end = sc_scene_num(time, "t_end");

@@ -48,6 +48,14 @@ sc_status sc_read_species(sc_read_ctx *c, sc_scene *s, const sc_ynode **bsource_
     for (int j = 0; j < k; j++)
       if (strcmp(cfg->names[j], cfg->names[k]) == 0)
         return FAIL_AT(c, names->items[k], "species name '%s' is given twice; names must be unique", cfg->names[k]);
+    /* the tables' own columns (column.csv, field.csv, a physical scene's units) */
+    static const char *const columns[] = {"t", "z", "x", "column", "cell", "t_s", "z_m", "x_m"};
+    for (size_t q = 0; q < sizeof columns / sizeof columns[0]; q++)
+      if (!strcmp(cfg->names[k], columns[q]))
+        return FAIL_AT(c, names->items[k],
+                       "species name '%s' is a column of the output tables (t, z, x, column, cell, t_s, z_m, x_m); "
+                       "choose another name",
+                       cfg->names[k]);
   }
 
   sc_ynode *law = sc_ynode_get(sp, "law");
@@ -70,7 +78,7 @@ sc_status sc_read_species(sc_read_ctx *c, sc_scene *s, const sc_ynode **bsource_
       sc_status st = sc_scene_check_map(c, law, "species.law");
       if (st) return st;
     }
-    bsource = law;
+    bsource = strcmp(law->origin, "default") ? law : sizes; /* the law as given, or the sizes it turns into B */
     sc_bmatrix_from_sizes(n, s->sizes, sc_scene_num(law, "alpha"), sc_scene_num(law, "s0"), cfg->B);
   }
 

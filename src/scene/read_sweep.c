@@ -391,7 +391,7 @@ static sc_status load_member(sc_read_ctx *c, sc_sweep *s, const sweep_nodes *nd,
 
 sc_status sc_sweep_load(const char *path, const char *const *sets, size_t nsets, const char *out_dir,
                         sc_sweep_check_fn prepare, sc_sweep **out, char *err, size_t errlen) {
-  sc_read_ctx c = {err, errlen};
+  sc_read_ctx c = {err, errlen, NULL};
   *out = NULL;
   sc_sweep *s = calloc(1, sizeof *s);
   if (!s || !(s->path = dup_str(path))) {

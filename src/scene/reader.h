@@ -46,6 +46,9 @@ void sc_scene_allowed_keys(const char *parent, char *buf, size_t len);
 typedef struct {
   char *err;
   size_t errlen;
+  /* where an error at a node the user did not write (a default or a derived
+   * value, which sits at no place in a file) is reported: the scene's root */
+  const sc_ynode *fallback;
 } sc_read_ctx;
 
 sc_status sc_scene_failf(sc_read_ctx *c, const char *origin, int line, int col, const char *fmt, ...)

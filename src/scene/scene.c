@@ -203,7 +203,7 @@ static sc_status finish(sc_read_ctx *c, sc_scene *s, sc_status st, const char *c
 
 static sc_status load_text(const char *text, size_t len, const char *origin, const char *const *sets, size_t nsets,
                            const sc_scene_override *ov, size_t nov, sc_scene **out, char *err, size_t errlen) {
-  sc_read_ctx c = {err, errlen};
+  sc_read_ctx c = {err, errlen, NULL};
   *out = NULL;
   sc_scene *s = calloc(1, sizeof *s);
   char *o = s ? malloc(strlen(origin) + 1) : NULL;
@@ -217,7 +217,8 @@ static sc_status load_text(const char *text, size_t len, const char *origin, con
   sc_status st = SC_OK;
   s->tree = sc_ynode_parse(text, len, o, err, errlen);
   if (!s->tree) st = SC_ERR_SCENE;
-  else if (s->tree->kind != SC_YMAP)
+  else c.fallback = s->tree;
+  if (s->tree && s->tree->kind != SC_YMAP)
     st = FAIL_AT(&c, s->tree, "a scene is a mapping of keys (name, species, params, grid, initial, time, solver, output)");
   return finish(&c, s, st, sets, nsets, ov, nov, out);
 }
@@ -229,7 +230,7 @@ sc_status sc_scene_load_text(const char *text, size_t len, const char *origin, c
 
 sc_status sc_scene_reload(const sc_scene *base, const char *const *sets, size_t nsets, sc_scene **out, char *err,
                           size_t errlen) {
-  sc_read_ctx c = {err, errlen};
+  sc_read_ctx c = {err, errlen, NULL};
   *out = NULL;
   sc_scene *s = calloc(1, sizeof *s);
   const size_t len = strlen(base->cfg.name) + 32;
@@ -244,6 +245,7 @@ sc_status sc_scene_reload(const sc_scene *base, const char *const *sets, size_t 
   sc_status st = SC_OK;
   s->tree = sc_ynode_clone(base->tree, o);
   if (!s->tree) st = sc_scene_failf(&c, o, 1, 1, "out of memory");
+  c.fallback = s->tree;
   return finish(&c, s, st, sets, nsets, NULL, 0, out);
 }
 
