@@ -31,3 +31,5 @@ endif()
 
 add_test(NAME python_example COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_example_test.sh $<TARGET_FILE:segcrush> ${CMAKE_SOURCE_DIR})
 set_tests_properties(python_example PROPERTIES SKIP_RETURN_CODE 77)
+add_test(NAME lowmem COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lowmem_test.sh $<TARGET_FILE:segcrush>)
+set_tests_properties(lowmem PROPERTIES SKIP_RETURN_CODE 77)

@@ -450,6 +450,21 @@ mkdir -p adir
 "$SEGCRUSH" run adir 2> dir.err; rc=$?
 if [ $rc -eq 2 ] && grep -q "^segcrush: command line: the scene file 'adir' is a directory" dir.err; then ok; else bad "directory as scene: rc $rc $(cat dir.err)"; fi
 
+# a six-line scene asking for more memory than the machine has: refused at once, before allocating
+cat > huge_in.yaml <<'YAML'
+name: huge
+species: {sizes: [10, 9, 8, 7, 6, 5, 4, 3, 2, 1.5]}
+flux: {pressure: off}
+grid: {nz: 10000, nx: 10000}
+initial: {phi: [0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1]}
+time: {t_end: 1}
+solver: {method: erk}
+YAML
+expect_error huge 4:23 "cells of 10 species need about 206 GB with method erk" < huge_in.yaml
+# outputs that would not fit on the disk: a warning from check (about 3e4 GB of CSV)
+"$SEGCRUSH" check huge_in.yaml --set grid.nx=1 --set time.output_dt=1e-7 > huge.out 2> huge.err; rc=$?
+if [ $rc -eq 0 ] && grep -q "warning: huge: the outputs would take about 3e+04 GB" huge.err; then ok; else bad "disk warning: rc $rc $(cat huge.err)"; fi
+
 pass=$(grep -c P "$work/results")
 fail=$(grep -c F "$work/results")
 echo "cli_test: $pass passed, $fail failed"

@@ -673,6 +673,13 @@ int main(int argc, char **argv) {
   if (sc_scene_groups(scene, &gC, &gD, &gP0) && (!quiet || check_only))
     fprintf(check_only ? stdout : stderr, "segcrush: %s: the physical block gives C = %.17g, D = %.17g, P0 = %.17g (eq. 2.25)\n",
             sc_scene_name(scene), gC, gD, gP0);
+  {
+    /* outputs that would not fit on the disk: a warning, the run may still be meant */
+    const double need = sc_output_bytes(sc_scene_config(scene)), have = sc_free_bytes(sc_scene_output_dir(scene));
+    if (have >= 0 && need > have)
+      fprintf(stderr, "segcrush: warning: %s: the outputs would take about %.3g GB, and %s has %.3g GB free (fewer outputs: a larger time.output_dt)\n",
+              sc_scene_name(scene), need / 1e9, sc_scene_output_dir(scene), have / 1e9);
+  }
   if (check_only) {
     /* the pre-flight checks a run makes before it writes anything */
     double limit;

@@ -5,6 +5,8 @@
 #include <errno.h>
 #include <string.h>
 #include <fcntl.h>
+#include <math.h>
+#include <sys/statvfs.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -110,6 +112,30 @@ int sc_column_close(sc_column_writer *w, char *err, size_t errlen) {
 static const char *method_name(sc_method m) {
   static const char *const names[] = {"heun", "erk", "imex", "bdf"};
   return names[m];
+}
+
+double sc_output_bytes(const sc_config *c) {
+  const double nout = floor(c->t_end / c->output_dt * (1 + 1e-12)) + 2, n = c->n, nz = c->nz;
+  const double cells = (double)c->ncells, units = c->time_scale > 0 ? 2 : 0, num = 25;
+  double b = nout * 50; /* segregation.csv */
+  if (c->write_csv) b += nout * nz * (2 + n + units) * num;
+  if (c->write_netcdf) b += nout * 8 * (1 + nz * n + (c->velocity.kind != SC_VEL_NONE ? nz : 0) + (c->nx > 1 ? cells * n : 0));
+  if (c->write_field) b += nout * cells * (5 + n + units) * num;
+  if (c->nevents || c->ntriggers || c->has_rates) b += nout * n * 5 * num;
+  return b;
+}
+
+double sc_free_bytes(const char *dir) {
+  char path[4096];
+  snprintf(path, sizeof path, "%s", dir);
+  struct statvfs fs;
+  for (;;) { /* the directory, or the nearest existing one above it */
+    if (statvfs(path, &fs) == 0) return (double)fs.f_bavail * (double)fs.f_frsize;
+    char *slash = strrchr(path, '/');
+    if (!slash) return statvfs(".", &fs) == 0 ? (double)fs.f_bavail * (double)fs.f_frsize : -1;
+    if (slash == path) return statvfs("/", &fs) == 0 ? (double)fs.f_bavail * (double)fs.f_frsize : -1;
+    *slash = 0;
+  }
 }
 
 int sc_summary_reserve(const char *dir, char *err, size_t errlen) {

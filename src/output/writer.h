@@ -37,6 +37,12 @@ typedef struct sc_summary {
   const double *mass_drift; /* n relative drifts */
 } sc_summary;
 
+/* About how many bytes the run's outputs take (every table and run.nc, at
+ * about 25 characters a CSV number), and the free bytes where dir is or
+ * would be created (-1: unknown); for a warning before a run. */
+double sc_output_bytes(const sc_config *cfg);
+double sc_free_bytes(const char *dir);
+
 /* Reserves room for summary.json on the disk (its temporary file, 16 KiB
  * allocated), so that a run stopped by a full disk can still say why. */
 int sc_summary_reserve(const char *dir, char *err, size_t errlen);

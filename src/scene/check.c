@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "reader.h"
 
@@ -219,6 +220,24 @@ sc_status sc_scene_check_map(sc_read_ctx *c, sc_ynode *map, const char *path) {
   }
   return SC_OK;
 }
+/* ---- what a run needs ---- */
+
+/* Bytes per cell as measured (docs/performance.md, 10 species: heun 1170,
+ * imex 17.2 k, bdf 24.9 k) and scaled with the species: the explicit
+ * methods' vectors grow as n, the implicit ones' dense Jacobian blocks,
+ * CSC matrix and KLU factors as n^2. A little above the measurements. */
+double sc_memory_per_cell(int n, const char *method) {
+  if (!strcmp(method, "imex")) return 180.0 * n * n + 200.0 * n;
+  if (!strcmp(method, "bdf")) return 260.0 * n * n + 200.0 * n;
+  if (!strcmp(method, "erk")) return 200.0 * n + 64; /* Dormand-Prince's seven stages and the error vector */
+  return 125.0 * n + 64;                            /* heun */
+}
+
+double sc_physical_memory(void) {
+  const long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGESIZE);
+  return pages > 0 && size > 0 ? (double)pages * (double)size : -1;
+}
+
 /* ---- small readers more than one section uses ---- */
 
 double sc_scene_num(const sc_ynode *map, const char *key) {

@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <unistd.h>
+
 #include "reader.h"
 
 /* ---- grid ---- */
@@ -22,6 +24,18 @@ sc_status sc_read_grid(sc_read_ctx *c, sc_scene *s) {
   if ((double)nz * (double)nx > 1e8)
     return FAIL_AT(c, sc_ynode_get(grid, "nx"), "grid.nz * grid.nx = %s cells; at most 1e8 are allowed", sc_nt((double)nz * (double)nx).s);
   cfg->ncells = nz * nx;
+  /* what the run will need, before anything is allocated (the initial
+   * state alone is ncells x n doubles): refused beyond the machine's memory */
+  const sc_ynode *method = sc_ynode_get(sc_ynode_get(s->tree, "solver"), "method");
+  const int n = cfg->n, implicit = !strcmp(method->text, "imex") || !strcmp(method->text, "bdf");
+  const double per_cell = sc_memory_per_cell(n, method->text);
+  const double need = per_cell * (double)cfg->ncells, have = sc_physical_memory();
+  if (have > 0 && need > have)
+    return FAIL_AT(c, sc_ynode_get(grid, nx > 1 ? "nx" : "nz"),
+                   "grid.nz * grid.nx = %s cells of %d species need about %.3g GB with method %s (%.0f bytes per cell%s, "
+                   "docs/performance.md); this machine has %.3g GB of memory",
+                   sc_nt((double)cfg->ncells).s, n, need / 1e9, method->text, per_cell,
+                   implicit ? ", the Newton matrix's blocks growing as n^2" : "", have / 1e9);
   return SC_OK;
 }
 

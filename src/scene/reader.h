@@ -71,6 +71,11 @@ void sc_scene_range_text(const key_spec *k, char *buf, size_t len);
  * the defaults of keys left out and refuses missing required ones. */
 sc_status sc_scene_check_map(sc_read_ctx *c, sc_ynode *map, const char *path);
 
+/* Bytes a run needs per cell with n species and the named method (heun, erk,
+ * imex, bdf), from the measured figures; the machine's physical memory (-1: unknown). */
+double sc_memory_per_cell(int n, const char *method);
+double sc_physical_memory(void);
+
 /* The number at map.key (already checked), 0 when absent. */
 double sc_scene_num(const sc_ynode *map, const char *key);
 /* n volume fractions summing to 1 (what names the list in messages). */
