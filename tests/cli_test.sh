@@ -172,6 +172,14 @@ if [ $rc -eq 2 ] && grep -q "nosuchdir/scene.resolved.yaml: cannot open" plot2.e
 head -c 200 runA/column.csv > runBad.csv; mkdir -p runBad && cp runA/scene.resolved.yaml runBad/ && mv runBad.csv runBad/column.csv
 "$SEGCRUSH" plot runBad 2> plot3.err; rc=$?
 if [ $rc -eq 2 ] && grep -q "column.csv" plot3.err && [ ! -e runBad/plots ]; then ok; else bad "plot of a truncated run: rc $rc $(cat plot3.err)"; fi
+# rows cut short: a number that fills the whole line buffer (160 + 32 n
+# characters, no comma after it), a row that stops after a fraction
+for row in "$(printf '%0255d' 1)" "0,0.1,0.5" "0,0.1,0.5;0.5,0.5"; do
+  mkdir -p runCut && cp runA/scene.resolved.yaml runCut/ && { head -1 runA/column.csv; printf '%s' "$row"; } > runCut/column.csv
+  "$SEGCRUSH" plot runCut 2> plot4.err; rc=$?
+  if [ $rc -eq 2 ] && grep -q "column.csv:2: malformed row" plot4.err && [ ! -e runCut/plots ]; then ok; else bad "plot of a cut row '${row:0:20}': rc $rc $(cat plot4.err)"; fi
+  rm -rf runCut
+done
 
 # NetCDF: ncdump -h shows the CF structure
 cp runA/column.csv stale.csv; mkdir -p runN && cp stale.csv runN/column.csv

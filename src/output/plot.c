@@ -258,15 +258,24 @@ static int read_column(const char *path, const sc_config *c, run_data *d, char *
       rc = 3;
       break;
     }
+    /* each field is read only after a comma ended the one before: a row cut
+     * short (at the end of the buffer, too) never reads past its end */
     char *p = line, *end;
     const double t = strtod(p, &end);
     if (end == p || *end != ',') rc = 2;
     d->t[k] = t;
-    p = end + 1;
-    const double z = strtod(p, &end);
+    double z = 0;
+    if (!rc) {
+      p = end + 1;
+      z = strtod(p, &end);
+      if (end == p || *end != ',') rc = 2;
+    }
     if (k == 0) d->z[i] = z;
-    if (end == p || *end != ',') rc = 2;
     for (int q = 0; !rc && q < c->n; q++) {
+      if (q > 0 && *end != ',') {
+        rc = 2;
+        break;
+      }
       p = end + 1;
       d->phi[((size_t)k * c->nz + (size_t)i) * c->n + q] = strtod(p, &end);
       if (end == p) rc = 2;
