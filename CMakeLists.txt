@@ -13,6 +13,33 @@ if(SEGCRUSH_WERROR)
   add_compile_options(-Werror)
 endif()
 
+# Sanitizer and fuzzing builds (docs/fuzzing.md). SEGCRUSH_SANITIZE builds
+# everything, tests included, with AddressSanitizer (and LeakSanitizer) and
+# UndefinedBehaviorSanitizer, any report fatal; ctest then runs with the
+# options and suppressions of tests/sanitize. SEGCRUSH_FUZZ (clang only)
+# adds libFuzzer's coverage instrumentation and builds the targets in
+# tests/fuzz; it implies SEGCRUSH_SANITIZE.
+option(SEGCRUSH_SANITIZE "build with ASan + UBSan (any report is fatal)" OFF)
+option(SEGCRUSH_FUZZ "build the libFuzzer targets in tests/fuzz (clang; implies SEGCRUSH_SANITIZE)" OFF)
+if(SEGCRUSH_FUZZ AND NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "SEGCRUSH_FUZZ needs clang (libFuzzer): configure with CC=clang")
+endif()
+if(SEGCRUSH_SANITIZE OR SEGCRUSH_FUZZ)
+  set(SC_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_compile_options(${SC_SANITIZE_FLAGS})
+  add_link_options(${SC_SANITIZE_FLAGS})
+  # what every test runs with (tests/CMakeLists.txt): any report ends the
+  # process with a failure; LeakSanitizer skips only the libraries' own
+  # leaks that tests/sanitize/lsan.supp lists
+  set(SC_SANITIZE_TEST_ENV
+    "ASAN_OPTIONS=detect_leaks=1:check_initialization_order=1:strict_init_order=1"
+    "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1"
+    "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/sanitize/lsan.supp:print_suppressions=0")
+endif()
+if(SEGCRUSH_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(SUNDIALS REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
@@ -79,4 +106,7 @@ target_link_libraries(segcrush PRIVATE segcrush_core)
 
 enable_testing()
 add_subdirectory(tests)
+if(SEGCRUSH_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 add_subdirectory(bench)

@@ -16,3 +16,10 @@ add_test(NAME stiff COMMAND test_stiff ${CMAKE_SOURCE_DIR}/cases/stiff)
 
 add_test(NAME layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.sh)
 add_test(NAME resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.sh $<TARGET_FILE:segcrush>)
+
+# Under the sanitizers every test, and every segcrush the shell tests start,
+# runs with the runtime options of SC_SANITIZE_TEST_ENV (CMakeLists.txt).
+if(SEGCRUSH_SANITIZE OR SEGCRUSH_FUZZ)
+  get_property(sc_tests DIRECTORY PROPERTY TESTS)
+  set_tests_properties(${sc_tests} PROPERTIES ENVIRONMENT "${SC_SANITIZE_TEST_ENV}")
+endif()

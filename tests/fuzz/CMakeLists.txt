@@ -1,0 +1,19 @@
+# libFuzzer targets (SEGCRUSH_FUZZ=ON, clang). How to run them:
+# docs/fuzzing.md; CI runs each for a minute (scripts/sanitize).
+foreach(t scene csvgrid)
+  add_executable(fuzz_${t} fuzz_${t}.c)
+  target_include_directories(fuzz_${t} PRIVATE ${CMAKE_SOURCE_DIR}/src)
+  target_link_libraries(fuzz_${t} PRIVATE segcrush_core)
+  target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+  # Every input that once failed (tests/fuzz/regress/<target>/) is run
+  # again as an ordinary test: libFuzzer given files runs each once.
+  file(GLOB sc_regress ${CMAKE_CURRENT_SOURCE_DIR}/regress/${t}/*)
+  if(sc_regress)
+    add_test(NAME fuzz_regress_${t} COMMAND fuzz_${t} -rss_limit_mb=2048 ${sc_regress}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  endif()
+endforeach()
+get_property(sc_tests DIRECTORY PROPERTY TESTS)
+if(sc_tests)
+  set_tests_properties(${sc_tests} PROPERTIES ENVIRONMENT "${SC_SANITIZE_TEST_ENV}")
+endif()
