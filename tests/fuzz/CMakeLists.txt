@@ -5,13 +5,12 @@ foreach(t scene csvgrid)
   target_include_directories(fuzz_${t} PRIVATE ${CMAKE_SOURCE_DIR}/src)
   target_link_libraries(fuzz_${t} PRIVATE segcrush_core)
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
-  # Every input that once failed (tests/fuzz/regress/<target>/) is run
-  # again as an ordinary test: libFuzzer given files runs each once.
-  file(GLOB sc_regress ${CMAKE_CURRENT_SOURCE_DIR}/regress/${t}/*)
-  if(sc_regress)
-    add_test(NAME fuzz_regress_${t} COMMAND fuzz_${t} -rss_limit_mb=2048 ${sc_regress}
-             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  endif()
+  # The seeds and every input that once failed (tests/fuzz/regress/<target>/)
+  # run again as an ordinary test: libFuzzer given files runs each once.
+  # (Configure again after adding a file.)
+  file(GLOB sc_regress ${CMAKE_CURRENT_SOURCE_DIR}/seeds/* ${CMAKE_CURRENT_SOURCE_DIR}/regress/${t}/*)
+  add_test(NAME fuzz_regress_${t} COMMAND fuzz_${t} -rss_limit_mb=2048 ${sc_regress}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/seeds)
 endforeach()
 get_property(sc_tests DIRECTORY PROPERTY TESTS)
 if(sc_tests)
