@@ -33,3 +33,10 @@ add_test(NAME python_example COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_exa
 set_tests_properties(python_example PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME lowmem COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lowmem_test.sh $<TARGET_FILE:segcrush>)
 set_tests_properties(lowmem PROPERTIES SKIP_RETURN_CODE 77)
+
+# Under the sanitizers every test, and every segcrush the shell tests start,
+# runs with the runtime options of SC_SANITIZE_TEST_ENV (CMakeLists.txt).
+if(SEGCRUSH_SANITIZE OR SEGCRUSH_FUZZ)
+  get_property(sc_tests DIRECTORY PROPERTY TESTS)
+  set_tests_properties(${sc_tests} PROPERTIES ENVIRONMENT "${SC_SANITIZE_TEST_ENV}")
+endif()
