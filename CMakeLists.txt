@@ -121,7 +121,7 @@ target_link_libraries(segcrush_core
   PUBLIC SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::sunlinsolklu SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial
          PkgConfig::YAML PkgConfig::LAPACKE PkgConfig::PLPLOT PkgConfig::NETCDF PkgConfig::ZLIB PkgConfig::JANSSON m)
 
-add_executable(segcrush src/cli/main.c src/cli/sweep_cmd.c)
+add_executable(segcrush src/cli/main.c src/cli/sweep_cmd.c src/cli/signals.c)
 target_include_directories(segcrush PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(segcrush PRIVATE segcrush_core)
 

@@ -33,6 +33,7 @@ add_test(NAME python_example COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_exa
 set_tests_properties(python_example PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME lowmem COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lowmem_test.sh $<TARGET_FILE:segcrush>)
 set_tests_properties(lowmem PROPERTIES SKIP_RETURN_CODE 77)
+add_test(NAME sweep_signal COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_signal_test.sh $<TARGET_FILE:segcrush>)
 
 # Under the sanitizers every test, and every segcrush the shell tests start,
 # runs with the runtime options of SC_SANITIZE_TEST_ENV (CMakeLists.txt).

@@ -14,6 +14,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "cli/signals.h"
 #include "output/lines.h"
 #include "output/manifest.h"
 #include "output/plot.h"
@@ -24,32 +25,6 @@
 #include "simulate.h"
 #include "tribreak.h"
 #include "segcrush/segcrush.h"
-
-/* The signal that asks a run to stop. The one variable at file scope: a
- * signal handler reaches the program through nothing else. The run polls it
- * through sc_run_options.stop. */
-static volatile sig_atomic_t stop_signal;
-
-static void on_signal(int sig) {
-  if (stop_signal) { /* a second signal while stopping: stop at once, as the signal would */
-    signal(sig, SIG_DFL);
-    raise(sig);
-    return;
-  }
-  stop_signal = sig;
-}
-
-/* SIGINT, SIGTERM and SIGUSR1 (which schedulers send before a time limit)
- * stop a run cleanly: it finishes its step, writes a checkpoint and its
- * outputs, and exits 128 + the signal. */
-static void catch_stop_signals(void) {
-  struct sigaction sa;
-  memset(&sa, 0, sizeof sa);
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  const int sigs[] = {SIGINT, SIGTERM, SIGUSR1};
-  for (size_t k = 0; k < sizeof sigs / sizeof sigs[0]; k++) sigaction(sigs[k], &sa, NULL);
-}
 
 /* What the command line says when a run ends other than completed; the exit status. */
 static int report_end(const char *name, const char *dir, sc_status st, const sc_run_report *rep, const char *err) {
@@ -128,8 +103,8 @@ static int resume_command(int argc, char **argv) {
     rc = SC_ERR_SCENE;
   }
   if (rc < 0) {
-    catch_stop_signals();
-    const sc_run_options opt = {.quiet = quiet, .stop = &stop_signal};
+    const volatile sig_atomic_t *stop_signal = sc_cli_catch_stop_signals();
+    const sc_run_options opt = {.quiet = quiet, .stop = stop_signal};
     sc_run_report rep;
     char err[2048];
     const sc_status st = sc_resume(dir, sets, nsets, &opt, &rep, err, sizeof err);
@@ -702,8 +677,8 @@ int main(int argc, char **argv) {
     sc_scene_free(&scene);
     return SC_ERR_SCENE;
   }
-  catch_stop_signals();
-  sc_run_options opt = {.quiet = quiet, .stop = &stop_signal};
+  const volatile sig_atomic_t *stop_signal = sc_cli_catch_stop_signals();
+  sc_run_options opt = {.quiet = quiet, .stop = stop_signal};
   sc_run_report rep;
   st = sc_run(scene, &opt, &rep, err, sizeof err);
   if (st == SC_OK) {

@@ -3,6 +3,7 @@
  * members and writes the tables. Exit status: 0 every member completed, 1
  * a member failed (the others ran), 2 bad sweep file or command line
  * (nothing written), 3 the sweep's files could not be written. */
+#include "cli/signals.h"
 #include "sweep_cmd.h"
 
 #include <stdio.h>
@@ -112,9 +113,14 @@ int sc_cli_sweep(int argc, char **argv) {
               sw->out_dir);
     o.sets = sets;
     o.nsets = nsets;
+    if (o.mpi_size <= 1) o.stop = sc_cli_catch_stop_signals(); /* under mpirun the launcher has the signals */
     err[0] = 0;
     rc = sc_sweep_execute(sw, &o, err, sizeof err);
     if (rc == 3) fprintf(stderr, "segcrush: sweep %s: %s\n", sw->name, err);
+    else if (rc >= 128)
+      fprintf(stderr, "segcrush: sweep %s: stopped by signal %d; the running members checkpointed; run the same "
+                      "command again to go on (completed members are skipped, interrupted ones resumed)\n",
+              sw->name, rc - 128);
     else if (o.mpi_rank == 0 && !o.quiet)
       fprintf(stderr, "segcrush: sweep %s: %s; wrote %s/sweep.csv, sweep.json\n", sw->name,
               rc ? "some members failed (see sweep.csv)" : "every member completed", sw->out_dir);

@@ -47,16 +47,6 @@ void sc_sweep_progress_show(sc_sweep_progress *p, int final) {
   fflush(stderr);
 }
 
-int sc_sweep_run_member(const sc_sweep *sw, size_t i) {
-  const sc_sweep_member *m = &sw->members[i];
-  sc_run_options opt = {.quiet = 1};
-  sc_run_report rep;
-  char err[2048];
-  const sc_status st = sc_run(m->scene, &opt, &rep, err, sizeof err);
-  if (st) fprintf(stderr, "segcrush: sweep: member %s: %s\n", m->name, err);
-  return (int)st;
-}
-
 /* ---- resume ---- */
 
 static int files_equal(const char *a, const char *b) {
@@ -72,25 +62,45 @@ static int files_equal(const char *a, const char *b) {
   return eq;
 }
 
-/* The member completed before with the scene it has now. */
-static int already_done(const sc_sweep *sw, size_t i) {
+/* What an earlier run of the sweep left for member i, with the scene it has
+ * now: MEMBER_DONE (completed), MEMBER_INTERRUPTED (a signal stopped it: it
+ * resumes from its checkpoint), or MEMBER_NEW (absent, failed, or another
+ * scene: it runs from the start). */
+enum { MEMBER_NEW, MEMBER_DONE, MEMBER_INTERRUPTED };
+static int member_state(const sc_sweep *sw, size_t i) {
   const sc_sweep_member *m = &sw->members[i];
   const char *dir = sc_scene_output_dir(m->scene);
   char path[4096], tmp[4096], err[512];
-  if (sc_path_join(path, sizeof path, dir, "summary.json")) return 0;
+  if (sc_path_join(path, sizeof path, dir, "summary.json")) return MEMBER_NEW;
   json_error_t je;
   json_t *j = json_load_file(path, 0, &je);
   const char *reason = j ? json_string_value(json_object_get(j, "reason")) : NULL;
-  const int completed = reason && !strcmp(reason, "completed") &&
-                        json_integer_value(json_object_get(j, "exit_status")) == 0;
+  const char *status = j ? json_string_value(json_object_get(j, "status")) : NULL;
+  const int state = reason && !strcmp(reason, "completed") && json_integer_value(json_object_get(j, "exit_status")) == 0
+                        ? MEMBER_DONE
+                    : status && !strcmp(status, "interrupted") ? MEMBER_INTERRUPTED
+                                                               : MEMBER_NEW;
   json_decref(j);
-  if (!completed) return 0;
+  if (state == MEMBER_NEW) return MEMBER_NEW;
   if (sc_path_join(path, sizeof path, dir, "scene.resolved.yaml") ||
       sc_path_join(tmp, sizeof tmp, dir, ".scene.resume-check.yaml"))
-    return 0;
+    return MEMBER_NEW;
   const int same = !sc_ynode_emit(m->scene->tree, tmp, err, sizeof err) && files_equal(path, tmp);
   remove(tmp);
-  return same;
+  return same ? state : MEMBER_NEW;
+}
+
+int sc_sweep_run_member(const sc_sweep *sw, size_t i, const volatile sig_atomic_t *stop) {
+  const sc_sweep_member *m = &sw->members[i];
+  sc_run_options opt = {.quiet = 1, .stop = stop};
+  sc_run_report rep;
+  char err[2048];
+  const sc_status st = member_state(sw, i) == MEMBER_INTERRUPTED
+                           ? sc_resume(sc_scene_output_dir(m->scene), NULL, 0, &opt, &rep, err, sizeof err)
+                           : sc_run(m->scene, &opt, &rep, err, sizeof err);
+  if (st == SC_INTERRUPTED) return 128 + rep.signal;
+  if (st) fprintf(stderr, "segcrush: sweep: member %s: %s\n", m->name, err);
+  return (int)st;
 }
 
 /* ---- the local dealers ---- */
@@ -102,11 +112,14 @@ static void record(sc_sweep_progress *p, int *status, size_t i, int st) {
   sc_sweep_progress_show(p, 0);
 }
 
-static int run_serial(const sc_sweep *sw, const size_t *todo, size_t ntodo, int *status, sc_sweep_progress *p) {
-  for (size_t k = 0; k < ntodo; k++) {
+static int stopping(const volatile sig_atomic_t *stop) { return stop && *stop; }
+
+static int run_serial(const sc_sweep *sw, const size_t *todo, size_t ntodo, int *status, sc_sweep_progress *p,
+                      const volatile sig_atomic_t *stop) {
+  for (size_t k = 0; k < ntodo && !stopping(stop); k++) {
     p->running = 1;
     sc_sweep_progress_show(p, 0);
-    const int st = sc_sweep_run_member(sw, todo[k]);
+    const int st = sc_sweep_run_member(sw, todo[k], stop);
     p->running = 0;
     record(p, status, todo[k], st);
   }
@@ -114,7 +127,7 @@ static int run_serial(const sc_sweep *sw, const size_t *todo, size_t ntodo, int 
 }
 
 static int run_forked(const sc_sweep *sw, const size_t *todo, size_t ntodo, int jobs, int *status,
-                      sc_sweep_progress *p, char *err, size_t errlen) {
+                      sc_sweep_progress *p, const volatile sig_atomic_t *stop, char *err, size_t errlen) {
   pid_t *pids = calloc((size_t)jobs, sizeof *pids);
   size_t *which = calloc((size_t)jobs, sizeof *which);
   if (!pids || !which) {
@@ -124,9 +137,9 @@ static int run_forked(const sc_sweep *sw, const size_t *todo, size_t ntodo, int 
     return -1;
   }
   size_t next = 0;
-  int rc = 0;
+  int rc = 0, forwarded = 0;
   while (next < ntodo || p->running) {
-    while (!rc && (int)p->running < jobs && next < ntodo) {
+    while (!rc && (int)p->running < jobs && next < ntodo && !stopping(stop)) {
       int slot = 0;
       while (pids[slot]) slot++;
       fflush(NULL); /* nothing buffered is written twice */
@@ -137,7 +150,10 @@ static int run_forked(const sc_sweep *sw, const size_t *todo, size_t ntodo, int 
         break;
       }
       if (pid == 0) {
-        const int st = sc_sweep_run_member(sw, todo[next]);
+        /* a group of its own: a terminal's Ctrl-C reaches the sweep, which
+         * passes it on once (a second signal would stop the member at once) */
+        setpgid(0, 0);
+        const int st = sc_sweep_run_member(sw, todo[next], stop);
         fflush(NULL);
         _exit(st);
       }
@@ -148,6 +164,11 @@ static int run_forked(const sc_sweep *sw, const size_t *todo, size_t ntodo, int 
     }
     if (!p->running) break;
     int ws;
+    if (stopping(stop) && !forwarded) { /* the members finish their step, checkpoint and stop */
+      for (int s = 0; s < jobs; s++)
+        if (pids[s]) kill(pids[s], (int)*stop);
+      forwarded = 1;
+    }
     const pid_t pid = waitpid(-1, &ws, 0);
     if (pid < 0) {
       if (errno == EINTR) continue;
@@ -241,6 +262,12 @@ static void csv_num(FILE *f, double v) {
   else fprintf(f, ",%.17g", v);
 }
 
+/* a member's status in the tables: completed, interrupted (by a signal: the
+ * next run of the sweep resumes it), not run (a signal came first) or failed */
+static const char *member_status(int exit_status) {
+  return exit_status == 0 ? "completed" : exit_status >= 128 ? "interrupted" : exit_status < 0 ? "not run" : "failed";
+}
+
 static int write_tables(const sc_sweep *sw, const row *rows, const char *const *sets, size_t nsets, char *err,
                         size_t errlen) {
   char path[4096], tmp[4200];
@@ -260,7 +287,7 @@ static int write_tables(const sc_sweep *sw, const row *rows, const char *const *
     const sc_sweep_member *m = &sw->members[i];
     csv_field(f, m->name);
     for (size_t k = 0; k < sw->nkeys; k++) fputc(',', f), csv_field(f, m->values[k]);
-    fprintf(f, ",%s,%d,", r->exit == 0 ? "completed" : "failed", r->exit);
+    fprintf(f, ",%s,%d,", member_status(r->exit), r->exit);
     csv_field(f, r->reason);
     fprintf(f, ",members/");
     csv_field(f, m->name);
@@ -289,7 +316,7 @@ static int write_tables(const sc_sweep *sw, const row *rows, const char *const *
     char dir[4096];
     snprintf(dir, sizeof dir, "members/%s", m->name);
     json_t *o = json_pack("{s:s, s:o, s:s, s:i, s:s, s:s, s:I, s:I, s:I}", "member", m->name, "values", vals,
-                          "status", r->exit == 0 ? "completed" : "failed", "exit", r->exit, "reason", r->reason, "dir",
+                          "status", member_status(r->exit), "exit", r->exit, "reason", r->reason, "dir",
                           dir, "steps", (json_int_t)r->steps, "rhs_evals", (json_int_t)r->rhs, "events",
                           (json_int_t)r->events);
     const char *nk[] = {"wall_s", "segregation_distance", "max_sum_error", "max_mass_drift"};
@@ -442,7 +469,7 @@ int sc_sweep_execute(const sc_sweep *sw, const sc_sweep_options *o, char *err, s
     if (sc_mkdir_p(members, err, errlen)) rc = SC_ERR_IO;
     for (size_t i = 0; !rc && i < sw->nmembers; i++) {
       status[i] = SC_MEMBER_TODO;
-      if (already_done(sw, i)) {
+      if (member_state(sw, i) == MEMBER_DONE) {
         p.done++;
         p.skipped++;
       } else {
@@ -459,8 +486,8 @@ int sc_sweep_execute(const sc_sweep *sw, const sc_sweep_options *o, char *err, s
     if (o->mpi_size > 1) drc = sc_sweep_mpi_deal(sw, todo, ntodo, status, o->mpi_rank, o->mpi_size, &p);
     else
 #endif
-      drc = o->jobs > 1 ? run_forked(sw, todo, ntodo, o->jobs, status, &p, err, errlen)
-                        : run_serial(sw, todo, ntodo, status, &p);
+      drc = o->jobs > 1 ? run_forked(sw, todo, ntodo, o->jobs, status, &p, o->stop, err, errlen)
+                        : run_serial(sw, todo, ntodo, status, &p, o->stop);
     if (drc) {
       if (!err[0]) snprintf(err, errlen, "dealing the members failed");
       rc = SC_ERR_IO;
@@ -474,6 +501,8 @@ int sc_sweep_execute(const sc_sweep *sw, const sc_sweep_options *o, char *err, s
     if (!rc)
       for (size_t i = 0; i < sw->nmembers; i++)
         if (rows[i].exit) rc = SC_ERR_RUN;
+    if (!rc || rc == SC_ERR_RUN)
+      if (stopping(o->stop)) rc = 128 + (int)*o->stop; /* a later run of the sweep goes on from here */
   }
   free(status);
   free(todo);

@@ -9,6 +9,8 @@
 #ifndef SC_SWEEP_RUN_H
 #define SC_SWEEP_RUN_H
 
+#include <signal.h>
+
 #include "scene/sweep.h"
 
 typedef struct sc_sweep_options {
@@ -18,6 +20,10 @@ typedef struct sc_sweep_options {
   int mpi_rank, mpi_size; /* mpi_size > 1: deal through MPI (sweep_mpi.c) */
   const char *const *sets; /* the command line's --set, recorded in sweep.json */
   size_t nsets;
+  /* a signal's number once one asks the sweep to stop (NULL: never): the
+   * running members finish their step, checkpoint and stop; no new one
+   * starts; a later run of the sweep resumes the interrupted ones */
+  const volatile sig_atomic_t *stop;
 } sc_sweep_options;
 
 /* What a member's run is recorded as. */
@@ -25,14 +31,15 @@ enum { SC_MEMBER_TODO = -1 };
 
 /* Runs the sweep. Returns 0 when every member completed, 1 when any
  * failed (recorded in sweep.csv; the others ran), 3 when the sweep's own
- * files cannot be written. */
+ * files cannot be written, 128 + N when signal N stopped it. */
 int sc_sweep_execute(const sc_sweep *sweep, const sc_sweep_options *options, char *err, size_t errlen);
 
 /* ---- shared with the MPI dealer ---- */
 
-/* Runs member i in this process; its exit status (0, 1, 3; 2 cannot happen
- * after validation). */
-int sc_sweep_run_member(const sc_sweep *sweep, size_t i);
+/* Runs member i in this process (resuming it when a signal interrupted it
+ * before with the same scene); its exit status (0, 1, 3, 128 + N; 2 cannot
+ * happen after validation). */
+int sc_sweep_run_member(const sc_sweep *sweep, size_t i, const volatile sig_atomic_t *stop);
 
 /* The progress line: done, running and failed of the total. */
 typedef struct sc_sweep_progress {

@@ -41,7 +41,7 @@ int sc_sweep_mpi_deal(const sc_sweep *sw, const size_t *todo, size_t ntodo, int 
     if (MPI_Recv(&i, 1, MPI_LONG, 0, TAG_WORK, MPI_COMM_WORLD, MPI_STATUS_IGNORE) != MPI_SUCCESS) return -1;
     if (i < 0) return 0;
     msg[0] = i;
-    msg[1] = sc_sweep_run_member(sw, (size_t)i);
+    msg[1] = sc_sweep_run_member(sw, (size_t)i, NULL); /* under mpirun, the launcher handles signals */
     if (MPI_Send(msg, 2, MPI_LONG, 0, TAG_DONE, MPI_COMM_WORLD) != MPI_SUCCESS) return -1;
   }
 }
