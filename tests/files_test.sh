@@ -2,13 +2,7 @@
 # A run removes only what segcrush wrote (its manifest), never a user's
 # file or an input, and a new run's pictures replace an earlier run's.
 set -u
-bin="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-pass=0 fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); printf 'FAIL: %s\n' "$*"; }
+. "$(dirname "$0")/shlib.sh" "$1"
 
 # the scene reads field.csv from the directory it writes into
 cat > s.yaml <<'YAML'
@@ -56,5 +50,4 @@ mkdir -p pics/plots && cp mine.png pics/plots/mine.png
 [ -f pics/plots/phi_a.png ] && [ -f pics/plots/all_species.png ] && ok || bad "the new pictures are missing"
 cmp -s pics/plots/mine.png mine.png && ok || bad "a picture the user put into plots/ was removed"
 
-echo "files_test: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish files_test

@@ -4,12 +4,7 @@
 # run, workprec, a sweep), parses with a strict parser: no NaN or Infinity
 # (non-finite values are null, named in "notes").
 set -u
-bin="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
-cases="$(cd "$(dirname "$0")/../cases" && pwd)"
-py=/usr/bin/python3
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work"
+. "$(dirname "$0")/shlib.sh" "$1"
 bi="$cases/thesis/parity_bi.yaml"
 q=(--quiet)
 for m in heun erk imex bdf; do

@@ -8,15 +8,7 @@
 #  - a later t_end extends a finished run without a gap or a duplicate;
 #  - a physical scene's outputs carry time in seconds and heights in metres.
 set -u
-bin="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
-cases="$(cd "$(dirname "$0")/../cases" && pwd)"
-py=/usr/bin/python3
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-pass=0 fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); printf 'FAIL: %s\n' "$*"; }
+. "$(dirname "$0")/shlib.sh" "$1"
 sums() { (cd "$1" && find . -type f | sort | xargs sha256sum); }
 
 scene="$cases/thesis/parity_bi.yaml"
@@ -119,5 +111,4 @@ ncdump -h phys/run.nc | grep -q 'z_metres:units = "m"' && ok || bad "run.nc z_me
 "$bin" run "$scene" --out nophys --set time.t_end=0.1 --quiet
 head -1 nophys/column.csv | grep -q '_s' && bad "a non-physical scene has dimensional columns" || ok
 
-echo "resume_test: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish resume_test

@@ -4,14 +4,7 @@
 # resumes them and completes, every member's outputs equal to an
 # uninterrupted sweep's bytes (heun).
 set -u
-bin="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
-cases="$(cd "$(dirname "$0")/../cases" && pwd)"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-pass=0 fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); printf 'FAIL: %s\n' "$*"; }
+. "$(dirname "$0")/shlib.sh" "$1"
 cp "$cases/thesis/parity_bi.yaml" base.yaml
 printf 'name: sigsweep\nscene: base.yaml\nvary:\n  params.D: [0.2, 0.3, 0.4]\n' > sw.yaml
 args=(-j 2 --quiet --set time.t_end=80 --set output.checkpoint_every=5)
@@ -32,5 +25,4 @@ for m in D-0.2 D-0.3 D-0.4; do
     cmp -s "ref/members/$m/$f" "run/members/$m/$f" && ok || bad "$m/$f differs from the uninterrupted sweep's"
   done
 done
-echo "sweep_signal_test: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish sweep_signal_test

@@ -41,7 +41,8 @@ int sc_mkdir_p(const char *path, char *err, size_t errlen) {
   return 0;
 }
 
-int sc_column_open(sc_column_writer *w, const char *dir, const sc_config *cfg, char *err, size_t errlen) {
+/* The writer's settings and path; 0, or -1 with err set. */
+static int column_init(sc_column_writer *w, const char *dir, const sc_config *cfg, char *err, size_t errlen) {
   w->n = cfg->n;
   w->nz = cfg->nz;
   w->t_scale = cfg->time_scale;
@@ -50,6 +51,11 @@ int sc_column_open(sc_column_writer *w, const char *dir, const sc_config *cfg, c
     snprintf(err, errlen, "%s: path too long", dir);
     return -1;
   }
+  return 0;
+}
+
+int sc_column_open(sc_column_writer *w, const char *dir, const sc_config *cfg, char *err, size_t errlen) {
+  if (column_init(w, dir, cfg, err, errlen)) return -1;
   w->f = fopen(w->path, "w");
   if (!w->f) {
     snprintf(err, errlen, "%s: cannot write: %s", w->path, strerror(errno));
@@ -73,14 +79,7 @@ FILE *sc_table_reopen(const char *path, long bytes, char *err, size_t errlen) {
 }
 
 int sc_column_reopen(sc_column_writer *w, const char *dir, const sc_config *cfg, long bytes, char *err, size_t errlen) {
-  w->n = cfg->n;
-  w->nz = cfg->nz;
-  w->t_scale = cfg->time_scale;
-  w->z_scale = cfg->length_scale;
-  if (sc_path_join(w->path, sizeof w->path, dir, "column.csv")) {
-    snprintf(err, errlen, "%s: path too long", dir);
-    return -1;
-  }
+  if (column_init(w, dir, cfg, err, errlen)) return -1;
   w->f = sc_table_reopen(w->path, bytes, err, errlen);
   return w->f ? 0 : -1;
 }
