@@ -466,7 +466,9 @@ static int runner_restart(runner *R, double t, char *ierr, size_t ierrlen) {
 static int runner_advance(runner *R, double target, char *ierr, size_t ierrlen) {
   const sc_config *c = R->c;
   for (;;) {
-    const sc_step_check check = R->icfg->method == SC_METHOD_HEUN ? heun_check : R->stop ? stop_check : NULL;
+    /* the adaptive methods always go step by step with the stop check, so that
+     * every run, stoppable or not, takes one path (same steps, same messages) */
+    const sc_step_check check = R->icfg->method == SC_METHOD_HEUN ? heun_check : stop_check;
     const int rc = sc_integrator_advance(*R->it, target, check, R, ierr, ierrlen);
     if (rc != 2) return rc;
     const double t = sc_integrator_time(*R->it);

@@ -105,12 +105,14 @@ int sc_cvode_advance(sc_integrator *it, double tout, sc_step_check check, void *
   if (!(tout > it->t)) return 0;
   sunrealtype t = it->t;
   int flag = CVodeSetStopTime(it->mem, tout);
-  /* with a check, one step at a time, as in sc_integrator_advance */
-  while (flag == CV_SUCCESS) {
+  /* with a check, one step at a time, as in sc_integrator_advance (and
+   * solver.max_steps counted here) */
+  for (long steps = 0; flag == CV_SUCCESS;) {
     flag = CVode(it->mem, tout, it->y, &t, check ? CV_ONE_STEP : CV_NORMAL);
     it->t = t;
     if (flag < 0 || flag == CV_ROOT_RETURN || !check || flag == CV_TSTOP_RETURN || !(t < tout)) break;
     if (check(t, N_VGetArrayPointer(it->y), check_ctx) == 4) return 4;
+    if (++steps >= it->cfg.max_steps) flag = CV_TOO_MUCH_WORK;
   }
   if (flag == CV_ROOT_RETURN) return 2;
   if (flag < 0) {

@@ -243,14 +243,16 @@ int sc_integrator_advance(sc_integrator *it, double tout, sc_step_check check, v
   int flag = ARKStepSetStopTime(it->mem, tout);
   if (flag != 0) return fail_step(it, flag, err, errlen);
   /* with a check, one step at a time (the same steps: the stop time bounds
-   * each), so that a stop asked for between outputs is honoured at once */
-  for (;;) {
+   * each), so that a stop asked for between outputs is honoured at once;
+   * solver.max_steps, which ARKODE counts per call, is then counted here */
+  for (long steps = 0;;) {
     flag = ARKStepEvolve(it->mem, tout, it->y, &t, check ? ARK_ONE_STEP : ARK_NORMAL);
     it->t = t;
     if (flag < 0) return fail_step(it, flag, err, errlen);
     if (flag == ARK_ROOT_RETURN) return 2;
     if (!check || flag == ARK_TSTOP_RETURN || !(t < tout)) return 0;
     if (check(t, N_VGetArrayPointer(it->y), check_ctx) == 4) return 4;
+    if (++steps >= it->cfg.max_steps) return fail_step(it, ARK_TOO_MUCH_WORK, err, errlen);
   }
 }
 
