@@ -228,7 +228,7 @@ static void read_row(const sc_sweep_member *m, int exit_status, row *r) {
     double d = 0;
     json_object_foreach(json_object_get(j, "mass_drift_relative"), k, v) d = fmax(d, fabs(json_number_value(v)));
     r->drift = d;
-    if (r->exit == SC_MEMBER_TODO) r->exit = (int)json_integer_value(json_object_get(j, "exit_status"));
+    if (r->exit == SC_MEMBER_NOT_RUN) r->exit = (int)json_integer_value(json_object_get(j, "exit_status"));
     json_decref(j);
   } else {
     snprintf(r->reason, sizeof r->reason, "no summary.json (the run exited with %d)", exit_status);
@@ -468,7 +468,7 @@ int sc_sweep_execute(const sc_sweep *sw, const sc_sweep_options *o, char *err, s
     snprintf(members, sizeof members, "%s/members", sw->out_dir);
     if (sc_mkdir_p(members, err, errlen)) rc = SC_ERR_IO;
     for (size_t i = 0; !rc && i < sw->nmembers; i++) {
-      status[i] = SC_MEMBER_TODO;
+      status[i] = SC_MEMBER_NOT_RUN;
       if (member_state(sw, i) == MEMBER_DONE) {
         p.done++;
         p.skipped++;

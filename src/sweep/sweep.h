@@ -27,7 +27,7 @@ typedef struct sc_sweep_options {
 } sc_sweep_options;
 
 /* What a member's run is recorded as. */
-enum { SC_MEMBER_TODO = -1 };
+enum { SC_MEMBER_NOT_RUN = -1 };
 
 /* Runs the sweep. Returns 0 when every member completed, 1 when any
  * failed (recorded in sweep.csv; the others ran), 3 when the sweep's own
