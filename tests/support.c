@@ -30,12 +30,11 @@ double *t_run(const sc_scene *scene, long *rhs_evals, long *steps) {
   const sc_config *c = sc_scene_config(scene);
   sc_operator op;
   if (sc_operator_init(&op, c)) exit(1);
-  const int m = op.phys.m, n = c->n;
+  const int n = c->n;
   const long neq = sc_operator_size(&op);
   double *y0 = malloc((size_t)neq * sizeof *y0);
   double *phi = malloc((size_t)c->ncells * n * sizeof *phi);
-  for (long i = 0; i < c->ncells; i++)
-    for (int k = 0; k < m; k++) y0[(size_t)i * m + k] = c->phi0[(size_t)i * n + k];
+  sc_initial_state(&op, c, y0);
   sc_integrator_config icfg;
   sc_integrator_config_from(c, &icfg);
   sc_ode ode;

@@ -124,8 +124,7 @@ static void run_states(tally *t, const char *dir, const char *name, long cap) {
   op.convective = (sc_convective_term){"segregation", record, record_bound, &rec};
   const long neq = sc_operator_size(&op);
   double *y0 = malloc((size_t)neq * sizeof *y0);
-  for (long i = 0; i < c->ncells; i++)
-    for (int k = 0; k < op.phys.m; k++) y0[(size_t)i * op.phys.m + k] = c->phi0[(size_t)i * n + k];
+  sc_initial_state(&op, c, y0);
   sc_integrator_config icfg;
   sc_integrator_config_from(c, &icfg);
   sc_ode ode;

@@ -65,16 +65,23 @@ static int read_curve(const char *dir, curve *c, char *err, size_t errlen) {
   return 0;
 }
 
+/* Every run's segregation.csv into cv, and the ranges over all of them; 0, or 2 with err set. */
+static int read_curves(const char *const *dirs, int ndirs, curve *cv, double *tmax, double *dmin, double *dmax,
+                       char *err, size_t errlen) {
+  *tmax = 0, *dmax = -HUGE_VAL, *dmin = HUGE_VAL;
+  for (int k = 0; k < ndirs; k++) {
+    if (read_curve(dirs[k], &cv[k], err, errlen)) return 2;
+    for (int i = 0; i < cv[k].n; i++)
+      *tmax = fmax(*tmax, cv[k].t[i]), *dmax = fmax(*dmax, cv[k].d[i]), *dmin = fmin(*dmin, cv[k].d[i]);
+  }
+  return 0;
+}
+
 int sc_plot_distance(const char *png, const char *const *dirs, int ndirs, char *err, size_t errlen) {
   curve *cv = calloc((size_t)ndirs, sizeof *cv);
   if (!cv) return 3;
-  int rc = 0;
-  double tmax = 0, dmax = -HUGE_VAL, dmin = HUGE_VAL;
-  for (int k = 0; k < ndirs && !rc; k++) {
-    if (read_curve(dirs[k], &cv[k], err, errlen)) rc = 2;
-    for (int i = 0; !rc && i < cv[k].n; i++)
-      tmax = fmax(tmax, cv[k].t[i]), dmax = fmax(dmax, cv[k].d[i]), dmin = fmin(dmin, cv[k].d[i]);
-  }
+  double tmax, dmax, dmin;
+  int rc = read_curves(dirs, ndirs, cv, &tmax, &dmin, &dmax, err, errlen);
   /* runs in directories of one name (out/a/case, out/b/case) are told apart by their parents */
   for (int parts = 2; !rc && parts <= 4; parts++) {
     int clash = 0;
@@ -169,14 +176,10 @@ int sc_plot_sweep_distance(const char *png, const char *title, const char *const
   }
   curve *cv = calloc((size_t)ndirs, sizeof *cv);
   if (!cv) return 3;
-  int rc = 0;
-  double tmax = 0, dmax = -HUGE_VAL, dmin = HUGE_VAL;
-  for (int k = 0; k < ndirs && !rc; k++) {
-    if (read_curve(dirs[k], &cv[k], err, errlen)) rc = 2;
-    for (int i = 0; !rc && i < cv[k].n; i++)
-      tmax = fmax(tmax, cv[k].t[i]), dmax = fmax(dmax, cv[k].d[i]), dmin = fmin(dmin, cv[k].d[i]);
-    if (!rc && labels && labels[k]) snprintf(cv[k].label, sizeof cv[k].label, "%s", labels[k]);
-  }
+  double tmax, dmax, dmin;
+  int rc = read_curves(dirs, ndirs, cv, &tmax, &dmin, &dmax, err, errlen);
+  for (int k = 0; !rc && labels && k < ndirs; k++)
+    if (labels[k]) snprintf(cv[k].label, sizeof cv[k].label, "%s", labels[k]);
   const double pad = 0.05 * (dmax - dmin > 1e-3 ? dmax - dmin : 1e-3);
   const double ylo = dmin - pad < 0.25 * dmax ? 0 : dmin - pad, yhi = dmax + pad;
   FILE *probe = rc ? NULL : fopen(png, "wb");
