@@ -91,6 +91,7 @@ add_library(segcrush_core STATIC
   src/integrate/integrator.c
   src/integrate/cvode_bdf.c
   src/integrate/sparse.c
+  src/integrate/nvector_ops.c
   src/output/writer.c
   src/simulate.c
   src/auto_dt.c

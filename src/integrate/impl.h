@@ -49,6 +49,10 @@ void sc_sparse_fill(sc_integrator *it);
 /* Writes I - gamma J (J: it->blocks) into it->A, pattern and values. */
 void sc_sparse_fill_newton(sc_integrator *it, double gamma);
 
+/* Installs the project's serial vector operations (nvector_ops.c) in v's ops
+ * table, which SUNDIALS copies to every vector it clones from v. */
+void sc_nvector_fast_ops(N_Vector v);
+
 /* Keeps SUNDIALS' last message in it->sun_msg (user data: the integrator). */
 void sc_sun_err_handler(int code, const char *module, const char *function, char *msg, void *user_data);
 

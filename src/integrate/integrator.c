@@ -116,6 +116,7 @@ int sc_integrator_create(const sc_integrator_config *cfg, const sc_ode *ode, dou
   CHECK(SUNContext_Create(SC_SUN_COMM, &it->ctx), "SUNContext_Create");
   it->y = N_VNew_Serial((sunindextype)it->neq, it->ctx);
   CHECK(it->y == NULL, "N_VNew_Serial");
+  sc_nvector_fast_ops(it->y); /* before any clone */
   memcpy(N_VGetArrayPointer(it->y), y0, (size_t)it->neq * sizeof *y0);
   if (cfg->method == SC_METHOD_BDF) {
     if (sc_cvode_create(it, y0, err, errlen)) {
