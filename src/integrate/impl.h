@@ -5,6 +5,7 @@
 
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
+#include <sundials/sundials_nonlinearsolver.h>
 #include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
@@ -26,6 +27,8 @@ struct sc_integrator {
   int is_cvode;
   SUNMatrix A;         /* CSC, fixed pattern: banded blocks of half width w */
   SUNLinearSolver LS;
+  SUNNonlinearSolver NLS; /* imex: our Newton solver, for its convergence test */
+  double nls_crate, nls_delp; /* that test's rate and last correction norm, within one stage */
   int w;
   double *blocks;      /* nz x (2w+1) x m x m */
   double *fd_y, *fd_f, *fd_f0; /* finite-difference work (bdf), one allocation */

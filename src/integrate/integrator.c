@@ -14,6 +14,7 @@
  * Every output time is a stop time, so outputs are ends of real steps. */
 #include <arkode/arkode_arkstep.h>
 #include <math.h>
+#include <sunnonlinsol/sunnonlinsol_newton.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -47,6 +48,33 @@ static int linsys_adapter(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix A, S
   }
   sc_sparse_fill_newton(it, gamma);
   return 0;
+}
+
+/* Newton convergence test of each implicit stage, in place of ARKODE's.
+ * With the stage values of fi deduced (below), the error test does not see
+ * an unconverged stage: what the Newton iteration leaves goes straight into
+ * the solution. ARKODE's test is not strict enough for that once the Newton
+ * matrix is kept over steps: it starts each stage from the convergence rate
+ * of the previous one, so a stale matrix's first correction could be
+ * accepted (up to tol / crate), and its coefficient, 0.1 of the local
+ * tolerance, is what a linearly converging (reused-matrix) iteration just
+ * reaches. Measured (docs/numerics.md): with the matrix kept 20 steps the
+ * errors of cases/stiff/ten_P100_nz400.yaml rose 10-100x above those of a
+ * fresh matrix at rtol 1e-3 and 1e-4; with the rate measured within the
+ * stage and the coefficient 0.01 they are those of a fresh matrix again.
+ * ARKODE's constants otherwise (crdown 0.3, rdiv 2.3). */
+static int stage_conv_test(SUNNonlinearSolver NLS, N_Vector ycor, N_Vector del, sunrealtype tol, N_Vector ewt,
+                           void *ctest_data) {
+  sc_integrator *it = ctest_data;
+  (void)ycor;
+  int m = 0;
+  if (SUNNonlinSolGetCurIter(NLS, &m) != SUN_NLS_SUCCESS) return -1;
+  const double delnorm = N_VWrmsNorm(del, ewt);
+  it->nls_crate = m == 0 ? 1 : fmax(0.3 * it->nls_crate, delnorm / it->nls_delp);
+  if (fmin(it->nls_crate, 1) * delnorm <= tol) return SUN_NLS_SUCCESS;
+  if (m >= 1 && delnorm > 2.3 * it->nls_delp) return SUN_NLS_CONV_RECVR;
+  it->nls_delp = delnorm;
+  return SUN_NLS_CONTINUE;
 }
 
 /* Error weights for fixed explicit steps: 0 once, then left alone. */
@@ -167,19 +195,27 @@ int sc_integrator_create(const sc_integrator_config *cfg, const sc_ode *ode, dou
       CHECK(it->LS == NULL, "SUNLinSol_KLU");
       CHECK(ARKStepSetLinearSolver(it->mem, it->LS, it->A), "ARKStepSetLinearSolver");
       CHECK(ARKStepSetLinSysFn(it->mem, linsys_adapter), "ARKStepSetLinSysFn");
+      /* our own Newton solver, so that its convergence test can be ours
+       * (ARKStepSetNonlinearSolver installs ARKODE's; it is replaced after) */
+      it->NLS = SUNNonlinSol_Newton(it->y, it->ctx);
+      CHECK(it->NLS == NULL, "SUNNonlinSol_Newton");
+      CHECK(ARKStepSetNonlinearSolver(it->mem, it->NLS), "ARKStepSetNonlinearSolver");
+      CHECK(SUNNonlinSolSetConvTestFn(it->NLS, stage_conv_test, it), "SUNNonlinSolSetConvTestFn");
+      CHECK(ARKStepSetNonlinConvCoef(it->mem, 0.01), "ARKStepSetNonlinConvCoef");
       CHECK(ARKStepSetPredictorMethod(it->mem, cfg->predictor), "ARKStepSetPredictorMethod");
       /* Take fi(z_j) of each solved stage from the stage equation instead of
        * evaluating it: an evaluation multiplies the Newton error by h |J|,
        * which at P0 = 1000 is 1e5, and at rtol 1e-3 that error spoiled later
        * stages until the error test failed at any step size. Deduced values
        * keep per-species mass and sum phi exact. The price: an unconverged
-       * stage is no longer seen by the error test, so the Newton matrix must
-       * be fresh enough for the convergence-rate test to be right; hence
-       * solver.lsetup_frequency defaults to 1 (docs/numerics.md). */
+       * stage is no longer seen by the error test, so the Newton iteration
+       * must be converged by its own test (stage_conv_test); with that test
+       * the Newton matrix is kept up to 20 steps (solver.lsetup_frequency)
+       * as ARKODE's default would (docs/numerics.md). */
       CHECK(ARKStepSetDeduceImplicitRhs(it->mem, SUNTRUE), "ARKStepSetDeduceImplicitRhs");
       if (cfg->max_newton_iters > 0)
         CHECK(ARKStepSetMaxNonlinIters(it->mem, cfg->max_newton_iters), "ARKStepSetMaxNonlinIters");
-      CHECK(ARKStepSetLSetupFrequency(it->mem, cfg->lsetup_frequency > 0 ? (int)cfg->lsetup_frequency : 1),
+      CHECK(ARKStepSetLSetupFrequency(it->mem, cfg->lsetup_frequency > 0 ? (int)cfg->lsetup_frequency : 20),
             "ARKStepSetLSetupFrequency");
     }
   }
@@ -320,6 +356,7 @@ void sc_integrator_free(sc_integrator **pit) {
     if (it->is_cvode) sc_cvode_free(it);
     else ARKStepFree(&it->mem);
   }
+  if (it->NLS) SUNNonlinSolFree(it->NLS);
   if (it->LS) SUNLinSolFree(it->LS);
   if (it->A) SUNMatDestroy(it->A);
   if (it->y) N_VDestroy(it->y);
