@@ -275,9 +275,10 @@ def read_dump(text):
     return head, states
 
 
-def check(scene, sets, dump):
+def check(scene, sets, dump, quiet=False):
     """Max relative difference of this RHS from segcrush's, per state and variant.
     Returns the worst (scaled by max |f|) over everything."""
+    say = (lambda *a: None) if quiet else print
     variants = [("scene as given", []),
                 ("segregation only (pressure off, D 0)", ["flux.pressure=off", "params.D=0"]),
                 ("diffusion only (B 0: sizes equal)", ["flux.pressure=off", "species.law.alpha=0"]),
@@ -285,7 +286,7 @@ def check(scene, sets, dump):
                 ("local speed eigen", ["solver.local_speed=eigen"]),
                 ("local speed gershgorin", ["solver.local_speed=gershgorin"])]
     worst = 0.0
-    print(f"{'variant':<38} {'state':<7} {'max|f|':>10} {'max|df|/max|f|':>15} {'max rel (|f|>1e-8 max)':>23}")
+    say(f"{'variant':<38} {'state':<7} {'max|f|':>10} {'max|df|/max|f|':>15} {'max rel (|f|>1e-8 max)':>23}")
     for label, extra in variants:
         allsets = list(sets) + extra
         cmd = [dump, scene] + [a for s in allsets for a in ("--set", s)]
@@ -311,7 +312,7 @@ def check(scene, sets, dump):
             big = np.abs(s["f"]) > 1e-8 * scale
             elem = np.max(diff[big] / np.abs(s["f"][big])) if big.any() else 0.0
             worst = max(worst, rel)
-            print(f"{label:<38} {name:<7} {scale:10.3e} {rel:15.3e} {elem:23.3e}")
+            say(f"{label:<38} {name:<7} {scale:10.3e} {rel:15.3e} {elem:23.3e}")
     return worst
 
 

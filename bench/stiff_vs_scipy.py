@@ -1,0 +1,241 @@
+#!/usr/bin/python3
+"""Benchmark (issue 14): segcrush imex and bdf against SciPy BDF at matched error.
+
+For each stiff column (the same semi-discrete problem: bench/scipy_column.py,
+checked against segcrush's RHS by `scipy_column.py check`):
+  * the RHS check of scipy_column.py against bench/rhs_dump (when built);
+  * a reference: segcrush bdf at rtol 1e-9, atol 1e-12 (and its distance from
+    one at rtol 1e-10, atol 1e-13, which bounds what the errors below can mean);
+  * each solver (SciPy BDF through solve_ivp with the Jacobian sparsity;
+    segcrush imex; segcrush bdf) over a tolerance ladder rtol = 1e-2 .. 1e-9,
+    atol = 1e-3 rtol for all three; err = max |phi - phi_ref| over every
+    output time (every output_dt, t = 0 included), cell and species; wall
+    time the min of --repeats runs (SciPy: solve_ivp in this process;
+    segcrush: the `segcrush run ... --quiet` process as seen from here, and
+    summary.json's wall_seconds, the simulation inside it). A solver's ladder
+    stops at the first rung whose error is below the smallest target (the
+    tighter rungs cost more), unless --full;
+  * for each target error (1e-4, 1e-6) the cheapest run of each solver
+    reaching it (by its in-process time) and the ratios SciPy / segcrush.
+
+usage: bench/stiff_vs_scipy.py [SEGCRUSH] [--repeats 3] [--full] [--cases bi,ten400,ten200]
+                               [--solvers scipy,imex,bdf]
+SEGCRUSH defaults to build/segcrush (e.g. /work/main/build/segcrush for
+another build). Run from the repository root; uses /usr/bin/python3 with
+Debian's python3-scipy (scripts/install-deps).
+"""
+
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+import scipy
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import scipy_column  # noqa: E402
+
+CASES = {
+    "bi": ("cases/stiff/bi_P100_nz100.yaml", []),
+    "ten400": ("cases/stiff/ten_P100_nz400.yaml", []),
+    "ten200": ("cases/stiff/ten_P100_nz400.yaml", ["grid.nz=200"]),
+}
+# (rtol, atol) = (1e-k, 1e-(k+3)), written as decimal literals so that the
+# rtol 1e-9 rung is exactly the reference's setting
+LADDER = [(float(f"1e-{k}"), float(f"1e-{k + 3}")) for k in range(2, 10)]
+TARGETS = [1e-4, 1e-6]
+
+
+def read_column(path, nz, n):
+    data = np.loadtxt(path, delimiter=",", skiprows=1)
+    t = data[::nz, 0]
+    return t, data[:, 2:2 + n].reshape(len(t), nz, n)
+
+
+class Segcrush:
+    def __init__(self, binary, work):
+        self.binary, self.work, self.count = binary, work, 0
+
+    def run(self, scene, sets, method, rtol, atol):
+        """One CLI run: (outputs, cli wall, summary)."""
+        self.count += 1
+        out = os.path.join(self.work, f"run{self.count}")
+        cmd = [self.binary, "run", scene, "--out", out, "--quiet",
+               "--set", f"solver.method={method}", "--set", f"solver.rtol={rtol!r}", "--set", f"solver.atol={atol!r}"]
+        for s in sets:
+            cmd += ["--set", s]
+        t0 = time.perf_counter()
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        wall = time.perf_counter() - t0
+        if p.returncode != 0:
+            shutil.rmtree(out, ignore_errors=True)
+            return None, wall, {"reason": (p.stderr.strip() or f"exit {p.returncode}").splitlines()[-1]}
+        with open(os.path.join(out, "summary.json")) as f:
+            summary = json.load(f)
+        t, phi = read_column(os.path.join(out, "column.csv"), summary["grid"]["nz"], len(summary["species"]))
+        shutil.rmtree(out)
+        return (t, phi), wall, summary
+
+
+def err_max(a, ref):
+    return float(np.max(np.abs(a - ref))) if a.shape == ref.shape else float("inf")
+
+
+def ladder_segcrush(sx, scene, sets, method, ref_t, ref, repeats, full):
+    rows = []
+    for rtol, atol in LADDER:
+        walls, inproc, res, summ = [], [], None, None
+        for _ in range(repeats):
+            r, w, s = sx.run(scene, sets, method, rtol, atol)
+            if r is None:
+                summ = s
+                break
+            res, summ = r, s
+            walls.append(w)
+            inproc.append(s.get("wall_seconds", float("nan")))
+        if res is None:
+            rows.append({"solver": method, "rtol": rtol, "atol": atol, "failed": summ["reason"]})
+            continue
+        t, phi = res
+        if not np.allclose(t, ref_t, rtol=0, atol=1e-12):
+            raise RuntimeError(f"{method} rtol {rtol}: output times differ from the reference's")
+        it = summ["integrator"]
+        rows.append({"solver": method, "rtol": rtol, "atol": atol, "err": err_max(phi, ref), "wall": min(inproc),
+                     "cli": min(walls), "steps": summ["steps"], "rhs": summ["rhs_evals"], "newton": it["newton_iters"],
+                     "setups": it["linear_solver_setups"], "jac": it["jacobian_evals"],
+                     "lu": it["klu_factorizations"]})
+        if not full and rows[-1]["err"] <= min(TARGETS):
+            break
+    return rows
+
+
+def ladder_scipy(sc, ref_t, ref, repeats, full):
+    rows = []
+    if not np.allclose(sc["times"], ref_t, rtol=0, atol=1e-12):
+        raise RuntimeError("scipy: the output times differ from the reference's")
+    for rtol, atol in LADDER:
+        walls, out, st = [], None, None
+        try:
+            steps = scipy_column.integrate(sc, rtol, atol, count_steps=True)[1]["steps"]  # untimed
+            for _ in range(repeats):
+                out, st = scipy_column.integrate(sc, rtol, atol)
+                walls.append(st["wall_s"])
+        except RuntimeError as e:
+            rows.append({"solver": "scipy", "rtol": rtol, "atol": atol, "failed": str(e)})
+            continue
+        rows.append({"solver": "scipy", "rtol": rtol, "atol": atol, "err": err_max(out, ref), "wall": min(walls),
+                     "cli": None, "steps": steps, "rhs": st["rhs_states"], "newton": None, "setups": st["nlu"],
+                     "jac": st["njev"], "lu": st["nlu"], "nfev": st["nfev"]})
+        if not full and rows[-1]["err"] <= min(TARGETS):
+            break
+    return rows
+
+
+def fmt(v, spec):
+    return format("-", ">" + spec.split(".")[0].rstrip("df")) if v is None else format(v, spec)
+
+
+def print_rows(rows):
+    print(f"  {'solver':<6} {'rtol':>7} {'atol':>7} {'err_max':>10} {'wall_s':>8} {'cli_s':>7} {'steps':>6} "
+          f"{'rhs':>6} {'newton':>6} {'setups':>6} {'jac':>4} {'lu':>5}")
+    for r in rows:
+        if "failed" in r:
+            print(f"  {r['solver']:<6} {r['rtol']:7.0e} {r['atol']:7.0e} failed: {r['failed']}")
+            continue
+        print(f"  {r['solver']:<6} {r['rtol']:7.0e} {r['atol']:7.0e} {r['err']:10.3e} {r['wall']:8.4f} "
+              f"{fmt(r['cli'], '7.3f')} {fmt(r['steps'], '6d')} {r['rhs']:6d} {fmt(r['newton'], '6d')} "
+              f"{r['setups']:6d} {r['jac']:4d} {r['lu']:5d}")
+
+
+def cheapest(rows, target):
+    ok = [r for r in rows if "failed" not in r and r["err"] <= target]
+    return min(ok, key=lambda r: r["wall"]) if ok else None
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("segcrush", nargs="?", default="build/segcrush")
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--full", action="store_true", help="run every rung of every ladder")
+    ap.add_argument("--cases", default="bi,ten400,ten200")
+    ap.add_argument("--solvers", default="scipy,imex,bdf")
+    ap.add_argument("--dump", default=None, help="rhs_dump for the RHS check (default: beside SEGCRUSH, bench/rhs_dump)")
+    a = ap.parse_args()
+    if not os.access(a.segcrush, os.X_OK):
+        print(f"stiff_vs_scipy: {a.segcrush} is not an executable segcrush", file=sys.stderr)
+        return 2
+    version = subprocess.run([a.segcrush, "--version"], capture_output=True, text=True).stdout.strip()
+    print(f"segcrush {a.segcrush} ({version}); numpy {np.__version__}, scipy {scipy.__version__}; "
+          f"python {sys.version.split()[0]}")
+    print(f"atol = 1e-3 rtol for every solver; wall: min of {a.repeats}; load: {os.getloadavg()}")
+    work = tempfile.mkdtemp(prefix="stiff_vs_scipy.")
+    sx = Segcrush(a.segcrush, work)
+    summary, solvers = [], a.solvers.split(",")
+    t_start = time.perf_counter()
+    try:
+        for key in a.cases.split(","):
+            scene, sets = CASES[key]
+            sc = scipy_column.load_scene(scene, sets)
+            print(f"\n{key}: {scene} {' '.join('--set ' + s for s in sets)} (n {sc['n']}, nz {sc['nz']}, "
+                  f"P0 {sc['P0']:g}, D {sc['D']:g}, C {sc['C']:g}, {len(sc['times'])} outputs to t = "
+                  f"{sc['times'][-1]:g}); load {os.getloadavg()[0]:.2f}")
+            dump = a.dump or os.path.join(os.path.dirname(a.segcrush), "bench", "rhs_dump")
+            if os.access(dump, os.X_OK):
+                worst = scipy_column.check(scene, sets, dump, quiet=True)
+                print(f"  RHS check against {dump} (3 states x 6 variants, scipy_column.py check): "
+                      f"max |f_numpy - f_segcrush| / max |f_segcrush| = {worst:.2e}")
+                if worst > 1e-12:
+                    raise RuntimeError(f"{key}: the NumPy RHS is not segcrush's ({worst:.3g})")
+            else:
+                print(f"  RHS check skipped: no {dump}")
+            r, w, s = sx.run(scene, sets, "bdf", 1e-9, 1e-12)
+            r2, _, s2 = sx.run(scene, sets, "bdf", 1e-10, 1e-13)
+            if r is None or r2 is None:
+                raise RuntimeError(f"{key}: reference run failed: {(s if r is None else s2)['reason']}")
+            ref_t, ref = r
+            if not np.array_equal(ref[0], sc["phi0"]):
+                raise RuntimeError(f"{key}: segcrush's initial state differs from scipy_column's")
+            print(f"  reference bdf rtol 1e-9 atol 1e-12: {s['steps']} steps, {s['wall_seconds']:.3f} s; "
+                  f"max difference from rtol 1e-10: {err_max(r2[1], ref):.2e}")
+            rows = ladder_scipy(sc, ref_t, ref, a.repeats, a.full) if "scipy" in solvers else []
+            for method in ("imex", "bdf"):
+                if method in solvers:
+                    rows += ladder_segcrush(sx, scene, sets, method, ref_t, ref, a.repeats, a.full)
+            print_rows(rows)
+            for target in TARGETS:
+                best = {k: cheapest([r for r in rows if r["solver"] == k], target) for k in ("scipy", "imex", "bdf")}
+                summary.append((key, target, best))
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    print("\ncheapest run reaching each target (in-process time; segcrush CLI in brackets) and SciPy / segcrush")
+    print(f"{'case':<7} {'target':>6}  {'scipy':>17}  {'imex':>26}  {'bdf':>26}  {'scipy/imex':>16}  {'scipy/bdf':>16}")
+    for key, target, best in summary:
+        cells = []
+        for k in ("scipy", "imex", "bdf"):
+            b = best[k]
+            if k not in solvers:
+                cells.append("not run")
+            elif b is None:
+                cells.append("not reached")
+            elif k == "scipy":
+                cells.append(f"{b['wall']:.3f} s @{b['rtol']:.0e}")
+            else:
+                cells.append(f"{b['wall']:.3f} ({b['cli']:.3f}) s @{b['rtol']:.0e}")
+        ratios = []
+        for k in ("imex", "bdf"):
+            if best["scipy"] and best[k]:
+                ratios.append(f"{best['scipy']['wall'] / best[k]['wall']:.1f}x ({best['scipy']['wall'] / best[k]['cli']:.1f}x)")
+            else:
+                ratios.append("-")
+        print(f"{key:<7} {target:6.0e}  {cells[0]:>17}  {cells[1]:>26}  {cells[2]:>26}  {ratios[0]:>16}  {ratios[1]:>16}")
+    print(f"\ntotal {time.perf_counter() - t_start:.0f} s; load {os.getloadavg()}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
