@@ -13,10 +13,13 @@ checked against segcrush's RHS by `scipy_column.py check`):
     time the min of --repeats runs (SciPy: solve_ivp in this process;
     segcrush: the `segcrush run ... --quiet` process as seen from here, and
     summary.json's wall_seconds, the simulation inside it). A solver's ladder
-    stops at the first rung whose error is below the smallest target (the
-    tighter rungs cost more), unless --full;
+    stops once two consecutive rungs are below the smallest target (tighter
+    rungs cost more), unless --full;
   * for each target error (1e-4, 1e-6) the cheapest run of each solver
-    reaching it (by its in-process time) and the ratios SciPy / segcrush.
+    reaching it (by its in-process time) and the ratios SciPy / segcrush;
+    and the same for the cheapest rung from which every tighter rung run
+    reaches the target too (the error need not fall monotonically with rtol,
+    so the first can be a lucky rung).
 
 usage: bench/stiff_vs_scipy.py [SEGCRUSH] [--repeats 3] [--full] [--cases bi,ten400,ten200]
                                [--solvers scipy,imex,bdf]
@@ -109,9 +112,15 @@ def ladder_segcrush(sx, scene, sets, method, ref_t, ref, repeats, full):
                      "cli": min(walls), "steps": summ["steps"], "rhs": summ["rhs_evals"], "newton": it["newton_iters"],
                      "setups": it["linear_solver_setups"], "jac": it["jacobian_evals"],
                      "lu": it["klu_factorizations"]})
-        if not full and rows[-1]["err"] <= min(TARGETS):
+        if not full and settled(rows):
             break
     return rows
+
+
+def settled(rows):
+    """The early stop: the last two rungs both below the smallest target."""
+    ok = [("failed" not in r) and r["err"] <= min(TARGETS) for r in rows[-2:]]
+    return len(ok) == 2 and all(ok)
 
 
 def ladder_scipy(sc, ref_t, ref, repeats, full):
@@ -131,7 +140,7 @@ def ladder_scipy(sc, ref_t, ref, repeats, full):
         rows.append({"solver": "scipy", "rtol": rtol, "atol": atol, "err": err_max(out, ref), "wall": min(walls),
                      "cli": None, "steps": steps, "rhs": st["rhs_states"], "newton": None, "setups": st["nlu"],
                      "jac": st["njev"], "lu": st["nlu"], "nfev": st["nfev"]})
-        if not full and rows[-1]["err"] <= min(TARGETS):
+        if not full and settled(rows):
             break
     return rows
 
@@ -154,6 +163,17 @@ def print_rows(rows):
 
 def cheapest(rows, target):
     ok = [r for r in rows if "failed" not in r and r["err"] <= target]
+    return min(ok, key=lambda r: r["wall"]) if ok else None
+
+
+def robust(rows, target):
+    """The cheapest rung from which every tighter rung run reaches the target
+    too (errors need not fall monotonically with rtol)."""
+    ok = []
+    for r in reversed(rows):  # tightest first
+        if "failed" in r or r["err"] > target:
+            break
+        ok.append(r)
     return min(ok, key=lambda r: r["wall"]) if ok else None
 
 
@@ -208,11 +228,20 @@ def main():
                     rows += ladder_segcrush(sx, scene, sets, method, ref_t, ref, a.repeats, a.full)
             print_rows(rows)
             for target in TARGETS:
-                best = {k: cheapest([r for r in rows if r["solver"] == k], target) for k in ("scipy", "imex", "bdf")}
-                summary.append((key, target, best))
+                for pick, how in ((cheapest, "cheapest"), (robust, "robust")):
+                    best = {k: pick([r for r in rows if r["solver"] == k], target) for k in ("scipy", "imex", "bdf")}
+                    summary.append((how, key, target, best))
     finally:
         shutil.rmtree(work, ignore_errors=True)
-    print("\ncheapest run reaching each target (in-process time; segcrush CLI in brackets) and SciPy / segcrush")
+    for how, title in (("cheapest", "the cheapest run reaching each target"),
+                       ("robust", "the cheapest run from which every tighter rung reaches the target too")):
+        print(f"\n{title} (in-process time; segcrush CLI in brackets) and SciPy / segcrush")
+        print_summary([s[1:] for s in summary if s[0] == how], solvers)
+    print(f"\ntotal {time.perf_counter() - t_start:.0f} s; load {os.getloadavg()}")
+    return 0
+
+
+def print_summary(summary, solvers):
     print(f"{'case':<7} {'target':>6}  {'scipy':>17}  {'imex':>26}  {'bdf':>26}  {'scipy/imex':>16}  {'scipy/bdf':>16}")
     for key, target, best in summary:
         cells = []
@@ -233,8 +262,6 @@ def main():
             else:
                 ratios.append("-")
         print(f"{key:<7} {target:6.0e}  {cells[0]:>17}  {cells[1]:>26}  {cells[2]:>26}  {ratios[0]:>16}  {ratios[1]:>16}")
-    print(f"\ntotal {time.perf_counter() - t_start:.0f} s; load {os.getloadavg()}")
-    return 0
 
 
 if __name__ == "__main__":
