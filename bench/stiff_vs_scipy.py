@@ -40,6 +40,7 @@ import time
 import numpy as np
 import scipy
 
+sys.dont_write_bytecode = True  # no bench/__pycache__ in the tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import scipy_column  # noqa: E402
 
