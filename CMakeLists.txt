@@ -118,6 +118,16 @@ target_include_directories(segcrush_core
   PUBLIC ${CMAKE_SOURCE_DIR}/include
   PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
 target_compile_definitions(segcrush_core PUBLIC _POSIX_C_SOURCE=200809L)
+# The inner loops of the physics terms, the operator and the vector operations
+# run over species (n = 2..16) or cells: gcc's -O2 vectoriser (the
+# "very cheap" cost model) declines loops whose trip count is not known, and
+# the dynamic model takes them. Vectorising does not reorder floating-point
+# sums without -ffast-math, so results keep their bits (docs/performance.md).
+if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(src/physics/segregation.c src/physics/pressure.c src/physics/diffusion.c
+    src/numerics/kt.c src/integrate/nvector_ops.c src/integrate/sparse.c
+    PROPERTIES COMPILE_OPTIONS "-fvect-cost-model=dynamic")
+endif()
 target_link_libraries(segcrush_core
   PUBLIC SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::sunlinsolklu SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial
          PkgConfig::YAML PkgConfig::LAPACKE PkgConfig::PLPLOT PkgConfig::NETCDF PkgConfig::ZLIB PkgConfig::JANSSON m)
