@@ -8,7 +8,7 @@ bin="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$work"
-limit=140000 # KiB: the libraries fit, a million-cell operator does not
+limit=140000 # KiB: the libraries and the scene fit, a two-million-cell operator does not
 if ! (ulimit -v $limit && "$bin" --version > /dev/null 2>&1); then
   echo "lowmem_test: segcrush cannot start under a $limit KiB address-space limit here: skipped"
   exit 77
@@ -17,7 +17,7 @@ cat > mem.yaml <<'YAML'
 name: mem
 species: {sizes: [1.5, 1.0]}
 flux: {pressure: off}
-grid: {nz: 1000, nx: 1000}
+grid: {nz: 1000, nx: 2000}
 initial: {phi: [0.5, 0.5]}
 time: {t_end: 0.001}
 solver: {method: erk}

@@ -5,7 +5,8 @@
  *    relative) over the 2400-step 10-species default run, heun and erk;
  *  - thesis form: the same permutation changes the result; measured, printed;
  *  - B from sizes equals the same run with B given explicitly (thesis 4.3
- *    bi- and tri-disperse cases). */
+ *    bi- and tri-disperse cases);
+ *  - the right-hand side does not depend on the z-sweep's block size. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -100,6 +101,59 @@ static double explicit_vs_sizes(const char *by_sizes, const char *by_B) {
   return d;
 }
 
+/* The operator's z-sweep goes in blocks (kt.c); the right-hand side must not
+ * depend on their size, bit for bit: one cell per block (every face carried
+ * over), odd sizes, one whole column, several columns per block. 2D with
+ * x-transport and shear-rate B, four species, diffusion and pressure. */
+static const char *blocks_scene =
+    "name: blocks\n"
+    "species: {sizes: [1.0, 1.3, 1.6, 1.15], B: [[0, -0.3, -0.5, -0.1], [0.3, 0, -0.2, 0.15], [0.5, 0.2, 0, 0.4],"
+    " [0.1, -0.15, -0.4, 0]]}\n"
+    "flux: {shear_rate_B: {B0: 0.3}}\n"
+    "params: {C: 2, D: 0.3, P0: 0.5}\n"
+    "grid: {nz: 37, nx: 5, lx: 2}\n"
+    "velocity: {profile: cyclic, U: 0.3, T: 1}\n"
+    "initial: {layers: [{top: 0.3, phi: [0.1, 0.2, 0.3, 0.4]}, {top: 0.6, phi: [0.4, 0.05, 0.25, 0.3]},"
+    " {top: 1, phi: [0.05, 0.35, 0.2, 0.4]}]}\n"
+    "time: {t_end: 1}\n"
+    "solver: {method: heun, dt: 1e-4}\n";
+
+static void block_independence(const char *form, const char *nz) {
+  char fset[64], zset[64];
+  snprintf(fset, sizeof fset, "flux.pressure=%s", form);
+  snprintf(zset, sizeof zset, "grid.nz=%s", nz);
+  const char *sets[] = {fset, zset};
+  sc_scene *s = t_scene(blocks_scene, sets, 2);
+  const sc_config *c = sc_scene_config(s);
+  sc_operator op;
+  EXPECT(sc_operator_init(&op, c) == 0, "operator");
+  const int m = op.phys.m;
+  const long neq = sc_operator_size(&op);
+  double *y = malloc((size_t)neq * sizeof *y), *ref = malloc(3 * (size_t)neq * sizeof *ref);
+  double *f = malloc((size_t)neq * sizeof *f);
+  for (long q = 0; q < c->ncells; q++)
+    for (int k = 0; k < m; k++) y[q * m + k] = c->phi0[q * c->n + k] * (1 + 0.1 * sin(1.7 * (double)q + k));
+  const int parts[3] = {SC_PART_ALL, SC_PART_EXPLICIT, SC_PART_IMPLICIT};
+  for (int p = 0; p < 3; p++) EXPECT(sc_operator_rhs(&op, 0.3, y, ref + p * neq, parts[p]) == 0, "rhs");
+  const int sizes[] = {1, 2, 5, 36, c->nz, c->nz + 1, 2 * c->nz, 3 * c->nz + 7, 1000};
+  int same = 0, tried = 0;
+  for (size_t b = 0; b < sizeof sizes / sizeof sizes[0]; b++) {
+    EXPECT(sc_operator_set_zblock(&op, sizes[b]) == 0, "blocks of %d", sizes[b]);
+    for (int p = 0; p < 3; p++) {
+      EXPECT(sc_operator_rhs(&op, 0.3, y, f, parts[p]) == 0, "rhs");
+      const int eq = memcmp(f, ref + p * neq, (size_t)neq * sizeof *f) == 0;
+      EXPECT(eq, "%s form, nz %s, blocks of %d cells, parts %d: max difference %.3g", form, nz, sizes[b], parts[p],
+             t_maxdiff(f, ref + p * neq, (size_t)neq));
+      same += eq, tried++;
+    }
+  }
+  printf("%s form, nz %s x nx %d: the right-hand side with z-blocks of 1 .. 1000 cells is bit-identical in %d of %d\n",
+         form, nz, c->nx, same, tried);
+  free(y), free(ref), free(f);
+  sc_operator_free(&op);
+  sc_scene_free(&s);
+}
+
 #define PARITY_TAIL "params: {C: 2, D: 0.2, P0: 0.5}\ngrid: {nz: 20}\ntime: {t_end: 5}\nsolver: {method: heun, dt: 0.001}\n"
 
 int main(void) {
@@ -114,6 +168,11 @@ int main(void) {
   EXPECT(dth > 1e-4, "the thesis form should depend on the species order, got %.3g", dth);
   const double doff = permuted_diff("off", "eigen");
   EXPECT(doff <= 1e-12, "off form is order dependent: %.3g", doff);
+
+  block_independence("total", "37");
+  block_independence("thesis", "37");
+  block_independence("total", "3");
+  block_independence("thesis", "2500");
 
   conservation("heun");
   conservation("erk");

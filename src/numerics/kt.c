@@ -6,7 +6,12 @@
  *  4. H = (g(phi+) + g(phi-))/2 - a/2 (phi+ - phi-);
  *  5. diffusive fluxes P from the cell states (each term in its own file);
  *  6. H = P = 0 at the base and the plate;
- *  7. dphi_i/dt = -(H_{i+1/2} - H_{i-1/2})/dz + (P_{i+1/2} - P_{i-1/2})/dz. */
+ *  7. dphi_i/dt = -(H_{i+1/2} - H_{i-1/2})/dz + (P_{i+1/2} - P_{i-1/2})/dz.
+ * Steps 1-7 go block after block of at most SC_ZBLOCK cells, so that slopes
+ * and face fluxes are kept for one block, not for the whole grid (a column of
+ * 10^6 cells would otherwise hold three more arrays of its size); the same
+ * expressions on the same values, so the result does not depend on the
+ * block size (tests/test_invariants.c). */
 #include "kt.h"
 
 #include <math.h>
@@ -43,11 +48,8 @@ int sc_operator_init(sc_operator *op, const sc_config *cfg) {
   op->t_shear = op->t_conv = op->t_diff0 = op->t_src0 = op->t_x = -1;
   const size_t nz = (size_t)cfg->nz, nx = (size_t)cfg->nx;
   op->phi = malloc(nx * nz * n * sizeof *op->phi);
-  op->slope = malloc(nz * m * sizeof *op->slope);
-  op->H = malloc(nx * (nz + 1) * m * sizeof *op->H);
-  op->P = malloc(nx * (nz + 1) * m * sizeof *op->P);
   op->left = malloc(4 * (size_t)n * sizeof *op->left);
-  if (!op->phi || !op->slope || !op->H || !op->P || !op->left) goto fail;
+  if (!op->phi || !op->left) goto fail;
   op->right = op->left + n;
   op->gl = op->right + n;
   op->gr = op->gl + n;
@@ -72,10 +74,10 @@ int sc_operator_init(sc_operator *op, const sc_config *cfg) {
   op->t_conv = add_timer(op, op->convective.name);
   if (cfg->D > 0) op->diffusive[op->ndiffusive++] = sc_diffusion_term(&op->phys);
   if (cfg->pressure != SC_PRESSURE_OFF) {
-    if (sc_pressure_init(&op->pressure, &op->phys, cfg->nz)) goto fail;
-    op->pressure.bscale = op->bscale;
+    op->has_pressure = 1;
     op->diffusive[op->ndiffusive++] = sc_pressure_term(&op->pressure, cfg->pressure == SC_PRESSURE_THESIS);
   }
+  if (sc_operator_set_zblock(op, SC_ZBLOCK)) goto fail;
   for (int k = 0; k < op->ndiffusive; k++) {
     const int t = add_timer(op, op->diffusive[k].name);
     if (k == 0) op->t_diff0 = t;
@@ -101,6 +103,27 @@ int sc_operator_init(sc_operator *op, const sc_config *cfg) {
 fail:
   sc_operator_free(op);
   return -1;
+}
+
+int sc_operator_set_zblock(sc_operator *op, int cells) {
+  const int nz = op->nz, nx = op->nx, m = op->phys.m;
+  /* whole columns, as many as fill `cells`, or blocks of `cells` of a longer column */
+  op->zblock = nz < cells ? nz : cells;
+  op->zcols = nz <= cells ? (nx < cells / nz ? nx : cells / nz) : 1;
+  const size_t faces = (size_t)op->zcols * (size_t)(op->zblock + 1);
+  free(op->slope);
+  free(op->H);
+  free(op->P);
+  op->slope = malloc((size_t)(op->zblock + 1) * m * sizeof *op->slope);
+  op->H = malloc(faces * m * sizeof *op->H);
+  op->P = malloc(faces * m * sizeof *op->P);
+  if (!op->slope || !op->H || !op->P) return -1;
+  if (op->has_pressure) {
+    sc_pressure_free(&op->pressure);
+    if (sc_pressure_init(&op->pressure, &op->phys, op->zblock + 1)) return -1;
+    op->pressure.bscale = op->bscale;
+  }
+  return 0;
 }
 
 void sc_operator_free(sc_operator *op) {
@@ -193,28 +216,36 @@ static int fail(sc_operator *op, const char *msg) {
   return -1;
 }
 
-/* z-fluxes H of one column (cell states phi, nz x n) into H ((nz+1) x m) */
-static int convective_fluxes(sc_operator *op, const double *phi, double *H) {
+/* z-fluxes H of the faces f = i0 + 1 .. i1 of one column (cell states phi,
+ * nz x n), into H[(f - i0)*m + nu]; the base and plate faces (f = 0, nz)
+ * carry none. Face i0 is the previous block's (or the base). */
+static int convective_fluxes(sc_operator *op, const double *phi, int i0, int i1, double *H) {
   const int n = op->phys.n, m = op->phys.m, nz = op->nz;
   const double dz = op->dz, idz = 1 / dz;
-  /* 1. slopes */
-  for (int nu = 0; nu < m; nu++) {
-    op->slope[nu] = 0;
-    op->slope[(size_t)(nz - 1) * m + nu] = 0;
-  }
-  for (int i = 1; i + 1 < nz; i++)
+  const int end = i1 < nz ? i1 : nz - 1; /* the last interior face: i + 1 */
+  /* 1. slopes of cells i0 .. end into slope[(i - i0)*m + nu], zero at the boundary cells */
+  double *const slope = op->slope;
+  for (int i = i0; i <= end; i++) {
+    double *si = slope + (size_t)(i - i0) * m;
+    if (i == 0 || i == nz - 1) {
+      for (int nu = 0; nu < m; nu++) si[nu] = 0;
+      continue;
+    }
     for (int nu = 0; nu < m; nu++) {
       const double c = phi[(size_t)i * n + nu];
-      op->slope[(size_t)i * m + nu] = minmod((phi[(size_t)(i + 1) * n + nu] - c) * idz,
-                                             (c - phi[(size_t)(i - 1) * n + nu]) * idz);
+      si[nu] = minmod((phi[(size_t)(i + 1) * n + nu] - c) * idz, (c - phi[(size_t)(i - 1) * n + nu]) * idz);
     }
+  }
   /* 2.-4. interior interfaces */
   double *L = op->left, *R = op->right;
-  for (int nu = 0; nu < m; nu++) H[nu] = H[(size_t)nz * m + nu] = 0;
-  for (int i = 0; i + 1 < nz; i++) {
+  if (i0 == 0)
+    for (int nu = 0; nu < m; nu++) H[nu] = 0;
+  if (i1 == nz)
+    for (int nu = 0; nu < m; nu++) H[(size_t)(nz - i0) * m + nu] = 0;
+  for (int i = i0; i < end; i++) {
     for (int nu = 0; nu < m; nu++) {
-      L[nu] = phi[(size_t)i * n + nu] + dz / 2 * op->slope[(size_t)i * m + nu];
-      R[nu] = phi[(size_t)(i + 1) * n + nu] - dz / 2 * op->slope[(size_t)(i + 1) * m + nu];
+      L[nu] = phi[(size_t)i * n + nu] + dz / 2 * slope[(size_t)(i - i0) * m + nu];
+      R[nu] = phi[(size_t)(i + 1) * n + nu] - dz / 2 * slope[(size_t)(i + 1 - i0) * m + nu];
     }
     complete_state(op, L);
     complete_state(op, R);
@@ -222,7 +253,7 @@ static int convective_fluxes(sc_operator *op, const double *phi, double *H) {
     const double ar = op->convective.flux_speed(op->convective.self, R, op->gr);
     if (!(al >= 0) || !(ar >= 0)) return fail(op, "the local speed could not be computed (LAPACK dgeev failed)");
     double a = al > ar ? al : ar;
-    double *h = H + (size_t)(i + 1) * m;
+    double *h = H + (size_t)(i + 1 - i0) * m;
     if (op->shear_rate) {
       /* g and its speed are linear in B: both scale by the face's factor */
       const double s = op->bscale[i + 1];
@@ -313,10 +344,54 @@ static void stop_timer(sc_operator *op, int timed, int which, double *t0) {
   *t0 = t1;
 }
 
+/* Steps 1-7 for the z-direction over one block: cells i0 .. i1 - 1 of columns
+ * j0 .. j1 - 1 (whole columns, i0 = 0 and i1 = nz, when several columns
+ * share a block). The face fluxes go into op->H and op->P, zblock + 1 faces
+ * per column; a column longer than a block is swept block after block, its
+ * face i0 carried over from the block below in slot 0. */
+static int z_block(sc_operator *op, int j0, int j1, int i0, int i1, int conv, int diff, double *ydot, int timed,
+                   double *t0) {
+  const int n = op->phys.n, m = op->phys.m, nz = op->nz;
+  const double idz = 1 / op->dz;
+  const size_t hcol = (size_t)(op->zblock + 1) * m, cells = (size_t)(i1 - i0);
+  if (conv) {
+    for (int j = j0; j < j1; j++)
+      if (convective_fluxes(op, op->phi + (size_t)j * nz * n, i0, i1, op->H + (size_t)(j - j0) * hcol)) return -1;
+    stop_timer(op, timed, op->t_conv, t0);
+  }
+  if (diff) {
+    if (i0 == 0) memset(op->P, 0, (size_t)(j1 - j0) * hcol * sizeof *op->P);
+    else memset(op->P + m, 0, cells * m * sizeof *op->P); /* slot 0: face i0, carried */
+    for (int k = 0; k < op->ndiffusive; k++) {
+      for (int j = j0; j < j1; j++)
+        op->diffusive[k].add_flux(op->diffusive[k].self, i0, i1, nz, op->dz, op->phi + (size_t)j * nz * n,
+                                  op->P + (size_t)(j - j0) * hcol);
+      stop_timer(op, timed, op->t_diff0 + k, t0);
+    }
+  }
+  for (int j = j0; j < j1; j++) {
+    const double *H = op->H + (size_t)(j - j0) * hcol, *P = op->P + (size_t)(j - j0) * hcol;
+    double *yd = ydot + ((size_t)j * nz + (size_t)i0) * m;
+    for (size_t i = 0; i < cells; i++)
+      for (int nu = 0; nu < m; nu++) {
+        const size_t lo = i * m + (size_t)nu, hi = lo + m;
+        double r = 0;
+        if (conv) r -= (H[hi] - H[lo]) * idz;
+        if (diff) r += (P[hi] - P[lo]) * idz;
+        yd[lo] = r;
+      }
+  }
+  if (i1 < nz) { /* face i1 is the next block's face i0 */
+    if (conv) memcpy(op->H, op->H + cells * m, (size_t)m * sizeof *op->H);
+    if (diff) memcpy(op->P, op->P + cells * m, (size_t)m * sizeof *op->P);
+  }
+  stop_timer(op, timed, conv ? op->t_conv : op->t_diff0, t0); /* step 7 */
+  return 0;
+}
+
 int sc_operator_rhs(sc_operator *op, double t, const double *y, double *ydot, int parts) {
   const int n = op->phys.n, m = op->phys.m, nz = op->nz, nx = op->nx;
-  const double idz = 1 / op->dz;
-  const size_t size = (size_t)sc_operator_size(op), hcol = (size_t)(nz + 1) * m;
+  const size_t size = (size_t)sc_operator_size(op);
   const int timed = op->rhs_evals++ % SC_TIMING_STRIDE == 0;
   double t0 = timed ? clock_now() : 0;
   if (timed) op->timed_evals++;
@@ -327,30 +402,10 @@ int sc_operator_rhs(sc_operator *op, double t, const double *y, double *ydot, in
     sc_operator_set_time(op, t);
     stop_timer(op, timed, op->t_shear, &t0);
   }
-  if (conv) {
-    for (int j = 0; j < nx; j++)
-      if (convective_fluxes(op, op->phi + (size_t)j * nz * n, op->H + j * hcol)) return -1;
-    stop_timer(op, timed, op->t_conv, &t0);
-  }
-  if (diff) {
-    memset(op->P, 0, nx * hcol * sizeof *op->P);
-    for (int k = 0; k < op->ndiffusive; k++) {
-      for (int j = 0; j < nx; j++)
-        op->diffusive[k].add_flux(op->diffusive[k].self, nz, op->dz, op->phi + (size_t)j * nz * n, op->P + j * hcol);
-      stop_timer(op, timed, op->t_diff0 + k, &t0);
-    }
-  }
-  for (int j = 0; j < nx; j++) {
-    const double *H = op->H + j * hcol, *P = op->P + j * hcol;
-    double *yd = ydot + (size_t)j * nz * m;
-    for (int i = 0; i < nz; i++)
-      for (int nu = 0; nu < m; nu++) {
-        const size_t lo = (size_t)i * m + nu, hi = lo + m;
-        double r = 0;
-        if (conv) r -= (H[hi] - H[lo]) * idz;
-        if (diff) r += (P[hi] - P[lo]) * idz;
-        yd[lo] = r;
-      }
+  for (int j0 = 0; j0 < nx; j0 += op->zcols) {
+    const int j1 = j0 + op->zcols < nx ? j0 + op->zcols : nx;
+    for (int i0 = 0; i0 < nz; i0 += op->zblock)
+      if (z_block(op, j0, j1, i0, i0 + op->zblock < nz ? i0 + op->zblock : nz, conv, diff, ydot, timed, &t0)) return -1;
   }
   if (parts & SC_PART_EXPLICIT) {
     for (int k = 0; k < op->nsource; k++) {

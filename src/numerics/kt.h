@@ -23,6 +23,9 @@
 enum { SC_PART_EXPLICIT = SC_RHS_EXPLICIT, SC_PART_IMPLICIT = SC_RHS_IMPLICIT, SC_PART_ALL = SC_RHS_FULL, SC_PART_NO_X = 8 };
 
 #define SC_MAX_TERMS 8
+/* Cells per block of the z-sweep: the face fluxes are kept for one block at a
+ * time, not for the whole grid (memory per cell, docs/performance.md). */
+#define SC_ZBLOCK 1024
 /* Per-term wall time is taken on one RHS evaluation in this many. */
 #define SC_TIMING_STRIDE 8
 
@@ -48,6 +51,7 @@ typedef struct sc_operator {
   double *xslope, *xflux; /* 3 x nz x n slope columns, 2 x nz x m face fluxes (x-transport only) */
   sc_pairwise pairwise;
   sc_asymmetric asymmetric;
+  int has_pressure; /* the pressure term is on (op->pressure in use) */
   sc_pressure pressure;
   sc_rates rates;
   int has_convective;
@@ -57,9 +61,10 @@ typedef struct sc_operator {
   int nsource;
   sc_source_term source[SC_MAX_TERMS];
   /* workspace */
-  double *phi;    /* nz x n full cell states */
-  double *slope;  /* nz x m */
-  double *H, *P;  /* nx x (nz+1) x m interface fluxes */
+  double *phi;    /* nx x nz x n full cell states */
+  int zblock, zcols; /* a block of the z-sweep: zblock cells of zcols columns (zcols > 1 only for whole columns) */
+  double *slope;  /* (zblock + 1) x m: the block's cells and the one above */
+  double *H, *P;  /* zcols x (zblock + 1) x m: the block's interface fluxes */
   double *left, *right, *gl, *gr; /* n each */
   double *jac_da, *jac_db;        /* (nz-1) x m x m, interface flux derivatives */
   long rhs_evals;
@@ -78,6 +83,10 @@ typedef struct sc_operator {
 /* Builds the operator with exactly the terms the scene enables. 0 or -1. */
 int sc_operator_init(sc_operator *op, const sc_config *cfg);
 void sc_operator_free(sc_operator *op);
+/* The z-sweep in blocks of at most `cells` cells (SC_ZBLOCK after init);
+ * the right-hand side does not depend on it, bit for bit (the tests check
+ * that with other sizes). 0, or -1 when memory runs out. */
+int sc_operator_set_zblock(sc_operator *op, int cells);
 /* The number of evolved unknowns per cell (m), cells (nx * nz) and in all. */
 static inline int sc_operator_m(const sc_operator *op) { return op->phys.m; }
 static inline long sc_operator_cells(const sc_operator *op) { return (long)op->nx * op->nz; }

@@ -3,13 +3,14 @@
 
 #include <stddef.h>
 
-static void diffusion_add(void *self, int nz, double dz, const double *phi, double *P) {
+static void diffusion_add(void *self, int i0, int i1, int nz, double dz, const double *phi, double *P) {
   const sc_physics *ph = self;
   const int n = ph->n, m = ph->m;
   const double c = ph->D / ph->C / dz;
-  for (int i = 0; i + 1 < nz; i++) {
+  const int end = i1 < nz ? i1 : nz - 1; /* the last face: i + 1 */
+  for (int i = i0; i < end; i++) {
     const double *a = phi + (size_t)i * n, *b = a + n;
-    double *p = P + (size_t)(i + 1) * m;
+    double *p = P + (size_t)(i + 1 - i0) * m;
     for (int nu = 0; nu < m; nu++) p[nu] += c * (b[nu] - a[nu]);
   }
 }

@@ -28,41 +28,44 @@ void sc_stress_partition(const sc_physics *ph, const double *phi, double *f) {
 /* the factor of B at face i+1/2 (index i + 1 of bscale), 1 without shear-rate B */
 static double face_scale(const sc_pressure *p, int i) { return p->bscale ? p->bscale[i + 1] : 1; }
 
-/* (B phi)_nu of every cell, for the m species with fluxes */
-static void cell_bphi(const sc_pressure *p, int nz, const double *phi, int m) {
+/* (B phi)_nu of cells i0 .. end, for the m species with fluxes, into
+ * p->cell from index 0 (a block of at most p->cells cells) */
+static void cell_bphi(const sc_pressure *p, int i0, int end, const double *phi, int m) {
   const int n = p->phys->n;
-  for (int i = 0; i < nz; i++)
-    for (int nu = 0; nu < m; nu++) p->cell[(size_t)i * n + nu] = bphi_row(p->phys, phi + (size_t)i * n, nu);
+  for (int i = i0; i <= end; i++)
+    for (int nu = 0; nu < m; nu++) p->cell[(size_t)(i - i0) * n + nu] = bphi_row(p->phys, phi + (size_t)i * n, nu);
 }
 
-static void pressure_total_add(void *self, int nz, double dz, const double *phi, double *P) {
+static void pressure_total_add(void *self, int i0, int i1, int nz, double dz, const double *phi, double *P) {
   const sc_pressure *p = self;
   const sc_physics *ph = p->phys;
   const int n = ph->n;
-  cell_bphi(p, nz, phi, n);
+  const int end = i1 < nz ? i1 : nz - 1; /* the last face: i + 1 */
+  cell_bphi(p, i0, end, phi, n);
   const double scale = 1 / (ph->C * dz);
-  for (int i = 0; i + 1 < nz; i++) {
+  for (int i = i0; i < end; i++) {
     const double zf = (i + 1) * dz;
     const double c = scale * (ph->P0 + 1 - zf), s = face_scale(p, i);
     const double *a = phi + (size_t)i * n, *b = a + n;
-    const double *wa = p->cell + (size_t)i * n, *wb = wa + n;
-    double *out = P + (size_t)(i + 1) * n;
+    const double *wa = p->cell + (size_t)(i - i0) * n, *wb = wa + n;
+    double *out = P + (size_t)(i + 1 - i0) * n;
     for (int nu = 0; nu < n; nu++) out[nu] += c * (b[nu] * (1 + s * wb[nu]) - a[nu] * (1 + s * wa[nu]));
   }
 }
 
-static void pressure_thesis_add(void *self, int nz, double dz, const double *phi, double *P) {
+static void pressure_thesis_add(void *self, int i0, int i1, int nz, double dz, const double *phi, double *P) {
   const sc_pressure *p = self;
   const sc_physics *ph = p->phys;
   const int n = ph->n, m = ph->m;
-  cell_bphi(p, nz, phi, m);
+  const int end = i1 < nz ? i1 : nz - 1;
+  cell_bphi(p, i0, end, phi, m);
   const double scale = 1 / (ph->C * dz);
-  for (int i = 0; i + 1 < nz; i++) {
+  for (int i = i0; i < end; i++) {
     const double zf = (i + 1) * dz;
     const double c = scale * (ph->P0 + 1 - zf), s = face_scale(p, i);
     const double *a = phi + (size_t)i * n, *b = a + n;
-    const double *wa = p->cell + (size_t)i * n, *wb = wa + n;
-    double *out = P + (size_t)(i + 1) * m;
+    const double *wa = p->cell + (size_t)(i - i0) * n, *wb = wa + n;
+    double *out = P + (size_t)(i + 1 - i0) * m;
     for (int nu = 0; nu < m; nu++) out[nu] += c * (b[nu] - a[nu]) * ((1 + s * wa[nu]) + (1 + s * wb[nu])) / 2;
   }
 }
@@ -140,10 +143,10 @@ static double pressure_max(void *self, int nz, double dz, const double *phi) {
   return kmax;
 }
 
-int sc_pressure_init(sc_pressure *p, const sc_physics *phys, int nz) {
+int sc_pressure_init(sc_pressure *p, const sc_physics *phys, int cells) {
   p->phys = phys;
   p->bscale = NULL;
-  p->cell = malloc((size_t)nz * phys->n * sizeof *p->cell);
+  p->cell = malloc((size_t)cells * phys->n * sizeof *p->cell);
   return p->cell ? 0 : -1;
 }
 

@@ -22,12 +22,16 @@ typedef struct sc_convective_term {
   void *self;
 } sc_convective_term;
 
-/* A diffusive term: adds its upward flux K at each interior interface,
- * P[(i+1)*m + nu] for the interface between cells i and i+1, from the cell
- * states phi[i*n + k]. Implicit part in IMEX splittings. */
+/* A diffusive term: adds its upward flux K at the interior interfaces
+ * f = i0 + 1 .. min(i1, nz - 1) of a column of nz cells (face f lies between
+ * cells f - 1 and f), into P[(f - i0)*m + nu], from the cell states
+ * phi[i*n + k] of the whole column (only cells i0 .. min(i1, nz - 1) are
+ * read). i0 = 0, i1 = nz is the whole column; the operator passes blocks of
+ * it so that its flux arrays stay short (src/numerics/kt.c). Implicit part
+ * in IMEX splittings. */
 typedef struct sc_diffusive_term {
   const char *name;
-  void (*add_flux)(void *self, int nz, double dz, const double *phi, double *P);
+  void (*add_flux)(void *self, int i0, int i1, int nz, double dz, const double *phi, double *P);
   /* The flux's derivatives with respect to the evolved unknowns, for the
    * implicit solvers: adds dP_{i+1/2}/dy_i into da + i*m*m and
    * dP_{i+1/2}/dy_{i+1} into db + i*m*m (row-major, [row*m + col]), for
