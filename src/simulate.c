@@ -185,7 +185,7 @@ sc_status sc_scene_check(const sc_scene *scene, double *limit, char *err, size_t
 typedef struct run_state {
   const sc_config *cfg;
   sc_operator *op; /* the setup's */
-  double *phi; /* ncells x n full states, scratch */
+  double *phi; /* ncells x n full states, scratch: the operator's (sc_operator_scratch) */
   double *col; /* nz x n: the recorded column (2D: its own buffer; 1D: phi) */
   char failure[512];
   int progress;
@@ -310,7 +310,7 @@ typedef struct runner {
   sc_integrator **it;
   const sc_integrator_config *icfg;
   const sc_ode *ode;
-  double *y0; /* scratch for restarts */
+  double **ystart; /* the state the integrator is created from, kept only until it holds it (restarts allocate it anew) */
   sc_integrator_stats *earlier;
   sc_run_report *report;
   sc_event_sink event_sink;
@@ -442,17 +442,26 @@ static int heun_check(double t, const double *y, void *ctx) {
   return hit ? 2 : stop_asked(R) ? 4 : 0;
 }
 
-/* A fresh integrator from rs->phi at time t, its roots armed as they are. */
+/* A fresh integrator from rs->phi at time t, its roots armed as they are.
+ * The old one goes first, so that its vectors make room for the new one's
+ * initial state, which is freed again once the new one holds it. */
 static int runner_restart(runner *R, double t, char *ierr, size_t ierrlen) {
   const sc_config *c = R->c;
   const int m = sc_operator_m(R->rs->op);
-  for (long i = 0; i < c->ncells; i++) memcpy(R->y0 + (size_t)i * m, R->rs->phi + (size_t)i * c->n, (size_t)m * sizeof *R->y0);
   sc_integrator_stats old;
   sc_integrator_get_stats(*R->it, &old);
   add_stats(R->earlier, &old);
   sc_integrator_free(R->it);
-  if (sc_integrator_create(R->icfg, R->ode, t, R->y0, R->it, ierr, ierrlen)) return -1;
-  if (R->nroots && runner_arm(R, R->y0)) {
+  double *y0 = *R->ystart = malloc((size_t)c->ncells * m * sizeof *y0);
+  if (!y0) {
+    snprintf(ierr, ierrlen, "out of memory restarting the integrator at t = %.17g", t);
+    return -1;
+  }
+  for (long i = 0; i < c->ncells; i++) memcpy(y0 + (size_t)i * m, R->rs->phi + (size_t)i * c->n, (size_t)m * sizeof *y0);
+  if (sc_integrator_create(R->icfg, R->ode, t, y0, R->it, ierr, ierrlen)) return -1;
+  free(y0);
+  *R->ystart = NULL;
+  if (R->nroots && runner_arm(R, sc_integrator_state(*R->it))) {
     snprintf(ierr, ierrlen, "%s", R->err);
     return -1;
   }
@@ -593,16 +602,18 @@ sc_status sc_simulate_setup(sc_setup *setup, const sc_run_options *options, cons
   run_state rs = {.cfg = c, .op = &setup->op, .wall0 = now()};
   rs.progress = !options->quiet && isatty(STDERR_FILENO);
   sc_integrator *it = NULL;
-  double *const y0 = setup->y0; /* the initial state, then the restarts' scratch */
+  /* the initial state is the run's from here on: freed once the integrator holds it */
+  double *y0 = setup->y0;
+  setup->y0 = NULL;
   double *mass0 = malloc(2 * (size_t)n * sizeof *mass0);
-  rs.phi = malloc((size_t)c->ncells * n * sizeof *rs.phi);
+  rs.phi = sc_operator_scratch(rs.op);
   rs.col = c->nx > 1 ? malloc((size_t)c->nz * n * sizeof *rs.col) : rs.phi;
   sc_status st = SC_OK;
-  if (!mass0 || !rs.phi || !rs.col) {
+  if (!mass0 || !rs.col) {
     snprintf(err, errlen, "out of memory setting up the run");
     free(mass0);
     if (rs.col != rs.phi) free(rs.col);
-    free(rs.phi);
+    free(y0);
     return SC_ERR_RUN;
   }
   double *mass1 = mass0 + n;
@@ -646,7 +657,9 @@ sc_status sc_simulate_setup(sc_setup *setup, const sc_run_options *options, cons
     st = SC_ERR_RUN;
     goto done;
   }
-  sc_operator_full_state(rs.op, y0, rs.phi);
+  free(y0);
+  y0 = NULL;
+  sc_operator_full_state(rs.op, sc_integrator_state(it), rs.phi);
   if (!ck) {
     if (sink && emit(&rs, sink, sink_ctx, 0.0, err, errlen)) {
       st = SC_ERR_IO;
@@ -671,7 +684,7 @@ sc_status sc_simulate_setup(sc_setup *setup, const sc_run_options *options, cons
   const int extra = series_time(&sr, nout) < c->t_end * (1 - 1e-12);
   double next_ck = next_checkpoint(t0, c->checkpoint_every);
   double *moved = c->nevents || c->ntriggers ? malloc((size_t)n * sizeof *moved) : NULL; /* per parent of one event */
-  runner R = {.rs = &rs, .c = c, .it = &it, .icfg = &icfg, .ode = &ode, .y0 = y0, .earlier = &earlier, .report = report,
+  runner R = {.rs = &rs, .c = c, .it = &it, .icfg = &icfg, .ode = &ode, .ystart = &y0, .earlier = &earlier, .report = report,
               .event_sink = event_sink, .sink_ctx = sink_ctx, .moved = moved, .mass0 = mass0, .stop = options->stop,
               .err = err, .errlen = errlen};
   if (c->ntriggers && runner_roots(&R, t0, ck)) {
@@ -814,9 +827,9 @@ done:
     }
   }
   sc_integrator_free(&it);
+  free(y0);
   free(mass0);
   if (rs.col != rs.phi) free(rs.col);
-  free(rs.phi);
   return st;
 }
 

@@ -61,7 +61,9 @@ void sc_central_column(const sc_config *cfg, const double *field, double *col);
 /* What a run is built from, once per run: the operator of the terms the
  * scene enables, its evolved initial state, and the pre-flight checks
  * (heun's explicit stability limit against its dt). One setup serves one
- * simulation, which uses y0 as scratch for its restarts. */
+ * simulation, which takes y0 over (it is freed as soon as the integrator
+ * holds the state, and setup->y0 is NULL after sc_simulate_setup) and uses
+ * the operator's scratch (sc_operator_scratch) for its own full states. */
 typedef struct sc_setup {
   const sc_config *cfg;
   sc_operator op;

@@ -132,6 +132,10 @@ void sc_operator_worst_bscale(sc_operator *op, double smax);
  * timed evaluation. */
 int sc_operator_time_shares(const sc_operator *op, const char **names, double *share, double *seconds_per_eval);
 
+/* nx * nz * n doubles of the operator's that every call above overwrites
+ * (the full cell states): free for the caller's own use between calls. */
+static inline double *sc_operator_scratch(sc_operator *op) { return op->phi; }
+
 /* Full cell states of all n species from the evolved ones (every cell). */
 void sc_operator_full_state(const sc_operator *op, const double *y, double *phi);
 
