@@ -243,9 +243,10 @@ static int convective_fluxes(sc_operator *op, const double *phi, int i0, int i1,
   if (i1 == nz)
     for (int nu = 0; nu < m; nu++) H[(size_t)(nz - i0) * m + nu] = 0;
   for (int i = i0; i < end; i++) {
+    const double *pl = phi + (size_t)i * n, *pr = pl + n, *sl = slope + (size_t)(i - i0) * m, *sr = sl + m;
     for (int nu = 0; nu < m; nu++) {
-      L[nu] = phi[(size_t)i * n + nu] + dz / 2 * slope[(size_t)(i - i0) * m + nu];
-      R[nu] = phi[(size_t)(i + 1) * n + nu] - dz / 2 * slope[(size_t)(i + 1 - i0) * m + nu];
+      L[nu] = pl[nu] + dz / 2 * sl[nu];
+      R[nu] = pr[nu] - dz / 2 * sr[nu];
     }
     complete_state(op, L);
     complete_state(op, R);
@@ -369,17 +370,32 @@ static int z_block(sc_operator *op, int j0, int j1, int i0, int i1, int conv, in
       stop_timer(op, timed, op->t_diff0 + k, t0);
     }
   }
+  /* 7., face fluxes lo = (i - i0)*m + nu below cell i and hi = lo + m above it */
+  const size_t len = cells * m;
   for (int j = j0; j < j1; j++) {
     const double *H = op->H + (size_t)(j - j0) * hcol, *P = op->P + (size_t)(j - j0) * hcol;
     double *yd = ydot + ((size_t)j * nz + (size_t)i0) * m;
-    for (size_t i = 0; i < cells; i++)
-      for (int nu = 0; nu < m; nu++) {
-        const size_t lo = i * m + (size_t)nu, hi = lo + m;
+    if (conv && diff)
+      for (size_t lo = 0; lo < len; lo++) {
         double r = 0;
-        if (conv) r -= (H[hi] - H[lo]) * idz;
-        if (diff) r += (P[hi] - P[lo]) * idz;
+        r -= (H[lo + m] - H[lo]) * idz;
+        r += (P[lo + m] - P[lo]) * idz;
         yd[lo] = r;
       }
+    else if (conv)
+      for (size_t lo = 0; lo < len; lo++) {
+        double r = 0;
+        r -= (H[lo + m] - H[lo]) * idz;
+        yd[lo] = r;
+      }
+    else if (diff)
+      for (size_t lo = 0; lo < len; lo++) {
+        double r = 0;
+        r += (P[lo + m] - P[lo]) * idz;
+        yd[lo] = r;
+      }
+    else
+      memset(yd, 0, len * sizeof *yd);
   }
   if (i1 < nz) { /* face i1 is the next block's face i0 */
     if (conv) memcpy(op->H, op->H + cells * m, (size_t)m * sizeof *op->H);
