@@ -201,11 +201,26 @@ static double now(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* Finite and within [-tol, 1 + tol] in every cell (model.md section 8). */
+/* Finite and within [-tol, 1 + tol] in every cell (model.md section 8).
+ * The pass over the evolved state (heun: after every step) takes phi_n of
+ * the thesis form as sc_operator_full_state does, 1 - the sum in order; only
+ * a state that fails is expanded and searched for the first bad value. */
 static int check_state(double t, const double *y, void *ctx) {
   run_state *rs = ctx;
   const sc_config *c = rs->cfg;
-  const int n = c->n;
+  const int n = c->n, m = sc_operator_m(rs->op);
+  const double lo = -c->phi_tol, hi = 1 + c->phi_tol;
+  int bad = 0; /* a NaN fails both comparisons, an infinity one */
+  for (long q = 0; q < c->ncells; q++) {
+    const double *yq = y + (size_t)q * m;
+    double s = 0;
+    for (int k = 0; k < m; k++) {
+      s += yq[k];
+      bad |= !(yq[k] >= lo && yq[k] <= hi);
+    }
+    if (m < n) bad |= !(1 - s >= lo && 1 - s <= hi);
+  }
+  if (!bad) return 0;
   sc_operator_full_state(rs->op, y, rs->phi);
   for (long q = 0; q < c->ncells; q++)
     for (int k = 0; k < n; k++) {
