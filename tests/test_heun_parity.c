@@ -1,7 +1,11 @@
 /* The parity scheme: ARKStep + HEUN_EULER_2_1_2 at a fixed step equals a
  * hand-written Heun loop over the same right-hand side (model.md section 5):
  *   p* = p + dt R(t, p),  p_new = p/2 + (p* + dt R(t + dt, p*))/2,
- * and costs exactly 2 RHS evaluations per step. Both pressure forms. */
+ * and costs exactly 2 RHS evaluations per step. Both pressure forms. And it
+ * is bit for bit the arithmetic of ARKStep's serial vector kernels,
+ * p_new = (p + (dt/2) k1) + (dt/2) k2 with p* = p + dt k1: the integrator runs
+ * the heun path's vector operations in its own loops (integrator.c), which
+ * must compute exactly what those kernels do. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -29,10 +33,12 @@ static void check_form(const char *form) {
   const long neq = sc_operator_size(&op);
   double *y = malloc((size_t)neq * sizeof *y), *p = malloc((size_t)neq * sizeof *p), *q = malloc((size_t)neq * sizeof *q);
   double *k1 = malloc((size_t)neq * sizeof *k1), *k2 = malloc((size_t)neq * sizeof *k2), *ps = malloc((size_t)neq * sizeof *ps);
+  double *r = malloc((size_t)neq * sizeof *r);
   for (int i = 0; i < c->nz; i++)
     for (int k = 0; k < m; k++) y[(size_t)i * m + k] = c->phi0[(size_t)i * n + k];
   memcpy(p, y, (size_t)neq * sizeof *p);
   memcpy(q, y, (size_t)neq * sizeof *q);
+  memcpy(r, y, (size_t)neq * sizeof *r);
 
   const sc_integrator_config icfg = {.method = SC_METHOD_HEUN, .dt = c->dt};
   sc_ode ode;
@@ -42,7 +48,7 @@ static void check_form(const char *form) {
   EXPECT(sc_integrator_create(&icfg, &ode, 0, y, &it, err, sizeof err) == 0, "%s", err);
   const double dt = c->dt;
   long rhs_at[3] = {0};
-  double max_model = 0, max_sum = 0;
+  double max_model = 0, max_sum = 0, max_ark = 0;
   for (int block = 1; block <= 2; block++) {
     EXPECT(sc_integrator_advance(it, block * 0.1, NULL, NULL, err, sizeof err) == 0, "%s", err);
     rhs_at[block] = op.rhs_evals;
@@ -60,12 +66,19 @@ static void check_form(const char *form) {
       for (long j = 0; j < neq; j++) ps[j] = q[j] + dt * k1[j];
       sc_operator_rhs(&op, t + dt, ps, k2, SC_PART_ALL);
       for (long j = 0; j < neq; j++) q[j] = q[j] + dt * (0.5 * k1[j] + 0.5 * k2[j]);
+      /* ARKStep's arithmetic: stage z = y + (h a21) k1, then y + (h b1) k1 + (h b2) k2 in that order */
+      sc_operator_rhs(&op, t, r, k1, SC_PART_ALL);
+      for (long j = 0; j < neq; j++) ps[j] = r[j] + dt * k1[j];
+      sc_operator_rhs(&op, t + dt, ps, k2, SC_PART_ALL);
+      for (long j = 0; j < neq; j++) r[j] = (r[j] + dt * 0.5 * k1[j]) + dt * 0.5 * k2[j];
     }
     op.rhs_evals = before;
     const double *ya = sc_integrator_state(it);
     const double dm = t_maxdiff(ya, p, (size_t)neq), ds = t_maxdiff(ya, q, (size_t)neq);
     if (dm > max_model) max_model = dm;
     if (ds > max_sum) max_sum = ds;
+    for (long j = 0; j < neq; j++)
+      if (ya[j] != r[j]) max_ark = fmax(max_ark, fabs(ya[j] - r[j]) + 1e-300); /* any difference counts */
   }
   sc_integrator_stats st;
   sc_integrator_get_stats(it, &st);
@@ -75,6 +88,8 @@ static void check_form(const char *form) {
   EXPECT(st.steps == 200, "steps %ld", st.steps);
   EXPECT(max_model <= 1e-14, "ARKODE Heun differs from the hand loop by %.3g", max_model);
   EXPECT(max_sum <= 1e-15, "ARKODE Heun differs from the Butcher-form hand loop by %.3g", max_sum);
+  printf("%s form: ARKODE vs ARKStep's arithmetic by hand: %s\n", form, max_ark == 0 ? "bit-identical" : "differs");
+  EXPECT(max_ark == 0, "ARKODE Heun differs from ARKStep's own arithmetic done by hand by %.3g", max_ark);
   /* exactly 2 per step; ARKODE evaluates f(t0, y0) once before the first step */
   EXPECT(rhs_at[2] - rhs_at[1] == 200, "100 steps made %ld RHS evaluations", rhs_at[2] - rhs_at[1]);
   EXPECT(rhs_at[1] == 201, "the first 100 steps made %ld RHS evaluations", rhs_at[1]);
@@ -88,6 +103,7 @@ static void check_form(const char *form) {
   free(k1);
   free(k2);
   free(ps);
+  free(r);
   sc_scene_free(&s);
 }
 
