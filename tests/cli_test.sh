@@ -469,6 +469,7 @@ time: {t_end: 1}
 solver: {method: erk}
 YAML
 expect_error huge 4:23 "cells of 10 species need about 206 GB with method erk" < huge_in.yaml
+sed 's/method: erk/method: heun, dt: 1e-12/' huge_in.yaml | expect_error huge_heun 4:23 "cells of 10 species need about 86.4 GB with method heun (864 bytes per cell"
 # outputs that would not fit on the disk: a warning from check (about 3e4 GB of CSV)
 "$SEGCRUSH" check huge_in.yaml --set grid.nx=1 --set time.output_dt=1e-7 > huge.out 2> huge.err; rc=$?
 if [ $rc -eq 0 ] && grep -q "warning: huge: the outputs would take about 3e+04 GB" huge.err; then ok; else bad "disk warning: rc $rc $(cat huge.err)"; fi

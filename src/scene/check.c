@@ -222,15 +222,18 @@ sc_status sc_scene_check_map(sc_read_ctx *c, sc_ynode *map, const char *path) {
 }
 /* ---- what a run needs ---- */
 
-/* Bytes per cell as measured (docs/performance.md, 10 species: heun 1170,
+/* Bytes per cell as measured (docs/performance.md, 10 species: heun 800,
  * imex 17.2 k, bdf 24.9 k) and scaled with the species: the explicit
  * methods' vectors grow as n, the implicit ones' dense Jacobian blocks,
- * CSC matrix and KLU factors as n^2. A little above the measurements. */
+ * CSC matrix and KLU factors as n^2. A little above the measurements.
+ * heun: the 8 of ARKStep's 14 state vectors that a fixed explicit step
+ * writes (the other 6 only reserve address space), the operator's full
+ * states and the scene's initial state: 64 m + 16 n <= 80 n bytes. */
 double sc_memory_per_cell(int n, const char *method) {
   if (!strcmp(method, "imex")) return 180.0 * n * n + 200.0 * n;
   if (!strcmp(method, "bdf")) return 260.0 * n * n + 200.0 * n;
   if (!strcmp(method, "erk")) return 200.0 * n + 64; /* Dormand-Prince's seven stages and the error vector */
-  return 125.0 * n + 64;                            /* heun */
+  return 80.0 * n + 64;                             /* heun */
 }
 
 double sc_physical_memory(void) {
