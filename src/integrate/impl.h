@@ -38,9 +38,6 @@ struct sc_integrator {
   void *root_ctx;
   int nroots;
   int weights_set;     /* heun: the constant error weights are in place */
-  sc_step_check check; /* heun: the caller's check after each step, during sc_integrator_advance */
-  void *check_ctx;
-  int check_result;    /* heun: what the check said at the step ARKODE stopped at (0: none asked to stop) */
   long jac_evals;      /* Jacobians built by the linear-system functions */
 };
 

@@ -125,21 +125,6 @@ static void heun_vector_ops(N_Vector v) {
   v->ops->nvwrmsnorm = heun_wrmsnorm;
 }
 
-/* heun: ARKODE's post-step function, called with each step's solution before
- * ARKODE takes it as its own: the caller's check. When it asks to stop (a
- * failure, a criterion crossing or a signal), a stop time at this very step
- * makes ARKODE return right after it with this solution. */
-static int heun_step_done(sunrealtype t, N_Vector y, void *user_data) {
-  sc_integrator *it = user_data;
-  it->steps_taken++;
-  const int c = it->check ? it->check(t, N_VGetArrayPointer(y), it->check_ctx) : 0;
-  if (c) {
-    it->check_result = c;
-    if (ARKStepSetStopTime(it->mem, t) != 0) return -1;
-  }
-  return 0;
-}
-
 void sc_sun_err_handler(int code, const char *module, const char *function, char *msg, void *user_data) {
   sc_integrator *it = user_data;
   (void)code;
@@ -229,9 +214,6 @@ int sc_integrator_create(const sc_integrator_config *cfg, const sc_ode *ode, dou
     CHECK(ARKStepSetInterpolantType(it->mem, ARK_INTERP_LAGRANGE), "ARKStepSetInterpolantType");
     CHECK(ARKStepSetInterpolantDegree(it->mem, 0), "ARKStepSetInterpolantDegree");
     CHECK(ARKStepWFtolerances(it->mem, unit_weights), "ARKStepWFtolerances");
-    /* many steps per call (sc_integrator_advance), checked one by one */
-    CHECK(ARKStepSetPostprocessStepFn(it->mem, heun_step_done), "ARKStepSetPostprocessStepFn");
-    CHECK(ARKStepSetMaxNumSteps(it->mem, -1), "ARKStepSetMaxNumSteps");
     *out = it;
     return 0;
   }
@@ -308,25 +290,21 @@ int sc_integrator_advance(sc_integrator *it, double tout, sc_step_check check, v
   sunrealtype t = it->t;
   if (it->cfg.method == SC_METHOD_HEUN) {
     const long target = lround((tout - it->t0) / it->cfg.dt);
-    if (it->steps_taken >= target) return 0;
-    /* All steps up to number `target` in one call: ARKODE returns once it
-     * has passed a tout halfway into that last step, where the Lagrange
-     * interpolant of degree 0 is that step's solution itself, bit for bit
-     * (no interpolation, no stop time that would shorten a step). Each step
-     * is checked in heun_step_done, which stops ARKODE at that step if asked. */
-    it->check = check;
-    it->check_ctx = check_ctx;
-    it->check_result = 0;
-    const int flag = ARKStepEvolve(it->mem, it->t0 + ((double)target - 0.5) * it->cfg.dt, it->y, &t, ARK_NORMAL);
-    ARKStepGetCurrentTime(it->mem, &t); /* the step's time, not that tout */
-    it->t = t;
-    it->check = NULL;
-    if (flag < 0) return fail_step(it, flag, err, errlen);
-    const int c = it->check_result;
-    if (c == 2 || c == 4) return c; /* a criterion crossed zero at this step boundary; a stop was asked for */
-    if (c) {
-      snprintf(err, errlen, "stopped by the state check");
-      return 1;
+    while (it->steps_taken < target) {
+      /* any tout beyond the step: one-step mode never goes past one step (a
+       * call per step costs ARKODE 250 instructions more than ARK_NORMAL
+       * over many steps would, docs/performance.md; it keeps the check
+       * after every step plain) */
+      const int flag = ARKStepEvolve(it->mem, tout + it->cfg.dt, it->y, &t, ARK_ONE_STEP);
+      it->t = t;
+      if (flag < 0) return fail_step(it, flag, err, errlen);
+      it->steps_taken++;
+      const int c = check ? check(t, N_VGetArrayPointer(it->y), check_ctx) : 0;
+      if (c == 2 || c == 4) return c; /* a criterion crossed zero at this step boundary; a stop was asked for */
+      if (c) {
+        snprintf(err, errlen, "stopped by the state check");
+        return 1;
+      }
     }
     return 0;
   }
