@@ -4,8 +4,8 @@
  * and costs exactly 2 RHS evaluations per step. Both pressure forms. And it
  * is bit for bit the arithmetic of ARKStep's serial vector kernels,
  * p_new = (p + (dt/2) k1) + (dt/2) k2 with p* = p + dt k1: the integrator runs
- * the heun path's vector operations in its own loops (integrator.c), which
- * must compute exactly what those kernels do. */
+ * its vector operations in the project's own loops (src/integrate/
+ * nvector_ops.c), which must compute exactly what those kernels do. */
 #include <stdlib.h>
 #include <string.h>
 

@@ -88,71 +88,6 @@ static int unit_weights(N_Vector y, N_Vector ewt, void *user_data) {
   return 0;
 }
 
-/* heun: the vector operations of ARKODE's explicit fixed step, in our own
- * compiled loops. Debian 12's SUNDIALS 6.4.1 is built without optimisation
- * (its vector kernels are -O0 code, about 20 instructions per entry), and
- * the stage machinery of a fixed Heun step is a dozen such passes over the
- * state. The N_Vector interface lets a user supply the operations; each
- * here computes exactly what N_VLinearSum_Serial, N_VScale_Serial,
- * N_VConst_Serial and N_VWrmsNorm_Serial compute for the arguments it
- * takes over (the same IEEE operation on each entry, in the same order),
- * and hands every other case to them, so the results are bit-for-bit
- * theirs. Installed on the heun integrator's vector before ARKStepCreate,
- * whose clones inherit them. */
-static void heun_linearsum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z) {
-  const sunindextype len = NV_LENGTH_S(z);
-  const sunrealtype *restrict xd = NV_DATA_S(x);
-  if (a == 1 && b == 1 && z != x && z != y) { /* the stage: z = x + y */
-    const sunrealtype *restrict yd = NV_DATA_S(y);
-    sunrealtype *restrict zd = NV_DATA_S(z);
-    for (sunindextype i = 0; i < len; i++) zd[i] = xd[i] + yd[i];
-  } else if (b == 1 && z == y && z != x && a != 1 && a != -1) { /* axpy: y = y + a x */
-    sunrealtype *restrict yd = NV_DATA_S(y);
-    for (sunindextype i = 0; i < len; i++) yd[i] += a * xd[i];
-  } else {
-    N_VLinearSum_Serial(a, x, b, y, z);
-  }
-}
-
-static void heun_scale(sunrealtype c, N_Vector x, N_Vector z) {
-  const sunindextype len = NV_LENGTH_S(z);
-  if (z == x || c == -1) {
-    N_VScale_Serial(c, x, z);
-    return;
-  }
-  const sunrealtype *restrict xd = NV_DATA_S(x);
-  sunrealtype *restrict zd = NV_DATA_S(z);
-  if (c == 1) memcpy(zd, xd, (size_t)len * sizeof *zd);
-  else
-    for (sunindextype i = 0; i < len; i++) zd[i] = c * xd[i];
-}
-
-static void heun_const(sunrealtype c, N_Vector z) {
-  const sunindextype len = NV_LENGTH_S(z);
-  sunrealtype *restrict zd = NV_DATA_S(z);
-  for (sunindextype i = 0; i < len; i++) zd[i] = c;
-}
-
-/* sqrt(sum (x_i w_i)^2 / N), summed in order; 0 for a sum <= 0 */
-static sunrealtype heun_wrmsnorm(N_Vector x, N_Vector w) {
-  const sunindextype len = NV_LENGTH_S(x);
-  const sunrealtype *xd = NV_DATA_S(x), *wd = NV_DATA_S(w);
-  sunrealtype sum = 0;
-  for (sunindextype i = 0; i < len; i++) {
-    const sunrealtype prod = xd[i] * wd[i];
-    sum += prod * prod;
-  }
-  const sunrealtype v = sum / (sunrealtype)len;
-  return v <= 0 ? 0 : sqrt(v);
-}
-
-static void heun_vector_ops(N_Vector v) {
-  v->ops->nvlinearsum = heun_linearsum;
-  v->ops->nvscale = heun_scale;
-  v->ops->nvconst = heun_const;
-  v->ops->nvwrmsnorm = heun_wrmsnorm;
-}
-
 void sc_sun_err_handler(int code, const char *module, const char *function, char *msg, void *user_data) {
   sc_integrator *it = user_data;
   (void)code;
@@ -211,7 +146,6 @@ int sc_integrator_create(const sc_integrator_config *cfg, const sc_ode *ode, dou
   CHECK(it->y == NULL, "N_VNew_Serial");
   sc_nvector_fast_ops(it->y); /* before any clone */
   memcpy(N_VGetArrayPointer(it->y), y0, (size_t)it->neq * sizeof *y0);
-  if (cfg->method == SC_METHOD_HEUN) heun_vector_ops(it->y);
   if (cfg->method == SC_METHOD_BDF) {
     if (sc_cvode_create(it, y0, err, errlen)) {
       sc_integrator_free(&it);

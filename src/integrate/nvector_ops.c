@@ -95,7 +95,11 @@ static sunrealtype wsqrsum(N_Vector X, N_Vector W) {
   return sum;
 }
 
-static sunrealtype wrms_norm(N_Vector X, N_Vector W) { return sqrt(wsqrsum(X, W) / (sunrealtype)NV_LENGTH_S(X)); }
+/* SUNRsqrt's guard: 0 for a mean <= 0 */
+static sunrealtype wrms_norm(N_Vector X, N_Vector W) {
+  const sunrealtype v = wsqrsum(X, W) / (sunrealtype)NV_LENGTH_S(X);
+  return v <= 0 ? 0 : sqrt(v);
+}
 
 static void prod(N_Vector X, N_Vector Y, N_Vector Z) {
   const sunindextype n = NV_LENGTH_S(X);
