@@ -1,9 +1,14 @@
 cmake_minimum_required(VERSION 3.18)
-project(segcrush VERSION 0.1.0 LANGUAGES C)
+project(segcrush VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
+# C++ only for src/output/shortest.cc (std::to_chars, the shortest round-trip
+# text of a double), linked statically (-static-libstdc++ below).
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
@@ -92,6 +97,7 @@ add_library(segcrush_core STATIC
   src/integrate/cvode_bdf.c
   src/integrate/sparse.c
   src/output/writer.c
+  src/output/shortest.cc
   src/simulate.c
   src/auto_dt.c
   src/run.c
@@ -117,6 +123,9 @@ target_include_directories(segcrush_core
   PUBLIC ${CMAKE_SOURCE_DIR}/include
   PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
 target_compile_definitions(segcrush_core PUBLIC _POSIX_C_SOURCE=200809L)
+set_source_files_properties(src/output/shortest.cc PROPERTIES COMPILE_OPTIONS "-fno-exceptions;-fno-rtti")
+# libstdc++'s to_chars goes into each binary, so no run loads libstdc++.so for it
+target_link_options(segcrush_core INTERFACE -static-libstdc++)
 target_link_libraries(segcrush_core
   PUBLIC SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::sunlinsolklu SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial
          PkgConfig::YAML PkgConfig::LAPACKE PkgConfig::PLPLOT PkgConfig::NETCDF PkgConfig::ZLIB PkgConfig::JANSSON m)
