@@ -129,7 +129,11 @@ sc_status sc_convergence(const sc_scene *scene, const sc_convergence_options *o,
   }
   fprintf(f, "nz,err_max,err_l1,observed_order,richardson_order\n");
   for (int k = 0; k < K; k++) {
-    fprintf(f, "%d,%.17g,%.17g,", o->nz[k], emax[k], el1[k]);
+    fprintf(f, "%d,", o->nz[k]);
+    sc_fput_number(f, emax[k]);
+    fputc(',', f);
+    sc_fput_number(f, el1[k]);
+    fputc(',', f);
     if (k + 2 < K && el1[k + 1] > 0) fprintf(f, "%.6g", log(el1[k] / el1[k + 1]) / log((double)o->nz[k + 1] / o->nz[k]));
     fputc(',', f);
     if (k + 2 < K && dl1[k + 1] > 0) fprintf(f, "%.6g", log(dl1[k] / dl1[k + 1]) / log((double)o->nz[k + 1] / o->nz[k]));

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "output/checkpoint.h"
@@ -16,11 +17,18 @@
 #include "output/writer.h"
 #include "simulate.h"
 
+/* outputs between two flushes at most (each is remembered for the cut-back) */
+#define SC_MARKS 64
+
 typedef struct writers {
   const sc_config *cfg;
   const char *scene_text;    /* scene.resolved.yaml as written, for the checkpoints */
   long outputs, event_rows;  /* what the tables hold beyond their headers */
-  long good[SC_CHECKPOINT_FILES]; /* each table's bytes after the last complete output (list_tables' order) */
+  /* each table's length (list_tables' order) after each output since the
+   * last flush, oldest first: marks[0] is on disk; a write failure cuts every
+   * table back to the newest mark that every file holds */
+  long marks[SC_MARKS][SC_CHECKPOINT_FILES];
+  int nmarks;
   sc_column_writer *csv;     /* NULL when not asked for */
   sc_netcdf_writer *netcdf;  /* NULL when not asked for */
   FILE *events, *sizes;      /* breakage runs only */
@@ -28,6 +36,9 @@ typedef struct writers {
   FILE *distance;            /* segregation.csv */
   int *by_size_desc;         /* species in descending size, for the segregated state */
   int *by_size;              /* species in ascending size, for sizes.csv */
+  char *row;                 /* one row's text (field.csv, sizes.csv, segregation.csv, events.csv) */
+  char *buffers[4];          /* the stdio buffers of events, sizes, field, distance (sc_table_buffer) */
+  double last_flush;         /* when the tables were last flushed together (CLOCK_MONOTONIC, s) */
 } writers;
 
 /* "DIR/NAME: write failed: <the cause>", saying so plainly when the disk is full */
@@ -35,6 +46,17 @@ static void write_failed(const char *dir, const char *name, char *err, size_t er
   const int e = errno;
   snprintf(err, errlen, "%s/%s: write failed: %s%s", dir, name, strerror(e),
            e == ENOSPC ? " (the disk is full; every output is cut back to its last complete output time)" : "");
+}
+
+/* Writes the row text from w->row to p into f; -1 with err set when f has
+ * failed (a full disk: stdio writes a full buffer as it goes). */
+static int put_row(const writers *w, FILE *f, const char *name, const char *p, char *err, size_t errlen) {
+  fwrite(w->row, 1, (size_t)(p - w->row), f);
+  if (ferror(f)) {
+    write_failed(w->cfg->out_dir, name, err, errlen);
+    return -1;
+  }
+  return 0;
 }
 
 /* sizes.csv: depth-integrated volume of every class and its cumulative
@@ -48,13 +70,16 @@ static int write_sizes(const writers *w, double t, const double *phi, long ncell
     for (long i = 0; i < ncells; i++) v += phi[(size_t)i * c->n + q];
     v /= (double)ncells;
     cdf += v;
-    fprintf(w->sizes, "%.17g,%s,%.17g,%.17g,%.17g", t, c->names[q], c->sizes[q], v, cdf);
-    if (c->time_scale > 0) fprintf(w->sizes, ",%.17g", t * c->time_scale);
-    fputc('\n', w->sizes);
-  }
-  if (fflush(w->sizes) || ferror(w->sizes)) {
-    write_failed(c->out_dir, "sizes.csv", err, errlen);
-    return -1;
+    char *p = sc_put_number(w->row, 0, t);
+    *p++ = ',';
+    fwrite(w->row, 1, (size_t)(p - w->row), w->sizes);
+    fputs(c->names[q], w->sizes);
+    p = sc_put_number(w->row, ',', c->sizes[q]);
+    p = sc_put_number(p, ',', v);
+    p = sc_put_number(p, ',', cdf);
+    if (c->time_scale > 0) p = sc_put_number(p, ',', t * c->time_scale);
+    *p++ = '\n';
+    if (put_row(w, w->sizes, "sizes.csv", p, err, errlen)) return -1;
   }
   return 0;
 }
@@ -91,21 +116,24 @@ static int write_field(const writers *w, double t, const double *field, char *er
   const double dx = c->lx / c->nx, dz = 1.0 / c->nz;
   for (long q = 0; q < c->ncells; q++) {
     const long j = q / c->nz, i = q % c->nz;
-    fprintf(w->field, "%.17g,%ld,%ld,%.17g,%.17g", t, j, i, (j + 0.5) * dx, (i + 0.5) * dz);
-    for (int k = 0; k < c->n; k++) fprintf(w->field, ",%.17g", field[(size_t)q * c->n + k]);
-    if (c->time_scale > 0)
-      fprintf(w->field, ",%.17g,%.17g,%.17g", t * c->time_scale, (j + 0.5) * dx * c->length_scale,
-              (i + 0.5) * dz * c->length_scale);
-    fputc('\n', w->field);
-  }
-  if (fflush(w->field) || ferror(w->field)) {
-    write_failed(c->out_dir, "field.csv", err, errlen);
-    return -1;
+    char *p = sc_put_number(w->row, 0, t);
+    p = sc_put_integer(p, ',', j);
+    p = sc_put_integer(p, ',', i);
+    p = sc_put_number(p, ',', (j + 0.5) * dx);
+    p = sc_put_number(p, ',', (i + 0.5) * dz);
+    for (int k = 0; k < c->n; k++) p = sc_put_number(p, ',', field[(size_t)q * c->n + k]);
+    if (c->time_scale > 0) {
+      p = sc_put_number(p, ',', t * c->time_scale);
+      p = sc_put_number(p, ',', (j + 0.5) * dx * c->length_scale);
+      p = sc_put_number(p, ',', (i + 0.5) * dz * c->length_scale);
+    }
+    *p++ = '\n';
+    if (put_row(w, w->field, "field.csv", p, err, errlen)) return -1;
   }
   return 0;
 }
 
-static void mark_complete(writers *w);
+static int flush_if_due(writers *w, char *err, size_t errlen);
 
 static int output_sink(void *ctx, double t, const double *phi, const double *field, char *err, size_t errlen) {
   writers *w = ctx;
@@ -114,28 +142,27 @@ static int output_sink(void *ctx, double t, const double *phi, const double *fie
   /* sizes: the whole grid's volumes */
   if (w->sizes && write_sizes(w, t, field ? field : phi, field ? w->cfg->ncells : w->cfg->nz, err, errlen)) return -1;
   if (w->field && write_field(w, t, field, err, errlen)) return -1;
-  fprintf(w->distance, "%.17g,%.17g", t, segregation_distance(w, phi));
-  if (w->cfg->time_scale > 0) fprintf(w->distance, ",%.17g", t * w->cfg->time_scale);
-  fputc('\n', w->distance);
-  if (fflush(w->distance) || ferror(w->distance)) {
-    write_failed(w->cfg->out_dir, "segregation.csv", err, errlen);
-    return -1;
-  }
+  char *p = sc_put_number(w->row, 0, t);
+  p = sc_put_number(p, ',', segregation_distance(w, phi));
+  if (w->cfg->time_scale > 0) p = sc_put_number(p, ',', t * w->cfg->time_scale);
+  *p++ = '\n';
+  if (put_row(w, w->distance, "segregation.csv", p, err, errlen)) return -1;
   w->outputs++;
-  mark_complete(w);
-  return 0;
+  return flush_if_due(w, err, errlen);
 }
 
 static int event_sink(void *ctx, double t, const char *kind, int species, int cells, double volume, char *err,
                       size_t errlen) {
   writers *w = ctx;
-  fprintf(w->events, "%.17g,%s,%s,%d,%.17g", t, kind, w->cfg->names[species], cells, volume);
-  if (w->cfg->time_scale > 0) fprintf(w->events, ",%.17g", t * w->cfg->time_scale);
-  fputc('\n', w->events);
-  if (fflush(w->events) || ferror(w->events)) {
-    write_failed(w->cfg->out_dir, "events.csv", err, errlen);
-    return -1;
-  }
+  char *p = sc_put_number(w->row, 0, t);
+  *p++ = ',';
+  fwrite(w->row, 1, (size_t)(p - w->row), w->events);
+  fprintf(w->events, "%s,%s", kind, w->cfg->names[species]);
+  p = sc_put_integer(w->row, ',', cells);
+  p = sc_put_number(p, ',', volume);
+  if (w->cfg->time_scale > 0) p = sc_put_number(p, ',', t * w->cfg->time_scale);
+  *p++ = '\n';
+  if (put_row(w, w->events, "events.csv", p, err, errlen)) return -1;
   w->event_rows++;
   return 0;
 }
@@ -159,20 +186,60 @@ static int list_tables(const writers *w, table_ref *t) {
   return k;
 }
 
-/* Every table's length now, as the point a write failure cuts back to (all
- * are flushed: each writer flushes after its rows). */
-static void mark_complete(writers *w) {
+/* Every table's length now, after a whole output (flushed: as the first
+ * mark, everything before it being on disk). */
+static void mark_output(writers *w, int flushed) {
   table_ref t[SC_CHECKPOINT_FILES];
   const int n = list_tables(w, t);
-  for (int k = 0; k < n; k++) {
-    struct stat st; /* what is on disk: a failed flush leaves less there than the stream has taken */
-    w->good[k] = fstat(fileno(t[k].f), &st) ? 0 : (long)st.st_size;
-  }
+  if (flushed) w->nmarks = 0;
+  else if (w->nmarks == SC_MARKS) return; /* not reached: flush_if_due flushes first */
+  for (int k = 0; k < n; k++) w->marks[w->nmarks][k] = ftell(t[k].f);
+  w->nmarks++;
 }
 
-/* After a write failure: every table closed and cut back to its length at
- * the last complete output, so none ends inside a row (closing first: the
- * stream may still hold part of a row that a later flush would append). */
+static double monotonic_seconds(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Every table flushed, and their lengths recorded (mark_complete); -1 with
+ * err set when one cannot be written. */
+static int flush_tables(writers *w, char *err, size_t errlen) {
+  table_ref t[SC_CHECKPOINT_FILES];
+  const int n = list_tables(w, t);
+  for (int k = 0; k < n; k++)
+    if (fflush(t[k].f) || ferror(t[k].f)) {
+      write_failed(w->cfg->out_dir, t[k].name, err, errlen);
+      return -1;
+    }
+  w->last_flush = monotonic_seconds();
+  mark_output(w, 1);
+  return 0;
+}
+
+/* After an output time: all tables flushed together when one of them holds
+ * SC_FLUSH_PENDING bytes, SC_FLUSH_SECONDS have passed since the last flush
+ * (output/writer.h) or SC_MARKS outputs, instead of after every output. */
+static int flush_if_due(writers *w, char *err, size_t errlen) {
+  table_ref t[SC_CHECKPOINT_FILES];
+  const int n = list_tables(w, t);
+  size_t most = 0;
+  for (int k = 0; k < n; k++) {
+    const size_t p = sc_table_pending(t[k].f);
+    if (p > most) most = p;
+  }
+  if (most < SC_FLUSH_PENDING && w->nmarks < SC_MARKS && monotonic_seconds() - w->last_flush < SC_FLUSH_SECONDS) {
+    mark_output(w, 0);
+    return 0;
+  }
+  return flush_tables(w, err, errlen);
+}
+
+/* After a write failure: every table closed (closing first: the stream may
+ * still hold part of a row that a later flush would append) and cut back to
+ * the last output that every one of them holds whole on disk (the same
+ * output time in each), so none ends inside a row. */
 static void cut_back(writers *w) {
   table_ref t[SC_CHECKPOINT_FILES];
   const int n = list_tables(w, t);
@@ -180,13 +247,20 @@ static void cut_back(writers *w) {
   for (size_t k = 0; k < sizeof files / sizeof files[0]; k++)
     if (*files[k]) fclose(*files[k]), *files[k] = NULL;
   if (w->csv && w->csv->f) fclose(w->csv->f), w->csv->f = NULL;
+  char path[SC_CHECKPOINT_FILES][4096];
+  long have[SC_CHECKPOINT_FILES];
   for (int k = 0; k < n; k++) {
-    char path[4096];
-    if (w->good[k] >= 0 && !sc_path_join(path, sizeof path, w->cfg->out_dir, t[k].name)) {
-      const int rc = truncate(path, (off_t)w->good[k]);
+    struct stat st;
+    have[k] = sc_path_join(path[k], sizeof path[k], w->cfg->out_dir, t[k].name) || stat(path[k], &st) ? -1 : (long)st.st_size;
+  }
+  int j = w->nmarks - 1; /* the newest mark every file reaches (marks[0] is on disk) */
+  for (int k = 0; k < n && j > 0; k++)
+    if (w->marks[j][k] > have[k]) j--, k = -1; /* this one falls short: try the mark before, from the first file */
+  for (int k = 0; k < n && j >= 0; k++)
+    if (have[k] >= 0) {
+      const int rc = truncate(path[k], (off_t)w->marks[j][k]);
       (void)rc; /* nothing more to do if it cannot be cut: the message already says the write failed */
     }
-  }
 }
 
 /* A checkpoint: every output made durable first (flushed and synced), its
@@ -207,17 +281,23 @@ static int checkpoint_sink(void *ctx, sc_checkpoint *ck, char *err, size_t errle
     ck->file_rows[k] = t[k].rows;
     ck->file_bytes[k] = bytes;
   }
+  mark_output(w, 1); /* all flushed: the point a later failure cuts back to */
   ck->netcdf_records = w->netcdf ? (long)w->netcdf->nrec : -1;
   if (w->netcdf && sc_netcdf_sync(w->netcdf, err, errlen)) return -1;
   ck->scene_text = w->scene_text;
   return sc_checkpoint_write(w->cfg->out_dir, ck, err, errlen);
 }
 
-static FILE *open_table(const char *dir, const char *name, const char *header, char *err, size_t errlen) {
+static FILE *open_table(const char *dir, const char *name, const char *header, char **buffer, char *err,
+                        size_t errlen) {
   char path[4096];
   FILE *f = sc_path_join(path, sizeof path, dir, name) ? NULL : fopen(path, "w");
-  if (!f) snprintf(err, errlen, "%s/%s: cannot write", dir, name);
-  else fprintf(f, "%s\n", header);
+  if (!f) {
+    snprintf(err, errlen, "%s/%s: cannot write", dir, name);
+    return NULL;
+  }
+  *buffer = sc_table_buffer(f);
+  fprintf(f, "%s\n", header);
   return f;
 }
 
@@ -293,16 +373,19 @@ static long checkpoint_rows(const sc_checkpoint *ck, const char *name) {
   return -1;
 }
 
-/* A table: new with its header, or for a resumed run (ck) the earlier one cut back to the checkpoint. */
-static FILE *table(const char *dir, const sc_checkpoint *ck, const char *name, const char *header, char *err,
-                   size_t errlen) {
-  if (!ck) return open_table(dir, name, header, err, errlen);
+/* A table: new with its header, or for a resumed run (ck) the earlier one
+ * cut back to the checkpoint; *buffer: its stdio buffer, to free after it is closed. */
+static FILE *table(const char *dir, const sc_checkpoint *ck, const char *name, const char *header, char **buffer,
+                   char *err, size_t errlen) {
+  if (!ck) return open_table(dir, name, header, buffer, err, errlen);
   char path[4096];
   if (sc_path_join(path, sizeof path, dir, name)) {
     snprintf(err, errlen, "%s: path too long", dir);
     return NULL;
   }
-  return sc_table_reopen(path, checkpoint_bytes(ck, name), err, errlen);
+  FILE *f = sc_table_reopen(path, checkpoint_bytes(ck, name), err, errlen);
+  if (f) *buffer = sc_table_buffer(f);
+  return f;
 }
 
 /* Opens every output of the run (scene.resolved.yaml written first, as
@@ -324,7 +407,8 @@ static int open_outputs(const sc_scene *scene, writers *out, const sc_checkpoint
   out->scene_text = text;
   out->by_size_desc = malloc((size_t)c->n * sizeof *out->by_size_desc);
   out->by_size = malloc((size_t)c->n * sizeof *out->by_size);
-  if (!out->by_size_desc || !out->by_size) {
+  out->row = malloc((size_t)(c->n + 8) * SC_NUMBER_ROOM + 2); /* the widest: field.csv's */
+  if (!out->by_size_desc || !out->by_size || !out->row) {
     snprintf(err, errlen, "out of memory");
     return -1;
   }
@@ -336,7 +420,8 @@ static int open_outputs(const sc_scene *scene, writers *out, const sc_checkpoint
   }
   /* physical scenes: time in seconds (and z, x in metres) at the end of each row */
   const int dim = c->time_scale > 0;
-  out->distance = table(c->out_dir, ck, "segregation.csv", dim ? "t,segregation_distance,t_s" : "t,segregation_distance", err, errlen);
+  out->distance = table(c->out_dir, ck, "segregation.csv", dim ? "t,segregation_distance,t_s" : "t,segregation_distance",
+                        &out->buffers[3], err, errlen);
   if (!out->distance) return -1;
   if (c->write_field) {
     /* the header: t,column,cell,x,z and every species name */
@@ -350,21 +435,24 @@ static int open_outputs(const sc_scene *scene, writers *out, const sc_checkpoint
     size_t k = (size_t)snprintf(header, len, "t,column,cell,x,z");
     for (int q = 0; q < c->n; q++) k += (size_t)snprintf(header + k, len - k, ",%s", c->names[q]);
     if (dim) snprintf(header + k, len - k, ",t_s,x_m,z_m");
-    out->field = table(c->out_dir, ck, "field.csv", header, err, errlen);
+    out->field = table(c->out_dir, ck, "field.csv", header, &out->buffers[2], err, errlen);
     free(header);
     if (!out->field) return -1;
   }
   if (c->nevents || c->ntriggers || c->has_rates) {
     out->events = table(c->out_dir, ck, "events.csv",
-                        dim ? "t,kind,species,cells,volume_moved,t_s" : "t,kind,species,cells,volume_moved", err, errlen);
+                        dim ? "t,kind,species,cells,volume_moved,t_s" : "t,kind,species,cells,volume_moved",
+                        &out->buffers[0], err, errlen);
     if (!out->events) return -1;
     out->sizes = table(c->out_dir, ck, "sizes.csv", dim ? "t,species,size,volume,cdf,t_s" : "t,species,size,volume,cdf",
-                       err, errlen);
+                       &out->buffers[1], err, errlen);
     if (!out->sizes) return -1;
   }
   if (out->csv && (ck ? sc_column_reopen(out->csv, c->out_dir, c, checkpoint_bytes(ck, "column.csv"), err, errlen)
                       : sc_column_open(out->csv, c->out_dir, c, err, errlen))) {
-    out->csv = NULL; /* nothing open to close */
+    char cerr[512];
+    sc_column_close(out->csv, cerr, sizeof cerr); /* its memory; no file is open */
+    out->csv = NULL;
     return -1;
   }
   if (out->netcdf) {
@@ -391,8 +479,9 @@ static int close_outputs(writers *out, int failed_write, char *err, size_t errle
   free(out->by_size_desc);
   free(out->by_size);
   free((char *)out->scene_text);
+  free(out->row);
   out->by_size_desc = out->by_size = NULL;
-  out->scene_text = NULL;
+  out->scene_text = out->row = NULL;
   char cerr[512];
   if (out->csv && sc_column_close(out->csv, cerr, sizeof cerr) && !rc) {
     snprintf(err, errlen, "%s", cerr);
@@ -404,6 +493,7 @@ static int close_outputs(writers *out, int failed_write, char *err, size_t errle
   }
   out->csv = NULL;
   out->netcdf = NULL;
+  for (int k = 0; k < 4; k++) free(out->buffers[k]), out->buffers[k] = NULL; /* their files are closed */
   return rc;
 }
 
@@ -434,7 +524,8 @@ static sc_status run_with_outputs(const sc_scene *scene, sc_setup *setup, const 
     table_ref t[SC_CHECKPOINT_FILES];
     const int n = list_tables(&out, t);
     for (int k = 0; k < n; k++) fflush(t[k].f); /* the headers: the first point a failure cuts back to */
-    mark_complete(&out);
+    mark_output(&out, 1);
+    out.last_flush = monotonic_seconds();
   }
   const sc_sim_io io = {.sink = output_sink,
                         .event_sink = out.events ? event_sink : NULL,

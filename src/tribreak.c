@@ -134,14 +134,20 @@ sc_status sc_tribreak_run(const sc_tribreak_options *o, char *err, size_t errlen
     double total = 0;
     for (int j = 0; j < tb.nclass; j++)
       for (int s = 0; s < 4; s++) {
-        fprintf(tab, "%ld,%d,%.17g,%d,%lld\n", step, j, pow(3.0, -j), s + 3, tb.count[j][s]);
+        fprintf(tab, "%ld,%d,", step, j);
+        sc_fput_number(tab, pow(3.0, -j));
+        fprintf(tab, ",%d,%lld\n", s + 3, tb.count[j][s]);
         total += (double)tb.count[j][s] * shape_area(j, s + 3);
       }
     double passing = 0;
     int k = 0;
     for (int j = tb.nclass - 1; j >= 0; j--) {
       for (int s = 0; s < 4; s++) passing += (double)tb.count[j][s] * shape_area(j, s + 3);
-      fprintf(cdf, "%ld,%.17g,%.17g\n", step, pow(3.0, -j), passing / total);
+      fprintf(cdf, "%ld,", step);
+      sc_fput_number(cdf, pow(3.0, -j));
+      fputc(',', cdf);
+      sc_fput_number(cdf, passing / total);
+      fputc('\n', cdf);
       if (nseries < 16) xs[nseries][k] = pow(3.0, -j), ys[nseries][k++] = passing / total;
     }
     if (nseries < 16) {

@@ -173,9 +173,14 @@ sc_status sc_workprec(const sc_scene *scene, const sc_workprec_options *o, char 
     goto done;
   }
   fprintf(f, "method,setting,err_max,err_rms,wall_s,rhs_evals,steps,newton_iters\n");
-  for (int k = 0; k < nrows; k++)
-    fprintf(f, "%s,%s,%.17g,%.17g,%.17g,%ld,%ld,%ld\n", method_names[rows[k].method], rows[k].setting, rows[k].err_max,
-            rows[k].err_rms, rows[k].wall, rows[k].rhs, rows[k].steps, rows[k].newton);
+  for (int k = 0; k < nrows; k++) {
+    char e1[SC_SHORTEST_MAX], e2[SC_SHORTEST_MAX], w[SC_SHORTEST_MAX];
+    sc_format_shortest(rows[k].err_max, e1);
+    sc_format_shortest(rows[k].err_rms, e2);
+    sc_format_shortest(rows[k].wall, w);
+    fprintf(f, "%s,%s,%s,%s,%s,%ld,%ld,%ld\n", method_names[rows[k].method], rows[k].setting, e1, e2, w, rows[k].rhs,
+            rows[k].steps, rows[k].newton);
+  }
   if (fclose(f) != 0) {
     snprintf(err, errlen, "%s: write failed", path);
     st = SC_ERR_IO;

@@ -10,6 +10,11 @@ endforeach()
 
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:segcrush>)
 
+# every number of the text tables of real runs read back (against run.nc and the run itself)
+add_executable(test_roundtrip test_roundtrip.c)
+target_link_libraries(test_roundtrip PRIVATE sc_test_support PkgConfig::NETCDF)
+add_test(NAME roundtrip COMMAND test_roundtrip ${CMAKE_SOURCE_DIR}/cases WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
 add_executable(test_stiff test_stiff.c)
 target_link_libraries(test_stiff PRIVATE sc_test_support)
 add_test(NAME stiff COMMAND test_stiff ${CMAKE_SOURCE_DIR}/cases/stiff)

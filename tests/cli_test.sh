@@ -127,7 +127,8 @@ if [ $rc -eq 0 ] && grep -q "solver.local_speed" keys.out && grep -q "eigen|gers
 "$SEGCRUSH" keys --markdown > keys.md
 if cmp -s keys.md "$(dirname "$SEGCRUSH_TEST_SOURCE")/docs/scenes.md"; then ok; else bad "docs/scenes.md differs from segcrush keys --markdown (regenerate it)"; fi
 
-# a good run: shape of column.csv, exact output times, the resolved scene reproduces it bit for bit
+# a good run: shape of column.csv, exact output times (the doubles nearest k/100, in their shortest
+# round-trip text), the resolved scene reproduces it bit for bit
 good_scene > good.yaml
 if "$SEGCRUSH" check good.yaml > check.out && grep -q "ok (scene 'cli', 3 species, 10 cells" check.out; then ok; else bad "check"; fi
 "$SEGCRUSH" run good.yaml --out runA --quiet; rc=$?
@@ -136,7 +137,7 @@ lines=$(wc -l < runA/column.csv)
 if [ "$lines" -eq $((1 + 6 * 10)) ]; then ok; else bad "column.csv has $lines lines, expected 61"; fi
 if [ "$(head -1 runA/column.csv)" = "t,z,s1,s2,s3" ]; then ok; else bad "header $(head -1 runA/column.csv)"; fi
 times=$(cut -d, -f1 runA/column.csv | tail -n +2 | uniq | tr '\n' ' ')
-if [ "$times" = "0 0.01 0.02 0.029999999999999999 0.040000000000000001 0.050000000000000003 " ]; then ok; else bad "output times: $times"; fi
+if [ "$times" = "0 0.01 0.02 0.03 0.04 0.05 " ]; then ok; else bad "output times: $times"; fi
 "$SEGCRUSH" run runA/scene.resolved.yaml --out runB --quiet || bad "rerun of the resolved scene"
 if cmp -s runA/column.csv runB/column.csv; then ok; else bad "the resolved scene does not reproduce the run"; fi
 grep -q '"exit_status": 0' runA/summary.json && grep -q '"steps": 50' runA/summary.json && grep -q '"rhs_evals": 101' runA/summary.json && ok || bad "summary.json"
@@ -149,7 +150,7 @@ if grep -q '"active_terms": \["segregation"\]' runE/summary.json && grep -q '"ac
 # erk writes at exactly k * output_dt
 "$SEGCRUSH" run good.yaml --out runD --quiet --set solver.method=erk || bad "erk run"
 times=$(cut -d, -f1 runD/column.csv | tail -n +2 | uniq | tr '\n' ' ')
-if [ "$times" = "0 0.01 0.02 0.029999999999999999 0.040000000000000001 0.050000000000000003 " ]; then ok; else bad "erk output times: $times"; fi
+if [ "$times" = "0 0.01 0.02 0.03 0.04 0.05 " ]; then ok; else bad "erk output times: $times"; fi
 
 # imex and bdf report their Newton and KLU work in summary.json
 for m in imex bdf; do

@@ -79,3 +79,49 @@ double *t_history(const sc_scene *scene, long *nout, sc_run_report *report) {
   *nout = h.count;
   return h.data;
 }
+
+/* Every decimal of at most k digits is one of k digits (zeros appended), so
+ * this answers "k digits or fewer". The texts that read back to x form an
+ * interval around x, so if any k-digit decimal lies in it, so does the
+ * k-digit decimal next to x on that side (rounded down or rounded up). The
+ * correctly rounded k-digit decimal (snprintf %.*e) is one of these two and
+ * the other is one unit of its last digit away, so trying it and its
+ * neighbours on both sides tries both. */
+int t_k_digits_round_trip(double x, int k) {
+  if (k < 1 || !isfinite(x)) return 0;
+  char buf[64];
+  snprintf(buf, sizeof buf, "%.*e", k - 1, x);
+  const char *e = strchr(buf, 'e');
+  const int e10 = atoi(e + 1);
+  long long m = 0; /* the k digits as a whole number */
+  for (const char *p = buf; p < e; p++)
+    if (*p >= '0' && *p <= '9') m = 10 * m + (*p - '0');
+  for (int step = -1; step <= 1; step++) {
+    if (m + step <= 0) continue;
+    char cand[64];
+    snprintf(cand, sizeof cand, "%s%llde%d", signbit(x) ? "-" : "", m + step, e10 - (k - 1));
+    const double back = strtod(cand, NULL);
+    if (memcmp(&back, &x, sizeof x) == 0) return 1;
+  }
+  return 0;
+}
+
+int t_shortest_of(const char *text, size_t len, double x) {
+  char buf[64];
+  if (len == 0 || len >= sizeof buf) return 0;
+  memcpy(buf, text, len);
+  buf[len] = 0;
+  char *end;
+  const double back = strtod(buf, &end);
+  if (*end || memcmp(&back, &x, sizeof x) != 0) return 0;
+  if (!isfinite(x) || x == 0) return isfinite(x) ? !strcmp(buf, signbit(x) ? "-0" : "0") : 1;
+  int k = 0, lead = 1, last = 0; /* significant digits: from the first nonzero to the last nonzero before any exponent */
+  for (const char *p = buf; *p && *p != 'e'; p++) {
+    if (*p < '0' || *p > '9') continue;
+    if (lead && *p == '0') continue;
+    lead = 0;
+    k++;
+    if (*p != '0') last = k;
+  }
+  return last >= 1 && !t_k_digits_round_trip(x, last - 1);
+}

@@ -41,6 +41,14 @@ double *t_run(const sc_scene *scene, long *rhs_evals, long *steps);
  * frees); report may be NULL. */
 double *t_history(const sc_scene *scene, long *nout, sc_run_report *report);
 
+/* 1 when text (len characters) reads back through strtod to x exactly (the
+ * same bits) and no text of fewer significant digits does: the shortest
+ * round-trip text of x. An oracle built from strtod and snprintf alone. */
+int t_shortest_of(const char *text, size_t len, double x);
+
+/* Whether some decimal of k significant digits reads back to x (the oracle behind t_shortest_of). */
+int t_k_digits_round_trip(double x, int k);
+
 /* max |a - b| over len entries */
 double t_maxdiff(const double *a, const double *b, size_t len);
 

@@ -1,8 +1,9 @@
 /* Checkpoints and resume (docs/checkpoint.md). A 2D cyclic shear box with
  * every kind of breakage event (every, when: reversal, when: load) is run
  * once uninterrupted, and once in a child process that kills itself with
- * SIGKILL between its second and third checkpoint, leaving rows past the
- * checkpoint in every file and run.nc under its temporary name; then
+ * SIGKILL between its second and third checkpoint, after a pause that makes
+ * the tables flush (output/writer.h), leaving rows past the checkpoint in
+ * every file and run.nc under its temporary name; then
  * sc_resume continues it.
  *   heun: every output file equals the uninterrupted run's byte for byte
  *         (run.nc: every record variable equal to the bit).
@@ -16,9 +17,11 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "output/checkpoint.h"
+#include "output/writer.h"
 #include "support.h"
 
 static const char *box =
@@ -148,8 +151,16 @@ static int same_netcdf(const char *a, const char *b) {
 }
 
 static double kill_time;
+static int paused;
 static void kill_hook(void *data, double t, int part, double *ydot, int ncells, int m) {
   (void)data, (void)part, (void)ydot, (void)ncells, (void)m;
+  if (!paused && t >= kill_time - 0.1) {
+    /* the tables are flushed together SC_FLUSH_SECONDS after the last flush
+     * (the checkpoint's, at t = 2), so the next output goes to disk whole */
+    paused = 1;
+    const struct timespec nap = {(time_t)SC_FLUSH_SECONDS, 100000000L};
+    nanosleep(&nap, NULL);
+  }
   if (t >= kill_time) raise(SIGKILL); /* as kill -9 or a power cut: no clean-up at all */
 }
 

@@ -2,7 +2,8 @@
  * very double, no text with fewer significant digits does, among the texts
  * with as few digits it is the nearest one, and its layout is %g's (fixed
  * for 1e-4 <= |x| < 1e6). Checked on hard cases written out by hand and on
- * random doubles, against an oracle of C's own strtod and snprintf. */
+ * random doubles, against an oracle of C's own strtod and snprintf
+ * (t_k_digits_round_trip in support.c says why it is one). */
 #include <float.h>
 #include <math.h>
 #include <stdint.h>
@@ -51,33 +52,6 @@ static int parse_decimal(const char *s, decimal *d) {
   return 0;
 }
 
-/* Whether some decimal of k significant digits reads back to x. Every
- * decimal of at most k digits is one of k digits (zeros appended), so this
- * is the question for "k digits or fewer". The round-trip set of x is an
- * interval around x, so if any k-digit decimal lies in it, so does the
- * k-digit decimal next to x on that side: the one rounded down or the one
- * rounded up. The correctly rounded k-digit decimal (snprintf %.*e) is one
- * of these two, and the other is one unit in its last digit away; so trying
- * the correctly rounded one and its neighbours either side tries both. */
-static int k_digits_round_trip(double x, int k) {
-  if (k < 1) return 0;
-  char buf[64];
-  snprintf(buf, sizeof buf, "%.*e", k - 1, x);
-  char *e = strchr(buf, 'e');
-  const int e10 = atoi(e + 1);
-  long long m = 0; /* the k digits as an integer */
-  for (const char *p = buf; p < e; p++)
-    if (*p >= '0' && *p <= '9') m = 10 * m + (*p - '0');
-  for (int step = -1; step <= 1; step++) {
-    const long long mm = m + step;
-    if (mm <= 0) continue;
-    char cand[64];
-    snprintf(cand, sizeof cand, "%s%llde%d", x < 0 ? "-" : "", mm, e10 - (k - 1));
-    if (same_bits(strtod(cand, NULL), x)) return 1;
-  }
-  return 0;
-}
-
 static long checked = 0;
 
 /* Every property of the text of one finite x; quiet unless something fails. */
@@ -99,7 +73,8 @@ static void check_value(double x) {
   }
   const int k = d.ndigits;
   EXPECT(k >= 1 && k <= 17, "%.17g: '%s' has %d digits", x, text, k);
-  EXPECT(!k_digits_round_trip(x, k - 1), "%.17g: '%s' has %d digits, but %d suffice", x, text, k, k - 1);
+  EXPECT(!t_k_digits_round_trip(x, k - 1), "%.17g: '%s' has %d digits, but %d suffice", x, text, k, k - 1);
+  EXPECT(t_shortest_of(text, len, x), "%.17g: '%s' is not the shortest round-trip text", x, text);
   /* the nearest of the k-digit texts: printf's correctly rounded one when that reads back */
   char rn[64];
   snprintf(rn, sizeof rn, "%.*e", k - 1, x);
@@ -138,7 +113,7 @@ static uint64_t next(uint64_t *s) {
 
 int main(void) {
   /* the oracle itself: 0.1 needs 1 digit, 0.1 + 0.2 needs 17 */
-  EXPECT(k_digits_round_trip(0.1, 1) && !k_digits_round_trip(0.1 + 0.2, 16) && k_digits_round_trip(0.1 + 0.2, 17),
+  EXPECT(t_k_digits_round_trip(0.1, 1) && !t_k_digits_round_trip(0.1 + 0.2, 16) && t_k_digits_round_trip(0.1 + 0.2, 17),
          "the independent oracle is wrong");
   /* values where %.15g, %.16g and %.17g differ, and what %.17g wrote before */
   check_text(0.1, "0.1");                          /* %.17g: 0.10000000000000001 */

@@ -3,6 +3,8 @@
 #include "json.h"
 
 #include <errno.h>
+#include <stdio_ext.h> /* __fpending */
+#include <stdlib.h>
 #include <string.h>
 #include <fcntl.h>
 #include <math.h>
@@ -41,7 +43,46 @@ int sc_mkdir_p(const char *path, char *err, size_t errlen) {
   return 0;
 }
 
-/* The writer's settings and path; 0, or -1 with err set. */
+char *sc_put_number(char *p, char sep, double x) {
+  if (sep) *p++ = sep;
+  return p + sc_format_shortest(x, p);
+}
+
+char *sc_put_integer(char *p, char sep, long v) {
+  if (sep) *p++ = sep;
+  char digits[24];
+  int n = 0;
+  unsigned long u = v < 0 ? 0ul - (unsigned long)v : (unsigned long)v;
+  do digits[n++] = (char)('0' + u % 10); while (u /= 10);
+  if (v < 0) *p++ = '-';
+  while (n) *p++ = digits[--n];
+  return p;
+}
+
+int sc_fput_number(FILE *f, double x) {
+  char text[SC_SHORTEST_MAX];
+  sc_format_shortest(x, text);
+  return fputs(text, f);
+}
+
+char *sc_table_buffer(FILE *f) {
+  char *buf = malloc(SC_TABLE_BUFFER);
+  if (buf && setvbuf(f, buf, _IOFBF, SC_TABLE_BUFFER) != 0) {
+    free(buf);
+    return NULL;
+  }
+  return buf;
+}
+
+size_t sc_table_pending(FILE *f) { return __fpending(f); }
+
+/* ",z" (metres 0) or ",z_m" (metres 1) of cell i, as column_init wrote it */
+static char *column_z(const sc_column_writer *w, int i, int metres) {
+  return w->ztext + ((size_t)(w->t_scale > 0 ? 2 : 1) * i + metres) * (SC_NUMBER_ROOM + 1);
+}
+
+/* The writer's settings, path, row and the text of each cell's heights;
+ * 0, or -1 with err set. */
 static int column_init(sc_column_writer *w, const char *dir, const sc_config *cfg, char *err, size_t errlen) {
   w->n = cfg->n;
   w->nz = cfg->nz;
@@ -50,6 +91,18 @@ static int column_init(sc_column_writer *w, const char *dir, const sc_config *cf
   if (sc_path_join(w->path, sizeof w->path, dir, "column.csv")) {
     snprintf(err, errlen, "%s: path too long", dir);
     return -1;
+  }
+  const int units = w->t_scale > 0; /* z_m too */
+  w->row = malloc((size_t)(cfg->n + 4) * SC_NUMBER_ROOM + 2);
+  w->ztext = malloc((size_t)cfg->nz * (1 + units) * (SC_NUMBER_ROOM + 1));
+  if (!w->row || !w->ztext) {
+    snprintf(err, errlen, "out of memory for %s", w->path);
+    return -1;
+  }
+  const double dz = 1.0 / w->nz;
+  for (int i = 0; i < w->nz; i++) {
+    *sc_put_number(column_z(w, i, 0), ',', (i + 0.5) * dz) = 0;
+    if (units) *sc_put_number(column_z(w, i, 1), ',', (i + 0.5) * dz * w->z_scale) = 0;
   }
   return 0;
 }
@@ -61,6 +114,7 @@ int sc_column_open(sc_column_writer *w, const char *dir, const sc_config *cfg, c
     snprintf(err, errlen, "%s: cannot write: %s", w->path, strerror(errno));
     return -1;
   }
+  w->buffer = sc_table_buffer(w->f);
   fputs("t,z", w->f);
   for (int k = 0; k < cfg->n; k++) fprintf(w->f, ",%s", cfg->names[k]);
   if (w->t_scale > 0) fputs(",t_s,z_m", w->f); /* seconds and metres (physical.T, physical.s) */
@@ -81,18 +135,28 @@ FILE *sc_table_reopen(const char *path, long bytes, char *err, size_t errlen) {
 int sc_column_reopen(sc_column_writer *w, const char *dir, const sc_config *cfg, long bytes, char *err, size_t errlen) {
   if (column_init(w, dir, cfg, err, errlen)) return -1;
   w->f = sc_table_reopen(w->path, bytes, err, errlen);
+  if (w->f) w->buffer = sc_table_buffer(w->f);
   return w->f ? 0 : -1;
 }
 
 int sc_column_write(sc_column_writer *w, double t, const double *phi, char *err, size_t errlen) {
-  const double dz = 1.0 / w->nz;
+  /* t (and t_s) are the same in every row, z (and z_m) in every output: written once */
+  char tt[SC_NUMBER_ROOM], ts[SC_NUMBER_ROOM];
+  const size_t ttlen = (size_t)(sc_put_number(tt, 0, t) - tt);
+  const size_t tslen = w->t_scale > 0 ? (size_t)(sc_put_number(ts, ',', t * w->t_scale) - ts) : 0;
   for (int i = 0; i < w->nz; i++) {
-    fprintf(w->f, "%.17g,%.17g", t, (i + 0.5) * dz);
-    for (int k = 0; k < w->n; k++) fprintf(w->f, ",%.17g", phi[(size_t)i * w->n + k]);
-    if (w->t_scale > 0) fprintf(w->f, ",%.17g,%.17g", t * w->t_scale, (i + 0.5) * dz * w->z_scale);
-    fputc('\n', w->f);
+    char *p = w->row;
+    memcpy(p, tt, ttlen);
+    p = stpcpy(p + ttlen, column_z(w, i, 0));
+    for (int k = 0; k < w->n; k++) p = sc_put_number(p, ',', phi[(size_t)i * w->n + k]);
+    if (tslen) {
+      memcpy(p, ts, tslen);
+      p = stpcpy(p + tslen, column_z(w, i, 1));
+    }
+    *p++ = '\n';
+    fwrite(w->row, 1, (size_t)(p - w->row), w->f);
   }
-  if (fflush(w->f) != 0 || ferror(w->f)) {
+  if (ferror(w->f)) {
     snprintf(err, errlen, "%s: write failed: %s%s", w->path, strerror(errno),
              errno == ENOSPC ? " (the disk is full; every output is cut back to its last complete output time)" : "");
     return -1;
@@ -101,9 +165,12 @@ int sc_column_write(sc_column_writer *w, double t, const double *phi, char *err,
 }
 
 int sc_column_close(sc_column_writer *w, char *err, size_t errlen) {
-  if (!w->f) return 0;
-  const int bad = fclose(w->f) != 0;
+  const int bad = w->f && fclose(w->f) != 0;
   w->f = NULL;
+  free(w->buffer);
+  free(w->row);
+  free(w->ztext);
+  w->buffer = w->row = w->ztext = NULL;
   if (bad) snprintf(err, errlen, "%s: write failed", w->path);
   return bad ? -1 : 0;
 }

@@ -1,11 +1,13 @@
 /* Run output: column.csv (the history of every species over depth and time)
- * and summary.json. Floating point at full precision (%.17g). */
+ * and summary.json. Floating point at full precision: the shortest text that
+ * reads back to the same double (output/shortest.h). */
 #ifndef SC_WRITER_H
 #define SC_WRITER_H
 
 #include <stdio.h>
 
 #include "config/config.h"
+#include "output/shortest.h"
 #include "segcrush/segcrush.h"
 
 /* mkdir -p; 0 or -1 with err set. */
@@ -13,10 +15,39 @@ int sc_mkdir_p(const char *path, char *err, size_t errlen);
 /* Joins dir and name into buf; -1 when it does not fit. */
 int sc_path_join(char *buf, size_t len, const char *dir, const char *name);
 
+/* ---- text rows ---- */
+
+/* Room one number takes in a row: its separator and its text. */
+#define SC_NUMBER_ROOM (SC_SHORTEST_MAX + 1)
+/* Writes sep (none when 0) and x's shortest round-trip text at p, which has
+ * SC_NUMBER_ROOM bytes of room; returns the end (no NUL). */
+char *sc_put_number(char *p, char sep, double x);
+/* The same for a whole number (at most 21 characters). */
+char *sc_put_integer(char *p, char sep, long v);
+/* x's shortest round-trip text to f; fputs' result. */
+int sc_fput_number(FILE *f, double x);
+
+/* ---- buffering of the output tables ----
+ * Each table has a buffer of SC_TABLE_BUFFER bytes; the run flushes all of
+ * them together after an output time when one holds SC_FLUSH_PENDING bytes
+ * or SC_FLUSH_SECONDS have passed since the last flush (and at checkpoints
+ * and the end), so what is on disk ends at an output time of every table. */
+#define SC_TABLE_BUFFER (64 * 1024)
+#define SC_FLUSH_PENDING (32 * 1024)
+#define SC_FLUSH_SECONDS 1.0
+/* Gives f a buffer of SC_TABLE_BUFFER bytes; returns it, to be freed after
+ * f is closed (NULL when there is no memory for it: f keeps stdio's own). */
+char *sc_table_buffer(FILE *f);
+/* Bytes f holds that are not yet written. */
+size_t sc_table_pending(FILE *f);
+
 typedef struct sc_column_writer {
   FILE *f;
   int n, nz;
   double t_scale, z_scale; /* physical scenes: also t in s and z in m at the end of each row; else 0 */
+  char *row;               /* one row's text */
+  char *ztext;             /* nz x SC_NUMBER_ROOM: ",z" (and ",z_m" after it) of each cell, NUL-terminated */
+  char *buffer;            /* f's buffer (sc_table_buffer) */
   char path[4096];
 } sc_column_writer;
 
@@ -25,9 +56,10 @@ int sc_column_open(sc_column_writer *w, const char *dir, const sc_config *cfg, c
 int sc_column_reopen(sc_column_writer *w, const char *dir, const sc_config *cfg, long bytes, char *err, size_t errlen);
 /* path cut back to its first bytes and opened for appending; NULL with err set. */
 FILE *sc_table_reopen(const char *path, long bytes, char *err, size_t errlen);
-/* Writes the rows of one output time (phi: nz x n, cell-major) and flushes,
- * so that a run that fails later keeps what it wrote. */
+/* Writes the rows of one output time (phi: nz x n, cell-major) into f's
+ * buffer; the run flushes (see above). -1 with err set when a write failed. */
 int sc_column_write(sc_column_writer *w, double t, const double *phi, char *err, size_t errlen);
+/* Closes f (if still open) and frees the writer's memory. */
 int sc_column_close(sc_column_writer *w, char *err, size_t errlen);
 
 typedef struct sc_summary {
