@@ -66,8 +66,35 @@ file(WRITE ${CMAKE_BINARY_DIR}/generated/default_scene.h
   "/* generated from cases/default.yaml */\nstatic const unsigned char sc_default_scene[] = {${SC_DEFAULT_BYTES}};\n")
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cases/default.yaml)
 
+# What both the core and the picture module need (position-independent, as
+# the module is a shared object).
+add_library(segcrush_common OBJECT src/config/config.c src/output/paths.c)
+set_target_properties(segcrush_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(segcrush_common PRIVATE ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src)
+target_compile_definitions(segcrush_common PRIVATE _POSIX_C_SOURCE=200809L)
+
+# The modules (src/output/module.h): NetCDF (with HDF5 and what libnetcdf
+# brings: curl, GnuTLS, Kerberos, LDAP, ICU) and PLplot are loaded only by a
+# run that writes run.nc or a checkpoint, reads one, or draws, so neither
+# the core nor the executables link them. They are built beside segcrush,
+# where the loader looks for them; only their table is exported.
+add_library(segcrush_netcdf MODULE src/output/netcdf_run.c src/output/netcdf_checkpoint.c)
+target_link_libraries(segcrush_netcdf PRIVATE PkgConfig::NETCDF)
+add_library(segcrush_plot MODULE src/output/plot.c src/output/lines.c src/output/plot_module.c
+                                 $<TARGET_OBJECTS:segcrush_common>)
+target_link_libraries(segcrush_plot PRIVATE PkgConfig::PLPLOT m)
+foreach(mod segcrush_netcdf segcrush_plot)
+  set_target_properties(${mod} PROPERTIES PREFIX "" C_VISIBILITY_PRESET hidden
+                                          LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  target_include_directories(${mod} PRIVATE ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src)
+  target_compile_definitions(${mod} PRIVATE _POSIX_C_SOURCE=200809L)
+  if(NOT (SEGCRUSH_SANITIZE OR SEGCRUSH_FUZZ)) # the sanitizers' runtime comes from the executable
+    target_link_options(${mod} PRIVATE -Wl,--no-undefined)
+  endif()
+endforeach()
+
 add_library(segcrush_core STATIC
-  src/config/config.c
+  $<TARGET_OBJECTS:segcrush_common>
   src/scene/ynode.c
   src/scene/csvgrid.c
   src/scene/keys.c
@@ -104,8 +131,8 @@ add_library(segcrush_core STATIC
   src/workprec.c
   src/convergence.c
   src/tribreak.c
-  src/output/plot.c
-  src/output/lines.c
+  src/output/module.c
+  src/output/plot_load.c
   src/output/netcdf.c
   src/output/checkpoint.c
   src/output/json.c
@@ -123,12 +150,15 @@ target_include_directories(segcrush_core
   PUBLIC ${CMAKE_SOURCE_DIR}/include
   PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
 target_compile_definitions(segcrush_core PUBLIC _POSIX_C_SOURCE=200809L)
+# the last place the module loader looks: this build tree (tests, benchmarks and fuzzers live below it)
+set_property(SOURCE src/output/module.c APPEND PROPERTY COMPILE_DEFINITIONS SC_MODULE_BUILD_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(segcrush_core segcrush_netcdf segcrush_plot) # whatever links the core can load them
 set_source_files_properties(src/output/shortest.cc PROPERTIES COMPILE_OPTIONS "-fno-exceptions;-fno-rtti")
 # libstdc++'s to_chars goes into each binary, so no run loads libstdc++.so for it
 target_link_options(segcrush_core INTERFACE -static-libstdc++)
 target_link_libraries(segcrush_core
   PUBLIC SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::sunlinsolklu SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial
-         PkgConfig::YAML PkgConfig::LAPACKE PkgConfig::PLPLOT PkgConfig::NETCDF PkgConfig::ZLIB PkgConfig::JANSSON m)
+         PkgConfig::YAML PkgConfig::LAPACKE PkgConfig::ZLIB PkgConfig::JANSSON ${CMAKE_DL_LIBS} m)
 
 add_executable(segcrush src/cli/main.c src/cli/sweep_cmd.c src/cli/signals.c)
 target_include_directories(segcrush PRIVATE ${CMAKE_SOURCE_DIR}/src)

@@ -505,7 +505,7 @@ static sc_status run_with_outputs(const sc_scene *scene, sc_setup *setup, const 
                                   const sc_run_options *options, sc_run_report *report, char *err, size_t errlen) {
   const sc_config *c = sc_scene_config(scene);
   sc_column_writer col = {0};
-  sc_netcdf_writer nc = {.ncid = -1};
+  sc_netcdf_writer nc = {0};
   writers out = {.cfg = c, .csv = c->write_csv ? &col : NULL, .netcdf = c->write_netcdf ? &nc : NULL};
   char path[4096], terms[256] = "";
   double *drift = NULL;
@@ -637,10 +637,11 @@ static sc_status check_resume(const char *dir, const sc_scene *scene, const sc_s
                     have < 0 ? "missing" : "shorter than the checkpoint says", bytes);
   }
   if (c->write_netcdf && ck->netcdf_records > 0) {
-    const long have = nc_path ? sc_netcdf_records(nc_path) : -1;
+    char why[2048] = "none there";
+    const long have = nc_path ? sc_netcdf_records(nc_path, why, sizeof why) : -1;
     if (have < 0)
-      return refuse(err, errlen, "%s: no readable run.nc (or run.nc.tmp) to carry %ld records over from", dir,
-                    ck->netcdf_records);
+      return refuse(err, errlen, "%s: no readable run.nc (or run.nc.tmp) to carry %ld records over from (%s)", dir,
+                    ck->netcdf_records, why);
     if (have < ck->netcdf_records)
       return refuse(err, errlen, "%s: holds %ld records; the checkpoint needs %ld", nc_path, have, ck->netcdf_records);
   }

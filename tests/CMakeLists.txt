@@ -7,6 +7,9 @@ foreach(t shortest bmatrix speed heun_parity invariants logistic failure jacobia
   target_link_libraries(test_${t} PRIVATE sc_test_support)
   add_test(NAME ${t} COMMAND test_${t} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
+# these read run.nc themselves, as any reader would (segcrush loads NetCDF through its module)
+target_link_libraries(test_netcdf PRIVATE PkgConfig::NETCDF)
+target_link_libraries(test_checkpoint PRIVATE PkgConfig::NETCDF)
 
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:segcrush>)
 
@@ -22,6 +25,7 @@ add_test(NAME stiff COMMAND test_stiff ${CMAKE_SOURCE_DIR}/cases/stiff)
 add_test(NAME layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.sh)
 add_test(NAME resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.sh $<TARGET_FILE:segcrush>)
 add_test(NAME files COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/files_test.sh $<TARGET_FILE:segcrush>)
+add_test(NAME modules COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/modules_test.sh $<TARGET_FILE:segcrush>)
 
 add_executable(test_hqr test_hqr.c)
 target_link_libraries(test_hqr PRIVATE sc_test_support)

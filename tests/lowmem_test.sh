@@ -8,7 +8,7 @@ bin="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$work"
-limit=140000 # KiB: the libraries fit, a million-cell operator does not
+limit=80000 # KiB: the libraries fit (no NetCDF or PLplot: they load only when used), a million-cell operator does not
 if ! (ulimit -v $limit && "$bin" --version > /dev/null 2>&1); then
   echo "lowmem_test: segcrush cannot start under a $limit KiB address-space limit here: skipped"
   exit 77

@@ -2,8 +2,6 @@
  * output so far is kept), 2 bad scene or command line (nothing written),
  * 3 an output file could not be written, 128 + N stopped by signal N after
  * writing a checkpoint (SIGINT 130, SIGTERM 143, SIGUSR1 138). */
-#define _GNU_SOURCE /* RTLD_DEFAULT */
-#include <dlfcn.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -45,19 +43,6 @@ static int report_end(const char *name, const char *dir, sc_status st, const sc_
   else if (st == SC_ERR_RUN)
     fprintf(stderr, "segcrush: nothing was written (the run stopped before its outputs were opened)\n");
   return st;
-}
-
-/* HDF5 (under NetCDF-4) closes its open files at exit; one whose close
- * failed on a full disk makes that crash (Debian's HDF5 1.10: a segfault in
- * H5F__close_cb after the run had already cut its outputs back and said why).
- * Every file segcrush opens it also closes, so HDF5's exit handler has
- * nothing to do: switch it off. HDF5 is loaded with libnetcdf, so it is
- * looked up rather than linked; H5dont_atexit must come before HDF5's first use. */
-static void keep_hdf5_off_exit(void) {
-  int (*dont_atexit)(void) = NULL;
-  void *sym = dlsym(RTLD_DEFAULT, "H5dont_atexit");
-  memcpy(&dont_atexit, &sym, sizeof dont_atexit);
-  if (dont_atexit) dont_atexit();
 }
 
 /* segcrush resume DIR [--set key=value]... [--checkpoint-every T] [--quiet] */
@@ -487,7 +472,6 @@ static int distance_command(int argc, char **argv) {
 }
 
 int main(int argc, char **argv) {
-  keep_hdf5_off_exit();
   if (argc < 2) {
     usage(stderr);
     return SC_ERR_SCENE;

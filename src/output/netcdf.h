@@ -1,5 +1,7 @@
 /* run.nc: the history in CF-style NetCDF-4, written to run.nc.tmp and renamed
- * when the run ends, so a killed run never leaves a truncated run.nc. */
+ * when the run ends, so a killed run never leaves a truncated run.nc. The
+ * NetCDF calls are in segcrush_netcdf.so (netcdf_module.h), loaded by the
+ * first sc_netcdf_open, sc_netcdf_records or checkpoint of a process. */
 #ifndef SC_NETCDF_H
 #define SC_NETCDF_H
 
@@ -7,16 +9,22 @@
 
 #include "config/config.h"
 
+struct sc_netcdf_module;
+
 typedef struct sc_netcdf_writer {
-  int ncid, phi_var, time_var;
-  int u_var, field_var; /* -1 when absent: no velocity; a column */
-  int time_s_var;       /* physical scenes: time in seconds; else -1 */
-  size_t nrec;
-  int n, nz, nx;
+  const struct sc_netcdf_module *mod; /* the loaded module; NULL before open */
+  void *nc;                           /* the module's writer */
+  size_t nrec;                        /* records written */
+  int opened;                         /* run.nc.tmp was set up whole (so it is renamed when finished) */
   const sc_config *cfg;
-  double *frame; /* n x nz x nx: phi(species, z[, x]) of one time */
+  double *u; /* nz: the velocity at the cell centres of one time; NULL without one */
   char tmp[4096], path[4096];
 } sc_netcdf_writer;
+
+/* The NetCDF module, loaded (HDF5's exit handler switched off before HDF5
+ * is first used); what: the file it is needed for, for the message. NULL
+ * with err set when it cannot be loaded. */
+const struct sc_netcdf_module *sc_netcdf_module_load(const char *what, char *err, size_t errlen);
 
 /* scene_text: the resolved scene, kept as a global attribute. */
 int sc_netcdf_open(sc_netcdf_writer *w, const char *dir, const sc_config *cfg, const char *scene_text, char *err,
@@ -27,8 +35,9 @@ int sc_netcdf_write(sc_netcdf_writer *w, double t, const double *phi, const doub
 /* Makes what is written so far durable (at checkpoints and at the end; not
  * after every output, which made NetCDF output several times slower). */
 int sc_netcdf_sync(sc_netcdf_writer *w, char *err, size_t errlen);
-/* The records (output times) a run.nc holds; -1 when it cannot be read. */
-long sc_netcdf_records(const char *path);
+/* The records (output times) a run.nc holds; -1 with err set when it (or
+ * the module) cannot be read. */
+long sc_netcdf_records(const char *path, char *err, size_t errlen);
 /* A resumed run: copies the first nrec records of every record variable
  * from the earlier run's file into the freshly opened w. */
 int sc_netcdf_copy_records(sc_netcdf_writer *w, const char *from, size_t nrec, char *err, size_t errlen);

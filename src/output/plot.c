@@ -221,7 +221,7 @@ static void viridis_steps(int n, unsigned char (*rgb)[3]) {
 /* ---- heat maps of a run ---- */
 
 #include "config/config.h"
-#include "output/writer.h"
+#include "output/paths.h"
 
 typedef struct run_data {
   int n, nz, nt;

@@ -7,13 +7,10 @@
 #include <stdio.h>
 
 #include "config/config.h"
+#include "output/paths.h"
 #include "output/shortest.h"
 #include "segcrush/segcrush.h"
 
-/* mkdir -p; 0 or -1 with err set. */
-int sc_mkdir_p(const char *path, char *err, size_t errlen);
-/* Joins dir and name into buf; -1 when it does not fit. */
-int sc_path_join(char *buf, size_t len, const char *dir, const char *name);
 
 /* ---- text rows ---- */
 

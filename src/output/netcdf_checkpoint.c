@@ -1,0 +1,268 @@
+/* segcrush_netcdf.so, checkpoint.nc as NetCDF-4 (docs/checkpoint.md lists
+ * every variable and attribute). The state is stored with HDF5's Fletcher-32
+ * filter, so a flipped byte in it fails the read, and with its own CRC-32
+ * beside it (computed and checked by the core, checkpoint.c, which also
+ * syncs and renames the file). */
+#include <netcdf.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "output/netcdf_module.h"
+#include "segcrush/segcrush.h"
+
+#define FORMAT_NAME "segcrush checkpoint"
+#define FORMAT_VERSION 1
+
+#define NCW(call)                                                                         \
+  do {                                                                                    \
+    const int nc_status_ = (call);                                                        \
+    if (nc_status_ != NC_NOERR) {                                                         \
+      snprintf(err, errlen, "%s: NetCDF: %s (writing the checkpoint)", tmp, nc_strerror(nc_status_)); \
+      goto fail;                                                                          \
+    }                                                                                     \
+  } while (0)
+
+static int put_long(int ncid, const char *name, long v) {
+  const long long x = v;
+  return nc_put_att_longlong(ncid, NC_GLOBAL, name, NC_INT64, 1, &x);
+}
+static int put_double(int ncid, const char *name, double v) {
+  return nc_put_att_double(ncid, NC_GLOBAL, name, NC_DOUBLE, 1, &v);
+}
+static int put_text(int ncid, int var, const char *name, const char *value) {
+  return nc_put_att_text(ncid, var, name, strlen(value), value);
+}
+
+int sc_ncmod_checkpoint_write(const char *tmp, const sc_checkpoint *ck, char *err, size_t errlen) {
+  int ncid = -1;
+  NCW(nc_create(tmp, NC_CLOBBER | NC_NETCDF4, &ncid));
+  int dcell, dcomp, dsp, vstate, vmass, droot = -1, varmed = -1, vgprev = -1, dfile = -1, vfname = -1, vfrows = -1,
+                                        vfbytes = -1;
+  NCW(nc_def_dim(ncid, "cell", (size_t)ck->ncells, &dcell));
+  NCW(nc_def_dim(ncid, "component", (size_t)ck->m, &dcomp));
+  NCW(nc_def_dim(ncid, "species", (size_t)ck->n, &dsp));
+  const int sdims[2] = {dcell, dcomp};
+  NCW(nc_def_var(ncid, "state", NC_DOUBLE, 2, sdims, &vstate));
+  NCW(nc_def_var_fletcher32(ncid, vstate, NC_FLETCHER32));
+  NCW(put_text(ncid, vstate, "long_name", "the evolved unknowns of every cell (cells column after column, base first)"));
+  NCW(put_text(ncid, vstate, "comment", "thesis pressure form: the first n - 1 species (the last is 1 - sum); else all n"));
+  NCW(nc_def_var(ncid, "mass0", NC_DOUBLE, 1, &dsp, &vmass));
+  NCW(put_text(ncid, vmass, "long_name", "initial mean volume fraction of each species (for the mass drift)"));
+  if (ck->nroots > 0) {
+    NCW(nc_def_dim(ncid, "root", (size_t)ck->nroots, &droot));
+    NCW(nc_def_var(ncid, "trigger_armed", NC_INT, 1, &droot, &varmed));
+    NCW(put_text(ncid, varmed, "long_name", "state trigger armed (1) or waiting to fall below its criterion (0)"));
+    NCW(nc_def_var(ncid, "trigger_last", NC_DOUBLE, 1, &droot, &vgprev));
+    NCW(put_text(ncid, vgprev, "long_name", "each trigger criterion's value at the last step"));
+  }
+  if (ck->nfiles > 0) {
+    NCW(nc_def_dim(ncid, "file", (size_t)ck->nfiles, &dfile));
+    NCW(nc_def_var(ncid, "file_name", NC_STRING, 1, &dfile, &vfname));
+    NCW(nc_def_var(ncid, "file_rows", NC_INT64, 1, &dfile, &vfrows));
+    NCW(put_text(ncid, vfrows, "long_name", "lines the output file holds at the checkpoint, header included"));
+    NCW(nc_def_var(ncid, "file_bytes", NC_INT64, 1, &dfile, &vfbytes));
+    NCW(put_text(ncid, vfbytes, "long_name", "bytes the output file holds at the checkpoint"));
+  }
+  NCW(put_text(ncid, NC_GLOBAL, "format", FORMAT_NAME));
+  NCW(put_long(ncid, "format_version", FORMAT_VERSION));
+  NCW(put_text(ncid, NC_GLOBAL, "source", "segcrush " SC_VERSION));
+  NCW(put_double(ncid, "t", ck->t));
+  NCW(put_double(ncid, "output_dt", ck->output_dt));
+  NCW(put_double(ncid, "output_t_base", ck->t_base));
+  NCW(put_long(ncid, "output_k_base", ck->k_base));
+  NCW(put_long(ncid, "output_next_k", ck->next_k));
+  NCW(put_long(ncid, "next_event", ck->next_event));
+  NCW(put_text(ncid, NC_GLOBAL, "method", ck->method));
+  NCW(put_double(ncid, "dt", ck->dt));
+  NCW(put_double(ncid, "rtol", ck->rtol));
+  NCW(put_double(ncid, "atol", ck->atol));
+  NCW(put_long(ncid, "steps", ck->steps));
+  NCW(put_long(ncid, "error_test_fails", ck->error_test_fails));
+  NCW(put_long(ncid, "conv_fails", ck->conv_fails));
+  NCW(put_long(ncid, "rhs_explicit", ck->rhs_explicit));
+  NCW(put_long(ncid, "rhs_implicit", ck->rhs_implicit));
+  NCW(put_long(ncid, "newton_iters", ck->newton_iters));
+  NCW(put_long(ncid, "lin_setups", ck->lin_setups));
+  NCW(put_long(ncid, "jac_evals", ck->jac_evals));
+  NCW(put_long(ncid, "klu_factorizations", ck->klu_factorizations));
+  NCW(put_double(ncid, "last_step", ck->last_step));
+  NCW(put_long(ncid, "events", ck->events));
+  NCW(put_double(ncid, "volume_moved", ck->volume_moved));
+  NCW(put_double(ncid, "max_sum_error", ck->max_sum_error));
+  NCW(put_double(ncid, "wall_seconds", ck->wall_seconds));
+  NCW(put_long(ncid, "checkpoints", ck->checkpoints));
+  NCW(put_long(ncid, "signal", ck->signal));
+  NCW(put_long(ncid, "netcdf_records", ck->netcdf_records));
+  NCW(put_long(ncid, "state_crc32", (long)ck->state_crc));
+  NCW(put_long(ncid, "scene_crc32", (long)ck->scene_crc));
+  NCW(put_text(ncid, NC_GLOBAL, "scene", ck->scene_text));
+  NCW(nc_enddef(ncid));
+  NCW(nc_put_var_double(ncid, vstate, ck->y));
+  NCW(nc_put_var_double(ncid, vmass, ck->mass0));
+  if (ck->nroots > 0) {
+    NCW(nc_put_var_int(ncid, varmed, ck->armed));
+    NCW(nc_put_var_double(ncid, vgprev, ck->gprev));
+  }
+  for (int f = 0; f < ck->nfiles; f++) {
+    const size_t at = (size_t)f;
+    const char *name = ck->file_name[f];
+    const long long rows = ck->file_rows[f], bytes = ck->file_bytes[f];
+    NCW(nc_put_var1_string(ncid, vfname, &at, &name));
+    NCW(nc_put_var1_longlong(ncid, vfrows, &at, &rows));
+    NCW(nc_put_var1_longlong(ncid, vfbytes, &at, &bytes));
+  }
+  {
+    const int st = nc_close(ncid);
+    ncid = -1;
+    if (st != NC_NOERR) {
+      snprintf(err, errlen, "%s: NetCDF: %s (closing the checkpoint)", tmp, nc_strerror(st));
+      goto fail;
+    }
+  }
+  return 0;
+fail:
+  if (ncid >= 0) nc_close(ncid);
+  return -1;
+}
+
+#define NCR(call, what)                                                                            \
+  do {                                                                                             \
+    const int nc_status_ = (call);                                                                 \
+    if (nc_status_ != NC_NOERR) {                                                                  \
+      snprintf(err, errlen, "%s: not a readable segcrush checkpoint (%s: NetCDF: %s)", path, what, \
+               nc_strerror(nc_status_));                                                           \
+      goto fail;                                                                                   \
+    }                                                                                              \
+  } while (0)
+
+static int get_long(int ncid, const char *name, long *v) {
+  long long x = 0;
+  const int st = nc_get_att_longlong(ncid, NC_GLOBAL, name, &x);
+  *v = (long)x;
+  return st;
+}
+static int get_double(int ncid, const char *name, double *v) { return nc_get_att_double(ncid, NC_GLOBAL, name, v); }
+
+/* A text attribute as a fresh NUL-terminated string, or NULL. */
+static char *get_text(int ncid, const char *name) {
+  size_t len = 0;
+  if (nc_inq_attlen(ncid, NC_GLOBAL, name, &len) != NC_NOERR) return NULL;
+  char *s = malloc(len + 1);
+  if (!s) return NULL;
+  if (nc_get_att_text(ncid, NC_GLOBAL, name, s) != NC_NOERR) {
+    free(s);
+    return NULL;
+  }
+  s[len] = 0;
+  return s;
+}
+
+static int dim_len(int ncid, const char *name, size_t *len) {
+  int d;
+  const int st = nc_inq_dimid(ncid, name, &d);
+  return st != NC_NOERR ? st : nc_inq_dimlen(ncid, d, len);
+}
+
+int sc_ncmod_checkpoint_read(const char *path, sc_checkpoint *ck, char *err, size_t errlen) {
+  int ncid = -1, v;
+  NCR(nc_open(path, NC_NOWRITE, &ncid), "open");
+  char *format = get_text(ncid, "format");
+  const int ours = format && !strcmp(format, FORMAT_NAME);
+  free(format);
+  long version = 0;
+  if (!ours || get_long(ncid, "format_version", &version) || version != FORMAT_VERSION) {
+    snprintf(err, errlen, "%s: not a segcrush checkpoint of format version %d", path, FORMAT_VERSION);
+    goto fail;
+  }
+  size_t ncells, m, n, nroots = 0, nfiles = 0;
+  NCR(dim_len(ncid, "cell", &ncells), "dimension cell");
+  NCR(dim_len(ncid, "component", &m), "dimension component");
+  NCR(dim_len(ncid, "species", &n), "dimension species");
+  dim_len(ncid, "root", &nroots);
+  dim_len(ncid, "file", &nfiles);
+  if (nfiles > SC_CHECKPOINT_FILES) {
+    snprintf(err, errlen, "%s: %zu output files listed; at most %d", path, nfiles, SC_CHECKPOINT_FILES);
+    goto fail;
+  }
+  ck->ncells = (long)ncells, ck->m = (int)m, ck->n = (int)n, ck->nroots = (int)nroots, ck->nfiles = (int)nfiles;
+  ck->y = malloc(ncells * m * sizeof *ck->y);
+  ck->mass0 = malloc(n * sizeof *ck->mass0);
+  ck->armed = malloc((nroots + 1) * sizeof *ck->armed);
+  ck->gprev = malloc((nroots + 1) * sizeof *ck->gprev);
+  if (!ck->y || !ck->mass0 || !ck->armed || !ck->gprev) {
+    snprintf(err, errlen, "%s: out of memory reading the checkpoint", path);
+    goto fail;
+  }
+  NCR(nc_inq_varid(ncid, "state", &v), "variable state");
+  NCR(nc_get_var_double(ncid, v, ck->y), "reading the state (a checksum failure means the file is corrupt)");
+  NCR(nc_inq_varid(ncid, "mass0", &v), "variable mass0");
+  NCR(nc_get_var_double(ncid, v, ck->mass0), "reading mass0");
+  if (nroots) {
+    NCR(nc_inq_varid(ncid, "trigger_armed", &v), "variable trigger_armed");
+    NCR(nc_get_var_int(ncid, v, ck->armed), "reading trigger_armed");
+    NCR(nc_inq_varid(ncid, "trigger_last", &v), "variable trigger_last");
+    NCR(nc_get_var_double(ncid, v, ck->gprev), "reading trigger_last");
+  }
+  if (nfiles) {
+    int vn, vr, vb;
+    NCR(nc_inq_varid(ncid, "file_name", &vn), "variable file_name");
+    NCR(nc_inq_varid(ncid, "file_rows", &vr), "variable file_rows");
+    NCR(nc_inq_varid(ncid, "file_bytes", &vb), "variable file_bytes");
+    for (size_t f = 0; f < nfiles; f++) {
+      char *name = NULL;
+      long long rows, bytes;
+      NCR(nc_get_var1_string(ncid, vn, &f, &name), "reading file_name");
+      snprintf(ck->file_name[f], sizeof ck->file_name[f], "%s", name ? name : "");
+      nc_free_string(1, &name);
+      NCR(nc_get_var1_longlong(ncid, vr, &f, &rows), "reading file_rows");
+      NCR(nc_get_var1_longlong(ncid, vb, &f, &bytes), "reading file_bytes");
+      ck->file_rows[f] = (long)rows, ck->file_bytes[f] = (long)bytes;
+    }
+  }
+  long next_event = 0, sig = 0, state_crc = 0, scene_crc = 0;
+  NCR(get_double(ncid, "t", &ck->t), "attribute t");
+  NCR(get_double(ncid, "output_dt", &ck->output_dt), "attribute output_dt");
+  NCR(get_double(ncid, "output_t_base", &ck->t_base), "attribute output_t_base");
+  NCR(get_long(ncid, "output_k_base", &ck->k_base), "attribute output_k_base");
+  NCR(get_long(ncid, "output_next_k", &ck->next_k), "attribute output_next_k");
+  NCR(get_long(ncid, "next_event", &next_event), "attribute next_event");
+  NCR(get_double(ncid, "dt", &ck->dt), "attribute dt");
+  NCR(get_double(ncid, "rtol", &ck->rtol), "attribute rtol");
+  NCR(get_double(ncid, "atol", &ck->atol), "attribute atol");
+  NCR(get_long(ncid, "steps", &ck->steps), "attribute steps");
+  NCR(get_long(ncid, "error_test_fails", &ck->error_test_fails), "attribute error_test_fails");
+  NCR(get_long(ncid, "conv_fails", &ck->conv_fails), "attribute conv_fails");
+  NCR(get_long(ncid, "rhs_explicit", &ck->rhs_explicit), "attribute rhs_explicit");
+  NCR(get_long(ncid, "rhs_implicit", &ck->rhs_implicit), "attribute rhs_implicit");
+  NCR(get_long(ncid, "newton_iters", &ck->newton_iters), "attribute newton_iters");
+  NCR(get_long(ncid, "lin_setups", &ck->lin_setups), "attribute lin_setups");
+  NCR(get_long(ncid, "jac_evals", &ck->jac_evals), "attribute jac_evals");
+  NCR(get_long(ncid, "klu_factorizations", &ck->klu_factorizations), "attribute klu_factorizations");
+  NCR(get_double(ncid, "last_step", &ck->last_step), "attribute last_step");
+  NCR(get_long(ncid, "events", &ck->events), "attribute events");
+  NCR(get_double(ncid, "volume_moved", &ck->volume_moved), "attribute volume_moved");
+  NCR(get_double(ncid, "max_sum_error", &ck->max_sum_error), "attribute max_sum_error");
+  NCR(get_double(ncid, "wall_seconds", &ck->wall_seconds), "attribute wall_seconds");
+  NCR(get_long(ncid, "checkpoints", &ck->checkpoints), "attribute checkpoints");
+  NCR(get_long(ncid, "signal", &sig), "attribute signal");
+  NCR(get_long(ncid, "netcdf_records", &ck->netcdf_records), "attribute netcdf_records");
+  NCR(get_long(ncid, "state_crc32", &state_crc), "attribute state_crc32");
+  NCR(get_long(ncid, "scene_crc32", &scene_crc), "attribute scene_crc32");
+  ck->next_event = (int)next_event, ck->signal = (int)sig;
+  ck->state_crc = (unsigned long)state_crc, ck->scene_crc = (unsigned long)scene_crc;
+  char *method = get_text(ncid, "method");
+  snprintf(ck->method, sizeof ck->method, "%s", method ? method : "");
+  free(method);
+  char *scene = get_text(ncid, "scene");
+  if (!scene) {
+    snprintf(err, errlen, "%s: not a readable segcrush checkpoint (no scene attribute)", path);
+    goto fail;
+  }
+  ck->scene_text = scene;
+  nc_close(ncid);
+  return 0;
+fail:
+  if (ncid >= 0) nc_close(ncid);
+  return -1;
+}

@@ -1,0 +1,12 @@
+/* Paths of output files: shared by the core and segcrush_plot.so. */
+#ifndef SC_PATHS_H
+#define SC_PATHS_H
+
+#include <stddef.h>
+
+/* mkdir -p; 0 or -1 with err set. */
+int sc_mkdir_p(const char *path, char *err, size_t errlen);
+/* Joins dir and name into buf; -1 when it does not fit. */
+int sc_path_join(char *buf, size_t len, const char *dir, const char *name);
+
+#endif

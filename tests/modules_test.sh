@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# NetCDF and PLplot are loaded only when a run needs them (src/output/module.h):
+#  - a run that writes neither run.nc nor pictures loads no NetCDF, HDF5 or
+#    PLplot library (the dynamic loader's own account, LD_DEBUG=libs), and
+#    runs where no module can be found at all;
+#  - a run with run.nc, a checkpoint or --plot loads them and writes the files;
+#  - a module that cannot be found is an error that names it, with the exit
+#    status README gives: 3 for a file that cannot be written (run.nc, a
+#    checkpoint, a picture), 2 for a checkpoint a resume cannot read.
+set -u
+. "$(dirname "$0")/shlib.sh" "$1"
+scene="$cases/thesis/parity_bi.yaml"
+quick=(--set time.t_end=0.05 --quiet)
+heavy='lib(netcdf|hdf5|plplot|curl|gnutls|ldap|icuuc)'
+
+LD_DEBUG=libs "$bin" run "$scene" --out plain "${quick[@]}" 2> plain.libs && ok || bad "plain run failed"
+loaded=$(grep -Eo "calling init: [^ ]+" plain.libs | grep -Ec "$heavy")
+[ "$loaded" = 0 ] && ok || bad "a run without run.nc or pictures loaded: $(grep -Eo "calling init: [^ ]+" plain.libs | grep -E "$heavy" | tr '\n' ' ')"
+grep -q "calling init: .*libsundials_arkode" plain.libs && ok || bad "LD_DEBUG=libs shows no library at all (cannot check)"
+
+LD_DEBUG=libs "$bin" run "$scene" --out nc "${quick[@]}" --set output.format=both 2> nc.libs && ok || bad "run.nc run failed"
+grep -Eq "calling init: .*libnetcdf" nc.libs && grep -q "calling init: .*segcrush_netcdf.so" nc.libs && ok || bad "a run.nc run did not load the NetCDF module"
+grep -Eq "calling init: .*libplplot" nc.libs && bad "a run.nc run loaded PLplot" || ok
+ncdump -h nc/run.nc > /dev/null 2>&1 && ok || bad "run.nc not readable"
+cmp -s plain/column.csv nc/column.csv && ok || bad "column.csv differs with run.nc written beside it"
+
+LD_DEBUG=libs "$bin" run "$scene" --out pic "${quick[@]}" --plot 2> pic.libs && ok || bad "--plot run failed"
+grep -Eq "calling init: .*libplplot" pic.libs && ! grep -Eq "calling init: .*libnetcdf" pic.libs && ok || bad "a --plot run did not load PLplot alone"
+[ -s pic/plots/all_species.png ] && ok || bad "no picture"
+
+# no module anywhere: SEGCRUSH_MODULE_DIR is then the only place looked in
+export SEGCRUSH_MODULE_DIR="$work/none"
+"$bin" run "$scene" --out nomod "${quick[@]}" && ok || bad "a csv run needs a module"
+out=$("$bin" run "$scene" --out nomod_nc "${quick[@]}" --set output.format=netcdf 2>&1)
+rc=$?
+[ "$rc" = 3 ] && ok || bad "run.nc without its module: exit $rc, not 3: $out"
+case "$out" in *"run.nc needs the module segcrush_netcdf.so, which cannot be loaded"*"$work/none"*) ok ;; *) bad "message: $out" ;; esac
+out=$("$bin" run "$scene" --out nomod_pic "${quick[@]}" --plot 2>&1)
+rc=$?
+[ "$rc" = 3 ] && ok || bad "--plot without its module: exit $rc, not 3: $out"
+case "$out" in *"needs the module segcrush_plot.so"*) ok ;; *) bad "message: $out" ;; esac
+[ -s nomod_pic/column.csv ] && ok || bad "the run's tables are not kept when only the pictures fail"
+out=$("$bin" run "$scene" --out nomod_ck "${quick[@]}" --checkpoint-every 0.01 2>&1)
+rc=$?
+[ "$rc" = 3 ] && ok || bad "a checkpoint without its module: exit $rc, not 3: $out"
+case "$out" in *"checkpoint.nc needs the module segcrush_netcdf.so"*) ok ;; *) bad "message: $out" ;; esac
+unset SEGCRUSH_MODULE_DIR
+"$bin" run "$scene" --out ck --set time.t_end=0.1 --quiet --checkpoint-every 0.05 && ok || bad "checkpointed run failed"
+out=$(SEGCRUSH_MODULE_DIR="$work/none" "$bin" resume ck --set time.t_end=0.2 2>&1)
+rc=$?
+[ "$rc" = 2 ] && ok || bad "resume without its module: exit $rc, not 2: $out"
+case "$out" in *"segcrush_netcdf.so"*) ok ;; *) bad "message: $out" ;; esac
+# the module next to a copy of the executable (an installed layout) is found there
+mkdir -p inst/bin inst/lib/segcrush
+cp "$bin" inst/bin/ && cp "$(dirname "$bin")/segcrush_netcdf.so" inst/lib/segcrush/
+LD_DEBUG=libs inst/bin/segcrush run "$scene" --out inst_nc "${quick[@]}" --set output.format=netcdf 2> inst.libs && ok || bad "installed layout: run.nc run failed"
+grep -q "calling init: $work/inst/bin/../lib/segcrush/segcrush_netcdf.so" inst.libs && ok || bad "installed layout: the module was not taken from lib/segcrush"
+finish modules_test
