@@ -83,7 +83,13 @@ target_link_libraries(segcrush_netcdf PRIVATE PkgConfig::NETCDF)
 add_library(segcrush_plot MODULE src/output/plot.c src/output/lines.c src/output/plot_module.c
                                  $<TARGET_OBJECTS:segcrush_common>)
 target_link_libraries(segcrush_plot PRIVATE PkgConfig::PLPLOT m)
-foreach(mod segcrush_netcdf segcrush_plot)
+set(SC_MODULES segcrush_netcdf segcrush_plot)
+if(MPI_C_FOUND) # MPI likewise, for `segcrush sweep` under mpirun only (src/sweep/mpi_module.h)
+  add_library(segcrush_mpi MODULE src/sweep/sweep_mpi.c)
+  target_link_libraries(segcrush_mpi PRIVATE MPI::MPI_C)
+  list(APPEND SC_MODULES segcrush_mpi)
+endif()
+foreach(mod ${SC_MODULES})
   set_target_properties(${mod} PROPERTIES PREFIX "" C_VISIBILITY_PRESET hidden
                                           LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   target_include_directories(${mod} PRIVATE ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src)
@@ -139,10 +145,8 @@ add_library(segcrush_core STATIC
   src/output/manifest.c
   src/sweep/sweep.c)
 if(MPI_C_FOUND)
-  target_sources(segcrush_core PRIVATE src/sweep/sweep_mpi.c)
   target_compile_definitions(segcrush_core PUBLIC SC_HAVE_MPI=1)
-  target_link_libraries(segcrush_core PUBLIC MPI::MPI_C)
-  message(STATUS "segcrush: MPI found (${MPI_C_LIB_NAMES}): segcrush sweep deals members to MPI ranks")
+  message(STATUS "segcrush: MPI found (${MPI_C_LIB_NAMES}): segcrush sweep deals members to MPI ranks (segcrush_mpi.so)")
 else()
   message(STATUS "segcrush: MPI not found: segcrush sweep runs on one machine only")
 endif()
@@ -152,7 +156,7 @@ target_include_directories(segcrush_core
 target_compile_definitions(segcrush_core PUBLIC _POSIX_C_SOURCE=200809L)
 # the last place the module loader looks: this build tree (tests, benchmarks and fuzzers live below it)
 set_property(SOURCE src/output/module.c APPEND PROPERTY COMPILE_DEFINITIONS SC_MODULE_BUILD_DIR="${CMAKE_BINARY_DIR}")
-add_dependencies(segcrush_core segcrush_netcdf segcrush_plot) # whatever links the core can load them
+add_dependencies(segcrush_core ${SC_MODULES}) # whatever links the core can load them
 set_source_files_properties(src/output/shortest.cc PROPERTIES COMPILE_OPTIONS "-fno-exceptions;-fno-rtti")
 # libstdc++'s to_chars goes into each binary, so no run loads libstdc++.so for it
 target_link_options(segcrush_core INTERFACE -static-libstdc++)

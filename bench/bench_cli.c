@@ -7,6 +7,8 @@
  *               the scene already loaded;
  *   cli         `SEGCRUSH run SCENE --quiet --out DIR` plus the --set given,
  *               from fork to exit, and its ratio to in-process;
+ * each as wall time and as CPU time (user + system: less disturbed by other
+ * work on a shared machine, which wall time is not);
  * and, from one more CLI run, the shared objects the process loaded (the
  * dynamic loader's count, LD_DEBUG=libs) and the bytes it wrote. The issue
  * 14 target: cli within 1.5 x in-process for the 10-species thesis case at
@@ -17,6 +19,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -25,15 +28,25 @@
 #include "scene/scene.h"
 #include "simulate.h"
 
-static double now(void) {
+static double clock_s(clockid_t id) {
   struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
+  clock_gettime(id, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+static double now(void) { return clock_s(CLOCK_MONOTONIC); }
+
+/* user + system time of the children waited for so far */
+static double children_cpu(void) {
+  struct rusage ru;
+  getrusage(RUSAGE_CHILDREN, &ru);
+  return (double)(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) + 1e-6 * (double)(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
 }
 
 /* runs argv (NULL-terminated), its output to /dev/null; with ld_log the
- * dynamic loader logs what it loads to ld_log.PID; its exit status, or -1 */
-static int spawn(char *const *argv, const char *ld_log) {
+ * dynamic loader logs what it loads to ld_log.PID; its exit status, or -1;
+ * *cpu (may be NULL): the CPU time it took, user and system */
+static int spawn(char *const *argv, const char *ld_log, double *cpu) {
+  const double before = children_cpu();
   const pid_t pid = fork();
   if (pid == 0) {
     if (ld_log) setenv("LD_DEBUG", "libs", 1), setenv("LD_DEBUG_OUTPUT", ld_log, 1);
@@ -44,6 +57,7 @@ static int spawn(char *const *argv, const char *ld_log) {
   }
   int status = 0;
   if (pid < 0 || waitpid(pid, &status, 0) < 0) return -1;
+  if (cpu) *cpu = children_cpu() - before;
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -90,15 +104,16 @@ int main(int argc, char **argv) {
     return 2;
   }
   const sc_config *c = sc_scene_config(s);
-  double inproc = 1e300;
+  double inproc = 1e300, inproc_cpu = 1e300;
   long nout = 0;
   for (int r = 0; r < repeat; r++) {
     sc_history h = {.frame = (size_t)c->nz * c->n};
     sc_run_report rep;
     const sc_run_options opt = {.quiet = 1};
-    const double t0 = now();
+    const double t0 = now(), c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
     const sc_status st = sc_simulate(s, &opt, sc_history_sink, NULL, &h, &rep, NULL, 0, NULL, err, sizeof err);
-    const double w = now() - t0;
+    const double w = now() - t0, cw = clock_s(CLOCK_PROCESS_CPUTIME_ID) - c0;
+    if (cw < inproc_cpu) inproc_cpu = cw;
     free(h.data);
     if (st) {
       fprintf(stderr, "in-process run failed: %s\n", err);
@@ -118,11 +133,13 @@ int main(int argc, char **argv) {
   args[na++] = out;
   for (size_t k = 0; k < nsets && na < 76; k++) args[na++] = "--set", args[na++] = (char *)sets[k];
   args[na] = NULL;
-  double cli = 1e300;
+  double cli = 1e300, cli_cpu = 1e300;
   for (int r = 0; r < repeat; r++) {
     const double t0 = now();
-    const int rc = spawn(args, NULL);
+    double cw;
+    const int rc = spawn(args, NULL, &cw);
     const double w = now() - t0;
+    if (cw < cli_cpu) cli_cpu = cw;
     if (rc != 0) {
       fprintf(stderr, "%s run exited with %d\n", argv[1], rc);
       return 1;
@@ -130,10 +147,12 @@ int main(int argc, char **argv) {
     if (w < cli) cli = w;
   }
   const long bytes = dir_bytes(out);
-  const int objects = spawn(args, logs) == 0 ? count_inits(logs) : -1; /* once more, with the loader's log */
+  const int objects = spawn(args, logs, NULL) == 0 ? count_inits(logs) : -1; /* once more, with the loader's log */
   printf("%s, %ld outputs, best of %d\n", c->name, nout, repeat);
-  printf("in-process simulation  %8.4f s\n", inproc);
-  printf("cli run                %8.4f s  (%.2f x in-process)\n", cli, cli / inproc);
+  printf("                         wall       CPU (user + system)\n");
+  printf("in-process simulation  %8.4f s  %8.4f s\n", inproc, inproc_cpu);
+  printf("cli run                %8.4f s  %8.4f s  (%.2f x, %.2f x in-process)\n", cli, cli_cpu, cli / inproc,
+         cli_cpu / inproc_cpu);
   printf("shared objects loaded  %8d\n", objects);
   printf("bytes written          %8ld\n", bytes);
   char cmd[256];

@@ -2,8 +2,9 @@
 # The layering of src/ (README "Layout"): the run description (src/config)
 # includes nothing of the project; physics, numerics, integrators and outputs
 # never include the YAML layer (src/scene) or libyaml; only src/scene reads
-# YAML and only src/integrate includes SUNDIALS; NetCDF and PLplot are
-# called only from the files of their loadable modules (src/output/module.h).
+# YAML and only src/integrate includes SUNDIALS; NetCDF, PLplot
+# and MPI are called only from the files of their loadable modules
+# (src/output/module.h).
 set -u
 src="$(cd "$(dirname "$0")/../src" && pwd)"
 pass=0 fail=0
@@ -17,6 +18,7 @@ check "src/config includes project headers" "$(grep -nE '#include +"' -r "$src/c
 check "libyaml outside src/scene" "$(grep -nE '#include +<yaml\.h>' -r "$src" | grep -v "^$src/scene/")"
 check "SUNDIALS outside src/integrate" "$(grep -nE '#include +<(arkode|cvode|sundials|sunlinsol|sunmatrix|nvector)/' -r "$src" | grep -v "^$src/integrate/")"
 check "NetCDF outside segcrush_netcdf.so's files" "$(grep -nE '#include +<netcdf' -r "$src" | grep -vE "^$src/output/netcdf_(run|checkpoint)\.c:")"
+check "MPI outside segcrush_mpi.so's file" "$(grep -nE '#include +<mpi\.h>' -r "$src" | grep -v "^$src/sweep/sweep_mpi\.c:")"
 check "PLplot outside segcrush_plot.so's files" "$(grep -nE '#include +<plplot/' -r "$src" | grep -vE "^$src/output/(plot|lines)\.c:")"
 echo "layers_test: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

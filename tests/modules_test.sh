@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# NetCDF and PLplot are loaded only when a run needs them (src/output/module.h):
-#  - a run that writes neither run.nc nor pictures loads no NetCDF, HDF5 or
-#    PLplot library (the dynamic loader's own account, LD_DEBUG=libs), and
-#    runs where no module can be found at all;
+# NetCDF, PLplot and MPI are loaded only when a run needs them (src/output/module.h):
+#  - a run that writes neither run.nc nor pictures loads no NetCDF, HDF5,
+#    PLplot or MPI library (the dynamic loader's own account, LD_DEBUG=libs),
+#    and runs where no module can be found at all;
 #  - a run with run.nc, a checkpoint or --plot loads them and writes the files;
 #  - a module that cannot be found is an error that names it, with the exit
 #    status README gives: 3 for a file that cannot be written (run.nc, a
@@ -11,7 +11,7 @@ set -u
 . "$(dirname "$0")/shlib.sh" "$1"
 scene="$cases/thesis/parity_bi.yaml"
 quick=(--set time.t_end=0.05 --quiet)
-heavy='lib(netcdf|hdf5|plplot|curl|gnutls|ldap|icuuc)'
+heavy='lib(netcdf|hdf5|plplot|curl|gnutls|ldap|icuuc|mpi|open-pal|hwloc)'
 
 LD_DEBUG=libs "$bin" run "$scene" --out plain "${quick[@]}" 2> plain.libs && ok || bad "plain run failed"
 loaded=$(grep -Eo "calling init: [^ ]+" plain.libs | grep -Ec "$heavy")

@@ -10,13 +10,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#ifdef SC_HAVE_MPI
-#include <mpi.h>
-#endif
-
 #include "auto_dt.h"
+#include "output/module.h"
 #include "scene/sweep.h"
 #include "simulate.h"
+#include "sweep/mpi_module.h"
 #include "sweep/sweep.h"
 
 /* Validation of a member beyond its keys: the pre-flight checks of a run
@@ -83,9 +81,14 @@ int sc_cli_sweep(int argc, char **argv) {
   }
   if (under_mpirun()) {
 #ifdef SC_HAVE_MPI
-    MPI_Init(&argc, &argv);
-    MPI_Comm_rank(MPI_COMM_WORLD, &o.mpi_rank);
-    MPI_Comm_size(MPI_COMM_WORLD, &o.mpi_size);
+    /* MPI is loaded here, for this command under mpirun only (mpi_module.h) */
+    char merr[4096];
+    o.mpi = sc_module_load("mpi", "segcrush sweep under mpirun", sizeof(sc_mpi_module), NULL, merr, sizeof merr);
+    if (!o.mpi || o.mpi->init(&argc, &argv, &o.mpi_rank, &o.mpi_size)) {
+      fprintf(stderr, "segcrush: sweep: %s\n", o.mpi ? "MPI_Init failed" : merr);
+      free(sets);
+      return 2;
+    }
 #else
     const char *n = getenv("OMPI_COMM_WORLD_SIZE");
     if (n && strcmp(n, "1")) {
@@ -127,14 +130,9 @@ int sc_cli_sweep(int argc, char **argv) {
   }
   sc_sweep_free(&sw);
   free(sets);
-#ifdef SC_HAVE_MPI
-  if (o.mpi_size > 1 || under_mpirun()) {
-    /* every rank leaves with the sweep's status */
-    int all = rc;
-    MPI_Allreduce(&rc, &all, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-    MPI_Finalize();
-    rc = all;
+  if (o.mpi) {
+    rc = o.mpi->allreduce_max(rc); /* every rank leaves with the sweep's status */
+    o.mpi->finalize();
   }
-#endif
   return rc;
 }

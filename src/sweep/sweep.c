@@ -22,6 +22,7 @@
 #include "output/plot.h"
 #include "output/writer.h"
 #include "segcrush/segcrush.h"
+#include "sweep/mpi_module.h"
 
 double sc_sweep_now(void) {
   struct timespec ts;
@@ -482,10 +483,10 @@ int sc_sweep_execute(const sc_sweep *sw, const sc_sweep_options *o, char *err, s
   }
   if (!rc) {
     int drc;
-#ifdef SC_HAVE_MPI
-    if (o->mpi_size > 1) drc = sc_sweep_mpi_deal(sw, todo, ntodo, status, o->mpi_rank, o->mpi_size, &p);
+    if (o->mpi_size > 1 && o->mpi)
+      drc = o->mpi->deal(sw, todo, ntodo, status, o->mpi_rank, o->mpi_size, &p, sc_sweep_run_member,
+                         sc_sweep_progress_show);
     else
-#endif
       drc = o->jobs > 1 ? run_forked(sw, todo, ntodo, o->jobs, status, &p, o->stop, err, errlen)
                         : run_serial(sw, todo, ntodo, status, &p, o->stop);
     if (drc) {

@@ -18,6 +18,7 @@ typedef struct sc_sweep_options {
   int quiet;    /* no progress line */
   int plot;     /* the sweep's pictures into DIR/plots */
   int mpi_rank, mpi_size; /* mpi_size > 1: deal through MPI (sweep_mpi.c) */
+  const struct sc_mpi_module *mpi; /* the loaded MPI module when mpi_size > 1 (mpi_module.h) */
   const char *const *sets; /* the command line's --set, recorded in sweep.json */
   size_t nsets;
   /* a signal's number once one asks the sweep to stop (NULL: never): the
@@ -51,12 +52,5 @@ typedef struct sc_sweep_progress {
 void sc_sweep_progress_show(sc_sweep_progress *p, int final);
 double sc_sweep_now(void);
 
-#ifdef SC_HAVE_MPI
-/* Rank 0 deals the indices todo[0..ntodo) to ranks 1.. as they ask and
- * writes each member's exit status into status[]; the other ranks run
- * what they are dealt. 0, or -1 on an MPI failure. */
-int sc_sweep_mpi_deal(const sc_sweep *sweep, const size_t *todo, size_t ntodo, int *status, int rank, int size,
-                      sc_sweep_progress *progress);
-#endif
 
 #endif
