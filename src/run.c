@@ -20,6 +20,8 @@
 /* outputs between two flushes at most (each is remembered for the cut-back) */
 #define SC_MARKS 64
 
+enum { T_EVENTS, T_SIZES, T_FIELD, T_DISTANCE };
+
 typedef struct writers {
   const sc_config *cfg;
   const char *scene_text;    /* scene.resolved.yaml as written, for the checkpoints */
@@ -37,7 +39,10 @@ typedef struct writers {
   int *by_size_desc;         /* species in descending size, for the segregated state */
   int *by_size;              /* species in ascending size, for sizes.csv */
   char *row;                 /* one row's text (field.csv, sizes.csv, segregation.csv, events.csv) */
-  char *buffers[4];          /* the stdio buffers of events, sizes, field, distance (sc_table_buffer) */
+  /* events, sizes, field, distance (T_EVENTS...): their stdio buffers
+   * (sc_table_buffer) and the bytes handed to them, their length without a system call */
+  char *buffers[4];
+  long length[4];
   double last_flush;         /* when the tables were last flushed together (CLOCK_MONOTONIC, s) */
 } writers;
 
@@ -48,10 +53,17 @@ static void write_failed(const char *dir, const char *name, char *err, size_t er
            e == ENOSPC ? " (the disk is full; every output is cut back to its last complete output time)" : "");
 }
 
-/* Writes the row text from w->row to p into f; -1 with err set when f has
- * failed (a full disk: stdio writes a full buffer as it goes). */
-static int put_row(const writers *w, FILE *f, const char *name, const char *p, char *err, size_t errlen) {
-  fwrite(w->row, 1, (size_t)(p - w->row), f);
+/* n bytes of s to table k, counted */
+static void put(writers *w, int k, FILE *f, const char *s, size_t n) {
+  fwrite(s, 1, n, f);
+  w->length[k] += (long)n;
+}
+
+/* Writes the row text from w->row to p into table k (its stream f); -1
+ * with err set when f has failed (a full disk: stdio writes a full buffer
+ * as it goes). */
+static int put_row(writers *w, int k, FILE *f, const char *name, const char *p, char *err, size_t errlen) {
+  put(w, k, f, w->row, (size_t)(p - w->row));
   if (ferror(f)) {
     write_failed(w->cfg->out_dir, name, err, errlen);
     return -1;
@@ -61,7 +73,7 @@ static int put_row(const writers *w, FILE *f, const char *name, const char *p, c
 
 /* sizes.csv: depth-integrated volume of every class and its cumulative
  * distribution over size (thesis Fig. 5.5), at every output time. */
-static int write_sizes(const writers *w, double t, const double *phi, long ncells, char *err, size_t errlen) {
+static int write_sizes(writers *w, double t, const double *phi, long ncells, char *err, size_t errlen) {
   const sc_config *c = w->cfg;
   double cdf = 0;
   for (int j = 0; j < c->n; j++) {
@@ -72,14 +84,14 @@ static int write_sizes(const writers *w, double t, const double *phi, long ncell
     cdf += v;
     char *p = sc_put_number(w->row, 0, t);
     *p++ = ',';
-    fwrite(w->row, 1, (size_t)(p - w->row), w->sizes);
-    fputs(c->names[q], w->sizes);
+    put(w, T_SIZES, w->sizes, w->row, (size_t)(p - w->row));
+    put(w, T_SIZES, w->sizes, c->names[q], strlen(c->names[q]));
     p = sc_put_number(w->row, ',', c->sizes[q]);
     p = sc_put_number(p, ',', v);
     p = sc_put_number(p, ',', cdf);
     if (c->time_scale > 0) p = sc_put_number(p, ',', t * c->time_scale);
     *p++ = '\n';
-    if (put_row(w, w->sizes, "sizes.csv", p, err, errlen)) return -1;
+    if (put_row(w, T_SIZES, w->sizes, "sizes.csv", p, err, errlen)) return -1;
   }
   return 0;
 }
@@ -111,7 +123,7 @@ static double segregation_distance(const writers *w, const double *phi) {
 }
 
 /* field.csv: every cell of a 2D grid at every output */
-static int write_field(const writers *w, double t, const double *field, char *err, size_t errlen) {
+static int write_field(writers *w, double t, const double *field, char *err, size_t errlen) {
   const sc_config *c = w->cfg;
   const double dx = c->lx / c->nx, dz = 1.0 / c->nz;
   for (long q = 0; q < c->ncells; q++) {
@@ -128,7 +140,7 @@ static int write_field(const writers *w, double t, const double *field, char *er
       p = sc_put_number(p, ',', (i + 0.5) * dz * c->length_scale);
     }
     *p++ = '\n';
-    if (put_row(w, w->field, "field.csv", p, err, errlen)) return -1;
+    if (put_row(w, T_FIELD, w->field, "field.csv", p, err, errlen)) return -1;
   }
   return 0;
 }
@@ -146,7 +158,7 @@ static int output_sink(void *ctx, double t, const double *phi, const double *fie
   p = sc_put_number(p, ',', segregation_distance(w, phi));
   if (w->cfg->time_scale > 0) p = sc_put_number(p, ',', t * w->cfg->time_scale);
   *p++ = '\n';
-  if (put_row(w, w->distance, "segregation.csv", p, err, errlen)) return -1;
+  if (put_row(w, T_DISTANCE, w->distance, "segregation.csv", p, err, errlen)) return -1;
   w->outputs++;
   return flush_if_due(w, err, errlen);
 }
@@ -156,13 +168,15 @@ static int event_sink(void *ctx, double t, const char *kind, int species, int ce
   writers *w = ctx;
   char *p = sc_put_number(w->row, 0, t);
   *p++ = ',';
-  fwrite(w->row, 1, (size_t)(p - w->row), w->events);
-  fprintf(w->events, "%s,%s", kind, w->cfg->names[species]);
+  put(w, T_EVENTS, w->events, w->row, (size_t)(p - w->row));
+  put(w, T_EVENTS, w->events, kind, strlen(kind));
+  put(w, T_EVENTS, w->events, ",", 1);
+  put(w, T_EVENTS, w->events, w->cfg->names[species], strlen(w->cfg->names[species]));
   p = sc_put_integer(w->row, ',', cells);
   p = sc_put_number(p, ',', volume);
   if (w->cfg->time_scale > 0) p = sc_put_number(p, ',', t * w->cfg->time_scale);
   *p++ = '\n';
-  if (put_row(w, w->events, "events.csv", p, err, errlen)) return -1;
+  if (put_row(w, T_EVENTS, w->events, "events.csv", p, err, errlen)) return -1;
   w->event_rows++;
   return 0;
 }
@@ -173,16 +187,17 @@ typedef struct table_ref {
   const char *name;
   FILE *f;
   long rows;
+  const long *length; /* the bytes handed to f (its length once flushed) */
 } table_ref;
 
 static int list_tables(const writers *w, table_ref *t) {
   const sc_config *c = w->cfg;
   int k = 0;
-  if (w->csv) t[k++] = (table_ref){"column.csv", w->csv->f, 1 + (long)c->nz * w->outputs};
-  t[k++] = (table_ref){"segregation.csv", w->distance, 1 + w->outputs};
-  if (w->field) t[k++] = (table_ref){"field.csv", w->field, 1 + c->ncells * w->outputs};
-  if (w->events) t[k++] = (table_ref){"events.csv", w->events, 1 + w->event_rows};
-  if (w->sizes) t[k++] = (table_ref){"sizes.csv", w->sizes, 1 + (long)c->n * w->outputs};
+  if (w->csv) t[k++] = (table_ref){"column.csv", w->csv->f, 1 + (long)c->nz * w->outputs, &w->csv->length};
+  t[k++] = (table_ref){"segregation.csv", w->distance, 1 + w->outputs, &w->length[T_DISTANCE]};
+  if (w->field) t[k++] = (table_ref){"field.csv", w->field, 1 + c->ncells * w->outputs, &w->length[T_FIELD]};
+  if (w->events) t[k++] = (table_ref){"events.csv", w->events, 1 + w->event_rows, &w->length[T_EVENTS]};
+  if (w->sizes) t[k++] = (table_ref){"sizes.csv", w->sizes, 1 + (long)c->n * w->outputs, &w->length[T_SIZES]};
   return k;
 }
 
@@ -193,7 +208,7 @@ static void mark_output(writers *w, int flushed) {
   const int n = list_tables(w, t);
   if (flushed) w->nmarks = 0;
   else if (w->nmarks == SC_MARKS) return; /* not reached: flush_if_due flushes first */
-  for (int k = 0; k < n; k++) w->marks[w->nmarks][k] = ftell(t[k].f);
+  for (int k = 0; k < n; k++) w->marks[w->nmarks][k] = *t[k].length;
   w->nmarks++;
 }
 
@@ -271,7 +286,7 @@ static int checkpoint_sink(void *ctx, sc_checkpoint *ck, char *err, size_t errle
   table_ref t[SC_CHECKPOINT_FILES];
   ck->nfiles = list_tables(w, t);
   for (int k = 0; k < ck->nfiles; k++) {
-    const long bytes = fflush(t[k].f) ? -1 : ftell(t[k].f);
+    const long bytes = fflush(t[k].f) ? -1 : *t[k].length;
     if (bytes < 0 || fsync(fileno(t[k].f))) {
       snprintf(err, errlen, "%s/%s: cannot make it durable for the checkpoint: %s", w->cfg->out_dir, t[k].name,
                strerror(errno));
@@ -288,8 +303,8 @@ static int checkpoint_sink(void *ctx, sc_checkpoint *ck, char *err, size_t errle
   return sc_checkpoint_write(w->cfg->out_dir, ck, err, errlen);
 }
 
-static FILE *open_table(const char *dir, const char *name, const char *header, char **buffer, char *err,
-                        size_t errlen) {
+static FILE *open_table(const char *dir, const char *name, const char *header, char **buffer, long *length,
+                        char *err, size_t errlen) {
   char path[4096];
   FILE *f = sc_path_join(path, sizeof path, dir, name) ? NULL : fopen(path, "w");
   if (!f) {
@@ -297,7 +312,7 @@ static FILE *open_table(const char *dir, const char *name, const char *header, c
     return NULL;
   }
   *buffer = sc_table_buffer(f);
-  fprintf(f, "%s\n", header);
+  *length = fprintf(f, "%s\n", header);
   return f;
 }
 
@@ -373,11 +388,15 @@ static long checkpoint_rows(const sc_checkpoint *ck, const char *name) {
   return -1;
 }
 
-/* A table: new with its header, or for a resumed run (ck) the earlier one
- * cut back to the checkpoint; *buffer: its stdio buffer, to free after it is closed. */
-static FILE *table(const char *dir, const sc_checkpoint *ck, const char *name, const char *header, char **buffer,
-                   char *err, size_t errlen) {
-  if (!ck) return open_table(dir, name, header, buffer, err, errlen);
+/* Table k: new with its header, or for a resumed run (ck) the earlier one
+ * cut back to the checkpoint; its stdio buffer (to free after it is closed)
+ * and its length into w. */
+static FILE *table(writers *w, int k, const sc_checkpoint *ck, const char *name, const char *header, char *err,
+                   size_t errlen) {
+  const char *dir = w->cfg->out_dir;
+  char **buffer = &w->buffers[k];
+  w->length[k] = ck ? checkpoint_bytes(ck, name) : 0;
+  if (!ck) return open_table(dir, name, header, buffer, &w->length[k], err, errlen);
   char path[4096];
   if (sc_path_join(path, sizeof path, dir, name)) {
     snprintf(err, errlen, "%s: path too long", dir);
@@ -420,8 +439,8 @@ static int open_outputs(const sc_scene *scene, writers *out, const sc_checkpoint
   }
   /* physical scenes: time in seconds (and z, x in metres) at the end of each row */
   const int dim = c->time_scale > 0;
-  out->distance = table(c->out_dir, ck, "segregation.csv", dim ? "t,segregation_distance,t_s" : "t,segregation_distance",
-                        &out->buffers[3], err, errlen);
+  out->distance = table(out, T_DISTANCE, ck, "segregation.csv",
+                        dim ? "t,segregation_distance,t_s" : "t,segregation_distance", err, errlen);
   if (!out->distance) return -1;
   if (c->write_field) {
     /* the header: t,column,cell,x,z and every species name */
@@ -435,17 +454,16 @@ static int open_outputs(const sc_scene *scene, writers *out, const sc_checkpoint
     size_t k = (size_t)snprintf(header, len, "t,column,cell,x,z");
     for (int q = 0; q < c->n; q++) k += (size_t)snprintf(header + k, len - k, ",%s", c->names[q]);
     if (dim) snprintf(header + k, len - k, ",t_s,x_m,z_m");
-    out->field = table(c->out_dir, ck, "field.csv", header, &out->buffers[2], err, errlen);
+    out->field = table(out, T_FIELD, ck, "field.csv", header, err, errlen);
     free(header);
     if (!out->field) return -1;
   }
   if (c->nevents || c->ntriggers || c->has_rates) {
-    out->events = table(c->out_dir, ck, "events.csv",
-                        dim ? "t,kind,species,cells,volume_moved,t_s" : "t,kind,species,cells,volume_moved",
-                        &out->buffers[0], err, errlen);
+    out->events = table(out, T_EVENTS, ck, "events.csv",
+                        dim ? "t,kind,species,cells,volume_moved,t_s" : "t,kind,species,cells,volume_moved", err, errlen);
     if (!out->events) return -1;
-    out->sizes = table(c->out_dir, ck, "sizes.csv", dim ? "t,species,size,volume,cdf,t_s" : "t,species,size,volume,cdf",
-                       &out->buffers[1], err, errlen);
+    out->sizes = table(out, T_SIZES, ck, "sizes.csv", dim ? "t,species,size,volume,cdf,t_s" : "t,species,size,volume,cdf",
+                       err, errlen);
     if (!out->sizes) return -1;
   }
   if (out->csv && (ck ? sc_column_reopen(out->csv, c->out_dir, c, checkpoint_bytes(ck, "column.csv"), err, errlen)

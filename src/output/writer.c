@@ -84,10 +84,10 @@ int sc_column_open(sc_column_writer *w, const char *dir, const sc_config *cfg, c
     return -1;
   }
   w->buffer = sc_table_buffer(w->f);
-  fputs("t,z", w->f);
-  for (int k = 0; k < cfg->n; k++) fprintf(w->f, ",%s", cfg->names[k]);
-  if (w->t_scale > 0) fputs(",t_s,z_m", w->f); /* seconds and metres (physical.T, physical.s) */
-  fputc('\n', w->f);
+  w->length = fprintf(w->f, "t,z");
+  for (int k = 0; k < cfg->n; k++) w->length += fprintf(w->f, ",%s", cfg->names[k]);
+  if (w->t_scale > 0) w->length += fprintf(w->f, ",t_s,z_m"); /* seconds and metres (physical.T, physical.s) */
+  w->length += fprintf(w->f, "\n");
   return 0;
 }
 
@@ -105,6 +105,7 @@ int sc_column_reopen(sc_column_writer *w, const char *dir, const sc_config *cfg,
   if (column_init(w, dir, cfg, err, errlen)) return -1;
   w->f = sc_table_reopen(w->path, bytes, err, errlen);
   if (w->f) w->buffer = sc_table_buffer(w->f);
+  w->length = bytes;
   return w->f ? 0 : -1;
 }
 
@@ -124,6 +125,7 @@ int sc_column_write(sc_column_writer *w, double t, const double *phi, char *err,
     }
     *p++ = '\n';
     fwrite(w->row, 1, (size_t)(p - w->row), w->f);
+    w->length += p - w->row;
   }
   if (ferror(w->f)) {
     snprintf(err, errlen, "%s: write failed: %s%s", w->path, strerror(errno),

@@ -45,6 +45,7 @@ typedef struct sc_column_writer {
   char *row;               /* one row's text */
   char *ztext;             /* nz x SC_NUMBER_ROOM: ",z" (and ",z_m" after it) of each cell, NUL-terminated */
   char *buffer;            /* f's buffer (sc_table_buffer) */
+  long length;             /* the bytes handed to f: its length once flushed, known without a system call */
   char path[4096];
 } sc_column_writer;
 
