@@ -260,7 +260,10 @@ static void csv_field(FILE *f, const char *s) {
 
 static void csv_num(FILE *f, double v) {
   if (isnan(v)) fputs(",", f);
-  else fputc(',', f), sc_fput_number(f, v);
+  else {
+    fputc(',', f);
+    sc_fput_number(f, v);
+  }
 }
 
 /* a member's status in the tables: completed, interrupted (by a signal: the
