@@ -1,9 +1,14 @@
 cmake_minimum_required(VERSION 3.18)
-project(segcrush VERSION 0.1.0 LANGUAGES C)
+project(segcrush VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
+# C++ only for src/output/shortest.cc (std::to_chars, the shortest round-trip
+# text of a double), linked statically (-static-libstdc++ below).
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
@@ -61,8 +66,41 @@ file(WRITE ${CMAKE_BINARY_DIR}/generated/default_scene.h
   "/* generated from cases/default.yaml */\nstatic const unsigned char sc_default_scene[] = {${SC_DEFAULT_BYTES}};\n")
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cases/default.yaml)
 
+# What both the core and the picture module need (position-independent, as
+# the module is a shared object).
+add_library(segcrush_common OBJECT src/config/config.c src/output/paths.c)
+set_target_properties(segcrush_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(segcrush_common PRIVATE ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src)
+target_compile_definitions(segcrush_common PRIVATE _POSIX_C_SOURCE=200809L)
+
+# The modules (src/output/module.h): NetCDF (with HDF5 and what libnetcdf
+# brings: curl, GnuTLS, Kerberos, LDAP, ICU) and PLplot are loaded only by a
+# run that writes run.nc or a checkpoint, reads one, or draws, so neither
+# the core nor the executables link them. They are built beside segcrush,
+# where the loader looks for them; only their table is exported.
+add_library(segcrush_netcdf MODULE src/output/netcdf_run.c src/output/netcdf_checkpoint.c)
+target_link_libraries(segcrush_netcdf PRIVATE PkgConfig::NETCDF)
+add_library(segcrush_plot MODULE src/output/plot.c src/output/lines.c src/output/plot_module.c
+                                 $<TARGET_OBJECTS:segcrush_common>)
+target_link_libraries(segcrush_plot PRIVATE PkgConfig::PLPLOT m)
+set(SC_MODULES segcrush_netcdf segcrush_plot)
+if(MPI_C_FOUND) # MPI likewise, for `segcrush sweep` under mpirun only (src/sweep/mpi_module.h)
+  add_library(segcrush_mpi MODULE src/sweep/sweep_mpi.c)
+  target_link_libraries(segcrush_mpi PRIVATE MPI::MPI_C)
+  list(APPEND SC_MODULES segcrush_mpi)
+endif()
+foreach(mod ${SC_MODULES})
+  set_target_properties(${mod} PROPERTIES PREFIX "" C_VISIBILITY_PRESET hidden
+                                          LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  target_include_directories(${mod} PRIVATE ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src)
+  target_compile_definitions(${mod} PRIVATE _POSIX_C_SOURCE=200809L)
+  if(NOT (SEGCRUSH_SANITIZE OR SEGCRUSH_FUZZ)) # the sanitizers' runtime comes from the executable
+    target_link_options(${mod} PRIVATE -Wl,--no-undefined)
+  endif()
+endforeach()
+
 add_library(segcrush_core STATIC
-  src/config/config.c
+  $<TARGET_OBJECTS:segcrush_common>
   src/scene/ynode.c
   src/scene/csvgrid.c
   src/scene/keys.c
@@ -93,24 +131,23 @@ add_library(segcrush_core STATIC
   src/integrate/sparse.c
   src/integrate/nvector_ops.c
   src/output/writer.c
+  src/output/shortest.cc
   src/simulate.c
   src/auto_dt.c
   src/run.c
   src/workprec.c
   src/convergence.c
   src/tribreak.c
-  src/output/plot.c
-  src/output/lines.c
+  src/output/module.c
+  src/output/plot_load.c
   src/output/netcdf.c
   src/output/checkpoint.c
   src/output/json.c
   src/output/manifest.c
   src/sweep/sweep.c)
 if(MPI_C_FOUND)
-  target_sources(segcrush_core PRIVATE src/sweep/sweep_mpi.c)
   target_compile_definitions(segcrush_core PUBLIC SC_HAVE_MPI=1)
-  target_link_libraries(segcrush_core PUBLIC MPI::MPI_C)
-  message(STATUS "segcrush: MPI found (${MPI_C_LIB_NAMES}): segcrush sweep deals members to MPI ranks")
+  message(STATUS "segcrush: MPI found (${MPI_C_LIB_NAMES}): segcrush sweep deals members to MPI ranks (segcrush_mpi.so)")
 else()
   message(STATUS "segcrush: MPI not found: segcrush sweep runs on one machine only")
 endif()
@@ -128,9 +165,15 @@ if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
     src/numerics/kt.c src/numerics/fdjac.c src/numerics/hqr.c src/integrate/nvector_ops.c src/integrate/sparse.c
     PROPERTIES COMPILE_OPTIONS "-fvect-cost-model=dynamic")
 endif()
+# the last place the module loader looks: this build tree (tests, benchmarks and fuzzers live below it)
+set_property(SOURCE src/output/module.c APPEND PROPERTY COMPILE_DEFINITIONS SC_MODULE_BUILD_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(segcrush_core ${SC_MODULES}) # whatever links the core can load them
+set_source_files_properties(src/output/shortest.cc PROPERTIES COMPILE_OPTIONS "-fno-exceptions;-fno-rtti")
+# libstdc++'s to_chars goes into each binary, so no run loads libstdc++.so for it
+target_link_options(segcrush_core INTERFACE -static-libstdc++)
 target_link_libraries(segcrush_core
   PUBLIC SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::sunlinsolklu SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial
-         PkgConfig::YAML PkgConfig::LAPACKE PkgConfig::PLPLOT PkgConfig::NETCDF PkgConfig::ZLIB PkgConfig::JANSSON m)
+         PkgConfig::YAML PkgConfig::LAPACKE PkgConfig::ZLIB PkgConfig::JANSSON ${CMAKE_DL_LIBS} m)
 
 add_executable(segcrush src/cli/main.c src/cli/sweep_cmd.c src/cli/signals.c)
 target_include_directories(segcrush PRIVATE ${CMAKE_SOURCE_DIR}/src)
