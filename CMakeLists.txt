@@ -83,7 +83,9 @@ target_link_libraries(segcrush_netcdf PRIVATE PkgConfig::NETCDF)
 add_library(segcrush_plot MODULE src/output/plot.c src/output/lines.c src/output/plot_module.c
                                  $<TARGET_OBJECTS:segcrush_common>)
 target_link_libraries(segcrush_plot PRIVATE PkgConfig::PLPLOT m)
-set(SC_MODULES segcrush_netcdf segcrush_plot)
+add_library(segcrush_lapack MODULE src/numerics/lapack_module.c) # dgeev: the exact speed's fallback (speed.c)
+target_link_libraries(segcrush_lapack PRIVATE PkgConfig::LAPACKE)
+set(SC_MODULES segcrush_netcdf segcrush_plot segcrush_lapack)
 if(MPI_C_FOUND) # MPI likewise, for `segcrush sweep` under mpirun only (src/sweep/mpi_module.h)
   add_library(segcrush_mpi MODULE src/sweep/sweep_mpi.c)
   target_link_libraries(segcrush_mpi PRIVATE MPI::MPI_C)
@@ -173,7 +175,7 @@ set_source_files_properties(src/output/shortest.cc PROPERTIES COMPILE_OPTIONS "-
 target_link_options(segcrush_core INTERFACE -static-libstdc++)
 target_link_libraries(segcrush_core
   PUBLIC SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::sunlinsolklu SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial
-         PkgConfig::YAML PkgConfig::LAPACKE PkgConfig::ZLIB PkgConfig::JANSSON ${CMAKE_DL_LIBS} m)
+         PkgConfig::YAML PkgConfig::ZLIB PkgConfig::JANSSON ${CMAKE_DL_LIBS} m)
 
 add_executable(segcrush src/cli/main.c src/cli/sweep_cmd.c src/cli/signals.c)
 target_include_directories(segcrush PRIVATE ${CMAKE_SOURCE_DIR}/src)

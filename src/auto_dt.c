@@ -16,7 +16,8 @@ sc_status sc_scene_resolve_dt(sc_scene *scene, char *err, size_t errlen) {
   }
   if (isnan(limit))
     return sc_scene_error_at(scene, "species", err, errlen,
-                             "the local speed cannot be computed on the initial state (LAPACK failed or a value is "
+                             "the local speed cannot be computed on the initial state (LAPACK dgeev failed, its module segcrush_lapack.so "
+                             "could not be loaded, or a value is "
                              "not finite); check the sizes, the law and B");
   /* no explicit terms: one step per output */
   double k = isinf(limit) ? 1 : ceil(c->output_dt / (SC_AUTO_DT_SAFETY * limit) * (1 - 1e-12));

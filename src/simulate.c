@@ -138,7 +138,8 @@ static sc_status preflight(const sc_scene *scene, sc_operator *op, const double 
   *heun_limit_out = limit;
   if (isnan(limit))
     return sc_scene_error_at(scene, "species", err, errlen,
-                             "the local speed cannot be computed on the initial state (LAPACK failed or a value is "
+                             "the local speed cannot be computed on the initial state (LAPACK dgeev failed, its module segcrush_lapack.so "
+                             "could not be loaded, or a value is "
                              "not finite); check the sizes, the law and B");
   if (c->dt <= limit) return SC_OK;
   const int diffusive = ldiff < lconv;

@@ -51,3 +51,7 @@ if(SEGCRUSH_SANITIZE OR SEGCRUSH_FUZZ)
   get_property(sc_tests DIRECTORY PROPERTY TESTS)
   set_tests_properties(${sc_tests} PROPERTIES ENVIRONMENT "${SC_SANITIZE_TEST_ENV}")
 endif()
+
+# test_stability computes its reference eigenvalues with LAPACK itself (the
+# core loads LAPACK only through segcrush_lapack.so)
+target_link_libraries(test_stability PRIVATE PkgConfig::LAPACKE)

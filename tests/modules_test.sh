@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# NetCDF, PLplot and MPI are loaded only when a run needs them (src/output/module.h):
+# NetCDF, PLplot, MPI and LAPACK are loaded only when a run needs them (src/output/module.h):
 #  - a run that writes neither run.nc nor pictures loads no NetCDF, HDF5,
-#    PLplot or MPI library (the dynamic loader's own account, LD_DEBUG=libs),
+#    PLplot, MPI or LAPACK library (the dynamic loader's own account, LD_DEBUG=libs),
 #    and runs where no module can be found at all;
 #  - a run with run.nc, a checkpoint or --plot loads them and writes the files;
 #  - a module that cannot be found is an error that names it, with the exit
@@ -11,7 +11,7 @@ set -u
 . "$(dirname "$0")/shlib.sh" "$1"
 scene="$cases/thesis/parity_bi.yaml"
 quick=(--set time.t_end=0.05 --quiet)
-heavy='lib(netcdf|hdf5|plplot|curl|gnutls|ldap|icuuc|mpi|open-pal|hwloc)'
+heavy='lib(netcdf|hdf5|plplot|curl|gnutls|ldap|icuuc|mpi|open-pal|hwloc|lapack|blas|gfortran)'
 
 LD_DEBUG=libs "$bin" run "$scene" --out plain "${quick[@]}" 2> plain.libs && ok || bad "plain run failed"
 loaded=$(grep -Eo "calling init: [^ ]+" plain.libs | grep -Ec "$heavy")
@@ -27,6 +27,26 @@ cmp -s plain/column.csv nc/column.csv && ok || bad "column.csv differs with run.
 LD_DEBUG=libs "$bin" run "$scene" --out pic "${quick[@]}" --plot 2> pic.libs && ok || bad "--plot run failed"
 grep -Eq "calling init: .*libplplot" pic.libs && ! grep -Eq "calling init: .*libnetcdf" pic.libs && ok || bad "a --plot run did not load PLplot alone"
 [ -s pic/plots/all_species.png ] && ok || bad "no picture"
+
+# LAPACK's dgeev only for matrices above Francis QR's size (the exact speed of
+# 18 species is a 17 x 17 matrix): loaded then, and the run completes
+sizes=$(seq -s, 1 0.05 1.85)
+cat > many.yaml <<YAML
+name: many
+species: {sizes: [$sizes], law: {alpha: 0.2, s0: 4}}
+flux: {pressure: off}
+grid: {nz: 8}
+initial: {phi: [$(printf '%s,' $(yes 0.0555555555555556 | head -17))0.0555555555555548]}
+time: {t_end: 0.002, output_dt: 0.001}
+solver: {method: heun, dt: 0.001, local_speed: eigen}
+YAML
+LD_DEBUG=libs "$bin" run many.yaml --out many --quiet 2> many.libs && ok || bad "18-species eigen run failed: $(grep -v "^ *[0-9]*:" many.libs | head -3)"
+grep -q "calling init: .*segcrush_lapack.so" many.libs && grep -Eq "calling init: .*liblapack" many.libs && ok || bad "an 18-species eigen run did not load the LAPACK module"
+out=$(SEGCRUSH_MODULE_DIR="$work/none" "$bin" run many.yaml --out many_nomod --quiet 2>&1)
+rc=$?
+# the pre-flight check meets it first, on the initial state: a located error, nothing written
+[ "$rc" = 2 ] && [ ! -e many_nomod ] && ok || bad "an 18-species eigen run without the LAPACK module: exit $rc, not 2, or output left: $out"
+case "$out" in *"many.yaml:"*"segcrush_lapack.so could not be loaded"*) ok ;; *) bad "message: $out" ;; esac
 
 # no module anywhere: SEGCRUSH_MODULE_DIR is then the only place looked in
 export SEGCRUSH_MODULE_DIR="$work/none"

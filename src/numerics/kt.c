@@ -252,7 +252,7 @@ static int convective_fluxes(sc_operator *op, const double *phi, int i0, int i1,
     complete_state(op, R);
     const double al = op->convective.flux_speed(op->convective.self, L, op->gl);
     const double ar = op->convective.flux_speed(op->convective.self, R, op->gr);
-    if (!(al >= 0) || !(ar >= 0)) return fail(op, "the local speed could not be computed (LAPACK dgeev failed)");
+    if (!(al >= 0) || !(ar >= 0)) return fail(op, "the local speed could not be computed (LAPACK dgeev failed, or its module segcrush_lapack.so could not be loaded)");
     double a = al > ar ? al : ar;
     double *h = H + (size_t)(i + 1 - i0) * m;
     if (op->shear_rate) {

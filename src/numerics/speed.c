@@ -1,17 +1,18 @@
 #include "speed.h"
 
-#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "hqr.h"
-#include <math.h>
-#include <stdlib.h>
+#include "numerics/lapack_module.h"
 
 struct sc_eigen_work {
   int k;
-  lapack_int lwork;
-  double *wr, *wi, *work;
+  int lwork;
+  double *wr, *wi, *work; /* work: dgeev's, allocated with the module */
   double *h; /* k x k copy for hqr (k <= SC_HQR_MAX) */
+  const sc_lapack_module *lapack; /* loaded by the first matrix for dgeev */
 };
 
 sc_eigen_work *sc_eigen_work_new(int k) {
@@ -21,22 +22,31 @@ sc_eigen_work *sc_eigen_work_new(int k) {
   w->wr = malloc((size_t)k * sizeof *w->wr);
   w->wi = malloc((size_t)k * sizeof *w->wi);
   w->h = malloc((size_t)k * k * sizeof *w->h);
-  double *A = calloc((size_t)k * k, sizeof *A);
-  double query = 0;
-  lapack_int info = -1;
-  if (w->wr && w->wi && A)
-    info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'N', k, A, k, w->wr, w->wi, NULL, 1, NULL, 1, &query, -1);
-  free(A);
-  if (info == 0) {
-    w->lwork = (lapack_int)query;
-    if (w->lwork < 4 * k) w->lwork = 4 * k;
-    w->work = malloc((size_t)w->lwork * sizeof *w->work);
-  }
-  if (!w->work || !w->h) {
+  if (!w->wr || !w->wi || !w->h) {
     sc_eigen_work_free(w);
     return NULL;
   }
   return w;
+}
+
+/* segcrush_lapack.so and dgeev's workspace, once; 0 or -1 (the caller's
+ * failure says the local speed could not be computed) */
+static int load_lapack(sc_eigen_work *w) {
+  if (w->lapack) return 0;
+  char err[1024];
+  const sc_lapack_module *mod = sc_module_load("lapack", "the exact local speed (LAPACK dgeev)", sizeof *mod, NULL,
+                                               err, sizeof err);
+  if (!mod) return -1;
+  const int k = w->k;
+  double *A = calloc((size_t)k * k, sizeof *A), query = 0;
+  const int info = A ? mod->dgeev_values(k, A, w->wr, w->wi, &query, -1) : -1;
+  free(A);
+  if (info != 0) return -1;
+  w->lwork = query < 4 * k ? 4 * k : (int)query;
+  w->work = malloc((size_t)w->lwork * sizeof *w->work);
+  if (!w->work) return -1;
+  w->lapack = mod;
+  return 0;
 }
 
 void sc_eigen_work_free(sc_eigen_work *w) {
@@ -68,9 +78,8 @@ double sc_spectral_radius(sc_eigen_work *w, double *A) {
 
 double sc_spectral_radius_dgeev(sc_eigen_work *w, double *A) {
   const int k = w->k;
-  const lapack_int info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'N', k, A, k, w->wr, w->wi, NULL, 1, NULL, 1,
-                                             w->work, w->lwork);
-  if (info != 0) return -1;
+  if (load_lapack(w)) return -1;
+  if (w->lapack->dgeev_values(k, A, w->wr, w->wi, w->work, w->lwork) != 0) return -1;
   double r = 0;
   for (int i = 0; i < k; i++) {
     const double a = hypot(w->wr[i], w->wi[i]);
