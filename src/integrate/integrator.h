@@ -38,7 +38,7 @@ typedef struct sc_integrator_config {
   const char *imex_table;
   int max_order;        /* bdf */
   int predictor;        /* imex: ARKODE implicit predictor 0..3 */
-  long lsetup_frequency; /* steps between Newton-matrix/KLU updates (0: imex 1, bdf SUNDIALS' 20) */
+  long lsetup_frequency; /* steps between Newton-matrix/KLU updates (0: 20, for both imex and bdf) */
   int max_newton_iters;  /* imex: per stage (0: SUNDIALS default, 3) */
   long max_steps;
 } sc_integrator_config;
