@@ -77,6 +77,25 @@ static int read_curves(const char *const *dirs, int ndirs, curve *cv, double *tm
   return 0;
 }
 
+/* The y range of a distance picture: the data's with a margin, from 0 when
+ * that is near. And, unless rc already says the curves failed, whether png
+ * can be written at all (PLplot would only warn): rc, or 3 with err set. */
+static int y_range_and_probe(const char *png, double dmin, double dmax, int rc, double *ylo, double *yhi, char *err,
+                             size_t errlen) {
+  *ylo = *yhi = 0;
+  if (rc) return rc; /* dmin, dmax were not set */
+  const double pad = 0.05 * (dmax - dmin > 1e-3 ? dmax - dmin : 1e-3);
+  *ylo = dmin - pad < 0.25 * dmax ? 0 : dmin - pad;
+  *yhi = dmax + pad;
+  FILE *probe = fopen(png, "wb");
+  if (!probe) {
+    snprintf(err, errlen, "%s: cannot write", png);
+    return 3;
+  }
+  fclose(probe);
+  return 0;
+}
+
 int sc_plot_distance(const char *png, const char *const *dirs, int ndirs, char *err, size_t errlen) {
   curve *cv = calloc((size_t)ndirs, sizeof *cv);
   if (!cv) return 3;
@@ -90,15 +109,8 @@ int sc_plot_distance(const char *png, const char *const *dirs, int ndirs, char *
     if (!clash) break;
     for (int k = 0; k < ndirs; k++) set_label(&cv[k], dirs[k], parts);
   }
-  /* the data's range with a margin; from 0 when that is near */
-  const double pad = 0.05 * (dmax - dmin > 1e-3 ? dmax - dmin : 1e-3);
-  const double ylo = dmin - pad < 0.25 * dmax ? 0 : dmin - pad, yhi = dmax + pad;
-  FILE *probe = rc ? NULL : fopen(png, "wb");
-  if (!rc && !probe) {
-    snprintf(err, errlen, "%s: cannot write", png);
-    rc = 3;
-  }
-  if (probe) fclose(probe);
+  double ylo, yhi;
+  rc = y_range_and_probe(png, dmin, dmax, rc, &ylo, &yhi, err, errlen);
   if (!rc) {
     plsdev("pngcairo");
     plsfnam(png);
@@ -180,14 +192,8 @@ int sc_plot_sweep_distance(const char *png, const char *title, const char *const
   int rc = read_curves(dirs, ndirs, cv, &tmax, &dmin, &dmax, err, errlen);
   for (int k = 0; !rc && labels && k < ndirs; k++)
     if (labels[k]) snprintf(cv[k].label, sizeof cv[k].label, "%s", labels[k]);
-  const double pad = 0.05 * (dmax - dmin > 1e-3 ? dmax - dmin : 1e-3);
-  const double ylo = dmin - pad < 0.25 * dmax ? 0 : dmin - pad, yhi = dmax + pad;
-  FILE *probe = rc ? NULL : fopen(png, "wb");
-  if (!rc && !probe) {
-    snprintf(err, errlen, "%s: cannot write", png);
-    rc = 3;
-  }
-  if (probe) fclose(probe);
+  double ylo, yhi;
+  rc = y_range_and_probe(png, dmin, dmax, rc, &ylo, &yhi, err, errlen);
   enum { MAXL = 64 };
   const int nl = ndirs < MAXL ? ndirs : MAXL;
   if (!rc) {
