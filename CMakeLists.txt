@@ -135,6 +135,11 @@ add_library(segcrush_core STATIC
   src/output/writer.c
   src/output/shortest.cc
   src/simulate.c
+  src/timeloop/setup.c
+  src/timeloop/stepper.c
+  src/timeloop/events.c
+  src/timeloop/monitors.c
+  src/timeloop/checkpoints.c
   src/auto_dt.c
   src/run.c
   src/workprec.c

@@ -1,6 +1,7 @@
-/* The simulation loop shared by `run` (files) and `workprec` (memory):
- * scene -> operator -> integrator, outputs handed to a sink, with the
- * checks of model.md section 8 at every output (and every step for heun). */
+/* The simulation shared by `run` (files) and `workprec` (memory): scene ->
+ * operator -> integrator, and the time loop that drives its parts
+ * (src/timeloop/: stepping, events, monitors, checkpoints) from one time to
+ * the next. */
 #ifndef SC_SIMULATE_H
 #define SC_SIMULATE_H
 
@@ -9,38 +10,17 @@
 #include "output/checkpoint.h"
 #include "scene/scene.h"
 #include "segcrush/segcrush.h"
-
-/* Receives each output: time and the recorded column phi (nz x n,
- * cell-major: the central column of a 2D grid, model.md section 5), and on
- * a 2D grid the whole field (nx * nz x n, column after column; else NULL).
- * Nonzero stops the run as an I/O failure (err set). */
-typedef int (*sc_output_sink)(void *ctx, double t, const double *phi, const double *field, char *err, size_t errlen);
-
-/* An output sink that keeps every output in memory: set frame = nz * n and
- * the rest to zero; each output appends a frame and counts it. */
-typedef struct sc_history {
-  double *data;
-  size_t len, cap, frame;
-  long count;
-} sc_history;
-int sc_history_sink(void *ctx, double t, const double *phi, const double *field, char *err, size_t errlen);
-
-/* Receives each applied breakage event and parent: the time reached, the
- * kind ("scheduled"), the parent, the number of cells and the volume moved. */
-typedef int (*sc_event_sink)(void *ctx, double t, const char *kind, int species, int cells, double volume,
-                             char *err, size_t errlen);
-
-/* Receives a checkpoint record filled with where the run stands (its
- * arrays valid for the call only); the receiver adds what its files hold
- * and writes it. Nonzero stops the run as an I/O failure (err set). */
-typedef int (*sc_checkpoint_sink)(void *ctx, sc_checkpoint *ck, char *err, size_t errlen);
+#include "timeloop/checkpoints.h"
+#include "timeloop/events.h"
+#include "timeloop/monitors.h"
 
 /* Where a simulation's results go, and where it starts. */
 typedef struct sc_sim_io {
   sc_output_sink sink;                 /* may be NULL */
   sc_event_sink event_sink;            /* may be NULL */
   sc_checkpoint_sink checkpoint_sink;  /* NULL: no checkpoints */
-  void *ctx;                           /* handed to all three */
+  sc_trigger_sink trigger_sink;        /* may be NULL: every trigger's state at each output */
+  void *ctx;                           /* handed to all four */
   const sc_checkpoint *resume;         /* continue from this record (its state, time, counters), not t = 0 */
 } sc_sim_io;
 
@@ -55,9 +35,6 @@ void sc_initial_state(const sc_operator *op, const sc_config *cfg, double *y0);
  * (and its diffusion and convection parts). HUGE_VAL without terms; a
  * negative value when memory runs out. */
 double sc_scene_heun_limit(const sc_config *cfg, double *diffusion, double *convection);
-/* The recorded column of a full field (ncells x n) into col (nz x n): the
- * middle column for odd nx, the mean of columns nx/2 - 1 and nx/2 for even. */
-void sc_central_column(const sc_config *cfg, const double *field, double *col);
 /* What a run is built from, once per run: the operator of the terms the
  * scene enables, its evolved initial state, and the pre-flight checks
  * (heun's explicit stability limit against its dt). One setup serves one
