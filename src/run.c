@@ -20,7 +20,7 @@
 /* outputs between two flushes at most (each is remembered for the cut-back) */
 #define SC_MARKS 64
 
-enum { T_EVENTS, T_SIZES, T_FIELD, T_DISTANCE };
+enum { T_EVENTS, T_SIZES, T_FIELD, T_DISTANCE, T_TRIGGERS, T_COUNT };
 
 typedef struct writers {
   const sc_config *cfg;
@@ -36,13 +36,16 @@ typedef struct writers {
   FILE *events, *sizes;      /* breakage runs only */
   FILE *field;               /* output.field only */
   FILE *distance;            /* segregation.csv */
+  FILE *triggers;            /* triggers.csv: scenes with state triggers only */
   int *by_size_desc;         /* species in descending size, for the segregated state */
   int *by_size;              /* species in ascending size, for sizes.csv */
   char *row;                 /* one row's text (field.csv, sizes.csv, segregation.csv, events.csv) */
-  /* events, sizes, field, distance (T_EVENTS...): their stdio buffers
-   * (sc_table_buffer) and the bytes handed to them, their length without a system call */
-  char *buffers[4];
-  long length[4];
+  /* events, sizes, field, distance, triggers (T_EVENTS...): their stdio
+   * buffers (sc_table_buffer) and the bytes handed to them, their length
+   * without a system call */
+  char *buffers[T_COUNT];
+  long length[T_COUNT];
+  long trigger_rows;         /* what triggers.csv holds beyond its header */
   double last_flush;         /* when the tables were last flushed together (CLOCK_MONOTONIC, s) */
 } writers;
 
@@ -181,6 +184,41 @@ static int event_sink(void *ctx, double t, const char *kind, int species, int ce
   return 0;
 }
 
+/* triggers.csv: every trigger's criterion at every output, so that a user
+ * can see why it fired or did not (timeloop/events.h, sc_trigger_row) */
+static int trigger_sink(void *ctx, double t, const sc_trigger_row *rows, int nrows, char *err, size_t errlen) {
+  writers *w = ctx;
+  const sc_config *c = w->cfg;
+  for (int r = 0; r < nrows; r++) {
+    const sc_trigger_row *tr = &rows[r];
+    char *p = sc_put_number(w->row, 0, t);
+    p = sc_put_integer(p, ',', tr->event);
+    *p++ = ',';
+    put(w, T_TRIGGERS, w->triggers, w->row, (size_t)(p - w->row));
+    put(w, T_TRIGGERS, w->triggers, tr->kind, strlen(tr->kind));
+    put(w, T_TRIGGERS, w->triggers, ",", 1);
+    if (tr->species >= 0) put(w, T_TRIGGERS, w->triggers, c->names[tr->species], strlen(c->names[tr->species]));
+    p = sc_put_number(w->row, ',', tr->criterion);
+    if (tr->cell >= 0) {
+      const long i = tr->cell % c->nz, j = tr->cell / c->nz;
+      p = sc_put_integer(p, ',', i);
+      p = sc_put_number(p, ',', (i + 0.5) / c->nz);
+      if (c->nx > 1) {
+        p = sc_put_integer(p, ',', j);
+        p = sc_put_number(p, ',', (j + 0.5) * c->lx / c->nx);
+      }
+    } else {
+      p += sprintf(p, c->nx > 1 ? ",,,," : ",,");
+    }
+    p = sc_put_integer(p, ',', tr->armed);
+    if (c->time_scale > 0) p = sc_put_number(p, ',', t * c->time_scale);
+    *p++ = '\n';
+    if (put_row(w, T_TRIGGERS, w->triggers, "triggers.csv", p, err, errlen)) return -1;
+    w->trigger_rows++;
+  }
+  return 0;
+}
+
 /* The output tables a run writes, in the order checkpoints list them, with
  * the lines each holds (header included). */
 typedef struct table_ref {
@@ -198,6 +236,7 @@ static int list_tables(const writers *w, table_ref *t) {
   if (w->field) t[k++] = (table_ref){"field.csv", w->field, 1 + c->ncells * w->outputs, &w->length[T_FIELD]};
   if (w->events) t[k++] = (table_ref){"events.csv", w->events, 1 + w->event_rows, &w->length[T_EVENTS]};
   if (w->sizes) t[k++] = (table_ref){"sizes.csv", w->sizes, 1 + (long)c->n * w->outputs, &w->length[T_SIZES]};
+  if (w->triggers) t[k++] = (table_ref){"triggers.csv", w->triggers, 1 + w->trigger_rows, &w->length[T_TRIGGERS]};
   return k;
 }
 
@@ -258,7 +297,7 @@ static int flush_if_due(writers *w, char *err, size_t errlen) {
 static void cut_back(writers *w) {
   table_ref t[SC_CHECKPOINT_FILES];
   const int n = list_tables(w, t);
-  FILE **files[] = {&w->events, &w->sizes, &w->field, &w->distance};
+  FILE **files[] = {&w->events, &w->sizes, &w->field, &w->distance, &w->triggers};
   for (size_t k = 0; k < sizeof files / sizeof files[0]; k++)
     if (*files[k]) fclose(*files[k]), *files[k] = NULL;
   if (w->csv && w->csv->f) fclose(w->csv->f), w->csv->f = NULL;
@@ -357,6 +396,7 @@ static int run_files(const sc_config *c, const char **names) {
   if (c->write_netcdf) names[k++] = "run.nc", names[k++] = "run.nc.tmp", names[k++] = "run.nc.prev";
   if (c->write_field) names[k++] = "field.csv";
   if (c->nevents || c->ntriggers || c->has_rates) names[k++] = "events.csv", names[k++] = "sizes.csv";
+  if (c->ntriggers) names[k++] = "triggers.csv";
   return k;
 }
 
@@ -436,6 +476,7 @@ static int open_outputs(const sc_scene *scene, writers *out, const sc_checkpoint
   if (ck) {
     out->outputs = checkpoint_rows(ck, "segregation.csv") - 1;
     out->event_rows = checkpoint_rows(ck, "events.csv") - 1;
+    out->trigger_rows = checkpoint_rows(ck, "triggers.csv") - 1;
   }
   /* physical scenes: time in seconds (and z, x in metres) at the end of each row */
   const int dim = c->time_scale > 0;
@@ -466,6 +507,13 @@ static int open_outputs(const sc_scene *scene, writers *out, const sc_checkpoint
                        err, errlen);
     if (!out->sizes) return -1;
   }
+  if (c->ntriggers) {
+    const char *header = c->nx > 1 ? "t,event,kind,species,criterion,cell,z,column,x,armed" : "t,event,kind,species,criterion,cell,z,armed";
+    char full[96];
+    snprintf(full, sizeof full, "%s%s", header, dim ? ",t_s" : "");
+    out->triggers = table(out, T_TRIGGERS, ck, "triggers.csv", full, err, errlen);
+    if (!out->triggers) return -1;
+  }
   if (out->csv && (ck ? sc_column_reopen(out->csv, c->out_dir, c, checkpoint_bytes(ck, "column.csv"), err, errlen)
                       : sc_column_open(out->csv, c->out_dir, c, err, errlen))) {
     char cerr[512];
@@ -486,7 +534,7 @@ static int open_outputs(const sc_scene *scene, writers *out, const sc_checkpoint
 static int close_outputs(writers *out, int failed_write, char *err, size_t errlen) {
   int rc = 0;
   if (failed_write) cut_back(out);
-  FILE **files[] = {&out->events, &out->sizes, &out->field, &out->distance};
+  FILE **files[] = {&out->events, &out->sizes, &out->field, &out->distance, &out->triggers};
   for (size_t k = 0; k < sizeof files / sizeof files[0]; k++) {
     if (*files[k] && fclose(*files[k]) && !rc) {
       snprintf(err, errlen, "an output table could not be closed");
@@ -511,7 +559,7 @@ static int close_outputs(writers *out, int failed_write, char *err, size_t errle
   }
   out->csv = NULL;
   out->netcdf = NULL;
-  for (int k = 0; k < 4; k++) free(out->buffers[k]), out->buffers[k] = NULL; /* their files are closed */
+  for (int k = 0; k < T_COUNT; k++) free(out->buffers[k]), out->buffers[k] = NULL; /* their files are closed */
   return rc;
 }
 
@@ -548,6 +596,7 @@ static sc_status run_with_outputs(const sc_scene *scene, sc_setup *setup, const 
   const sc_sim_io io = {.sink = output_sink,
                         .event_sink = out.events ? event_sink : NULL,
                         .checkpoint_sink = checkpoint_sink,
+                        .trigger_sink = out.triggers ? trigger_sink : NULL,
                         .ctx = &out,
                         .resume = ck};
   sc_status st = sc_simulate_setup(setup, options, &io, report, terms, sizeof terms, drift, err, errlen);
@@ -640,9 +689,9 @@ static sc_status check_resume(const char *dir, const sc_scene *scene, const sc_s
     return refuse(err, errlen, "%s: the checkpoint is at t = %.17g and time.t_end is %.17g: nothing is left to run (give --set time.t_end=T with T > %.17g)",
                   dir, ck->t, c->t_end, ck->t);
   const int want_csv[] = {c->write_csv, 1, c->write_field, c->nevents || c->ntriggers || c->has_rates,
-                          c->nevents || c->ntriggers || c->has_rates};
-  static const char *const names[] = {"column.csv", "segregation.csv", "field.csv", "events.csv", "sizes.csv"};
-  for (int k = 0; k < 5; k++) {
+                          c->nevents || c->ntriggers || c->has_rates, c->ntriggers};
+  static const char *const names[] = {"column.csv", "segregation.csv", "field.csv", "events.csv", "sizes.csv", "triggers.csv"};
+  for (int k = 0; k < 6; k++) {
     if (!want_csv[k]) continue;
     const long bytes = checkpoint_bytes(ck, names[k]);
     char path[4096];

@@ -35,6 +35,10 @@ void sc_initial_state(const sc_operator *op, const sc_config *cfg, double *y0);
  * (and its diffusion and convection parts). HUGE_VAL without terms; a
  * negative value when memory runs out. */
 double sc_scene_heun_limit(const sc_config *cfg, double *diffusion, double *convection);
+/* Heun's explicit limit over every state the run can reach
+ * (sc_operator_explicit_bound), for solver.dt: auto; a negative value when
+ * memory runs out. */
+double sc_scene_heun_bound(const sc_config *cfg, double *diffusion, double *convection);
 /* What a run is built from, once per run: the operator of the terms the
  * scene enables, its evolved initial state, and the pre-flight checks
  * (heun's explicit stability limit against its dt). One setup serves one

@@ -157,17 +157,23 @@ check "fixed dt 0.001 at P0 = 20 is refused before anything runs" \
 check "--set solver.dt=auto: the sweep completes ($(cat auto.stderr))" '[ $? -eq 0 ]'
 py '
 import json, re
-for m in ["P0-0.5", "P0-20"]:
+for m, P0 in [("P0-0.5", 0.5), ("P0-20", 20)]:
     y = open("auto/members/%s/scene.resolved.yaml" % m).read()
     dt = float(re.search(r"^  dt: (\S+)$", y, re.M).group(1))
     s = json.load(open("auto/members/%s/summary.json" % m))
-    lim = s["integrator"]["heun_dt_limit_estimate"]
+    # the diffusion part of the bound over every state, by hand: B = Bf(1.5) = 0.625, and
+    # (B phi)_large <= B on the simplex; the largest load P0 + 1 - dz at the lowest face
+    dz, C, D, B = 1 / 20, 2, 0.2, 0.625
+    ldiff = dz * dz / (2 * (D / C + (P0 + 1 - dz) * (1 + B) / C))
     k = 0.02 / dt
     assert abs(k - round(k)) < 1e-9, (m, dt, k)              # output_dt a whole number of steps
-    assert dt <= 0.9 * lim and 0.02 / (round(k) - 1) > 0.9 * lim, (m, dt, lim)   # the largest such step
+    assert dt <= 0.9 * ldiff, (m, dt, ldiff)                  # below the bound (convection only lowers it)
+    assert dt < s["integrator"]["heun_dt_limit_estimate"], m  # and below the estimate on the initial state
+    if P0 == 20:                                              # diffusion-dominated: the largest such step
+        assert 0.02 / (round(k) - 2) > 0.9 * ldiff, (m, dt, ldiff)
     assert s["steps"] == round(0.1 / dt), (m, s["steps"], dt)
 ' 2> py.err
-check "dt: auto is the largest step below 0.9 x the limit dividing output_dt ($(tail -1 py.err))" '[ ! -s py.err ]'
+check "dt: auto is the largest step below 0.9 x the bound over all states dividing output_dt ($(tail -1 py.err))" '[ ! -s py.err ]'
 "$SEGCRUSH" run auto/members/P0-20/scene.resolved.yaml --out auto_single --quiet
 check "dt: auto member bit-identical to segcrush run of its resolved scene" 'cmp -s auto/members/P0-20/column.csv auto_single/column.csv'
 

@@ -109,7 +109,7 @@ static int resume_command(int argc, char **argv) {
 
 static void usage(FILE *f) {
   fprintf(f,
-          "usage: segcrush run [SCENE.yaml] [--out DIR] [--set key.path=value]... [--checkpoint-every T] [--plot] [--quiet]\n"
+          "usage: segcrush run [SCENE.yaml] [--out DIR] [--set key.path=value]... [--checkpoint-every T] [--restart-at T] [--plot] [--quiet]\n"
           "       segcrush plot RUN_DIR [--diff OTHER_RUN_DIR] [--common-range] [--out DIR]\n"
           "                [--snapshots t1,t2,...] [--frames]\n"
           "       segcrush distance OUT.png RUN_DIR...\n"
@@ -174,6 +174,9 @@ static void usage(FILE *f) {
           "  --quiet              no progress line on stderr\n"
           "\n"
           "  --checkpoint-every T  run: write RUN_DIR/checkpoint.nc every T of simulated time\n"
+          "  --restart-at T       run: restart the integrator after the output at T exactly as a\n"
+          "                       resume from a checkpoint there does (the reference a resume\n"
+          "                       of erk, imex or bdf is compared with)\n"
           "\n"
           "exit status: 0 done, 1 the run went wrong (output so far kept), 2 bad scene or\n"
           "command line (nothing written), 3 output could not be written, 128 + N stopped\n"
@@ -506,6 +509,7 @@ int main(int argc, char **argv) {
   long heun_dts = 4, repeats = 3;
   const char *scene_path = NULL, *out = NULL;
   int quiet = 0, plot = 0;
+  double restart_at = 0;
   const char **sets = calloc((size_t)argc + 1, sizeof *sets);
   char *out_set = NULL, *every_set = NULL;
   size_t nsets = 0;
@@ -520,6 +524,17 @@ int main(int argc, char **argv) {
       quiet = 1;
     } else if (!strcmp(a, "--plot") && !workprec && !check_only) {
       plot = 1;
+    } else if (!strcmp(a, "--restart-at") && !workprec && !check_only) {
+      char *end = NULL;
+      restart_at = i + 1 < argc ? strtod(argv[i + 1], &end) : 0;
+      if (i + 1 >= argc || end == argv[i + 1] || *end || !(restart_at > 0) || !isfinite(restart_at)) {
+        fprintf(stderr, "segcrush: --restart-at needs a time T > 0 (an output time before time.t_end)%s%s\n",
+                i + 1 < argc ? ", got " : "", i + 1 < argc ? argv[i + 1] : "");
+        free(sets);
+        free(every_set);
+        return SC_ERR_SCENE;
+      }
+      i++;
     } else if (!strcmp(a, "--checkpoint-every") && !workprec && !check_only) {
       if (i + 1 >= argc || every_set) {
         fprintf(stderr, "segcrush: --checkpoint-every %s\n", every_set ? "given twice" : "needs a value");
@@ -662,8 +677,20 @@ int main(int argc, char **argv) {
     sc_scene_free(&scene);
     return SC_ERR_SCENE;
   }
+  if (restart_at > 0) {
+    /* a resume starts from a checkpoint at an output time: so does this restart */
+    const sc_config *c = sc_scene_config(scene);
+    if (!(restart_at < c->t_end * (1 - 1e-12)) || !sc_is_multiple(restart_at, c->output_dt)) {
+      fprintf(stderr,
+              "segcrush: --restart-at %.17g is not an output time before time.t_end = %.17g (the outputs are the "
+              "multiples of time.output_dt = %.17g)\n",
+              restart_at, c->t_end, c->output_dt);
+      sc_scene_free(&scene);
+      return SC_ERR_SCENE;
+    }
+  }
   const volatile sig_atomic_t *stop_signal = sc_cli_catch_stop_signals();
-  sc_run_options opt = {.quiet = quiet, .stop = stop_signal};
+  sc_run_options opt = {.quiet = quiet, .stop = stop_signal, .restart_at = restart_at};
   sc_run_report rep;
   st = sc_run(scene, &opt, &rep, err, sizeof err);
   if (st == SC_OK) {

@@ -85,6 +85,7 @@ typedef struct sc_config {
   sc_method method;
   double dt;           /* heun step; erk initial step (0: estimated) */
   int dt_auto;         /* heun with solver.dt: auto, not yet resolved (sc_scene_resolve_dt); dt is 0 */
+  double dt_safety;    /* solver.dt: auto takes at most this fraction of the stability bound */
   double rtol, atol;
   double phi_tol;      /* a fraction outside [-phi_tol, 1 + phi_tol] stops the run */
   long max_steps;      /* per output interval (erk) */

@@ -525,6 +525,14 @@ double sc_operator_convective_step_bound(const sc_operator *op, double smax) {
   return rate > 0 ? 1 / rate : HUGE_VAL;
 }
 
+double sc_operator_explicit_bound(const sc_operator *op, double smax, double *diffusion, double *convection) {
+  double K = 0;
+  for (int k = 0; k < op->ndiffusive; k++) K += op->diffusive[k].diffusivity_bound(op->diffusive[k].self, op->nz, op->dz, smax);
+  *diffusion = K > 0 ? op->dz * op->dz / (2 * K) : HUGE_VAL;
+  *convection = sc_operator_convective_step_bound(op, smax) / 2;
+  return 1 / (1 / *diffusion + 1 / *convection);
+}
+
 double sc_operator_convective_step(sc_operator *op, const double *y) {
   const int n = op->phys.n;
   if (!op->has_convective) return HUGE_VAL;

@@ -119,6 +119,10 @@ double sc_operator_convective_step(sc_operator *op, const double *y);
  * shear-rate factor smax (1 without shear-rate B): a step that no state
  * can make unstable. */
 double sc_operator_convective_step_bound(const sc_operator *op, double smax);
+/* Heun's explicit limit over every state the run can reach (the simplex,
+ * shear-rate B's factor at most smax, the largest velocity over the run):
+ * 1/limit = 1/diffusion + 1/convection, each part HUGE_VAL without terms. */
+double sc_operator_explicit_bound(const sc_operator *op, double smax, double *diffusion, double *convection);
 
 /* Shear-rate B: bscale at time t (a no-op when it holds t already or the
  * term is off). */

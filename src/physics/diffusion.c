@@ -34,6 +34,13 @@ static double diffusion_max(void *self, int nz, double dz, const double *phi) {
   return ph->D / ph->C;
 }
 
+static double diffusion_bound(void *self, int nz, double dz, double smax) {
+  const sc_physics *ph = self;
+  (void)nz, (void)dz, (void)smax;
+  return ph->D / ph->C;
+}
+
 sc_diffusive_term sc_diffusion_term(const sc_physics *phys) {
-  return (sc_diffusive_term){"diffusion", diffusion_add, diffusion_add_jacobian, diffusion_max, (void *)phys};
+  return (sc_diffusive_term){"diffusion", diffusion_add, diffusion_add_jacobian, diffusion_max, diffusion_bound,
+                             (void *)phys};
 }

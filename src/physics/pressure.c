@@ -10,6 +10,7 @@
  * cells keep (B phi) once; each face scales it by its own s. */
 #include "pressure.h"
 
+#include <math.h>
 #include <stdlib.h>
 
 static double bphi_row(const sc_physics *ph, const double *phi, int nu) {
@@ -143,6 +144,17 @@ static double pressure_max(void *self, int nz, double dz, const double *phi) {
   return kmax;
 }
 
+/* pressure_max over the simplex: (B phi)_nu is a convex combination of row
+ * nu of B, so it is at most the row's largest entry (and 0 at the vertex of
+ * nu itself); the largest load p is at the lowest face. */
+static double pressure_bound(void *self, int nz, double dz, double smax) {
+  const sc_pressure *p = self;
+  const sc_physics *ph = p->phys;
+  double bmax = 0;
+  for (int k = 0; k < ph->n * ph->n; k++) bmax = fmax(bmax, ph->B[k]);
+  return nz > 1 ? (ph->P0 + 1 - dz) * (1 + smax * bmax) / ph->C : 0;
+}
+
 int sc_pressure_init(sc_pressure *p, const sc_physics *phys, int cells) {
   p->phys = phys;
   p->bscale = NULL;
@@ -156,6 +168,7 @@ void sc_pressure_free(sc_pressure *p) {
 }
 
 sc_diffusive_term sc_pressure_term(sc_pressure *p, int thesis) {
-  if (thesis) return (sc_diffusive_term){"pressure", pressure_thesis_add, pressure_thesis_add_jacobian, pressure_max, p};
-  return (sc_diffusive_term){"pressure", pressure_total_add, pressure_total_add_jacobian, pressure_max, p};
+  if (thesis) return (sc_diffusive_term){"pressure", pressure_thesis_add, pressure_thesis_add_jacobian, pressure_max, pressure_bound,
+                                                  p};
+  return (sc_diffusive_term){"pressure", pressure_total_add, pressure_total_add_jacobian, pressure_max, pressure_bound, p};
 }

@@ -41,6 +41,10 @@ typedef struct sc_diffusive_term {
    * states (a bound on the real parts of the diffusion matrix' eigenvalues),
    * for the explicit stability limit. */
   double (*max_diffusivity)(void *self, int nz, double dz, const double *phi);
+  /* The same bound over every state of the simplex, with the factor of
+   * shear-rate B at most smax (1 without it): what solver.dt: auto needs,
+   * as the run's states are not known before it. */
+  double (*diffusivity_bound)(void *self, int nz, double dz, double smax);
   void *self;
 } sc_diffusive_term;
 

@@ -64,8 +64,10 @@ static const key_spec schema[] = {
   {"solver.method", K_ENUM, 0, "heun", 0, 0, "heun|erk|imex|bdf",
    "heun: fixed-step parity scheme; erk: adaptive explicit Runge-Kutta; imex: ARK with implicit diffusion (Newton + KLU); bdf: CVODE BDF (Newton + KLU)"},
   {"solver.dt", K_NUM_OR_AUTO, LO_OPEN, NULL, 0, NOHI, NULL,
-   "heun: the fixed step (required); auto: the largest step below 0.9 x the estimated stability limit that divides "
-   "time.output_dt (the resolved scene records it); others: first step (default and auto: estimated)"},
+   "heun: the fixed step (required); auto: the largest step below solver.dt_safety x heun's stability bound over "
+   "every state the run can reach that divides time.output_dt and every breakage event time (the resolved scene "
+   "records it); others: first step (default and auto: estimated)"},
+  {"solver.dt_safety", K_NUM, LO_OPEN, "0.9", 0, 1, NULL, "solver.dt: auto: the margin below heun's stability bound, in (0, 1]"},
   {"solver.rtol", K_NUM, LO_OPEN, "1e-6", 0, 1, NULL, "relative tolerance (erk, imex, bdf)"},
   {"solver.atol", K_NUM, LO_OPEN, "1e-9", 0, 1, NULL, "absolute tolerance (erk, imex, bdf)"},
   {"solver.local_speed", K_ENUM, 0, "eigen", 0, 0, "eigen|gershgorin|field", "Kurganov-Tadmor local speed (model.md section 5 step 3)"},

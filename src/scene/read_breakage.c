@@ -175,7 +175,8 @@ sc_status sc_read_breakage(sc_read_ctx *c, sc_scene *s) {
       if (!(tv > 0) || tv > cfg->t_end * (1 + 1e-12))
         return FAIL_AT(c, mark, "breakage.events[%zu]: an event at t = %s is outside (0, t_end = %s]", e, sc_nt(tv).s,
                        sc_nt(cfg->t_end).s);
-      if (cfg->method == SC_METHOD_HEUN && !sc_is_multiple(tv, cfg->dt))
+      /* (solver.dt: auto chooses a step that divides every event time, sc_scene_resolve_dt) */
+      if (cfg->method == SC_METHOD_HEUN && !cfg->dt_auto && !sc_is_multiple(tv, cfg->dt))
         return FAIL_AT(c, mark, "breakage.events[%zu]: t = %s is not a whole multiple of solver.dt = %s (heun applies events at step boundaries)",
                        e, sc_nt(tv).s, sc_nt(cfg->dt).s);
       if (ninst == cap) {

@@ -28,6 +28,7 @@ sc_status sc_read_solver_time(sc_read_ctx *c, sc_scene *s) {
   cfg->rtol = sc_scene_num(solver, "rtol");
   cfg->atol = sc_scene_num(solver, "atol");
   cfg->phi_tol = sc_scene_num(solver, "phi_tol");
+  cfg->dt_safety = sc_scene_num(solver, "dt_safety");
   sc_scene_parse_long(sc_ynode_get(solver, "max_steps"), &cfg->max_steps);
   const sc_ynode *dtn = sc_ynode_get(solver, "dt");
   const int is_auto = dtn && dtn->kind == SC_YSCALAR && !strcmp(dtn->text, "auto");

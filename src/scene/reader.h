@@ -82,8 +82,6 @@ double sc_scene_num(const sc_ynode *map, const char *key);
 sc_status sc_scene_read_phi(sc_read_ctx *c, const sc_ynode *list, int n, const char *what, double *out);
 /* An n x n matrix (a list of n rows of n numbers, already type-checked) into out, row-major. */
 sc_status sc_scene_read_square(sc_read_ctx *c, const sc_ynode *m, const char *key, int n, double *out);
-/* a is a whole multiple (>= 1) of b, forgiving rounding. */
-int sc_is_multiple(double a, double b);
 
 /* ---- files named in a scene (scene.c) ---- */
 

@@ -41,6 +41,8 @@ typedef struct sc_scene_override {
 sc_status sc_scene_load_with(const char *path, const char *const *sets, size_t nsets, const sc_scene_override *ov,
                              size_t nov, sc_scene **out, char *err, size_t errlen);
 
+/* a is a whole multiple (>= 1) of b, forgiving rounding. */
+int sc_is_multiple(double a, double b);
 /* Sets solver.dt to a number chosen after loading (solver.dt: auto; see
  * auto_dt.h), in the tree (so scene.resolved.yaml records it) and the run
  * description. SC_OK, or SC_ERR_RUN when memory runs out. */

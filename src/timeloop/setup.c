@@ -88,6 +88,14 @@ double sc_scene_heun_limit(const sc_config *c, double *ldiff, double *lconv) {
   return limit;
 }
 
+double sc_scene_heun_bound(const sc_config *c, double *ldiff, double *lconv) {
+  sc_operator op;
+  if (sc_operator_init(&op, c)) return -1;
+  const double limit = sc_operator_explicit_bound(&op, c->shear_rate_B ? c->bscale_max : 1, ldiff, lconv);
+  sc_operator_free(&op);
+  return limit;
+}
+
 /* Heun's explicit stability limit against its dt, on the initial state;
  * other methods pass. A scene error (file:line:col) or SC_OK. */
 static sc_status preflight(const sc_scene *scene, sc_operator *op, const double *y0, double *heun_limit_out, char *err,
