@@ -475,6 +475,22 @@ sed 's/method: erk/method: heun, dt: 1e-12/' huge_in.yaml | expect_error huge_he
 "$SEGCRUSH" check huge_in.yaml --set grid.nx=1 --set time.output_dt=1e-7 > huge.out 2> huge.err; rc=$?
 if [ $rc -eq 0 ] && grep -q "warning: huge: the outputs would take about 3e+04 GB" huge.err; then ok; else bad "disk warning: rc $rc $(cat huge.err)"; fi
 
+# --restart-at T: the integrator restarted after the output at T as a resume from a checkpoint there
+# starts it, so that a resumed erk run can be compared byte for byte (and a run without it differs)
+good_scene | sed 's/method: heun, dt: 0.001/method: erk, rtol: 1e-6/' > erk.yaml
+"$SEGCRUSH" run erk.yaml --out rs_ref --restart-at 0.02 --quiet || bad "--restart-at run"
+"$SEGCRUSH" run erk.yaml --out rs_ck --set time.t_end=0.02 --checkpoint-every 0.02 --quiet &&
+  "$SEGCRUSH" resume rs_ck --set time.t_end=0.05 --quiet || bad "the run to t = 0.02 and its resume"
+"$SEGCRUSH" run erk.yaml --out rs_plain --quiet || bad "erk run"
+if cmp -s rs_ref/column.csv rs_ck/column.csv && ! cmp -s rs_ref/column.csv rs_plain/column.csv; then ok
+else bad "--restart-at 0.02 is not the resumed run, or no restart made a difference"; fi
+for T in 0.025 0.05 0 x; do
+  "$SEGCRUSH" run erk.yaml --out rs_bad --restart-at $T 2> rs_bad.err; rc=$?
+  if [ $rc -eq 2 ] && [ ! -e rs_bad ] && grep -q -- "--restart-at" rs_bad.err; then ok; else bad "--restart-at $T: rc $rc $(cat rs_bad.err)"; fi
+done
+grep -q -- "--restart-at 0.025 is not an output time before time.t_end = 0.05 (the outputs are the multiples of time.output_dt = 0.01)" rs_bad.err ||
+  "$SEGCRUSH" run erk.yaml --out rs_bad --restart-at 0.025 2>&1 | grep -q "is not an output time before time.t_end = 0.05" && ok || bad "--restart-at message"
+
 pass=$(grep -c P "$work/results")
 fail=$(grep -c F "$work/results")
 echo "cli_test: $pass passed, $fail failed"

@@ -682,8 +682,8 @@ int main(int argc, char **argv) {
     const sc_config *c = sc_scene_config(scene);
     if (!(restart_at < c->t_end * (1 - 1e-12)) || !sc_is_multiple(restart_at, c->output_dt)) {
       fprintf(stderr,
-              "segcrush: --restart-at %.17g is not an output time before time.t_end = %.17g (the outputs are the "
-              "multiples of time.output_dt = %.17g)\n",
+              "segcrush: --restart-at %.15g is not an output time before time.t_end = %.15g (the outputs are the "
+              "multiples of time.output_dt = %.15g)\n",
               restart_at, c->t_end, c->output_dt);
       sc_scene_free(&scene);
       return SC_ERR_SCENE;
