@@ -24,6 +24,39 @@
 #include "tribreak.h"
 #include "segcrush/segcrush.h"
 
+/* The files a run left in dir, from its manifest (which also names the
+ * temporary and checkpoint files a run may write): those that exist, directly
+ * in dir (sub NULL) or in its subdirectory sub, as a comma-separated list in
+ * out (ending in ", ..." when they do not fit); their number, or 0 without a
+ * manifest. */
+static int written_files(const char *dir, const char *sub, char *out, size_t outlen) {
+  char path[4200];
+  snprintf(path, sizeof path, "%s/segcrush.manifest", dir);
+  out[0] = 0;
+  FILE *f = fopen(path, "r");
+  if (!f) return 0;
+  int n = 0;
+  size_t used = 0;
+  char line[1024];
+  while (fgets(line, sizeof line, f)) {
+    line[strcspn(line, "\n")] = 0;
+    const size_t sublen = sub ? strlen(sub) : 0;
+    if (sub ? strncmp(line, sub, sublen) || line[sublen] != '/' : strchr(line, '/') != NULL) continue;
+    struct stat sb;
+    snprintf(path, sizeof path, "%s/%s", dir, line);
+    if (!line[0] || stat(path, &sb) || !S_ISREG(sb.st_mode)) continue;
+    const char *name = line + (sub ? sublen + 1 : 0);
+    if (used + strlen(name) + 8 < outlen) {
+      used += (size_t)sprintf(out + used, "%s%s", n ? ", " : "", name);
+    } else if (used + 5 < outlen && !strstr(out, ", ...")) {
+      used += (size_t)sprintf(out + used, ", ...");
+    }
+    n++;
+  }
+  fclose(f);
+  return n;
+}
+
 /* What the command line says when a run ends other than completed; the exit status. */
 static int report_end(const char *name, const char *dir, sc_status st, const sc_run_report *rep, const char *err) {
   if (st == SC_ERR_SCENE) {
@@ -668,8 +701,13 @@ int main(int argc, char **argv) {
   st = sc_run(scene, &opt, &rep, err, sizeof err);
   if (st == SC_OK) {
     if (!quiet)
-      fprintf(stderr, "segcrush: %s: t = %g in %ld steps (%ld RHS evaluations, %.3g s); wrote %s/column.csv, summary.json, scene.resolved.yaml, segregation.csv\n",
-              sc_scene_name(scene), rep.t_final, rep.steps, rep.rhs_evals, rep.wall_seconds, sc_scene_output_dir(scene));
+    {
+      char files[2048];
+      const int nfiles = written_files(sc_scene_output_dir(scene), NULL, files, sizeof files);
+      fprintf(stderr, "segcrush: %s: t = %g in %ld steps (%ld RHS evaluations, %.3g s); wrote %d files in %s: %s\n",
+              sc_scene_name(scene), rep.t_final, rep.steps, rep.rhs_evals, rep.wall_seconds, nfiles,
+              sc_scene_output_dir(scene), files);
+    }
     if (plot) {
       char dir[4096];
       snprintf(dir, sizeof dir, "%s/plots", sc_scene_output_dir(scene));
@@ -688,7 +726,9 @@ int main(int argc, char **argv) {
         fprintf(stderr, "segcrush: plot: %s\n", err);
         st = SC_ERR_IO;
       } else if (!quiet) {
-        fprintf(stderr, "segcrush: pictures in %s (all_species.png, one per species, terminal_profiles.png)\n", dir);
+        char files[2048];
+        const int nfiles = written_files(sc_scene_output_dir(scene), "plots", files, sizeof files);
+        fprintf(stderr, "segcrush: drew %d pictures in %s: %s\n", nfiles, dir, files);
       }
     }
     sc_scene_free(&scene);
