@@ -45,6 +45,12 @@ set_tests_properties(lowmem PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME sweep_signal COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_signal_test.sh $<TARGET_FILE:segcrush>)
 add_test(NAME json COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/json_test.sh $<TARGET_FILE:segcrush>)
 
+# the command blocks of README.md and docs/ run as shown, their shown output
+# compared with what they print (tests/docs_test.py; Debian's python3)
+if(EXISTS /usr/bin/python3)
+  add_test(NAME docs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs_test.py ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+endif()
+
 # Under the sanitizers every test, and every segcrush the shell tests start,
 # runs with the runtime options of SC_SANITIZE_TEST_ENV (CMakeLists.txt).
 if(SEGCRUSH_SANITIZE OR SEGCRUSH_FUZZ)
