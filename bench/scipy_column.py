@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The stiff segcrush column as a SciPy user would write it (benchmark, issue 14).
+"""The stiff segcrush column as a SciPy user would write it (the baseline of bench/stiff_vs_scipy.py).
 
 An independent NumPy implementation of the semi-discrete problem of
 docs/model.md (sections 2, 3 and 5) for a single column in the `total`

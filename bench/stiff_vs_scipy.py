@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Benchmark (issue 14): segcrush imex and bdf against SciPy BDF at matched error.
+"""Benchmark: segcrush imex and bdf against SciPy BDF at matched error.
 
 For each stiff column (the same semi-discrete problem: bench/scipy_column.py,
 checked against segcrush's RHS by `scipy_column.py check`):

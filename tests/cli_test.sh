@@ -274,7 +274,7 @@ if [ $rc -eq 0 ] && [ "$(png_size wp/workprec.png)" = "1000x720" ]; then ok; els
 "$SEGCRUSH" workprec good.yaml --out wp2 --methods rk4 2> wp2.err; rc=$?
 if [ $rc -eq 2 ] && grep -q "unknown method 'rk4'" wp2.err && [ ! -e wp2 ]; then ok; else bad "workprec bad method: rc $rc"; fi
 
-# ---- shear-box keys (issue 4) ----
+# ---- shear-box keys ----
 bi_scene() {
   cat <<'YAML'
 name: bi

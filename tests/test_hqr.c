@@ -1,4 +1,5 @@
-/* The exact local speed without dgeev (numerics/hqr.c, issue 14):
+/* The exact local speed without dgeev (numerics/hqr.c, faster than LAPACK's
+ * dgeev on the small matrices of up to 16 species):
  *  - matrices with known spectra (triangular, companion of known roots,
  *    rotation blocks, a zero row of an absent species, 16 x 16);
  *  - the spectral radius matches dgeev's to 1e-12 relative on the

@@ -1,4 +1,4 @@
-/* Shear-box physics (issue 4): velocity profiles, tables, shear-rate B,
+/* Shear-box physics (thesis chapter 3): velocity profiles, tables, shear-rate B,
  * the 2D grid's x-transport, the asymmetric flux and dimensional input.
  * Each check compares against an exact value, an independent calculation
  * or an equivalent run that does not use the feature. */

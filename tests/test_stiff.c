@@ -1,4 +1,4 @@
-/* The stiff integrators (issue 3):
+/* The stiff integrators (imex and bdf, for high confining pressure):
  *  - every case of cases/stiff (P0 10, 100, 1000; nz 100, 400; 2 and 10
  *    species; sharp layers) completes with imex and bdf: no NaN, phi within
  *    [-phi_tol, 1 + phi_tol], sum phi = 1 within 10 rtol, per-species mass

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Accuracy against time (issue 3): workprec for a non-stiff case (the
+# Accuracy against wall time, per method: workprec for a non-stiff case (the
 # default 10-species scene) and a stiff one (cases/stiff/bi_P100_nz100.yaml,
 # P0 = 100). Writes validation/out/workprec/{nonstiff,stiff}/ and RESULT.md.
 set -euo pipefail

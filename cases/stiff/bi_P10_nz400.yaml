@@ -1,6 +1,7 @@
-# Stiff case (issue 3): the confining pressure makes the pressure diffusion
-# dominate, (P0 + 1 - z)/C up to 5.5; heun would need dt ~ dz^2 C / (2 (D + P0 + 1)).
-# Bi-disperse, sharply layered: large grains below small ones (inverted).
+# Stiff case (high confining pressure, what imex and bdf are for): the
+# confining pressure makes the pressure diffusion dominate, (P0 + 1 - z)/C up
+# to 5.5; heun would need dt ~ dz^2 C / (2 (D + P0 + 1)). Bi-disperse, sharply
+# layered: large grains below small ones (inverted).
 name: stiff_bi_P10_nz400
 species:
   sizes: [1.5, 1.0]

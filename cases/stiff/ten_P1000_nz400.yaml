@@ -1,6 +1,6 @@
-# Stiff case (issue 3): the thesis' 'realistic' 10-species sizes under a
-# confining pressure P0 = 1000; sharply layered: the five largest classes
-# below, the five smallest above (inverted).
+# Stiff case (high confining pressure, what imex and bdf are for): the thesis'
+# 'realistic' 10-species sizes under a confining pressure P0 = 1000; sharply
+# layered: the five largest classes below, the five smallest above (inverted).
 name: stiff_ten_P1000_nz400
 species:
   sizes: [1, 1.2, 1.275, 1.35, 1.425, 1.5, 1.575, 1.65, 1.725, 1.8]

@@ -86,7 +86,7 @@ static const key_spec schema[] = {
   {"velocity.periodic", K_ENUM, 0, "false", 0, 0, "false|true", "table: repeat the table in t with period t_last - t_first"},
   {"velocity.U", K_NUM, 0, "1", NOLO, NOHI, NULL, "velocity scale"},
   {"velocity.beta", K_NUM, LO_OPEN, "1.0816", 0, NOHI, NULL, "hyperbolic profile shape (steady)"},
-  {"velocity.T", K_NUM, LO_OPEN, "1", 0, NOHI, NULL, "cyclic period"},
+  {"velocity.T", K_NUM, LO_OPEN, "1", 0, NOHI, NULL, "cyclic: the time between reversals, half the period of u_s = U sin(pi t/T) (the plate moves one way for T, back for T)"},
   {"breakage", K_MAP, 0, NULL, 0, 0, NULL, "crushing: volume moved from coarse classes to finer ones at scheduled times (model.md section 6)"},
   {"breakage.fragments", K_MAP, REQUIRED, NULL, 0, 0, NULL, "where broken volume goes: to one class, or a fragment matrix"},
   {"breakage.fragments.to", K_STR, 0, NULL, 0, 0, NULL, "the receiving class (name or 1-based index), finer than every parent"},
