@@ -46,9 +46,15 @@ add_test(NAME sweep_signal COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_signal
 add_test(NAME json COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/json_test.sh $<TARGET_FILE:segcrush>)
 
 # the command blocks of README.md and docs/ run as shown, their shown output
-# compared with what they print (tests/docs_test.py; Debian's python3)
+# compared with what they print (tests/docs_test.py); every text of every
+# kind of picture within its room, for the longest names of cases/ and for
+# longer ones (tests/plots_test.py). Both with Debian's python3.
 if(EXISTS /usr/bin/python3)
   add_test(NAME docs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs_test.py ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+  add_test(NAME plots COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plots_test.py $<TARGET_FILE:segcrush> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(plots PROPERTIES SKIP_RETURN_CODE 77)
+  # the facts case headers state, each checked by running the case
+  add_test(NAME cases COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cases_test.py $<TARGET_FILE:segcrush> ${CMAKE_SOURCE_DIR}/cases)
 endif()
 
 # Under the sanitizers every test, and every segcrush the shell tests start,

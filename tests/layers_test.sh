@@ -19,7 +19,8 @@ check "libyaml outside src/scene" "$(grep -nE '#include +<yaml\.h>' -r "$src" | 
 check "SUNDIALS outside src/integrate" "$(grep -nE '#include +<(arkode|cvode|sundials|sunlinsol|sunmatrix|nvector)/' -r "$src" | grep -v "^$src/integrate/")"
 check "NetCDF outside segcrush_netcdf.so's files" "$(grep -nE '#include +<netcdf' -r "$src" | grep -vE "^$src/output/netcdf_(run|checkpoint)\.c:")"
 check "MPI outside segcrush_mpi.so's file" "$(grep -nE '#include +<mpi\.h>' -r "$src" | grep -v "^$src/sweep/sweep_mpi\.c:")"
-check "PLplot outside segcrush_plot.so's files" "$(grep -nE '#include +<plplot/' -r "$src" | grep -vE "^$src/output/(plot|lines)\.c:")"
+check "PLplot outside segcrush_plot.so's files" "$(grep -nE '#include +<plplot/' -r "$src" | grep -vE "^$src/output/((plot|lines)\.c|plot_text\.h):")"
+check "plot_text.h (PLplot) included outside segcrush_plot.so's files" "$(grep -nE '#include +"(output/)?plot_text\.h"' -r "$src" | grep -vE "^$src/output/(plot|lines)\.c:")"
 check "LAPACK outside segcrush_lapack.so's file" "$(grep -nE '#include +<(lapacke|lapack|cblas)' -r "$src" | grep -v "^$src/numerics/lapack_module\.c:")"
 echo "layers_test: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

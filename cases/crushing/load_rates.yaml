@@ -4,13 +4,19 @@
 # sigma_nu = sigma_ref (d_nu / d_ref)^(-3/m) it crushes at
 # k = k0 (load/sigma - 1)^2 into the finest class. Segregation lifts the
 # coarse grains to where the load is small, and the fines it makes sink.
-# What happens (imex, 1695 steps, 0.7 s): near the top the coarse load stays
-# below its strength (1.3 against 1.5), near the base it exceeds it (2.6), so
-# the coarse class crushes from below while the pressure diffusion keeps
-# bringing it down: 0.40 -> 0.365 (t = 1) -> 0.260 (t = 4) of the volume.
-# The dust grows from 0.10 to 0.24 and collects at the base (0.30 at the
-# base, 0.17 at the top at t = 4); the fine class, too strong to crush here,
-# stays at 0.20.
+# What happens: near the top the coarse load stays below its strength, near
+# the base it exceeds it, so the coarse class crushes from below while the
+# pressure diffusion keeps bringing it down; the dust grows and collects at
+# the base; the fine class, too strong to crush here, stays at 0.20.
+# Facts (tests/cases_test.py runs this case and checks each):
+#   steps: 718
+#   coarse, depth mean at t = 1: 0.365
+#   coarse, depth mean at t = 4: 0.260
+#   dust, depth mean at t = 4: 0.24
+#   dust at the base at t = 4: 0.30
+#   dust at the top at t = 4: 0.17
+#   fine, depth mean at t = 4: 0.200
+#   events.csv rows: 0
 name: crushing_load_rates
 species:
   sizes: [2.0, 1.6, 1.3, 1.0]

@@ -4,14 +4,16 @@
 # fines surround it. Each watched class breaks 5 % into dust in the cells
 # where its load first rises through its strength sigma_ref (d/d_ref)^(-3/m);
 # it re-arms only after the load has fallen below the strength again.
-# What happens (imex): the coarse grains' largest load, 2.631 at t = 0 in the
-# bottom cell, grows as segregation brings fines down (towards 2.699); it
-# crosses the coarse strength 5.36 / 2 = 2.68 at t = 0.1975, and 5 % of the
-# coarse grains in that one cell (4.6e-4 of the column's volume) turn to
-# dust. The dust raises the coarse load there further, so the criterion stays
-# above zero and the event does not fire again; the medium grains' load
-# (at most 2.06) never reaches their strength 3.35. events.csv holds that
-# single row.
+# What happens: the coarse grains' largest load, in the bottom cell, starts
+# just below the coarse strength 5.36 / 2 = 2.68 and grows as segregation
+# brings fines down; it crosses the strength once, and 5 % of the coarse
+# grains in that one cell turn to dust. The dust raises the coarse load
+# there further, so the criterion stays above zero and the event does not
+# fire again; the medium grains' load never reaches their strength 3.35.
+# Facts (tests/cases_test.py runs this case and checks each):
+#   steps: 390
+#   events.csv rows: 1
+#   event 1: t 0.1975, coarse, 1 cell, volume 4.6e-4
 name: crushing_load_triggered
 species:
   sizes: [2.0, 1.6, 1.3, 1.0]

@@ -1,7 +1,7 @@
 # The base scene of cases/thesis/batch.yaml (thesis sections 4.4-4.5,
 # Tables 4.1/4.2): ten species listed largest first as the thesis numbers
-# them (s1 the largest, s10 the dust), phi = 0.1 each, t in [0, 2.4] in 2400
-# heun steps, nz = 20, the thesis' pressure form (the dust is the species
+# them (s1 the largest, s10 the dust), phi = 0.1 each, t in [0, 2.4] with heun
+# at dt = 0.001, nz = 20, the thesis' pressure form (the dust is the species
 # not evolved). The sweep replaces species and params per member.
 name: thesis_batch_base
 species:

@@ -3,6 +3,13 @@
 # 10 % of each of the three larger classes into the smallest. The thesis
 # gives no C, D, P0 for this figure: those of its section 4.3 are used, with
 # uniform fractions, and the total pressure form.
+# Facts (tests/cases_test.py runs this case and checks each): each event
+# takes its fraction of what is left of each parent, so the volumes moved
+# grow as the fractions do.
+#   events.csv rows: 9
+#   event 1: t 0.05, d1.4, 20 cells, volume 0.0025
+#   event 4: t 0.1, d1.4, 20 cells, volume 0.012375
+#   event 9: t 0.2, d0.6, 20 cells, volume 0.0235125
 name: thesis_quad_breakage
 species:
   sizes: [1.4, 1.0, 0.6, 0.4]

@@ -3,6 +3,11 @@
 # 5 % of every parent into the size-1 dust; t in [0, 0.2]. C, D and P0 as in
 # the thesis' section 4.3 runs (not given for this figure). sizes.csv holds the
 # depth-integrated distribution and its CDF at every output (Fig. 5.5).
+# Facts (tests/cases_test.py runs this case and checks each): four events
+# times ten parents; each takes 5 % of what is left, 0.1 x 0.05 at first.
+#   events.csv rows: 40
+#   event 1: t 0.04, s2, 20 cells, volume 0.005
+#   event 11: t 0.08, s2, 20 cells, volume 0.00475
 name: thesis_ten_breakage
 species:
   sizes: [1, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19]

@@ -2,7 +2,7 @@
 # sizes [reversed(linspace(1.2, 1.8, 9)), 1]: largest first, as the thesis numbers
 # them (s1 = its phi_1, the largest; s10 = phi_10, the dust, size 1);
 # D = 0.2, P0 = 0.1, phi = 0.1 each,
-# t in [0, 2.4] in 2400 steps. The thesis' pressure form, which evolves
+# t in [0, 2.4], heun at dt = 0.001. The thesis' pressure form, which evolves
 # s1..s9 and takes the dust as 1 - sum, so the order matters (model.md
 # sections 3 and 7); --set flux.pressure=total for the order-independent one.
 name: ten_realistic_D0.2_P0.1

@@ -1,4 +1,5 @@
 #include "lines.h"
+#include "plot_text.h"
 
 #include <math.h>
 #include <plplot/plplot.h>
@@ -131,7 +132,7 @@ int sc_plot_distance(const char *png, const char *const *dirs, int ndirs, char *
     plwind(0, tmax > 0 ? tmax : 1, ylo, yhi);
     /* f: fixed-point labels, no (x10^k) factor above the axis where the title would clip it */
     plbox("bcnst", 0, 0, "bcnstvf", 0, 0);
-    pllab("t", "", "distance from the fully segregated state");
+    pt_lab("t", "", "distance from the fully segregated state");
     plmtex("l", 7.0, 0.5, 0.5, "segregation distance"); /* clear of five-digit tick labels */
     enum { MAXL = 24 };
     int opt[MAXL], tcol[MAXL], lcol[MAXL], lsty[MAXL], scol[MAXL], snum[MAXL];
@@ -163,6 +164,8 @@ int sc_plot_distance(const char *png, const char *const *dirs, int ndirs, char *
     plwidth(1);
     plcol0(15);
     double lw, lh;
+    static char fitted[MAXL][PT_MAX];
+    pt_legend_texts(text, fitted, nl, 0.02, 0.06, 0.8);
     pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_RIGHT | PL_POSITION_OUTSIDE,
              0.02, 0.0, 0.06, 0, 15, 1, 0, 0, nl, opt, 0.8, 0.6, 1.6, 0.0, tcol, text, NULL, NULL, NULL, NULL, lcol, lsty,
              lwid, scol, sscale, snum, sym);
@@ -208,10 +211,12 @@ int sc_plot_sweep_distance(const char *png, const char *title, const char *const
     plinit();
     plcol0(15);
     pladv(0);
-    plvpor(0.09, 0.66, 0.1, 0.92);
+    plvpor(0.11, 0.66, 0.1, 0.92);
     plwind(0, tmax > 0 ? tmax : 1, ylo, yhi);
-    plbox("bcnst", 0, 0, "bcnstv", 0, 0);
-    pllab("t", "segregation distance", title);
+    /* f: fixed-point labels, no (x10^k) factor above the axis, where the title clipped it */
+    plbox("bcnst", 0, 0, "bcnstvf", 0, 0);
+    pt_lab("t", "", title);
+    plmtex("l", 5.5, 0.5, 0.5, "segregation distance"); /* clear of five-digit tick labels */
     int opt[MAXL], tcol[MAXL], lcol[MAXL], lsty[MAXL], mcol[MAXL], mnum[MAXL];
     double lwid[MAXL], mscale[MAXL];
     const char *text[MAXL], *msym[MAXL];
@@ -241,6 +246,8 @@ int sc_plot_sweep_distance(const char *png, const char *title, const char *const
     plwidth(1);
     plcol0(15);
     double lw, lh;
+    static char fitted[MAXL][PT_MAX];
+    pt_legend_texts(text, fitted, nl, 0.02, 0.08, 0.7);
     pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_RIGHT | PL_POSITION_OUTSIDE, 0.02,
              0.0, 0.08, 0, 15, 1, 0, 0, nl, opt, 0.7, 0.7, 1.4, 0.0, tcol, text, NULL, NULL, NULL, NULL, lcol, lsty,
              lwid, mcol, mscale, mnum, msym);

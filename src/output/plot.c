@@ -1,4 +1,5 @@
 #include "plot.h"
+#include "plot_text.h"
 
 #include <math.h>
 #include <plplot/plplot.h>
@@ -100,7 +101,7 @@ static int draw_lines(const char *path, const char *title, const char *xlabel, c
   plvpor(0.10, a->legend == LEGEND_OUTSIDE ? 0.66 : 0.92, 0.12, 0.90);
   plwind(xmin, xmax, ymin, ymax);
   plbox(a->logx ? "bclnst" : "bcnst", 0, 0, a->logy ? "bclnstv" : "bcnstv", 0, 0);
-  pllab(xlabel, ylabel, title);
+  pt_lab(xlabel, ylabel, title);
   enum { MAX_LEGEND = 32 };
   int opt[MAX_LEGEND], tcol[MAX_LEGEND], lcol[MAX_LEGEND], lsty[MAX_LEGEND], scol[MAX_LEGEND], snum[MAX_LEGEND];
   double lwid[MAX_LEGEND], sscale[MAX_LEGEND];
@@ -164,6 +165,8 @@ static int draw_lines(const char *path, const char *title, const char *xlabel, c
   plwidth(1);
   if (nl && !rc) {
     double lw, lh;
+    static char fitted[MAX_LEGEND][PT_MAX];
+    if (a->legend == LEGEND_OUTSIDE) pt_legend_texts(text, fitted, nl, 0.02, 0.05, 0.9);
     /* outside: in the page's free right-hand strip, level with the top of
      * the axes (PLplot's own outside corner placement puts it above them) */
     const int pos = a->legend == LEGEND_OUTSIDE       ? PL_POSITION_RIGHT | PL_POSITION_TOP | PL_POSITION_SUBPAGE
@@ -344,11 +347,10 @@ typedef struct map_style {
 /* A line of text centred across the whole page at height y (normalised page
  * coordinates), characters scaled by char_scale. */
 static void figure_heading(const char *text, double y, double char_scale) {
-  plschr(0, char_scale);
   plvpor(0, 1, 0, 1);
   plwind(0, 1, 0, 1);
   plcol0(15);
-  plptex(0.5, y, 1, 0, 0.5, text);
+  pt_heading(text, y, char_scale); /* smaller or on two lines when it would run off the page */
 }
 
 /* One map in the current subpage: t across, z up, values in [vmin, vmax]. */
@@ -376,13 +378,23 @@ static void draw_map(const run_data *d, int species, const char *title, double c
   plimagefr((const double *const *)img, nt, nz, t0, t1, 0, 1, st->vmin, st->vmax, st->vmin, st->vmax, NULL, NULL);
   plcol0(15);
   plbox("bcnst", 0, 0, "bcnstv", 0, 0);
-  pllab(d->xlabel ? d->xlabel : "t", "z", title);
+  pt_axis_labels(d->xlabel ? d->xlabel : "t", "z");
+  /* within the map's column of the page: its neighbour's colour bar is beyond */
+  double pw, ph;
+  pt_page(&pw, &ph);
+  pt_title(title, 1.35 * (vp[1] - vp[0]) * pw);
   /* the colour bar beside the map */
   /* f: fixed point, no (x10^k) label crowding the title; but round-off-sized
    * ranges (a parity difference of 1e-15) need the exponent */
   const int tiny = fmax(fabs(st->vmin), fabs(st->vmax)) < 1e-3;
   const char *axis_opts[] = {tiny ? "bcvtm" : "bcvtmf"};
-  const char *labels[] = {st->label};
+  /* the bar's label starts at the map's right edge: within the gap to the
+   * next column (a third of the map's width on every page drawn here) */
+  char bar_label[PT_MAX];
+  const double bar_room = (vp[1] - vp[0]) * pw / 3 - 2;
+  pt_shorten(st->label ? st->label : "", bar_room, bar_label);
+  pt_log(bar_room, pt_strl(bar_label), "colourbar", bar_label);
+  const char *labels[] = {bar_label};
   int label_opts[] = {PL_COLORBAR_LABEL_TOP};
   double ticks[] = {nice_step((st->vmax - st->vmin) / 5)};
   int sub_ticks[] = {5};
@@ -1124,11 +1136,7 @@ int sc_plot_small_multiples(const char *png, const char *title, const char *spec
     pladv(0);
     const double top = 1 - 80.0 / height; /* room for the page title */
     const double chars = fmin(0.8, fmax(0.35, 1.2 / (cols > rows ? cols : rows)));
-    plschr(0, fmin(1.0, 1.5 * chars));
-    plvpor(0, 1, top, 1);
-    plwind(0, 1, 0, 1);
-    plcol0(15);
-    plptex(0.5, 0.3, 1, 0, 0.5, title);
+    figure_heading(title, top + 0.3 * (1 - top), fmin(1.0, 1.5 * chars));
     for (int p = 0; p < npanels; p++) {
       const int r = panels[p].row, c = panels[p].col;
       if (r < 0 || r >= rows || c < 0 || c >= cols) continue;
