@@ -49,10 +49,10 @@ def longest_names():
             scene = str(d["name"])
         sp = d.get("species")
         if isinstance(sp, dict) and isinstance(sp.get("names"), list):
-            species = sorted(species + [str(n) for n in sp["names"]], key=len)[-2:]
+            species = sorted(set(species + [str(n) for n in sp["names"]]), key=lambda s: (len(s), s))[-2:]
         for v in (d.get("labels") or {}).values():
             labels += [str(x) for x in v]
-    labels = sorted(set(labels), key=len)[-3:]
+    labels = sorted(set(labels), key=lambda s: (len(s), s))[-3:]
     return scene, species, labels
 
 

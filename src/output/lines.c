@@ -164,7 +164,7 @@ int sc_plot_distance(const char *png, const char *const *dirs, int ndirs, char *
     plwidth(1);
     plcol0(15);
     double lw, lh;
-    static char fitted[MAXL][PT_MAX];
+    char fitted[MAXL][PT_MAX];
     pt_legend_texts(text, fitted, nl, 0.02, 0.06, 0.8);
     pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_RIGHT | PL_POSITION_OUTSIDE,
              0.02, 0.0, 0.06, 0, 15, 1, 0, 0, nl, opt, 0.8, 0.6, 1.6, 0.0, tcol, text, NULL, NULL, NULL, NULL, lcol, lsty,
@@ -246,7 +246,7 @@ int sc_plot_sweep_distance(const char *png, const char *title, const char *const
     plwidth(1);
     plcol0(15);
     double lw, lh;
-    static char fitted[MAXL][PT_MAX];
+    char fitted[MAXL][PT_MAX];
     pt_legend_texts(text, fitted, nl, 0.02, 0.08, 0.7);
     pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_RIGHT | PL_POSITION_OUTSIDE, 0.02,
              0.0, 0.08, 0, 15, 1, 0, 0, nl, opt, 0.7, 0.7, 1.4, 0.0, tcol, text, NULL, NULL, NULL, NULL, lcol, lsty,

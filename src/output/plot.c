@@ -165,7 +165,7 @@ static int draw_lines(const char *path, const char *title, const char *xlabel, c
   plwidth(1);
   if (nl && !rc) {
     double lw, lh;
-    static char fitted[MAX_LEGEND][PT_MAX];
+    char fitted[MAX_LEGEND][PT_MAX];
     if (a->legend == LEGEND_OUTSIDE) pt_legend_texts(text, fitted, nl, 0.02, 0.05, 0.9);
     /* outside: in the page's free right-hand strip, level with the top of
      * the axes (PLplot's own outside corner placement puts it above them) */
