@@ -30,6 +30,8 @@ done with it (README.md and docs/index.md say the same to writers):
                                     file the following commands use)
   <!-- docs-test: synopsis -->      usage lines: each must be a line of
                                     `segcrush --help` (build/ dropped)
+  <!-- docs-test: same-as FILE -->  the block is FILE of the repository
+                                    without its leading comment lines
 
 Several settings may share one comment, separated by `;`. An unknown setting
 is an error, and so is a block whose output check follows no command block.
@@ -64,9 +66,10 @@ def parse_settings(s, where):
     out = {}
     for part in filter(None, (p.strip() for p in s.split(";"))):
         key, _, value = part.partition(" ")
-        if key not in ("skip", "t_end", "exit", "output", "file", "synopsis"):
-            raise SystemExit("%s: unknown docs-test setting '%s' (allowed: skip, t_end, exit, output, file, synopsis)" % (where, key))
-        if key in ("skip", "t_end", "exit", "file") and not value.strip():
+        if key not in ("skip", "t_end", "exit", "output", "file", "synopsis", "same-as"):
+            raise SystemExit("%s: unknown docs-test setting '%s' (allowed: skip, t_end, exit, output, file, synopsis, same-as)"
+                             % (where, key))
+        if key in ("skip", "t_end", "exit", "file", "same-as") and not value.strip():
             raise SystemExit("%s: docs-test setting '%s' needs a value" % (where, key))
         out[key] = value.strip()
     return out
@@ -201,6 +204,14 @@ def main():
                         failures.append("%s: the output shown is not what %s printed: missing line\n    %s\n  it printed:\n    %s"
                                         % (b.where(), last_where, exp.strip(), "\n    ".join(actual)))
                 last_output = None
+                continue
+            if "same-as" in s:
+                checked += 1
+                lines = open(os.path.join(src, s["same-as"]), encoding="utf-8").read().split("\n")
+                while lines and lines[0].startswith("#"):
+                    lines.pop(0)
+                if "\n".join(lines).strip() != b.text.strip():
+                    failures.append("%s: the block is not %s without its comment header" % (b.where(), s["same-as"]))
                 continue
             if "synopsis" in s:
                 checked += 1
