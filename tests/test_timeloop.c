@@ -13,6 +13,7 @@
  *    2.175 to 2.32, over its strength 2.25: the L trigger (listed first, so
  *    it was evaluated before S broke) fires in the second round, at the same
  *    time. Before the jump nothing changes, so without this rule neither fires.
+ *    A reversal's jump (when: reversal breaking half of L) does the same.
  * 2. A criterion above its threshold at t = 0 fires at t = 0 (S's strength 1.0).
  * 3. Times that coincide are one time: events at 0.35 and 0.6 with outputs
  *    every 0.05 (7 x 0.05 = 0.35000000000000003, 12 x 0.05 =
@@ -122,6 +123,23 @@ int main(void) {
     EXPECT_NEAR(l.volume[0], 0.3, 1e-15);
     EXPECT_NEAR(l.volume[1], 0.02, 1e-15);
     EXPECT_NEAR(l.volume[2], 0.015, 1e-15);
+  }
+  /* ... and a reversal's jump (u_s = sin(pi t / 0.5) changes sign at 0.5) lifts S over its strength the same way */
+  {
+    char rev[1024];
+    frozen(rev, sizeof rev, "{t_end: 0.75, output_dt: 0.05}");
+    strcat(rev, "velocity: {profile: cyclic, U: 1, T: 0.5}\n");
+    for (int k = 0; k < 4; k++) {
+      EXPECT(run(rev, "{fragments: {to: D}, events: [{when: reversal, from: [L], fraction: 0.5},"
+                      "{when: load, species: [S], strength: {sigma_ref: 1.2, d_ref: 1.0}, fraction: 0.5}]}",
+                 k, "0.001", &l, NULL, err, sizeof err) == SC_OK, "%s: %s", methods[k], err);
+      EXPECT(l.n == 2 && !strcmp(l.kind[0], "reversal") && !strcmp(l.kind[1], "load") && l.cells[1] == 1,
+             "%s: %d events (expected the reversal and the load it causes, in 1 cell)", methods[k], l.n);
+      if (l.n == 2) {
+        EXPECT_NEAR(l.t[1], l.t[0], 0);
+        EXPECT_NEAR(l.t[0], 0.5, 1e-9);
+      }
+    }
   }
   /* 2. above its threshold at t = 0: fires at t = 0, once (the break lifts S's load no further: it stays disarmed) */
   for (int k = 0; k < 4; k++) {
