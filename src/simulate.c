@@ -185,6 +185,27 @@ static sc_status run_loop(loop *L, sc_output_schedule *out, sc_checkpoints *cps,
   }
 }
 
+/* The relative drift of each species' volume from mass0 to the evolved state y (mass1: n scratch). */
+static void species_drift(sc_operator *op, const sc_config *c, const double *y, const double *mass0, double *mass1,
+                          double *drift) {
+  double *phi = sc_operator_scratch(op);
+  sc_operator_full_state(op, y, phi);
+  sc_species_mass(c, phi, mass1);
+  for (int k = 0; k < c->n; k++) drift[k] = mass0[k] > 0 ? (mass1[k] - mass0[k]) / mass0[k] : mass1[k];
+}
+
+/* The active RHS terms and their shares of the RHS time, into the report. */
+static void term_shares(const sc_operator *op, sc_run_report *report) {
+  const char *names[2 * SC_MAX_TERMS + 3];
+  double share[2 * SC_MAX_TERMS + 3];
+  const int k = sc_operator_time_shares(op, names, share, &report->rhs_seconds_per_eval);
+  report->nterms = k < 16 ? k : 16;
+  for (int q = 0; q < report->nterms; q++) {
+    snprintf(report->term_names[q], sizeof report->term_names[q], "%s", names[q]);
+    report->term_share[q] = share[q];
+  }
+}
+
 sc_status sc_simulate_setup(sc_setup *setup, const sc_run_options *options, const sc_sim_io *io,
                             sc_run_report *report, char *terms, size_t terms_len, double *mass_drift, char *err,
                             size_t errlen) {
@@ -258,28 +279,13 @@ done:
   if (st == SC_INTERRUPTED) report->signal = (int)*options->stop;
   if (mass_drift) {
     const double *yend = L.stepper.it ? sc_stepper_state(&L.stepper) : y0;
-    if (yend && mass0) {
-      double *phi = sc_operator_scratch(L.op);
-      sc_operator_full_state(L.op, yend, phi);
-      sc_species_mass(c, phi, mass1);
-      for (int k = 0; k < n; k++) mass_drift[k] = mass0[k] > 0 ? (mass1[k] - mass0[k]) / mass0[k] : mass1[k];
-    } else {
-      memset(mass_drift, 0, (size_t)n * sizeof *mass_drift);
-    }
+    if (yend && mass0) species_drift(L.op, c, yend, mass0, mass1, mass_drift);
+    else memset(mass_drift, 0, (size_t)n * sizeof *mass_drift);
   }
   if (st == SC_ERR_RUN && report->reason[0]) snprintf(err, errlen, "%s", report->reason);
   report->wall_seconds = sc_monitors_now() - L.mon.wall0 + (ck ? ck->wall_seconds : 0);
   report->status = st;
-  {
-    const char *names[2 * SC_MAX_TERMS + 3];
-    double share[2 * SC_MAX_TERMS + 3];
-    const int k = sc_operator_time_shares(L.op, names, share, &report->rhs_seconds_per_eval);
-    report->nterms = k < 16 ? k : 16;
-    for (int q = 0; q < report->nterms; q++) {
-      snprintf(report->term_names[q], sizeof report->term_names[q], "%s", names[q]);
-      report->term_share[q] = share[q];
-    }
-  }
+  term_shares(L.op, report);
   sc_stepper_free(&L.stepper);
   sc_events_free(&L.events);
   sc_monitors_free(&L.mon);
