@@ -115,6 +115,7 @@ add_library(segcrush_core STATIC
   src/scene/read_solver_time.c
   src/scene/read_output.c
   src/scene/read_breakage.c
+  src/scene/read_observe.c
   src/scene/read_sweep.c
   src/physics/velocity.c
   src/physics/asymmetric.c
@@ -140,6 +141,7 @@ add_library(segcrush_core STATIC
   src/timeloop/events.c
   src/timeloop/monitors.c
   src/timeloop/checkpoints.c
+  src/timeloop/observables.c
   src/auto_dt.c
   src/run.c
   src/workprec.c

@@ -20,7 +20,7 @@
 /* outputs between two flushes at most (each is remembered for the cut-back) */
 #define SC_MARKS 64
 
-enum { T_EVENTS, T_SIZES, T_FIELD, T_DISTANCE, T_TRIGGERS, T_COUNT };
+enum { T_EVENTS, T_SIZES, T_FIELD, T_DISTANCE, T_TRIGGERS, T_OBSERVABLES, T_COUNT };
 
 typedef struct writers {
   const sc_config *cfg;
@@ -37,6 +37,10 @@ typedef struct writers {
   FILE *field;               /* output.field only */
   FILE *distance;            /* segregation.csv */
   FILE *triggers;            /* triggers.csv: scenes with state triggers only */
+  FILE *observables;         /* observables.csv: scenes with observe: only */
+  /* the observables' series (t, and nobservables values per output), for summary.json's reductions */
+  double *obs_t, *obs_v;
+  size_t obs_len, obs_cap;
   int *by_size_desc;         /* species in descending size, for the segregated state */
   int *by_size;              /* species in ascending size, for sizes.csv */
   char *row;                 /* one row's text (field.csv, sizes.csv, segregation.csv, events.csv) */
@@ -99,32 +103,6 @@ static int write_sizes(writers *w, double t, const double *phi, long ncells, cha
   return 0;
 }
 
-/* The segregation distance (thesis Fig. 3.8; docs/verification.md): half the
- * L1 distance of the recorded column from the fully segregated state with
- * the same volumes, the species stacked by size, largest on top:
- *   d = 1/2 sum_nu sum_i |phi_nu,i - phi^seg_nu,i| dz, in [0, 1].
- * phi^seg is taken cell-averaged (the part of cell i that species nu's band
- * covers), so a column that is exactly the segregated state gives 0. */
-static double segregation_distance(const writers *w, const double *phi) {
-  const sc_config *c = w->cfg;
-  const int n = c->n, nz = c->nz;
-  const double dz = 1.0 / nz;
-  double top = 1, d = 0;
-  for (int r = 0; r < n; r++) {
-    const int q = w->by_size_desc[r];
-    double v = 0;
-    for (int i = 0; i < nz; i++) v += phi[(size_t)i * n + q] * dz;
-    const double lo = top - v; /* the band [lo, top] */
-    for (int i = 0; i < nz; i++) {
-      const double a = fmax(i * dz, lo), b = fmin((i + 1) * dz, top);
-      const double seg = b > a ? (b - a) / dz : 0;
-      d += fabs(phi[(size_t)i * n + q] - seg) * dz;
-    }
-    top = lo;
-  }
-  return d / 2;
-}
-
 /* field.csv: every cell of a 2D grid at every output */
 static int write_field(writers *w, double t, const double *field, char *err, size_t errlen) {
   const sc_config *c = w->cfg;
@@ -158,7 +136,7 @@ static int output_sink(void *ctx, double t, const double *phi, const double *fie
   if (w->sizes && write_sizes(w, t, field ? field : phi, field ? w->cfg->ncells : w->cfg->nz, err, errlen)) return -1;
   if (w->field && write_field(w, t, field, err, errlen)) return -1;
   char *p = sc_put_number(w->row, 0, t);
-  p = sc_put_number(p, ',', segregation_distance(w, phi));
+  p = sc_put_number(p, ',', sc_segregation_distance(w->cfg, w->by_size_desc, phi));
   if (w->cfg->time_scale > 0) p = sc_put_number(p, ',', t * w->cfg->time_scale);
   *p++ = '\n';
   if (put_row(w, T_DISTANCE, w->distance, "segregation.csv", p, err, errlen)) return -1;
@@ -182,6 +160,67 @@ static int event_sink(void *ctx, double t, const char *kind, int species, int ce
   if (put_row(w, T_EVENTS, w->events, "events.csv", p, err, errlen)) return -1;
   w->event_rows++;
   return 0;
+}
+
+/* One output's observables kept for the reductions. 0, or -1 when memory runs out. */
+static int keep_observables(writers *w, double t, const double *values, int n) {
+  if (w->obs_len == w->obs_cap) {
+    const size_t cap = 2 * w->obs_cap + 64;
+    double *nt = realloc(w->obs_t, cap * sizeof *nt);
+    if (nt) w->obs_t = nt;
+    double *nv = nt ? realloc(w->obs_v, cap * (size_t)n * sizeof *nv) : NULL;
+    if (!nv) return -1;
+    w->obs_v = nv;
+    w->obs_cap = cap;
+  }
+  w->obs_t[w->obs_len] = t;
+  memcpy(w->obs_v + w->obs_len * (size_t)n, values, (size_t)n * sizeof *values);
+  w->obs_len++;
+  return 0;
+}
+
+/* observables.csv: t and every observable of the scene's observe: list */
+static int observable_sink(void *ctx, double t, const double *values, int n, char *err, size_t errlen) {
+  writers *w = ctx;
+  char *p = sc_put_number(w->row, 0, t);
+  for (int k = 0; k < n; k++) p = sc_put_number(p, ',', values[k]);
+  if (w->cfg->time_scale > 0) p = sc_put_number(p, ',', t * w->cfg->time_scale);
+  *p++ = '\n';
+  if (put_row(w, T_OBSERVABLES, w->observables, "observables.csv", p, err, errlen)) return -1;
+  if (keep_observables(w, t, values, n)) {
+    snprintf(err, errlen, "out of memory keeping the observables");
+    return -1;
+  }
+  return 0;
+}
+
+/* A resumed run's series so far: the rows of observables.csv up to the
+ * checkpoint's length (bytes), read back (shortest round-trip text: the
+ * same doubles). 0, or -1 with err set. */
+static int load_observables(writers *w, const char *path, long bytes, char *err, size_t errlen) {
+  const int n = w->cfg->nobservables;
+  FILE *f = fopen(path, "rb");
+  char *text = f && bytes > 0 ? malloc((size_t)bytes + 1) : NULL;
+  const int ok = text && fread(text, 1, (size_t)bytes, f) == (size_t)bytes;
+  if (f) fclose(f);
+  if (!ok) {
+    free(text);
+    snprintf(err, errlen, "%s: cannot read back its first %ld bytes", path, bytes);
+    return -1;
+  }
+  text[bytes] = 0;
+  double *values = malloc((size_t)n * sizeof *values);
+  int rc = values ? 0 : -1;
+  for (char *line = strchr(text, '\n'); !rc && line && line[1]; line = strchr(line + 1, '\n')) {
+    char *p = line + 1;
+    const double t = strtod(p, &p);
+    for (int k = 0; k < n && *p == ','; k++) values[k] = strtod(p + 1, &p);
+    rc = keep_observables(w, t, values, n);
+  }
+  if (rc) snprintf(err, errlen, "out of memory reading back %s", path);
+  free(values);
+  free(text);
+  return rc;
 }
 
 /* triggers.csv: every trigger's criterion at every output, so that a user
@@ -237,6 +276,7 @@ static int list_tables(const writers *w, table_ref *t) {
   if (w->events) t[k++] = (table_ref){"events.csv", w->events, 1 + w->event_rows, &w->length[T_EVENTS]};
   if (w->sizes) t[k++] = (table_ref){"sizes.csv", w->sizes, 1 + (long)c->n * w->outputs, &w->length[T_SIZES]};
   if (w->triggers) t[k++] = (table_ref){"triggers.csv", w->triggers, 1 + w->trigger_rows, &w->length[T_TRIGGERS]};
+  if (w->observables) t[k++] = (table_ref){"observables.csv", w->observables, 1 + w->outputs, &w->length[T_OBSERVABLES]};
   return k;
 }
 
@@ -297,7 +337,7 @@ static int flush_if_due(writers *w, char *err, size_t errlen) {
 static void cut_back(writers *w) {
   table_ref t[SC_CHECKPOINT_FILES];
   const int n = list_tables(w, t);
-  FILE **files[] = {&w->events, &w->sizes, &w->field, &w->distance, &w->triggers};
+  FILE **files[] = {&w->events, &w->sizes, &w->field, &w->distance, &w->triggers, &w->observables};
   for (size_t k = 0; k < sizeof files / sizeof files[0]; k++)
     if (*files[k]) fclose(*files[k]), *files[k] = NULL;
   if (w->csv && w->csv->f) fclose(w->csv->f), w->csv->f = NULL;
@@ -397,6 +437,7 @@ static int run_files(const sc_config *c, const char **names) {
   if (c->write_field) names[k++] = "field.csv";
   if (c->nevents || c->ntriggers || c->has_rates) names[k++] = "events.csv", names[k++] = "sizes.csv";
   if (c->ntriggers) names[k++] = "triggers.csv";
+  if (c->nobservables) names[k++] = "observables.csv";
   return k;
 }
 
@@ -514,6 +555,26 @@ static int open_outputs(const sc_scene *scene, writers *out, const sc_checkpoint
     out->triggers = table(out, T_TRIGGERS, ck, "triggers.csv", full, err, errlen);
     if (!out->triggers) return -1;
   }
+  if (c->nobservables) {
+    size_t len = 8;
+    for (int k = 0; k < c->nobservables; k++) len += strlen(c->observables[k].name) + 1;
+    char *header = malloc(len), opath[4096];
+    if (!header) {
+      snprintf(err, errlen, "out of memory");
+      return -1;
+    }
+    size_t at = (size_t)snprintf(header, len, "t");
+    for (int k = 0; k < c->nobservables; k++) at += (size_t)snprintf(header + at, len - at, ",%s", c->observables[k].name);
+    if (dim) snprintf(header + at, len - at, ",t_s");
+    if (ck && (sc_path_join(opath, sizeof opath, c->out_dir, "observables.csv") ||
+               load_observables(out, opath, checkpoint_bytes(ck, "observables.csv"), err, errlen))) {
+      free(header);
+      return -1;
+    }
+    out->observables = table(out, T_OBSERVABLES, ck, "observables.csv", header, err, errlen);
+    free(header);
+    if (!out->observables) return -1;
+  }
   if (out->csv && (ck ? sc_column_reopen(out->csv, c->out_dir, c, checkpoint_bytes(ck, "column.csv"), err, errlen)
                       : sc_column_open(out->csv, c->out_dir, c, err, errlen))) {
     char cerr[512];
@@ -534,7 +595,7 @@ static int open_outputs(const sc_scene *scene, writers *out, const sc_checkpoint
 static int close_outputs(writers *out, int failed_write, char *err, size_t errlen) {
   int rc = 0;
   if (failed_write) cut_back(out);
-  FILE **files[] = {&out->events, &out->sizes, &out->field, &out->distance, &out->triggers};
+  FILE **files[] = {&out->events, &out->sizes, &out->field, &out->distance, &out->triggers, &out->observables};
   for (size_t k = 0; k < sizeof files / sizeof files[0]; k++) {
     if (*files[k] && fclose(*files[k]) && !rc) {
       snprintf(err, errlen, "an output table could not be closed");
@@ -546,6 +607,9 @@ static int close_outputs(writers *out, int failed_write, char *err, size_t errle
   free(out->by_size);
   free((char *)out->scene_text);
   free(out->row);
+  free(out->obs_t);
+  free(out->obs_v);
+  out->obs_t = out->obs_v = NULL;
   out->by_size_desc = out->by_size = NULL;
   out->scene_text = out->row = NULL;
   char cerr[512];
@@ -597,9 +661,15 @@ static sc_status run_with_outputs(const sc_scene *scene, sc_setup *setup, const 
                         .event_sink = out.events ? event_sink : NULL,
                         .checkpoint_sink = checkpoint_sink,
                         .trigger_sink = out.triggers ? trigger_sink : NULL,
+                        .observable_sink = out.observables ? observable_sink : NULL,
                         .ctx = &out,
                         .resume = ck};
   sc_status st = sc_simulate_setup(setup, options, &io, report, terms, sizeof terms, drift, err, errlen);
+  /* the observables' series reduced for summary.json (they are gone once the outputs close) */
+  const int nobs = out.observables ? c->nobservables : 0;
+  sc_observable_reduction *reductions = nobs ? calloc((size_t)nobs, sizeof *reductions) : NULL;
+  for (int k = 0; reductions && k < nobs; k++)
+    sc_observable_reduce(out.obs_t, out.obs_v + k, out.obs_len, (size_t)nobs, &reductions[k]);
   char cerr[512];
   if (close_outputs(&out, st == SC_ERR_IO, cerr, sizeof cerr) && (st == SC_OK || st == SC_INTERRUPTED)) {
     st = SC_ERR_IO;
@@ -607,13 +677,14 @@ static sc_status run_with_outputs(const sc_scene *scene, sc_setup *setup, const 
     snprintf(report->reason, sizeof report->reason, "%s", cerr);
   }
   report->status = st;
-  const sc_summary sum = {c, terms, report, drift};
+  const sc_summary sum = {c, terms, report, drift, reductions};
   if (sc_summary_write(c->out_dir, &sum, cerr, sizeof cerr) && (st == SC_OK || st == SC_INTERRUPTED)) {
     st = SC_ERR_IO;
     snprintf(err, errlen, "%s", cerr);
   }
   report->status = st;
   free(drift);
+  free(reductions);
   return st;
 }
 
@@ -689,9 +760,10 @@ static sc_status check_resume(const char *dir, const sc_scene *scene, const sc_s
     return refuse(err, errlen, "%s: the checkpoint is at t = %.17g and time.t_end is %.17g: nothing is left to run (give --set time.t_end=T with T > %.17g)",
                   dir, ck->t, c->t_end, ck->t);
   const int want_csv[] = {c->write_csv, 1, c->write_field, c->nevents || c->ntriggers || c->has_rates,
-                          c->nevents || c->ntriggers || c->has_rates, c->ntriggers};
-  static const char *const names[] = {"column.csv", "segregation.csv", "field.csv", "events.csv", "sizes.csv", "triggers.csv"};
-  for (int k = 0; k < 6; k++) {
+                          c->nevents || c->ntriggers || c->has_rates, c->ntriggers, c->nobservables};
+  static const char *const names[] = {"column.csv", "segregation.csv", "field.csv", "events.csv", "sizes.csv", "triggers.csv",
+                                      "observables.csv"};
+  for (int k = 0; k < 7; k++) {
     if (!want_csv[k]) continue;
     const long bytes = checkpoint_bytes(ck, names[k]);
     char path[4096];

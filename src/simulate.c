@@ -230,7 +230,8 @@ sc_status sc_simulate_setup(sc_setup *setup, const sc_run_options *options, cons
   const double t0 = ck ? ck->t : 0;
   sc_status st = SC_OK;
   if (!mass0 || sc_events_init(&L.events, c, L.op, sc_operator_scratch(L.op), ck, report, io->event_sink, io->ctx) ||
-      sc_monitors_init(&L.mon, c, L.op, L.events.nroots, io->sink, io->trigger_sink, io->ctx,
+      sc_monitors_init(&L.mon, c, L.op, L.events.nroots,
+                       &(sc_monitor_sinks){io->sink, io->trigger_sink, io->observable_sink, io->ctx},
                        !options->quiet && isatty(STDERR_FILENO), t0)) {
     snprintf(err, errlen, "out of memory setting up the run");
     st = SC_ERR_RUN;

@@ -20,7 +20,8 @@ typedef struct sc_sim_io {
   sc_event_sink event_sink;            /* may be NULL */
   sc_checkpoint_sink checkpoint_sink;  /* NULL: no checkpoints */
   sc_trigger_sink trigger_sink;        /* may be NULL: every trigger's state at each output */
-  void *ctx;                           /* handed to all four */
+  sc_observable_sink observable_sink;  /* may be NULL: the observe: list's values at each output */
+  void *ctx;                           /* handed to all five */
   const sc_checkpoint *resume;         /* continue from this record (its state, time, counters), not t = 0 */
 } sc_sim_io;
 

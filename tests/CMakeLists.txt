@@ -54,6 +54,7 @@ if(EXISTS /usr/bin/python3)
   add_test(NAME plots COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plots_test.py $<TARGET_FILE:segcrush> ${CMAKE_SOURCE_DIR})
   set_tests_properties(plots PROPERTIES SKIP_RETURN_CODE 77)
   # the facts case headers state, each checked by running the case
+  add_test(NAME observables COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/observables_test.py $<TARGET_FILE:segcrush>)
   add_test(NAME cases COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cases_test.py $<TARGET_FILE:segcrush> ${CMAKE_SOURCE_DIR}/cases)
 endif()
 

@@ -56,6 +56,29 @@ typedef struct sc_trigger {
   int reversal;         /* 1: when: reversal, fires at every zero of u_s(t), all cells, no arming */
 } sc_trigger;
 
+/* ---- what a study asks of every output (observe:) ---- */
+
+typedef enum {
+  SC_OBS_PHI,          /* phi of a species in the cell holding z (2D: and x; without x the recorded column) */
+  SC_OBS_MEAN,         /* volume-weighted mean of phi over the band [z0, z1], cells counted by their overlap */
+  SC_OBS_CENTROID,     /* sum phi z dz / sum phi dz, z at cell centres */
+  SC_OBS_SEGREGATION,  /* the segregation distance of the recorded column (segregation.csv) */
+  SC_OBS_MASS,         /* sum phi dz: the species' share of the column's volume */
+  SC_OBS_TRIGGER       /* a breakage trigger's criterion (triggers.csv) */
+} sc_observable_kind;
+
+/* One named observable. 2D grids: mean, centroid and mass are over the
+ * whole box (the mean over its columns). */
+typedef struct sc_observable {
+  const char *name;
+  sc_observable_kind kind;
+  int species;      /* phi, mean, centroid, mass; a load trigger's watched species; else -1 */
+  long cell;        /* phi: the cell (j * nz + i with a column, i in the recorded column without) */
+  int in_field;     /* phi: cell indexes the whole 2D field (x given) */
+  double z0, z1;    /* mean: the band */
+  int trigger, slot; /* trigger: index in triggers[], and the watched species' slot (0 for reversal) */
+} sc_observable;
+
 /* ---- the run ---- */
 
 typedef struct sc_config {
@@ -114,6 +137,9 @@ typedef struct sc_config {
   double rate_k0, rate_exponent;
   int *rate_parent;     /* n: breaks under the rates (has a fragment column) */
   double *strength;     /* n: sigma_nu */
+  /* observe: (absent: nobservables 0) */
+  int nobservables;
+  sc_observable *observables;
 } sc_config;
 
 /* The species indices in ascending (or descending) size, ties in listing order. */

@@ -240,6 +240,20 @@ int sc_summary_write(const char *dir, const sc_summary *s, char *err, size_t err
   for (int k = 0; k < c->n; k++)
     json_object_set_new(drift, c->names[k], sc_json_real(s->mass_drift[k], "mass_drift_relative", notes));
   json_object_set_new(root, "mass_drift_relative", drift);
+  if (c->nobservables && s->observables) {
+    /* each observable's series reduced (observe: order; a non-finite value is null with a note) */
+    json_t *obs = json_object();
+    for (int k = 0; k < c->nobservables; k++) {
+      const sc_observable_reduction *o = &s->observables[k];
+      json_object_set_new(obs, c->observables[k].name,
+                          json_pack("{s:o, s:o, s:o, s:o, s:o, s:o}", "final", sc_json_real(o->final, "observables", notes),
+                                    "min", sc_json_real(o->min, "observables", notes), "max",
+                                    sc_json_real(o->max, "observables", notes), "t_min", sc_json_real(o->t_min, "observables", notes),
+                                    "t_max", sc_json_real(o->t_max, "observables", notes), "t90",
+                                    sc_json_real(o->t90, "observables", notes)));
+    }
+    json_object_set_new(root, "observables", obs);
+  }
   json_t *terms = json_array();
   for (const char *p = s->terms; *p;) {
     const char *comma = strchr(p, ',');

@@ -60,11 +60,19 @@ int sc_column_write(sc_column_writer *w, double t, const double *phi, char *err,
 /* Closes f (if still open) and frees the writer's memory. */
 int sc_column_close(sc_column_writer *w, char *err, size_t errlen);
 
+/* What summary.json and sweep.csv keep of one observable's series
+ * (docs/verification.md, "Observables"). */
+typedef struct sc_observable_reduction {
+  double final, min, max, t_min, t_max;
+  double t90; /* the first output time after which the value stays within 10 % of |final - first| of final */
+} sc_observable_reduction;
+
 typedef struct sc_summary {
   const sc_config *cfg;
   const char *terms;
   const sc_run_report *report;
   const double *mass_drift; /* n relative drifts */
+  const sc_observable_reduction *observables; /* cfg->nobservables, or NULL */
 } sc_summary;
 
 /* About how many bytes the run's outputs take (every table and run.nc, at

@@ -8,8 +8,7 @@
 
 #include "reader.h"
 
-/* A species by name or 1-based index. */
-static int species_index(const sc_config *cfg, const char *text) {
+int sc_species_index(const sc_config *cfg, const char *text) {
   for (int k = 0; k < cfg->n; k++)
     if (!strcmp(cfg->names[k], text)) return k;
   char *end;
@@ -37,7 +36,7 @@ static sc_status read_parents(sc_read_ctx *c, sc_config *cfg, size_t e, const ch
     return FAIL_AT(c, fr, "breakage.events[%zu].fraction has %zu entries; it needs one per parent (%d) or one number", e,
                    fr->len, np);
   for (int k = 0; k < np; k++) {
-    const int p = parents[k] = species_index(cfg, list->items[k]->text);
+    const int p = parents[k] = sc_species_index(cfg, list->items[k]->text);
     if (p < 0)
       return FAIL_AT(c, list->items[k], "breakage.events[%zu].%s: no species '%s' (give names or 1-based indices)", e,
                      field, list->items[k]->text);
@@ -91,7 +90,7 @@ sc_status sc_read_breakage(sc_read_ctx *c, sc_scene *s) {
   if (!cfg->fragments || !s->event_parents || !s->event_fractions) return FAIL_AT(c, br, "out of memory");
   int receiver = -1;
   if (to) {
-    receiver = species_index(cfg, to->text);
+    receiver = sc_species_index(cfg, to->text);
     if (receiver < 0) return FAIL_AT(c, to, "breakage.fragments.to: no species '%s' (give a name or a 1-based index)", to->text);
   } else {
     const sc_status st = sc_scene_read_square(c, matrix, "breakage.fragments.matrix", n, cfg->fragments);

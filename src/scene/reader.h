@@ -112,5 +112,9 @@ sc_status sc_read_solver_time(sc_read_ctx *c, sc_scene *s);
 sc_status sc_read_output(sc_read_ctx *c, sc_scene *s);
 /* breakage: fragments, scheduled and triggered events, rates (read_breakage.c). */
 sc_status sc_read_breakage(sc_read_ctx *c, sc_scene *s);
+/* observe: (read_observe.c), after breakage (a trigger observable names one). */
+sc_status sc_read_observe(sc_read_ctx *c, sc_scene *s);
+/* A species by name or 1-based index; -1 when there is none. */
+int sc_species_index(const sc_config *cfg, const char *text);
 
 #endif

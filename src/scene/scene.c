@@ -123,6 +123,7 @@ static sc_status build_config(sc_read_ctx *c, sc_scene *s) {
   if (!st) st = sc_read_solver_time(c, s);
   if (!st) st = sc_read_output(c, s);
   if (!st) st = sc_read_breakage(c, s);
+  if (!st) st = sc_read_observe(c, s);
   return st;
 }
 
@@ -299,6 +300,7 @@ void sc_scene_free(sc_scene **scene) {
   free(s->cfg.triggers);
   free(s->trigger_sigma);
   free(s->cfg.strength);
+  free(s->cfg.observables);
   free(s->event_parents);
   free(s->event_fractions);
   free(s->vtable.t);

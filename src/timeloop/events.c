@@ -191,6 +191,21 @@ int sc_events_heun_crossed(sc_events *ev, double t, const double *y) {
   return hit;
 }
 
+/* the diagnosed criterion of root r */
+static double reported(const sc_events *ev, int r, double t, const double *phi, long *cell) {
+  const sc_config *c = ev->cfg;
+  *cell = -1;
+  if (c->triggers[ev->trig[r]].reversal) return sc_velocity_u(&c->velocity, 1, t);
+  return load_max(ev, r, phi, cell) / strength(ev, r);
+}
+
+double sc_events_criterion(const sc_events *ev, int trigger, int slot, double t, const double *phi) {
+  long cell;
+  for (int r = 0; r < ev->nroots; r++)
+    if (ev->trig[r] == trigger && ev->slot[r] == slot) return reported(ev, r, t, phi, &cell);
+  return NAN;
+}
+
 void sc_events_diagnose(const sc_events *ev, double t, const double *phi, sc_trigger_row *rows) {
   const sc_config *c = ev->cfg;
   for (int r = 0; r < ev->nroots; r++) {
@@ -199,12 +214,7 @@ void sc_events_diagnose(const sc_events *ev, double t, const double *phi, sc_tri
     row->event = tr->listed;
     row->kind = tr->reversal ? "reversal" : "load";
     row->species = tr->reversal ? -1 : tr->species[ev->slot[r]];
-    if (tr->reversal) {
-      row->criterion = sc_velocity_u(&c->velocity, 1, t);
-      row->cell = -1;
-    } else {
-      row->criterion = load_max(ev, r, phi, &row->cell) / strength(ev, r);
-    }
+    row->criterion = reported(ev, r, t, phi, &row->cell);
     row->armed = ev->armed[r];
   }
 }

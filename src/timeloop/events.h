@@ -80,6 +80,9 @@ int sc_events_arm(sc_events *ev, sc_stepper *s, char *err, size_t errlen);
 /* heun, after each step: 1 when a criterion crossed zero since the last
  * step (info says which), else 0. */
 int sc_events_heun_crossed(sc_events *ev, double t, const double *y);
+/* The criterion of trigger (cfg->triggers index) at its watched species'
+ * slot, as triggers.csv reports it, on the full state phi at t. */
+double sc_events_criterion(const sc_events *ev, int trigger, int slot, double t, const double *phi);
 /* Every root's state on the full state phi at t into rows (nroots). */
 void sc_events_diagnose(const sc_events *ev, double t, const double *phi, sc_trigger_row *rows);
 

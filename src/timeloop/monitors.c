@@ -61,23 +61,32 @@ double sc_monitors_now(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-int sc_monitors_init(sc_monitors *mon, const sc_config *c, sc_operator *op, int nroots, sc_output_sink sink,
-                     sc_trigger_sink trigger_sink, void *ctx, int progress, double t_start) {
-  *mon = (sc_monitors){.cfg = c, .op = op, .phi = sc_operator_scratch(op), .sink = sink, .ctx = ctx,
-                       .progress = progress, .wall0 = sc_monitors_now(), .t_start = t_start};
+int sc_monitors_init(sc_monitors *mon, const sc_config *c, sc_operator *op, int nroots, const sc_monitor_sinks *sinks,
+                     int progress, double t_start) {
+  *mon = (sc_monitors){.cfg = c, .op = op, .phi = sc_operator_scratch(op), .sinks = *sinks, .progress = progress,
+                       .wall0 = sc_monitors_now(), .t_start = t_start};
   mon->col = c->nx > 1 ? malloc((size_t)c->nz * c->n * sizeof *mon->col) : mon->phi;
-  if (nroots && trigger_sink) {
-    mon->trigger_sink = trigger_sink;
-    mon->rows = malloc((size_t)nroots * sizeof *mon->rows);
+  if (!nroots) mon->sinks.triggers = NULL;
+  if (mon->sinks.triggers && !(mon->rows = malloc((size_t)nroots * sizeof *mon->rows))) return -1;
+  if (!c->nobservables) mon->sinks.observables = NULL;
+  if (mon->sinks.observables) {
+    mon->by_size_desc = malloc((size_t)c->n * sizeof *mon->by_size_desc);
+    mon->values = malloc((size_t)c->nobservables * sizeof *mon->values);
+    if (!mon->by_size_desc || !mon->values) return -1;
+    sc_species_by_size(c, mon->by_size_desc, 1);
   }
-  return !mon->col || (mon->trigger_sink && !mon->rows) ? -1 : 0;
+  return mon->col ? 0 : -1;
 }
 
 void sc_monitors_free(sc_monitors *mon) {
   if (mon->col != mon->phi) free(mon->col);
   free(mon->rows);
+  free(mon->by_size_desc);
+  free(mon->values);
   mon->col = NULL;
   mon->rows = NULL;
+  mon->by_size_desc = NULL;
+  mon->values = NULL;
 }
 
 /* Finite and within [-tol, 1 + tol] in every cell (model.md section 8).
@@ -130,15 +139,18 @@ static double max_sum_error(const sc_config *c, const double *phi) {
 int sc_monitors_output(sc_monitors *mon, const sc_events *ev, double t, const double *y, double *sum_error, char *err,
                        size_t errlen) {
   const sc_config *c = mon->cfg;
+  const sc_monitor_sinks *s = &mon->sinks;
   sc_operator_full_state(mon->op, y, mon->phi);
-  if (mon->sink) {
-    /* the recorded column, and the field on a 2D grid */
-    if (c->nx > 1) sc_central_column(c, mon->phi, mon->col);
-    if (mon->sink(mon->ctx, t, mon->col, c->nx > 1 ? mon->phi : NULL, err, errlen)) return -1;
-  }
-  if (mon->rows && ev) {
+  /* the recorded column, and the field on a 2D grid */
+  if (c->nx > 1 && (s->output || s->observables)) sc_central_column(c, mon->phi, mon->col);
+  if (s->output && s->output(s->ctx, t, mon->col, c->nx > 1 ? mon->phi : NULL, err, errlen)) return -1;
+  if (s->triggers && ev) {
     sc_events_diagnose(ev, t, mon->phi, mon->rows);
-    if (mon->trigger_sink(mon->ctx, t, mon->rows, ev->nroots, err, errlen)) return -1;
+    if (s->triggers(s->ctx, t, mon->rows, ev->nroots, err, errlen)) return -1;
+  }
+  if (s->observables) {
+    sc_observables_eval(c, mon->by_size_desc, ev, t, mon->col, mon->phi, mon->values);
+    if (s->observables(s->ctx, t, mon->values, c->nobservables, err, errlen)) return -1;
   }
   *sum_error = max_sum_error(c, mon->phi);
   return 0;

@@ -8,6 +8,7 @@
 #include <stddef.h>
 
 #include "events.h"
+#include "observables.h"
 #include "numerics/kt.h"
 #include "output/checkpoint.h"
 
@@ -51,15 +52,23 @@ double sc_output_next_time(const sc_output_schedule *s);
 /* 1 when the next output is the run's last. */
 int sc_output_is_last(const sc_output_schedule *s);
 
+/* Where the outputs go (each sink may be NULL), and their one context. */
+typedef struct sc_monitor_sinks {
+  sc_output_sink output;
+  sc_trigger_sink triggers;
+  sc_observable_sink observables;
+  void *ctx;
+} sc_monitor_sinks;
+
 typedef struct sc_monitors {
   const sc_config *cfg;
   sc_operator *op;
   double *phi; /* ncells x n full states: the operator's scratch */
   double *col; /* nz x n: the recorded column (2D: its own buffer; 1D: phi) */
   sc_trigger_row *rows; /* the triggers' states, when the scene has triggers and a trigger sink */
-  sc_output_sink sink;
-  sc_trigger_sink trigger_sink;
-  void *ctx;
+  sc_monitor_sinks sinks;
+  int *by_size_desc;   /* observables: the species in descending size */
+  double *values;      /* observables: their values at one output */
   char failure[512]; /* what the last failed state check found */
   int progress;
   double wall0, last_progress;
@@ -67,15 +76,15 @@ typedef struct sc_monitors {
 } sc_monitors;
 
 /* 0, or -1 when memory runs out. */
-int sc_monitors_init(sc_monitors *mon, const sc_config *cfg, sc_operator *op, int nroots, sc_output_sink sink,
-                     sc_trigger_sink trigger_sink, void *ctx, int progress, double t_start);
+int sc_monitors_init(sc_monitors *mon, const sc_config *cfg, sc_operator *op, int nroots, const sc_monitor_sinks *sinks,
+                     int progress, double t_start);
 void sc_monitors_free(sc_monitors *mon);
 
 /* Finite and within [-phi_tol, 1 + phi_tol] in every cell of the evolved
  * state y; 1 with mon->failure naming the time, cell and species when not. */
 int sc_monitors_check_state(sc_monitors *mon, double t, const double *y);
 /* The output at t of the evolved state y: the sinks, the triggers'
- * states (ev may be NULL), and the largest |sum phi - 1| into *sum_error.
+ * states and the observables (ev may be NULL without triggers), and the largest |sum phi - 1| into *sum_error.
  * 0, or -1 with err set (an I/O failure). */
 int sc_monitors_output(sc_monitors *mon, const sc_events *ev, double t, const double *y, double *sum_error, char *err,
                        size_t errlen);
