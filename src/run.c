@@ -182,11 +182,13 @@ static int keep_observables(writers *w, double t, const double *values, int n) {
 /* observables.csv: t and every observable of the scene's observe: list */
 static int observable_sink(void *ctx, double t, const double *values, int n, char *err, size_t errlen) {
   writers *w = ctx;
+  if (!w->observables) return 0; /* not reached: the sink is set with the table */
   char *p = sc_put_number(w->row, 0, t);
   for (int k = 0; k < n; k++) p = sc_put_number(p, ',', values[k]);
   if (w->cfg->time_scale > 0) p = sc_put_number(p, ',', t * w->cfg->time_scale);
   *p++ = '\n';
   if (put_row(w, T_OBSERVABLES, w->observables, "observables.csv", p, err, errlen)) return -1;
+  if (w->netcdf && sc_netcdf_write_observables(w->netcdf, values, err, errlen)) return -1;
   if (keep_observables(w, t, values, n)) {
     snprintf(err, errlen, "out of memory keeping the observables");
     return -1;
@@ -661,7 +663,7 @@ static sc_status run_with_outputs(const sc_scene *scene, sc_setup *setup, const 
                         .event_sink = out.events ? event_sink : NULL,
                         .checkpoint_sink = checkpoint_sink,
                         .trigger_sink = out.triggers ? trigger_sink : NULL,
-                        .observable_sink = out.observables ? observable_sink : NULL,
+                        .observable_sink = c->nobservables ? observable_sink : NULL,
                         .ctx = &out,
                         .resume = ck};
   sc_status st = sc_simulate_setup(setup, options, &io, report, terms, sizeof terms, drift, err, errlen);

@@ -128,12 +128,24 @@ with tempfile.TemporaryDirectory() as work:
     # the series moves: t90 is neither the first nor always the last time for the dust at the base
     check(0 < summary["dust_base"]["t90"] < 1, "dust_base.t90 %r" % summary["dust_base"]["t90"])
 
+    # ---- run.nc: every observable a variable on the time dimension, the same doubles ----
+    r = run(COLUMN + "output: {format: both}\n", "colnc")
+    check(r.returncode == 0, "run with run.nc: %s" % r.stderr)
+    import xarray
+    with xarray.open_dataset("colnc/run.nc") as ds:
+        for k, name in enumerate(head[1:]):
+            check(ds[name].dims == ("time",) and list(ds[name].values) == [row[1 + k] for row in obs],
+                  "run.nc's %s is not observables.csv's column" % name)
+
     # ---- resumed: the same table and reductions as the uninterrupted run ----
-    r1 = run(COLUMN.replace("t_end: 1,", "t_end: 0.5,"), "half", "--checkpoint-every", "0.5")
+    r1 = run(COLUMN.replace("t_end: 1,", "t_end: 0.5,") + "output: {format: both}\n", "half", "--checkpoint-every", "0.5")
     r2 = subprocess.run([segcrush, "resume", "half", "--set", "time.t_end=1", "--quiet"], capture_output=True, text=True)
     check(r1.returncode == 0 and r2.returncode == 0, "run to 0.5 and resume: %s %s" % (r1.stderr, r2.stderr))
     _, resumed = table("half/observables.csv")
     check(len(resumed) == len(obs), "resumed observables.csv has %d rows, the run %d" % (len(resumed), len(obs)))
+    with xarray.open_dataset("half/run.nc") as ds:
+        for k, name in enumerate(head[1:]):
+            check(list(ds[name].values) == [row[1 + k] for row in resumed], "resumed run.nc's %s" % name)
     rsum = json.load(open("half/summary.json"))["observables"]
     rts = [r[0] for r in resumed]
     for k, name in enumerate(head[1:]):
@@ -188,6 +200,7 @@ observe:
         ("{name: a, kind: mass, species: dust}, {name: a, kind: segregation_distance}", "names must differ"),
         ("{name: dust, kind: segregation_distance}", "is a species name"),
         ("{name: t, kind: segregation_distance}", "the time column"),
+        ("{name: phi, kind: segregation_distance}", "is a variable of run.nc"),
         ("{name: a, kind: trigger, event: 0, species: dust}", "does not watch dust"),
         ("{name: a, kind: centroid, species: dust, z: 0.5}", "takes no z"),
     ]

@@ -59,6 +59,10 @@ int sc_netcdf_write(sc_netcdf_writer *w, double t, const double *phi, const doub
   return 0;
 }
 
+int sc_netcdf_write_observables(sc_netcdf_writer *w, const double *values, char *err, size_t errlen) {
+  return w->nrec ? w->mod->write_observables(w->nc, w->nrec - 1, values, err, errlen) : 0;
+}
+
 int sc_netcdf_sync(sc_netcdf_writer *w, char *err, size_t errlen) { return w->mod->sync(w->nc, err, errlen); }
 
 long sc_netcdf_records(const char *path, char *err, size_t errlen) {

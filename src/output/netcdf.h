@@ -32,6 +32,8 @@ int sc_netcdf_open(sc_netcdf_writer *w, const char *dir, const sc_config *cfg, c
 /* phi: the recorded column (nz x n); field: every cell (ncells x n) on a 2D
  * grid, else NULL. With a velocity, u(t, z) at the cell centres too. */
 int sc_netcdf_write(sc_netcdf_writer *w, double t, const double *phi, const double *field, char *err, size_t errlen);
+/* The observables of the record sc_netcdf_write wrote last (cfg->nobservables values). */
+int sc_netcdf_write_observables(sc_netcdf_writer *w, const double *values, char *err, size_t errlen);
 /* Makes what is written so far durable (at checkpoints and at the end; not
  * after every output, which made NetCDF output several times slower). */
 int sc_netcdf_sync(sc_netcdf_writer *w, char *err, size_t errlen);

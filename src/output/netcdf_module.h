@@ -32,6 +32,8 @@ typedef struct sc_netcdf_module {
   int (*checkpoint_write)(const char *tmp, const sc_checkpoint *ck, char *err, size_t errlen);
   /* path read into ck (arrays malloc'ed), checksums not verified */
   int (*checkpoint_read)(const char *path, sc_checkpoint *ck, char *err, size_t errlen);
+  /* record rec of every observable (cfg->nobservables values) */
+  int (*write_observables)(void *nc, size_t rec, const double *values, char *err, size_t errlen);
 } sc_netcdf_module;
 
 /* inside the module: netcdf_checkpoint.c's two, for netcdf_run.c's table */

@@ -16,6 +16,9 @@ typedef struct nc_writer {
   int u_var, field_var; /* -1 when absent: no velocity; a column */
   int time_s_var;       /* physical scenes: time in seconds; else -1 */
   int n, nz, nx;
+  int nobs;             /* observables: one variable each on the time dimension */
+  int *obs_var;
+  const sc_observable *obs;
   double time_scale;
   double *frame; /* n x nz x nx: phi(species, z[, x]) of one time */
   char tmp[4096];
@@ -131,6 +134,22 @@ static int nc_open_run(void **nc, const char *tmp, const sc_config *c, const cha
       NC(put_text(w->ncid, vx_m, "units", "m"));
     }
   }
+  if (c->nobservables) {
+    static const char *const kinds[] = {"phi", "mean", "centroid", "segregation_distance", "mass", "trigger"};
+    w->obs = c->observables;
+    w->obs_var = malloc((size_t)c->nobservables * sizeof *w->obs_var);
+    if (!w->obs_var) {
+      snprintf(err, errlen, "%s: out of memory", tmp);
+      return -1;
+    }
+    for (int k = 0; k < c->nobservables; k++) {
+      NC(nc_def_var(w->ncid, c->observables[k].name, NC_DOUBLE, 1, &dt, &w->obs_var[k]));
+      NC(put_text(w->ncid, w->obs_var[k], "long_name", "observable of the scene's observe: list (observables.csv)"));
+      NC(put_text(w->ncid, w->obs_var[k], "kind", kinds[c->observables[k].kind]));
+      if (c->observables[k].species >= 0) NC(put_text(w->ncid, w->obs_var[k], "species", c->names[c->observables[k].species]));
+      w->nobs++;
+    }
+  }
   NC(put_text(w->ncid, NC_GLOBAL, "Conventions", "CF-1.8"));
   NC(put_text(w->ncid, NC_GLOBAL, "title", c->name));
   NC(put_text(w->ncid, NC_GLOBAL, "source", "segcrush " SC_VERSION));
@@ -191,6 +210,14 @@ static int nc_write(void *nc, size_t rec, double t, const double *phi, const dou
   return 0;
 }
 
+static int nc_write_observables(void *nc, size_t rec, const double *values, char *err, size_t errlen) {
+  nc_writer *w = nc;
+  const size_t start[1] = {rec}, count[1] = {1};
+  for (int k = 0; k < w->nobs; k++)
+    NCOP(nc_put_vara_double(w->ncid, w->obs_var[k], start, count, &values[k]), "writing an observable");
+  return 0;
+}
+
 static int nc_sync_run(void *nc, char *err, size_t errlen) {
   nc_writer *w = nc;
   NCOP(nc_sync(w->ncid), "syncing to disk");
@@ -239,6 +266,24 @@ static int nc_copy_records(void *nc, const char *from, size_t nrec, char *err, s
       }
     }
   }
+  /* the observables, one number a record */
+  for (int k = 0; k < w->nobs && !rc; k++) {
+    int ov;
+    if (nc_inq_varid(old, w->obs[k].name, &ov) != NC_NOERR) {
+      snprintf(err, errlen, "%s: has no variable %s to carry over", from, w->obs[k].name);
+      rc = -1;
+    }
+    for (size_t r = 0; r < nrec && !rc; r++) {
+      const size_t start[1] = {r}, count[1] = {1};
+      double v;
+      int e = nc_get_vara_double(old, ov, start, count, &v);
+      if (e == NC_NOERR) e = nc_put_vara_double(w->ncid, w->obs_var[k], start, count, &v);
+      if (e != NC_NOERR) {
+        snprintf(err, errlen, "%s: NetCDF: %s (carrying over record %zu of %s)", from, nc_strerror(e), r, w->obs[k].name);
+        rc = -1;
+      }
+    }
+  }
   nc_close(old);
   return rc;
 }
@@ -247,7 +292,9 @@ static int nc_close_run(void *nc, int finish, char *err, size_t errlen) {
   nc_writer *w = nc;
   if (!w) return 0;
   free(w->frame);
+  free(w->obs_var);
   w->frame = NULL;
+  w->obs_var = NULL;
   if (w->ncid < 0) {
     free(w);
     return 0;
@@ -271,4 +318,4 @@ static int nc_close_run(void *nc, int finish, char *err, size_t errlen) {
 /* the module's one exported symbol (module.h) */
 __attribute__((visibility("default"))) const sc_netcdf_module sc_module_netcdf = {
     SC_MODULE_HEADER(sc_netcdf_module), nc_open_run, nc_write, nc_sync_run, nc_copy_records, nc_close_run, nc_records,
-    sc_ncmod_checkpoint_write, sc_ncmod_checkpoint_read};
+    sc_ncmod_checkpoint_write, sc_ncmod_checkpoint_read, nc_write_observables};

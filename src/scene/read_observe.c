@@ -110,6 +110,12 @@ sc_status sc_read_observe(sc_read_ctx *c, sc_scene *s) {
     if (!name->text[0] || strspn(name->text, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") != strlen(name->text))
       return FAIL_AT(c, name, "observe[%zu].name '%s': a name has letters, digits and _ only", i, name->text);
     if (!strcmp(name->text, "t")) return FAIL_AT(c, name, "observe[%zu].name 't' is the time column's", i);
+    /* the variables of run.nc beside which each observable is one */
+    static const char *const taken[] = {"time", "z", "x", "species", "species_size", "phi", "phi_field", "u",
+                                        "time_seconds", "z_metres", "x_metres"};
+    for (size_t k = 0; k < sizeof taken / sizeof taken[0]; k++)
+      if (!strcmp(name->text, taken[k]))
+        return FAIL_AT(c, name, "observe[%zu].name '%s' is a variable of run.nc; choose another", i, name->text);
     for (int k = 0; k < cfg->n; k++)
       if (!strcmp(name->text, cfg->names[k]))
         return FAIL_AT(c, name, "observe[%zu].name '%s' is a species name; choose another", i, name->text);
