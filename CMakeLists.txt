@@ -1,5 +1,10 @@
 cmake_minimum_required(VERSION 3.18)
-project(segcrush VERSION 0.1.0 LANGUAGES C CXX)
+# One version for the project, the library's SONAME, segcrush --version and
+# the installed package files: SC_VERSION in the public header.
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/include/segcrush/segcrush.h SC_VERSION_LINE REGEX "^#define SC_VERSION \"")
+string(REGEX REPLACE "^#define SC_VERSION \"([0-9.]+)\".*" "\\1" SC_VERSION_NUMBER "${SC_VERSION_LINE}")
+project(segcrush VERSION ${SC_VERSION_NUMBER} LANGUAGES C CXX)
+include(GNUInstallDirs)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -69,7 +74,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DI
 # What both the core and the picture module need (position-independent, as
 # the module is a shared object).
 add_library(segcrush_common OBJECT src/config/config.c src/output/paths.c)
-set_target_properties(segcrush_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(segcrush_common PROPERTIES POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden)
 target_include_directories(segcrush_common PRIVATE ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(segcrush_common PRIVATE _POSIX_C_SOURCE=200809L)
 
@@ -146,7 +151,12 @@ add_library(segcrush_core STATIC
   src/output/checkpoint.c
   src/output/json.c
   src/output/manifest.c
-  src/sweep/sweep.c)
+  src/sweep/sweep.c
+  src/api.c)
+# The same objects make libsegcrush.so (below): position-independent, and
+# nothing visible outside the library but what segcrush.h marks SC_API.
+set_target_properties(segcrush_core PROPERTIES POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden
+                                               CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 if(MPI_C_FOUND)
   target_compile_definitions(segcrush_core PUBLIC SC_HAVE_MPI=1)
   message(STATUS "segcrush: MPI found (${MPI_C_LIB_NAMES}): segcrush sweep deals members to MPI ranks (segcrush_mpi.so)")
@@ -169,6 +179,11 @@ if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
 endif()
 # the last place the module loader looks: this build tree (tests, benchmarks and fuzzers live below it)
 set_property(SOURCE src/output/module.c APPEND PROPERTY COMPILE_DEFINITIONS SC_MODULE_BUILD_DIR="${CMAKE_BINARY_DIR}")
+# installed, the modules are in LIBDIR/segcrush: beside libsegcrush.so's
+# directory for programs that load it, this far from the executable for segcrush
+set(SC_MODULE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/segcrush)
+file(RELATIVE_PATH SC_MODULE_FROM_BINDIR /prefix/${CMAKE_INSTALL_BINDIR} /prefix/${SC_MODULE_INSTALL_DIR})
+set_property(SOURCE src/output/module.c APPEND PROPERTY COMPILE_DEFINITIONS SC_MODULE_FROM_BINDIR="${SC_MODULE_FROM_BINDIR}")
 add_dependencies(segcrush_core ${SC_MODULES}) # whatever links the core can load them
 set_source_files_properties(src/output/shortest.cc PROPERTIES COMPILE_OPTIONS "-fno-exceptions;-fno-rtti")
 # libstdc++'s to_chars goes into each binary, so no run loads libstdc++.so for it
@@ -177,9 +192,74 @@ target_link_libraries(segcrush_core
   PUBLIC SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::sunlinsolklu SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial
          PkgConfig::YAML PkgConfig::ZLIB PkgConfig::JANSSON ${CMAKE_DL_LIBS} m)
 
+# libsegcrush.so: the public API of include/segcrush/segcrush.h. Before 1.0
+# a minor release may change the ABI, so the SONAME carries major.minor.
+# The static libstdc++ (shortest.cc) and everything else linked in stay
+# hidden (--exclude-libs).
+add_library(segcrush_shared SHARED $<TARGET_OBJECTS:segcrush_core> $<TARGET_OBJECTS:segcrush_common>)
+set_target_properties(segcrush_shared PROPERTIES OUTPUT_NAME segcrush EXPORT_NAME segcrush
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+  LINKER_LANGUAGE CXX)
+target_include_directories(segcrush_shared INTERFACE $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+                                                     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_options(segcrush_shared PRIVATE -static-libstdc++ -Wl,--exclude-libs,ALL)
+if(NOT (SEGCRUSH_SANITIZE OR SEGCRUSH_FUZZ))
+  target_link_options(segcrush_shared PRIVATE -Wl,--no-undefined)
+endif()
+target_link_libraries(segcrush_shared
+  PRIVATE SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::sunlinsolklu SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial
+          PkgConfig::YAML PkgConfig::ZLIB PkgConfig::JANSSON ${CMAKE_DL_LIBS} m)
+add_dependencies(segcrush_shared ${SC_MODULES})
+
+# The command line links the static core: it calls the core's internal
+# functions (pictures, manifests, sweeps by member), which the shared
+# library does not export, and it runs without a library search path.
 add_executable(segcrush src/cli/main.c src/cli/sweep_cmd.c src/cli/signals.c)
 target_include_directories(segcrush PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(segcrush PRIVATE segcrush_core)
+
+# The Python module (src/python/segcrush: ctypes over libsegcrush.so) into
+# build/python, where PYTHONPATH=build/python finds it beside the library.
+add_custom_target(segcrush_python ALL
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_SOURCE_DIR}/src/python/segcrush ${CMAKE_BINARY_DIR}/python/segcrush
+  COMMENT "segcrush: the Python module into build/python")
+add_dependencies(segcrush_python segcrush_shared)
+
+# ---- cmake --install build --prefix P ----
+# P/bin/segcrush; P/LIBDIR/libsegcrush.so* with the modules in
+# P/LIBDIR/segcrush (where both the command line and the library look,
+# src/output/module.c); the header; pkg-config and CMake package files;
+# the docs; the Python module where Debian's python3 looks under P.
+include(CMakePackageConfigHelpers)
+set(SC_PYTHON_VERSION 3)
+execute_process(COMMAND /usr/bin/python3 -c "import sys; print('%d.%d' % sys.version_info[:2])"
+                OUTPUT_VARIABLE SC_PYTHON_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+set(SEGCRUSH_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/python${SC_PYTHON_VERSION}/dist-packages
+    CACHE STRING "where under the prefix the Python module is installed")
+install(TARGETS segcrush RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS segcrush_shared EXPORT segcrushTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS ${SC_MODULES} LIBRARY DESTINATION ${SC_MODULE_INSTALL_DIR})
+install(FILES include/segcrush/segcrush.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/segcrush)
+file(RELATIVE_PATH SC_PC_TO_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
+configure_file(src/package/segcrush.pc.in ${CMAKE_BINARY_DIR}/package/segcrush.pc @ONLY)
+configure_file(src/package/segcrushConfig.cmake.in ${CMAKE_BINARY_DIR}/package/segcrushConfig.cmake @ONLY)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/package/segcrushConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/package/segcrush.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+install(EXPORT segcrushTargets NAMESPACE segcrush:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/segcrush)
+install(FILES ${CMAKE_BINARY_DIR}/package/segcrushConfig.cmake ${CMAKE_BINARY_DIR}/package/segcrushConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/segcrush)
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+foreach(f LICENSE CHANGELOG.md CITATION.cff)
+  if(EXISTS ${CMAKE_SOURCE_DIR}/${f})
+    install(FILES ${f} DESTINATION ${CMAKE_INSTALL_DOCDIR})
+  endif()
+endforeach()
+install(DIRECTORY src/python/segcrush DESTINATION ${SEGCRUSH_PYTHON_INSTALL_DIR}
+        PATTERN __pycache__ EXCLUDE)
 
 enable_testing()
 add_subdirectory(tests)

@@ -15,6 +15,7 @@
 #include "output/manifest.h"
 #include "output/netcdf.h"
 #include "output/writer.h"
+#include "api.h"
 #include "simulate.h"
 
 /* outputs between two flushes at most (each is remembered for the cut-back) */
@@ -44,6 +45,7 @@ typedef struct writers {
   char *buffers[4];
   long length[4];
   double last_flush;         /* when the tables were last flushed together (CLOCK_MONOTONIC, s) */
+  const sc_run_tee *tee;     /* where every output and event also goes (may be NULL) */
 } writers;
 
 /* "DIR/NAME: write failed: <the cause>", saying so plainly when the disk is full */
@@ -160,12 +162,16 @@ static int output_sink(void *ctx, double t, const double *phi, const double *fie
   *p++ = '\n';
   if (put_row(w, T_DISTANCE, w->distance, "segregation.csv", p, err, errlen)) return -1;
   w->outputs++;
-  return flush_if_due(w, err, errlen);
+  if (flush_if_due(w, err, errlen)) return -1;
+  return w->tee && w->tee->sink ? w->tee->sink(w->tee->ctx, t, phi, field, err, errlen) : 0;
 }
 
 static int event_sink(void *ctx, double t, const char *kind, int species, int cells, double volume, char *err,
                       size_t errlen) {
   writers *w = ctx;
+  if (w->tee && w->tee->event_sink && w->tee->event_sink(w->tee->ctx, t, kind, species, cells, volume, err, errlen))
+    return -1;
+  if (!w->events) return 0;
   char *p = sc_put_number(w->row, 0, t);
   *p++ = ',';
   put(w, T_EVENTS, w->events, w->row, (size_t)(p - w->row));
@@ -520,11 +526,12 @@ static int close_outputs(writers *out, int failed_write, char *err, size_t errle
  * closed and summary.json. A setup failure removes what it wrote (fresh
  * runs only: a resumed run's earlier files are never removed). */
 static sc_status run_with_outputs(const sc_scene *scene, sc_setup *setup, const sc_checkpoint *ck, const char *prev_nc,
-                                  const sc_run_options *options, sc_run_report *report, char *err, size_t errlen) {
+                                  const sc_run_options *options, const sc_run_tee *tee, sc_run_report *report,
+                                  char *err, size_t errlen) {
   const sc_config *c = sc_scene_config(scene);
   sc_column_writer col = {0};
   sc_netcdf_writer nc = {0};
-  writers out = {.cfg = c, .csv = c->write_csv ? &col : NULL, .netcdf = c->write_netcdf ? &nc : NULL};
+  writers out = {.cfg = c, .csv = c->write_csv ? &col : NULL, .netcdf = c->write_netcdf ? &nc : NULL, .tee = tee};
   char path[4096], terms[256] = "";
   double *drift = NULL;
   if (sc_summary_reserve(c->out_dir, err, errlen) ||
@@ -546,7 +553,7 @@ static sc_status run_with_outputs(const sc_scene *scene, sc_setup *setup, const 
     out.last_flush = monotonic_seconds();
   }
   const sc_sim_io io = {.sink = output_sink,
-                        .event_sink = out.events ? event_sink : NULL,
+                        .event_sink = out.events || (tee && tee->event_sink) ? event_sink : NULL,
                         .checkpoint_sink = checkpoint_sink,
                         .ctx = &out,
                         .resume = ck};
@@ -570,6 +577,11 @@ static sc_status run_with_outputs(const sc_scene *scene, sc_setup *setup, const 
 
 sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_report *report, char *err,
                  size_t errlen) {
+  return sc_run_teed(scene, options, NULL, report, err, errlen);
+}
+
+sc_status sc_run_teed(const sc_scene *scene, const sc_run_options *options, const sc_run_tee *tee,
+                      sc_run_report *report, char *err, size_t errlen) {
   const sc_config *c = sc_scene_config(scene);
   memset(report, 0, sizeof *report);
   /* the operator and the pre-flight checks first: nothing is written for a refused scene */
@@ -595,7 +607,7 @@ sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_re
     report->status = SC_ERR_IO;
     return SC_ERR_IO;
   }
-  const sc_status st = run_with_outputs(scene, &setup, NULL, NULL, options, report, err, errlen);
+  const sc_status st = run_with_outputs(scene, &setup, NULL, NULL, options, tee, report, err, errlen);
   sc_setup_free(&setup);
   return st;
 }
@@ -745,7 +757,7 @@ sc_status sc_resume(const char *dir, const char *const *sets, size_t nsets, cons
       st = SC_ERR_IO;
     }
   }
-  if (!st) st = run_with_outputs(scene, &setup, &ck, prev[0] ? prev : NULL, options, report, err, errlen);
+  if (!st) st = run_with_outputs(scene, &setup, &ck, prev[0] ? prev : NULL, options, NULL, report, err, errlen);
   report->status = st;
   sc_setup_free(&setup);
   sc_scene_free(&scene);

@@ -55,3 +55,12 @@ endif()
 # test_stability computes its reference eigenvalues with LAPACK itself (the
 # core loads LAPACK only through segcrush_lapack.so)
 target_link_libraries(test_stability PRIVATE PkgConfig::LAPACKE)
+
+# the in-memory API through libsegcrush.so and its public header alone
+add_executable(test_api test_api.c)
+target_link_libraries(test_api PRIVATE segcrush_shared m)
+add_test(NAME api COMMAND test_api ${CMAKE_SOURCE_DIR}/cases WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/api_work)
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/api_work)
+# libsegcrush.so exports exactly the functions segcrush.h declares SC_API
+add_test(NAME shlib_exports COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exports_test.sh $<TARGET_FILE:segcrush_shared>
+                                         ${CMAKE_SOURCE_DIR}/include/segcrush/segcrush.h $<TARGET_FILE:segcrush>)

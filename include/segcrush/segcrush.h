@@ -10,7 +10,17 @@
 #include <signal.h>
 #include <stddef.h>
 
+/* The version of this header; sc_version() gives the library's (the same
+ * for a matching build). CMakeLists.txt reads the project's version here. */
 #define SC_VERSION "0.1.0"
+
+/* What the shared library exports: this header's functions and nothing
+ * else (the rest of the library is built with hidden visibility). */
+#if defined(__GNUC__)
+#define SC_API __attribute__((visibility("default")))
+#else
+#define SC_API
+#endif
 
 /* Exit statuses of the command line use the same numbers. */
 typedef enum {
@@ -26,23 +36,38 @@ typedef struct sc_scene sc_scene;
 /* Loads and validates a scene. path NULL loads the built-in default scene.
  * sets are "a.b=value" overrides applied before validation (value is YAML:
  * a number, a string, or a flow list such as [1, 2]). */
-sc_status sc_scene_load(const char *path, const char *const *sets, size_t nsets,
+SC_API sc_status sc_scene_load(const char *path, const char *const *sets, size_t nsets,
                         sc_scene **out, char *err, size_t errlen);
 /* The same from text in memory; origin names it in messages. */
-sc_status sc_scene_load_text(const char *text, size_t len, const char *origin,
+SC_API sc_status sc_scene_load_text(const char *text, size_t len, const char *origin,
                              const char *const *sets, size_t nsets, sc_scene **out,
                              char *err, size_t errlen);
-void sc_scene_free(sc_scene **scene);
-const char *sc_scene_name(const sc_scene *scene);
-const char *sc_scene_output_dir(const sc_scene *scene);
+SC_API void sc_scene_free(sc_scene **scene);
+SC_API const char *sc_scene_name(const sc_scene *scene);
+SC_API const char *sc_scene_output_dir(const sc_scene *scene);
 /* Number of species, cells per column and columns (1 for a single column),
  * for callers that inspect results. */
-int sc_scene_species(const sc_scene *scene);
-int sc_scene_cells(const sc_scene *scene);
-int sc_scene_columns(const sc_scene *scene);
+SC_API int sc_scene_species(const sc_scene *scene);
+SC_API int sc_scene_cells(const sc_scene *scene);
+SC_API int sc_scene_columns(const sc_scene *scene);
 /* The non-dimensional groups the run uses; returns 1 when they were derived
  * from the scene's physical block (eq. 2.25), 0 when given as params. */
-int sc_scene_groups(const sc_scene *scene, double *C, double *D, double *P0);
+SC_API int sc_scene_groups(const sc_scene *scene, double *C, double *D, double *P0);
+
+/* The library's version ("0.1.0"), for bindings that load it at run time. */
+SC_API const char *sc_version(void);
+/* Species k's name and grain size (k from 0; NULL and NaN out of range). */
+SC_API const char *sc_scene_species_name(const sc_scene *scene, int k);
+SC_API double sc_scene_species_size(const sc_scene *scene, int k);
+/* The width of a 2D grid (grid.lx; 1 for a single column). */
+SC_API double sc_scene_width(const sc_scene *scene);
+/* A physical scene's time and length scales (T in s, s in m: t and z times
+ * these are dimensional); returns 1 for a physical scene, else 0 (both 0). */
+SC_API int sc_scene_scales(const sc_scene *scene, double *time_scale, double *length_scale);
+/* Resolves solver.dt: auto in place, as the command line does after loading
+ * (SC_OK when the scene has none); SC_ERR_SCENE with file:line:col when no
+ * usable step exists. */
+SC_API sc_status sc_scene_resolve_dt(sc_scene *scene, char *err, size_t errlen);
 
 /* Which part of the right-hand side an evaluation computed. */
 enum { SC_RHS_EXPLICIT = 1, SC_RHS_IMPLICIT = 2, SC_RHS_FULL = 3 };
@@ -95,8 +120,78 @@ typedef struct sc_run_report {
 /* Runs a scene and writes column.csv, summary.json and scene.resolved.yaml
  * into its output directory. A failed run keeps what it had written and
  * says why in report->reason and summary.json. */
-sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_report *report,
+SC_API sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_report *report,
                  char *err, size_t errlen);
+
+/* ---- runs kept in memory ---- */
+
+/* One output as a run hands it over (valid for the call only). The library
+ * fills it: members added later (the observables) go at the end. */
+typedef struct sc_output {
+  double t;
+  const double *phi;   /* the recorded column: nz x n, cell-major (phi[i * n + k]) */
+  const double *field; /* a 2D grid's whole field, nx * nz x n, column after column; else NULL */
+  int nz, nx, n;
+} sc_output;
+
+/* One applied breakage event and parent. */
+typedef struct sc_event_record {
+  double t;            /* the time reached */
+  const char *kind;    /* "scheduled", ... */
+  int species;         /* the parent (from 0) */
+  int cells;           /* cells it acted on */
+  double volume;       /* volume moved */
+} sc_event_record;
+
+/* Where a run's results go. size is sizeof(sc_run_sinks) as the caller was
+ * compiled: members added later (an observables receiver) are appended and
+ * ignored for a caller whose size does not reach them. Any receiver may be
+ * NULL. output and event return nonzero to stop the run (an I/O failure
+ * with err set). summary receives summary.json's text (JSON) at the end,
+ * whatever the status. */
+typedef struct sc_run_sinks {
+  size_t size;
+  void *data;
+  int (*output)(void *data, const sc_output *out, char *err, size_t errlen);
+  int (*event)(void *data, const sc_event_record *event, char *err, size_t errlen);
+  void (*summary)(void *data, const char *json);
+} sc_run_sinks;
+
+/* Runs a scene handing every output, event and the summary to sinks. With
+ * write_files 0 nothing is written anywhere (checkpoints neither: an
+ * interrupted run stops with SC_INTERRUPTED); with 1 the scene's output
+ * directory is written as by sc_run as well. Errors as sc_run: a bad scene
+ * SC_ERR_SCENE with file:line:col before any output; a run that goes wrong
+ * SC_ERR_RUN with the time, cell and species in err and report->reason,
+ * after the outputs it reached. */
+SC_API sc_status sc_run_to(const sc_scene *scene, const sc_run_options *options, const sc_run_sinks *sinks,
+                          int write_files, sc_run_report *report, char *err, size_t errlen);
+
+/* The same, kept by the library in its own buffers (for bindings: nothing
+ * calls back into the caller during the run). *results is set whenever the
+ * run started, so a failed or interrupted run's outputs can be read; NULL
+ * when the scene was refused. */
+typedef struct sc_results sc_results;
+SC_API sc_status sc_run_collect(const sc_scene *scene, const sc_run_options *options, int write_files,
+                                sc_results **results, sc_run_report *report, char *err, size_t errlen);
+SC_API long sc_results_outputs(const sc_results *results);
+SC_API const double *sc_results_times(const sc_results *results);  /* outputs */
+SC_API const double *sc_results_phi(const sc_results *results);    /* outputs x nz x n */
+SC_API const double *sc_results_field(const sc_results *results);  /* outputs x nx * nz x n; NULL for a column */
+SC_API long sc_results_events(const sc_results *results);
+/* Event i (from 0) into *event (its kind valid while results lives); -1 out of range. */
+SC_API int sc_results_event(const sc_results *results, long i, sc_event_record *event);
+SC_API const char *sc_results_summary(const sc_results *results); /* JSON; "" when none */
+SC_API void sc_results_free(sc_results **results);
+
+/* segcrush sweep SWEEP.yaml (docs/sweeps.md): loads and validates every
+ * member (a bad one: 2 with file:line:col in err, nothing written), then
+ * runs them, jobs at a time, into out_dir (NULL: the sweep's own). Returns
+ * the command line's exit status: 0 all completed, 1 a member failed (the
+ * others ran), 2 refused, 3 the sweep's files could not be written, 128 + N
+ * when signal N (*stop) stopped it. */
+SC_API int sc_sweep_run(const char *path, const char *const *sets, size_t nsets, const char *out_dir, int jobs,
+                        int quiet, const volatile sig_atomic_t *stop, char *err, size_t errlen);
 
 /* Continues the run in dir from its checkpoint.nc (docs/checkpoint.md):
  * every output file is cut back to what it held at the checkpoint and
@@ -105,7 +200,7 @@ sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_re
  * that is missing or corrupt, or one whose scene is not dir's
  * scene.resolved.yaml, is refused with SC_ERR_SCENE before any file is
  * touched. */
-sc_status sc_resume(const char *dir, const char *const *sets, size_t nsets, const sc_run_options *options,
+SC_API sc_status sc_resume(const char *dir, const char *const *sets, size_t nsets, const sc_run_options *options,
                     sc_run_report *report, char *err, size_t errlen);
 
 /* segcrush workprec: what accuracy costs in time for each method. */
@@ -119,7 +214,7 @@ typedef struct sc_workprec_options {
   int quiet;
 } sc_workprec_options;
 
-sc_status sc_workprec(const sc_scene *scene, const sc_workprec_options *options, char *err, size_t errlen);
+SC_API sc_status sc_workprec(const sc_scene *scene, const sc_workprec_options *options, char *err, size_t errlen);
 
 /* segcrush convergence: the spatial error against nz (src/convergence.c). */
 typedef struct sc_convergence_options {
@@ -130,11 +225,11 @@ typedef struct sc_convergence_options {
   int quiet;
 } sc_convergence_options;
 
-sc_status sc_convergence(const sc_scene *scene, const sc_convergence_options *options, char *err, size_t errlen);
+SC_API sc_status sc_convergence(const sc_scene *scene, const sc_convergence_options *options, char *err, size_t errlen);
 
 /* Prints the scene keys, their types, defaults and allowed values. */
-void sc_scene_print_schema(void *stream);
+SC_API void sc_scene_print_schema(void *stream);
 /* The same as a Markdown reference (docs/scenes.md). */
-void sc_scene_print_schema_markdown(void *stream);
+SC_API void sc_scene_print_schema_markdown(void *stream);
 
 #endif

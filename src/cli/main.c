@@ -482,7 +482,7 @@ int main(int argc, char **argv) {
     return 0;
   }
   if (!strcmp(cmd, "--version")) {
-    printf("segcrush %s\n", SC_VERSION);
+    printf("segcrush %s\n", sc_version());
     return 0;
   }
   if (!strcmp(cmd, "keys")) {

@@ -10,20 +10,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "auto_dt.h"
+#include "api.h"
 #include "output/module.h"
 #include "scene/sweep.h"
 #include "simulate.h"
 #include "sweep/mpi_module.h"
 #include "sweep/sweep.h"
-
-/* Validation of a member beyond its keys: the pre-flight checks of a run
- * (heun's stability limit), with solver.dt: auto resolved first. */
-static sc_status prepare_member(sc_scene **scene, char *err, size_t errlen) {
-  double limit;
-  const sc_status st = sc_scene_resolve_dt(*scene, err, errlen);
-  return st ? st : sc_scene_check(*scene, &limit, err, errlen);
-}
 
 static int under_mpirun(void) {
   return getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMI_SIZE") || getenv("PMIX_RANK");
@@ -106,7 +98,7 @@ int sc_cli_sweep(int argc, char **argv) {
   }
   char err[4096];
   sc_sweep *sw = NULL;
-  if (!rc && sc_sweep_load(path, sets, nsets, out, prepare_member, &sw, err, sizeof err)) {
+  if (!rc && sc_sweep_load(path, sets, nsets, out, sc_sweep_prepare_member, &sw, err, sizeof err)) {
     if (o.mpi_rank == 0) fprintf(stderr, "%s\n", err);
     rc = 2;
   }

@@ -1,4 +1,5 @@
 /* The module loader (module.h). */
+#define _GNU_SOURCE /* dladdr */
 #include "module.h"
 
 #include <dlfcn.h>
@@ -13,6 +14,10 @@
 #ifndef SC_MODULE_BUILD_DIR
 #define SC_MODULE_BUILD_DIR ""
 #endif
+/* where an installed executable's modules are, from its directory */
+#ifndef SC_MODULE_FROM_BINDIR
+#define SC_MODULE_FROM_BINDIR "../lib/segcrush"
+#endif
 
 /* The directory of the running executable into dir; 0, or -1. */
 static int exe_dir(char *dir, size_t len) {
@@ -25,15 +30,38 @@ static int exe_dir(char *dir, size_t len) {
   return 0;
 }
 
+/* The directory of the shared library this code is in (libsegcrush.so,
+ * loaded by a program such as python) into dir; 0, or -1 when the code is
+ * in the executable itself. */
+static int library_dir(char *dir, size_t len) {
+  Dl_info info;
+  char real[PATH_MAX], self[PATH_MAX];
+  if (!dladdr((const void *)sc_module_load, &info) || !info.dli_fname || !realpath(info.dli_fname, real)) return -1;
+  if (realpath("/proc/self/exe", self) && !strcmp(real, self)) return -1; /* the executable */
+  char *slash = strrchr(real, '/');
+  if (!slash) return -1;
+  *slash = 0;
+  snprintf(dir, len, "%s", real);
+  return 0;
+}
+
 const void *sc_module_load(const char *name, const char *what, size_t size, void **handle, char *err, size_t errlen) {
-  char file[128], symbol[128], exe[PATH_MAX], up[PATH_MAX + 32];
+  char file[128], symbol[128], exe[PATH_MAX], up[PATH_MAX + 32], lib[PATH_MAX], libsub[PATH_MAX + 16];
   snprintf(file, sizeof file, "segcrush_%s.so", name);
   snprintf(symbol, sizeof symbol, "sc_module_%s", name);
   const int have_exe = exe_dir(exe, sizeof exe) == 0;
-  snprintf(up, sizeof up, "%s/../lib/segcrush", have_exe ? exe : "");
+  snprintf(up, sizeof up, "%s/" SC_MODULE_FROM_BINDIR, have_exe ? exe : "");
+  /* a program that loaded libsegcrush.so: the modules beside it (the build
+   * tree) or in its segcrush/ (installed), before the program's own place */
+  const int have_lib = library_dir(lib, sizeof lib) == 0;
+  snprintf(libsub, sizeof libsub, "%s/segcrush", have_lib ? lib : "");
   const char *env = getenv("SEGCRUSH_MODULE_DIR");
   const int only_env = env && *env; /* then there alone */
-  const char *dirs[] = {only_env ? env : NULL, have_exe && !only_env ? exe : NULL, have_exe && !only_env ? up : NULL,
+  const char *dirs[] = {only_env ? env : NULL,
+                        have_lib && !only_env ? lib : NULL,
+                        have_lib && !only_env ? libsub : NULL,
+                        have_exe && !only_env ? exe : NULL,
+                        have_exe && !only_env ? up : NULL,
                         SC_MODULE_BUILD_DIR[0] && !only_env ? SC_MODULE_BUILD_DIR : NULL};
   char tried[2048] = "", reason[PATH_MAX + 256] = "not found";
   for (size_t k = 0; k < sizeof dirs / sizeof dirs[0]; k++) {

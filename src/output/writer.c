@@ -192,12 +192,7 @@ int sc_summary_reserve(const char *dir, char *err, size_t errlen) {
   return 0;
 }
 
-int sc_summary_write(const char *dir, const sc_summary *s, char *err, size_t errlen) {
-  char path[4096];
-  if (sc_path_join(path, sizeof path, dir, "summary.json")) {
-    snprintf(err, errlen, "%s: path too long", dir);
-    return -1;
-  }
+json_t *sc_summary_json(const char *dir, const sc_summary *s) {
   const sc_config *c = s->cfg;
   const sc_run_report *r = s->report;
   json_t *root = json_object(), *notes = json_object();
@@ -259,7 +254,8 @@ int sc_summary_write(const char *dir, const sc_summary *s, char *err, size_t err
   json_object_set_new(root, "status", json_string(status));
   if (r->status == SC_INTERRUPTED) {
     char how[4200];
-    snprintf(how, sizeof how, "segcrush resume %s", dir);
+    if (dir) snprintf(how, sizeof how, "segcrush resume %s", dir);
+    else snprintf(how, sizeof how, "nothing to resume: the run wrote no checkpoint");
     json_object_set_new(root, "signal", json_integer(r->signal));
     json_object_set_new(root, "resume", json_string(how));
   }
@@ -268,5 +264,14 @@ int sc_summary_write(const char *dir, const sc_summary *s, char *err, size_t err
   json_object_set_new(root, "reason", json_string(r->reason));
   if (json_object_size(notes)) json_object_set_new(root, "notes", notes);
   else json_decref(notes);
-  return sc_json_write_file(path, root, err, errlen);
+  return root;
+}
+
+int sc_summary_write(const char *dir, const sc_summary *s, char *err, size_t errlen) {
+  char path[4096];
+  if (sc_path_join(path, sizeof path, dir, "summary.json")) {
+    snprintf(err, errlen, "%s: path too long", dir);
+    return -1;
+  }
+  return sc_json_write_file(path, sc_summary_json(dir, s), err, errlen);
 }

@@ -76,6 +76,10 @@ double sc_free_bytes(const char *dir);
 /* Reserves room for summary.json on the disk (its temporary file, 16 KiB
  * allocated), so that a run stopped by a full disk can still say why. */
 int sc_summary_reserve(const char *dir, char *err, size_t errlen);
+/* summary.json's content (a new JSON object); dir is where a resume would
+ * continue (NULL: a run kept in memory, which has none). */
+struct json_t;
+struct json_t *sc_summary_json(const char *dir, const sc_summary *s);
 /* Writes DIR/summary.json through a temporary file and a rename. */
 int sc_summary_write(const char *dir, const sc_summary *s, char *err, size_t errlen);
 
