@@ -242,13 +242,14 @@ void sc_results_free(sc_results **results) {
 /* ---- sweeps ---- */
 
 int sc_sweep_run(const char *path, const char *const *sets, size_t nsets, const char *out_dir, int jobs, int quiet,
-                 const volatile sig_atomic_t *stop, char *err, size_t errlen) {
+                 const volatile sig_atomic_t *stop, char *dir, size_t dirlen, char *err, size_t errlen) {
   if (jobs < 1 || jobs > 1024) {
     snprintf(err, errlen, "jobs takes a whole number from 1 to 1024 (got %d)", jobs);
     return 2;
   }
   sc_sweep *sw = NULL;
   if (sc_sweep_load(path, sets, nsets, out_dir, sc_sweep_prepare_member, &sw, err, errlen)) return 2;
+  if (dir && dirlen) snprintf(dir, dirlen, "%s", sw->out_dir);
   const sc_sweep_options o = {.jobs = jobs, .quiet = quiet, .mpi_size = 1, .sets = sets, .nsets = nsets, .stop = stop};
   err[0] = 0;
   const int rc = sc_sweep_execute(sw, &o, err, errlen);

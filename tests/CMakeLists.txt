@@ -64,3 +64,10 @@ file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/api_work)
 # libsegcrush.so exports exactly the functions segcrush.h declares SC_API
 add_test(NAME shlib_exports COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exports_test.sh $<TARGET_FILE:segcrush_shared>
                                          ${CMAKE_SOURCE_DIR}/include/segcrush/segcrush.h $<TARGET_FILE:segcrush>)
+
+# the Python module (src/python/segcrush) with pytest, from build/python as
+# PYTHONPATH=build/python finds it; Debian's python3 (scripts/install-deps)
+add_test(NAME python COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(python PROPERTIES ENVIRONMENT
+  "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SEGCRUSH_CLI=$<TARGET_FILE:segcrush>;SEGCRUSH_CASES=${CMAKE_SOURCE_DIR}/cases;SEGCRUSH_SOURCE=${CMAKE_SOURCE_DIR}")

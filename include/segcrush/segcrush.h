@@ -186,12 +186,14 @@ SC_API void sc_results_free(sc_results **results);
 
 /* segcrush sweep SWEEP.yaml (docs/sweeps.md): loads and validates every
  * member (a bad one: 2 with file:line:col in err, nothing written), then
- * runs them, jobs at a time, into out_dir (NULL: the sweep's own). Returns
- * the command line's exit status: 0 all completed, 1 a member failed (the
+ * runs them, jobs at a time, into out_dir (NULL: the sweep's own, out/NAME),
+ * whose path goes into dir (dirlen bytes; dir may be NULL). Returns the
+ * command line's exit status: 0 all completed, 1 a member failed (the
  * others ran), 2 refused, 3 the sweep's files could not be written, 128 + N
  * when signal N (*stop) stopped it. */
 SC_API int sc_sweep_run(const char *path, const char *const *sets, size_t nsets, const char *out_dir, int jobs,
-                        int quiet, const volatile sig_atomic_t *stop, char *err, size_t errlen);
+                        int quiet, const volatile sig_atomic_t *stop, char *dir, size_t dirlen, char *err,
+                        size_t errlen);
 
 /* Continues the run in dir from its checkpoint.nc (docs/checkpoint.md):
  * every output file is cut back to what it held at the checkpoint and
