@@ -71,3 +71,7 @@ add_test(NAME python COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider $
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(python PROPERTIES ENVIRONMENT
   "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SEGCRUSH_CLI=$<TARGET_FILE:segcrush>;SEGCRUSH_CASES=${CMAKE_SOURCE_DIR}/cases;SEGCRUSH_SOURCE=${CMAKE_SOURCE_DIR}")
+
+# cmake --install into a scratch prefix; programs built against it through
+# pkg-config and find_package, the installed CLI and Python module
+add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})

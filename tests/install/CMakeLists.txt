@@ -1,0 +1,6 @@
+# A user's project: find_package(segcrush) and the imported target.
+cmake_minimum_required(VERSION 3.18)
+project(hello_segcrush C)
+find_package(segcrush 0.1 REQUIRED)
+add_executable(hello hello.c)
+target_link_libraries(hello PRIVATE segcrush::segcrush)
