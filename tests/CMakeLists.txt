@@ -45,6 +45,32 @@ set_tests_properties(lowmem PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME sweep_signal COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_signal_test.sh $<TARGET_FILE:segcrush>)
 add_test(NAME json COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/json_test.sh $<TARGET_FILE:segcrush>)
 
+# the in-memory API through libsegcrush.so and its public header alone
+add_executable(test_api test_api.c)
+target_link_libraries(test_api PRIVATE segcrush_shared m)
+add_test(NAME api COMMAND test_api ${CMAKE_SOURCE_DIR}/cases WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/api_work)
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/api_work)
+# libsegcrush.so exports exactly the functions segcrush.h declares SC_API
+add_test(NAME shlib_exports COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exports_test.sh $<TARGET_FILE:segcrush_shared>
+                                         ${CMAKE_SOURCE_DIR}/include/segcrush/segcrush.h $<TARGET_FILE:segcrush>)
+
+# The tests that load libsegcrush.so into a program built without the
+# sanitizers (python3, a user's program against the installed tree) cannot
+# run in a sanitizer build, whose library needs the sanitizer runtime loaded
+# first; the library itself is tested there through test_api.
+if(NOT (SEGCRUSH_SANITIZE OR SEGCRUSH_FUZZ))
+# the Python module (src/python/segcrush) with pytest, from build/python as
+# PYTHONPATH=build/python finds it; Debian's python3 (scripts/install-deps)
+add_test(NAME python COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(python PROPERTIES ENVIRONMENT
+  "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SEGCRUSH_CLI=$<TARGET_FILE:segcrush>;SEGCRUSH_CASES=${CMAKE_SOURCE_DIR}/cases;SEGCRUSH_SOURCE=${CMAKE_SOURCE_DIR}")
+
+# cmake --install into a scratch prefix; programs built against it through
+# pkg-config and find_package, the installed CLI and Python module
+add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+endif()
+
 # Under the sanitizers every test, and every segcrush the shell tests start,
 # runs with the runtime options of SC_SANITIZE_TEST_ENV (CMakeLists.txt).
 if(SEGCRUSH_SANITIZE OR SEGCRUSH_FUZZ)
@@ -56,22 +82,3 @@ endif()
 # core loads LAPACK only through segcrush_lapack.so)
 target_link_libraries(test_stability PRIVATE PkgConfig::LAPACKE)
 
-# the in-memory API through libsegcrush.so and its public header alone
-add_executable(test_api test_api.c)
-target_link_libraries(test_api PRIVATE segcrush_shared m)
-add_test(NAME api COMMAND test_api ${CMAKE_SOURCE_DIR}/cases WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/api_work)
-file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/api_work)
-# libsegcrush.so exports exactly the functions segcrush.h declares SC_API
-add_test(NAME shlib_exports COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exports_test.sh $<TARGET_FILE:segcrush_shared>
-                                         ${CMAKE_SOURCE_DIR}/include/segcrush/segcrush.h $<TARGET_FILE:segcrush>)
-
-# the Python module (src/python/segcrush) with pytest, from build/python as
-# PYTHONPATH=build/python finds it; Debian's python3 (scripts/install-deps)
-add_test(NAME python COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
-         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(python PROPERTIES ENVIRONMENT
-  "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SEGCRUSH_CLI=$<TARGET_FILE:segcrush>;SEGCRUSH_CASES=${CMAKE_SOURCE_DIR}/cases;SEGCRUSH_SOURCE=${CMAKE_SOURCE_DIR}")
-
-# cmake --install into a scratch prefix; programs built against it through
-# pkg-config and find_package, the installed CLI and Python module
-add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})

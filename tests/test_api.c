@@ -14,6 +14,7 @@
 
 #include "segcrush/segcrush.h"
 
+/* support.h's EXPECT needs the internal headers; this test sees only segcrush.h */
 static int failures;
 #define EXPECT(cond, ...)                                                 \
   do {                                                                    \
