@@ -217,3 +217,23 @@ def test_sweep_and_load_sweep(tmp_path):
 def test_version_matches_the_cli():
     out = subprocess.run([CLI, "--version"], check=True, capture_output=True, text=True).stdout
     assert out.strip() == "segcrush " + segcrush.__version__
+
+
+def test_ctypes_layout_of_the_report_and_options():
+    """The ctypes mirror of sc_run_options and sc_run_report against the C
+    structs: a run's report read through it says what summary.json says."""
+    import ctypes
+    from segcrush import _capi
+    sc = segcrush._Scene(BI, {"time.t_end": 0.1})
+    stop = _capi.sig_atomic_t(0)
+    opts = _capi.RunOptions(quiet=1, stop=ctypes.pointer(stop))
+    rep, res, err = _capi.RunReport(), ctypes.c_void_p(), ctypes.create_string_buffer(4096)
+    st = _capi.run_collect(sc.ptr, ctypes.byref(opts), 0, ctypes.byref(res), ctypes.byref(rep), err, len(err))
+    summary = json.loads(_capi.results_summary(res).decode())
+    _capi.results_free(ctypes.byref(res))
+    sc.close()
+    assert st == segcrush.SC_OK and rep.status == 0
+    assert rep.steps == summary["steps"] == 100 and rep.t_final == summary["final_time"]
+    assert rep.rhs_evals == summary["rhs_evals"] and rep.checkpoints == summary["checkpoints"] == 0
+    assert rep.reason == b"completed" and rep.nterms == len(summary["rhs_time"]["share"])
+    assert rep.term_names[0].value.decode() in summary["rhs_time"]["share"]

@@ -54,7 +54,11 @@ class RunOptions(ctypes.Structure):
                 ("rhs_hook", RHS_HOOK),
                 ("hook_data", ctypes.c_void_p),
                 ("stop", ctypes.POINTER(sig_atomic_t)),
-                ("restart_at", ctypes.c_double)]
+                ("restart_at", ctypes.c_double),
+                # zeros beyond the members above: a library whose options
+                # gained members (the header says they are appended) reads
+                # them as unset rather than as whatever followed in memory
+                ("_room", ctypes.c_char * 256)]
 
 
 class RunReport(ctypes.Structure):
@@ -78,7 +82,8 @@ class RunReport(ctypes.Structure):
                 ("checkpoints", ctypes.c_long),
                 ("t_checkpoint", ctypes.c_double),
                 ("signal", ctypes.c_int),
-                ("reason", ctypes.c_char * 1024)]
+                ("reason", ctypes.c_char * 1024),
+                ("_room", ctypes.c_char * 4096)]  # what a later library may append: never written past
 
 
 class EventRecord(ctypes.Structure):
