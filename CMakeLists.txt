@@ -234,8 +234,13 @@ include(CMakePackageConfigHelpers)
 set(SC_PYTHON_VERSION 3)
 execute_process(COMMAND /usr/bin/python3 -c "import sys; print('%d.%d' % sys.version_info[:2])"
                 OUTPUT_VARIABLE SC_PYTHON_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-set(SEGCRUSH_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/python${SC_PYTHON_VERSION}/dist-packages
+set(SEGCRUSH_PYTHON_INSTALL_DIR lib/python${SC_PYTHON_VERSION}/dist-packages
     CACHE STRING "where under the prefix the Python module is installed")
+# the installed module finds libsegcrush.so this far from its own directory
+file(RELATIVE_PATH SC_LIBDIR_FROM_PYTHON /prefix/${SEGCRUSH_PYTHON_INSTALL_DIR}/segcrush /prefix/${CMAKE_INSTALL_LIBDIR})
+file(WRITE ${CMAKE_BINARY_DIR}/package/_installed.py
+  "# written by cmake: where the installed module finds libsegcrush.so, from its own directory\n"
+  "LIBRARY_DIR = \"${SC_LIBDIR_FROM_PYTHON}\"\n")
 install(TARGETS segcrush RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS segcrush_shared EXPORT segcrushTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -252,14 +257,10 @@ install(EXPORT segcrushTargets NAMESPACE segcrush:: DESTINATION ${CMAKE_INSTALL_
 install(FILES ${CMAKE_BINARY_DIR}/package/segcrushConfig.cmake ${CMAKE_BINARY_DIR}/package/segcrushConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/segcrush)
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
-install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
-foreach(f LICENSE CHANGELOG.md CITATION.cff)
-  if(EXISTS ${CMAKE_SOURCE_DIR}/${f})
-    install(FILES ${f} DESTINATION ${CMAKE_INSTALL_DOCDIR})
-  endif()
-endforeach()
+install(FILES README.md LICENSE CHANGELOG.md CITATION.cff DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY src/python/segcrush DESTINATION ${SEGCRUSH_PYTHON_INSTALL_DIR}
         PATTERN __pycache__ EXCLUDE)
+install(FILES ${CMAKE_BINARY_DIR}/package/_installed.py DESTINATION ${SEGCRUSH_PYTHON_INSTALL_DIR}/segcrush)
 
 enable_testing()
 add_subdirectory(tests)

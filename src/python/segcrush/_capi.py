@@ -20,10 +20,13 @@ def _candidates():
         yield env
         return
     here = os.path.dirname(os.path.abspath(__file__))
-    # the build tree: build/python/segcrush -> build; installed:
-    # P/LIBDIR/pythonX.Y/dist-packages/segcrush -> P/LIBDIR
-    for up in (os.path.join(here, "..", ".."), os.path.join(here, "..", "..", "..")):
-        found = sorted(glob.glob(os.path.join(up, "libsegcrush.so.*")), key=len)
+    try:  # installed: _installed.py (written by cmake) says where LIBDIR is
+        from ._installed import LIBRARY_DIR
+        dirs = [os.path.join(here, LIBRARY_DIR)]
+    except ImportError:  # the build tree: build/python/segcrush -> build
+        dirs = [os.path.join(here, "..", "..")]
+    for d in dirs:
+        found = sorted(glob.glob(os.path.join(d, "libsegcrush.so.*")), key=len)  # the SONAME's link first
         if found:
             yield os.path.normpath(found[0])
     yield "libsegcrush.so"  # wherever the system's loader finds it
