@@ -64,7 +64,7 @@ if(NOT (SEGCRUSH_SANITIZE OR SEGCRUSH_FUZZ))
 add_test(NAME python COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(python PROPERTIES ENVIRONMENT
-  "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SEGCRUSH_CLI=$<TARGET_FILE:segcrush>;SEGCRUSH_CASES=${CMAKE_SOURCE_DIR}/cases;SEGCRUSH_SOURCE=${CMAKE_SOURCE_DIR}")
+  "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${CMAKE_BINARY_DIR}/python;SEGCRUSH_CLI=$<TARGET_FILE:segcrush>;SEGCRUSH_CASES=${CMAKE_SOURCE_DIR}/cases;SEGCRUSH_SOURCE=${CMAKE_SOURCE_DIR}")
 
 # cmake --install into a scratch prefix; programs built against it through
 # pkg-config and find_package, the installed CLI and Python module

@@ -50,7 +50,8 @@ def test_run_equals_cli_column_csv(tmp_path):
     assert np.array_equal(ds.t.values, col[::nz, 0])
     assert np.abs(ds.z.values - col[:nz, 1]).max() == 0
     phi_cli = col[:, 2:].reshape(11, nz, 2)
-    assert np.abs(ds.phi.values - phi_cli).max() <= 1e-15  # the same code: equal to round-off
+    # the same objects in the same order: equal to the last bit (docs/python.md says so)
+    assert np.array_equal(ds.phi.values, phi_cli), np.abs(ds.phi.values - phi_cli).max()
     assert ds.phi.attrs["units"] == "1" and ds.t.attrs["units"] == "1"
     with open(tmp_path / "cli" / "summary.json") as f:
         summary = json.load(f)

@@ -9,6 +9,7 @@ and writes nothing unless out= asks for a run directory; load() reads a run
 directory into the same Dataset; sweep() and load_sweep() do the same for a
 sweep. docs/python.md describes the Dataset.
 """
+import contextlib
 import ctypes
 import json
 import os
@@ -24,6 +25,11 @@ from ._capi import SC_ERR_IO, SC_ERR_RUN, SC_ERR_SCENE, SC_INTERRUPTED, SC_OK
 __all__ = ["run", "load", "load_sweep", "sweep", "SceneError", "RunError", "__version__"]
 
 __version__ = _capi.version().decode()
+
+# Runs that write files go one at a time: run.nc and checkpoint.nc go
+# through NetCDF and HDF5, which Debian builds without thread safety. Runs
+# kept in memory go side by side.
+_FILES_LOCK = threading.Lock()
 
 
 class SceneError(ValueError):
@@ -204,8 +210,9 @@ def run(scene=None, set=None, out=None, progress=False):
     err = ctypes.create_string_buffer(8192)
 
     def work():  # the GIL is released for the whole call (ctypes.CDLL)
-        return _capi.run_collect(sc.ptr, ctypes.byref(opts), 1 if out is not None else 0, ctypes.byref(res),
-                                 ctypes.byref(report), err, len(err))
+        with _FILES_LOCK if out is not None else contextlib.nullcontext():
+            return _capi.run_collect(sc.ptr, ctypes.byref(opts), 1 if out is not None else 0, ctypes.byref(res),
+                                     ctypes.byref(report), err, len(err))
     try:
         st, interrupted = _interruptibly(work, stop)
         if st == SC_ERR_SCENE:
@@ -427,9 +434,10 @@ def sweep(sweep_file, set=None, out=None, jobs=1, progress=False):
         raise SceneError(f"{path}: the sweep file cannot be opened", path)
 
     def work():
-        return _capi.sweep_run(path.encode(), arr, len(sets), os.fspath(out).encode() if out is not None else None,
-                               int(jobs), 0 if progress else 1, ctypes.pointer(stop), dirbuf, len(dirbuf), err,
-                               len(err))
+        with _FILES_LOCK:
+            return _capi.sweep_run(path.encode(), arr, len(sets), os.fspath(out).encode() if out is not None else None,
+                                   int(jobs), 0 if progress else 1, ctypes.pointer(stop), dirbuf, len(dirbuf),
+                                   err, len(err))
     rc, interrupted = _interruptibly(work, stop)
     if rc == 2:
         raise _scene_error(err.value.decode(errors="replace"))
