@@ -50,15 +50,15 @@ add_executable(test_api test_api.c)
 target_link_libraries(test_api PRIVATE segcrush_shared m)
 add_test(NAME api COMMAND test_api ${CMAKE_SOURCE_DIR}/cases WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/api_work)
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/api_work)
+
+# Not in sanitizer builds: there the library also exports what the
+# sanitizers generate (UBSan's type information of C++ functions), and it
+# needs their runtime loaded first, which python3 and a user's program built
+# without them do not have; the library itself is tested there by test_api.
+if(NOT (SEGCRUSH_SANITIZE OR SEGCRUSH_FUZZ))
 # libsegcrush.so exports exactly the functions segcrush.h declares SC_API
 add_test(NAME shlib_exports COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exports_test.sh $<TARGET_FILE:segcrush_shared>
                                          ${CMAKE_SOURCE_DIR}/include/segcrush/segcrush.h $<TARGET_FILE:segcrush>)
-
-# The tests that load libsegcrush.so into a program built without the
-# sanitizers (python3, a user's program against the installed tree) cannot
-# run in a sanitizer build, whose library needs the sanitizer runtime loaded
-# first; the library itself is tested there through test_api.
-if(NOT (SEGCRUSH_SANITIZE OR SEGCRUSH_FUZZ))
 # the Python module (src/python/segcrush) with pytest, from build/python as
 # PYTHONPATH=build/python finds it; Debian's python3 (scripts/install-deps)
 add_test(NAME python COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
