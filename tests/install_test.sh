@@ -43,10 +43,11 @@ grep -q "6 outputs in memory, 6 with files, last t = 0.05" hello_pc.out || bad "
 loaded_from_prefix hello_pc.ld || bad "hello_pc did not load the installed segcrush_netcdf.so"
 ldd ./hello_pc | grep "libsegcrush.so.* => $P/$libdir/libsegcrush.so" > /dev/null || bad "hello_pc is not linked to the installed library"
 
-# find_package(segcrush) -> segcrush::segcrush
+# find_package(segcrush) -> segcrush::segcrush, from C and from C++
 cmake -S "$SRC/tests/install" -B proj -DCMAKE_PREFIX_PATH="$P" > proj.log 2>&1 && cmake --build proj >> proj.log 2>&1 ||
   bad "find_package(segcrush) project: $(tail -5 proj.log)"
 ./proj/hello "$work/cm_out" > hello_cm.out 2>&1 && grep -q "6 outputs in memory, 6 with files" hello_cm.out || bad "find_package hello: $(cat hello_cm.out)"
+./proj/hello_cxx > hello_cxx.out 2>&1 && grep -q "from C++" hello_cxx.out || bad "the header from C++: $(cat hello_cxx.out)"
 
 # the installed command line
 LD_DEBUG=files "$P/bin/segcrush" run --quiet --out cli_out --set time.t_end=0.05 --set output.format=netcdf 2> cli.ld ||

@@ -14,6 +14,10 @@
  * for a matching build). CMakeLists.txt reads the project's version here. */
 #define SC_VERSION "0.1.0"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* What the shared library exports: this header's functions and nothing
  * else (the rest of the library is built with hidden visibility). */
 #if defined(__GNUC__)
@@ -233,5 +237,9 @@ SC_API sc_status sc_convergence(const sc_scene *scene, const sc_convergence_opti
 SC_API void sc_scene_print_schema(void *stream);
 /* The same as a Markdown reference (docs/scenes.md). */
 SC_API void sc_scene_print_schema_markdown(void *stream);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif
