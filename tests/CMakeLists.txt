@@ -13,6 +13,32 @@ target_link_libraries(test_checkpoint PRIVATE PkgConfig::NETCDF)
 
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:segcrush>)
 
+# the in-memory API through libsegcrush.so and its public header alone
+add_executable(test_api test_api.c)
+target_link_libraries(test_api PRIVATE segcrush_shared m)
+add_test(NAME api COMMAND test_api ${CMAKE_SOURCE_DIR}/cases WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/api_work)
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/api_work)
+
+# Not in sanitizer builds: there the library also exports what the
+# sanitizers generate (UBSan's type information of C++ functions), and it
+# needs their runtime loaded first, which python3 and a user's program built
+# without them do not have; the library itself is tested there by test_api.
+if(NOT (SEGCRUSH_SANITIZE OR SEGCRUSH_FUZZ))
+# libsegcrush.so exports exactly the functions segcrush.h declares SC_API
+add_test(NAME shlib_exports COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exports_test.sh $<TARGET_FILE:segcrush_shared>
+                                         ${CMAKE_SOURCE_DIR}/include/segcrush/segcrush.h $<TARGET_FILE:segcrush>)
+# the Python module (src/python/segcrush) with pytest, from build/python as
+# PYTHONPATH=build/python finds it; Debian's python3 (scripts/install-deps)
+add_test(NAME python COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(python PROPERTIES ENVIRONMENT
+  "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${CMAKE_BINARY_DIR}/python;SEGCRUSH_CLI=$<TARGET_FILE:segcrush>;SEGCRUSH_CASES=${CMAKE_SOURCE_DIR}/cases;SEGCRUSH_SOURCE=${CMAKE_SOURCE_DIR}")
+
+# cmake --install into a scratch prefix; programs built against it through
+# pkg-config and find_package, the installed CLI and Python module
+add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+endif()
+
 # every number of the text tables of real runs read back (against run.nc and the run itself)
 add_executable(test_roundtrip test_roundtrip.c)
 target_link_libraries(test_roundtrip PRIVATE sc_test_support PkgConfig::NETCDF)
@@ -44,32 +70,6 @@ add_test(NAME lowmem COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lowmem_test.sh $<T
 set_tests_properties(lowmem PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME sweep_signal COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_signal_test.sh $<TARGET_FILE:segcrush>)
 add_test(NAME json COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/json_test.sh $<TARGET_FILE:segcrush>)
-
-# the in-memory API through libsegcrush.so and its public header alone
-add_executable(test_api test_api.c)
-target_link_libraries(test_api PRIVATE segcrush_shared m)
-add_test(NAME api COMMAND test_api ${CMAKE_SOURCE_DIR}/cases WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/api_work)
-file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/api_work)
-
-# Not in sanitizer builds: there the library also exports what the
-# sanitizers generate (UBSan's type information of C++ functions), and it
-# needs their runtime loaded first, which python3 and a user's program built
-# without them do not have; the library itself is tested there by test_api.
-if(NOT (SEGCRUSH_SANITIZE OR SEGCRUSH_FUZZ))
-# libsegcrush.so exports exactly the functions segcrush.h declares SC_API
-add_test(NAME shlib_exports COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exports_test.sh $<TARGET_FILE:segcrush_shared>
-                                         ${CMAKE_SOURCE_DIR}/include/segcrush/segcrush.h $<TARGET_FILE:segcrush>)
-# the Python module (src/python/segcrush) with pytest, from build/python as
-# PYTHONPATH=build/python finds it; Debian's python3 (scripts/install-deps)
-add_test(NAME python COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
-         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(python PROPERTIES ENVIRONMENT
-  "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${CMAKE_BINARY_DIR}/python;SEGCRUSH_CLI=$<TARGET_FILE:segcrush>;SEGCRUSH_CASES=${CMAKE_SOURCE_DIR}/cases;SEGCRUSH_SOURCE=${CMAKE_SOURCE_DIR}")
-
-# cmake --install into a scratch prefix; programs built against it through
-# pkg-config and find_package, the installed CLI and Python module
-add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
-endif()
 
 # Under the sanitizers every test, and every segcrush the shell tests start,
 # runs with the runtime options of SC_SANITIZE_TEST_ENV (CMakeLists.txt).
