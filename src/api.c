@@ -114,7 +114,7 @@ sc_status sc_run_to(const sc_scene *scene, const sc_run_options *options, const 
     st = sc_simulate(scene, options, have_output ? adapt_output : NULL, have_event ? adapt_event : NULL, (void *)&a,
                      report, terms, sizeof terms, drift, err, errlen);
     if (st != SC_ERR_SCENE && SINKS_HAVE(sinks, summary)) {
-      const sc_summary sum = {c, terms, report, drift};
+      const sc_summary sum = {c, terms, report, drift, NULL};
       json_t *root = sc_summary_json(NULL, &sum);
       summary = json_dumps(root, JSON_COMPACT | JSON_REAL_PRECISION(17));
       json_decref(root);
