@@ -52,6 +52,9 @@ sc_status sc_sweep_prepare_member(sc_scene **scene, char *err, size_t errlen) {
 typedef struct sink_adapter {
   const sc_config *cfg;
   const sc_run_sinks *sinks;
+  /* in memory: the observables' series, for the summary's reductions */
+  double *obs_t, *obs_v;
+  long obs_len, obs_cap;
 } sink_adapter;
 
 static int adapt_output(void *ctx, double t, const double *phi, const double *field, char *err, size_t errlen) {
@@ -65,6 +68,29 @@ static int adapt_event(void *ctx, double t, const char *kind, int species, int c
   const sink_adapter *a = ctx;
   const sc_event_record e = {.t = t, .kind = kind, .species = species, .cells = cells, .volume = volume};
   return a->sinks->event(a->sinks->data, &e, err, errlen);
+}
+
+static int adapt_observables(void *ctx, double t, const double *values, int n, char *err, size_t errlen) {
+  sink_adapter *a = ctx;
+  return SINKS_HAVE(a->sinks, observables) ? a->sinks->observables(a->sinks->data, t, values, n, err, errlen) : 0;
+}
+
+static int grow(void **p, long *cap, long need, size_t each);
+
+/* in memory: the observables kept for the summary, then handed on */
+static int keep_series(void *ctx, double t, const double *values, int n, char *err, size_t errlen) {
+  sink_adapter *a = ctx;
+  long ct = a->obs_cap, cv = a->obs_cap;
+  if (grow((void **)&a->obs_t, &ct, a->obs_len + 1, sizeof *a->obs_t) ||
+      grow((void **)&a->obs_v, &cv, a->obs_len + 1, (size_t)n * sizeof *a->obs_v)) {
+    snprintf(err, errlen, "out of memory keeping the observables at t = %.17g", t);
+    return -1;
+  }
+  a->obs_cap = ct;
+  a->obs_t[a->obs_len] = t;
+  memcpy(a->obs_v + (size_t)a->obs_len * (size_t)n, values, (size_t)n * sizeof *values);
+  a->obs_len++;
+  return adapt_observables(ctx, t, values, n, err, errlen);
 }
 
 /* the whole of a small text file, or NULL */
@@ -90,12 +116,13 @@ sc_status sc_run_to(const sc_scene *scene, const sc_run_options *options, const 
   static const sc_run_sinks none = {.size = sizeof none};
   if (!sinks) sinks = &none;
   const sc_config *c = sc_scene_config(scene);
-  const sink_adapter a = {c, sinks};
+  sink_adapter a = {c, sinks, NULL, NULL, 0, 0};
   const int have_output = SINKS_HAVE(sinks, output), have_event = SINKS_HAVE(sinks, event);
   sc_status st;
   char *summary = NULL;
   if (write_files) {
-    const sc_run_tee tee = {have_output ? adapt_output : NULL, have_event ? adapt_event : NULL, (void *)&a};
+    const sc_run_tee tee = {have_output ? adapt_output : NULL, have_event ? adapt_event : NULL,
+                            SINKS_HAVE(sinks, observables) ? adapt_observables : NULL, &a};
     st = sc_run_teed(scene, options, &tee, report, err, errlen);
     if (st != SC_ERR_SCENE && SINKS_HAVE(sinks, summary)) {
       char path[4096];
@@ -111,15 +138,33 @@ sc_status sc_run_to(const sc_scene *scene, const sc_run_options *options, const 
       report->status = SC_ERR_RUN;
       return SC_ERR_RUN;
     }
-    st = sc_simulate(scene, options, have_output ? adapt_output : NULL, have_event ? adapt_event : NULL, (void *)&a,
-                     report, terms, sizeof terms, drift, err, errlen);
+    sc_setup setup;
+    st = sc_setup_init(&setup, scene, err, errlen);
+    if (st == SC_OK) {
+      const sc_sim_io io = {.sink = have_output ? adapt_output : NULL,
+                            .event_sink = have_event ? adapt_event : NULL,
+                            .observable_sink = c->nobservables ? keep_series : NULL,
+                            .ctx = &a};
+      st = sc_simulate_setup(&setup, options, &io, report, terms, sizeof terms, drift, err, errlen);
+    } else {
+      memset(report, 0, sizeof *report);
+      report->status = st;
+      snprintf(report->reason, sizeof report->reason, "%s", err);
+    }
+    sc_setup_free(&setup);
     if (st != SC_ERR_SCENE && SINKS_HAVE(sinks, summary)) {
-      const sc_summary sum = {c, terms, report, drift, NULL};
+      sc_observable_reduction *red = c->nobservables ? calloc((size_t)c->nobservables, sizeof *red) : NULL;
+      for (int k = 0; red && k < c->nobservables; k++)
+        sc_observable_reduce(a.obs_t, a.obs_v + k, (size_t)a.obs_len, (size_t)c->nobservables, &red[k]);
+      const sc_summary sum = {c, terms, report, drift, red};
       json_t *root = sc_summary_json(NULL, &sum);
       summary = json_dumps(root, JSON_COMPACT | JSON_REAL_PRECISION(17));
       json_decref(root);
+      free(red);
     }
     free(drift);
+    free(a.obs_t);
+    free(a.obs_v);
   }
   if (summary) sinks->summary(sinks->data, summary);
   free(summary);
@@ -140,6 +185,9 @@ struct sc_results {
   long events, event_cap;
   stored_event *event;
   char *summary;
+  int nobs;      /* observables per output */
+  double *obs;   /* outputs x nobs */
+  long obs_rows, obs_cap;
 };
 
 static int grow(void **p, long *cap, long need, size_t each) {
@@ -188,6 +236,17 @@ static int keep_event(void *data, const sc_event_record *e, char *err, size_t er
   return 0;
 }
 
+static int keep_observables(void *data, double t, const double *values, int n, char *err, size_t errlen) {
+  sc_results *r = data;
+  if (grow((void **)&r->obs, &r->obs_cap, r->obs_rows + 1, (size_t)n * sizeof *r->obs)) {
+    snprintf(err, errlen, "out of memory keeping the observables at t = %.17g", t);
+    return -1;
+  }
+  memcpy(r->obs + (size_t)r->obs_rows * (size_t)n, values, (size_t)n * sizeof *values);
+  r->obs_rows++;
+  return 0;
+}
+
 static void keep_summary(void *data, const char *json) {
   sc_results *r = data;
   free(r->summary);
@@ -207,7 +266,8 @@ sc_status sc_run_collect(const sc_scene *scene, const sc_run_options *options, i
   }
   r->frame = (size_t)c->nz * (size_t)c->n;
   r->field_frame = c->nx > 1 ? (size_t)c->ncells * (size_t)c->n : 0;
-  const sc_run_sinks sinks = {sizeof sinks, r, keep_output, keep_event, keep_summary};
+  r->nobs = c->nobservables;
+  const sc_run_sinks sinks = {sizeof sinks, r, keep_output, keep_event, keep_summary, keep_observables};
   const sc_status st = sc_run_to(scene, options, &sinks, write_files, report, err, errlen);
   if (st == SC_ERR_SCENE) sc_results_free(&r);
   *results = r;
@@ -220,6 +280,13 @@ const double *sc_results_phi(const sc_results *r) { return r->phi; }
 const double *sc_results_field(const sc_results *r) { return r->field_frame ? r->field : NULL; }
 long sc_results_events(const sc_results *r) { return r->events; }
 const char *sc_results_summary(const sc_results *r) { return r->summary ? r->summary : ""; }
+const double *sc_results_observables(const sc_results *r) { return r->nobs ? r->obs : NULL; }
+
+int sc_scene_observables(const sc_scene *scene) { return sc_scene_config(scene)->nobservables; }
+const char *sc_scene_observable_name(const sc_scene *scene, int k) {
+  const sc_config *c = sc_scene_config(scene);
+  return k >= 0 && k < c->nobservables ? c->observables[k].name : NULL;
+}
 
 int sc_results_event(const sc_results *r, long i, sc_event_record *event) {
   if (i < 0 || i >= r->events) return -1;
@@ -235,6 +302,7 @@ void sc_results_free(sc_results **results) {
   free(r->field);
   free(r->event);
   free(r->summary);
+  free(r->obs);
   free(r);
   *results = NULL;
 }

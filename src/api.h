@@ -10,6 +10,7 @@
 typedef struct sc_run_tee {
   sc_output_sink sink;        /* after the files took the output; may be NULL */
   sc_event_sink event_sink;   /* before events.csv takes the event; may be NULL */
+  sc_observable_sink observable_sink; /* after observables.csv took them; may be NULL */
   void *ctx;
 } sc_run_tee;
 

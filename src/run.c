@@ -195,6 +195,7 @@ static int observable_sink(void *ctx, double t, const double *values, int n, cha
   *p++ = '\n';
   if (put_row(w, T_OBSERVABLES, w->observables, "observables.csv", p, err, errlen)) return -1;
   if (w->netcdf && sc_netcdf_write_observables(w->netcdf, values, err, errlen)) return -1;
+  if (w->tee && w->tee->observable_sink && w->tee->observable_sink(w->tee->ctx, t, values, n, err, errlen)) return -1;
   if (keep_observables(w, t, values, n)) {
     snprintf(err, errlen, "out of memory keeping the observables");
     return -1;

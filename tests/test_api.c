@@ -94,7 +94,7 @@ int main(int argc, char **argv) {
   sc_scene *scene = load(path, sets, 2);
   if (!scene) return 1;
   seen s = {0};
-  sc_run_sinks sinks = {sizeof sinks, &s, on_output, on_event, on_summary};
+  sc_run_sinks sinks = {sizeof sinks, &s, on_output, on_event, on_summary, NULL};
   sc_status st = sc_run_to(scene, &quiet, &sinks, 0, &rep, err, sizeof err);
   EXPECT(st == SC_OK, "status %d: %s", st, err);
   EXPECT(s.outputs == 41, "%ld outputs", s.outputs);
@@ -107,7 +107,7 @@ int main(int argc, char **argv) {
 
   /* an older caller's sinks (no summary member): honoured by size */
   seen old = {0};
-  sc_run_sinks older = {offsetof(sc_run_sinks, summary), &old, on_output, NULL, on_summary};
+  sc_run_sinks older = {offsetof(sc_run_sinks, summary), &old, on_output, NULL, on_summary, NULL};
   st = sc_run_to(scene, &quiet, &older, 0, &rep, err, sizeof err);
   EXPECT(st == SC_OK && old.outputs == 41 && old.summaries == 0, "status %d, %ld outputs, %ld summaries", st,
          old.outputs, old.summaries);

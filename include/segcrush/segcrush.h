@@ -147,6 +147,11 @@ typedef struct sc_event_record {
   double volume;       /* volume moved */
 } sc_event_record;
 
+/* The scene's observables (observe:): how many, and the name of the k-th
+ * (from 0; NULL out of range). */
+SC_API int sc_scene_observables(const sc_scene *scene);
+SC_API const char *sc_scene_observable_name(const sc_scene *scene, int k);
+
 /* Where a run's results go. size is sizeof(sc_run_sinks) as the caller was
  * compiled: members added later (an observables receiver) are appended and
  * ignored for a caller whose size does not reach them. Any receiver may be
@@ -159,6 +164,9 @@ typedef struct sc_run_sinks {
   int (*output)(void *data, const sc_output *out, char *err, size_t errlen);
   int (*event)(void *data, const sc_event_record *event, char *err, size_t errlen);
   void (*summary)(void *data, const char *json);
+  /* every output's observables (the scene's observe: list, n of them, in
+   * its order: sc_scene_observable_name), after output */
+  int (*observables)(void *data, double t, const double *values, int n, char *err, size_t errlen);
 } sc_run_sinks;
 
 /* Runs a scene handing every output, event and the summary to sinks. With
@@ -186,6 +194,8 @@ SC_API long sc_results_events(const sc_results *results);
 /* Event i (from 0) into *event (its kind valid while results lives); -1 out of range. */
 SC_API int sc_results_event(const sc_results *results, long i, sc_event_record *event);
 SC_API const char *sc_results_summary(const sc_results *results); /* JSON; "" when none */
+/* outputs x the scene's observables (sc_scene_observables); NULL without any */
+SC_API const double *sc_results_observables(const sc_results *results);
 SC_API void sc_results_free(sc_results **results);
 
 /* segcrush sweep SWEEP.yaml (docs/sweeps.md): loads and validates every

@@ -238,3 +238,33 @@ def test_ctypes_layout_of_the_report_and_options():
     assert rep.rhs_evals == summary["rhs_evals"] and rep.checkpoints == summary["checkpoints"] == 0
     assert rep.reason == b"completed" and rep.nterms == len(summary["rhs_time"]["share"])
     assert rep.term_names[0].value.decode() in summary["rhs_time"]["share"]
+
+
+def test_observables_on_t_equal_the_cli_table(tmp_path):
+    """the scene's observe: list as variables on t, to the bit of the CLI's
+    observables.csv, its reductions in attrs as summary.json has them, and
+    load() of the written directory identical to run()"""
+    with open(os.path.join(CASES, "crushing", "load_triggered.yaml")) as f:
+        text = f.read()
+    text += ("observe:\n  - {name: dust_base, kind: phi, species: dust, z: 0.01}\n"
+             "  - {name: coarse_height, kind: centroid, species: coarse}\n"
+             "  - {name: coarse_load, kind: trigger, event: 0, species: coarse}\n")
+    (tmp_path / "obs.yaml").write_text(text)
+    subprocess.run([CLI, "run", str(tmp_path / "obs.yaml"), "--quiet", "--out", str(tmp_path / "cli"),
+                    "--set", "time.t_end=0.4"], check=True)
+    with open(tmp_path / "cli" / "observables.csv") as f:
+        rows = list(csv.reader(f))
+    assert rows[0] == ["t", "dust_base", "coarse_height", "coarse_load"]
+    ds = segcrush.run(text, set={"time.t_end": 0.4})
+    for k, name in enumerate(rows[0][1:]):
+        assert ds[name].dims == ("t",)
+        assert list(ds[name].values) == [float(r[1 + k]) for r in rows[1:]], name
+    with open(tmp_path / "cli" / "summary.json") as f:
+        summary = json.load(f)
+    for name, red in summary["observables"].items():
+        for key, value in red.items():
+            assert ds.attrs["observables.%s.%s" % (name, key)] == value, (name, key)
+    # the coarse trigger crosses 1 at t = 0.1975 (cases/crushing/load_triggered.yaml)
+    assert ds.coarse_load.values[0] < 1 < ds.coarse_load.values[-1]
+    written = segcrush.run(text, set={"time.t_end": 0.4}, out=tmp_path / "py")
+    xr.testing.assert_identical(without_timings(segcrush.load(tmp_path / "py")), without_timings(written))

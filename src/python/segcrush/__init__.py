@@ -142,6 +142,7 @@ class _Scene:
         self.names = [_capi.scene_species_name(p, k).decode() for k in range(self.n)]
         self.sizes = [_capi.scene_species_size(p, k) for k in range(self.n)]
         self.lx = _capi.scene_width(p)
+        self.observables = [_capi.scene_observable_name(p, k).decode() for k in range(_capi.scene_observables(p))]
         ts, ls = ctypes.c_double(), ctypes.c_double()
         self.physical = bool(_capi.scene_scales(p, ctypes.byref(ts), ctypes.byref(ls)))
         self.time_scale, self.length_scale = ts.value, ls.value
@@ -254,7 +255,7 @@ def _flatten(d, prefix=""):
 
 
 def _assemble(*, t, phi, names, sizes, nz, field=None, nx=1, lx=1.0, time_scale=0.0, length_scale=0.0,
-              events=None, summary=None):
+              events=None, summary=None, observables=None):
     """The Dataset run() and load() both return."""
     import xarray as xr
     z = (np.arange(nz) + 0.5) * (1.0 / nz)  # as the writers compute it, to the bit
@@ -289,6 +290,10 @@ def _assemble(*, t, phi, names, sizes, nz, field=None, nx=1, lx=1.0, time_scale=
         data["event_cells"] = ("event", np.asarray(cells, np.int64), {"long_name": "cells the event acted on"})
         data["event_volume"] = ("event", np.asarray(vol, float),
                                 {"long_name": "volume moved (depth-averaged volume fraction)", "units": "1"})
+    for name, values in (observables or {}).items():
+        # the scene's observe: list, each a variable on t (its reductions are in attrs, observables.NAME.*)
+        data[name] = ("t", np.asarray(values, float), {"long_name": "observable of the scene's observe: list",
+                                                       "units": "1"})
     return xr.Dataset(data, coords=coords, attrs=_flatten(summary or {}))
 
 
@@ -309,8 +314,13 @@ def _dataset(sc, res):
             _capi.results_event(res, i, ctypes.byref(rec))
             rows.append((rec.t, rec.kind.decode(), sc.names[rec.species], rec.cells, rec.volume))
         events = tuple(map(list, zip(*rows))) if rows else ([], [], [], [], [])
+    obs = None
+    if sc.observables:
+        values = _array(_capi.results_observables(res), (no, len(sc.observables)))
+        obs = {name: values[:, k] for k, name in enumerate(sc.observables)}
     return _assemble(t=t, phi=phi, names=sc.names, sizes=sc.sizes, nz=sc.nz, field=field, nx=sc.nx, lx=sc.lx,
-                     time_scale=sc.time_scale, length_scale=sc.length_scale, events=events, summary=summary)
+                     time_scale=sc.time_scale, length_scale=sc.length_scale, events=events, summary=summary,
+                     observables=obs)
 
 
 def _quiet_hdf5():
@@ -371,8 +381,13 @@ def load(dir):
     if os.path.exists(epath):
         ev = pd.read_csv(epath, dtype={"kind": str, "species": str}, float_precision="round_trip")
         events = (ev["t"].values, list(ev["kind"]), list(ev["species"]), ev["cells"].values, ev["volume_moved"].values)
+    obs = None
+    opath = os.path.join(dir, "observables.csv")
+    if os.path.exists(opath):
+        oc = pd.read_csv(opath, float_precision="round_trip")
+        obs = {name: oc[name].values for name in summary.get("observables", {})}
     ds = _assemble(t=t, phi=phi, names=names, sizes=sizes, nz=nz, field=field, nx=nx, lx=lx, time_scale=time_scale,
-                   length_scale=length_scale, events=events, summary=summary)
+                   length_scale=length_scale, events=events, summary=summary, observables=obs)
     if time_scale > 0:  # the physical coordinates as written, not recomputed
         if from_nc:
             import xarray as xr
