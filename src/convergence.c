@@ -2,15 +2,18 @@
  *
  * The scene runs at each nz with an adaptive method at a tolerance tight
  * enough that the time error is negligible (the scene's erk, imex or bdf, or
- * erk in place of heun; rtol given, atol = 1e-3 rtol). The final state of
- * the recorded column of each run is projected onto the coarsest grid by
- * cell averaging (every nz must be a multiple of the first), and compared
- * with the finest run's: err_max (over cells and species) and err_l1 (sum
- * over species of sum_i |e_i| dz). observed_order = log(e_k / e_k+1) /
- * log(nz_k+1 / nz_k) of err_l1 against the finest grid (which overstates the
- * order while the finest grid's own error is not negligible), and
- * richardson_order = log(d_k / d_k+1) / log(nz_k+1 / nz_k) with d_k the L1
- * difference of consecutive runs, which needs no reference. */
+ * erk in place of heun; rtol given, atol = 1e-3 rtol). Every output of the
+ * recorded column of each run is projected onto the coarsest grid by cell
+ * averaging (every nz must be a multiple of the first) and compared with the
+ * finest run's at the same time: the final state alone would call a column
+ * that is mixed by t_end accurate however wrong its way there was. At each
+ * output time the max over cells and species and the L1 (sum over species
+ * of sum_i |e_i| dz); over the times, err_max and err_l1 are the max of
+ * each, err_l1_mean the L1 averaged over t (trapezoidal), final_err_* the
+ * final time's. observed_order = log(e_k / e_k+1) / log(nz_k+1 / nz_k) of
+ * err_l1 against the finest grid (which overstates the order while the
+ * finest grid's own error is not negligible), and richardson_order the same
+ * with e_k the err_l1 of consecutive runs, which needs no reference. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -20,9 +23,32 @@
 #include "output/writer.h"
 #include "simulate.h"
 
-/* The final output of the scene at nz cells (nz x n, caller frees), or NULL with err set. */
-static double *final_state(const sc_scene *base, int nz, const char *method, double rtol, sc_status *st, char *err,
-                           size_t errlen) {
+/* A run's outputs: every frame of the recorded column (nz x n each) and its time. */
+typedef struct outputs {
+  sc_history h;
+  double *t;
+  size_t nt, cap;
+} outputs;
+
+static int outputs_sink(void *ctx, double t, const double *phi, const double *field, char *err, size_t errlen) {
+  outputs *o = ctx;
+  if (o->nt == o->cap) {
+    const size_t cap = 2 * o->cap + 16;
+    double *nt = realloc(o->t, cap * sizeof *nt);
+    if (!nt) {
+      snprintf(err, errlen, "out of memory keeping the output times");
+      return -1;
+    }
+    o->t = nt;
+    o->cap = cap;
+  }
+  o->t[o->nt++] = t;
+  return sc_history_sink(&o->h, t, phi, field, err, errlen);
+}
+
+/* The scene run at nz cells into out (caller frees out->h.data, out->t), or an error. */
+static sc_status run_at(const sc_scene *base, int nz, const char *method, double rtol, outputs *out, char *err,
+                        size_t errlen) {
   char a[64], b[64], c[64], m[64];
   snprintf(a, sizeof a, "grid.nz=%d", nz);
   snprintf(b, sizeof b, "solver.rtol=%.17g", rtol);
@@ -30,25 +56,19 @@ static double *final_state(const sc_scene *base, int nz, const char *method, dou
   snprintf(m, sizeof m, "solver.method=%s", method);
   const char *sets[] = {a, b, c, m};
   sc_scene *s = NULL;
-  *st = sc_scene_reload(base, sets, 4, &s, err, errlen);
-  if (*st) return NULL;
+  sc_status st = sc_scene_reload(base, sets, 4, &s, err, errlen);
+  if (st) return st;
   const sc_config *cfg = sc_scene_config(s);
-  sc_history h = {.frame = (size_t)cfg->nz * cfg->n};
+  *out = (outputs){.h = {.frame = (size_t)cfg->nz * cfg->n}};
   sc_run_report rep;
   const sc_run_options opt = {.quiet = 1};
-  *st = sc_simulate(s, &opt, sc_history_sink, NULL, &h, &rep, NULL, 0, NULL, err, errlen);
-  double *last = NULL;
-  if (!*st && h.len >= h.frame) {
-    last = malloc(h.frame * sizeof *last);
-    if (last) memcpy(last, h.data + h.len - h.frame, h.frame * sizeof *last);
-    else *st = SC_ERR_RUN, snprintf(err, errlen, "out of memory");
-  } else if (!*st) {
-    *st = SC_ERR_RUN;
+  st = sc_simulate(s, &opt, outputs_sink, NULL, out, &rep, NULL, 0, NULL, err, errlen);
+  if (!st && out->nt == 0) {
+    st = SC_ERR_RUN;
     snprintf(err, errlen, "nz %d: the run gave no output", nz);
   }
-  free(h.data);
   sc_scene_free(&s);
-  return last;
+  return st;
 }
 
 /* u (nz x n) averaged onto nz0 cells (nz0 x n) */
@@ -62,15 +82,57 @@ static void project(const double *u, int nz, int n, int nz0, double *out) {
     }
 }
 
-static void diff_norms(const double *a, const double *b, int nz0, int n, double *emax, double *el1) {
-  double m = 0, s = 0;
-  for (size_t k = 0; k < (size_t)nz0 * n; k++) {
-    const double d = fabs(a[k] - b[k]);
-    m = fmax(m, d);
-    s += d;
+/* The series a run is compared by: one row of `width` numbers per output
+ * time (nt x width, caller frees). Today the state itself, every frame
+ * averaged onto the coarsest grid (width nz0 x n, weight dz0 = 1/nz0 per
+ * number so that the row's weighted sum is the L1 norm over z). This is the
+ * one place that decides what is compared: a named observable would map
+ * each frame to its value here (width 1, weight 1). */
+typedef struct compared {
+  double *y;
+  size_t nt, width;
+  double weight;
+} compared;
+
+static int compared_series(const outputs *run, int nz, int n, int nz0, compared *out) {
+  out->nt = run->nt;
+  out->width = (size_t)nz0 * n;
+  out->weight = 1.0 / nz0;
+  out->y = malloc(out->nt * out->width * sizeof *out->y);
+  if (!out->y) return -1;
+  for (size_t j = 0; j < run->nt; j++) project(run->h.data + j * run->h.frame, nz, n, nz0, out->y + j * out->width);
+  return 0;
+}
+
+/* The differences of two series at every output time: at t_j the max over
+ * the row and the weighted sum of |a - b| (the L1 over z); over t, the max of
+ * each (emax, el1), the time average of the L1 by the trapezoidal rule over
+ * the output times (el1_t), and the final time's two (fmax_, fl1). */
+typedef struct norms {
+  double emax, el1, el1_t, fmax_, fl1;
+} norms;
+
+static norms diff_norms(const compared *a, const compared *b, const double *t) {
+  norms r = {0};
+  double prev = 0;
+  for (size_t j = 0; j < a->nt; j++) {
+    double m = 0, s = 0;
+    for (size_t k = 0; k < a->width; k++) {
+      const double d = fabs(a->y[j * a->width + k] - b->y[j * b->width + k]);
+      m = fmax(m, d);
+      s += d;
+    }
+    s *= a->weight;
+    r.emax = fmax(r.emax, m);
+    r.el1 = fmax(r.el1, s);
+    if (j) r.el1_t += 0.5 * (s + prev) * (t[j] - t[j - 1]);
+    prev = s;
+    r.fmax_ = m;
+    r.fl1 = s;
   }
-  *emax = m;
-  *el1 = s / nz0;
+  const double span = a->nt > 1 ? t[a->nt - 1] - t[0] : 0;
+  r.el1_t = span > 0 ? r.el1_t / span : r.fl1;
+  return r;
 }
 
 sc_status sc_convergence(const sc_scene *scene, const sc_convergence_options *o, char *err, size_t errlen) {
@@ -92,30 +154,37 @@ sc_status sc_convergence(const sc_scene *scene, const sc_convergence_options *o,
   }
   const char *method = c->method == SC_METHOD_IMEX ? "imex" : c->method == SC_METHOD_BDF ? "bdf" : "erk";
   const int nz0 = o->nz[0];
-  double *proj = malloc((size_t)K * nz0 * n * sizeof *proj);
-  if (!proj) {
-    snprintf(err, errlen, "out of memory");
-    return SC_ERR_RUN;
-  }
+  compared ser[16] = {{0}};
+  double *times = NULL;
+  size_t nt = 0;
   sc_status st = SC_OK;
   for (int k = 0; k < K && !st; k++) {
     if (!o->quiet) fprintf(stderr, "convergence: nz %d (%s, rtol %g)\n", o->nz[k], method, o->rtol);
-    double *u = final_state(scene, o->nz[k], method, o->rtol, &st, err, errlen);
-    if (u) project(u, o->nz[k], n, nz0, proj + (size_t)k * nz0 * n);
-    free(u);
+    outputs run;
+    st = run_at(scene, o->nz[k], method, o->rtol, &run, err, errlen);
+    if (!st && k && run.nt != nt) {
+      st = SC_ERR_RUN;
+      snprintf(err, errlen, "nz %d gave %zu outputs, nz %d gave %zu: the output times differ", o->nz[k], run.nt,
+               o->nz[0], nt);
+    }
+    if (!st && compared_series(&run, o->nz[k], n, nz0, &ser[k])) st = SC_ERR_RUN, snprintf(err, errlen, "out of memory");
+    if (!st && !k) {
+      times = run.t;
+      nt = run.nt;
+      run.t = NULL;
+    }
+    free(run.h.data);
+    free(run.t);
   }
-  if (st) {
-    free(proj);
-    return st;
-  }
-  double emax[16], el1[16], dmax[16], dl1[16];
-  const double *fine = proj + (size_t)(K - 1) * nz0 * n;
-  for (int k = 0; k < K; k++) {
-    diff_norms(proj + (size_t)k * nz0 * n, fine, nz0, n, &emax[k], &el1[k]);
-    if (k + 1 < K)
-      diff_norms(proj + (size_t)k * nz0 * n, proj + (size_t)(k + 1) * nz0 * n, nz0, n, &dmax[k], &dl1[k]);
-  }
-  free(proj);
+  norms e[16] = {{0}}, d[16] = {{0}};
+  if (!st)
+    for (int k = 0; k < K; k++) {
+      e[k] = diff_norms(&ser[k], &ser[K - 1], times);
+      if (k + 1 < K) d[k] = diff_norms(&ser[k], &ser[k + 1], times);
+    }
+  for (int k = 0; k < K; k++) free(ser[k].y);
+  free(times);
+  if (st) return st;
   if (sc_mkdir_p(o->out_dir, err, errlen)) return SC_ERR_IO;
   char path[4096];
   if (sc_path_join(path, sizeof path, o->out_dir, "convergence.csv")) {
@@ -127,16 +196,22 @@ sc_status sc_convergence(const sc_scene *scene, const sc_convergence_options *o,
     snprintf(err, errlen, "%s: cannot write", path);
     return SC_ERR_IO;
   }
-  fprintf(f, "nz,err_max,err_l1,observed_order,richardson_order\n");
+  fprintf(f, "nz,err_max,err_l1,observed_order,richardson_order,err_l1_mean,final_err_max,final_err_l1\n");
   for (int k = 0; k < K; k++) {
     fprintf(f, "%d,", o->nz[k]);
-    sc_fput_number(f, emax[k]);
+    sc_fput_number(f, e[k].emax);
     fputc(',', f);
-    sc_fput_number(f, el1[k]);
+    sc_fput_number(f, e[k].el1);
     fputc(',', f);
-    if (k + 2 < K && el1[k + 1] > 0) fprintf(f, "%.6g", log(el1[k] / el1[k + 1]) / log((double)o->nz[k + 1] / o->nz[k]));
+    if (k + 2 < K && e[k + 1].el1 > 0) fprintf(f, "%.6g", log(e[k].el1 / e[k + 1].el1) / log((double)o->nz[k + 1] / o->nz[k]));
     fputc(',', f);
-    if (k + 2 < K && dl1[k + 1] > 0) fprintf(f, "%.6g", log(dl1[k] / dl1[k + 1]) / log((double)o->nz[k + 1] / o->nz[k]));
+    if (k + 2 < K && d[k + 1].el1 > 0) fprintf(f, "%.6g", log(d[k].el1 / d[k + 1].el1) / log((double)o->nz[k + 1] / o->nz[k]));
+    fputc(',', f);
+    sc_fput_number(f, e[k].el1_t);
+    fputc(',', f);
+    sc_fput_number(f, e[k].fmax_);
+    fputc(',', f);
+    sc_fput_number(f, e[k].fl1);
     fputc('\n', f);
   }
   if (fclose(f)) {
@@ -144,29 +219,34 @@ sc_status sc_convergence(const sc_scene *scene, const sc_convergence_options *o,
     return SC_ERR_IO;
   }
   if (!o->quiet) {
-    fprintf(stderr, "%6s %12s %12s %10s %10s\n", "nz", "err_max", "err_l1", "order", "richardson");
+    fprintf(stderr, "convergence: errors over %zu output times (max over t; the L1 also averaged over t; at t_end)\n", nt);
+    fprintf(stderr, "%6s %12s %12s %10s %10s %12s %12s\n", "nz", "err_max", "err_l1", "order", "richardson",
+            "err_l1_mean", "final_l1");
     for (int k = 0; k < K; k++) {
-      fprintf(stderr, "%6d %12.4e %12.4e", o->nz[k], emax[k], el1[k]);
-      if (k + 2 < K) fprintf(stderr, " %10.3f %10.3f", log(el1[k] / el1[k + 1]) / log((double)o->nz[k + 1] / o->nz[k]),
-                             log(dl1[k] / dl1[k + 1]) / log((double)o->nz[k + 1] / o->nz[k]));
-      fputc('\n', stderr);
+      fprintf(stderr, "%6d %12.4e %12.4e", o->nz[k], e[k].emax, e[k].el1);
+      if (k + 2 < K)
+        fprintf(stderr, " %10.3f %10.3f", log(e[k].el1 / e[k + 1].el1) / log((double)o->nz[k + 1] / o->nz[k]),
+                log(d[k].el1 / d[k + 1].el1) / log((double)o->nz[k + 1] / o->nz[k]));
+      else
+        fprintf(stderr, " %10s %10s", "", "");
+      fprintf(stderr, " %12.4e %12.4e\n", e[k].el1_t, e[k].fl1);
     }
   }
   /* the picture: both errors against nz, with a second-order slope through the first L1 point */
   double xs[16], ymax[16], yl1[16], ys2[16];
   for (int k = 0; k + 1 < K; k++) {
     xs[k] = o->nz[k];
-    ymax[k] = emax[k];
-    yl1[k] = el1[k];
-    ys2[k] = el1[0] * pow((double)o->nz[0] / o->nz[k], 2);
+    ymax[k] = e[k].emax;
+    yl1[k] = e[k].el1;
+    ys2[k] = e[0].el1 * pow((double)o->nz[0] / o->nz[k], 2);
   }
-  const sc_plot_series series[3] = {{"max error", K - 1, xs, ymax, NULL},
-                                    {"L1 error", K - 1, xs, yl1, NULL},
+  const sc_plot_series series[3] = {{"max error (over t, z, species)", K - 1, xs, ymax, NULL},
+                                    {"L1 error (max over t)", K - 1, xs, yl1, NULL},
                                     {"slope -2", K - 1, xs, ys2, NULL}};
   char title[256], perr[512];
   snprintf(title, sizeof title, "%s: error against the finest grid (nz %d)", c->name, o->nz[K - 1]);
   if (sc_path_join(path, sizeof path, o->out_dir, "convergence.png") ||
-      sc_plot_loglog(path, title, "nz", "error of the final state", series, 3, perr, sizeof perr)) {
+      sc_plot_loglog(path, title, "nz", "error over the output times", series, 3, perr, sizeof perr)) {
     if (!o->quiet) fprintf(stderr, "convergence: no picture: %s\n", perr);
   }
   return SC_OK;

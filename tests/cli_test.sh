@@ -402,10 +402,37 @@ time: {t_end: 30, output_dt: 30}
 solver: {method: heun, dt: 1e-3}
 YAML
 "$SEGCRUSH" convergence conv.yaml --nz 25,50,100,200 --out convOut --quiet; rc=$?
-if [ $rc -eq 0 ] && [ "$(head -1 convOut/convergence.csv)" = "nz,err_max,err_l1,observed_order,richardson_order" ] && is_png convOut/convergence.png \
+if [ $rc -eq 0 ] && [ "$(head -1 convOut/convergence.csv)" = "nz,err_max,err_l1,observed_order,richardson_order,err_l1_mean,final_err_max,final_err_l1" ] && is_png convOut/convergence.png \
    && awk -F, 'NR == 2 { o1 = $4; r1 = $5; e25 = $3 } NR == 3 { r2 = $5; e50 = $3 } NR == 5 { last = $3 }
        END { exit !(o1 > 1.85 && o1 < 2.15 && r1 > 1.8 && r1 < 2.2 && r2 > 1.8 && r2 < 2.2 && e25 > e50 && last == 0) }' convOut/convergence.csv
 then ok; else bad "convergence: rc $rc, $(cat convOut/convergence.csv 2>&1 | tr '\n' ' ')"; fi
+# a column already mixed at t_end (two species of one size: diffusion alone, D 0.1, t_end 40): the final state
+# agrees across grids to ~1e-10, while the profile on the way there does not. The error is the max over the output
+# times; checked against the runs' own column.csv (nz 20 against nz 80 averaged onto 20 cells), and the
+# final-state error, all the tool reported before, stays tiny
+cat > mixed.yaml <<'YAML'
+name: mixing
+species: {sizes: [1.0, 1.0]}
+flux: {pressure: off}
+params: {C: 2, D: 0.1}
+grid: {nz: 20}
+initial: {layers: [{top: 0.5, phi: [1, 0]}, {top: 1, phi: [0, 1]}]}
+time: {t_end: 40, output_dt: 1}
+solver: {method: erk}
+YAML
+"$SEGCRUSH" convergence mixed.yaml --nz 20,40,80 --out convMixed --quiet; rc=$?
+for nz in 20 80; do
+  "$SEGCRUSH" run mixed.yaml --out mixed$nz --quiet --set grid.nz=$nz --set solver.rtol=1e-9 --set solver.atol=1e-12 > /dev/null
+done
+# max over t of sum over species of sum_i |c20 - mean of four c80 cells| dz (dz = 1/20)
+l1_by_hand=$(awk -F, 'FNR == 1 { f++; next } f == 1 { a[$1, int((FNR - 2) % 20)] = $3 SUBSEP $4; next }
+  { i = int((FNR - 2) % 80 / 4); s[$1, i, 1] += $3 / 4; s[$1, i, 2] += $4 / 4; ts[$1] = 1 }
+  END { m = 0; for (t in ts) { e = 0; for (i = 0; i < 20; i++) { split(a[t, i], v, SUBSEP)
+          e += (v[1] > s[t, i, 1] ? v[1] - s[t, i, 1] : s[t, i, 1] - v[1]) + (v[2] > s[t, i, 2] ? v[2] - s[t, i, 2] : s[t, i, 2] - v[2]) }
+        if (e / 20 > m) m = e / 20 } printf "%.17g", m }' mixed20/column.csv mixed80/column.csv)
+if [ $rc -eq 0 ] && awk -F, -v h="$l1_by_hand" 'NR == 2 { e = $3; fin = $8; emax = $2 }
+     END { d = e - h; if (d < 0) d = -d; exit !(h > 1e-4 && d < 1e-9 * h && fin < 1e-8 && emax > 1e-4) }' convMixed/convergence.csv
+then ok; else bad "convergence of a column mixed at t_end: rc $rc, by hand $l1_by_hand, $(sed -n 2p convMixed/convergence.csv)"; fi
 "$SEGCRUSH" convergence conv.yaml --nz 25,40,100 --out convBad --quiet 2> conv.err; rc=$?
 if [ $rc -eq 2 ] && grep -q 'multiple of the first' conv.err && [ ! -e convBad ]; then ok; else bad "convergence --nz 25,40,100: rc $rc"; fi
 "$SEGCRUSH" convergence conv.yaml --nz 25,x --out convBad --quiet 2> conv.err; rc=$?
