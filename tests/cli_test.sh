@@ -263,7 +263,7 @@ if [ $rc -eq 2 ] && [ ! -e tri3 ]; then ok; else bad "tribreak bad p: rc $rc"; f
 
 # workprec: a row per method and setting, a PNG, the reference check
 "$SEGCRUSH" workprec good.yaml --out wp --quiet --methods heun,imex,bdf --tols 1e-3,1e-5 --heun-dts 2 --repeats 1; rc=$?
-if [ $rc -eq 0 ] && [ "$(head -1 wp/workprec.csv)" = "method,setting,err_max,err_rms,wall_s,rhs_evals,steps,newton_iters" ] \
+if [ $rc -eq 0 ] && [ "$(head -1 wp/workprec.csv)" = "method,setting,err_max,err_rms,wall_s,rhs_evals,steps,newton_iters,near_reference" ] \
    && [ "$(grep -c '^heun,dt=' wp/workprec.csv)" -eq 2 ] && [ "$(grep -c '^imex,rtol=' wp/workprec.csv)" -eq 2 ] \
    && [ "$(grep -c '^bdf,rtol=' wp/workprec.csv)" -eq 2 ] && [ "$(wc -l < wp/workprec.csv)" -eq 7 ] \
    && [ "$(head -c 4 wp/workprec.png | od -An -c | tr -d ' ')" = "211PNG" ] && grep -q '"max_difference"' wp/workprec.json; then ok; else bad "workprec: rc $rc"; fi
@@ -271,6 +271,35 @@ if [ $rc -eq 0 ] && [ "$(head -1 wp/workprec.csv)" = "method,setting,err_max,err
 awk -F, '$1 == "imex" || $1 == "bdf" { e[$1, n[$1]++] = $3 } END { exit !(e["imex", 1] < e["imex", 0] && e["bdf", 1] < e["bdf", 0]) }' wp/workprec.csv && ok || bad "workprec errors do not fall with the tolerance"
 rm wp/workprec.png; "$SEGCRUSH" plot wp 2> /dev/null; rc=$?
 if [ $rc -eq 0 ] && [ "$(png_size wp/workprec.png)" = "1000x720" ]; then ok; else bad "plot of a workprec directory: rc $rc"; fi
+# the reference's tolerance is fixed (1e-9, not min(--tols) / 1000) and said; a row as tight as the reference (bdf at
+# its own rtol: the same run, error 0) is marked as within 10x of the reference's own error, a loose one is not; the
+# estimate said first counts heun's steps (t_end / dt for each row: the steps column) and a lower bound for erk's
+cat > wpnear.yaml <<'YAML'
+name: wpnear
+species: {sizes: [1.5, 1.0]}
+flux: {pressure: off}
+params: {C: 2, D: 0.05}
+grid: {nz: 20}
+initial: {layers: [{top: 0.4, phi: [1, 0]}, {top: 1, phi: [0, 1]}]}
+time: {t_end: 1, output_dt: 0.25}
+solver: {method: heun, dt: 1e-3}
+YAML
+"$SEGCRUSH" workprec wpnear.yaml --out wpn --methods heun,erk,bdf --tols 1e-3,1e-9 --heun-dts 2 --repeats 1 2> wpn.err; rc=$?
+heun_est=$(sed -n 's/.*will take about .* s: heun \([0-9]*\) steps over its rows, erk at least \([0-9]*\) steps a row.*/\1 \2/p' wpn.err)
+if [ $rc -eq 0 ] && grep -q '^workprec: reference bdf at rtol 1e-09 ' wpn.err \
+   && python3 -c 'import json, sys; r = json.load(open(sys.argv[1]))["reference"]; sys.exit(r["rtol"] != 1e-9)' wpn/workprec.json \
+   && awk -F, -v est="$heun_est" 'BEGIN { split(est, e, " ") } NR == 1 { next }
+        $1 == "heun" { hs += $7 } $1 == "erk" { if ($7 < e[2]) low = 1; ne++ }
+        $1 == "bdf" && $2 == "rtol=1e-09" { tight = ($3 == 0 && $9 == 1) } $1 == "bdf" && $2 == "rtol=0.001" { loose = ($9 == 0) }
+        END { exit !(e[1] > 0 && hs == e[1] && e[2] > 0 && ne == 2 && !low && tight && loose) }' wpn/workprec.csv \
+   && grep -q '^bdf  *rtol=1e-09 .* \*$' wpn.err
+then ok; else bad "workprec marks and estimate: rc $rc, estimate '$heun_est', $(tr '\n' ' ' < wpn/workprec.csv 2>&1)"; fi
+# --ref-rtol sets it, whatever --tols says
+"$SEGCRUSH" workprec wpnear.yaml --out wpr --methods bdf --tols 1e-7,1e-3 --ref-rtol 1e-7 --repeats 1 --quiet; rc=$?
+if [ $rc -eq 0 ] && python3 -c 'import json, sys; r = json.load(open(sys.argv[1])); sys.exit(not (r["reference"]["rtol"] == 1e-7 and r["near_reference"] == [{"method": "bdf", "setting": "rtol=1e-07"}]))' wpr/workprec.json \
+   && grep -q '^bdf,rtol=1e-07,0,0,.*,1$' wpr/workprec.csv; then ok; else bad "workprec --ref-rtol 1e-7: rc $rc"; fi
+"$SEGCRUSH" workprec wpnear.yaml --out wpbad --ref-rtol 0 2> wpbad.err; rc=$?
+if [ $rc -eq 2 ] && grep -q -- '--ref-rtol takes a tolerance' wpbad.err && [ ! -e wpbad ]; then ok; else bad "workprec --ref-rtol 0: rc $rc"; fi
 "$SEGCRUSH" workprec good.yaml --out wp2 --methods rk4 2> wp2.err; rc=$?
 if [ $rc -eq 2 ] && grep -q "unknown method 'rk4'" wp2.err && [ ! -e wp2 ]; then ok; else bad "workprec bad method: rc $rc"; fi
 

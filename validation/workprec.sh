@@ -9,10 +9,10 @@ out=validation/out/workprec
 rm -rf "$out"
 mkdir -p "$out"
 "$seg" workprec cases/default.yaml --out "$out/nonstiff" --quiet --set solver.local_speed=field \
-  --tols 1e-3,1e-4,1e-5,1e-6,1e-7 --heun-dts 4 --repeats 3
+  --tols 1e-3,1e-4,1e-5,1e-6,1e-7 --ref-rtol 1e-10 --heun-dts 4 --repeats 3
 # heun needs 8e5 steps at its limit here and erk 3e5: one step size, one repeat
 "$seg" workprec cases/stiff/bi_P100_nz100.yaml --out "$out/stiff" --quiet \
-  --tols 1e-3,1e-4,1e-5,1e-6,1e-7 --heun-dts 1 --repeats 1
+  --tols 1e-3,1e-4,1e-5,1e-6,1e-7 --ref-rtol 1e-10 --heun-dts 1 --repeats 1
 {
   echo "# Work-precision"
   echo
@@ -23,9 +23,9 @@ mkdir -p "$out"
     echo
     echo "reference: $(tr -d '\n' < "$out/$k/workprec.json" | sed 's/.*"reference_check": \({[^}]*}\).*/\1/')"
     echo
-    echo "| method | setting | err_max | err_rms | wall_s | rhs_evals | steps | newton_iters |"
-    echo "|---|---|---|---|---|---|---|---|"
-    tail -n +2 "$out/$k/workprec.csv" | awk -F, '{ printf "| %s | %s | %.3g | %.3g | %.4f | %s | %s | %s |\n", $1, $2, $3, $4, $5, $6, $7, $8 }'
+    echo "| method | setting | err_max | err_rms | wall_s | rhs_evals | steps | newton_iters | near reference |"
+    echo "|---|---|---|---|---|---|---|---|---|"
+    tail -n +2 "$out/$k/workprec.csv" | awk -F, '{ printf "| %s | %s | %.3g | %.3g | %.4f | %s | %s | %s | %s |\n", $1, $2, $3, $4, $5, $6, $7, $8, $9 ? "*" : "" }'
     echo
     echo "![$k]($k/workprec.png)"
   done

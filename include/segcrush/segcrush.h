@@ -114,6 +114,7 @@ typedef struct sc_workprec_options {
   unsigned methods;       /* bit k: method k of heun, erk, imex, bdf */
   const double *tols;     /* relative tolerances for erk, imex, bdf (atol = 1e-3 rtol) */
   int ntols;
+  double ref_rtol;        /* the bdf reference's rtol; 0: 1e-9 (not tied to tols) */
   int heun_dts;           /* how many halvings of heun's step below its stability limit */
   int repeats;            /* wall time is the median of this many runs */
   int quiet;

@@ -150,7 +150,7 @@ static void usage(FILE *f) {
           "       segcrush check SCENE.yaml [--set key.path=value]...\n"
           "       segcrush sweep SWEEP.yaml [--out DIR] [-j N] [--set key.path=value]... [--plot] [--quiet]\n"
           "       segcrush workprec SCENE.yaml [--out DIR] [--methods heun,erk,imex,bdf]\n"
-          "                [--tols 1e-3,1e-4,1e-5,1e-6] [--heun-dts 4] [--repeats 3] [--set ...]\n"
+          "                [--tols 1e-3,1e-4,1e-5,1e-6] [--ref-rtol 1e-9] [--heun-dts 4] [--repeats 3] [--set ...]\n"
           "       segcrush convergence SCENE.yaml [--nz 20,40,80,160] [--rtol 1e-9] [--out DIR] [--set ...]\n"
           "       segcrush tribreak [--triangles 10] [--p 0.8] [--steps 3,10,100] [--seed 1] [--d10-filter] [--out DIR]\n"
           "       segcrush keys [--markdown]\n"
@@ -174,13 +174,15 @@ static void usage(FILE *f) {
           "          out/NAME); a rerun skips members completed with the same scene;\n"
           "          exit 0 all completed, 1 a member failed, 2 bad sweep file, 128 + N\n"
           "          stopped by signal N (the same command again resumes the members)\n"
-          "  workprec  error against wall time for each method: a tight bdf reference, then\n"
-          "          each method at each tolerance (heun: its stable step, halved); writes\n"
-          "          DIR/workprec.csv, workprec.png, workprec.json (default DIR out/NAME/workprec)\n"
+          "  workprec  error against wall time for each method: a bdf reference at --ref-rtol,\n"
+          "          then each method at each tolerance (heun: its stable step, halved); says\n"
+          "          first how long the explicit rows will take, marks a row whose error is\n"
+          "          within 10x of the reference's own; writes DIR/workprec.csv, workprec.png,\n"
+          "          workprec.json (default DIR out/NAME/workprec)\n"
           "  convergence  the spatial error: the scene at each nz (its erk, imex or bdf, or erk\n"
-          "          for heun, at rtol; atol 1e-3 rtol), final states averaged onto the coarsest\n"
-          "          grid, against the finest and by Richardson; writes DIR/convergence.csv\n"
-          "          and convergence.png (default DIR out/NAME/convergence)\n"
+          "          for heun, at rtol; atol 1e-3 rtol), every output averaged onto the coarsest\n"
+          "          grid, against the finest's (max over t) and by Richardson; writes\n"
+          "          DIR/convergence.csv and convergence.png (default DIR out/NAME/convergence)\n"
           "  plot    pictures of a run directory (default DIR: RUN_DIR/plots): heat maps of\n"
           "          phi(z, t), one PNG per species and all_species.png, a panel in\n"
           "          descending size; terminal_profiles.png, every species' phi(z) at the\n"
@@ -540,7 +542,7 @@ int main(int argc, char **argv) {
   }
   const int check_only = !strcmp(cmd, "check");
   const int workprec = !strcmp(cmd, "workprec");
-  const char *methods = "heun,erk,imex,bdf", *tols = "1e-3,1e-4,1e-5,1e-6";
+  const char *methods = "heun,erk,imex,bdf", *tols = "1e-3,1e-4,1e-5,1e-6", *ref_rtol = NULL;
   long heun_dts = 4, repeats = 3;
   const char *scene_path = NULL, *out = NULL;
   int quiet = 0, plot = 0;
@@ -586,7 +588,7 @@ int main(int argc, char **argv) {
       sprintf(every_set, "output.checkpoint_every=%s", v);
       sets[nsets++] = every_set;
     } else if (!strcmp(a, "--set") || !strcmp(a, "--out") ||
-               (workprec && (!strcmp(a, "--methods") || !strcmp(a, "--tols") || !strcmp(a, "--heun-dts") ||
+               (workprec && (!strcmp(a, "--methods") || !strcmp(a, "--tols") || !strcmp(a, "--ref-rtol") || !strcmp(a, "--heun-dts") ||
                              !strcmp(a, "--repeats")))) {
       if (i + 1 >= argc) {
         fprintf(stderr, "segcrush: %s needs a value\n", a);
@@ -598,6 +600,7 @@ int main(int argc, char **argv) {
       else if (!strcmp(a, "--out")) out = v;
       else if (!strcmp(a, "--methods")) methods = v;
       else if (!strcmp(a, "--tols")) tols = v;
+      else if (!strcmp(a, "--ref-rtol")) ref_rtol = v;
       else if (parse_count(v, !strcmp(a, "--heun-dts") ? &heun_dts : &repeats, a)) {
         free(sets);
         return SC_ERR_SCENE;
@@ -671,6 +674,14 @@ int main(int argc, char **argv) {
     sc_workprec_options wo = {.heun_dts = (int)heun_dts, .repeats = (int)repeats, .quiet = quiet, .tols = tol_values};
     st = parse_methods(methods, &wo.methods);
     if (!st) st = parse_tols(tols, tol_values, &wo.ntols);
+    if (!st && ref_rtol) {
+      char *end;
+      wo.ref_rtol = strtod(ref_rtol, &end);
+      if (end == ref_rtol || *end || !(wo.ref_rtol >= 1e-14 && wo.ref_rtol < 1e-2)) {
+        fprintf(stderr, "segcrush: --ref-rtol takes a tolerance in [1e-14, 1e-2) (got '%s')\n", ref_rtol);
+        st = SC_ERR_SCENE;
+      }
+    }
     char dir[4096];
     snprintf(dir, sizeof dir, "%s/workprec", sc_scene_output_dir(scene));
     wo.out_dir = out ? out : dir;

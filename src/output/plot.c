@@ -818,7 +818,7 @@ int sc_plot_workprec(const char *dir, const char *out_dir, char *err, size_t err
   double xs[4][64], ys[4][64];
   char settings[4][64][24];
   const char *point_labels[4][64];
-  int counts[4] = {0};
+  int counts[4] = {0}, near = 0;
   char line[512];
   int rc = 0;
   if (!fgets(line, sizeof line, f) || strncmp(line, "method,setting,err_max,err_rms,wall_s", 37)) {
@@ -828,7 +828,11 @@ int sc_plot_workprec(const char *dir, const char *out_dir, char *err, size_t err
   while (!rc && fgets(line, sizeof line, f)) {
     char method[16] = "", setting[64] = "";
     double emax, erms, wall;
-    if (sscanf(line, "%15[^,],%63[^,],%lf,%lf,%lf", method, setting, &emax, &erms, &wall) != 5) {
+    long rhs, steps, newton;
+    int near_reference = 0; /* the last column; a table written before it had none */
+    const int got = sscanf(line, "%15[^,],%63[^,],%lf,%lf,%lf,%ld,%ld,%ld,%d", method, setting, &emax, &erms, &wall,
+                           &rhs, &steps, &newton, &near_reference);
+    if (got < 5) {
       snprintf(err, errlen, "%s: malformed row '%.60s'", path, line);
       rc = 2;
       break;
@@ -838,7 +842,9 @@ int sc_plot_workprec(const char *dir, const char *out_dir, char *err, size_t err
         xs[m][counts[m]] = wall;
         /* "rtol=1e-05" -> "1e-05", "dt=0.000555556" -> "0.000556": the text beside the point */
         const char *eq = strchr(setting, '=');
-        snprintf(settings[m][counts[m]], sizeof settings[m][0], "%.3g", eq ? atof(eq + 1) : 0.0);
+        snprintf(settings[m][counts[m]], sizeof settings[m][0], "%.3g%s", eq ? atof(eq + 1) : 0.0,
+                 got == 9 && near_reference ? " *" : "");
+        near += got == 9 && near_reference;
         point_labels[m][counts[m]] = settings[m][counts[m]];
         ys[m][counts[m]++] = emax;
       }
@@ -857,9 +863,16 @@ int sc_plot_workprec(const char *dir, const char *out_dir, char *err, size_t err
     return 2;
   }
   if (sc_mkdir_p(out_dir, err, errlen)) return 3;
+  /* the scene's name from the directory's scene.resolved.yaml, when it has one */
+  char name[128] = "", title[256];
+  FILE *y = open_in(dir, "scene.resolved.yaml", path, sizeof path, title, sizeof title);
+  while (y && fgets(line, sizeof line, y))
+    if (sscanf(line, "name: %127[^\n]", name) == 1) break;
+  if (y) fclose(y);
+  snprintf(title, sizeof title, "%s%smax error against wall time%s", name, *name ? ": " : "",
+           near ? " (*: within 10x of the reference's own error)" : "");
   sc_path_join(path, sizeof path, out_dir, "workprec.png");
-  return sc_plot_loglog(path, "max error against wall time", "wall time [s]", "max error over t, z, species", series,
-                        ns, err, errlen)
+  return sc_plot_loglog(path, title, "wall time [s]", "max error over t, z, species", series, ns, err, errlen)
              ? 3
              : 0;
 }
