@@ -50,6 +50,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+pkg_check_modules(GD REQUIRED IMPORTED_TARGET gdlib) # libgd (BSD-style licence): the animated GIF of plot --frames
 pkg_check_modules(NETCDF REQUIRED IMPORTED_TARGET netcdf)
 pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)
 pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
@@ -80,9 +81,9 @@ target_compile_definitions(segcrush_common PRIVATE _POSIX_C_SOURCE=200809L)
 # where the loader looks for them; only their table is exported.
 add_library(segcrush_netcdf MODULE src/output/netcdf_run.c src/output/netcdf_checkpoint.c)
 target_link_libraries(segcrush_netcdf PRIVATE PkgConfig::NETCDF)
-add_library(segcrush_plot MODULE src/output/plot.c src/output/lines.c src/output/plot_module.c
-                                 $<TARGET_OBJECTS:segcrush_common>)
-target_link_libraries(segcrush_plot PRIVATE PkgConfig::PLPLOT m)
+add_library(segcrush_plot MODULE src/output/plot.c src/output/lines.c src/output/plot_module.c src/output/gif.c
+                                 src/physics/velocity.c $<TARGET_OBJECTS:segcrush_common>)
+target_link_libraries(segcrush_plot PRIVATE PkgConfig::PLPLOT PkgConfig::GD m)
 add_library(segcrush_lapack MODULE src/numerics/lapack_module.c) # dgeev: the exact speed's fallback (speed.c)
 target_link_libraries(segcrush_lapack PRIVATE PkgConfig::LAPACKE)
 set(SC_MODULES segcrush_netcdf segcrush_plot segcrush_lapack)

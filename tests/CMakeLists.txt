@@ -53,6 +53,9 @@ if(EXISTS /usr/bin/python3)
   add_test(NAME docs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs_test.py ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
   add_test(NAME plots COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plots_test.py $<TARGET_FILE:segcrush> ${CMAKE_SOURCE_DIR})
   set_tests_properties(plots PROPERTIES SKIP_RETURN_CODE 77)
+  # plot --frames: --every, the animated GIF's frames and size, the x axis over the box, u_s in each heading
+  add_test(NAME frames COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/frames_test.py $<TARGET_FILE:segcrush>)
+  set_tests_properties(frames PROPERTIES SKIP_RETURN_CODE 77)
   # the facts case headers state, each checked by running the case
   add_test(NAME cases COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cases_test.py $<TARGET_FILE:segcrush> ${CMAKE_SOURCE_DIR}/cases)
 endif()

@@ -475,7 +475,8 @@ bi_scene | sed 's/initial: {phi: \[0.5, 0.5\]}/initial: {phi: [0.5, 0.5], patche
 "$SEGCRUSH" run snap.yaml --out runSnap --quiet || bad "2D field run"
 "$SEGCRUSH" plot runSnap --snapshots 0,0.031,1 --frames --out snapOut 2> snap.err; rc=$?
 if [ $rc -eq 0 ] && is_png snapOut/snapshot_t0.png && is_png snapOut/snapshot_t0.03.png && is_png snapOut/snapshot_t0.05.png \
-   && [ "$(ls snapOut | grep -c '^snapshot_')" -eq 3 ] && [ "$(ls snapOut/frames | wc -l)" -eq 6 ] && is_png snapOut/frames/frame_0005.png \
+   && [ "$(ls snapOut | grep -c '^snapshot_')" -eq 3 ] && [ "$(ls snapOut/frames | grep -c '^frame_....\.png$')" -eq 6 ] && is_png snapOut/frames/frame_0005.png \
+   && [ "$(head -c 6 snapOut/frames/animation.gif)" = GIF89a ] \
    && grep -q 'ffmpeg -framerate 10 -i snapOut/frames/frame_%04d.png' snap.err \
    && [ "$(png_size snapOut/snapshot_t0.png)" = "1200x460" ] && ! cmp -s snapOut/snapshot_t0.png snapOut/snapshot_t0.05.png; then ok
 else bad "plot --snapshots: rc $rc, $(ls snapOut 2>&1 | tr '\n' ' ')"; fi

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# NetCDF, PLplot, MPI and LAPACK are loaded only when a run needs them (src/output/module.h):
+# NetCDF, PLplot (with libgd), MPI and LAPACK are loaded only when a run needs them (src/output/module.h):
 #  - a run that writes neither run.nc nor pictures loads no NetCDF, HDF5,
-#    PLplot, MPI or LAPACK library (the dynamic loader's own account, LD_DEBUG=libs),
+#    PLplot, gd, MPI or LAPACK library (the dynamic loader's own account, LD_DEBUG=libs),
 #    and runs where no module can be found at all;
 #  - a run with run.nc, a checkpoint or --plot loads them and writes the files;
 #  - a module that cannot be found is an error that names it, with the exit
@@ -11,7 +11,7 @@ set -u
 . "$(dirname "$0")/shlib.sh" "$1"
 scene="$cases/thesis/parity_bi.yaml"
 quick=(--set time.t_end=0.05 --quiet)
-heavy='lib(netcdf|hdf5|plplot|curl|gnutls|ldap|icuuc|mpi|open-pal|hwloc|lapack|blas|gfortran)'
+heavy='lib(netcdf|hdf5|plplot|gd\.so|curl|gnutls|ldap|icuuc|mpi|open-pal|hwloc|lapack|blas|gfortran)'
 
 LD_DEBUG=libs "$bin" run "$scene" --out plain "${quick[@]}" 2> plain.libs && ok || bad "plain run failed"
 loaded=$(grep -Eo "calling init: [^ ]+" plain.libs | grep -Ec "$heavy")
@@ -26,6 +26,7 @@ cmp -s plain/column.csv nc/column.csv && ok || bad "column.csv differs with run.
 
 LD_DEBUG=libs "$bin" run "$scene" --out pic "${quick[@]}" --plot 2> pic.libs && ok || bad "--plot run failed"
 grep -Eq "calling init: .*libplplot" pic.libs && ! grep -Eq "calling init: .*libnetcdf" pic.libs && ok || bad "a --plot run did not load PLplot alone"
+grep -Eq "calling init: .*libgd\.so" pic.libs && ok || bad "a --plot run did not load libgd with the plot module (cannot check that a plain run does not)"
 [ -s pic/plots/all_species.png ] && ok || bad "no picture"
 
 # LAPACK's dgeev only for matrices above Francis QR's size (the exact speed of

@@ -144,7 +144,7 @@ static void usage(FILE *f) {
   fprintf(f,
           "usage: segcrush run [SCENE.yaml] [--out DIR] [--set key.path=value]... [--checkpoint-every T] [--restart-at T] [--plot] [--quiet]\n"
           "       segcrush plot RUN_DIR [--diff OTHER_RUN_DIR] [--common-range] [--out DIR]\n"
-          "                [--snapshots t1,t2,...] [--frames]\n"
+          "                [--snapshots t1,t2,...] [--frames [--every K]]\n"
           "       segcrush distance OUT.png RUN_DIR...\n"
           "       segcrush resume RUN_DIR [--set key.path=value]... [--checkpoint-every T] [--quiet]\n"
           "       segcrush check SCENE.yaml [--set key.path=value]...\n"
@@ -195,7 +195,9 @@ static void usage(FILE *f) {
           "          +-the largest of all); --own-range: the default, accepted as before;\n"
           "          --snapshots t1,t2,...: only x-z maps of every species of a 2D run at\n"
           "          the outputs nearest those times (needs output.field: true; field.csv);\n"
-          "          --frames: every output as DIR/frames/frame_NNNN.png for an animation;\n"
+          "          x across the box [0, lx], the plate velocity u_s(t) in each heading;\n"
+          "          --frames: every output (--every K: every K-th) as\n"
+          "          DIR/frames/frame_NNNN.png and all of them as DIR/frames/animation.gif;\n"
           "          of a workprec directory: its work-precision picture; of a tribreak\n"
           "          directory: cdf.png again from its cdf.csv (default DIR: the directory)\n"
           "  distance  the segregation distance over time (each run's segregation.csv:\n"
@@ -349,6 +351,7 @@ static int plot_command(int argc, char **argv) {
   const char *run_dir = NULL, *out = NULL, *other = NULL;
   sc_plot_options po = {0};
   int own_range = 0, frames = 0;
+  long every = 0; /* --every K: every K-th output a frame */
   const char *snapshots = NULL;
   for (int i = 2; i < argc; i++) {
     if (!strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
@@ -356,6 +359,16 @@ static int plot_command(int argc, char **argv) {
     else if (!strcmp(argv[i], "--common-range")) po.common_range = 1;
     else if (!strcmp(argv[i], "--snapshots") && i + 1 < argc) snapshots = argv[++i];
     else if (!strcmp(argv[i], "--frames")) frames = 1;
+    else if (!strcmp(argv[i], "--every")) {
+      char *end = NULL;
+      every = i + 1 < argc ? strtol(argv[i + 1], &end, 10) : 0;
+      if (i + 1 >= argc || end == argv[i + 1] || *end || every < 1 || every > 1000000) {
+        fprintf(stderr, "segcrush: plot: --every takes a whole number K >= 1 (every K-th output a frame)%s%s\n",
+                i + 1 < argc ? ", got " : "", i + 1 < argc ? argv[i + 1] : "");
+        return SC_ERR_SCENE;
+      }
+      i++;
+    }
     else if (!strcmp(argv[i], "--own-range")) own_range = 1; /* the default now; kept so old commands run */
     else if (argv[i][0] == '-') {
       fprintf(stderr, "segcrush: plot: unknown option '%s' (see segcrush --help)\n", argv[i]);
@@ -370,6 +383,11 @@ static int plot_command(int argc, char **argv) {
     fprintf(stderr, "segcrush: plot needs a run directory (one that segcrush run wrote)\n");
     return SC_ERR_SCENE;
   }
+  if (every && !frames) {
+    fprintf(stderr, "segcrush: plot: --every K goes with --frames (every K-th output a frame)\n");
+    return SC_ERR_SCENE;
+  }
+  if (frames) frames = every ? (int)every : 1;
   char dir[4096], err[2048];
   /* a workprec directory gets its work-precision picture, a tribreak one its
    * CDF; both are drawn next to their tables unless --out says otherwise */
@@ -416,8 +434,8 @@ static int plot_command(int argc, char **argv) {
     sc_scene_free(&scene);
     if (rc) fprintf(stderr, "segcrush: plot: %s\n", err);
     else if (frames)
-      fprintf(stderr, "segcrush: pictures in %s; join the frames with\n  ffmpeg -framerate 10 -i %s/frames/frame_%%04d.png -pix_fmt yuv420p %s/animation.mp4\n"
-              "  (or: convert -delay 10 %s/frames/frame_*.png %s/animation.gif)\n", to, to, to, to, to);
+      fprintf(stderr, "segcrush: pictures in %s, the animation in %s/frames/animation.gif; for a video:\n"
+              "  ffmpeg -framerate 10 -i %s/frames/frame_%%04d.png -pix_fmt yuv420p %s/animation.mp4\n", to, to, to, to);
     else fprintf(stderr, "segcrush: pictures in %s\n", to);
     return rc;
   }

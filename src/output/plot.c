@@ -224,7 +224,9 @@ static void viridis_steps(int n, unsigned char (*rgb)[3]) {
 /* ---- heat maps of a run ---- */
 
 #include "config/config.h"
+#include "output/gif.h"
 #include "output/paths.h"
+#include "physics/velocity.h"
 
 typedef struct run_data {
   int n, nz, nt;
@@ -232,6 +234,7 @@ typedef struct run_data {
   double *t;   /* nt */
   double *phi; /* nt x nz x n */
   const char *xlabel; /* the maps' horizontal axis: NULL is t */
+  double x_lo, x_hi;  /* with xlabel: that axis' span (the box's walls, not the first and last cell centres) */
 } run_data;
 
 /* Doubles the room for output times: t (cap) and a frame of `frame` values per time. 0 or -1. */
@@ -359,23 +362,31 @@ static void figure_heading(const char *text, double y, double char_scale) {
  * bar of a subpage layout at the same spot. */
 static void draw_map(const run_data *d, int species, const char *title, double char_scale, const map_style *st,
                      const double vp[4]) {
-  const int nt = d->nt, nz = d->nz;
-  double **img = malloc((size_t)nt * sizeof *img);
-  double *cells = malloc((size_t)nt * nz * sizeof *cells);
+  /* plimagefr takes its nx x ny values as the corners of (nx - 1) x (ny - 1)
+   * quads, each filled with its lower-left corner's value: cells (z, and x
+   * across the box) get one more corner, a copy of the last, so that cell i
+   * fills [i, i + 1] dz and no cell is dropped. Outputs are instants: output
+   * k fills [t_k, t_k+1]. */
+  const int walls = d->xlabel && d->x_hi > d->x_lo;
+  const int nt = d->nt, nz = d->nz, ni = nt + walls, nj = nz + 1;
+  double **img = malloc((size_t)ni * sizeof *img);
+  double *cells = malloc((size_t)ni * nj * sizeof *cells);
   if (!img || !cells) {
     free(img);
     free(cells);
     return;
   }
-  for (int k = 0; k < nt; k++) {
-    img[k] = cells + (size_t)k * nz;
-    for (int i = 0; i < nz; i++) img[k][i] = d->phi[((size_t)k * nz + (size_t)i) * d->n + species];
+  for (int k = 0; k < ni; k++) {
+    const int kk = k < nt ? k : nt - 1;
+    img[k] = cells + (size_t)k * nj;
+    for (int i = 0; i < nj; i++) img[k][i] = d->phi[((size_t)kk * nz + (size_t)(i < nz ? i : nz - 1)) * d->n + species];
   }
-  const double t0 = d->t[0], t1 = nt > 1 ? d->t[nt - 1] : d->t[0] + 1;
+  /* t spans the first to the last output; x the box, cells being [x_i - dx/2, x_i + dx/2] */
+  const double t0 = walls ? d->x_lo : d->t[0], t1 = walls ? d->x_hi : nt > 1 ? d->t[nt - 1] : d->t[0] + 1;
   plschr(0, char_scale);
   plvpor(vp[0], vp[1], vp[2], vp[3]);
   plwind(t0, t1, 0, 1);
-  plimagefr((const double *const *)img, nt, nz, t0, t1, 0, 1, st->vmin, st->vmax, st->vmin, st->vmax, NULL, NULL);
+  plimagefr((const double *const *)img, ni, nj, t0, t1, 0, 1, st->vmin, st->vmax, st->vmin, st->vmax, NULL, NULL);
   plcol0(15);
   plbox("bcnst", 0, 0, "bcnstv", 0, 0);
   pt_axis_labels(d->xlabel ? d->xlabel : "t", "z");
@@ -945,7 +956,9 @@ static int draw_snapshot(const double *field, const double *t, int k, const sc_c
   const double chars = fmin(0.9, fmax(0.35, 1.3 / (cols > rows ? cols : rows)));
   pladv(0);
   char heading[768];
-  snprintf(heading, sizeof heading, "%s, t = %g", label, t[k]);
+  /* the top plate's velocity at this time: where the cycle of shear is */
+  snprintf(heading, sizeof heading, "%s, t = %g, plate velocity u#ds#u = %.3g", label, t[k],
+           sc_velocity_u(&c->velocity, 1.0, t[k]));
   figure_heading(heading, top + 0.4 * (1 - top), 1.6 * chars);
   double *xs = malloc((size_t)nx * sizeof *xs), *slice = malloc((size_t)nx * nz * n * sizeof *slice);
   if (!xs || !slice) {
@@ -957,7 +970,7 @@ static int draw_snapshot(const double *field, const double *t, int k, const sc_c
   for (int ix = 0; ix < nx; ix++) xs[ix] = (ix + 0.5) * c->lx / nx;
   memcpy(slice, field + (size_t)k * nx * nz * n, (size_t)nx * nz * n * sizeof *slice);
   /* draw_map's run_data with x in place of t: "outputs" are the columns */
-  const run_data d = {n, nz, nx, NULL, xs, slice, "x"};
+  const run_data d = {n, nz, nx, NULL, xs, slice, "x", 0, c->lx};
   int *order = malloc((size_t)n * sizeof *order);
   if (order) sc_species_by_size(c, order, 1);
   for (int p = 0; order && p < n; p++) {
@@ -1085,15 +1098,25 @@ int sc_plot_snapshots(const char *run_dir, const sc_config *c, const double *tim
     if (sc_path_join(path, sizeof path, out_dir, name)) rc = 3, snprintf(err, errlen, "%s: path too long", out_dir);
     else rc = draw_snapshot(field, t, best, c, lo, hi, label, path, err, errlen);
   }
-  if (!rc && frames) {
+  if (!rc && frames > 0) {
+    /* every `frames`-th output as frame_NNNN.png (numbered 0, 1, 2, ... for ffmpeg), then all of them as one GIF */
     char dir[4096];
-    if (sc_path_join(dir, sizeof dir, out_dir, "frames") || sc_mkdir_p(dir, err, errlen)) rc = 3;
-    for (int k = 0; !rc && k < nt; k++) {
+    const int nframes = (nt + frames - 1) / frames;
+    char(*names)[4096] = malloc((size_t)nframes * sizeof *names);
+    const char **pngs = malloc((size_t)nframes * sizeof *pngs);
+    if (!names || !pngs) snprintf(err, errlen, "out of memory"), rc = 3;
+    if (!rc && (sc_path_join(dir, sizeof dir, out_dir, "frames") || sc_mkdir_p(dir, err, errlen))) rc = 3;
+    for (int j = 0; !rc && j < nframes; j++) {
       char name[64];
-      snprintf(name, sizeof name, "frame_%04d.png", k);
-      if (sc_path_join(path, sizeof path, dir, name)) rc = 3, snprintf(err, errlen, "%s: path too long", dir);
-      else rc = draw_snapshot(field, t, k, c, lo, hi, label, path, err, errlen);
+      snprintf(name, sizeof name, "frame_%04d.png", j);
+      pngs[j] = names[j];
+      if (sc_path_join(names[j], sizeof names[j], dir, name)) rc = 3, snprintf(err, errlen, "%s: path too long", dir);
+      else rc = draw_snapshot(field, t, j * frames, c, lo, hi, label, names[j], err, errlen);
     }
+    if (!rc && sc_path_join(path, sizeof path, dir, "animation.gif"))
+      rc = 3, snprintf(err, errlen, "%s: path too long", dir);
+    if (!rc) rc = sc_gif_from_pngs(pngs, nframes, 10, path, err, errlen);
+    free(names), free(pngs);
   }
   free(field), free(t), free(lo), free(hi);
   return rc;

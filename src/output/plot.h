@@ -52,8 +52,10 @@ int sc_plot_run(const char *run_dir, const sc_config *cfg, const char *other_dir
 
 /* x-z snapshots of a 2D run from its field.csv (output.field: true): for
  * each time, the output nearest it as out_dir/snapshot_t<T>.png, every
- * species' map over x (across) and z (up); with frames, every output as
- * out_dir/frames/frame_NNNN.png (join them with ffmpeg or convert). Colour
+ * species' map over x (across, the box's [0, lx]) and z (up), the top
+ * plate's velocity u_s(t) in the heading; with frames = K > 0, every K-th
+ * output as out_dir/frames/frame_NNNN.png (numbered from 0) and all of them
+ * as out_dir/frames/animation.gif (libgd; 0.1 s a frame, looping). Colour
  * ranges over all outputs, per species (opt->common_range: 0-1). Same
  * return codes as sc_plot_run. */
 int sc_plot_snapshots(const char *run_dir, const sc_config *cfg, const double *times, int ntimes, int frames,
