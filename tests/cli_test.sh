@@ -263,7 +263,7 @@ if [ $rc -eq 2 ] && [ ! -e tri3 ]; then ok; else bad "tribreak bad p: rc $rc"; f
 
 # workprec: a row per method and setting, a PNG, the reference check
 "$SEGCRUSH" workprec good.yaml --out wp --quiet --methods heun,imex,bdf --tols 1e-3,1e-5 --heun-dts 2 --repeats 1; rc=$?
-if [ $rc -eq 0 ] && [ "$(head -1 wp/workprec.csv)" = "method,setting,err_max,err_rms,wall_s,rhs_evals,steps,newton_iters" ] \
+if [ $rc -eq 0 ] && [ "$(head -1 wp/workprec.csv)" = "method,setting,err_max,err_rms,wall_s,rhs_evals,steps,newton_iters,near_reference" ] \
    && [ "$(grep -c '^heun,dt=' wp/workprec.csv)" -eq 2 ] && [ "$(grep -c '^imex,rtol=' wp/workprec.csv)" -eq 2 ] \
    && [ "$(grep -c '^bdf,rtol=' wp/workprec.csv)" -eq 2 ] && [ "$(wc -l < wp/workprec.csv)" -eq 7 ] \
    && [ "$(head -c 4 wp/workprec.png | od -An -c | tr -d ' ')" = "211PNG" ] && grep -q '"max_difference"' wp/workprec.json; then ok; else bad "workprec: rc $rc"; fi
@@ -271,6 +271,35 @@ if [ $rc -eq 0 ] && [ "$(head -1 wp/workprec.csv)" = "method,setting,err_max,err
 awk -F, '$1 == "imex" || $1 == "bdf" { e[$1, n[$1]++] = $3 } END { exit !(e["imex", 1] < e["imex", 0] && e["bdf", 1] < e["bdf", 0]) }' wp/workprec.csv && ok || bad "workprec errors do not fall with the tolerance"
 rm wp/workprec.png; "$SEGCRUSH" plot wp 2> /dev/null; rc=$?
 if [ $rc -eq 0 ] && [ "$(png_size wp/workprec.png)" = "1000x720" ]; then ok; else bad "plot of a workprec directory: rc $rc"; fi
+# the reference's tolerance is fixed (1e-9, not min(--tols) / 1000) and said; a row as tight as the reference (bdf at
+# its own rtol: the same run, error 0) is marked as within 10x of the reference's own error, a loose one is not; the
+# estimate said first counts heun's steps (t_end / dt for each row: the steps column) and a lower bound for erk's
+cat > wpnear.yaml <<'YAML'
+name: wpnear
+species: {sizes: [1.5, 1.0]}
+flux: {pressure: off}
+params: {C: 2, D: 0.05}
+grid: {nz: 20}
+initial: {layers: [{top: 0.4, phi: [1, 0]}, {top: 1, phi: [0, 1]}]}
+time: {t_end: 1, output_dt: 0.25}
+solver: {method: heun, dt: 1e-3}
+YAML
+"$SEGCRUSH" workprec wpnear.yaml --out wpn --methods heun,erk,bdf --tols 1e-3,1e-9 --heun-dts 2 --repeats 1 2> wpn.err; rc=$?
+heun_est=$(sed -n 's/.*will take about .* s: heun \([0-9]*\) steps over its rows, erk at least \([0-9]*\) steps a row.*/\1 \2/p' wpn.err)
+if [ $rc -eq 0 ] && grep -q '^workprec: reference bdf at rtol 1e-09 ' wpn.err \
+   && python3 -c 'import json, sys; r = json.load(open(sys.argv[1]))["reference"]; sys.exit(r["rtol"] != 1e-9)' wpn/workprec.json \
+   && awk -F, -v est="$heun_est" 'BEGIN { split(est, e, " ") } NR == 1 { next }
+        $1 == "heun" { hs += $7 } $1 == "erk" { if ($7 < e[2]) low = 1; ne++ }
+        $1 == "bdf" && $2 == "rtol=1e-09" { tight = ($3 == 0 && $9 == 1) } $1 == "bdf" && $2 == "rtol=0.001" { loose = ($9 == 0) }
+        END { exit !(e[1] > 0 && hs == e[1] && e[2] > 0 && ne == 2 && !low && tight && loose) }' wpn/workprec.csv \
+   && grep -q '^bdf  *rtol=1e-09 .* \*$' wpn.err
+then ok; else bad "workprec marks and estimate: rc $rc, estimate '$heun_est', $(tr '\n' ' ' < wpn/workprec.csv 2>&1)"; fi
+# --ref-rtol sets it, whatever --tols says
+"$SEGCRUSH" workprec wpnear.yaml --out wpr --methods bdf --tols 1e-7,1e-3 --ref-rtol 1e-7 --repeats 1 --quiet; rc=$?
+if [ $rc -eq 0 ] && python3 -c 'import json, sys; r = json.load(open(sys.argv[1])); sys.exit(not (r["reference"]["rtol"] == 1e-7 and r["near_reference"] == [{"method": "bdf", "setting": "rtol=1e-07"}]))' wpr/workprec.json \
+   && grep -q '^bdf,rtol=1e-07,0,0,.*,1$' wpr/workprec.csv; then ok; else bad "workprec --ref-rtol 1e-7: rc $rc"; fi
+"$SEGCRUSH" workprec wpnear.yaml --out wpbad --ref-rtol 0 2> wpbad.err; rc=$?
+if [ $rc -eq 2 ] && grep -q -- '--ref-rtol takes a tolerance' wpbad.err && [ ! -e wpbad ]; then ok; else bad "workprec --ref-rtol 0: rc $rc"; fi
 "$SEGCRUSH" workprec good.yaml --out wp2 --methods rk4 2> wp2.err; rc=$?
 if [ $rc -eq 2 ] && grep -q "unknown method 'rk4'" wp2.err && [ ! -e wp2 ]; then ok; else bad "workprec bad method: rc $rc"; fi
 
@@ -402,10 +431,37 @@ time: {t_end: 30, output_dt: 30}
 solver: {method: heun, dt: 1e-3}
 YAML
 "$SEGCRUSH" convergence conv.yaml --nz 25,50,100,200 --out convOut --quiet; rc=$?
-if [ $rc -eq 0 ] && [ "$(head -1 convOut/convergence.csv)" = "nz,err_max,err_l1,observed_order,richardson_order" ] && is_png convOut/convergence.png \
+if [ $rc -eq 0 ] && [ "$(head -1 convOut/convergence.csv)" = "nz,err_max,err_l1,observed_order,richardson_order,err_l1_mean,final_err_max,final_err_l1" ] && is_png convOut/convergence.png \
    && awk -F, 'NR == 2 { o1 = $4; r1 = $5; e25 = $3 } NR == 3 { r2 = $5; e50 = $3 } NR == 5 { last = $3 }
        END { exit !(o1 > 1.85 && o1 < 2.15 && r1 > 1.8 && r1 < 2.2 && r2 > 1.8 && r2 < 2.2 && e25 > e50 && last == 0) }' convOut/convergence.csv
 then ok; else bad "convergence: rc $rc, $(cat convOut/convergence.csv 2>&1 | tr '\n' ' ')"; fi
+# a column already mixed at t_end (two species of one size: diffusion alone, D 0.1, t_end 40): the final state
+# agrees across grids to ~1e-10, while the profile on the way there does not. The error is the max over the output
+# times; checked against the runs' own column.csv (nz 20 against nz 80 averaged onto 20 cells), and the
+# final-state error, all the tool reported before, stays tiny
+cat > mixed.yaml <<'YAML'
+name: mixing
+species: {sizes: [1.0, 1.0]}
+flux: {pressure: off}
+params: {C: 2, D: 0.1}
+grid: {nz: 20}
+initial: {layers: [{top: 0.5, phi: [1, 0]}, {top: 1, phi: [0, 1]}]}
+time: {t_end: 40, output_dt: 1}
+solver: {method: erk}
+YAML
+"$SEGCRUSH" convergence mixed.yaml --nz 20,40,80 --out convMixed --quiet; rc=$?
+for nz in 20 80; do
+  "$SEGCRUSH" run mixed.yaml --out mixed$nz --quiet --set grid.nz=$nz --set solver.rtol=1e-9 --set solver.atol=1e-12 > /dev/null
+done
+# max over t of sum over species of sum_i |c20 - mean of four c80 cells| dz (dz = 1/20)
+l1_by_hand=$(awk -F, 'FNR == 1 { f++; next } f == 1 { a[$1, int((FNR - 2) % 20)] = $3 SUBSEP $4; next }
+  { i = int((FNR - 2) % 80 / 4); s[$1, i, 1] += $3 / 4; s[$1, i, 2] += $4 / 4; ts[$1] = 1 }
+  END { m = 0; for (t in ts) { e = 0; for (i = 0; i < 20; i++) { split(a[t, i], v, SUBSEP)
+          e += (v[1] > s[t, i, 1] ? v[1] - s[t, i, 1] : s[t, i, 1] - v[1]) + (v[2] > s[t, i, 2] ? v[2] - s[t, i, 2] : s[t, i, 2] - v[2]) }
+        if (e / 20 > m) m = e / 20 } printf "%.17g", m }' mixed20/column.csv mixed80/column.csv)
+if [ $rc -eq 0 ] && awk -F, -v h="$l1_by_hand" 'NR == 2 { e = $3; fin = $8; emax = $2 }
+     END { d = e - h; if (d < 0) d = -d; exit !(h > 1e-4 && d < 1e-9 * h && fin < 1e-8 && emax > 1e-4) }' convMixed/convergence.csv
+then ok; else bad "convergence of a column mixed at t_end: rc $rc, by hand $l1_by_hand, $(sed -n 2p convMixed/convergence.csv)"; fi
 "$SEGCRUSH" convergence conv.yaml --nz 25,40,100 --out convBad --quiet 2> conv.err; rc=$?
 if [ $rc -eq 2 ] && grep -q 'multiple of the first' conv.err && [ ! -e convBad ]; then ok; else bad "convergence --nz 25,40,100: rc $rc"; fi
 "$SEGCRUSH" convergence conv.yaml --nz 25,x --out convBad --quiet 2> conv.err; rc=$?
@@ -419,7 +475,8 @@ bi_scene | sed 's/initial: {phi: \[0.5, 0.5\]}/initial: {phi: [0.5, 0.5], patche
 "$SEGCRUSH" run snap.yaml --out runSnap --quiet || bad "2D field run"
 "$SEGCRUSH" plot runSnap --snapshots 0,0.031,1 --frames --out snapOut 2> snap.err; rc=$?
 if [ $rc -eq 0 ] && is_png snapOut/snapshot_t0.png && is_png snapOut/snapshot_t0.03.png && is_png snapOut/snapshot_t0.05.png \
-   && [ "$(ls snapOut | grep -c '^snapshot_')" -eq 3 ] && [ "$(ls snapOut/frames | wc -l)" -eq 6 ] && is_png snapOut/frames/frame_0005.png \
+   && [ "$(ls snapOut | grep -c '^snapshot_')" -eq 3 ] && [ "$(ls snapOut/frames | grep -c '^frame_....\.png$')" -eq 6 ] && is_png snapOut/frames/frame_0005.png \
+   && [ "$(head -c 6 snapOut/frames/animation.gif)" = GIF89a ] \
    && grep -q 'ffmpeg -framerate 10 -i snapOut/frames/frame_%04d.png' snap.err \
    && [ "$(png_size snapOut/snapshot_t0.png)" = "1200x460" ] && ! cmp -s snapOut/snapshot_t0.png snapOut/snapshot_t0.05.png; then ok
 else bad "plot --snapshots: rc $rc, $(ls snapOut 2>&1 | tr '\n' ' ')"; fi

@@ -144,13 +144,13 @@ static void usage(FILE *f) {
   fprintf(f,
           "usage: segcrush run [SCENE.yaml] [--out DIR] [--set key.path=value]... [--checkpoint-every T] [--restart-at T] [--plot] [--quiet]\n"
           "       segcrush plot RUN_DIR [--diff OTHER_RUN_DIR] [--common-range] [--out DIR]\n"
-          "                [--snapshots t1,t2,...] [--frames]\n"
+          "                [--snapshots t1,t2,...] [--frames [--every K]]\n"
           "       segcrush distance OUT.png RUN_DIR...\n"
           "       segcrush resume RUN_DIR [--set key.path=value]... [--checkpoint-every T] [--quiet]\n"
           "       segcrush check SCENE.yaml [--set key.path=value]...\n"
           "       segcrush sweep SWEEP.yaml [--out DIR] [-j N] [--set key.path=value]... [--plot] [--quiet]\n"
           "       segcrush workprec SCENE.yaml [--out DIR] [--methods heun,erk,imex,bdf]\n"
-          "                [--tols 1e-3,1e-4,1e-5,1e-6] [--heun-dts 4] [--repeats 3] [--set ...]\n"
+          "                [--tols 1e-3,1e-4,1e-5,1e-6] [--ref-rtol 1e-9] [--heun-dts 4] [--repeats 3] [--set ...]\n"
           "       segcrush convergence SCENE.yaml [--nz 20,40,80,160] [--rtol 1e-9] [--out DIR] [--set ...]\n"
           "       segcrush tribreak [--triangles 10] [--p 0.8] [--steps 3,10,100] [--seed 1] [--d10-filter] [--out DIR]\n"
           "       segcrush keys [--markdown]\n"
@@ -174,13 +174,15 @@ static void usage(FILE *f) {
           "          out/NAME); a rerun skips members completed with the same scene;\n"
           "          exit 0 all completed, 1 a member failed, 2 bad sweep file, 128 + N\n"
           "          stopped by signal N (the same command again resumes the members)\n"
-          "  workprec  error against wall time for each method: a tight bdf reference, then\n"
-          "          each method at each tolerance (heun: its stable step, halved); writes\n"
-          "          DIR/workprec.csv, workprec.png, workprec.json (default DIR out/NAME/workprec)\n"
+          "  workprec  error against wall time for each method: a bdf reference at --ref-rtol,\n"
+          "          then each method at each tolerance (heun: its stable step, halved); says\n"
+          "          first how long the explicit rows will take, marks a row whose error is\n"
+          "          within 10x of the reference's own; writes DIR/workprec.csv, workprec.png,\n"
+          "          workprec.json (default DIR out/NAME/workprec)\n"
           "  convergence  the spatial error: the scene at each nz (its erk, imex or bdf, or erk\n"
-          "          for heun, at rtol; atol 1e-3 rtol), final states averaged onto the coarsest\n"
-          "          grid, against the finest and by Richardson; writes DIR/convergence.csv\n"
-          "          and convergence.png (default DIR out/NAME/convergence)\n"
+          "          for heun, at rtol; atol 1e-3 rtol), every output averaged onto the coarsest\n"
+          "          grid, against the finest's (max over t) and by Richardson; writes\n"
+          "          DIR/convergence.csv and convergence.png (default DIR out/NAME/convergence)\n"
           "  plot    pictures of a run directory (default DIR: RUN_DIR/plots): heat maps of\n"
           "          phi(z, t), one PNG per species and all_species.png, a panel in\n"
           "          descending size; terminal_profiles.png, every species' phi(z) at the\n"
@@ -193,7 +195,9 @@ static void usage(FILE *f) {
           "          +-the largest of all); --own-range: the default, accepted as before;\n"
           "          --snapshots t1,t2,...: only x-z maps of every species of a 2D run at\n"
           "          the outputs nearest those times (needs output.field: true; field.csv);\n"
-          "          --frames: every output as DIR/frames/frame_NNNN.png for an animation;\n"
+          "          x across the box [0, lx], the plate velocity u_s(t) in each heading;\n"
+          "          --frames: every output (--every K: every K-th) as\n"
+          "          DIR/frames/frame_NNNN.png and all of them as DIR/frames/animation.gif;\n"
           "          of a workprec directory: its work-precision picture; of a tribreak\n"
           "          directory: cdf.png again from its cdf.csv (default DIR: the directory)\n"
           "  distance  the segregation distance over time (each run's segregation.csv:\n"
@@ -347,6 +351,7 @@ static int plot_command(int argc, char **argv) {
   const char *run_dir = NULL, *out = NULL, *other = NULL;
   sc_plot_options po = {0};
   int own_range = 0, frames = 0;
+  long every = 0; /* --every K: every K-th output a frame */
   const char *snapshots = NULL;
   for (int i = 2; i < argc; i++) {
     if (!strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
@@ -354,6 +359,16 @@ static int plot_command(int argc, char **argv) {
     else if (!strcmp(argv[i], "--common-range")) po.common_range = 1;
     else if (!strcmp(argv[i], "--snapshots") && i + 1 < argc) snapshots = argv[++i];
     else if (!strcmp(argv[i], "--frames")) frames = 1;
+    else if (!strcmp(argv[i], "--every")) {
+      char *end = NULL;
+      every = i + 1 < argc ? strtol(argv[i + 1], &end, 10) : 0;
+      if (i + 1 >= argc || end == argv[i + 1] || *end || every < 1 || every > 1000000) {
+        fprintf(stderr, "segcrush: plot: --every takes a whole number K >= 1 (every K-th output a frame)%s%s\n",
+                i + 1 < argc ? ", got " : "", i + 1 < argc ? argv[i + 1] : "");
+        return SC_ERR_SCENE;
+      }
+      i++;
+    }
     else if (!strcmp(argv[i], "--own-range")) own_range = 1; /* the default now; kept so old commands run */
     else if (argv[i][0] == '-') {
       fprintf(stderr, "segcrush: plot: unknown option '%s' (see segcrush --help)\n", argv[i]);
@@ -368,6 +383,11 @@ static int plot_command(int argc, char **argv) {
     fprintf(stderr, "segcrush: plot needs a run directory (one that segcrush run wrote)\n");
     return SC_ERR_SCENE;
   }
+  if (every && !frames) {
+    fprintf(stderr, "segcrush: plot: --every K goes with --frames (every K-th output a frame)\n");
+    return SC_ERR_SCENE;
+  }
+  if (frames) frames = every ? (int)every : 1;
   char dir[4096], err[2048];
   /* a workprec directory gets its work-precision picture, a tribreak one its
    * CDF; both are drawn next to their tables unless --out says otherwise */
@@ -414,8 +434,8 @@ static int plot_command(int argc, char **argv) {
     sc_scene_free(&scene);
     if (rc) fprintf(stderr, "segcrush: plot: %s\n", err);
     else if (frames)
-      fprintf(stderr, "segcrush: pictures in %s; join the frames with\n  ffmpeg -framerate 10 -i %s/frames/frame_%%04d.png -pix_fmt yuv420p %s/animation.mp4\n"
-              "  (or: convert -delay 10 %s/frames/frame_*.png %s/animation.gif)\n", to, to, to, to, to);
+      fprintf(stderr, "segcrush: pictures in %s, the animation in %s/frames/animation.gif; for a video:\n"
+              "  ffmpeg -framerate 10 -i %s/frames/frame_%%04d.png -pix_fmt yuv420p %s/animation.mp4\n", to, to, to, to);
     else fprintf(stderr, "segcrush: pictures in %s\n", to);
     return rc;
   }
@@ -540,7 +560,7 @@ int main(int argc, char **argv) {
   }
   const int check_only = !strcmp(cmd, "check");
   const int workprec = !strcmp(cmd, "workprec");
-  const char *methods = "heun,erk,imex,bdf", *tols = "1e-3,1e-4,1e-5,1e-6";
+  const char *methods = "heun,erk,imex,bdf", *tols = "1e-3,1e-4,1e-5,1e-6", *ref_rtol = NULL;
   long heun_dts = 4, repeats = 3;
   const char *scene_path = NULL, *out = NULL;
   int quiet = 0, plot = 0;
@@ -586,7 +606,7 @@ int main(int argc, char **argv) {
       sprintf(every_set, "output.checkpoint_every=%s", v);
       sets[nsets++] = every_set;
     } else if (!strcmp(a, "--set") || !strcmp(a, "--out") ||
-               (workprec && (!strcmp(a, "--methods") || !strcmp(a, "--tols") || !strcmp(a, "--heun-dts") ||
+               (workprec && (!strcmp(a, "--methods") || !strcmp(a, "--tols") || !strcmp(a, "--ref-rtol") || !strcmp(a, "--heun-dts") ||
                              !strcmp(a, "--repeats")))) {
       if (i + 1 >= argc) {
         fprintf(stderr, "segcrush: %s needs a value\n", a);
@@ -598,6 +618,7 @@ int main(int argc, char **argv) {
       else if (!strcmp(a, "--out")) out = v;
       else if (!strcmp(a, "--methods")) methods = v;
       else if (!strcmp(a, "--tols")) tols = v;
+      else if (!strcmp(a, "--ref-rtol")) ref_rtol = v;
       else if (parse_count(v, !strcmp(a, "--heun-dts") ? &heun_dts : &repeats, a)) {
         free(sets);
         return SC_ERR_SCENE;
@@ -671,6 +692,14 @@ int main(int argc, char **argv) {
     sc_workprec_options wo = {.heun_dts = (int)heun_dts, .repeats = (int)repeats, .quiet = quiet, .tols = tol_values};
     st = parse_methods(methods, &wo.methods);
     if (!st) st = parse_tols(tols, tol_values, &wo.ntols);
+    if (!st && ref_rtol) {
+      char *end;
+      wo.ref_rtol = strtod(ref_rtol, &end);
+      if (end == ref_rtol || *end || !(wo.ref_rtol >= 1e-14 && wo.ref_rtol < 1e-2)) {
+        fprintf(stderr, "segcrush: --ref-rtol takes a tolerance in [1e-14, 1e-2) (got '%s')\n", ref_rtol);
+        st = SC_ERR_SCENE;
+      }
+    }
     char dir[4096];
     snprintf(dir, sizeof dir, "%s/workprec", sc_scene_output_dir(scene));
     wo.out_dir = out ? out : dir;
