@@ -2,6 +2,7 @@
  * output directory is created only after the scene and the pre-flight
  * checks have passed, so a bad scene leaves nothing behind. */
 #include <errno.h>
+#include <jansson.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -24,6 +25,7 @@ enum { T_EVENTS, T_SIZES, T_FIELD, T_DISTANCE };
 
 typedef struct writers {
   const sc_config *cfg;
+  const sc_run_options *options; /* for its stage hook (tests) */
   const char *scene_text;    /* scene.resolved.yaml as written, for the checkpoints */
   long outputs, event_rows;  /* what the tables hold beyond their headers */
   /* each table's length (list_tables' order) after each output since the
@@ -45,6 +47,11 @@ typedef struct writers {
   long length[4];
   double last_flush;         /* when the tables were last flushed together (CLOCK_MONOTONIC, s) */
 } writers;
+
+/* A test's hook at a step where files change (sc_run_options.stage_hook). */
+static void stage(const sc_run_options *o, const char *name) {
+  if (o && o->stage_hook) o->stage_hook(o->hook_data, name);
+}
 
 /* "DIR/NAME: write failed: <the cause>", saying so plainly when the disk is full */
 static void write_failed(const char *dir, const char *name, char *err, size_t errlen) {
@@ -348,6 +355,7 @@ static char *read_text(const char *path) {
 static int run_files(const sc_config *c, const char **names) {
   int k = 0;
   names[k++] = "scene.resolved.yaml";
+  names[k++] = "scene.resolved.yaml.tmp";
   names[k++] = "summary.json";
   names[k++] = "summary.json.tmp";
   names[k++] = "segregation.csv";
@@ -416,7 +424,9 @@ static int open_outputs(const sc_scene *scene, writers *out, const sc_checkpoint
                         size_t pathlen, char *err, size_t errlen) {
   const sc_config *c = out->cfg;
   err[0] = 0;
-  if (sc_path_join(path, pathlen, c->out_dir, "scene.resolved.yaml") || sc_ynode_emit(scene->tree, path, err, errlen))
+  /* a resumed run's scene.resolved.yaml is in place already (sc_resume) */
+  if (sc_path_join(path, pathlen, c->out_dir, "scene.resolved.yaml") ||
+      (!ck && sc_ynode_emit(scene->tree, path, err, errlen)))
     return -1;
   char *text = read_text(path);
   if (!text) {
@@ -475,9 +485,19 @@ static int open_outputs(const sc_scene *scene, writers *out, const sc_checkpoint
   }
   if (out->netcdf) {
     if (sc_netcdf_open(out->netcdf, c->out_dir, c, text, err, errlen)) return -1;
-    if (ck && ck->netcdf_records > 0 &&
-        sc_netcdf_copy_records(out->netcdf, prev_nc, (size_t)ck->netcdf_records, err, errlen))
-      return -1;
+    stage(out->options, "netcdf-created");
+    if (ck && ck->netcdf_records > 0) {
+      if (sc_netcdf_copy_records(out->netcdf, prev_nc, (size_t)ck->netcdf_records, err, errlen)) return -1;
+      stage(out->options, "records-copied");
+      /* durable before the earlier file is removed: a kill from here on
+       * finds the records in run.nc.tmp, before it in run.nc.prev */
+      if (sc_netcdf_sync(out->netcdf, err, errlen)) return -1;
+      if (sc_sync_path(out->netcdf->tmp, 0)) {
+        snprintf(err, errlen, "%s: fsync failed: %s", out->netcdf->tmp, strerror(errno));
+        return -1;
+      }
+      stage(out->options, "records-synced");
+    }
   }
   return 0;
 }
@@ -524,7 +544,7 @@ static sc_status run_with_outputs(const sc_scene *scene, sc_setup *setup, const 
   const sc_config *c = sc_scene_config(scene);
   sc_column_writer col = {0};
   sc_netcdf_writer nc = {0};
-  writers out = {.cfg = c, .csv = c->write_csv ? &col : NULL, .netcdf = c->write_netcdf ? &nc : NULL};
+  writers out = {.cfg = c, .options = options, .csv = c->write_csv ? &col : NULL, .netcdf = c->write_netcdf ? &nc : NULL};
   char path[4096], terms[256] = "";
   double *drift = NULL;
   if (sc_summary_reserve(c->out_dir, err, errlen) ||
@@ -537,7 +557,10 @@ static sc_status run_with_outputs(const sc_scene *scene, sc_setup *setup, const 
     report->status = SC_ERR_IO;
     return SC_ERR_IO;
   }
-  if (prev_nc && ck && ck->netcdf_records >= 0) remove(prev_nc); /* its records are carried over */
+  if (prev_nc && ck && ck->netcdf_records >= 0 && remove(prev_nc) == 0) { /* its records are carried over */
+    sc_sync_path(c->out_dir, 1);
+    stage(options, "prev-removed");
+  }
   {
     table_ref t[SC_CHECKPOINT_FILES];
     const int n = list_tables(&out, t);
@@ -552,11 +575,13 @@ static sc_status run_with_outputs(const sc_scene *scene, sc_setup *setup, const 
                         .resume = ck};
   sc_status st = sc_simulate_setup(setup, options, &io, report, terms, sizeof terms, drift, err, errlen);
   char cerr[512];
+  stage(options, "closing");
   if (close_outputs(&out, st == SC_ERR_IO, cerr, sizeof cerr) && (st == SC_OK || st == SC_INTERRUPTED)) {
     st = SC_ERR_IO;
     snprintf(err, errlen, "%s", cerr);
     snprintf(report->reason, sizeof report->reason, "%s", cerr);
   }
+  stage(options, "closed");
   report->status = st;
   const sc_summary sum = {c, terms, report, drift};
   if (sc_summary_write(c->out_dir, &sum, cerr, sizeof cerr) && (st == SC_OK || st == SC_INTERRUPTED)) {
@@ -614,6 +639,51 @@ static sc_status refuse(char *err, size_t errlen, const char *fmt, ...) {
   return SC_ERR_SCENE;
 }
 
+/* scene.resolved.yaml for a resume: rolled forward from its .tmp (roll: an
+ * earlier resume stopped before renaming it), and when the scene with the
+ * resume's --set is not the checkpoint's, the checkpoint rewritten with the
+ * new text first, then the text renamed into place; so the two match after
+ * a kill at any point, or the .tmp matches the checkpoint (which is what
+ * roll picks up). */
+static sc_status resume_scene(const char *dir, const sc_scene *scene, sc_checkpoint *ck, int roll, const char *scene_path,
+                              const char *scene_tmp, const sc_run_options *options, char *err, size_t errlen) {
+  if (roll) {
+    if (rename(scene_tmp, scene_path)) {
+      snprintf(err, errlen, "%s: cannot rename to %s: %s", scene_tmp, scene_path, strerror(errno));
+      return SC_ERR_IO;
+    }
+    sc_sync_path(dir, 1);
+    stage(options, "scene-rolled-forward");
+  }
+  if (sc_ynode_emit(scene->tree, scene_tmp, err, errlen)) return SC_ERR_IO;
+  char *text = read_text(scene_tmp);
+  if (!text) {
+    snprintf(err, errlen, "%s: cannot read back", scene_tmp);
+    return SC_ERR_IO;
+  }
+  if (!strcmp(text, ck->scene_text)) {
+    free(text);
+    remove(scene_tmp);
+    return SC_OK;
+  }
+  if (sc_sync_path(scene_tmp, 0)) {
+    snprintf(err, errlen, "%s: fsync failed: %s", scene_tmp, strerror(errno));
+    free(text);
+    return SC_ERR_IO;
+  }
+  free((char *)ck->scene_text);
+  ck->scene_text = text; /* the record's own, freed with it */
+  if (sc_checkpoint_write(dir, ck, err, errlen)) return SC_ERR_IO;
+  stage(options, "scene-checkpointed");
+  if (rename(scene_tmp, scene_path)) {
+    snprintf(err, errlen, "%s: cannot rename to %s: %s", scene_tmp, scene_path, strerror(errno));
+    return SC_ERR_IO;
+  }
+  sc_sync_path(dir, 1);
+  stage(options, "scene-renamed");
+  return SC_OK;
+}
+
 /* The earlier run's run.nc, in the order a resume looks for it: one that a
  * resume was carrying over when it stopped, one a killed run left, a
  * finished one. NULL when none exists. */
@@ -622,6 +692,19 @@ static const char *earlier_netcdf(const char *dir, char *path, size_t len) {
   for (size_t k = 0; k < 3; k++)
     if (!sc_path_join(path, len, dir, names[k]) && access(path, F_OK) == 0) return path;
   return NULL;
+}
+
+/* 1 when dir's summary.json says the run completed: a checkpoint at t_end
+ * without it is a run stopped between its last checkpoint and its summary,
+ * which a resume finishes. */
+static int summary_completed(const char *dir) {
+  char path[4096];
+  json_error_t je;
+  json_t *j = sc_path_join(path, sizeof path, dir, "summary.json") ? NULL : json_load_file(path, 0, &je);
+  const char *status = j ? json_string_value(json_object_get(j, "status")) : NULL;
+  const int done = status && !strcmp(status, "completed");
+  json_decref(j);
+  return done;
 }
 
 /* Every check a resume makes before it touches a file. */
@@ -636,7 +719,7 @@ static sc_status check_resume(const char *dir, const sc_scene *scene, const sc_s
   if (ck->nroots != nroots || ck->next_event > c->nevents)
     return refuse(err, errlen, "%s/checkpoint.nc: its breakage schedule (%d triggers, next event %d) does not fit the scene's (%d, %d events)",
                   dir, ck->nroots, ck->next_event, nroots, c->nevents);
-  if (!(ck->t < c->t_end * (1 - 1e-12)))
+  if (!(ck->t < c->t_end * (1 - 1e-12)) && (summary_completed(dir) || ck->t > c->t_end * (1 + 1e-12)))
     return refuse(err, errlen, "%s: the checkpoint is at t = %.17g and time.t_end is %.17g: nothing is left to run (give --set time.t_end=T with T > %.17g)",
                   dir, ck->t, c->t_end, ck->t);
   const int want_csv[] = {c->write_csv, 1, c->write_field, c->nevents || c->ntriggers || c->has_rates,
@@ -686,14 +769,25 @@ sc_status sc_resume(const char *dir, const char *const *sets, size_t nsets, cons
   char path[4096], scene_path[4096];
   if (sc_path_join(path, sizeof path, dir, "checkpoint.nc") || sc_path_join(scene_path, sizeof scene_path, dir, "scene.resolved.yaml"))
     return refuse(err, errlen, "%s: path too long", dir);
+  char scene_tmp[4096];
+  if (sc_path_join(scene_tmp, sizeof scene_tmp, dir, "scene.resolved.yaml.tmp"))
+    return refuse(err, errlen, "%s: path too long", dir);
   sc_checkpoint ck;
   if (sc_checkpoint_read(path, &ck, err, errlen)) {
     sc_checkpoint_free(&ck);
     return SC_ERR_SCENE;
   }
-  /* the scene must be the one the checkpoint was written with */
+  /* the scene must be the one the checkpoint was written with; or, after a
+   * resume with --set stopped between writing the checkpoint with its new
+   * scene and renaming scene.resolved.yaml.tmp into place, the .tmp is */
   char *text = read_text(scene_path);
-  if (!text || sc_crc32(text, strlen(text)) != ck.scene_crc || strcmp(text, ck.scene_text)) {
+  int roll = 0;
+  if (!text || strcmp(text, ck.scene_text)) {
+    char *next = read_text(scene_tmp);
+    roll = next && !strcmp(next, ck.scene_text);
+    free(next);
+  }
+  if (!roll && (!text || sc_crc32(text, strlen(text)) != ck.scene_crc || strcmp(text, ck.scene_text))) {
     const sc_status st = refuse(err, errlen, "%s: %s the scene the checkpoint was written with; resume continues that scene only (change it with --set for the keys a resume allows)",
                                 scene_path, text ? "is not" : "is missing, so it cannot be checked against");
     free(text);
@@ -721,7 +815,7 @@ sc_status sc_resume(const char *dir, const char *const *sets, size_t nsets, cons
   strcpy(p, "'");
   all[nsets] = dirset;
   sc_scene *scene = NULL;
-  sc_status st = sc_scene_load(scene_path, all, nall, &scene, err, errlen);
+  sc_status st = sc_scene_load(roll ? scene_tmp : scene_path, all, nall, &scene, err, errlen);
   free(all);
   free(dirset);
   sc_setup setup = {0};
@@ -736,13 +830,22 @@ sc_status sc_resume(const char *dir, const char *const *sets, size_t nsets, cons
     sc_checkpoint_free(&ck);
     return st;
   }
-  /* from here on files change: run.nc's records move aside to be carried over */
+  /* from here on files change, each step such that a kill after it leaves a
+   * directory the next resume continues from */
+  stage(options, "begin");
+  if (!st) st = resume_scene(dir, scene, &ck, roll, scene_path, scene_tmp, options, err, errlen);
+  /* run.nc's records move aside to be carried over */
   char prev[4096] = "";
-  if (sc_scene_config(scene)->write_netcdf && ck.netcdf_records >= 0 && nc_path) {
+  if (!st && sc_scene_config(scene)->write_netcdf && ck.netcdf_records >= 0 && nc_path) {
     sc_path_join(prev, sizeof prev, dir, "run.nc.prev");
-    if (strcmp(nc_path, prev) && rename(nc_path, prev)) {
-      snprintf(err, errlen, "%s: cannot move aside to %s: %s", nc_path, prev, strerror(errno));
-      st = SC_ERR_IO;
+    if (strcmp(nc_path, prev)) {
+      if (rename(nc_path, prev)) {
+        snprintf(err, errlen, "%s: cannot move aside to %s: %s", nc_path, prev, strerror(errno));
+        st = SC_ERR_IO;
+      } else {
+        sc_sync_path(dir, 1);
+        stage(options, "moved-aside");
+      }
     }
   }
   if (!st) st = run_with_outputs(scene, &setup, &ck, prev[0] ? prev : NULL, options, report, err, errlen);

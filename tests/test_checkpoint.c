@@ -126,7 +126,8 @@ static double *read_var(int ncid, const char *name, size_t *count) {
   return x;
 }
 
-/* every record variable of two run.nc files equal to the bit */
+/* every record variable of two run.nc files equal to the bit (time and phi
+ * there, phi_field and u in both or neither) */
 static int same_netcdf(const char *a, const char *b) {
   static const char *const vars[] = {"time", "phi", "phi_field", "u"};
   char pa[1024], pb[1024];
@@ -141,7 +142,7 @@ static int same_netcdf(const char *a, const char *b) {
   for (int q = 0; q < 4 && same; q++) {
     size_t ca = 0, cb = 0;
     double *x = read_var(na, vars[q], &ca), *y = read_var(nb, vars[q], &cb);
-    same = x && y && ca == cb && memcmp(x, y, ca * sizeof *x) == 0;
+    same = x && y ? ca == cb && memcmp(x, y, ca * sizeof *x) == 0 : q >= 2 && !x && !y;
     free(x);
     free(y);
   }
@@ -240,7 +241,104 @@ static void check_method(const char *method) {
   sc_scene_free(&sr);
 }
 
+/* ---- a resume killed at each step where it changes files ---- */
+
+static const char *column =
+    "name: crash\n"
+    "species: {sizes: [1.5, 1.0]}\n"
+    "params: {C: 2, D: 0.2, P0: 0.5}\n"
+    "grid: {nz: 10}\n"
+    "initial: {phi: [0.5, 0.5]}\n"
+    "time: {t_end: 2, output_dt: 0.05}\n"
+    "solver: {method: heun, dt: 0.001}\n"
+    "output: {format: both, checkpoint_every: 0.5}\n"
+    "breakage: {fragments: {to: s2}, events: [{every: 0.5, from_time: 0.25, from: [s1], fraction: 0.05}]}\n";
+
+static const char *kill_stage;
+static void stage_kill(void *data, const char *stage) {
+  (void)data;
+  if (kill_stage && !strcmp(stage, kill_stage)) raise(SIGKILL);
+}
+
+/* sc_resume of dir to t_end 2.5 in a child, killed at stage (NULL: none).
+ * The child's fate: 0 finished, 1 died of SIGKILL, 2 anything else. */
+static int resume_child(const char *dir, const char *stage) {
+  fflush(NULL);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    kill_stage = stage;
+    const char *sets[] = {"time.t_end=2.5"};
+    sc_run_options opt = {.quiet = 1, .stage_hook = stage_kill};
+    sc_run_report rep;
+    char err[2048];
+    const sc_status st = sc_resume(dir, sets, 1, &opt, &rep, err, sizeof err);
+    if (st) fprintf(stderr, "resume %s: %s\n", dir, err);
+    _exit(st ? 3 : 0);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL ? 1 : WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : 2;
+}
+
+/* dir holds what the uninterrupted run to t = 2.5 in ref holds */
+static void expect_like_reference(const char *ref, const char *dir, const char *what) {
+  static const char *const names[] = {"column.csv", "segregation.csv", "events.csv", "sizes.csv"};
+  for (size_t k = 0; k < sizeof names / sizeof names[0]; k++)
+    EXPECT(same_file(ref, dir, names[k]), "%s: %s differs from the uninterrupted run's", what, names[k]);
+  EXPECT(same_netcdf(ref, dir), "%s: run.nc differs from the uninterrupted run's", what);
+  long len;
+  char *sum = slurp(dir, "summary.json", &len);
+  EXPECT(sum && strstr(sum, "\"status\": \"completed\""), "%s: summary.json does not say completed", what);
+  free(sum);
+  static const char *const gone[] = {"run.nc.tmp", "run.nc.prev", "scene.resolved.yaml.tmp"};
+  for (size_t k = 0; k < 3; k++) {
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", dir, gone[k]);
+    EXPECT(access(path, F_OK) != 0, "%s: %s left behind", what, gone[k]);
+  }
+}
+
+/* A run killed between checkpoints, then resumed with a later t_end and
+ * killed at each stage (a fresh copy for each; then all of them one after
+ * another in one directory), then resumed to the end: every time the
+ * uninterrupted run's bytes. */
+static void check_crash_stages(void) {
+  static const char *const stages[] = {"begin", "scene-checkpointed", "scene-renamed", "moved-aside",
+                                       "netcdf-created", "records-copied", "records-synced", "prev-removed",
+                                       "closing", "closed"};
+  char err[2048];
+  sc_run_report rep;
+  const sc_run_options quiet = {.quiet = 1};
+  const char *ref_sets[] = {"output.dir=crash_ref", "time.t_end=2.5"};
+  sc_scene *sref = t_scene(column, ref_sets, 2);
+  EXPECT(sc_run(sref, &quiet, &rep, err, sizeof err) == SC_OK, "crash reference: %s", err);
+  sc_scene_free(&sref);
+  const char *base_sets[] = {"output.dir=crash_base"};
+  sc_scene *sbase = t_scene(column, base_sets, 1);
+  EXPECT(run_killed(sbase, 1.2), "crash base: the child did not die of SIGKILL");
+  sc_scene_free(&sbase);
+  for (size_t k = 0; k < sizeof stages / sizeof stages[0]; k++) {
+    char dir[256], cmd[600];
+    snprintf(dir, sizeof dir, "crash_%s", stages[k]);
+    snprintf(cmd, sizeof cmd, "rm -rf %s && cp -r crash_base %s", dir, dir);
+    EXPECT(system(cmd) == 0, "%s", cmd);
+    EXPECT(resume_child(dir, stages[k]) == 1, "resume killed at %s: it did not reach that stage", stages[k]);
+    EXPECT(resume_child(dir, NULL) == 0, "resume after a kill at %s failed", stages[k]);
+    expect_like_reference("crash_ref", dir, stages[k]);
+  }
+  /* one kill after another in one directory */
+  static const char *const chain[] = {"scene-checkpointed", "scene-rolled-forward", "moved-aside", "records-copied",
+                                      "records-synced", "prev-removed", "closing", "closed"};
+  EXPECT(system("rm -rf crash_chain && cp -r crash_base crash_chain") == 0, "copying crash_base");
+  for (size_t k = 0; k < sizeof chain / sizeof chain[0]; k++)
+    EXPECT(resume_child("crash_chain", chain[k]) == 1, "chain: resume killed at %s: it did not reach that stage",
+           chain[k]);
+  EXPECT(resume_child("crash_chain", NULL) == 0, "chain: the last resume failed");
+  expect_like_reference("crash_ref", "crash_chain", "chain");
+}
+
 int main(void) {
+  check_crash_stages();
   check_method("heun");
   check_method("erk");
   check_method("imex");

@@ -65,6 +65,11 @@ typedef struct sc_run_options {
    * exactly as a resume from a checkpoint there does, so that a resumed run
    * can be compared bit for bit. 0: never. */
   double restart_at;
+  /* For tests: called with hook_data and the stage's name at each step at
+   * which a run or a resume changes its files ("moved-aside",
+   * "records-copied", "before-rename", ...: src/run.c), so that a test can
+   * kill the process there. NULL: never. */
+  void (*stage_hook)(void *data, const char *stage);
 } sc_run_options;
 
 typedef struct sc_run_report {

@@ -27,17 +27,6 @@ unsigned long sc_crc32(const void *data, size_t len) {
   return crc;
 }
 
-/* fsync of a file or a directory by name; 0 or -1 (errno set) */
-static int sync_path(const char *path, int directory) {
-  const int fd = open(path, directory ? O_RDONLY | O_DIRECTORY : O_RDONLY);
-  if (fd < 0) return -1;
-  const int rc = fsync(fd);
-  const int e = errno;
-  close(fd);
-  errno = e;
-  return rc;
-}
-
 int sc_checkpoint_write(const char *dir, sc_checkpoint *ck, char *err, size_t errlen) {
   char tmp[4096], path[4096];
   if (sc_path_join(path, sizeof path, dir, "checkpoint.nc") || sc_path_join(tmp, sizeof tmp, dir, "checkpoint.nc.tmp")) {
@@ -49,7 +38,7 @@ int sc_checkpoint_write(const char *dir, sc_checkpoint *ck, char *err, size_t er
   ck->state_crc = sc_crc32(ck->y, (size_t)ck->ncells * ck->m * sizeof *ck->y);
   ck->scene_crc = sc_crc32(ck->scene_text, strlen(ck->scene_text));
   if (nc->checkpoint_write(tmp, ck, err, errlen)) goto fail;
-  if (sync_path(tmp, 0)) {
+  if (sc_sync_path(tmp, 0)) {
     snprintf(err, errlen, "%s: fsync failed: %s", tmp, strerror(errno));
     goto fail;
   }
@@ -57,7 +46,7 @@ int sc_checkpoint_write(const char *dir, sc_checkpoint *ck, char *err, size_t er
     snprintf(err, errlen, "%s: cannot rename to %s: %s", tmp, path, strerror(errno));
     goto fail;
   }
-  sync_path(dir, 1); /* the rename itself; a file system that cannot sync a directory loses nothing else */
+  sc_sync_path(dir, 1); /* the rename itself; a file system that cannot sync a directory loses nothing else */
   return 0;
 fail:
   remove(tmp);

@@ -86,5 +86,12 @@ int sc_netcdf_close(sc_netcdf_writer *w, int finish, char *err, size_t errlen) {
     snprintf(err, errlen, "%s: cannot rename to %s: %s", w->tmp, w->path, strerror(errno));
     return -1;
   }
+  char dir[4096];
+  snprintf(dir, sizeof dir, "%s", w->path);
+  char *slash = strrchr(dir, '/');
+  if (slash) {
+    *slash = 0;
+    sc_sync_path(dir, 1); /* the rename itself */
+  }
   return 0;
 }

@@ -5,10 +5,22 @@
 #include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <fcntl.h>
+#include <unistd.h>
 
 int sc_path_join(char *buf, size_t len, const char *dir, const char *name) {
   const int k = snprintf(buf, len, "%s/%s", dir, name);
   return (k < 0 || (size_t)k >= len) ? -1 : 0;
+}
+
+int sc_sync_path(const char *path, int directory) {
+  const int fd = open(path, directory ? O_RDONLY | O_DIRECTORY : O_RDONLY);
+  if (fd < 0) return -1;
+  const int rc = fsync(fd);
+  const int e = errno;
+  close(fd);
+  errno = e;
+  return rc;
 }
 
 int sc_mkdir_p(const char *path, char *err, size_t errlen) {

@@ -8,5 +8,8 @@
 int sc_mkdir_p(const char *path, char *err, size_t errlen);
 /* Joins dir and name into buf; -1 when it does not fit. */
 int sc_path_join(char *buf, size_t len, const char *dir, const char *name);
+/* fsync of a file (directory 0) or of a directory (1, after a rename or
+ * remove in it) by name; 0, or -1 with errno set. */
+int sc_sync_path(const char *path, int directory);
 
 #endif
