@@ -611,17 +611,24 @@ sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_re
     sc_setup_free(&setup);
     return SC_ERR_IO;
   }
+  /* one writer per directory: a second one would cut the first's files */
+  const int lock = sc_dir_lock(c->out_dir, err, errlen);
+  if (lock < 0) {
+    sc_setup_free(&setup);
+    report->status = lock == -2 ? SC_ERR_SCENE : SC_ERR_IO;
+    return report->status;
+  }
   /* nothing of an earlier run here stays beside this one's files; nothing
    * else here is touched */
   sc_manifest_clear(c->out_dir, c->input_files, 2);
   const char *names[16];
-  if (sc_manifest_add(c->out_dir, names, run_files(c, names), err, errlen)) {
-    sc_setup_free(&setup);
+  sc_status st = SC_ERR_IO;
+  if (sc_manifest_add(c->out_dir, names, run_files(c, names), err, errlen))
     report->status = SC_ERR_IO;
-    return SC_ERR_IO;
-  }
-  const sc_status st = run_with_outputs(scene, &setup, NULL, NULL, options, report, err, errlen);
+  else
+    st = run_with_outputs(scene, &setup, NULL, NULL, options, report, err, errlen);
   sc_setup_free(&setup);
+  sc_dir_unlock(c->out_dir, lock);
   return st;
 }
 
@@ -749,10 +756,8 @@ static sc_status check_resume(const char *dir, const sc_scene *scene, const sc_s
   return SC_OK;
 }
 
-sc_status sc_resume(const char *dir, const char *const *sets, size_t nsets, const sc_run_options *options,
-                    sc_run_report *report, char *err, size_t errlen) {
-  memset(report, 0, sizeof *report);
-  report->status = SC_ERR_SCENE;
+static sc_status resume_locked(const char *dir, const char *const *sets, size_t nsets, const sc_run_options *options,
+                               sc_run_report *report, char *err, size_t errlen) {
   for (size_t i = 0; i < nsets; i++) {
     const char *eq = strchr(sets[i], '=');
     const size_t kl = eq ? (size_t)(eq - sets[i]) : strlen(sets[i]);
@@ -854,4 +859,18 @@ sc_status sc_resume(const char *dir, const char *const *sets, size_t nsets, cons
   sc_scene_free(&scene);
   sc_checkpoint_free(&ck);
   return st;
+}
+
+sc_status sc_resume(const char *dir, const char *const *sets, size_t nsets, const sc_run_options *options,
+                    sc_run_report *report, char *err, size_t errlen) {
+  memset(report, 0, sizeof *report);
+  report->status = SC_ERR_SCENE;
+  struct stat st;
+  if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) /* nothing to lock: refused for its missing checkpoint */
+    return resume_locked(dir, sets, nsets, options, report, err, errlen);
+  const int lock = sc_dir_lock(dir, err, errlen);
+  if (lock < 0) return report->status = lock == -2 ? SC_ERR_SCENE : SC_ERR_IO;
+  const sc_status rc = resume_locked(dir, sets, nsets, options, report, err, errlen);
+  sc_dir_unlock(dir, lock);
+  return rc;
 }

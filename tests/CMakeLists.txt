@@ -44,6 +44,7 @@ add_test(NAME lowmem COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lowmem_test.sh $<T
 set_tests_properties(lowmem PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME sweep_signal COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_signal_test.sh $<TARGET_FILE:segcrush>)
 add_test(NAME json COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/json_test.sh $<TARGET_FILE:segcrush>)
+add_test(NAME lock COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lock_test.sh $<TARGET_FILE:segcrush>)
 
 # Under the sanitizers every test, and every segcrush the shell tests start,
 # runs with the runtime options of SC_SANITIZE_TEST_ENV (CMakeLists.txt).

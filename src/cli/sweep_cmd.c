@@ -119,7 +119,7 @@ int sc_cli_sweep(int argc, char **argv) {
     if (o.mpi_size <= 1) o.stop = sc_cli_catch_stop_signals(); /* under mpirun the launcher has the signals */
     err[0] = 0;
     rc = sc_sweep_execute(sw, &o, err, sizeof err);
-    if (rc == 3) fprintf(stderr, "segcrush: sweep %s: %s\n", sw->name, err);
+    if (rc == 2 || rc == 3) fprintf(stderr, "segcrush: sweep %s: %s\n", sw->name, err);
     else if (rc >= 128)
       fprintf(stderr, "segcrush: sweep %s: stopped by signal %d; the running members checkpointed; run the same "
                       "command again to go on (completed members are skipped, interrupted ones resumed)\n",

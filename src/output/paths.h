@@ -12,4 +12,13 @@ int sc_path_join(char *buf, size_t len, const char *dir, const char *name);
  * remove in it) by name; 0, or -1 with errno set. */
 int sc_sync_path(const char *path, int directory);
 
+/* An advisory lock (flock) on the output directory dir, held until
+ * sc_dir_unlock: DIR/segcrush.lock, which holds the holder's pid (a kill
+ * releases the lock; the file it leaves is taken over). Returns the lock's
+ * descriptor; -2 with err naming the holder's pid when another process
+ * holds it; -1 with err set when it cannot be made. */
+int sc_dir_lock(const char *dir, char *err, size_t errlen);
+/* Removes the lock file and releases the lock (fd < 0: nothing). */
+void sc_dir_unlock(const char *dir, int fd);
+
 #endif

@@ -14,6 +14,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -139,6 +140,7 @@ static int run_forked(const sc_sweep *sw, const size_t *todo, size_t ntodo, int 
   }
   size_t next = 0;
   int rc = 0, forwarded = 0;
+  const pid_t manager = getpid();
   while (next < ntodo || p->running) {
     while (!rc && (int)p->running < jobs && next < ntodo && !stopping(stop)) {
       int slot = 0;
@@ -154,6 +156,10 @@ static int run_forked(const sc_sweep *sw, const size_t *todo, size_t ntodo, int 
         /* a group of its own: a terminal's Ctrl-C reaches the sweep, which
          * passes it on once (a second signal would stop the member at once) */
         setpgid(0, 0);
+        /* a member outlives no manager, not even one killed by SIGKILL: its
+         * death sends the member SIGTERM, which stops it at a checkpoint
+         * (so the next run of the sweep resumes it) */
+        if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || getppid() != manager) _exit(SC_ERR_RUN);
         const int st = sc_sweep_run_member(sw, todo[next], stop);
         fflush(NULL);
         _exit(st);
@@ -465,12 +471,14 @@ int sc_sweep_execute(const sc_sweep *sw, const sc_sweep_options *o, char *err, s
   sc_sweep_progress p = {.total = sw->nmembers, .t0 = sc_sweep_now(), .last = sc_sweep_now(), .quiet = o->quiet || !manager,
                          .tty = isatty(2), .name = sw->name};
   size_t ntodo = 0;
-  int rc = 0;
+  int rc = 0, lock = -1;
   char members[4096];
   err[0] = 0;
   if (manager) {
     snprintf(members, sizeof members, "%s/members", sw->out_dir);
     if (sc_mkdir_p(members, err, errlen)) rc = SC_ERR_IO;
+    /* one sweep per directory: a second would run the same members into the same files */
+    if (!rc && (lock = sc_dir_lock(sw->out_dir, err, errlen)) < 0) rc = lock == -2 ? SC_ERR_SCENE : SC_ERR_IO;
     for (size_t i = 0; !rc && i < sw->nmembers; i++) {
       status[i] = SC_MEMBER_NOT_RUN;
       if (member_state(sw, i) == MEMBER_DONE) {
@@ -508,6 +516,7 @@ int sc_sweep_execute(const sc_sweep *sw, const sc_sweep_options *o, char *err, s
     if (!rc || rc == SC_ERR_RUN)
       if (stopping(o->stop)) rc = 128 + (int)*o->stop; /* a later run of the sweep goes on from here */
   }
+  sc_dir_unlock(sw->out_dir, lock);
   free(status);
   free(todo);
   free(rows);
