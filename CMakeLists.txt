@@ -79,7 +79,7 @@ target_compile_definitions(segcrush_common PRIVATE _POSIX_C_SOURCE=200809L)
 # the core nor the executables link them. They are built beside segcrush,
 # where the loader looks for them; only their table is exported.
 add_library(segcrush_netcdf MODULE src/output/netcdf_run.c src/output/netcdf_checkpoint.c)
-target_link_libraries(segcrush_netcdf PRIVATE PkgConfig::NETCDF)
+target_link_libraries(segcrush_netcdf PRIVATE PkgConfig::NETCDF PkgConfig::ZLIB) # zlib: the checkpoint's CRC-32
 add_library(segcrush_plot MODULE src/output/plot.c src/output/lines.c src/output/plot_module.c
                                  $<TARGET_OBJECTS:segcrush_common>)
 target_link_libraries(segcrush_plot PRIVATE PkgConfig::PLPLOT m)

@@ -337,9 +337,127 @@ static void check_crash_stages(void) {
   expect_like_reference("crash_ref", "crash_chain", "chain");
 }
 
+/* ---- a checkpoint changed after it was written ---- */
+
+/* one change to the checkpoint at path (NetCDF calls, as a tool would make
+ * them); 0 when it was made */
+static int tamper(const char *path, int kind) {
+  int ncid, v, d, c, st = nc_open(path, NC_WRITE, &ncid);
+  if (st) return st;
+  const size_t at = 0;
+  long long x;
+  double y;
+  int a;
+  /* a variable replaced by one of the same name over a dimension of 4800 */
+  static const char *const grown[] = {"state", "mass0", "trigger_last"};
+  switch (kind) {
+  case 0: /* lower column.csv's recorded length by 37 bytes */
+    st = nc_inq_varid(ncid, "file_bytes", &v) || nc_get_var1_longlong(ncid, v, &at, &x) ||
+         (x -= 37, nc_put_var1_longlong(ncid, v, &at, &x));
+    break;
+  case 1:
+    st = nc_inq_varid(ncid, "file_rows", &v) || nc_get_var1_longlong(ncid, v, &at, &x) ||
+         (x += 1, nc_put_var1_longlong(ncid, v, &at, &x));
+    break;
+  case 2:
+    st = nc_inq_varid(ncid, "mass0", &v) || nc_get_var1_double(ncid, v, &at, &y) ||
+         (y += 1e-3, nc_put_var1_double(ncid, v, &at, &y));
+    break;
+  case 3:
+    st = nc_inq_varid(ncid, "trigger_armed", &v) || nc_get_var1_int(ncid, v, &at, &a) ||
+         (a = 1 - a, nc_put_var1_int(ncid, v, &at, &a));
+    break;
+  case 4: /* flip trigger_last's sign */
+    st = nc_inq_varid(ncid, "trigger_last", &v) || nc_get_var1_double(ncid, v, &at, &y) ||
+         (y = -y, nc_put_var1_double(ncid, v, &at, &y));
+    break;
+  case 5: {
+    const char *name = "column.csx";
+    st = nc_inq_varid(ncid, "file_name", &v) || nc_put_var1_string(ncid, v, &at, &name);
+    break;
+  }
+  case 6:
+    st = nc_get_att_double(ncid, NC_GLOBAL, "t", &y) || (y += 1e-9, nc_put_att_double(ncid, NC_GLOBAL, "t", NC_DOUBLE, 1, &y));
+    break;
+  case 7:
+    st = nc_get_att_longlong(ncid, NC_GLOBAL, "steps", &x) ||
+         (x += 1, nc_put_att_longlong(ncid, NC_GLOBAL, "steps", NC_INT64, 1, &x));
+    break;
+  case 8:
+    st = nc_inq_varid(ncid, "state", &v) || nc_put_att_text(ncid, v, "long_name", 3, "abc");
+    break;
+  case 9: { /* a counter with 100 values where one is read */
+    long long many[100] = {0};
+    st = nc_put_att_longlong(ncid, NC_GLOBAL, "steps", NC_INT64, 100, many);
+    break;
+  }
+  case 10:
+  case 11:
+  case 12: {
+    const char *name = grown[kind - 10];
+    char was[64];
+    snprintf(was, sizeof was, "%s_was", name);
+    static double zeros[4800 * 3];
+    st = nc_redef(ncid) || nc_inq_varid(ncid, name, &v) || nc_rename_var(ncid, v, was) ||
+         nc_def_dim(ncid, "big", 4800, &d);
+    if (!st && kind == 10) {
+      int dims[2];
+      st = nc_inq_dimid(ncid, "component", &c) || (dims[0] = d, dims[1] = c, nc_def_var(ncid, name, NC_DOUBLE, 2, dims, &v));
+    } else if (!st) {
+      st = nc_def_var(ncid, name, NC_DOUBLE, 1, &d, &v);
+    }
+    st = st || nc_enddef(ncid) || nc_put_var_double(ncid, v, zeros);
+    break;
+  }
+  }
+  return nc_close(ncid) || st;
+}
+
+/* sc_checkpoint_read of path in a child: 0 refused with a message holding
+ * words, 1 accepted, 2 refused otherwise, 3 crashed or hung */
+static int read_child(const char *path, const char *words) {
+  fflush(NULL);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    alarm(20);
+    sc_checkpoint ck;
+    char err[2048] = "";
+    const int rc = sc_checkpoint_read(path, &ck, err, sizeof err);
+    sc_checkpoint_free(&ck);
+    if (rc && !strstr(err, words)) fprintf(stderr, "%s: %s\n", path, err);
+    _exit(rc == 0 ? 1 : strstr(err, words) ? 0 : 2);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 3;
+}
+
+/* Every field of a real checkpoint changed in turn (among them those a
+ * resume trusts for cutting the tables and for the triggers), and variables
+ * and attributes given other shapes: each refused before use, none read
+ * past its room. */
+static void check_tampering(const char *real) {
+  char cmd[600];
+  snprintf(cmd, sizeof cmd, "cp %s tamper.nc", real);
+  EXPECT(system(cmd) == 0, "%s", cmd);
+  EXPECT(read_child("tamper.nc", "") == 1, "the untouched checkpoint is refused");
+  static const char *const what[] = {"file_bytes - 37", "file_rows + 1", "mass0 + 1e-3", "trigger_armed flipped",
+                                     "trigger_last's sign", "file_name", "attribute t + 1e-9", "attribute steps + 1",
+                                     "state's long_name", "steps with 100 values", "state(4800, component)",
+                                     "mass0(4800)", "trigger_last(4800)"};
+  for (int k = 0; k < (int)(sizeof what / sizeof what[0]); k++) {
+    EXPECT(system(cmd) == 0, "%s", cmd);
+    EXPECT(tamper("tamper.nc", k) == 0, "%s: the change could not be made", what[k]);
+    const int r = read_child("tamper.nc", "does not match");
+    EXPECT(r == 0, "%s: %s", what[k],
+           r == 1 ? "accepted" : r == 3 ? "the reader crashed or hung" : "refused without naming the checksum");
+  }
+}
+
 int main(void) {
   check_crash_stages();
   check_method("heun");
+  check_tampering("ck_heun_whole/checkpoint.nc");
   check_method("erk");
   check_method("imex");
   return t_finish("test_checkpoint");

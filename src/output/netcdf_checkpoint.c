@@ -1,18 +1,151 @@
 /* segcrush_netcdf.so, checkpoint.nc as NetCDF-4 (docs/checkpoint.md lists
- * every variable and attribute). The state is stored with HDF5's Fletcher-32
- * filter, so a flipped byte in it fails the read, and with its own CRC-32
- * beside it (computed and checked by the core, checkpoint.c, which also
- * syncs and renames the file). */
+ * every variable and attribute). One CRC-32 over every dimension, variable
+ * and attribute (checkpoint_crc32) is verified before anything in the file
+ * is used, and every variable is read into room sized from its own shape
+ * and checked against the dimensions it must have. The state is also stored
+ * with HDF5's Fletcher-32 filter and with its own CRC-32 beside it (checked
+ * by the core, checkpoint.c, which also syncs and renames the file). */
 #include <netcdf.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <zlib.h>
 
 #include "output/netcdf_module.h"
 #include "segcrush/segcrush.h"
 
 #define FORMAT_NAME "segcrush checkpoint"
-#define FORMAT_VERSION 1
+#define FORMAT_VERSION 2 /* 1: before checkpoint_crc32 */
+#define CONTENT_CRC "checkpoint_crc32"
+/* no variable or attribute of a checkpoint is larger (a 10-species state of
+ * 13 million cells); a file that says otherwise is refused before reading */
+#define MAX_BYTES ((size_t)1 << 30)
+
+/* ---- the CRC-32 over the file's contents ----
+ * Fed, in the file's own order: each dimension's name and length; each
+ * global attribute (but checkpoint_crc32) and each variable with its type,
+ * dimensions, attributes and values. Strings with their NUL, numbers as
+ * 8-byte little- or big-endian as the machine has them (a checkpoint is
+ * verified where it is resumed, by the same build). */
+typedef struct digest {
+  int ncid;
+  uLong crc;
+  int status; /* the first NetCDF error, or NC_ENOMEM, NC_EMAXDIMS for "too large" */
+} digest;
+
+static void feed(digest *d, const void *p, size_t n) {
+  const unsigned char *b = p;
+  while (n > 0) {
+    const uInt k = n > (1u << 30) ? (1u << 30) : (uInt)n;
+    d->crc = crc32(d->crc, b, k);
+    b += k;
+    n -= k;
+  }
+}
+static void feed_size(digest *d, size_t v) {
+  const uint64_t x = v;
+  feed(d, &x, sizeof x);
+}
+static void feed_text(digest *d, const char *s) { feed(d, s, strlen(s) + 1); }
+static int failed(digest *d, int st) {
+  if (st != NC_NOERR && d->status == NC_NOERR) d->status = st;
+  return st != NC_NOERR;
+}
+
+/* len values of type (strings: pointers) into fresh room; NULL when too large */
+static void *room(digest *d, nc_type type, size_t len, size_t *size) {
+  size_t one = 0;
+  if (type < NC_BYTE || type > NC_STRING) { /* the atomic types only: no user types here */
+    failed(d, NC_EBADTYPE);
+    return NULL;
+  }
+  if (failed(d, nc_inq_type(d->ncid, type, NULL, &one))) return NULL;
+  if (one == 0 || (len && one > MAX_BYTES / len)) {
+    failed(d, NC_EMAXDIMS);
+    return NULL;
+  }
+  *size = one * len;
+  void *p = malloc(*size + 1);
+  if (!p) failed(d, NC_ENOMEM);
+  return p;
+}
+
+static void feed_values(digest *d, nc_type type, size_t len, void *values, size_t size) {
+  if (type == NC_STRING) {
+    char **v = values;
+    for (size_t k = 0; k < len; k++) feed_text(d, v[k] ? v[k] : "");
+    nc_free_string(len, v);
+  } else {
+    feed(d, values, size);
+  }
+}
+
+static void feed_atts(digest *d, int ncid, int var, int natts) {
+  for (int a = 0; a < natts && d->status == NC_NOERR; a++) {
+    char name[NC_MAX_NAME + 1];
+    nc_type type;
+    size_t len, size;
+    if (failed(d, nc_inq_attname(ncid, var, a, name)) || failed(d, nc_inq_att(ncid, var, name, &type, &len))) return;
+    if (var == NC_GLOBAL && !strcmp(name, CONTENT_CRC)) continue;
+    feed_text(d, name);
+    feed_size(d, (size_t)type);
+    feed_size(d, len);
+    void *v = room(d, type, len, &size);
+    if (!v) return;
+    if (!failed(d, nc_get_att(ncid, var, name, v))) feed_values(d, type, len, v, size);
+    free(v);
+  }
+}
+
+static uLong content_crc(int ncid, int *status) {
+  digest d = {ncid, crc32(0L, Z_NULL, 0), NC_NOERR};
+  int ndims, nvars, natts, unlim;
+  int dimids[NC_MAX_DIMS];
+  if (failed(&d, nc_inq(ncid, &ndims, &nvars, &natts, &unlim))) goto done;
+  if (ndims > NC_MAX_DIMS) {
+    failed(&d, NC_EMAXDIMS);
+    goto done;
+  }
+  if (failed(&d, nc_inq_dimids(ncid, &ndims, dimids, 0))) goto done;
+  for (int k = 0; k < ndims; k++) {
+    char name[NC_MAX_NAME + 1];
+    size_t len;
+    if (failed(&d, nc_inq_dim(ncid, dimids[k], name, &len))) goto done;
+    feed_text(&d, name);
+    feed_size(&d, len);
+  }
+  feed_atts(&d, ncid, NC_GLOBAL, natts);
+  for (int v = 0; v < nvars && d.status == NC_NOERR; v++) {
+    char name[NC_MAX_NAME + 1];
+    nc_type type;
+    int nd, vd[NC_MAX_VAR_DIMS], na;
+    if (failed(&d, nc_inq_varndims(ncid, v, &nd))) break;
+    if (nd > NC_MAX_VAR_DIMS) {
+      failed(&d, NC_EMAXDIMS);
+      break;
+    }
+    if (failed(&d, nc_inq_var(ncid, v, name, &type, &nd, vd, &na))) break;
+    feed_text(&d, name);
+    feed_size(&d, (size_t)type);
+    size_t count = 1;
+    for (int k = 0; k < nd; k++) {
+      size_t len;
+      if (failed(&d, nc_inq_dimlen(ncid, vd[k], &len))) goto done;
+      feed_size(&d, (size_t)vd[k]);
+      count = len && count > MAX_BYTES / len ? MAX_BYTES + 1 : count * len;
+    }
+    feed_atts(&d, ncid, v, na);
+    size_t size;
+    void *values = d.status == NC_NOERR ? room(&d, type, count, &size) : NULL;
+    if (!values) break;
+    if (!failed(&d, count ? nc_get_var(ncid, v, values) : NC_NOERR)) feed_values(&d, type, count, values, size);
+    free(values);
+  }
+done:
+  *status = d.status;
+  return d.crc;
+}
 
 #define NCW(call)                                                                         \
   do {                                                                                    \
@@ -113,6 +246,12 @@ int sc_ncmod_checkpoint_write(const char *tmp, const sc_checkpoint *ck, char *er
     NCW(nc_put_var1_longlong(ncid, vfbytes, &at, &bytes));
   }
   {
+    int st;
+    const uLong crc = content_crc(ncid, &st);
+    NCW(st);
+    NCW(put_long(ncid, CONTENT_CRC, (long)crc));
+  }
+  {
     const int st = nc_close(ncid);
     ncid = -1;
     if (st != NC_NOERR) {
@@ -136,18 +275,30 @@ fail:
     }                                                                                              \
   } while (0)
 
+/* a global attribute holding one number (of any numeric type) */
+static int scalar_att(int ncid, const char *name) {
+  nc_type type;
+  size_t len;
+  const int st = nc_inq_att(ncid, NC_GLOBAL, name, &type, &len);
+  return st != NC_NOERR ? st : len != 1 || type == NC_CHAR || type == NC_STRING ? NC_EBADTYPE : NC_NOERR;
+}
 static int get_long(int ncid, const char *name, long *v) {
   long long x = 0;
-  const int st = nc_get_att_longlong(ncid, NC_GLOBAL, name, &x);
+  int st = scalar_att(ncid, name);
+  if (st == NC_NOERR) st = nc_get_att_longlong(ncid, NC_GLOBAL, name, &x);
   *v = (long)x;
   return st;
 }
-static int get_double(int ncid, const char *name, double *v) { return nc_get_att_double(ncid, NC_GLOBAL, name, v); }
+static int get_double(int ncid, const char *name, double *v) {
+  const int st = scalar_att(ncid, name);
+  return st != NC_NOERR ? st : nc_get_att_double(ncid, NC_GLOBAL, name, v);
+}
 
 /* A text attribute as a fresh NUL-terminated string, or NULL. */
 static char *get_text(int ncid, const char *name) {
   size_t len = 0;
-  if (nc_inq_attlen(ncid, NC_GLOBAL, name, &len) != NC_NOERR) return NULL;
+  nc_type type;
+  if (nc_inq_att(ncid, NC_GLOBAL, name, &type, &len) != NC_NOERR || type != NC_CHAR || len > MAX_BYTES) return NULL;
   char *s = malloc(len + 1);
   if (!s) return NULL;
   if (nc_get_att_text(ncid, NC_GLOBAL, name, s) != NC_NOERR) {
@@ -164,6 +315,21 @@ static int dim_len(int ncid, const char *name, size_t *len) {
   return st != NC_NOERR ? st : nc_inq_dimlen(ncid, d, len);
 }
 
+/* The variable name, if its shape is exactly the dimensions dims (names, n
+ * of them); its id. NC_EBADDIM when it has another shape. */
+static int shaped_var(int ncid, const char *name, const char *const *dims, int n, int *v) {
+  int st = nc_inq_varid(ncid, name, v), nd;
+  if (st == NC_NOERR) st = nc_inq_varndims(ncid, *v, &nd);
+  if (st != NC_NOERR) return st;
+  int vd[NC_MAX_VAR_DIMS];
+  if (nd != n || nc_inq_vardimid(ncid, *v, vd) != NC_NOERR) return NC_EBADDIM;
+  for (int k = 0; k < n; k++) {
+    int want;
+    if (nc_inq_dimid(ncid, dims[k], &want) != NC_NOERR || vd[k] != want) return NC_EBADDIM;
+  }
+  return NC_NOERR;
+}
+
 int sc_ncmod_checkpoint_read(const char *path, sc_checkpoint *ck, char *err, size_t errlen) {
   int ncid = -1, v;
   NCR(nc_open(path, NC_NOWRITE, &ncid), "open");
@@ -172,8 +338,27 @@ int sc_ncmod_checkpoint_read(const char *path, sc_checkpoint *ck, char *err, siz
   free(format);
   long version = 0;
   if (!ours || get_long(ncid, "format_version", &version) || version != FORMAT_VERSION) {
-    snprintf(err, errlen, "%s: not a segcrush checkpoint of format version %d", path, FORMAT_VERSION);
+    snprintf(err, errlen, "%s: not a segcrush checkpoint of format version %d%s", path, FORMAT_VERSION,
+             ours && version == 1 ? " (version 1 carries no checksum over its contents, so it cannot be verified: "
+                                    "run the scene again)"
+                                  : "");
     goto fail;
+  }
+  /* everything in the file checked before any of it is used */
+  {
+    long stored = 0;
+    int st;
+    const uLong crc = content_crc(ncid, &st);
+    if (st != NC_NOERR) {
+      snprintf(err, errlen, "%s: not a readable segcrush checkpoint (reading it whole: %s); the checkpoint is corrupt", path,
+               st == NC_EMAXDIMS ? "a variable or attribute is larger than a checkpoint's can be" : nc_strerror(st));
+      goto fail;
+    }
+    if (get_long(ncid, CONTENT_CRC, &stored) || (unsigned long)stored != (unsigned long)crc) {
+      snprintf(err, errlen, "%s: the CRC-32 over its contents does not match the one stored with it (%s); the checkpoint is corrupt",
+               path, CONTENT_CRC);
+      goto fail;
+    }
   }
   size_t ncells, m, n, nroots = 0, nfiles = 0;
   NCR(dim_len(ncid, "cell", &ncells), "dimension cell");
@@ -185,6 +370,13 @@ int sc_ncmod_checkpoint_read(const char *path, sc_checkpoint *ck, char *err, siz
     snprintf(err, errlen, "%s: %zu output files listed; at most %d", path, nfiles, SC_CHECKPOINT_FILES);
     goto fail;
   }
+  if (ncells == 0 || m == 0 || m > n || n > 100000 || nroots > 100000 || ncells > MAX_BYTES / sizeof(double) / m) {
+    snprintf(err, errlen, "%s: not a segcrush checkpoint (%zu cells x %zu unknowns, %zu species, %zu triggers)", path,
+             ncells, m, n, nroots);
+    goto fail;
+  }
+  static const char *const state_dims[] = {"cell", "component"}, *const sp_dims[] = {"species"},
+                           *const root_dims[] = {"root"}, *const file_dims[] = {"file"};
   ck->ncells = (long)ncells, ck->m = (int)m, ck->n = (int)n, ck->nroots = (int)nroots, ck->nfiles = (int)nfiles;
   ck->y = malloc(ncells * m * sizeof *ck->y);
   ck->mass0 = malloc(n * sizeof *ck->mass0);
@@ -194,21 +386,25 @@ int sc_ncmod_checkpoint_read(const char *path, sc_checkpoint *ck, char *err, siz
     snprintf(err, errlen, "%s: out of memory reading the checkpoint", path);
     goto fail;
   }
-  NCR(nc_inq_varid(ncid, "state", &v), "variable state");
+  /* each read into room its variable's shape fills exactly */
+  NCR(shaped_var(ncid, "state", state_dims, 2, &v), "variable state(cell, component)");
   NCR(nc_get_var_double(ncid, v, ck->y), "reading the state (a checksum failure means the file is corrupt)");
-  NCR(nc_inq_varid(ncid, "mass0", &v), "variable mass0");
+  NCR(shaped_var(ncid, "mass0", sp_dims, 1, &v), "variable mass0(species)");
   NCR(nc_get_var_double(ncid, v, ck->mass0), "reading mass0");
   if (nroots) {
-    NCR(nc_inq_varid(ncid, "trigger_armed", &v), "variable trigger_armed");
+    NCR(shaped_var(ncid, "trigger_armed", root_dims, 1, &v), "variable trigger_armed(root)");
     NCR(nc_get_var_int(ncid, v, ck->armed), "reading trigger_armed");
-    NCR(nc_inq_varid(ncid, "trigger_last", &v), "variable trigger_last");
+    NCR(shaped_var(ncid, "trigger_last", root_dims, 1, &v), "variable trigger_last(root)");
     NCR(nc_get_var_double(ncid, v, ck->gprev), "reading trigger_last");
   }
   if (nfiles) {
     int vn, vr, vb;
-    NCR(nc_inq_varid(ncid, "file_name", &vn), "variable file_name");
-    NCR(nc_inq_varid(ncid, "file_rows", &vr), "variable file_rows");
-    NCR(nc_inq_varid(ncid, "file_bytes", &vb), "variable file_bytes");
+    nc_type tn;
+    NCR(shaped_var(ncid, "file_name", file_dims, 1, &vn), "variable file_name(file)");
+    NCR(nc_inq_vartype(ncid, vn, &tn), "variable file_name");
+    NCR(tn == NC_STRING ? NC_NOERR : NC_EBADTYPE, "variable file_name");
+    NCR(shaped_var(ncid, "file_rows", file_dims, 1, &vr), "variable file_rows(file)");
+    NCR(shaped_var(ncid, "file_bytes", file_dims, 1, &vb), "variable file_bytes(file)");
     for (size_t f = 0; f < nfiles; f++) {
       char *name = NULL;
       long long rows, bytes;
@@ -217,6 +413,11 @@ int sc_ncmod_checkpoint_read(const char *path, sc_checkpoint *ck, char *err, siz
       nc_free_string(1, &name);
       NCR(nc_get_var1_longlong(ncid, vr, &f, &rows), "reading file_rows");
       NCR(nc_get_var1_longlong(ncid, vb, &f, &bytes), "reading file_bytes");
+      if (rows < 1 || bytes < 0) {
+        snprintf(err, errlen, "%s: not a segcrush checkpoint (%s: %lld lines, %lld bytes)", path, ck->file_name[f], rows,
+                 bytes);
+        goto fail;
+      }
       ck->file_rows[f] = (long)rows, ck->file_bytes[f] = (long)bytes;
     }
   }
