@@ -325,7 +325,8 @@ static FILE *open_table(const char *dir, const char *name, const char *header, c
 
 /* The resolved scene as text, for run.nc's attribute. */
 static char *read_text(const char *path) {
-  FILE *f = fopen(path, "rb");
+  char why[512];
+  FILE *f = sc_fopen_regular(path, "rb", 16u << 20, "scene", why, sizeof why);
   if (!f) return NULL;
   char *buf = NULL;
   size_t len = 0, cap = 0;
@@ -696,8 +697,9 @@ static sc_status resume_scene(const char *dir, const sc_scene *scene, sc_checkpo
  * finished one. NULL when none exists. */
 static const char *earlier_netcdf(const char *dir, char *path, size_t len) {
   static const char *const names[] = {"run.nc.prev", "run.nc.tmp", "run.nc"};
-  for (size_t k = 0; k < 3; k++)
-    if (!sc_path_join(path, len, dir, names[k]) && access(path, F_OK) == 0) return path;
+  struct stat st;
+  for (size_t k = 0; k < 3; k++) /* a FIFO or a device would block NetCDF's open, and is not one */
+    if (!sc_path_join(path, len, dir, names[k]) && stat(path, &st) == 0 && S_ISREG(st.st_mode)) return path;
   return NULL;
 }
 
@@ -735,11 +737,12 @@ static sc_status check_resume(const char *dir, const sc_scene *scene, const sc_s
   for (int k = 0; k < 5; k++) {
     if (!want_csv[k]) continue;
     const long bytes = checkpoint_bytes(ck, names[k]);
-    char path[4096];
-    FILE *f = sc_path_join(path, sizeof path, dir, names[k]) ? NULL : fopen(path, "rb");
+    char path[4096], why[4600] = "missing";
+    FILE *f = sc_path_join(path, sizeof path, dir, names[k]) ? NULL : sc_fopen_regular(path, "rb", 0, "table", why, sizeof why);
     long have = -1;
     if (f && fseek(f, 0, SEEK_END) == 0) have = ftell(f);
     if (f) fclose(f);
+    if (!f && access(path, F_OK) == 0) return refuse(err, errlen, "%s", why);
     if (bytes < 0 || have < bytes)
       return refuse(err, errlen, "%s/%s: %s; the checkpoint needs its first %ld bytes", dir, names[k],
                     have < 0 ? "missing" : "shorter than the checkpoint says", bytes);

@@ -346,7 +346,7 @@ bi_scene | sed '$a velocity: {profile: table, file: bad_header.csv, periodic: tr
   | expect_file_error table_bad_header "bad_header.csv:1:9" "header entry 4, 'x', must be a height in [0, 1]"
 mkdir -p a_directory
 bi_scene | sed 's|initial: {phi: \[0.5, 0.5\]}|initial: {field: a_directory}|' \
-  | expect_error field_directory 5:18 "initial.field: $work/a_directory: cannot read: Is a directory"
+  | expect_error field_directory 5:18 "initial.field: $work/a_directory: the table is a directory; it must be a regular file"
 bi_scene | sed 's/params: {C: 2, D: 0.2, P0: 0.5}/physical: {s: 0.1, T: 1e300, c: 1e-10, rho: 1600}/' \
   | expect_error physical_subnormal 3:11 "C must be a positive normal number"
 bi_scene | sed 's/C: 2,/C: 1e-310,/' | expect_error params_subnormal 3:13 "params.C = 1e-310 is below the smallest normal number"

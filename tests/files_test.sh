@@ -50,4 +50,38 @@ mkdir -p pics/plots && cp mine.png pics/plots/mine.png
 [ -f pics/plots/phi_a.png ] && [ -f pics/plots/all_species.png ] && ok || bad "the new pictures are missing"
 cmp -s pics/plots/mine.png mine.png && ok || bad "a picture the user put into plots/ was removed"
 
+# inputs that never end: a FIFO (no writer) or a device, as every file a
+# command reads, is refused at once with exit 2 (timeout: it must not hang)
+mkfifo fifo
+never() { # what, expected words, command...
+  local what="$1" words="$2"
+  shift 2
+  local out rc
+  out=$(timeout 20 "$@" 2>&1 < /dev/null)
+  rc=$?
+  [ "$rc" = 2 ] && ok || bad "$what: exit $rc, not 2 (124: it hung) ($out)"
+  case "$out" in *"$words"*) ok ;; *) bad "$what: message lacks '$words': $out" ;; esac
+}
+never "FIFO as the scene" "is a FIFO" "$bin" run fifo --quiet
+never "FIFO as initial.field" "is a FIFO" "$bin" run s.yaml --out ff --set initial.field="$work/fifo" --quiet
+never "/dev/zero as initial.field" "is a device" "$bin" run s.yaml --out ff --set initial.field=/dev/zero --quiet
+never "FIFO as velocity.file" "is a FIFO" "$bin" run t.yaml --out ff --set velocity.profile=table \
+  --set velocity.file="$work/fifo" --quiet
+never "FIFO as the sweep file" "is a FIFO" "$bin" sweep fifo --out ff --quiet
+printf 'name: fs\nscene: fifo\nvary:\n  params.D: [0.2, 0.3]\n' > fs.yaml
+never "FIFO as a sweep's base scene" "is a FIFO" "$bin" sweep fs.yaml --out ff --quiet
+"$bin" run t.yaml --out ck --checkpoint-every 0.1 --set time.t_end=0.3 --quiet || bad "checkpointed run failed"
+mv ck/segregation.csv ck/seg.keep && mkfifo ck/segregation.csv
+never "FIFO as a resumed table" "is a FIFO" "$bin" resume ck --set time.t_end=0.5 --quiet
+rm ck/segregation.csv && mv ck/seg.keep ck/segregation.csv
+mv ck/checkpoint.nc ck/ck.keep && mkfifo ck/checkpoint.nc
+never "FIFO as the checkpoint" "not a regular file" "$bin" resume ck --set time.t_end=0.5 --quiet
+# a CSV larger than the 16 MiB cap, and one of random bytes: refused, the bytes shown escaped
+head -c 17000000 /dev/zero | tr '\0' '0' > big.csv
+never "17 MB initial.field" "larger than 16 MiB" "$bin" run s.yaml --out ff --set initial.field="$work/big.csv" --quiet
+{ echo column,cell,s1,s2; printf '0,0,\x01\x9b\xff\xfe\x1b[31m,0.5\n'; } > raw.csv
+out=$("$bin" run s.yaml --out ff --set initial.field="$work/raw.csv" --quiet 2>&1)
+case "$out" in *'\x01\x9b\xff\xfe\x1b[31m'*) ok ;; *) bad "random bytes not shown escaped: $out" ;; esac
+printf '%s' "$out" | LC_ALL=C grep -q "[^[:print:][:space:]]" && bad "the message holds raw non-text bytes" || ok
+
 finish files_test

@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <zlib.h>
 
@@ -55,9 +56,14 @@ fail:
 
 int sc_checkpoint_read(const char *path, sc_checkpoint *ck, char *err, size_t errlen) {
   memset(ck, 0, sizeof *ck);
-  if (access(path, F_OK)) {
+  struct stat st;
+  if (stat(path, &st)) {
     snprintf(err, errlen, "%s: no checkpoint (%s); a run writes one with output.checkpoint_every or when a signal stops it",
              path, strerror(errno));
+    return -1;
+  }
+  if (!S_ISREG(st.st_mode)) { /* a FIFO would block NetCDF's open */
+    snprintf(err, errlen, "%s: not a regular file, so not a checkpoint", path);
     return -1;
   }
   const sc_netcdf_module *nc = sc_netcdf_module_load(path, err, errlen);

@@ -107,3 +107,79 @@ void sc_dir_unlock(const char *dir, int fd) {
   if (!sc_path_join(path, sizeof path, dir, SC_LOCK_NAME)) unlink(path); /* while held: see sc_dir_lock */
   close(fd);
 }
+
+FILE *sc_fopen_regular(const char *path, const char *mode, size_t max_bytes, const char *what, char *err,
+                       size_t errlen) {
+  const int rw = strchr(mode, '+') != NULL;
+  const int fd = open(path, (rw ? O_RDWR : O_RDONLY) | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+  if (fd < 0) {
+    snprintf(err, errlen, "%s: cannot open the %s: %s", path, what, strerror(errno));
+    return NULL;
+  }
+  struct stat st;
+  const char *kind = NULL;
+  if (fstat(fd, &st) != 0) kind = "a file that cannot be examined";
+  else if (S_ISFIFO(st.st_mode)) kind = "a FIFO";
+  else if (S_ISDIR(st.st_mode)) kind = "a directory";
+  else if (S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode)) kind = "a device";
+  else if (S_ISSOCK(st.st_mode)) kind = "a socket";
+  else if (!S_ISREG(st.st_mode)) kind = "not a regular file";
+  if (kind) {
+    snprintf(err, errlen, "%s: the %s is %s; it must be a regular file", path, what, kind);
+    close(fd);
+    return NULL;
+  }
+  if (max_bytes && (unsigned long long)st.st_size > max_bytes) {
+    snprintf(err, errlen, "%s: the %s is larger than %zu MiB (%lld bytes)", path, what, max_bytes >> 20,
+             (long long)st.st_size);
+    close(fd);
+    return NULL;
+  }
+  const int flags = fcntl(fd, F_GETFL);
+  FILE *f = flags == -1 || fcntl(fd, F_SETFL, flags & ~O_NONBLOCK) == -1 ? NULL : fdopen(fd, mode);
+  if (!f) {
+    snprintf(err, errlen, "%s: cannot open the %s: %s", path, what, strerror(errno));
+    close(fd);
+  }
+  return f;
+}
+
+/* the length of the valid UTF-8 sequence at s (of at most n bytes), 0 if none */
+static size_t utf8_length(const unsigned char *s, size_t n) {
+  size_t k = s[0] >= 0xf0 && s[0] <= 0xf4 ? 4 : s[0] >= 0xe0 ? 3 : s[0] >= 0xc2 && s[0] < 0xe0 ? 2 : 0;
+  if (!k || k > n) return 0;
+  for (size_t i = 1; i < k; i++)
+    if ((s[i] & 0xc0) != 0x80) return 0;
+  if (k == 3 && ((s[0] == 0xe0 && s[1] < 0xa0) || (s[0] == 0xed && s[1] >= 0xa0))) return 0; /* overlong, surrogate */
+  if (k == 4 && ((s[0] == 0xf0 && s[1] < 0x90) || (s[0] == 0xf4 && s[1] >= 0x90))) return 0;
+  return k;
+}
+
+char *sc_escape_text(char *buf, size_t len, const char *s, size_t n) {
+  const unsigned char *u = (const unsigned char *)s;
+  size_t o = 0;
+  for (size_t i = 0; i < n && u[i]; i++) {
+    char piece[8];
+    size_t k = u[i] >= 0x80 ? utf8_length(u + i, n - i) : 0, w;
+    if (k) {
+      memcpy(piece, u + i, k);
+      w = k;
+      i += k - 1;
+    } else if (u[i] >= 0x20 && u[i] < 0x7f) {
+      piece[0] = (char)u[i];
+      w = 1;
+    } else {
+      w = (size_t)snprintf(piece, sizeof piece, "\\x%02x", u[i]);
+    }
+    if (len < 4) break;
+    if (o + w + 4 > len) { /* o + 4 <= len always: room for "..." and the NUL */
+      memcpy(buf + o, "...", 3);
+      o += 3;
+      break;
+    }
+    memcpy(buf + o, piece, w);
+    o += w;
+  }
+  if (len) buf[o] = 0;
+  return buf;
+}

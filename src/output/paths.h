@@ -3,6 +3,7 @@
 #define SC_PATHS_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 /* mkdir -p; 0 or -1 with err set. */
 int sc_mkdir_p(const char *path, char *err, size_t errlen);
@@ -11,6 +12,18 @@ int sc_path_join(char *buf, size_t len, const char *dir, const char *name);
 /* fsync of a file (directory 0) or of a directory (1, after a rename or
  * remove in it) by name; 0, or -1 with errno set. */
 int sc_sync_path(const char *path, int directory);
+
+/* fopen of an input (mode "r", "rb" or "r+") that is a regular file of at
+ * most max_bytes (0: any size). A FIFO, a device, a directory or a socket
+ * is refused, and opening one never blocks (a FIFO without a writer would
+ * wait in open() forever). NULL with err saying why, what the path names. */
+FILE *sc_fopen_regular(const char *path, const char *mode, size_t max_bytes, const char *what, char *err,
+                       size_t errlen);
+/* The first n bytes of s (or up to its NUL) as text for a message: printable
+ * ASCII and valid UTF-8 as they are, every other byte as \xNN; always
+ * NUL-terminated in buf (len > 0), cut short with "..." when it does not fit.
+ * Returns buf. */
+char *sc_escape_text(char *buf, size_t len, const char *s, size_t n);
 
 /* An advisory lock (flock) on the output directory dir, held until
  * sc_dir_unlock: DIR/segcrush.lock, which holds the holder's pid (a kill

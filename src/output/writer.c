@@ -92,8 +92,9 @@ int sc_column_open(sc_column_writer *w, const char *dir, const sc_config *cfg, c
 }
 
 FILE *sc_table_reopen(const char *path, long bytes, char *err, size_t errlen) {
-  FILE *f = fopen(path, "r+");
-  if (!f || ftruncate(fileno(f), (off_t)bytes) != 0 || fseek(f, 0, SEEK_END) != 0) {
+  FILE *f = sc_fopen_regular(path, "r+", 0, "table", err, errlen);
+  if (!f) return NULL;
+  if (ftruncate(fileno(f), (off_t)bytes) != 0 || fseek(f, 0, SEEK_END) != 0) {
     snprintf(err, errlen, "%s: cannot cut back to %ld bytes for the resumed run: %s", path, bytes, strerror(errno));
     if (f) fclose(f);
     return NULL;

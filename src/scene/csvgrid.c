@@ -6,6 +6,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "output/paths.h"
+
+/* as the scene reader's: a table of inputs is never this large */
+#define SC_CSV_MAX_BYTES (16u << 20)
+
 static char *trim(char *s) {
   while (*s == ' ' || *s == '\t') s++;
   char *e = s + strlen(s);
@@ -32,11 +37,8 @@ int sc_csvgrid_column(const sc_csvgrid *g, const char *name) {
 
 int sc_csvgrid_read(const char *path, sc_csvgrid *g, char *err, size_t errlen) {
   memset(g, 0, sizeof *g);
-  FILE *f = fopen(path, "r");
-  if (!f) {
-    snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
-    return -1;
-  }
+  FILE *f = sc_fopen_regular(path, "r", SC_CSV_MAX_BYTES, "table", err, errlen);
+  if (!f) return -1;
   int whole_file = 0; /* a failure of the file itself (not of a cell): the caller names where it was asked for */
   char *buf = NULL;
   size_t cap = 0;
@@ -89,8 +91,10 @@ int sc_csvgrid_read(const char *path, sc_csvgrid *g, char *err, size_t errlen) {
       errno = 0;
       row[k] = strtod(cell, &end);
       if (!*cell || *end || (errno && fabs(row[k]) > 1) || !isfinite(row[k])) { /* underflow is fine */
+        char shown[96], header[96];
         snprintf(err, errlen, "%s:%ld:%ld: error: '%s' is not a finite number (column '%s'; every data cell is a number)",
-                 path, lineno, col, cell, g->header[k]);
+                 path, lineno, col, sc_escape_text(shown, sizeof shown, cell, strlen(cell)),
+                 sc_escape_text(header, sizeof header, g->header[k], strlen(g->header[k])));
         goto done;
       }
       if (!comma && k + 1 < g->ncols) {

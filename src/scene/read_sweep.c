@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "output/paths.h"
 #include "reader.h"
 #include "sweep.h"
 
@@ -19,11 +20,8 @@ static char *dup_str(const char *s) {
 }
 
 static sc_status read_text(const char *path, char **text, size_t *len, char *err, size_t errlen) {
-  FILE *f = fopen(path, "rb");
-  if (!f) {
-    snprintf(err, errlen, "%s: cannot open the sweep file: %s", path, strerror(errno));
-    return SC_ERR_SCENE;
-  }
+  FILE *f = sc_fopen_regular(path, "rb", 0, "sweep file", err, errlen);
+  if (!f) return SC_ERR_SCENE;
   const size_t cap = 4u << 20;
   char *buf = malloc(cap + 1);
   *len = buf ? fread(buf, 1, cap, f) : 0;
@@ -193,8 +191,9 @@ static sc_status read_top(sc_read_ctx *c, sc_sweep *s, const sc_ynode *tree, con
   if (!nd->base) return FAIL_AT(c, scene, "out of memory");
   memcpy(nd->base, s->path, dl);
   strcpy(nd->base + dl, scene->text);
-  FILE *f = fopen(nd->base, "rb");
-  if (!f) return FAIL_AT(c, scene, "scene: cannot open '%s' (%s)", nd->base, strerror(errno));
+  char why[1024];
+  FILE *f = sc_fopen_regular(nd->base, "rb", 0, "base scene", why, sizeof why);
+  if (!f) return FAIL_AT(c, scene, "scene: cannot open '%s' (%s)", nd->base, why);
   fclose(f);
 
   const sc_ynode *combine = sc_ynode_get(tree, "combine");

@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "output/paths.h"
 #include "reader.h"
 
 /* ---- overrides: --set key=value and values given as YAML nodes ---- */
@@ -262,11 +263,8 @@ sc_status sc_scene_load_with(const char *path, const char *const *sets, size_t n
     return load_text((const char *)sc_default_scene, sizeof sc_default_scene, "<default scene: cases/default.yaml>",
                      sets, nsets, ov, nov, out, err, errlen);
   *out = NULL;
-  FILE *f = fopen(path, "rb");
-  if (!f) {
-    snprintf(err, errlen, "%s: cannot open the scene file: %s", path, strerror(errno));
-    return SC_ERR_SCENE;
-  }
+  FILE *f = sc_fopen_regular(path, "rb", 0, "scene file", err, errlen);
+  if (!f) return SC_ERR_SCENE;
   const size_t cap = 16u << 20;
   char *buf = malloc(cap);
   size_t len = buf ? fread(buf, 1, cap, f) : 0;
