@@ -35,6 +35,27 @@ for f in column.csv segregation.csv; do cmp -s ref/$f term/$f && ok || bad "resu
 [ "$(ncdump -v phi,time ref/run.nc | sed -n '/^data:/,$p')" = "$(ncdump -v phi,time term/run.nc | sed -n '/^data:/,$p')" ] && ok || bad "resumed run.nc data differ"
 $py -c 'import json,sys; d=json.load(open(sys.argv[1])); sys.exit(0 if d["status"]=="completed" and d["final_time"]==80 else 1)' term/summary.json && ok || bad "resumed summary.json does not say completed at t = 80"
 
+# the same signal twice at once (as timeout(1) sends it to the process and
+# then to its group): one request, the run stops as cleanly as after one
+for how in kill timeout; do
+  if [ "$how" = kill ]; then
+    "$bin" run "$scene" --out twice "${long[@]}" --quiet &
+    pid=$!
+    for _ in $(seq 1 400); do [ -f twice/checkpoint.nc ] && break; sleep 0.02; done
+    kill -TERM "$pid"
+    kill -TERM "$pid"
+    wait "$pid"
+    rc=$?
+  else
+    rm -rf twice
+    timeout --preserve-status 1 "$bin" run "$scene" --out twice "${long[@]}" --set time.t_end=2000 --quiet
+    rc=$?
+  fi
+  [ "$rc" = 143 ] && ok || bad "doubled SIGTERM ($how): exit $rc, not 143"
+  $py -c 'import json,sys; d=json.load(open(sys.argv[1])); sys.exit(0 if d["status"]=="interrupted" else 1)' twice/summary.json && ok || bad "doubled SIGTERM ($how): summary.json does not say interrupted"
+  [ ! -e twice/summary.json.tmp ] && [ ! -e twice/run.nc.tmp ] && ok || bad "doubled SIGTERM ($how): temporary files left: $(ls twice)"
+done
+
 # refusals: exit 2, a reason, nothing changed
 refuse() { # what, expected words, resume arguments...
   local what="$1" words="$2"

@@ -1,7 +1,9 @@
 /* SIGINT, SIGTERM and SIGUSR1 (which schedulers send before a time limit)
  * stop a run or a sweep cleanly: the run finishes its step, writes a
- * checkpoint and its outputs, and exits 128 + the signal; a second signal
- * while it stops ends the process at once. */
+ * checkpoint and its outputs, and exits 128 + the signal. The same signal
+ * again within a second is taken for the same request (timeout(1) sends it
+ * to the process and then to its group); after that, or another signal,
+ * ends the process at once. */
 #ifndef SC_CLI_SIGNALS_H
 #define SC_CLI_SIGNALS_H
 
