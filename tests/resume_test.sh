@@ -43,6 +43,7 @@ for how in kill timeout; do
     pid=$!
     for _ in $(seq 1 400); do [ -f twice/checkpoint.nc ] && break; sleep 0.02; done
     kill -TERM "$pid"
+    sleep 0.005 # two signals sent at once are merged by the kernel; this one arrives while the run stops
     kill -TERM "$pid"
     wait "$pid"
     rc=$?
