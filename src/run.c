@@ -603,6 +603,12 @@ sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_re
   sc_status pre = sc_setup_init(&setup, scene, err, errlen);
   report->heun_dt_limit = setup.heun_limit;
   if (!pre) pre = check_inputs(scene, err, errlen);
+  char danger[4200];
+  if (!pre && sc_out_dir_dangerous(c->out_dir, danger, sizeof danger))
+    pre = sc_scene_error_at(scene, "output.dir", err, errlen,
+                            "output.dir %s is %s: a run's files would land among yours there; give a directory of "
+                            "its own (the default is out/NAME)",
+                            c->out_dir, danger);
   if (pre) {
     sc_setup_free(&setup);
     report->status = pre;
@@ -620,11 +626,24 @@ sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_re
     return report->status;
   }
   /* nothing of an earlier run here stays beside this one's files; nothing
-   * else here is touched */
-  sc_manifest_clear(c->out_dir, c->input_files, 2);
+   * else here is touched, and a file of the user's under one of their
+   * names (one the manifest does not list) stops the run before any is written */
   const char *names[16];
+  const int nnames = run_files(c, names);
+  const int foreign = sc_manifest_foreign(c->out_dir, names, nnames);
   sc_status st = SC_ERR_IO;
-  if (sc_manifest_add(c->out_dir, names, run_files(c, names), err, errlen))
+  if (foreign >= 0) {
+    st = report->status = sc_scene_error_at(scene, "output.dir", err, errlen,
+                                            "%s/%s is not a file segcrush wrote (%s/segcrush.manifest does not list "
+                                            "it), and this run would write over it; move it or choose another "
+                                            "output.dir",
+                                            c->out_dir, names[foreign], c->out_dir);
+    sc_setup_free(&setup);
+    sc_dir_unlock(c->out_dir, lock);
+    return st;
+  }
+  sc_manifest_clear(c->out_dir, c->input_files, 2);
+  if (sc_manifest_add(c->out_dir, names, nnames, err, errlen))
     report->status = SC_ERR_IO;
   else
     st = run_with_outputs(scene, &setup, NULL, NULL, options, report, err, errlen);

@@ -84,4 +84,28 @@ out=$("$bin" run s.yaml --out ff --set initial.field="$work/raw.csv" --quiet 2>&
 case "$out" in *'\x01\x9b\xff\xfe\x1b[31m'*) ok ;; *) bad "random bytes not shown escaped: $out" ;; esac
 printf '%s' "$out" | LC_ALL=C grep -q "[^[:print:][:space:]]" && bad "the message holds raw non-text bytes" || ok
 
+# directories a run's files must not be spread into: the root, the home
+# directory and those above it (exit 2, nothing written)
+mkdir -p h/me
+for d in / "$work/h/me" "$work/h" "$work"; do
+  out=$(HOME="$work/h/me" "$bin" run t.yaml --out "$d" --quiet 2>&1)
+  rc=$?
+  [ "$rc" = 2 ] && ok || bad "--out $d (HOME $work/h/me): exit $rc, not 2 ($out)"
+  case "$out" in *"output.dir $d is "*) ok ;; *) bad "--out $d: message: $out" ;; esac
+done
+[ -z "$(ls h/me)" ] && [ ! -e column.csv ] && [ ! -e /segregation.csv ] && ok || bad "a refused --out wrote files"
+# a file of the user's named as one of a run's, in a directory segcrush has
+# not written (or whose manifest does not list it), is never written over
+for f in column.csv summary.json segregation.csv segcrush.lock; do
+  rm -rf u && mkdir u && echo "mine" > "u/$f"
+  out=$("$bin" run t.yaml --out u --quiet 2>&1)
+  rc=$?
+  [ "$rc" = 2 ] && ok || bad "user's $f: exit $rc, not 2 ($out)"
+  case "$out" in *"u/$f"*) ok ;; *) bad "user's $f: the message does not name it: $out" ;; esac
+  [ "$(cat "u/$f")" = mine ] && [ "$(ls u)" = "$f" ] && ok || bad "user's $f: the directory changed: $(ls u)"
+done
+"$bin" run t.yaml --out u2 --quiet && echo mine > u2/events.csv
+out=$("$bin" run t.yaml --out u2 --quiet --set 'breakage={fragments: {to: c}, events: [{at: [0.1], from: [a], fraction: 0.1}]}' 2>&1)
+[ $? = 2 ] && [ "$(cat u2/events.csv)" = mine ] && ok || bad "a user's events.csv beside an earlier run's files was written over: $out"
+
 finish files_test

@@ -58,6 +58,16 @@ static int listed(const char *mpath, const char *name) {
   return hit;
 }
 
+int sc_manifest_foreign(const char *dir, const char *const *names, int n) {
+  char mpath[4096], path[4096];
+  if (sc_path_join(mpath, sizeof mpath, dir, MANIFEST)) return -1;
+  for (int k = 0; k < n; k++) {
+    struct stat st;
+    if (!sc_path_join(path, sizeof path, dir, names[k]) && lstat(path, &st) == 0 && !listed(mpath, names[k])) return k;
+  }
+  return -1;
+}
+
 int sc_manifest_add(const char *dir, const char *const *names, int n, char *err, size_t errlen) {
   char mpath[4096];
   if (sc_path_join(mpath, sizeof mpath, dir, MANIFEST)) {

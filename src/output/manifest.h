@@ -21,6 +21,11 @@ int sc_manifest_add(const char *dir, const char *const *names, int n, char *err,
 int sc_manifest_add_written_since(const char *dir, const char *sub, const struct timespec *since, char *err,
                                   size_t errlen);
 
+/* The first of the n names (relative to dir) that is there but not in dir's
+ * manifest: a file of the user's that a run must not write over. -1 when
+ * there is none. */
+int sc_manifest_foreign(const char *dir, const char *const *names, int n);
+
 /* 1 when dir/name is the file at one of the n input paths. */
 int sc_manifest_is_input(const char *dir, const char *name, const char *const *inputs, int n);
 

@@ -1,4 +1,5 @@
 /* Paths of output files (paths.h). Also built into segcrush_plot.so. */
+#define _XOPEN_SOURCE 700 /* realpath */
 #include "paths.h"
 
 #include <errno.h>
@@ -7,6 +8,7 @@
 #include <sys/stat.h>
 #include <fcntl.h>
 #include <stdlib.h>
+#include <pwd.h>
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -51,6 +53,29 @@ int sc_mkdir_p(const char *path, char *err, size_t errlen) {
   return 0;
 }
 
+int sc_out_dir_dangerous(const char *dir, char *what, size_t len) {
+  char *real = realpath(dir, NULL);
+  if (!real) return 0;
+  int hit = 0;
+  if (!strcmp(real, "/")) {
+    hit = 1;
+    snprintf(what, len, "the file system's root");
+  }
+  const struct passwd *pw = getpwuid(getuid());
+  const char *homes[2] = {getenv("HOME"), pw ? pw->pw_dir : NULL};
+  for (int k = 0; k < 2 && !hit; k++) {
+    char *home = homes[k] && homes[k][0] ? realpath(homes[k], NULL) : NULL;
+    if (home) {
+      const size_t n = strlen(real);
+      if (!strcmp(real, home)) hit = 1, snprintf(what, len, "the home directory");
+      else if (!strncmp(real, home, n) && home[n] == '/') hit = 1, snprintf(what, len, "above the home directory %s", home);
+    }
+    free(home);
+  }
+  free(real);
+  return hit;
+}
+
 #define SC_LOCK_NAME "segcrush.lock"
 
 int sc_dir_lock(const char *dir, char *err, size_t errlen) {
@@ -86,7 +111,15 @@ int sc_dir_lock(const char *dir, char *err, size_t errlen) {
      * then our lock is on a name no one else sees, and we start again */
     struct stat a, b;
     if (fstat(fd, &a) == 0 && stat(path, &b) == 0 && a.st_ino == b.st_ino && a.st_dev == b.st_dev) {
-      char pid[32];
+      char pid[32], had[32];
+      const ssize_t k = a.st_size < (off_t)sizeof had ? pread(fd, had, sizeof had, 0) : -1;
+      int ours = k >= 0;
+      for (ssize_t i = 0; i < k; i++) ours &= (had[i] >= '0' && had[i] <= '9') || (had[i] == '\n' && i == k - 1);
+      if (!ours) { /* not a pid: a file of the user's of that name */
+        snprintf(err, errlen, "%s: exists and is not a lock segcrush left (it holds more than a pid); move it", path);
+        close(fd);
+        return -2;
+      }
       const int len = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
       if (ftruncate(fd, 0) != 0 || pwrite(fd, pid, (size_t)len, 0) != len) {
         snprintf(err, errlen, "%s: cannot write the lock: %s", path, strerror(errno));

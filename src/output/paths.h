@@ -25,6 +25,12 @@ FILE *sc_fopen_regular(const char *path, const char *mode, size_t max_bytes, con
  * Returns buf. */
 char *sc_escape_text(char *buf, size_t len, const char *s, size_t n);
 
+/* 1 when writing into dir would put a run's files among many of the user's:
+ * the file system's root, the home directory ($HOME or the account's) or a
+ * directory above it, compared by their real paths (a dir that does not
+ * exist is none of them); what says which. */
+int sc_out_dir_dangerous(const char *dir, char *what, size_t len);
+
 /* An advisory lock (flock) on the output directory dir, held until
  * sc_dir_unlock: DIR/segcrush.lock, which holds the holder's pid (a kill
  * releases the lock; the file it leaves is taken over). Returns the lock's

@@ -474,7 +474,13 @@ int sc_sweep_execute(const sc_sweep *sw, const sc_sweep_options *o, char *err, s
   int rc = 0, lock = -1;
   char members[4096];
   err[0] = 0;
-  if (manager) {
+  char danger[4200];
+  if (manager && sc_out_dir_dangerous(sw->out_dir, danger, sizeof danger)) {
+    snprintf(err, errlen, "%s is %s: the sweep's files would land among yours there; give a directory of its own",
+             sw->out_dir, danger);
+    rc = SC_ERR_SCENE;
+  }
+  if (manager && !rc) {
     snprintf(members, sizeof members, "%s/members", sw->out_dir);
     if (sc_mkdir_p(members, err, errlen)) rc = SC_ERR_IO;
     /* one sweep per directory: a second would run the same members into the same files */
