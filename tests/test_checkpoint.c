@@ -424,7 +424,6 @@ static int read_child(const char *path, const char *words) {
     char err[2048] = "";
     const int rc = sc_checkpoint_read(path, &ck, err, sizeof err);
     sc_checkpoint_free(&ck);
-    if (rc && !strstr(err, words)) fprintf(stderr, "%s: %s\n", path, err);
     _exit(rc == 0 ? 1 : strstr(err, words) ? 0 : 2);
   }
   int status = 0;
@@ -434,10 +433,12 @@ static int read_child(const char *path, const char *words) {
 
 /* Every field of a real checkpoint changed in turn (among them those a
  * resume trusts for cutting the tables and for the triggers), and variables
- * and attributes given other shapes: each refused before use, none read
- * past its room. */
+ * and attributes given other shapes. Each is refused before use three
+ * times over: by the CRC-32 of the whole file; with that made to fit again,
+ * by the CRC-32 over the contents; with both made to fit (the shapes),
+ * by the check of each variable's shape, none read past its room. */
 static void check_tampering(const char *real) {
-  char cmd[600];
+  char cmd[600], err[2048];
   snprintf(cmd, sizeof cmd, "cp %s tamper.nc", real);
   EXPECT(system(cmd) == 0, "%s", cmd);
   EXPECT(read_child("tamper.nc", "") == 1, "the untouched checkpoint is refused");
@@ -445,19 +446,71 @@ static void check_tampering(const char *real) {
                                      "trigger_last's sign", "file_name", "attribute t + 1e-9", "attribute steps + 1",
                                      "state's long_name", "steps with 100 values", "state(4800, component)",
                                      "mass0(4800)", "trigger_last(4800)"};
+  /* what refuses it once both checksums fit (the first ten: nothing; they are the data's values) */
+  static const char *const shape_words[] = {"attribute steps", "variable state(cell, component)",
+                                            "variable mass0(species)", "variable trigger_last(root)"};
   for (int k = 0; k < (int)(sizeof what / sizeof what[0]); k++) {
     EXPECT(system(cmd) == 0, "%s", cmd);
     EXPECT(tamper("tamper.nc", k) == 0, "%s: the change could not be made", what[k]);
-    const int r = read_child("tamper.nc", "does not match");
-    EXPECT(r == 0, "%s: %s", what[k],
-           r == 1 ? "accepted" : r == 3 ? "the reader crashed or hung" : "refused without naming the checksum");
+    int r = read_child("tamper.nc", "of the whole file does not match");
+    if (r == 2) r = read_child("tamper.nc", "does not end with its CRC-32"); /* HDF5 cut the file back to its own end */
+    EXPECT(r == 0, "%s: %s", what[k], r == 1 ? "accepted" : r == 3 ? "the reader crashed or hung" : "not refused for the whole file's CRC-32");
+    EXPECT(sc_checkpoint_seal("tamper.nc", 0, err, sizeof err) == 0, "%s", err);
+    r = read_child("tamper.nc", "over its contents does not match");
+    EXPECT(r == 0, "%s, the file's CRC-32 fitted: %s", what[k],
+           r == 1 ? "accepted" : r == 3 ? "the reader crashed or hung" : "not refused for the contents' CRC-32");
+    if (k >= 9) {
+      EXPECT(sc_checkpoint_seal("tamper.nc", 1, err, sizeof err) == 0, "%s", err);
+      r = read_child("tamper.nc", shape_words[k - 9]);
+      EXPECT(r == 0, "%s, both CRC-32s fitted: %s", what[k],
+             r == 1 ? "accepted" : r == 3 ? "the reader crashed or hung" : "not refused for its shape");
+    }
   }
+}
+
+/* Damage as a disk or a copy makes it: one bit flipped at every 5th byte,
+ * and the file cut at every 97th length. All refused, before HDF5 reads a
+ * byte (which crashed or hung on some such files), in one child with a time
+ * limit. */
+static void check_damage(const char *real) {
+  long len;
+  char *orig = slurp(".", real, &len);
+  EXPECT(orig && len > 1000, "%s: cannot read", real);
+  if (!orig) return;
+  fflush(NULL);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    alarm(120);
+    int accepted = 0, tried = 0;
+    for (long at = 0; at < len + len / 97; at += at < len ? 5 : 1) {
+      const long cut = at < len ? len : (at - len) * 97;
+      FILE *f = fopen("damaged.nc", "wb");
+      if (at < len) orig[at] ^= (char)(1 << (at % 8));
+      fwrite(orig, 1, (size_t)cut, f);
+      fclose(f);
+      if (at < len) orig[at] ^= (char)(1 << (at % 8));
+      sc_checkpoint ck;
+      char err[2048];
+      if (sc_checkpoint_read("damaged.nc", &ck, err, sizeof err) == 0) accepted++, fprintf(stderr, "accepted: %ld\n", at);
+      sc_checkpoint_free(&ck);
+      tried++;
+    }
+    printf("damaged checkpoints: %d tried, %d accepted\n", tried, accepted);
+    fflush(stdout);
+    _exit(accepted ? 1 : 0);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  EXPECT(WIFEXITED(status) && WEXITSTATUS(status) == 0, "damaged checkpoints: %s",
+         WIFEXITED(status) ? "some were accepted" : "the reader crashed or hung");
+  free(orig);
 }
 
 int main(void) {
   check_crash_stages();
   check_method("heun");
   check_tampering("ck_heun_whole/checkpoint.nc");
+  check_damage("ck_heun_whole/checkpoint.nc");
   check_method("erk");
   check_method("imex");
   return t_finish("test_checkpoint");

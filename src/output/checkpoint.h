@@ -58,4 +58,9 @@ int sc_checkpoint_write(const char *dir, sc_checkpoint *ck, char *err, size_t er
 int sc_checkpoint_read(const char *path, sc_checkpoint *ck, char *err, size_t errlen);
 void sc_checkpoint_free(sc_checkpoint *ck);
 
+/* For tests and fuzzing: a checkpoint changed after it was written made to
+ * pass the CRC-32 of the whole file again (and with contents, first the
+ * CRC-32 over its contents), so that the checks behind them are reached. */
+int sc_checkpoint_seal(const char *path, int contents, char *err, size_t errlen);
+
 #endif

@@ -467,3 +467,15 @@ fail:
   if (ncid >= 0) nc_close(ncid);
   return -1;
 }
+
+int sc_ncmod_checkpoint_seal(const char *path, char *err, size_t errlen) {
+  int ncid, st = nc_open(path, NC_WRITE, &ncid);
+  if (st == NC_NOERR) {
+    const uLong crc = content_crc(ncid, &st);
+    if (st == NC_NOERR) st = put_long(ncid, CONTENT_CRC, (long)crc);
+    const int cst = nc_close(ncid);
+    if (st == NC_NOERR) st = cst;
+  }
+  if (st != NC_NOERR) snprintf(err, errlen, "%s: NetCDF: %s (sealing the checkpoint)", path, nc_strerror(st));
+  return st == NC_NOERR ? 0 : -1;
+}

@@ -30,12 +30,17 @@ typedef struct sc_netcdf_module {
   long (*records)(const char *path);
   /* checkpoint.nc: ck written to tmp and closed (not synced, not renamed) */
   int (*checkpoint_write)(const char *tmp, const sc_checkpoint *ck, char *err, size_t errlen);
-  /* path read into ck (arrays malloc'ed), checksums not verified */
+  /* path read into ck (arrays malloc'ed), checkpoint_crc32 verified first
+   * (the core's CRC-32s of the whole file, the state and the scene not) */
   int (*checkpoint_read)(const char *path, sc_checkpoint *ck, char *err, size_t errlen);
+  /* for tests and fuzzing: checkpoint_crc32 of an existing file (without
+   * the core's trailer) set to what its contents are now */
+  int (*checkpoint_seal)(const char *path, char *err, size_t errlen);
 } sc_netcdf_module;
 
 /* inside the module: netcdf_checkpoint.c's two, for netcdf_run.c's table */
 int sc_ncmod_checkpoint_write(const char *tmp, const sc_checkpoint *ck, char *err, size_t errlen);
 int sc_ncmod_checkpoint_read(const char *path, sc_checkpoint *ck, char *err, size_t errlen);
+int sc_ncmod_checkpoint_seal(const char *path, char *err, size_t errlen);
 
 #endif

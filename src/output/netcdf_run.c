@@ -271,4 +271,4 @@ static int nc_close_run(void *nc, int finish, char *err, size_t errlen) {
 /* the module's one exported symbol (module.h) */
 __attribute__((visibility("default"))) const sc_netcdf_module sc_module_netcdf = {
     SC_MODULE_HEADER(sc_netcdf_module), nc_open_run, nc_write, nc_sync_run, nc_copy_records, nc_close_run, nc_records,
-    sc_ncmod_checkpoint_write, sc_ncmod_checkpoint_read};
+    sc_ncmod_checkpoint_write, sc_ncmod_checkpoint_read, sc_ncmod_checkpoint_seal};
