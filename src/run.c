@@ -426,9 +426,11 @@ static int open_outputs(const sc_scene *scene, writers *out, const sc_checkpoint
   const sc_config *c = out->cfg;
   err[0] = 0;
   /* a resumed run's scene.resolved.yaml is in place already (sc_resume) */
-  if (sc_path_join(path, pathlen, c->out_dir, "scene.resolved.yaml") ||
-      (!ck && sc_ynode_emit(scene->tree, path, err, errlen)))
+  if (sc_path_join(path, pathlen, c->out_dir, "scene.resolved.yaml")) {
+    snprintf(err, errlen, "%.60s...: path too long", c->out_dir);
     return -1;
+  }
+  if (!ck && sc_ynode_emit(scene->tree, path, err, errlen)) return -1;
   char *text = read_text(path);
   if (!text) {
     snprintf(err, errlen, "%s: cannot read back", path);
@@ -604,6 +606,11 @@ sc_status sc_run(const sc_scene *scene, const sc_run_options *options, sc_run_re
   report->heun_dt_limit = setup.heun_limit;
   if (!pre) pre = check_inputs(scene, err, errlen);
   char danger[4200];
+  /* every file's path is the directory's, a slash and a name of at most 32 (paths of 4096 bytes) */
+  if (!pre && strlen(c->out_dir) > 4096 - 40)
+    pre = sc_scene_error_at(scene, "output.dir", err, errlen,
+                            "output.dir '%.60s...' is %zu characters long; at most %d (its files' paths must fit in 4096)",
+                            c->out_dir, strlen(c->out_dir), 4096 - 40);
   if (!pre && sc_out_dir_dangerous(c->out_dir, danger, sizeof danger))
     pre = sc_scene_error_at(scene, "output.dir", err, errlen,
                             "output.dir %s is %s: a run's files would land among yours there; give a directory of "

@@ -51,5 +51,14 @@ assert s["status"] == "failed" and s["exit_status"] == 3, s["status"]
 assert "No space left on device" in s["reason"], s["reason"]
 PY
 done
+# a checkpoint that does not fit: the system's cause, said once (not
+# NetCDF's "HDF error" alone, nor "NetCDF: NetCDF:")
+rm -rf "${mnt:?}"/*
+head -c 16000 /dev/zero > "$mnt/fill"
+out=$("$bin" run --out "$mnt/ck" --quiet --set time.t_end=0.02 --set output.checkpoint_every=0.01 2>&1)
+rc=$?
+[ "$rc" = 3 ] && ok || bad "checkpoint on a full disk: exit $rc, not 3: $out"
+case "$out" in *"$mnt/ck/checkpoint.nc.tmp: writing the checkpoint failed: No space left on device"*"the disk is full"*) ok ;; *) bad "checkpoint on a full disk: message: $out" ;; esac
+case "$out" in *"NetCDF: NetCDF"*) bad "checkpoint on a full disk: NetCDF named twice: $out" ;; *) ok ;; esac
 echo "diskfull_test: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -108,4 +108,12 @@ done
 out=$("$bin" run t.yaml --out u2 --quiet --set 'breakage={fragments: {to: c}, events: [{at: [0.1], from: [a], fraction: 0.1}]}' 2>&1)
 [ $? = 2 ] && [ "$(cat u2/events.csv)" = mine ] && ok || bad "a user's events.csv beside an earlier run's files was written over: $out"
 
+# an output directory whose files' paths would not fit: refused at the key, by its length
+long=$($py -c "print('/'.join(['d' * 200] * 20) + '/' + 'e' * 60)")
+out=$("$bin" run t.yaml --out "$long" --quiet 2>&1)
+rc=$?
+[ "$rc" = 2 ] && ok || bad "a 4,080-character output.dir: exit $rc, not 2"
+case "$out" in *"is 4080 characters long; at most"*) ok ;; *) bad "a 4,080-character output.dir: message: ${out: -300}" ;; esac
+[ ! -e "${long%%/*}" ] && ok || bad "a 4,080-character output.dir: directories made"
+
 finish files_test

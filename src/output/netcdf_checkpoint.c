@@ -5,6 +5,7 @@
  * and checked against the dimensions it must have. The state is also stored
  * with HDF5's Fletcher-32 filter and with its own CRC-32 beside it (checked
  * by the core, checkpoint.c, which also syncs and renames the file). */
+#include <errno.h>
 #include <netcdf.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -147,13 +148,21 @@ done:
   return d.crc;
 }
 
-#define NCW(call)                                                                         \
-  do {                                                                                    \
-    const int nc_status_ = (call);                                                        \
-    if (nc_status_ != NC_NOERR) {                                                         \
-      snprintf(err, errlen, "%s: NetCDF: %s (writing the checkpoint)", tmp, nc_strerror(nc_status_)); \
-      goto fail;                                                                          \
-    }                                                                                     \
+/* NetCDF's message, and the system's cause where there is one (HDF5 says
+ * only "HDF error" for a full disk) */
+static void write_failed(const char *tmp, int status, int e, char *err, size_t errlen) {
+  snprintf(err, errlen, "%s: writing the checkpoint failed: %s%s%s%s%s", tmp, e ? strerror(e) : nc_strerror(status),
+           e ? " (" : "", e ? nc_strerror(status) : "", e ? ")" : "",
+           e == ENOSPC ? "; the disk is full, and the previous checkpoint is kept" : "");
+}
+#define NCW(call)                                       \
+  do {                                                  \
+    errno = 0;                                          \
+    const int nc_status_ = (call);                      \
+    if (nc_status_ != NC_NOERR) {                       \
+      write_failed(tmp, nc_status_, errno, err, errlen); \
+      goto fail;                                        \
+    }                                                   \
   } while (0)
 
 static int put_long(int ncid, const char *name, long v) {
@@ -252,10 +261,11 @@ int sc_ncmod_checkpoint_write(const char *tmp, const sc_checkpoint *ck, char *er
     NCW(put_long(ncid, CONTENT_CRC, (long)crc));
   }
   {
+    errno = 0;
     const int st = nc_close(ncid);
     ncid = -1;
     if (st != NC_NOERR) {
-      snprintf(err, errlen, "%s: NetCDF: %s (closing the checkpoint)", tmp, nc_strerror(st));
+      write_failed(tmp, st, errno, err, errlen);
       goto fail;
     }
   }
@@ -269,7 +279,7 @@ fail:
   do {                                                                                             \
     const int nc_status_ = (call);                                                                 \
     if (nc_status_ != NC_NOERR) {                                                                  \
-      snprintf(err, errlen, "%s: not a readable segcrush checkpoint (%s: NetCDF: %s)", path, what, \
+      snprintf(err, errlen, "%s: not a readable segcrush checkpoint (%s: %s)", path, what,         \
                nc_strerror(nc_status_));                                                           \
       goto fail;                                                                                   \
     }                                                                                              \
@@ -476,6 +486,6 @@ int sc_ncmod_checkpoint_seal(const char *path, char *err, size_t errlen) {
     const int cst = nc_close(ncid);
     if (st == NC_NOERR) st = cst;
   }
-  if (st != NC_NOERR) snprintf(err, errlen, "%s: NetCDF: %s (sealing the checkpoint)", path, nc_strerror(st));
+  if (st != NC_NOERR) snprintf(err, errlen, "%s: %s (sealing the checkpoint)", path, nc_strerror(st));
   return st == NC_NOERR ? 0 : -1;
 }

@@ -25,7 +25,10 @@ typedef struct nc_writer {
  * cause where there is one (HDF5 says only "HDF error" for a full disk) */
 static int nc_failed(const nc_writer *w, int status, const char *what, char *err, size_t errlen) {
   const int e = errno;
-  snprintf(err, errlen, "%s: %s failed: %s%s%s%s", w->tmp, what, nc_strerror(status), e ? ": " : "", e ? strerror(e) : "",
+  /* the system's cause first; NetCDF's own words (a system error it passes on, such as EACCES for a
+     file it could not create on a full disk, would read as a second, wrong cause) after it */
+  snprintf(err, errlen, "%s: %s failed: %s%s%s%s%s", w->tmp, what, e ? strerror(e) : nc_strerror(status),
+           e && status != e ? " (" : "", e && status != e ? nc_strerror(status) : "", e && status != e ? ")" : "",
            e == ENOSPC ? " (the disk is full; run.nc keeps its temporary name)" : "");
   return -1;
 }
@@ -211,7 +214,7 @@ static int nc_copy_records(void *nc, const char *from, size_t nrec, char *err, s
   int old;
   const int st = nc_open(from, NC_NOWRITE, &old);
   if (st != NC_NOERR) {
-    snprintf(err, errlen, "%s: NetCDF: %s (reading the earlier run's records)", from, nc_strerror(st));
+    snprintf(err, errlen, "%s: %s (reading the earlier run's records)", from, nc_strerror(st));
     return -1;
   }
   /* every record variable, one record at a time through the frame buffer */
@@ -234,7 +237,7 @@ static int nc_copy_records(void *nc, const char *from, size_t nrec, char *err, s
       int e = nc_get_vara_double(old, ov, start, count, w->frame);
       if (e == NC_NOERR) e = nc_put_vara_double(w->ncid, vars[q], start, count, w->frame);
       if (e != NC_NOERR) {
-        snprintf(err, errlen, "%s: NetCDF: %s (carrying over record %zu of %s)", from, nc_strerror(e), r, names[q]);
+        snprintf(err, errlen, "%s: %s (carrying over record %zu of %s)", from, nc_strerror(e), r, names[q]);
         rc = -1;
       }
     }
