@@ -61,4 +61,14 @@ n=$(grep -l '"status": "interrupted"' sw/members/*/summary.json 2> /dev/null | w
 "$bin" sweep sw.yaml --out sw -j 2 --set time.t_end=60 --quiet > /dev/null 2>&1
 # t_end 60 is before the members' checkpoints: they are refused to resume and run afresh; the sweep completes
 [ "$(grep -c ',completed,0,' sw/sweep.csv)" = 3 ] && ok || bad "the sweep run again did not complete: $(cat sw/sweep.csv)"
+# a member killed by a signal is reported so, not as a run that exited 1
+printf 'name: killsweep\nscene: base.yaml\nvary:\n  params.D: [0.2, 0.3]\n' > ks.yaml
+"$bin" sweep ks.yaml --out ks -j 2 --set time.t_end=150 --quiet 2> ks.log &
+manager=$!
+for _ in $(seq 1 500); do [ "$(children "$manager" | wc -w)" = 2 ] && break; sleep 0.02; done
+victim=$(children "$manager" | head -1)
+kill -KILL "$victim"
+wait "$manager"
+grep -q ',failed,137,"\?killed by signal 9' ks/sweep.csv && ok || bad "the killed member's row: $(cat ks/sweep.csv)"
+[ "$(grep -c ',completed,0,' ks/sweep.csv)" = 1 ] && ok || bad "the other member did not complete: $(cat ks/sweep.csv)"
 finish lock_test

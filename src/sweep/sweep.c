@@ -187,8 +187,8 @@ static int run_forked(const sc_sweep *sw, const size_t *todo, size_t ntodo, int 
       if (pids[s] == pid) {
         pids[s] = 0;
         p->running--;
-        /* a member killed by a signal counts as a failed run */
-        const int st = WIFEXITED(ws) ? WEXITSTATUS(ws) : SC_ERR_RUN;
+        /* a member killed by a signal counts as a failed run, and says by which */
+        const int st = WIFEXITED(ws) ? WEXITSTATUS(ws) : SC_MEMBER_KILLED + (WIFSIGNALED(ws) ? WTERMSIG(ws) : 0);
         if (!WIFEXITED(ws))
           fprintf(stderr, "segcrush: sweep: member %s: killed by signal %d\n", sw->members[which[s]].name,
                   WIFSIGNALED(ws) ? WTERMSIG(ws) : 0);
@@ -237,8 +237,12 @@ static void read_row(const sc_sweep_member *m, int exit_status, row *r) {
     r->drift = d;
     if (r->exit == SC_MEMBER_NOT_RUN) r->exit = (int)json_integer_value(json_object_get(j, "exit_status"));
     json_decref(j);
-  } else {
+  } else if (exit_status < SC_MEMBER_KILLED) {
     snprintf(r->reason, sizeof r->reason, "no summary.json (the run exited with %d)", exit_status);
+  }
+  if (exit_status >= SC_MEMBER_KILLED) { /* what summary.json there is is not this run's */
+    const int sig = exit_status - SC_MEMBER_KILLED;
+    snprintf(r->reason, sizeof r->reason, "killed by signal %d (%s) before it wrote its summary.json", sig, strsignal(sig));
   }
   /* the last line of segregation.csv */
   FILE *f = sc_path_join(path, sizeof path, dir, "segregation.csv") ? NULL : fopen(path, "r");
@@ -275,7 +279,16 @@ static void csv_num(FILE *f, double v) {
 /* a member's status in the tables: completed, interrupted (by a signal: the
  * next run of the sweep resumes it), not run (a signal came first) or failed */
 static const char *member_status(int exit_status) {
-  return exit_status == 0 ? "completed" : exit_status >= 128 ? "interrupted" : exit_status < 0 ? "not run" : "failed";
+  return exit_status == 0                  ? "completed"
+         : exit_status >= SC_MEMBER_KILLED ? "failed"
+         : exit_status >= 128              ? "interrupted"
+         : exit_status < 0                 ? "not run"
+                                           : "failed";
+}
+
+/* the exit status a shell would show: 128 + N for a member killed by signal N */
+static int member_exit(int exit_status) {
+  return exit_status >= SC_MEMBER_KILLED ? 128 + exit_status - SC_MEMBER_KILLED : exit_status;
 }
 
 static int write_tables(const sc_sweep *sw, const row *rows, const char *const *sets, size_t nsets, char *err,
@@ -297,7 +310,7 @@ static int write_tables(const sc_sweep *sw, const row *rows, const char *const *
     const sc_sweep_member *m = &sw->members[i];
     csv_field(f, m->name);
     for (size_t k = 0; k < sw->nkeys; k++) fputc(',', f), csv_field(f, m->values[k]);
-    fprintf(f, ",%s,%d,", member_status(r->exit), r->exit);
+    fprintf(f, ",%s,%d,", member_status(r->exit), member_exit(r->exit));
     csv_field(f, r->reason);
     fprintf(f, ",members/");
     csv_field(f, m->name);
@@ -326,7 +339,7 @@ static int write_tables(const sc_sweep *sw, const row *rows, const char *const *
     char dir[4096];
     snprintf(dir, sizeof dir, "members/%s", m->name);
     json_t *o = json_pack("{s:s, s:o, s:s, s:i, s:s, s:s, s:I, s:I, s:I}", "member", m->name, "values", vals,
-                          "status", member_status(r->exit), "exit", r->exit, "reason", r->reason, "dir",
+                          "status", member_status(r->exit), "exit", member_exit(r->exit), "reason", r->reason, "dir",
                           dir, "steps", (json_int_t)r->steps, "rhs_evals", (json_int_t)r->rhs, "events",
                           (json_int_t)r->events);
     const char *nk[] = {"wall_s", "segregation_distance", "max_sum_error", "max_mass_drift"};

@@ -29,6 +29,8 @@ typedef struct sc_sweep_options {
 
 /* What a member's run is recorded as. */
 enum { SC_MEMBER_NOT_RUN = -1 };
+/* a member's status when a signal killed its process: SC_MEMBER_KILLED + the signal */
+enum { SC_MEMBER_KILLED = 1000 };
 
 /* Runs the sweep. Returns 0 when every member completed, 1 when any
  * failed (recorded in sweep.csv; the others ran), 3 when the sweep's own
