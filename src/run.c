@@ -867,7 +867,7 @@ static sc_status resume_locked(const char *dir, const char *const *sets, size_t 
   /* from here on files change, each step such that a kill after it leaves a
    * directory the next resume continues from */
   stage(options, "begin");
-  if (!st) st = resume_scene(dir, scene, &ck, roll, scene_path, scene_tmp, options, err, errlen);
+  st = resume_scene(dir, scene, &ck, roll, scene_path, scene_tmp, options, err, errlen);
   /* run.nc's records move aside to be carried over */
   char prev[4096] = "";
   if (!st && sc_scene_config(scene)->write_netcdf && ck.netcdf_records >= 0 && nc_path) {
