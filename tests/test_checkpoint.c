@@ -309,6 +309,10 @@ static void check_crash_stages(void) {
   char err[2048];
   sc_run_report rep;
   const sc_run_options quiet = {.quiet = 1};
+  /* in memory where it can be (tmpfs): a kill loses nothing a sync would
+   * keep, and the 30 resumes' syncs would otherwise take most of the time */
+  char here[4096], root[] = "/dev/shm/segcrush-crash-XXXXXX";
+  const int moved = getcwd(here, sizeof here) && mkdtemp(root) && chdir(root) == 0;
   const char *ref_sets[] = {"output.dir=crash_ref", "time.t_end=2.5"};
   sc_scene *sref = t_scene(column, ref_sets, 2);
   EXPECT(sc_run(sref, &quiet, &rep, err, sizeof err) == SC_OK, "crash reference: %s", err);
@@ -335,6 +339,11 @@ static void check_crash_stages(void) {
            chain[k]);
   EXPECT(resume_child("crash_chain", NULL) == 0, "chain: the last resume failed");
   expect_like_reference("crash_ref", "crash_chain", "chain");
+  if (moved) {
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", root);
+    EXPECT(chdir(here) == 0 && system(cmd) == 0, "cleaning up %s", root);
+  }
 }
 
 /* ---- a checkpoint changed after it was written ---- */
