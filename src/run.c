@@ -2,6 +2,7 @@
  * output directory is created only after the scene and the pre-flight
  * checks have passed, so a bad scene leaves nothing behind. */
 #include <errno.h>
+#include <jansson.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -25,6 +26,7 @@ enum { T_EVENTS, T_SIZES, T_FIELD, T_DISTANCE, T_TRIGGERS, T_OBSERVABLES, T_COUN
 
 typedef struct writers {
   const sc_config *cfg;
+  const sc_run_options *options; /* for its stage hook (tests) */
   const char *scene_text;    /* scene.resolved.yaml as written, for the checkpoints */
   long outputs, event_rows;  /* what the tables hold beyond their headers */
   /* each table's length (list_tables' order) after each output since the
@@ -54,6 +56,11 @@ typedef struct writers {
   double last_flush;         /* when the tables were last flushed together (CLOCK_MONOTONIC, s) */
   const sc_run_tee *tee;     /* where every output and event also goes (may be NULL) */
 } writers;
+
+/* A test's hook at a step where files change (sc_run_options.stage_hook). */
+static void stage(const sc_run_options *o, const char *name) {
+  if (o && o->stage_hook) o->stage_hook(o->hook_data, name);
+}
 
 /* "DIR/NAME: write failed: <the cause>", saying so plainly when the disk is full */
 static void write_failed(const char *dir, const char *name, char *err, size_t errlen) {
@@ -406,7 +413,8 @@ static FILE *open_table(const char *dir, const char *name, const char *header, c
 
 /* The resolved scene as text, for run.nc's attribute. */
 static char *read_text(const char *path) {
-  FILE *f = fopen(path, "rb");
+  char why[512];
+  FILE *f = sc_fopen_regular(path, "rb", 16u << 20, "scene", why, sizeof why);
   if (!f) return NULL;
   char *buf = NULL;
   size_t len = 0, cap = 0;
@@ -436,6 +444,7 @@ static char *read_text(const char *path) {
 static int run_files(const sc_config *c, const char **names) {
   int k = 0;
   names[k++] = "scene.resolved.yaml";
+  names[k++] = "scene.resolved.yaml.tmp";
   names[k++] = "summary.json";
   names[k++] = "summary.json.tmp";
   names[k++] = "segregation.csv";
@@ -453,7 +462,7 @@ static int run_files(const sc_config *c, const char **names) {
 /* A scene whose input file is one this run would write over is refused at the key that names it. */
 static sc_status check_inputs(const sc_scene *scene, char *err, size_t errlen) {
   const sc_config *c = sc_scene_config(scene);
-  const char *names[16];
+  const char *names[20];
   const int n = run_files(c, names);
   static const char *const keys[2] = {"initial.field", "velocity.file"};
   for (int i = 0; i < 2; i++)
@@ -506,8 +515,12 @@ static int open_outputs(const sc_scene *scene, writers *out, const sc_checkpoint
                         size_t pathlen, char *err, size_t errlen) {
   const sc_config *c = out->cfg;
   err[0] = 0;
-  if (sc_path_join(path, pathlen, c->out_dir, "scene.resolved.yaml") || sc_ynode_emit(scene->tree, path, err, errlen))
+  /* a resumed run's scene.resolved.yaml is in place already (sc_resume) */
+  if (sc_path_join(path, pathlen, c->out_dir, "scene.resolved.yaml")) {
+    snprintf(err, errlen, "%.60s...: path too long", c->out_dir);
     return -1;
+  }
+  if (!ck && sc_ynode_emit(scene->tree, path, err, errlen)) return -1;
   char *text = read_text(path);
   if (!text) {
     snprintf(err, errlen, "%s: cannot read back", path);
@@ -593,9 +606,19 @@ static int open_outputs(const sc_scene *scene, writers *out, const sc_checkpoint
   }
   if (out->netcdf) {
     if (sc_netcdf_open(out->netcdf, c->out_dir, c, text, err, errlen)) return -1;
-    if (ck && ck->netcdf_records > 0 &&
-        sc_netcdf_copy_records(out->netcdf, prev_nc, (size_t)ck->netcdf_records, err, errlen))
-      return -1;
+    stage(out->options, "netcdf-created");
+    if (ck && ck->netcdf_records > 0) {
+      if (sc_netcdf_copy_records(out->netcdf, prev_nc, (size_t)ck->netcdf_records, err, errlen)) return -1;
+      stage(out->options, "records-copied");
+      /* durable before the earlier file is removed: a kill from here on
+       * finds the records in run.nc.tmp, before it in run.nc.prev */
+      if (sc_netcdf_sync(out->netcdf, err, errlen)) return -1;
+      if (sc_sync_path(out->netcdf->tmp, 0)) {
+        snprintf(err, errlen, "%s: fsync failed: %s", out->netcdf->tmp, strerror(errno));
+        return -1;
+      }
+      stage(out->options, "records-synced");
+    }
   }
   return 0;
 }
@@ -646,7 +669,8 @@ static sc_status run_with_outputs(const sc_scene *scene, sc_setup *setup, const 
   const sc_config *c = sc_scene_config(scene);
   sc_column_writer col = {0};
   sc_netcdf_writer nc = {0};
-  writers out = {.cfg = c, .csv = c->write_csv ? &col : NULL, .netcdf = c->write_netcdf ? &nc : NULL, .tee = tee};
+  writers out = {.cfg = c, .options = options, .csv = c->write_csv ? &col : NULL, .netcdf = c->write_netcdf ? &nc : NULL,
+                 .tee = tee};
   char path[4096], terms[256] = "";
   double *drift = NULL;
   if (sc_summary_reserve(c->out_dir, err, errlen) ||
@@ -659,7 +683,10 @@ static sc_status run_with_outputs(const sc_scene *scene, sc_setup *setup, const 
     report->status = SC_ERR_IO;
     return SC_ERR_IO;
   }
-  if (prev_nc && ck && ck->netcdf_records >= 0) remove(prev_nc); /* its records are carried over */
+  if (prev_nc && ck && ck->netcdf_records >= 0 && remove(prev_nc) == 0) { /* its records are carried over */
+    sc_sync_path(c->out_dir, 1);
+    stage(options, "prev-removed");
+  }
   {
     table_ref t[SC_CHECKPOINT_FILES];
     const int n = list_tables(&out, t);
@@ -681,11 +708,13 @@ static sc_status run_with_outputs(const sc_scene *scene, sc_setup *setup, const 
   for (int k = 0; reductions && k < nobs; k++)
     sc_observable_reduce(out.obs_t, out.obs_v + k, out.obs_len, (size_t)nobs, &reductions[k]);
   char cerr[512];
+  stage(options, "closing");
   if (close_outputs(&out, st == SC_ERR_IO, cerr, sizeof cerr) && (st == SC_OK || st == SC_INTERRUPTED)) {
     st = SC_ERR_IO;
     snprintf(err, errlen, "%s", cerr);
     snprintf(report->reason, sizeof report->reason, "%s", cerr);
   }
+  stage(options, "closed");
   report->status = st;
   const sc_summary sum = {c, terms, report, drift, reductions};
   if (sc_summary_write(c->out_dir, &sum, cerr, sizeof cerr) && (st == SC_OK || st == SC_INTERRUPTED)) {
@@ -712,6 +741,17 @@ sc_status sc_run_teed(const sc_scene *scene, const sc_run_options *options, cons
   sc_status pre = sc_setup_init(&setup, scene, err, errlen);
   report->heun_dt_limit = setup.heun_limit;
   if (!pre) pre = check_inputs(scene, err, errlen);
+  char danger[4200];
+  /* every file's path is the directory's, a slash and a name of at most 32 (paths of 4096 bytes) */
+  if (!pre && strlen(c->out_dir) > 4096 - 40)
+    pre = sc_scene_error_at(scene, "output.dir", err, errlen,
+                            "output.dir '%.60s...' is %zu characters long; at most %d (its files' paths must fit in 4096)",
+                            c->out_dir, strlen(c->out_dir), 4096 - 40);
+  if (!pre && sc_out_dir_dangerous(c->out_dir, danger, sizeof danger))
+    pre = sc_scene_error_at(scene, "output.dir", err, errlen,
+                            "output.dir %s is %s: a run's files would land among yours there; give a directory of "
+                            "its own (the default is out/NAME)",
+                            c->out_dir, danger);
   if (pre) {
     sc_setup_free(&setup);
     report->status = pre;
@@ -721,17 +761,37 @@ sc_status sc_run_teed(const sc_scene *scene, const sc_run_options *options, cons
     sc_setup_free(&setup);
     return SC_ERR_IO;
   }
-  /* nothing of an earlier run here stays beside this one's files; nothing
-   * else here is touched */
-  sc_manifest_clear(c->out_dir, c->input_files, 2);
-  const char *names[16];
-  if (sc_manifest_add(c->out_dir, names, run_files(c, names), err, errlen)) {
+  /* one writer per directory: a second one would cut the first's files */
+  const int lock = sc_dir_lock(c->out_dir, err, errlen);
+  if (lock < 0) {
     sc_setup_free(&setup);
-    report->status = SC_ERR_IO;
-    return SC_ERR_IO;
+    report->status = lock == -2 ? SC_ERR_SCENE : SC_ERR_IO;
+    return report->status;
   }
-  const sc_status st = run_with_outputs(scene, &setup, NULL, NULL, options, tee, report, err, errlen);
+  /* nothing of an earlier run here stays beside this one's files; nothing
+   * else here is touched, and a file of the user's under one of their
+   * names (one the manifest does not list) stops the run before any is written */
+  const char *names[20];
+  const int nnames = run_files(c, names);
+  const int foreign = sc_manifest_foreign(c->out_dir, names, nnames);
+  sc_status st = SC_ERR_IO;
+  if (foreign >= 0) {
+    st = report->status = sc_scene_error_at(scene, "output.dir", err, errlen,
+                                            "%s/%s is not a file segcrush wrote (%s/segcrush.manifest does not list "
+                                            "it), and this run would write over it; move it or choose another "
+                                            "output.dir",
+                                            c->out_dir, names[foreign], c->out_dir);
+    sc_setup_free(&setup);
+    sc_dir_unlock(c->out_dir, lock);
+    return st;
+  }
+  sc_manifest_clear(c->out_dir, c->input_files, 2);
+  if (sc_manifest_add(c->out_dir, names, nnames, err, errlen))
+    report->status = SC_ERR_IO;
+  else
+    st = run_with_outputs(scene, &setup, NULL, NULL, options, tee, report, err, errlen);
   sc_setup_free(&setup);
+  sc_dir_unlock(c->out_dir, lock);
   return st;
 }
 
@@ -749,14 +809,73 @@ static sc_status refuse(char *err, size_t errlen, const char *fmt, ...) {
   return SC_ERR_SCENE;
 }
 
+/* scene.resolved.yaml for a resume: rolled forward from its .tmp (roll: an
+ * earlier resume stopped before renaming it), and when the scene with the
+ * resume's --set is not the checkpoint's, the checkpoint rewritten with the
+ * new text first, then the text renamed into place; so the two match after
+ * a kill at any point, or the .tmp matches the checkpoint (which is what
+ * roll picks up). */
+static sc_status resume_scene(const char *dir, const sc_scene *scene, sc_checkpoint *ck, int roll, const char *scene_path,
+                              const char *scene_tmp, const sc_run_options *options, char *err, size_t errlen) {
+  if (roll) {
+    if (rename(scene_tmp, scene_path)) {
+      snprintf(err, errlen, "%s: cannot rename to %s: %s", scene_tmp, scene_path, strerror(errno));
+      return SC_ERR_IO;
+    }
+    sc_sync_path(dir, 1);
+    stage(options, "scene-rolled-forward");
+  }
+  if (sc_ynode_emit(scene->tree, scene_tmp, err, errlen)) return SC_ERR_IO;
+  char *text = read_text(scene_tmp);
+  if (!text) {
+    snprintf(err, errlen, "%s: cannot read back", scene_tmp);
+    return SC_ERR_IO;
+  }
+  if (!strcmp(text, ck->scene_text)) {
+    free(text);
+    remove(scene_tmp);
+    return SC_OK;
+  }
+  if (sc_sync_path(scene_tmp, 0)) {
+    snprintf(err, errlen, "%s: fsync failed: %s", scene_tmp, strerror(errno));
+    free(text);
+    return SC_ERR_IO;
+  }
+  free((char *)ck->scene_text);
+  ck->scene_text = text; /* the record's own, freed with it */
+  if (sc_checkpoint_write(dir, ck, err, errlen)) return SC_ERR_IO;
+  stage(options, "scene-checkpointed");
+  if (rename(scene_tmp, scene_path)) {
+    snprintf(err, errlen, "%s: cannot rename to %s: %s", scene_tmp, scene_path, strerror(errno));
+    return SC_ERR_IO;
+  }
+  sc_sync_path(dir, 1);
+  stage(options, "scene-renamed");
+  return SC_OK;
+}
+
 /* The earlier run's run.nc, in the order a resume looks for it: one that a
  * resume was carrying over when it stopped, one a killed run left, a
  * finished one. NULL when none exists. */
 static const char *earlier_netcdf(const char *dir, char *path, size_t len) {
   static const char *const names[] = {"run.nc.prev", "run.nc.tmp", "run.nc"};
-  for (size_t k = 0; k < 3; k++)
-    if (!sc_path_join(path, len, dir, names[k]) && access(path, F_OK) == 0) return path;
+  struct stat st;
+  for (size_t k = 0; k < 3; k++) /* a FIFO or a device would block NetCDF's open, and is not one */
+    if (!sc_path_join(path, len, dir, names[k]) && stat(path, &st) == 0 && S_ISREG(st.st_mode)) return path;
   return NULL;
+}
+
+/* 1 when dir's summary.json says the run completed: a checkpoint at t_end
+ * without it is a run stopped between its last checkpoint and its summary,
+ * which a resume finishes. */
+static int summary_completed(const char *dir) {
+  char path[4096];
+  json_error_t je;
+  json_t *j = sc_path_join(path, sizeof path, dir, "summary.json") ? NULL : json_load_file(path, 0, &je);
+  const char *status = j ? json_string_value(json_object_get(j, "status")) : NULL;
+  const int done = status && !strcmp(status, "completed");
+  json_decref(j);
+  return done;
 }
 
 /* Every check a resume makes before it touches a file. */
@@ -771,7 +890,7 @@ static sc_status check_resume(const char *dir, const sc_scene *scene, const sc_s
   if (ck->nroots != nroots || ck->next_event > c->nevents)
     return refuse(err, errlen, "%s/checkpoint.nc: its breakage schedule (%d triggers, next event %d) does not fit the scene's (%d, %d events)",
                   dir, ck->nroots, ck->next_event, nroots, c->nevents);
-  if (!(ck->t < c->t_end * (1 - 1e-12)))
+  if (!(ck->t < c->t_end * (1 - 1e-12)) && (summary_completed(dir) || ck->t > c->t_end * (1 + 1e-12)))
     return refuse(err, errlen, "%s: the checkpoint is at t = %.17g and time.t_end is %.17g: nothing is left to run (give --set time.t_end=T with T > %.17g)",
                   dir, ck->t, c->t_end, ck->t);
   const int want_csv[] = {c->write_csv, 1, c->write_field, c->nevents || c->ntriggers || c->has_rates,
@@ -781,11 +900,12 @@ static sc_status check_resume(const char *dir, const sc_scene *scene, const sc_s
   for (int k = 0; k < 7; k++) {
     if (!want_csv[k]) continue;
     const long bytes = checkpoint_bytes(ck, names[k]);
-    char path[4096];
-    FILE *f = sc_path_join(path, sizeof path, dir, names[k]) ? NULL : fopen(path, "rb");
+    char path[4096], why[4600] = "missing";
+    FILE *f = sc_path_join(path, sizeof path, dir, names[k]) ? NULL : sc_fopen_regular(path, "rb", 0, "table", why, sizeof why);
     long have = -1;
     if (f && fseek(f, 0, SEEK_END) == 0) have = ftell(f);
     if (f) fclose(f);
+    if (!f && access(path, F_OK) == 0) return refuse(err, errlen, "%s", why);
     if (bytes < 0 || have < bytes)
       return refuse(err, errlen, "%s/%s: %s; the checkpoint needs its first %ld bytes", dir, names[k],
                     have < 0 ? "missing" : "shorter than the checkpoint says", bytes);
@@ -802,10 +922,8 @@ static sc_status check_resume(const char *dir, const sc_scene *scene, const sc_s
   return SC_OK;
 }
 
-sc_status sc_resume(const char *dir, const char *const *sets, size_t nsets, const sc_run_options *options,
-                    sc_run_report *report, char *err, size_t errlen) {
-  memset(report, 0, sizeof *report);
-  report->status = SC_ERR_SCENE;
+static sc_status resume_locked(const char *dir, const char *const *sets, size_t nsets, const sc_run_options *options,
+                               sc_run_report *report, char *err, size_t errlen) {
   for (size_t i = 0; i < nsets; i++) {
     const char *eq = strchr(sets[i], '=');
     const size_t kl = eq ? (size_t)(eq - sets[i]) : strlen(sets[i]);
@@ -822,14 +940,25 @@ sc_status sc_resume(const char *dir, const char *const *sets, size_t nsets, cons
   char path[4096], scene_path[4096];
   if (sc_path_join(path, sizeof path, dir, "checkpoint.nc") || sc_path_join(scene_path, sizeof scene_path, dir, "scene.resolved.yaml"))
     return refuse(err, errlen, "%s: path too long", dir);
+  char scene_tmp[4096];
+  if (sc_path_join(scene_tmp, sizeof scene_tmp, dir, "scene.resolved.yaml.tmp"))
+    return refuse(err, errlen, "%s: path too long", dir);
   sc_checkpoint ck;
   if (sc_checkpoint_read(path, &ck, err, errlen)) {
     sc_checkpoint_free(&ck);
     return SC_ERR_SCENE;
   }
-  /* the scene must be the one the checkpoint was written with */
+  /* the scene must be the one the checkpoint was written with; or, after a
+   * resume with --set stopped between writing the checkpoint with its new
+   * scene and renaming scene.resolved.yaml.tmp into place, the .tmp is */
   char *text = read_text(scene_path);
-  if (!text || sc_crc32(text, strlen(text)) != ck.scene_crc || strcmp(text, ck.scene_text)) {
+  int roll = 0;
+  if (!text || strcmp(text, ck.scene_text)) {
+    char *next = read_text(scene_tmp);
+    roll = next && !strcmp(next, ck.scene_text);
+    free(next);
+  }
+  if (!roll && (!text || sc_crc32(text, strlen(text)) != ck.scene_crc || strcmp(text, ck.scene_text))) {
     const sc_status st = refuse(err, errlen, "%s: %s the scene the checkpoint was written with; resume continues that scene only (change it with --set for the keys a resume allows)",
                                 scene_path, text ? "is not" : "is missing, so it cannot be checked against");
     free(text);
@@ -857,7 +986,7 @@ sc_status sc_resume(const char *dir, const char *const *sets, size_t nsets, cons
   strcpy(p, "'");
   all[nsets] = dirset;
   sc_scene *scene = NULL;
-  sc_status st = sc_scene_load(scene_path, all, nall, &scene, err, errlen);
+  sc_status st = sc_scene_load(roll ? scene_tmp : scene_path, all, nall, &scene, err, errlen);
   free(all);
   free(dirset);
   sc_setup setup = {0};
@@ -872,13 +1001,22 @@ sc_status sc_resume(const char *dir, const char *const *sets, size_t nsets, cons
     sc_checkpoint_free(&ck);
     return st;
   }
-  /* from here on files change: run.nc's records move aside to be carried over */
+  /* from here on files change, each step such that a kill after it leaves a
+   * directory the next resume continues from */
+  stage(options, "begin");
+  st = resume_scene(dir, scene, &ck, roll, scene_path, scene_tmp, options, err, errlen);
+  /* run.nc's records move aside to be carried over */
   char prev[4096] = "";
-  if (sc_scene_config(scene)->write_netcdf && ck.netcdf_records >= 0 && nc_path) {
+  if (!st && sc_scene_config(scene)->write_netcdf && ck.netcdf_records >= 0 && nc_path) {
     sc_path_join(prev, sizeof prev, dir, "run.nc.prev");
-    if (strcmp(nc_path, prev) && rename(nc_path, prev)) {
-      snprintf(err, errlen, "%s: cannot move aside to %s: %s", nc_path, prev, strerror(errno));
-      st = SC_ERR_IO;
+    if (strcmp(nc_path, prev)) {
+      if (rename(nc_path, prev)) {
+        snprintf(err, errlen, "%s: cannot move aside to %s: %s", nc_path, prev, strerror(errno));
+        st = SC_ERR_IO;
+      } else {
+        sc_sync_path(dir, 1);
+        stage(options, "moved-aside");
+      }
     }
   }
   if (!st) st = run_with_outputs(scene, &setup, &ck, prev[0] ? prev : NULL, options, NULL, report, err, errlen);
@@ -887,4 +1025,18 @@ sc_status sc_resume(const char *dir, const char *const *sets, size_t nsets, cons
   sc_scene_free(&scene);
   sc_checkpoint_free(&ck);
   return st;
+}
+
+sc_status sc_resume(const char *dir, const char *const *sets, size_t nsets, const sc_run_options *options,
+                    sc_run_report *report, char *err, size_t errlen) {
+  memset(report, 0, sizeof *report);
+  report->status = SC_ERR_SCENE;
+  struct stat st;
+  if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) /* nothing to lock: refused for its missing checkpoint */
+    return resume_locked(dir, sets, nsets, options, report, err, errlen);
+  const int lock = sc_dir_lock(dir, err, errlen);
+  if (lock < 0) return report->status = lock == -2 ? SC_ERR_SCENE : SC_ERR_IO;
+  const sc_status rc = resume_locked(dir, sets, nsets, options, report, err, errlen);
+  sc_dir_unlock(dir, lock);
+  return rc;
 }

@@ -50,4 +50,70 @@ mkdir -p pics/plots && cp mine.png pics/plots/mine.png
 [ -f pics/plots/phi_a.png ] && [ -f pics/plots/all_species.png ] && ok || bad "the new pictures are missing"
 cmp -s pics/plots/mine.png mine.png && ok || bad "a picture the user put into plots/ was removed"
 
+# inputs that never end: a FIFO (no writer) or a device, as every file a
+# command reads, is refused at once with exit 2 (timeout: it must not hang)
+mkfifo fifo
+never() { # what, expected words, command...
+  local what="$1" words="$2"
+  shift 2
+  local out rc
+  out=$(timeout 20 "$@" 2>&1 < /dev/null)
+  rc=$?
+  [ "$rc" = 2 ] && ok || bad "$what: exit $rc, not 2 (124: it hung) ($out)"
+  case "$out" in *"$words"*) ok ;; *) bad "$what: message lacks '$words': $out" ;; esac
+}
+never "FIFO as the scene" "is a FIFO" "$bin" run fifo --quiet
+never "FIFO as initial.field" "is a FIFO" "$bin" run s.yaml --out ff --set initial.field="$work/fifo" --quiet
+never "/dev/zero as initial.field" "is a device" "$bin" run s.yaml --out ff --set initial.field=/dev/zero --quiet
+never "FIFO as velocity.file" "is a FIFO" "$bin" run t.yaml --out ff --set velocity.profile=table \
+  --set velocity.file="$work/fifo" --quiet
+never "FIFO as the sweep file" "is a FIFO" "$bin" sweep fifo --out ff --quiet
+printf 'name: fs\nscene: fifo\nvary:\n  params.D: [0.2, 0.3]\n' > fs.yaml
+never "FIFO as a sweep's base scene" "is a FIFO" "$bin" sweep fs.yaml --out ff --quiet
+"$bin" run t.yaml --out ck --checkpoint-every 0.1 --set time.t_end=0.3 --quiet || bad "checkpointed run failed"
+mv ck/segregation.csv ck/seg.keep && mkfifo ck/segregation.csv
+never "FIFO as a resumed table" "is a FIFO" "$bin" resume ck --set time.t_end=0.5 --quiet
+rm ck/segregation.csv && mv ck/seg.keep ck/segregation.csv
+mv ck/checkpoint.nc ck/ck.keep && mkfifo ck/checkpoint.nc
+never "FIFO as the checkpoint" "not a regular file" "$bin" resume ck --set time.t_end=0.5 --quiet
+# a CSV larger than the 16 MiB cap, and one of random bytes: refused, the bytes shown escaped
+head -c 17000000 /dev/zero | tr '\0' '0' > big.csv
+never "17 MB initial.field" "larger than 16 MiB" "$bin" run s.yaml --out ff --set initial.field="$work/big.csv" --quiet
+{ echo column,cell,s1,s2; printf '0,0,\x01\x9b\xff\xfe\x1b[31m,0.5\n'; } > raw.csv
+out=$("$bin" run s.yaml --out ff --set initial.field="$work/raw.csv" --quiet 2>&1)
+case "$out" in *'\x01\x9b\xff\xfe\x1b[31m'*) ok ;; *) bad "random bytes not shown escaped: $out" ;; esac
+printf '%s' "$out" | LC_ALL=C grep -q "[^[:print:][:space:]]" && bad "the message holds raw non-text bytes" || ok
+
+# directories a run's files must not be spread into: the root, the home
+# directory and those above it (exit 2, nothing written)
+mkdir -p h/me
+for d in / "$work/h/me" "$work/h" "$work"; do
+  out=$(HOME="$work/h/me" "$bin" run t.yaml --out "$d" --quiet 2>&1)
+  rc=$?
+  [ "$rc" = 2 ] && ok || bad "--out $d (HOME $work/h/me): exit $rc, not 2 ($out)"
+  case "$out" in *"output.dir $d is "*) ok ;; *) bad "--out $d: message: $out" ;; esac
+done
+[ -z "$(ls h/me)" ] && [ ! -e column.csv ] && [ ! -e /segregation.csv ] && ok || bad "a refused --out wrote files"
+# a file of the user's named as one of a run's, in a directory segcrush has
+# not written (or whose manifest does not list it), is never written over
+for f in column.csv summary.json segregation.csv segcrush.lock; do
+  rm -rf u && mkdir u && echo "mine" > "u/$f"
+  out=$("$bin" run t.yaml --out u --quiet 2>&1)
+  rc=$?
+  [ "$rc" = 2 ] && ok || bad "user's $f: exit $rc, not 2 ($out)"
+  case "$out" in *"u/$f"*) ok ;; *) bad "user's $f: the message does not name it: $out" ;; esac
+  [ "$(cat "u/$f")" = mine ] && [ "$(ls u)" = "$f" ] && ok || bad "user's $f: the directory changed: $(ls u)"
+done
+"$bin" run t.yaml --out u2 --quiet && echo mine > u2/events.csv
+out=$("$bin" run t.yaml --out u2 --quiet --set 'breakage={fragments: {to: c}, events: [{at: [0.1], from: [a], fraction: 0.1}]}' 2>&1)
+[ $? = 2 ] && [ "$(cat u2/events.csv)" = mine ] && ok || bad "a user's events.csv beside an earlier run's files was written over: $out"
+
+# an output directory whose files' paths would not fit: refused at the key, by its length
+long=$($py -c "print('/'.join(['d' * 200] * 20) + '/' + 'e' * 60)")
+out=$("$bin" run t.yaml --out "$long" --quiet 2>&1)
+rc=$?
+[ "$rc" = 2 ] && ok || bad "a 4,080-character output.dir: exit $rc, not 2"
+case "$out" in *"is 4080 characters long; at most"*) ok ;; *) bad "a 4,080-character output.dir: message: ${out: -300}" ;; esac
+[ ! -e "${long%%/*}" ] && ok || bad "a 4,080-character output.dir: directories made"
+
 finish files_test

@@ -126,7 +126,8 @@ static double *read_var(int ncid, const char *name, size_t *count) {
   return x;
 }
 
-/* every record variable of two run.nc files equal to the bit */
+/* every record variable of two run.nc files equal to the bit (time and phi
+ * there, phi_field and u in both or neither) */
 static int same_netcdf(const char *a, const char *b) {
   static const char *const vars[] = {"time", "phi", "phi_field", "u"};
   char pa[1024], pb[1024];
@@ -141,7 +142,7 @@ static int same_netcdf(const char *a, const char *b) {
   for (int q = 0; q < 4 && same; q++) {
     size_t ca = 0, cb = 0;
     double *x = read_var(na, vars[q], &ca), *y = read_var(nb, vars[q], &cb);
-    same = x && y && ca == cb && memcmp(x, y, ca * sizeof *x) == 0;
+    same = x && y ? ca == cb && memcmp(x, y, ca * sizeof *x) == 0 : q >= 2 && !x && !y;
     free(x);
     free(y);
   }
@@ -240,8 +241,285 @@ static void check_method(const char *method) {
   sc_scene_free(&sr);
 }
 
+/* ---- a resume killed at each step where it changes files ---- */
+
+static const char *column =
+    "name: crash\n"
+    "species: {sizes: [1.5, 1.0]}\n"
+    "params: {C: 2, D: 0.2, P0: 0.5}\n"
+    "grid: {nz: 10}\n"
+    "initial: {phi: [0.5, 0.5]}\n"
+    "time: {t_end: 2, output_dt: 0.05}\n"
+    "solver: {method: heun, dt: 0.001}\n"
+    "output: {format: both, checkpoint_every: 0.5}\n"
+    "breakage: {fragments: {to: s2}, events: [{every: 0.5, from_time: 0.25, from: [s1], fraction: 0.05}]}\n";
+
+static const char *kill_stage;
+static void stage_kill(void *data, const char *stage) {
+  (void)data;
+  if (kill_stage && !strcmp(stage, kill_stage)) raise(SIGKILL);
+}
+
+/* sc_resume of dir to t_end 2.5 in a child, killed at stage (NULL: none).
+ * The child's fate: 0 finished, 1 died of SIGKILL, 2 anything else. */
+static int resume_child(const char *dir, const char *stage) {
+  fflush(NULL);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    kill_stage = stage;
+    const char *sets[] = {"time.t_end=2.5"};
+    sc_run_options opt = {.quiet = 1, .stage_hook = stage_kill};
+    sc_run_report rep;
+    char err[2048];
+    const sc_status st = sc_resume(dir, sets, 1, &opt, &rep, err, sizeof err);
+    if (st) fprintf(stderr, "resume %s: %s\n", dir, err);
+    _exit(st ? 3 : 0);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL ? 1 : WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : 2;
+}
+
+/* dir holds what the uninterrupted run to t = 2.5 in ref holds */
+static void expect_like_reference(const char *ref, const char *dir, const char *what) {
+  static const char *const names[] = {"column.csv", "segregation.csv", "events.csv", "sizes.csv"};
+  for (size_t k = 0; k < sizeof names / sizeof names[0]; k++)
+    EXPECT(same_file(ref, dir, names[k]), "%s: %s differs from the uninterrupted run's", what, names[k]);
+  EXPECT(same_netcdf(ref, dir), "%s: run.nc differs from the uninterrupted run's", what);
+  long len;
+  char *sum = slurp(dir, "summary.json", &len);
+  EXPECT(sum && strstr(sum, "\"status\": \"completed\""), "%s: summary.json does not say completed", what);
+  free(sum);
+  static const char *const gone[] = {"run.nc.tmp", "run.nc.prev", "scene.resolved.yaml.tmp"};
+  for (size_t k = 0; k < 3; k++) {
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", dir, gone[k]);
+    EXPECT(access(path, F_OK) != 0, "%s: %s left behind", what, gone[k]);
+  }
+}
+
+/* A run killed between checkpoints, then resumed with a later t_end and
+ * killed at each stage (a fresh copy for each; then all of them one after
+ * another in one directory), then resumed to the end: every time the
+ * uninterrupted run's bytes. */
+static void check_crash_stages(void) {
+  static const char *const stages[] = {"begin", "scene-checkpointed", "scene-renamed", "moved-aside",
+                                       "netcdf-created", "records-copied", "records-synced", "prev-removed",
+                                       "closing", "closed"};
+  char err[2048];
+  sc_run_report rep;
+  const sc_run_options quiet = {.quiet = 1};
+  /* in memory where it can be (tmpfs): a kill loses nothing a sync would
+   * keep, and the 30 resumes' syncs would otherwise take most of the time */
+  char here[4096], root[] = "/dev/shm/segcrush-crash-XXXXXX";
+  const int moved = getcwd(here, sizeof here) && mkdtemp(root) && chdir(root) == 0;
+  const char *ref_sets[] = {"output.dir=crash_ref", "time.t_end=2.5"};
+  sc_scene *sref = t_scene(column, ref_sets, 2);
+  EXPECT(sc_run(sref, &quiet, &rep, err, sizeof err) == SC_OK, "crash reference: %s", err);
+  sc_scene_free(&sref);
+  const char *base_sets[] = {"output.dir=crash_base"};
+  sc_scene *sbase = t_scene(column, base_sets, 1);
+  EXPECT(run_killed(sbase, 1.2), "crash base: the child did not die of SIGKILL");
+  sc_scene_free(&sbase);
+  for (size_t k = 0; k < sizeof stages / sizeof stages[0]; k++) {
+    char dir[256], cmd[600];
+    snprintf(dir, sizeof dir, "crash_%s", stages[k]);
+    snprintf(cmd, sizeof cmd, "rm -rf %s && cp -r crash_base %s", dir, dir);
+    EXPECT(system(cmd) == 0, "%s", cmd);
+    EXPECT(resume_child(dir, stages[k]) == 1, "resume killed at %s: it did not reach that stage", stages[k]);
+    EXPECT(resume_child(dir, NULL) == 0, "resume after a kill at %s failed", stages[k]);
+    expect_like_reference("crash_ref", dir, stages[k]);
+  }
+  /* one kill after another in one directory */
+  static const char *const chain[] = {"scene-checkpointed", "scene-rolled-forward", "moved-aside", "records-copied",
+                                      "records-synced", "prev-removed", "closing", "closed"};
+  EXPECT(system("rm -rf crash_chain && cp -r crash_base crash_chain") == 0, "copying crash_base");
+  for (size_t k = 0; k < sizeof chain / sizeof chain[0]; k++)
+    EXPECT(resume_child("crash_chain", chain[k]) == 1, "chain: resume killed at %s: it did not reach that stage",
+           chain[k]);
+  EXPECT(resume_child("crash_chain", NULL) == 0, "chain: the last resume failed");
+  expect_like_reference("crash_ref", "crash_chain", "chain");
+  if (moved) {
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", root);
+    EXPECT(chdir(here) == 0 && system(cmd) == 0, "cleaning up %s", root);
+  }
+}
+
+/* ---- a checkpoint changed after it was written ---- */
+
+/* one change to the checkpoint at path (NetCDF calls, as a tool would make
+ * them); 0 when it was made */
+static int tamper(const char *path, int kind) {
+  int ncid, v, d, c, st = nc_open(path, NC_WRITE, &ncid);
+  if (st) return st;
+  const size_t at = 0;
+  long long x;
+  double y;
+  int a;
+  /* a variable replaced by one of the same name over a dimension of 4800 */
+  static const char *const grown[] = {"state", "mass0", "trigger_last"};
+  switch (kind) {
+  case 0: /* lower column.csv's recorded length by 37 bytes */
+    st = nc_inq_varid(ncid, "file_bytes", &v) || nc_get_var1_longlong(ncid, v, &at, &x) ||
+         (x -= 37, nc_put_var1_longlong(ncid, v, &at, &x));
+    break;
+  case 1:
+    st = nc_inq_varid(ncid, "file_rows", &v) || nc_get_var1_longlong(ncid, v, &at, &x) ||
+         (x += 1, nc_put_var1_longlong(ncid, v, &at, &x));
+    break;
+  case 2:
+    st = nc_inq_varid(ncid, "mass0", &v) || nc_get_var1_double(ncid, v, &at, &y) ||
+         (y += 1e-3, nc_put_var1_double(ncid, v, &at, &y));
+    break;
+  case 3:
+    st = nc_inq_varid(ncid, "trigger_armed", &v) || nc_get_var1_int(ncid, v, &at, &a) ||
+         (a = 1 - a, nc_put_var1_int(ncid, v, &at, &a));
+    break;
+  case 4: /* flip trigger_last's sign */
+    st = nc_inq_varid(ncid, "trigger_last", &v) || nc_get_var1_double(ncid, v, &at, &y) ||
+         (y = -y, nc_put_var1_double(ncid, v, &at, &y));
+    break;
+  case 5: {
+    const char *name = "column.csx";
+    st = nc_inq_varid(ncid, "file_name", &v) || nc_put_var1_string(ncid, v, &at, &name);
+    break;
+  }
+  case 6:
+    st = nc_get_att_double(ncid, NC_GLOBAL, "t", &y) || (y += 1e-9, nc_put_att_double(ncid, NC_GLOBAL, "t", NC_DOUBLE, 1, &y));
+    break;
+  case 7:
+    st = nc_get_att_longlong(ncid, NC_GLOBAL, "steps", &x) ||
+         (x += 1, nc_put_att_longlong(ncid, NC_GLOBAL, "steps", NC_INT64, 1, &x));
+    break;
+  case 8:
+    st = nc_inq_varid(ncid, "state", &v) || nc_put_att_text(ncid, v, "long_name", 3, "abc");
+    break;
+  case 9: { /* a counter with 100 values where one is read */
+    long long many[100] = {0};
+    st = nc_put_att_longlong(ncid, NC_GLOBAL, "steps", NC_INT64, 100, many);
+    break;
+  }
+  case 10:
+  case 11:
+  case 12: {
+    const char *name = grown[kind - 10];
+    char was[64];
+    snprintf(was, sizeof was, "%s_was", name);
+    static double zeros[4800 * 3];
+    st = nc_redef(ncid) || nc_inq_varid(ncid, name, &v) || nc_rename_var(ncid, v, was) ||
+         nc_def_dim(ncid, "big", 4800, &d);
+    if (!st && kind == 10) {
+      int dims[2];
+      st = nc_inq_dimid(ncid, "component", &c) || (dims[0] = d, dims[1] = c, nc_def_var(ncid, name, NC_DOUBLE, 2, dims, &v));
+    } else if (!st) {
+      st = nc_def_var(ncid, name, NC_DOUBLE, 1, &d, &v);
+    }
+    st = st || nc_enddef(ncid) || nc_put_var_double(ncid, v, zeros);
+    break;
+  }
+  }
+  return nc_close(ncid) || st;
+}
+
+/* sc_checkpoint_read of path in a child: 0 refused with a message holding
+ * words, 1 accepted, 2 refused otherwise, 3 crashed or hung */
+static int read_child(const char *path, const char *words) {
+  fflush(NULL);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    alarm(20);
+    sc_checkpoint ck;
+    char err[2048] = "";
+    const int rc = sc_checkpoint_read(path, &ck, err, sizeof err);
+    sc_checkpoint_free(&ck);
+    _exit(rc == 0 ? 1 : strstr(err, words) ? 0 : 2);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 3;
+}
+
+/* Every field of a real checkpoint changed in turn (among them those a
+ * resume trusts for cutting the tables and for the triggers), and variables
+ * and attributes given other shapes. Each is refused before use three
+ * times over: by the CRC-32 of the whole file; with that made to fit again,
+ * by the CRC-32 over the contents; with both made to fit (the shapes),
+ * by the check of each variable's shape, none read past its room. */
+static void check_tampering(const char *real) {
+  char cmd[600], err[2048];
+  snprintf(cmd, sizeof cmd, "cp %s tamper.nc", real);
+  EXPECT(system(cmd) == 0, "%s", cmd);
+  EXPECT(read_child("tamper.nc", "") == 1, "the untouched checkpoint is refused");
+  static const char *const what[] = {"file_bytes - 37", "file_rows + 1", "mass0 + 1e-3", "trigger_armed flipped",
+                                     "trigger_last's sign", "file_name", "attribute t + 1e-9", "attribute steps + 1",
+                                     "state's long_name", "steps with 100 values", "state(4800, component)",
+                                     "mass0(4800)", "trigger_last(4800)"};
+  /* what refuses it once both checksums fit (the first ten: nothing; they are the data's values) */
+  static const char *const shape_words[] = {"attribute steps", "variable state(cell, component)",
+                                            "variable mass0(species)", "variable trigger_last(root)"};
+  for (int k = 0; k < (int)(sizeof what / sizeof what[0]); k++) {
+    EXPECT(system(cmd) == 0, "%s", cmd);
+    EXPECT(tamper("tamper.nc", k) == 0, "%s: the change could not be made", what[k]);
+    int r = read_child("tamper.nc", "of the whole file does not match");
+    if (r == 2) r = read_child("tamper.nc", "does not end with its CRC-32"); /* HDF5 cut the file back to its own end */
+    EXPECT(r == 0, "%s: %s", what[k], r == 1 ? "accepted" : r == 3 ? "the reader crashed or hung" : "not refused for the whole file's CRC-32");
+    EXPECT(sc_checkpoint_seal("tamper.nc", 0, err, sizeof err) == 0, "%s", err);
+    r = read_child("tamper.nc", "over its contents does not match");
+    EXPECT(r == 0, "%s, the file's CRC-32 fitted: %s", what[k],
+           r == 1 ? "accepted" : r == 3 ? "the reader crashed or hung" : "not refused for the contents' CRC-32");
+    if (k >= 9) {
+      EXPECT(sc_checkpoint_seal("tamper.nc", 1, err, sizeof err) == 0, "%s", err);
+      r = read_child("tamper.nc", shape_words[k - 9]);
+      EXPECT(r == 0, "%s, both CRC-32s fitted: %s", what[k],
+             r == 1 ? "accepted" : r == 3 ? "the reader crashed or hung" : "not refused for its shape");
+    }
+  }
+}
+
+/* Damage as a disk or a copy makes it: one bit flipped at every 5th byte,
+ * and the file cut at every 97th length. All refused, before HDF5 reads a
+ * byte (which crashed or hung on some such files), in one child with a time
+ * limit. */
+static void check_damage(const char *real) {
+  long len;
+  char *orig = slurp(".", real, &len);
+  EXPECT(orig && len > 1000, "%s: cannot read", real);
+  if (!orig) return;
+  fflush(NULL);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    alarm(120);
+    int accepted = 0, tried = 0;
+    for (long at = 0; at < len + len / 97; at += at < len ? 5 : 1) {
+      const long cut = at < len ? len : (at - len) * 97;
+      FILE *f = fopen("damaged.nc", "wb");
+      if (at < len) orig[at] ^= (char)(1 << (at % 8));
+      fwrite(orig, 1, (size_t)cut, f);
+      fclose(f);
+      if (at < len) orig[at] ^= (char)(1 << (at % 8));
+      sc_checkpoint ck;
+      char err[2048];
+      if (sc_checkpoint_read("damaged.nc", &ck, err, sizeof err) == 0) accepted++, fprintf(stderr, "accepted: %ld\n", at);
+      sc_checkpoint_free(&ck);
+      tried++;
+    }
+    printf("damaged checkpoints: %d tried, %d accepted\n", tried, accepted);
+    fflush(stdout);
+    _exit(accepted ? 1 : 0);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  EXPECT(WIFEXITED(status) && WEXITSTATUS(status) == 0, "damaged checkpoints: %s",
+         WIFEXITED(status) ? "some were accepted" : "the reader crashed or hung");
+  free(orig);
+}
+
 int main(void) {
+  check_crash_stages();
   check_method("heun");
+  check_tampering("ck_heun_whole/checkpoint.nc");
+  check_damage("ck_heun_whole/checkpoint.nc");
   check_method("erk");
   check_method("imex");
   return t_finish("test_checkpoint");

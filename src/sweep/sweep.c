@@ -14,6 +14,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -139,6 +140,7 @@ static int run_forked(const sc_sweep *sw, const size_t *todo, size_t ntodo, int 
   }
   size_t next = 0;
   int rc = 0, forwarded = 0;
+  const pid_t manager = getpid();
   while (next < ntodo || p->running) {
     while (!rc && (int)p->running < jobs && next < ntodo && !stopping(stop)) {
       int slot = 0;
@@ -154,6 +156,10 @@ static int run_forked(const sc_sweep *sw, const size_t *todo, size_t ntodo, int 
         /* a group of its own: a terminal's Ctrl-C reaches the sweep, which
          * passes it on once (a second signal would stop the member at once) */
         setpgid(0, 0);
+        /* a member outlives no manager, not even one killed by SIGKILL: its
+         * death sends the member SIGTERM, which stops it at a checkpoint
+         * (so the next run of the sweep resumes it) */
+        if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || getppid() != manager) _exit(SC_ERR_RUN);
         const int st = sc_sweep_run_member(sw, todo[next], stop);
         fflush(NULL);
         _exit(st);
@@ -181,8 +187,8 @@ static int run_forked(const sc_sweep *sw, const size_t *todo, size_t ntodo, int 
       if (pids[s] == pid) {
         pids[s] = 0;
         p->running--;
-        /* a member killed by a signal counts as a failed run */
-        const int st = WIFEXITED(ws) ? WEXITSTATUS(ws) : SC_ERR_RUN;
+        /* a member killed by a signal counts as a failed run, and says by which */
+        const int st = WIFEXITED(ws) ? WEXITSTATUS(ws) : SC_MEMBER_KILLED + (WIFSIGNALED(ws) ? WTERMSIG(ws) : 0);
         if (!WIFEXITED(ws))
           fprintf(stderr, "segcrush: sweep: member %s: killed by signal %d\n", sw->members[which[s]].name,
                   WIFSIGNALED(ws) ? WTERMSIG(ws) : 0);
@@ -231,8 +237,12 @@ static void read_row(const sc_sweep_member *m, int exit_status, row *r) {
     r->drift = d;
     if (r->exit == SC_MEMBER_NOT_RUN) r->exit = (int)json_integer_value(json_object_get(j, "exit_status"));
     json_decref(j);
-  } else {
+  } else if (exit_status < SC_MEMBER_KILLED) {
     snprintf(r->reason, sizeof r->reason, "no summary.json (the run exited with %d)", exit_status);
+  }
+  if (exit_status >= SC_MEMBER_KILLED) { /* what summary.json there is is not this run's */
+    const int sig = exit_status - SC_MEMBER_KILLED;
+    snprintf(r->reason, sizeof r->reason, "killed by signal %d (%s) before it wrote its summary.json", sig, strsignal(sig));
   }
   /* the last line of segregation.csv */
   FILE *f = sc_path_join(path, sizeof path, dir, "segregation.csv") ? NULL : fopen(path, "r");
@@ -269,7 +279,16 @@ static void csv_num(FILE *f, double v) {
 /* a member's status in the tables: completed, interrupted (by a signal: the
  * next run of the sweep resumes it), not run (a signal came first) or failed */
 static const char *member_status(int exit_status) {
-  return exit_status == 0 ? "completed" : exit_status >= 128 ? "interrupted" : exit_status < 0 ? "not run" : "failed";
+  return exit_status == 0                  ? "completed"
+         : exit_status >= SC_MEMBER_KILLED ? "failed"
+         : exit_status >= 128              ? "interrupted"
+         : exit_status < 0                 ? "not run"
+                                           : "failed";
+}
+
+/* the exit status a shell would show: 128 + N for a member killed by signal N */
+static int member_exit(int exit_status) {
+  return exit_status >= SC_MEMBER_KILLED ? 128 + exit_status - SC_MEMBER_KILLED : exit_status;
 }
 
 static int write_tables(const sc_sweep *sw, const row *rows, const char *const *sets, size_t nsets, char *err,
@@ -291,7 +310,7 @@ static int write_tables(const sc_sweep *sw, const row *rows, const char *const *
     const sc_sweep_member *m = &sw->members[i];
     csv_field(f, m->name);
     for (size_t k = 0; k < sw->nkeys; k++) fputc(',', f), csv_field(f, m->values[k]);
-    fprintf(f, ",%s,%d,", member_status(r->exit), r->exit);
+    fprintf(f, ",%s,%d,", member_status(r->exit), member_exit(r->exit));
     csv_field(f, r->reason);
     fprintf(f, ",members/");
     csv_field(f, m->name);
@@ -320,7 +339,7 @@ static int write_tables(const sc_sweep *sw, const row *rows, const char *const *
     char dir[4096];
     snprintf(dir, sizeof dir, "members/%s", m->name);
     json_t *o = json_pack("{s:s, s:o, s:s, s:i, s:s, s:s, s:I, s:I, s:I}", "member", m->name, "values", vals,
-                          "status", member_status(r->exit), "exit", r->exit, "reason", r->reason, "dir",
+                          "status", member_status(r->exit), "exit", member_exit(r->exit), "reason", r->reason, "dir",
                           dir, "steps", (json_int_t)r->steps, "rhs_evals", (json_int_t)r->rhs, "events",
                           (json_int_t)r->events);
     const char *nk[] = {"wall_s", "segregation_distance", "max_sum_error", "max_mass_drift"};
@@ -465,12 +484,20 @@ int sc_sweep_execute(const sc_sweep *sw, const sc_sweep_options *o, char *err, s
   sc_sweep_progress p = {.total = sw->nmembers, .t0 = sc_sweep_now(), .last = sc_sweep_now(), .quiet = o->quiet || !manager,
                          .tty = isatty(2), .name = sw->name};
   size_t ntodo = 0;
-  int rc = 0;
+  int rc = 0, lock = -1;
   char members[4096];
   err[0] = 0;
-  if (manager) {
+  char danger[4200];
+  if (manager && sc_out_dir_dangerous(sw->out_dir, danger, sizeof danger)) {
+    snprintf(err, errlen, "%s is %s: the sweep's files would land among yours there; give a directory of its own",
+             sw->out_dir, danger);
+    rc = SC_ERR_SCENE;
+  }
+  if (manager && !rc) {
     snprintf(members, sizeof members, "%s/members", sw->out_dir);
     if (sc_mkdir_p(members, err, errlen)) rc = SC_ERR_IO;
+    /* one sweep per directory: a second would run the same members into the same files */
+    if (!rc && (lock = sc_dir_lock(sw->out_dir, err, errlen)) < 0) rc = lock == -2 ? SC_ERR_SCENE : SC_ERR_IO;
     for (size_t i = 0; !rc && i < sw->nmembers; i++) {
       status[i] = SC_MEMBER_NOT_RUN;
       if (member_state(sw, i) == MEMBER_DONE) {
@@ -508,6 +535,7 @@ int sc_sweep_execute(const sc_sweep *sw, const sc_sweep_options *o, char *err, s
     if (!rc || rc == SC_ERR_RUN)
       if (stopping(o->stop)) rc = 128 + (int)*o->stop; /* a later run of the sweep goes on from here */
   }
+  sc_dir_unlock(sw->out_dir, lock);
   free(status);
   free(todo);
   free(rows);
