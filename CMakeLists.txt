@@ -85,7 +85,10 @@ add_library(segcrush_plot MODULE src/output/plot.c src/output/lines.c src/output
 target_link_libraries(segcrush_plot PRIVATE PkgConfig::PLPLOT m)
 add_library(segcrush_lapack MODULE src/numerics/lapack_module.c) # dgeev: the exact speed's fallback (speed.c)
 target_link_libraries(segcrush_lapack PRIVATE PkgConfig::LAPACKE)
-set(SC_MODULES segcrush_netcdf segcrush_plot segcrush_lapack)
+pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
+add_library(segcrush_expr MODULE src/physics/expr_module.c) # muparser: the expressions of a scene's laws (expr.h)
+target_link_libraries(segcrush_expr PRIVATE PkgConfig::MUPARSER)
+set(SC_MODULES segcrush_netcdf segcrush_plot segcrush_lapack segcrush_expr)
 if(MPI_C_FOUND) # MPI likewise, for `segcrush sweep` under mpirun only (src/sweep/mpi_module.h)
   add_library(segcrush_mpi MODULE src/sweep/sweep_mpi.c)
   target_link_libraries(segcrush_mpi PRIVATE MPI::MPI_C)
@@ -124,6 +127,7 @@ add_library(segcrush_core STATIC
   src/physics/pressure.c
   src/physics/breakage.c
   src/physics/rates.c
+  src/physics/expr.c
   src/numerics/speed.c
   src/numerics/hqr.c
   src/numerics/kt.c

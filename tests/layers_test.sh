@@ -2,8 +2,8 @@
 # The layering of src/ (README "Layout"): the run description (src/config)
 # includes nothing of the project; physics, numerics, integrators and outputs
 # never include the YAML layer (src/scene) or libyaml; only src/scene reads
-# YAML and only src/integrate includes SUNDIALS; NetCDF, PLplot
-# and MPI are called only from the files of their loadable modules
+# YAML and only src/integrate includes SUNDIALS; NetCDF, PLplot,
+# MPI and muparser are called only from the files of their loadable modules
 # (src/output/module.h).
 set -u
 src="$(cd "$(dirname "$0")/../src" && pwd)"
@@ -21,5 +21,6 @@ check "NetCDF outside segcrush_netcdf.so's files" "$(grep -nE '#include +<netcdf
 check "MPI outside segcrush_mpi.so's file" "$(grep -nE '#include +<mpi\.h>' -r "$src" | grep -v "^$src/sweep/sweep_mpi\.c:")"
 check "PLplot outside segcrush_plot.so's files" "$(grep -nE '#include +<plplot/' -r "$src" | grep -vE "^$src/output/(plot|lines)\.c:")"
 check "LAPACK outside segcrush_lapack.so's file" "$(grep -nE '#include +<(lapacke|lapack|cblas)' -r "$src" | grep -v "^$src/numerics/lapack_module\.c:")"
+check "muparser outside segcrush_expr.so's file" "$(grep -nE '#include +<muParser' -r "$src" | grep -v "^$src/physics/expr_module\.c:")"
 echo "layers_test: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
