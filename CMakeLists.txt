@@ -119,6 +119,7 @@ add_library(segcrush_core STATIC
   src/scene/read_output.c
   src/scene/read_breakage.c
   src/scene/read_sweep.c
+  src/scene/read_expr.c
   src/physics/velocity.c
   src/physics/asymmetric.c
   src/physics/bmatrix.c

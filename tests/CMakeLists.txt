@@ -55,3 +55,8 @@ endif()
 # test_stability computes its reference eigenvalues with LAPACK itself (the
 # core loads LAPACK only through segcrush_lapack.so)
 target_link_libraries(test_stability PRIVATE PkgConfig::LAPACKE)
+
+# laws as expressions and the named families, with the scenes of cases/laws
+add_executable(test_laws test_laws.c)
+target_link_libraries(test_laws PRIVATE sc_test_support)
+add_test(NAME laws COMMAND test_laws ${CMAKE_SOURCE_DIR}/cases/laws WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

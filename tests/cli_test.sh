@@ -48,7 +48,7 @@ expect_error() {
   ok
 }
 
-expect_error unknown_key 2:1 "unknown key 'nam' (allowed: name, species, flux, params, physical, grid, initial, time, solver, velocity, breakage, output)" <<'YAML'
+expect_error unknown_key 2:1 "unknown key 'nam' (allowed: name, constants, species, flux, params, physical, grid, initial, time, solver, velocity, breakage, output)" <<'YAML'
 name: x
 nam: y
 YAML

@@ -31,7 +31,7 @@ static char table_path[256];
 /* the analytic cyclic profile (U, T) written as a table on nt x nzt nodes over one period 2T */
 static void write_cyclic_table(const char *path, double U, double T, int nt, int nzt) {
   FILE *f = fopen(path, "w");
-  const sc_velocity v = {SC_VEL_CYCLIC, U, 1.0816, T, NULL};
+  const sc_velocity v = {SC_VEL_CYCLIC, U, 1.0816, T, NULL, NULL, 0};
   fprintf(f, "t");
   for (int i = 0; i < nzt; i++) fprintf(f, ",%.17g", (double)i / (nzt - 1));
   fprintf(f, "\n");
@@ -59,7 +59,7 @@ static double *final_column(const char *const *sets, size_t nsets, sc_run_report
 
 /* hyperbolic and cyclic profiles at sample points (model.md section 4) */
 static void test_profiles(void) {
-  const sc_velocity hyp = {SC_VEL_HYPERBOLIC, 0.7, 1.0816, 1, NULL};
+  const sc_velocity hyp = {SC_VEL_HYPERBOLIC, 0.7, 1.0816, 1, NULL, NULL, 0};
   EXPECT_NEAR(sc_velocity_u(&hyp, 1, 0), 0.7, 1e-15);
   EXPECT(sc_velocity_u(&hyp, 0, 0) == 0, "u(0) = %g", sc_velocity_u(&hyp, 0, 0));
   EXPECT(sc_velocity_dudz(&hyp, 0, 0) == 0 && sc_velocity_dudz(&hyp, 1e-300, 0) == 0, "du/dz at z -> 0 must be 0");
@@ -72,7 +72,7 @@ static void test_profiles(void) {
     EXPECT_NEAR(sc_velocity_dudz(&hyp, z, 0), fd, 1e-8 * fmax(1, fabs(fd)));
   }
   /* cyclic: at t = T/2, beta = 0.5 and u_s = U; at t = 0, u_s = 0 and beta = 10.5 */
-  const sc_velocity cyc = {SC_VEL_CYCLIC, 1.3, 1.0816, 4, NULL};
+  const sc_velocity cyc = {SC_VEL_CYCLIC, 1.3, 1.0816, 4, NULL, NULL, 0};
   double us, beta;
   sc_velocity_shape(&cyc, 2, &us, &beta);
   EXPECT_NEAR(beta, 0.5, 1e-14);
@@ -89,7 +89,7 @@ static void test_profiles(void) {
   double tz[3] = {0.3, 0.5, 0.7}, tt[1] = {0}, tu[6] = {0.3, 0.5, 0.7};
   sc_velocity_table tb = {1, 3, tt, tz, tu, tu + 3, 0};
   sc_velocity_table_derive(&tb);
-  const sc_velocity tv = {SC_VEL_TABLE, 1, 1, 1, &tb};
+  const sc_velocity tv = {SC_VEL_TABLE, 1, 1, 1, &tb, NULL, 0};
   EXPECT_NEAR(sc_velocity_u(&tv, 0.1, 0), 0.3, 1e-15);
   EXPECT_NEAR(sc_velocity_u(&tv, 0.9, 0), 0.7, 1e-15);
   EXPECT(sc_velocity_dudz(&tv, 0.1, 0) == 0 && sc_velocity_dudz(&tv, 0.9, 0) == 0, "du/dz outside the table: %g, %g",
@@ -97,7 +97,7 @@ static void test_profiles(void) {
   EXPECT_NEAR(sc_velocity_dudz(&tv, 0.4, 0), 1, 1e-14);
   EXPECT_NEAR(sc_velocity_u(&tv, 0.4, 0), 0.4, 1e-15);
   /* large beta, small z: no overflow, no NaN, and u in [0, u_s] */
-  const sc_velocity steep = {SC_VEL_HYPERBOLIC, 1, 10.5, 1, NULL};
+  const sc_velocity steep = {SC_VEL_HYPERBOLIC, 1, 10.5, 1, NULL, NULL, 0};
   for (double z = 1e-6; z <= 1; z *= 1.5) {
     const double u = sc_velocity_u(&steep, z, 0), d = sc_velocity_dudz(&steep, z, 0);
     EXPECT(isfinite(u) && isfinite(d) && u >= 0 && u <= 1 + 1e-15 && d >= 0, "z = %g: u = %g, du/dz = %g", z, u, d);

@@ -13,7 +13,10 @@ typedef enum { SC_SEGREGATION_PAIRWISE, SC_SEGREGATION_ASYMMETRIC } sc_segregati
 
 /* ---- the imposed shear velocity (model.md section 4) ---- */
 
-typedef enum { SC_VEL_NONE, SC_VEL_PLUG, SC_VEL_HYPERBOLIC, SC_VEL_CYCLIC, SC_VEL_TABLE } sc_velocity_kind;
+typedef enum { SC_VEL_NONE, SC_VEL_PLUG, SC_VEL_HYPERBOLIC, SC_VEL_CYCLIC, SC_VEL_TABLE, SC_VEL_EXPRESSION } sc_velocity_kind;
+
+/* An expression of the scene's (physics/expr.h); the scene owns it. */
+struct sc_expr;
 
 /* u on a (t, z) grid: u[k * nzt + i] at time t[k], height z[i]; both
  * strictly increasing. Bilinear in between; periodic in t with period
@@ -30,6 +33,8 @@ typedef struct sc_velocity {
   sc_velocity_kind kind;
   double U, beta, T;
   const sc_velocity_table *table;
+  struct sc_expr *u;   /* expression (and the named families couette, exponential): u(z, t) */
+  double umax;         /* expression: the largest |u| over the load-time samples, with a margin (read_velocity.c) */
 } sc_velocity;
 
 /* ---- the breakage schedule (model.md section 6) ---- */
@@ -74,6 +79,7 @@ typedef struct sc_config {
   double kappa, A_kappa; /* asymmetric flux: kappa, and A_kappa as used (default resolved) */
   int shear_rate_B;    /* flux.shear_rate_B: B = (B0 + sqrt|du/dz|) B_base at the faces */
   double B0;
+  struct sc_expr *shear_factor; /* or B = F(gamma_dot) B_base, F this expression in gamma_dot = |du/dz|; NULL: B0 + sqrt */
   double bscale_max;   /* the largest factor B0 + sqrt|du/dz| over faces and (sampled) times */
   /* grid and initial state */
   int nz, nx;          /* cells per column; columns */
@@ -105,7 +111,7 @@ typedef struct sc_config {
   int nevents;
   sc_event *events;     /* sorted by time, listing order at equal times */
   double *fragments;    /* n x n, b[receiver * n + parent]; each used column sums to 1 */
-  const char *velocity_profile; /* its name: none, plug, hyperbolic, cyclic, table */
+  const char *velocity_profile; /* its name: none, plug, hyperbolic, cyclic, table, couette, exponential, expression */
   sc_velocity velocity;
   int ntriggers;
   sc_trigger *triggers;

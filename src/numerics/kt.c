@@ -21,6 +21,7 @@
 #include <time.h>
 
 #include "physics/diffusion.h"
+#include "physics/expr.h"
 
 static double minmod(double a, double b) {
   if (a > 0 && b > 0) return a < b ? a : b;
@@ -58,6 +59,7 @@ int sc_operator_init(sc_operator *op, const sc_config *cfg) {
   if (cfg->shear_rate_B) {
     op->shear_rate = 1;
     op->B0 = cfg->B0;
+    op->shear_factor = cfg->shear_factor;
     op->bscale = malloc((nz + 1) * sizeof *op->bscale);
     if (!op->bscale) goto fail;
     sc_operator_worst_bscale(op, cfg->bscale_max); /* defined before the first RHS fills it for its time */
@@ -166,11 +168,19 @@ static double clock_now(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* B0 + sqrt(|du/dz|) at the faces, du/dz analytic (tables: their own differences) */
+/* B0 + sqrt(|du/dz|) at the faces, du/dz analytic (tables: their own
+ * differences; expressions: their central difference), or the factor's
+ * expression at gamma_dot = |du/dz| */
 void sc_operator_set_time(sc_operator *op, double t) {
   if (!op->shear_rate || op->bscale_time == t) return;
-  op->bscale[0] = op->bscale[op->nz] = op->B0; /* boundary faces carry no flux */
-  for (int i = 1; i < op->nz; i++) op->bscale[i] = op->B0 + sqrt(fabs(sc_velocity_dudz(&op->velocity, i * op->dz, t)));
+  if (op->shear_factor) {
+    op->bscale[0] = op->bscale[op->nz] = sc_expr_eval1(op->shear_factor, 0); /* boundary faces carry no flux */
+    for (int i = 1; i < op->nz; i++)
+      op->bscale[i] = sc_expr_eval1(op->shear_factor, fabs(sc_velocity_dudz(&op->velocity, i * op->dz, t)));
+  } else {
+    op->bscale[0] = op->bscale[op->nz] = op->B0;
+    for (int i = 1; i < op->nz; i++) op->bscale[i] = op->B0 + sqrt(fabs(sc_velocity_dudz(&op->velocity, i * op->dz, t)));
+  }
   op->bscale_time = t;
 }
 

@@ -44,6 +44,7 @@ typedef struct sc_operator {
   sc_velocity velocity;
   int shear_rate;  /* shear-rate B (eq. 3.8) on */
   double B0;
+  struct sc_expr *shear_factor; /* shear-rate B's factor F(gamma_dot) as an expression; NULL: B0 + sqrt */
   double *bscale;  /* nz + 1: B0 + sqrt(|du/dz|) at face i+1/2 in [i + 1] (shear-rate B only) */
   double bscale_time; /* the time bscale holds */
   int has_x;       /* x-transport: nx > 1 and a velocity */

@@ -6,10 +6,15 @@
  * x = beta/(pi z), dx/dz = -x^2 pi/beta, G' = -sech^2:
  *   du/dz = u_s sech^2(x) x^2 (pi/beta) / G(beta/pi),
  * which needs no division by z: as z -> 0, x -> inf and u, du/dz -> 0
- * faster than any power, and both are exactly 0 at z = 0. */
+ * faster than any power, and both are exactly 0 at z = 0.
+ *
+ * An expression (and the families made of one) is evaluated as written,
+ * du/dz by its central difference in z (expr.h). */
 #include "velocity.h"
 
 #include <math.h>
+
+#include "expr.h"
 #include <stddef.h>
 
 #ifndef M_PI
@@ -94,6 +99,7 @@ double sc_velocity_u(const sc_velocity *v, double z, double t) {
     case SC_VEL_NONE: return 0;
     case SC_VEL_PLUG: return v->U;
     case SC_VEL_TABLE: return table_eval(v->table, v->table->u, z, t);
+    case SC_VEL_EXPRESSION: return sc_expr_eval2(v->u, z, t);
     default: break;
   }
   double us, beta;
@@ -110,6 +116,10 @@ double sc_velocity_dudz(const sc_velocity *v, double z, double t) {
       /* u is held at its end values outside the table's heights, so it is flat there */
       if (z < v->table->z[0] || z > v->table->z[v->table->nzt - 1]) return 0;
       return table_eval(v->table, v->table->dudz, z, t);
+    case SC_VEL_EXPRESSION: {
+      const double x[2] = {z, t};
+      return sc_expr_diff(v->u, x, 0);
+    }
     default: break;
   }
   double us, beta;
@@ -128,6 +138,7 @@ double sc_velocity_max_speed(const sc_velocity *v) {
       for (long k = 0; k < (long)v->table->nt * v->table->nzt; k++) m = fmax(m, fabs(v->table->u[k]));
       return m;
     }
+    case SC_VEL_EXPRESSION: return v->umax;
     default: return fabs(v->U); /* |u| <= |u_s| <= |U|: the shape G(x)/G(beta/pi) lies in [0, 1] */
   }
 }

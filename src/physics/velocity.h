@@ -1,6 +1,7 @@
 /* The imposed shear velocity u(z, t) of model.md section 4 and its shear
  * rate du/dz: analytic for plug, hyperbolic and cyclic, finite differences
- * of the table for a measured (or generated) profile. */
+ * of the table for a measured (or generated) profile, and of the expression
+ * for one given as a law (expr.h). */
 #ifndef SC_VELOCITY_H
 #define SC_VELOCITY_H
 
@@ -11,7 +12,8 @@
 void sc_velocity_shape(const sc_velocity *v, double t, double *us, double *beta);
 double sc_velocity_u(const sc_velocity *v, double z, double t);
 double sc_velocity_dudz(const sc_velocity *v, double z, double t);
-/* A bound on |u| over all z and t (for the explicit x-transport limit). */
+/* A bound on |u| over all z and t (for the explicit x-transport limit; for
+ * an expression its sampled largest value with a margin). */
 double sc_velocity_max_speed(const sc_velocity *v);
 /* Fills the table's nodal shear rates. */
 void sc_velocity_table_derive(sc_velocity_table *tb);

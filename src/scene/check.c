@@ -154,8 +154,22 @@ static sc_status check_value(sc_read_ctx *c, const key_spec *k, sc_ynode *v, con
         }
       }
       return SC_OK;
+    case K_EXPR:
+      if (v->kind != SC_YSCALAR || !v->text[0])
+        return FAIL_AT(c, v, "%s must be an expression (text, e.g. \"0.2*(s-4)^2*(s-1)\")", path);
+      return SC_OK;
     case K_MAP:
       if (v->kind != SC_YMAP) return FAIL_AT(c, v, "%s must be a mapping of keys", path);
+      if (k->flags & FREE_KEYS) { /* the user's names, each a number */
+        const key_spec any = {k->path, K_NUM, 0, NULL, NOLO, NOHI, NULL, NULL};
+        for (size_t i = 0; i < v->len; i++) {
+          char ip[160];
+          snprintf(ip, sizeof ip, "%s.%s", path, v->keys[i]);
+          const sc_status s = check_number(c, &any, ip, v->items[i], 0);
+          if (s) return s;
+        }
+        return SC_OK;
+      }
       return sc_scene_check_map(c, v, k->path);
     case K_MAPLIST: {
       if (v->kind != SC_YSEQ || v->len == 0)

@@ -9,12 +9,17 @@
 
 static const key_spec schema[] = {
   {"name", K_STR, REQUIRED, NULL, 0, 0, NULL, "scene name (letters, digits, _ . + -)"},
+  {"constants", K_MAP, FREE_KEYS, NULL, 0, 0, NULL,
+   "names of your own, each a finite number, that every expression may use (pi and e are predefined); --set constants.k=... and sweeps vary them like any key"},
   {"species", K_MAP, REQUIRED, NULL, 0, 0, NULL, "the grain-size classes"},
   {"species.sizes", K_NUMLIST, REQUIRED | LO_OPEN, NULL, 0, NOHI, NULL, "grain diameters d_nu > 0, any order, n >= 2"},
   {"species.names", K_STRLIST, 0, NULL, 0, 0, NULL, "n unique names (default s1..sn)"},
-  {"species.law", K_MAP, 0, NULL, 0, 0, NULL, "cubic size-ratio law Bf(s) = alpha (s - s0)^2 (s - 1) (default; eq. 4.1)"},
+  {"species.law", K_MAP, 0, NULL, 0, 0, NULL, "the size-ratio law Bf(s), s = d_large/d_small >= 1, that gives B_num = sign(d_nu - d_mu) Bf(s): a family, or an expression"},
+  {"species.law.family", K_ENUM, 0, "cubic", 0, 0, "cubic|log|linear",
+   "cubic: alpha (s - s0)^2 (s - 1) (the thesis, eq. 4.1); log: alpha ln s; linear: alpha (s - 1)"},
   {"species.law.alpha", K_NUM, 0, "0.2", NOLO, NOHI, NULL, "law prefactor"},
-  {"species.law.s0", K_NUM, 0, "4", 1, NOHI, NULL, "size ratio where segregation stops again (>= 1)"},
+  {"species.law.s0", K_NUM, 0, "4", 1, NOHI, NULL, "cubic: size ratio where segregation stops again (>= 1)"},
+  {"species.law.expression", K_EXPR, 0, NULL, 0, 0, NULL, "Bf(s) in the variable s and the constants (instead of family, alpha, s0)"},
   {"species.B", K_MATRIX, 0, NULL, NOLO, NOHI, NULL, "explicit n x n antisymmetric segregation matrix (instead of law)"},
   {"flux", K_MAP, AUTOCREATE, NULL, 0, 0, NULL, "which flux terms"},
   {"flux.segregation", K_ENUM, 0, "pairwise", 0, 0, "pairwise|asymmetric",
@@ -22,8 +27,9 @@ static const key_spec schema[] = {
   {"flux.kappa", K_NUM, HI_OPEN, "0", 0, 1, NULL, "asymmetric: kappa in [0, 1) (0: the symmetric flux)"},
   {"flux.A_kappa", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL,
    "asymmetric: amplitude A_kappa (default: the one that makes the flux maximum that of the symmetric flux, 1/4 B/C)"},
-  {"flux.shear_rate_B", K_MAP, 0, NULL, 0, 0, NULL, "shear-rate-dependent segregation, eq. 3.8: B = (B0 + sqrt|du/dz|) B_base at each face; needs a velocity"},
-  {"flux.shear_rate_B.B0", K_NUM, REQUIRED, NULL, 0, NOHI, NULL, "background factor B0 >= 0"},
+  {"flux.shear_rate_B", K_MAP, 0, NULL, 0, 0, NULL, "shear-rate-dependent segregation, eq. 3.8: B = (B0 + sqrt|du/dz|) B_base at each face, or B = F(gamma_dot) B_base with an expression; needs a velocity"},
+  {"flux.shear_rate_B.B0", K_NUM, 0, NULL, 0, NOHI, NULL, "background factor B0 >= 0 (give B0 or expression)"},
+  {"flux.shear_rate_B.expression", K_EXPR, 0, NULL, 0, 0, NULL, "the factor F in the variable gamma_dot = |du/dz| and the constants (instead of B0)"},
   {"flux.pressure", K_ENUM, 0, "total", 0, 0, "total|thesis|off", "pressure-diffusion form (model.md section 3)"},
   {"params", K_MAP, AUTOCREATE, NULL, 0, 0, NULL, "non-dimensional groups (eq. 2.25); or give physical instead"},
   {"params.C", K_NUM, LO_OPEN, "2", 0, NOHI, NULL, "inter-particle drag C > 0"},
@@ -79,8 +85,11 @@ static const key_spec schema[] = {
   {"solver.max_steps", K_INT, 0, "10000000", 1, 1e15, NULL, "erk, imex, bdf: most steps between two outputs"},
   {"velocity", K_MAP, AUTOCREATE, NULL, 0, 0, NULL,
    "the shear velocity u(z, t) (model.md section 4): x-transport on a 2D grid, shear-rate B, reversal events"},
-  {"velocity.profile", K_ENUM, 0, "none", 0, 0, "none|plug|hyperbolic|cyclic|table",
-   "none; plug u = U; hyperbolic u = U (tanh(beta/(pi z)) - 1)/(tanh(beta/pi) - 1); cyclic: the same with u_s(t) = U sin(pi t / T), beta(t) = 5 cos(2 pi t / T) + 5.5; table: from file"},
+  {"velocity.profile", K_ENUM, 0, "none", 0, 0, "none|plug|hyperbolic|cyclic|table|couette|exponential|expression",
+   "none; plug u = U; hyperbolic u = U (tanh(beta/(pi z)) - 1)/(tanh(beta/pi) - 1); cyclic: the same with u_s(t) = U sin(pi t / T), beta(t) = 5 cos(2 pi t / T) + 5.5; table: from file; "
+   "couette u = U z; exponential u = U exp(-(1 - z)/ell); expression: u as given"},
+  {"velocity.u", K_EXPR, 0, NULL, 0, 0, NULL, "expression: u in the variables z and t and the constants; du/dz is its derivative"},
+  {"velocity.ell", K_NUM, LO_OPEN, "0.1", 0, NOHI, NULL, "exponential: decay length below the plate"},
   {"velocity.file", K_STR, 0, NULL, 0, 0, NULL,
    "table: CSV relative to the scene; header t, z_1, ..., z_k (heights, increasing, in [0, 1]; u is held at its end values beyond them); each row a time (increasing) and u at those heights; bilinear"},
   {"velocity.periodic", K_ENUM, 0, "false", 0, 0, "false|true", "table: repeat the table in t with period t_last - t_first"},
@@ -139,6 +148,7 @@ static const char *type_name(key_type t) {
     case K_MAPLIST: return "a list of mappings";
     case K_NUM_OR_LIST: return "a number or a list of numbers";
     case K_NUM_OR_AUTO: return "a number or auto";
+    case K_EXPR: return "an expression";
   }
   return "?";
 }
@@ -148,6 +158,53 @@ static int is_child(const char *path, const char *section) {
   if (sl && (strncmp(path, section, sl) || path[sl] != '.')) return 0;
   return strchr(path + (sl ? sl + 1 : 0), '.') == NULL;
 }
+
+/* The part of docs/scenes.md on expressions and the named families. */
+static const char expressions_text[] =
+    "\n## Expressions\n\n"
+    "A law of one's own is written as an expression, a string in the scene, parsed once when the scene is read\n"
+    "(by muparser, MIT licence, loaded as the module `segcrush_expr.so` by the first scene that has an\n"
+    "expression) and evaluated where the law is used. An expression has numbers, its variables, the\n"
+    "constants, `+ - * / ^`, parentheses, the comparisons `< <= > >= == !=`, `&&`, `||`, the conditional\n"
+    "`cond ? a : b` and the functions sin cos tan asin acos atan sinh cosh tanh asinh acosh atanh exp ln\n"
+    "log (= ln) log2 log10 sqrt abs sign rint min max sum avg. Nothing else: no assignment, no strings, one\n"
+    "expression (not a comma-separated list), so nothing in a scene can run code.\n\n"
+    "**Constants.** `pi` and `e` are predefined; top-level `constants:` adds names of one's own (a letter,\n"
+    "then letters, digits or `_`), each a finite number, that every expression may use, and that\n"
+    "`--set constants.k=...` and sweeps vary like any key. A constant named like a variable of an expression\n"
+    "that the scene has (e.g. `z` with `velocity.u`), like `pi` or `e`, or like a function is refused.\n\n"
+    "**Errors.** A syntax error is reported at the character inside the YAML string (`file:line:col`, the\n"
+    "column counted after the opening quote; for a string over several lines, at the string with the\n"
+    "character's number); an unknown name lists the variables, constants and functions allowed there.\n\n"
+    "| where | variables | the law |\n|---|---|---|\n"
+    "| `velocity: {profile: expression, u: ...}` | `z`, `t` | u(z, t); du/dz (shear-rate B) is its derivative in z |\n"
+    "| `species.law: {expression: ...}` | `s` | Bf(s) at the size ratio s = d_large/d_small >= 1; B_num = sign(d_nu - d_mu) Bf(s) |\n"
+    "| `flux.shear_rate_B: {expression: ...}` | `gamma_dot` | the factor F with B = F(gamma_dot) B_base at a face, gamma_dot = abs(du/dz) there (instead of B0 + sqrt(gamma_dot)) |\n"
+    "\n"
+    "**Derivatives** are central differences of the expression: the fourth-order stencil on steps h and h/2,\n"
+    "h = 2^-10 (about 1e-3) times the power of two at or below max(1, abs(x)), combined by Richardson\n"
+    "extrapolation: about 1e-12 of the law's size per unit of x for laws that vary on scales of 0.01 or\n"
+    "more (six evaluations). Where the stencil meets a value that is not finite (a law undefined past the\n"
+    "edge of its domain, e.g. sqrt(z) at z near 0) the one-sided second-order difference on the other side,\n"
+    "extrapolated the same way (about 1e-9).\n\n"
+    "**Checks at load.** Every expression is evaluated where the run will use it, before anything runs:\n"
+    "Bf at every size ratio of the scene's species; u at the cell centres, the interior faces and the plate\n"
+    "(every k-th of them on a grid of more than 1024 cells) at 65 to 4097 times evenly over [0, t_end] (about\n"
+    "5 x 10^4 points); the shear rate and the factor at the interior faces at as many times (4096 over one\n"
+    "period for the built-in cyclic profile). A value that is not finite, a negative factor, and\n"
+    "abs(B_num) > 1 with the pressure term on (at the largest factor) are errors that name the value and\n"
+    "the point. The largest factor over these samples is the one heun's stability limit and `solver.dt: auto`\n"
+    "use (as for the built-in cyclic profile); the x-transport's speed bound is 1.1 times the largest\n"
+    "abs(u) sampled (the margin for u between the samples).\n\n"
+    "### Named families\n\n"
+    "Laws asked for by name, made of the same expressions (and checked the same way):\n\n"
+    "| key | family | law | source |\n|---|---|---|---|\n"
+    "| `species.law.family` | `cubic` (default) | alpha (s - s0)^2 (s - 1) | the thesis, eq. 4.1 (computed in C, no expression) |\n"
+    "| | `log` | alpha ln s | segregation velocity proportional to the logarithm of the size ratio: Schlick et al. (2015), J. Fluid Mech. 765, 632-652 |\n"
+    "| | `linear` | alpha (s - 1) | the first term of any smooth law about s = 1 (equal sizes do not segregate); ln s and the cubic law are this near s = 1 |\n"
+    "| `velocity.profile` | `couette` | U z | plane Couette (simple) shear: the plate at z = 1 moves at U over a fixed base |\n"
+    "| | `exponential` | U exp(-(1 - z)/ell) | shear localised at the moving boundary with an exponential tail into the bulk: Komatsu et al. (2001), Phys. Rev. Lett. 86, 1757; GDR MiDi (2004), Eur. Phys. J. E 14, 341-365 |\n"
+    "\n`cases/laws/` has a scene for each family and each place an expression can stand.\n";
 
 void sc_scene_print_schema_markdown(void *stream) {
   FILE *f = stream;
@@ -185,8 +242,11 @@ void sc_scene_print_schema_markdown(void *stream) {
               k->defval ? k->defval : ((k->flags & REQUIRED) ? "required" : "-"), allowed[0] ? allowed : "-",
               k->help);
     }
-    if (!header) fprintf(f, "(only the sections below)\n");
+    if (!header)
+      fprintf(f, "%s\n", sec >= 0 && (schema[sec].flags & FREE_KEYS) ? "(keys of your own: each a finite number)"
+                                                                     : "(only the sections below)");
   }
+  fputs(expressions_text, f);
 }
 
 void sc_scene_print_schema(void *stream) {

@@ -84,6 +84,12 @@ static sc_status read_flux(sc_read_ctx *c, sc_scene *s) {
   if (sr) {
     cfg->shear_rate_B = 1;
     cfg->B0 = sc_scene_num(sr, "B0");
+    const sc_ynode *b0 = sc_ynode_get(sr, "B0"), *ex = sc_ynode_get(sr, "expression");
+    if (b0 && ex) return FAIL_AT(c, ex, "flux.shear_rate_B: give B0 or expression, not both");
+    if (!b0 && !ex)
+      return FAIL_AT(c, sr, "flux.shear_rate_B needs B0 (B = (B0 + sqrt|du/dz|) B_base) or expression (B = F(gamma_dot) B_base)");
+    static const char *const vars[] = {"gamma_dot"};
+    if (ex) return sc_scene_expr(c, s, ex, "flux.shear_rate_B.expression", 1, vars, &cfg->shear_factor);
   }
   return SC_OK;
 }

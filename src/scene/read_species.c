@@ -8,7 +8,69 @@
 #include <string.h>
 
 #include "physics/bmatrix.h"
+#include "physics/expr.h"
 #include "reader.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+#ifndef M_E
+#define M_E 2.7182818284590452354
+#endif
+
+/* A key of species.law the user gave (not a default the key table added). */
+static const sc_ynode *given(const sc_ynode *law, const char *key) {
+  const sc_ynode *v = sc_ynode_get(law, key);
+  return v && strcmp(v->origin, "default") ? v : NULL;
+}
+
+/* B from the law: the cubic family in C (eq. 4.1, physics/bmatrix.c), the
+ * others through an expression in s, evaluated at every size ratio of the
+ * scene (the only points the law is used at, so the only ones it is checked at). */
+static sc_status read_law(sc_read_ctx *c, sc_scene *s, sc_ynode *law, const sc_ynode **bsource) {
+  sc_config *cfg = &s->cfg;
+  const int n = cfg->n;
+  const sc_ynode *expr = sc_ynode_get(law, "expression");
+  const char *family = sc_ynode_get(law, "family")->text;
+  const sc_ynode *fam = given(law, "family"), *alpha = given(law, "alpha"), *s0 = given(law, "s0");
+  static const char *const vars[] = {"s"};
+  sc_expr *e = NULL;
+  if (expr) {
+    const sc_ynode *other = fam ? fam : alpha ? alpha : s0;
+    if (other)
+      return FAIL_AT(c, other, "species.law: give expression or family/alpha/s0, not both");
+    /* the table's defaults do not apply to an expression: not in scene.resolved.yaml either */
+    sc_ynode_remove(law, "family");
+    sc_ynode_remove(law, "alpha");
+    sc_ynode_remove(law, "s0");
+    const sc_status st = sc_scene_expr(c, s, expr, "species.law.expression", 1, vars, &e);
+    if (st) return st;
+    *bsource = expr;
+  } else if (!strcmp(family, "cubic")) {
+    sc_bmatrix_from_sizes(n, s->sizes, sc_scene_num(law, "alpha"), sc_scene_num(law, "s0"), cfg->B);
+    return SC_OK;
+  } else {
+    if (s0) return FAIL_AT(c, s0, "species.law.s0 goes with family: cubic (this family is %s)", family);
+    sc_ynode_remove(law, "s0");
+    static const char *const cn[] = {"alpha", "pi", "e"};
+    const double cv[] = {sc_scene_num(law, "alpha"), M_PI, M_E};
+    /* log: B grows as the logarithm of the size ratio; linear: in proportion to its excess over 1 */
+    const char *text = !strcmp(family, "log") ? "alpha*ln(s)" : "alpha*(s-1)";
+    const sc_status st = sc_scene_family_expr(c, s, law, text, 1, vars, 3, cn, cv, &e);
+    if (st) return st;
+  }
+  for (int nu = 0; nu < n; nu++)
+    for (int mu = 0; mu < n; mu++) {
+      const double a = s->sizes[nu], b = s->sizes[mu];
+      if (a == b) continue;
+      const double r = a > b ? a / b : b / a, bf = sc_expr_eval1(e, r);
+      if (!isfinite(bf))
+        return FAIL_AT(c, *bsource, "species.law gives Bf(s) = %g at s = %s (species %s and %s): not a finite number",
+                       bf, sc_nt(r).s, cfg->names[a > b ? nu : mu], cfg->names[a > b ? mu : nu]);
+      cfg->B[(size_t)nu * n + mu] = a > b ? bf : -bf;
+    }
+  return SC_OK;
+}
 
 sc_status sc_read_species(sc_read_ctx *c, sc_scene *s, const sc_ynode **bsource_out) {
   sc_ynode *root = s->tree;
@@ -79,7 +141,8 @@ sc_status sc_read_species(sc_read_ctx *c, sc_scene *s, const sc_ynode **bsource_
       if (st) return st;
     }
     bsource = strcmp(law->origin, "default") ? law : sizes; /* the law as given, or the sizes it turns into B */
-    sc_bmatrix_from_sizes(n, s->sizes, sc_scene_num(law, "alpha"), sc_scene_num(law, "s0"), cfg->B);
+    const sc_status st = read_law(c, s, law, &bsource);
+    if (st) return st;
   }
 
   for (size_t e = 0; e < (size_t)n * n; e++)

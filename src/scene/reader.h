@@ -17,9 +17,10 @@
 
 /* ---- the key table (keys.c) ---- */
 
-typedef enum { K_STR, K_NUM, K_INT, K_ENUM, K_NUMLIST, K_STRLIST, K_MATRIX, K_MAP, K_MAPLIST, K_NUM_OR_LIST, K_NUM_OR_AUTO } key_type;
+typedef enum { K_STR, K_NUM, K_INT, K_ENUM, K_NUMLIST, K_STRLIST, K_MATRIX, K_MAP, K_MAPLIST, K_NUM_OR_LIST, K_NUM_OR_AUTO, K_EXPR } key_type;
 
-enum { REQUIRED = 1, AUTOCREATE = 2, LO_OPEN = 4, HI_OPEN = 8 };
+/* FREE_KEYS: a mapping whose keys are the user's own names, each a finite number (constants) */
+enum { REQUIRED = 1, AUTOCREATE = 2, LO_OPEN = 4, HI_OPEN = 8, FREE_KEYS = 16 };
 
 typedef struct {
   const char *path; /* dotted; "[]" marks the items of a list of maps */
@@ -94,7 +95,25 @@ sc_status sc_scene_resolve_file(sc_read_ctx *c, sc_scene *s, sc_ynode *map, cons
 /* sc_csvgrid_read, a failure of the file as a whole reported at mark, the key that names it. */
 sc_status sc_scene_read_csv(sc_read_ctx *c, const sc_ynode *mark, const char *key, const char *path, sc_csvgrid *g);
 
+/* ---- expressions (read_expr.c) ---- */
+
+/* The node at map.key (a scalar), compiled in the variables vars with the
+ * scene's constants; the scene keeps it. Errors at the character of the
+ * string where the expression goes wrong (file:line:col), an unknown name
+ * with the allowed ones, a constant named like one of the variables at the
+ * constant. */
+sc_status sc_scene_expr(sc_read_ctx *c, sc_scene *s, const sc_ynode *node, const char *key, int nvars,
+                        const char *const *vars, sc_expr **out);
+/* The same for a law the scene names (a family): text made here, in its own
+ * constants (the family's parameters, pi and e) alone; errors at mark. */
+sc_status sc_scene_family_expr(sc_read_ctx *c, sc_scene *s, const sc_ynode *mark, const char *text, int nvars,
+                               const char *const *vars, int nconst, const char *const *cnames, const double *cvalues,
+                               sc_expr **out);
+
 /* ---- the section readers, in the order a scene is read (scene.c calls them) ---- */
+
+/* constants (read_expr.c): pi, e and the scene's own. */
+sc_status sc_read_constants(sc_read_ctx *c, sc_scene *s);
 
 /* species (read_species.c): sizes, names, and B from law or given; *bsource
  * is the node that gave B, where |B| refusals point. */

@@ -115,7 +115,8 @@ static sc_status build_config(sc_read_ctx *c, sc_scene *s) {
   cfg->name = name->text;
 
   const sc_ynode *bsource;
-  sc_status st = sc_read_species(c, s, &bsource);
+  sc_status st = sc_read_constants(c, s);
+  if (!st) st = sc_read_species(c, s, &bsource);
   if (!st) st = sc_read_flux_params(c, s);
   if (!st) st = sc_read_grid(c, s);
   if (!st) st = sc_read_velocity(c, s, bsource);
@@ -304,6 +305,10 @@ void sc_scene_free(sc_scene **scene) {
   free(s->vtable.t);
   free(s->vtable.z);
   free(s->vtable.u);
+  for (int k = 0; k < s->nexprs; k++) sc_expr_free(s->exprs[k]);
+  free(s->exprs);
+  free(s->cnames);
+  free(s->cvalues);
   free(s);
   *scene = NULL;
 }

@@ -7,6 +7,7 @@
 #define SC_SCENE_H
 
 #include "config/config.h"
+#include "physics/expr.h"
 #include "segcrush/segcrush.h"
 #include "ynode.h"
 
@@ -19,6 +20,12 @@ struct sc_scene {
   double *event_fractions;
   double *trigger_sigma;
   sc_velocity_table vtable;
+  /* the constants every expression may use: pi, e, then the scene's own (names in the tree) */
+  int nconst;
+  const char **cnames;
+  double *cvalues;
+  sc_expr **exprs; /* every expression compiled for this scene */
+  int nexprs;
   sc_config cfg;
 };
 

@@ -1,0 +1,109 @@
+/* Constants and expressions (docs/scenes.md, "Expressions"): the top-level
+ * constants every expression may use, and the compiling of an expression
+ * with its errors placed at the character of the YAML string where they are. */
+#include <ctype.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "reader.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+#ifndef M_E
+#define M_E 2.7182818284590452354
+#endif
+
+/* names that would change what muparser reads: its functions and its own constants */
+static const char *const reserved[] = {"sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh", "asinh",
+                                       "acosh", "atanh", "exp", "ln", "log", "log2", "log10", "sqrt", "abs", "sign",
+                                       "rint", "min", "max", "sum", "avg", "_pi", "_e"};
+
+sc_status sc_read_constants(sc_read_ctx *c, sc_scene *s) {
+  const sc_ynode *map = sc_ynode_get(s->tree, "constants");
+  const int nuser = map ? (int)map->len : 0;
+  s->cnames = malloc((size_t)(nuser + 2) * sizeof *s->cnames);
+  s->cvalues = malloc((size_t)(nuser + 2) * sizeof *s->cvalues);
+  if (!s->cnames || !s->cvalues) return FAIL_AT(c, s->tree, "out of memory");
+  s->cnames[0] = "pi", s->cvalues[0] = M_PI;
+  s->cnames[1] = "e", s->cvalues[1] = M_E;
+  s->nconst = 2;
+  for (int k = 0; k < nuser; k++) {
+    const char *name = map->keys[k];
+    const int line = map->key_line[k], col = map->key_col[k];
+    const char *origin = map->items[k]->origin;
+    int ok = isalpha((unsigned char)name[0]) != 0;
+    for (const char *p = name; *p && ok; p++) ok = isalnum((unsigned char)*p) || *p == '_';
+    if (!ok)
+      return sc_scene_failf(c, origin, line, col,
+                            "constants: '%s' is not a name (a letter, then letters, digits or _)", name);
+    if (!strcmp(name, "pi") || !strcmp(name, "e"))
+      return sc_scene_failf(c, origin, line, col, "constants: '%s' is predefined (%s) and cannot be given", name,
+                            name[0] == 'p' ? "3.14159..." : "2.71828...");
+    for (size_t r = 0; r < sizeof reserved / sizeof reserved[0]; r++)
+      if (!strcmp(name, reserved[r]))
+        return sc_scene_failf(c, origin, line, col, "constants: '%s' is the name of a function; choose another", name);
+    s->cnames[s->nconst] = name;
+    sc_scene_parse_double(map->items[k], &s->cvalues[s->nconst]);
+    s->nconst++;
+  }
+  return SC_OK;
+}
+
+static sc_status keep(sc_read_ctx *c, sc_scene *s, const sc_ynode *mark, sc_expr *e) {
+  sc_expr **p = realloc(s->exprs, (size_t)(s->nexprs + 1) * sizeof *p);
+  if (!p) {
+    sc_expr_free(e);
+    return FAIL_AT(c, mark, "out of memory");
+  }
+  s->exprs = p;
+  s->exprs[s->nexprs++] = e;
+  return SC_OK;
+}
+
+/* The column of character pos of a scalar's text: after the opening quote
+ * of a quoted one. A text over several lines (folded or a block scalar)
+ * cannot be mapped back character for character: its start then. */
+static int text_col(const sc_ynode *n, int pos) {
+  if (pos < 0 || strchr(n->text, '\n') || n->line <= 0) return n->col;
+  return n->col + (n->quoted ? 1 : 0) + pos;
+}
+
+sc_status sc_scene_expr(sc_read_ctx *c, sc_scene *s, const sc_ynode *node, const char *key, int nvars,
+                        const char *const *vars, sc_expr **out) {
+  /* a constant named like a variable would hide it: refused at the constant */
+  const sc_ynode *map = sc_ynode_get(s->tree, "constants");
+  for (int k = 0; map && k < (int)map->len; k++)
+    for (int v = 0; v < nvars; v++)
+      if (!strcmp(map->keys[k], vars[v])) {
+        char list[128] = "";
+        for (int q = 0; q < nvars; q++)
+          snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s", q ? ", " : "", vars[q]);
+        return sc_scene_failf(c, map->items[k]->origin, map->key_line[k], map->key_col[k],
+                              "constants: '%s' shadows the variable %s of %s (its variables: %s); rename the constant",
+                              vars[v], vars[v], key, list);
+      }
+  int pos;
+  char msg[768];
+  sc_expr *e = sc_expr_compile(node->text, nvars, vars, s->nconst, s->cnames, s->cvalues, &pos, msg, sizeof msg);
+  if (!e) {
+    if (pos >= 0 && strchr(node->text, '\n'))
+      return FAIL_AT(c, node, "%s: at character %d of \"%s\": %s", key, pos + 1, node->text, msg);
+    return sc_scene_failf(c, node->origin, node->line, text_col(node, pos), "%s: %s", key, msg);
+  }
+  *out = e;
+  return keep(c, s, node, e);
+}
+
+sc_status sc_scene_family_expr(sc_read_ctx *c, sc_scene *s, const sc_ynode *mark, const char *text, int nvars,
+                               const char *const *vars, int nconst, const char *const *cnames, const double *cvalues,
+                               sc_expr **out) {
+  int pos;
+  char msg[768];
+  sc_expr *e = sc_expr_compile(text, nvars, vars, nconst, cnames, cvalues, &pos, msg, sizeof msg);
+  if (!e) return FAIL_AT(c, mark, "%s", msg); /* only the module can be missing */
+  *out = e;
+  return keep(c, s, mark, e);
+}
