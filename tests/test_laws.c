@@ -201,6 +201,97 @@ static void cases(const char *dir) {
   sc_scene_free(&s);
 }
 
+/* the implicit part's Jacobian against central differences of the implicit part */
+static void jacobian_check(const sc_scene *s, const char *what) {
+  const sc_config *c = sc_scene_config(s);
+  sc_operator op;
+  EXPECT(sc_operator_init(&op, c) == 0, "operator");
+  const int m = sc_operator_m(&op), nz = c->nz;
+  const size_t N = (size_t)sc_operator_size(&op), mm = (size_t)m * m;
+  double *y = malloc(N * sizeof *y), *yp = malloc(N * sizeof *yp), *fp = malloc(N * sizeof *fp),
+         *fm = malloc(N * sizeof *fm), *blocks = malloc((size_t)nz * 3 * mm * sizeof *blocks);
+  for (int i = 0; i < nz; i++) { /* a smooth state that is not a steady one */
+    const double a = 0.2 + 0.6 * (0.5 + 0.5 * sin(3.0 * i / nz));
+    y[(size_t)i * m] = a;
+    if (m > 1) y[(size_t)i * m + 1] = 1 - a;
+  }
+  const double t = 0.3;
+  EXPECT(sc_operator_implicit_jacobian(&op, t, y, 1, blocks) == 0, "jacobian");
+  double worst = 0;
+  for (size_t j = 0; j < N; j++) {
+    const double h = 1e-6;
+    memcpy(yp, y, N * sizeof *y);
+    yp[j] += h;
+    sc_operator_rhs(&op, t, yp, fp, SC_PART_IMPLICIT);
+    yp[j] -= 2 * h;
+    sc_operator_rhs(&op, t, yp, fm, SC_PART_IMPLICIT);
+    const int cj = (int)(j / m), col = (int)(j % m);
+    for (int ci = cj - 1; ci <= cj + 1; ci++) {
+      if (ci < 0 || ci >= nz) continue;
+      for (int r = 0; r < m; r++) {
+        const double fd = (fp[(size_t)ci * m + r] - fm[(size_t)ci * m + r]) / (2 * h);
+        const double an = blocks[((size_t)ci * 3 + (size_t)(cj - ci + 1)) * mm + (size_t)r * m + col];
+        worst = fmax(worst, fabs(fd - an) / fmax(1, fabs(fd)));
+      }
+    }
+  }
+  EXPECT(worst < 1e-6, "%s: the Jacobian differs from central differences by %.3g", what, worst);
+  printf("%s: Jacobian against central differences %.3g\n", what, worst);
+  sc_operator_free(&op);
+  free(y), free(yp), free(fp), free(fm), free(blocks);
+}
+
+static void diffusivity(const char *dir) {
+  /* the constant D as an expression: the same run, heun and imex */
+  size_t len;
+  double *ref = final_state(ten, NULL, 0, &len);
+  const char *a[] = {"params.D=0.1 + 0*z*t*gamma_dot*dbar"};
+  double *pa = final_state(ten, a, 1, &len);
+  EXPECT(t_maxdiff(ref, pa, len) <= 1e-13, "D = 0.1 as an expression: max |diff| %.3g", t_maxdiff(ref, pa, len));
+  printf("ten species, D = 0.1 as an expression against the built-in: %.3g\n", t_maxdiff(ref, pa, len));
+  free(ref), free(pa);
+  const char *imex[] = {"solver={method: imex}"}, *imex_a[] = {"solver={method: imex}", a[0]};
+  ref = final_state(ten, imex, 1, &len);
+  pa = final_state(ten, imex_a, 2, &len);
+  EXPECT(t_maxdiff(ref, pa, len) <= 1e-10, "imex, D = 0.1 as an expression: max |diff| %.3g", t_maxdiff(ref, pa, len));
+  free(ref), free(pa);
+
+  /* D = k gamma_dot dbar^2 under Couette shear: the diffusive flux of one face by hand */
+  sc_scene *s = case_scene(dir, "diffusion_expression.yaml");
+  const char *off[] = {"flux.pressure=off"};
+  sc_scene *so = NULL;
+  char err[2048];
+  EXPECT(sc_scene_reload(s, off, 1, &so, err, sizeof err) == SC_OK, "%s", err);
+  const sc_config *c = sc_scene_config(so);
+  EXPECT_NEAR(c->D_law_max, 1.1 * 0.2 * 0.5 * 4, 1e-12); /* the largest sample: pure coarse grains */
+  sc_operator op;
+  EXPECT(sc_operator_init(&op, c) == 0, "operator");
+  const int nz = c->nz;
+  double *y = malloc((size_t)nz * 2 * sizeof *y), *yd = malloc((size_t)nz * 2 * sizeof *yd);
+  for (int i = 0; i < nz; i++) y[2 * i] = 0.1 + 0.04 * i, y[2 * i + 1] = 1 - y[2 * i];
+  sc_operator_rhs(&op, 0.7, y, yd, SC_PART_IMPLICIT);
+  const int i = 7;
+  double flux[2];
+  for (int f = 0; f < 2; f++) { /* faces i - 1/2 and i + 1/2 */
+    const double *lo = y + 2 * (i - 1 + f), *hi = lo + 2;
+    const double dbar = (2 * (lo[0] + hi[0]) + 1 * (lo[1] + hi[1])) / 2;
+    const double D = 0.2 * 0.5 * dbar * dbar;
+    flux[f] = D / 2 * (hi[0] - lo[0]) * nz; /* (D/C) dphi/dz */
+  }
+  EXPECT_NEAR(yd[2 * i], (flux[1] - flux[0]) * nz, 1e-12);
+  sc_operator_free(&op);
+  free(y), free(yd);
+  jacobian_check(so, "D = k gamma_dot dbar^2, pressure off");
+  jacobian_check(s, "D = k gamma_dot dbar^2, total pressure form");
+  const char *thesis[] = {"flux.pressure=thesis"};
+  sc_scene *st = NULL;
+  EXPECT(sc_scene_reload(s, thesis, 1, &st, err, sizeof err) == SC_OK, "%s", err);
+  jacobian_check(st, "D = k gamma_dot dbar^2, thesis pressure form");
+  sc_scene_free(&st);
+  sc_scene_free(&so);
+  sc_scene_free(&s);
+}
+
 static void errors(void) {
   /* the column is that of the character inside the string (line 9 of box: the velocity line) */
   const char *bad = "name: e\n"
@@ -234,6 +325,8 @@ static void errors(void) {
   refused(ten, nan, 1, "nan at s = 1.2 (species s2 and s1): not a finite number");
   const char *neg[] = {"velocity.profile=couette", "flux.shear_rate_B={expression: 0.1 - gamma_dot}"};
   refused(box, neg, 2, "flux.shear_rate_B: the factor is -0.7 at gamma_dot = 0.8");
+  const char *negD[] = {"params.D=0.1 - dbar*t"};
+  refused(ten, negD, 1, "params.D = -0.000206186 at z = 0.05, t = 0.0556701030927835, gamma_dot = 0, dbar = 1.8: a diffusivity must be");
   const char *inf[] = {"velocity.profile=expression", "velocity.u=1/(z-0.5)"};
   refused(box, inf, 2, "velocity: u = inf at z = 0.5, t = 0");
 }
@@ -242,6 +335,7 @@ int main(int argc, char **argv) {
   velocity_and_shear_rate();
   size_ratio_laws();
   cases(argc > 1 ? argv[1] : "cases/laws");
+  diffusivity(argc > 1 ? argv[1] : "cases/laws");
   errors();
   return t_finish("laws");
 }

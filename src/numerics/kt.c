@@ -56,6 +56,11 @@ int sc_operator_init(sc_operator *op, const sc_config *cfg) {
   op->gr = op->gl + n;
 
   /* the terms this scene enables, and no others */
+  if (cfg->shear_rate_B || cfg->D_law) { /* the face shear rates, for the factor or the law */
+    op->gamma = calloc(nz + 1, sizeof *op->gamma);
+    if (!op->gamma) goto fail;
+    op->bscale_time = NAN;
+  }
   if (cfg->shear_rate_B) {
     op->shear_rate = 1;
     op->B0 = cfg->B0;
@@ -74,7 +79,13 @@ int sc_operator_init(sc_operator *op, const sc_config *cfg) {
   }
   op->has_convective = 1;
   op->t_conv = add_timer(op, op->convective.name);
-  if (cfg->D > 0) op->diffusive[op->ndiffusive++] = sc_diffusion_term(&op->phys);
+  if (cfg->D_law) {
+    op->diffusion_law = (sc_diffusion_law){&op->phys, cfg->D_law, cfg->sizes, &op->time,
+                                           cfg->velocity.kind != SC_VEL_NONE ? op->gamma : NULL, cfg->D_law_max};
+    op->diffusive[op->ndiffusive++] = sc_diffusion_law_term(&op->diffusion_law);
+  } else if (cfg->D > 0) {
+    op->diffusive[op->ndiffusive++] = sc_diffusion_term(&op->phys);
+  }
   if (cfg->pressure != SC_PRESSURE_OFF) {
     op->has_pressure = 1;
     op->diffusive[op->ndiffusive++] = sc_pressure_term(&op->pressure, cfg->pressure == SC_PRESSURE_THESIS);
@@ -139,6 +150,8 @@ void sc_operator_free(sc_operator *op) {
   free(op->left);
   free(op->jac_da);
   free(op->bscale);
+  free(op->gamma);
+  op->gamma = NULL;
   free(op->ucell);
   free(op->xslope);
   op->phi = op->slope = op->H = op->P = op->left = op->jac_da = op->bscale = op->ucell = op->xslope = NULL;
@@ -172,22 +185,25 @@ static double clock_now(void) {
  * differences; expressions: their central difference), or the factor's
  * expression at gamma_dot = |du/dz| */
 void sc_operator_set_time(sc_operator *op, double t) {
-  if (!op->shear_rate || op->bscale_time == t) return;
+  op->time = t;
+  if (!op->gamma || op->bscale_time == t) return;
+  if (op->velocity.kind != SC_VEL_NONE)
+    for (int i = 1; i < op->nz; i++) op->gamma[i] = fabs(sc_velocity_dudz(&op->velocity, i * op->dz, t));
+  op->bscale_time = t;
+  if (!op->shear_rate) return;
   if (op->shear_factor) {
     op->bscale[0] = op->bscale[op->nz] = sc_expr_eval1(op->shear_factor, 0); /* boundary faces carry no flux */
-    for (int i = 1; i < op->nz; i++)
-      op->bscale[i] = sc_expr_eval1(op->shear_factor, fabs(sc_velocity_dudz(&op->velocity, i * op->dz, t)));
+    for (int i = 1; i < op->nz; i++) op->bscale[i] = sc_expr_eval1(op->shear_factor, op->gamma[i]);
   } else {
     op->bscale[0] = op->bscale[op->nz] = op->B0;
-    for (int i = 1; i < op->nz; i++) op->bscale[i] = op->B0 + sqrt(fabs(sc_velocity_dudz(&op->velocity, i * op->dz, t)));
+    for (int i = 1; i < op->nz; i++) op->bscale[i] = op->B0 + sqrt(op->gamma[i]);
   }
-  op->bscale_time = t;
 }
 
 void sc_operator_worst_bscale(sc_operator *op, double smax) {
   if (!op->shear_rate) return;
   for (int i = 0; i <= op->nz; i++) op->bscale[i] = smax;
-  op->bscale_time = NAN;
+  op->bscale_time = NAN; /* the next evaluation computes its time's factors (and shear rates) again */
 }
 
 void sc_operator_full_state(const sc_operator *op, const double *y, double *phi) {

@@ -11,6 +11,7 @@
 
 #include "config/config.h"
 #include "physics/asymmetric.h"
+#include "physics/diffusion.h"
 #include "physics/pressure.h"
 #include "physics/rates.h"
 #include "physics/segregation.h"
@@ -46,7 +47,10 @@ typedef struct sc_operator {
   double B0;
   struct sc_expr *shear_factor; /* shear-rate B's factor F(gamma_dot) as an expression; NULL: B0 + sqrt */
   double *bscale;  /* nz + 1: B0 + sqrt(|du/dz|) at face i+1/2 in [i + 1] (shear-rate B only) */
-  double bscale_time; /* the time bscale holds */
+  double bscale_time; /* the time bscale and gamma hold */
+  double *gamma;   /* nz + 1: |du/dz| at face i+1/2 in [i + 1] (shear-rate B or a law in gamma_dot), else NULL */
+  double time;     /* the time of the evaluation under way (laws in t read it) */
+  sc_diffusion_law diffusion_law; /* params.D as an expression */
   int has_x;       /* x-transport: nx > 1 and a velocity */
   double *ucell;   /* nz: u at the cell centres (x-transport only) */
   double *xslope, *xflux; /* 3 x nz x n slope columns, 2 x nz x m face fluxes (x-transport only) */

@@ -154,6 +154,12 @@ static sc_status check_value(sc_read_ctx *c, const key_spec *k, sc_ynode *v, con
         }
       }
       return SC_OK;
+    case K_NUM_OR_EXPR:
+      if (v->kind == SC_YSCALAR && sc_scene_parse_double(v, &(double){0})) { /* not a plain number: an expression */
+        if (!v->text[0]) return FAIL_AT(c, v, "%s must be a number or an expression (got an empty string)", path);
+        return SC_OK;
+      }
+      return check_number(c, k, path, v, 0);
     case K_EXPR:
       if (v->kind != SC_YSCALAR || !v->text[0])
         return FAIL_AT(c, v, "%s must be an expression (text, e.g. \"0.2*(s-4)^2*(s-1)\")", path);

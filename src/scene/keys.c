@@ -33,7 +33,7 @@ static const key_spec schema[] = {
   {"flux.pressure", K_ENUM, 0, "total", 0, 0, "total|thesis|off", "pressure-diffusion form (model.md section 3)"},
   {"params", K_MAP, AUTOCREATE, NULL, 0, 0, NULL, "non-dimensional groups (eq. 2.25); or give physical instead"},
   {"params.C", K_NUM, LO_OPEN, "2", 0, NOHI, NULL, "inter-particle drag C > 0"},
-  {"params.D", K_NUM, 0, "0", 0, NOHI, NULL, "diffusive remixing D >= 0"},
+  {"params.D", K_NUM_OR_EXPR, 0, "0", 0, NOHI, NULL, "diffusive remixing D >= 0, or an expression in z, t, gamma_dot and dbar"},
   {"params.P0", K_NUM, 0, "0", 0, NOHI, NULL, "confining pressure P0 >= 0"},
   {"physical", K_MAP, 0, NULL, 0, 0, NULL,
    "dimensional input instead of params: C = s c / (T g), D = d / (g s), P0 = stress / (rho g s) (eq. 2.25); "
@@ -149,6 +149,7 @@ static const char *type_name(key_type t) {
     case K_NUM_OR_LIST: return "a number or a list of numbers";
     case K_NUM_OR_AUTO: return "a number or auto";
     case K_EXPR: return "an expression";
+    case K_NUM_OR_EXPR: return "a number or an expression";
   }
   return "?";
 }
@@ -179,6 +180,7 @@ static const char expressions_text[] =
     "| where | variables | the law |\n|---|---|---|\n"
     "| `velocity: {profile: expression, u: ...}` | `z`, `t` | u(z, t); du/dz (shear-rate B) is its derivative in z |\n"
     "| `species.law: {expression: ...}` | `s` | Bf(s) at the size ratio s = d_large/d_small >= 1; B_num = sign(d_nu - d_mu) Bf(s) |\n"
+    "| `params.D: \"...\"` | `z`, `t`, `gamma_dot`, `dbar` | the diffusivity D at a face (height z, time t), gamma_dot = abs(du/dz) there (0 without a velocity), dbar = sum_nu d_nu phi_nu of the face's mean state; e.g. D proportional to gamma_dot dbar^2 (Savage and Lun 1988; Fan et al. 2014); a plain number is the constant D |\n"
     "| `flux.shear_rate_B: {expression: ...}` | `gamma_dot` | the factor F with B = F(gamma_dot) B_base at a face, gamma_dot = abs(du/dz) there (instead of B0 + sqrt(gamma_dot)) |\n"
     "\n"
     "**Derivatives** are central differences of the expression: the fourth-order stencil on steps h and h/2,\n"
@@ -193,7 +195,10 @@ static const char expressions_text[] =
     "5 x 10^4 points); the shear rate and the factor at the interior faces at as many times (4096 over one\n"
     "period for the built-in cyclic profile). A value that is not finite, a negative factor, and\n"
     "abs(B_num) > 1 with the pressure term on (at the largest factor) are errors that name the value and\n"
-    "the point. The largest factor over these samples is the one heun's stability limit and `solver.dt: auto`\n"
+    "the point. params.D is checked at the interior faces and the sample times, at the shear rate there\n"
+    "and at 9 mean sizes evenly over [min d, max d] (every mean size the species can make): a value that is\n"
+    "not finite or negative is an error; 1.1 times the largest is heun's diffusion bound.\n"
+    "The largest factor over these samples is the one heun's stability limit and `solver.dt: auto`\n"
     "use (as for the built-in cyclic profile); the x-transport's speed bound is 1.1 times the largest\n"
     "abs(u) sampled (the margin for u between the samples).\n\n"
     "### Named families\n\n"
@@ -230,7 +235,8 @@ void sc_scene_print_schema_markdown(void *stream) {
       header = 1;
       char allowed[128] = "";
       if (k->choices) snprintf(allowed, sizeof allowed, "%s", k->choices);
-      else if (k->type == K_NUM || k->type == K_INT || k->type == K_NUMLIST || k->type == K_MATRIX)
+      else if (k->type == K_NUM || k->type == K_INT || k->type == K_NUMLIST || k->type == K_MATRIX ||
+               k->type == K_NUM_OR_EXPR)
         sc_scene_range_text(k, allowed, sizeof allowed);
       else if (k->type == K_NUM_OR_AUTO) {
         sc_scene_range_text(k, allowed, sizeof allowed);

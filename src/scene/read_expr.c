@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "physics/velocity.h"
 #include "reader.h"
 
 #ifndef M_PI
@@ -106,4 +107,44 @@ sc_status sc_scene_family_expr(sc_read_ctx *c, sc_scene *s, const sc_ynode *mark
   if (!e) return FAIL_AT(c, mark, "%s", msg); /* only the module can be missing */
   *out = e;
   return keep(c, s, mark, e);
+}
+
+/* params.D over the samples: the interior faces (every k-th on a grid of
+ * more than 1024 cells), times evenly over [0, t_end] (about 5 x 10^4
+ * points with the mean sizes), the shear rate of the velocity there, and 9
+ * mean sizes from the smallest grain to the largest. */
+static sc_status check_diffusivity(sc_read_ctx *c, sc_scene *s) {
+  sc_config *cfg = &s->cfg;
+  const sc_ynode *mark = sc_ynode_get(sc_ynode_get(s->tree, "params"), "D");
+  double dmin = cfg->sizes[0], dmax = cfg->sizes[0];
+  for (int k = 1; k < cfg->n; k++) dmin = fmin(dmin, cfg->sizes[k]), dmax = fmax(dmax, cfg->sizes[k]);
+  const double t_end = sc_scene_num(sc_ynode_get(s->tree, "time"), "t_end");
+  const int stride = cfg->nz > 1024 ? cfg->nz / 1024 : 1, nd = 9;
+  const int nfaces = (cfg->nz - 1 + stride - 1) / stride;
+  int nt = 50000 / (nfaces * nd);
+  nt = nt < 17 ? 17 : nt > 4097 ? 4097 : nt;
+  double Dmax = 0;
+  for (int q = 0; q < nt; q++) {
+    const double t = t_end * q / (nt - 1);
+    for (int i = stride; i < cfg->nz; i += stride) {
+      const double z = (double)i / cfg->nz;
+      const double g = cfg->velocity.kind == SC_VEL_NONE ? 0 : fabs(sc_velocity_dudz(&cfg->velocity, z, t));
+      for (int k = 0; k < nd; k++) {
+        const double dbar = dmin + (dmax - dmin) * k / (nd - 1), x[4] = {z, t, g, dbar};
+        const double D = sc_expr_eval(cfg->D_law, x);
+        if (!(D >= 0) || !isfinite(D))
+          return FAIL_AT(c, mark,
+                         "params.D = %g at z = %s, t = %s, gamma_dot = %s, dbar = %s: a diffusivity must be a finite "
+                         "number >= 0",
+                         D, sc_nt(z).s, sc_nt(t).s, sc_nt(g).s, sc_nt(dbar).s);
+        Dmax = fmax(Dmax, D);
+      }
+    }
+  }
+  cfg->D_law_max = 1.1 * Dmax;
+  return SC_OK;
+}
+
+sc_status sc_check_laws(sc_read_ctx *c, sc_scene *s) {
+  return s->cfg.D_law ? check_diffusivity(c, s) : SC_OK;
 }

@@ -20,6 +20,12 @@ static sc_status read_params(sc_read_ctx *c, sc_scene *s) {
     cfg->C = sc_scene_num(params, "C");
     cfg->D = sc_scene_num(params, "D");
     cfg->P0 = sc_scene_num(params, "P0");
+    const sc_ynode *D = sc_ynode_get(params, "D");
+    if (sc_scene_parse_double(D, &(double){0})) { /* an expression (check.c let it through) */
+      static const char *const vars[] = {"z", "t", "gamma_dot", "dbar"};
+      cfg->D = 0;
+      return sc_scene_expr(c, s, D, "params.D", 4, vars, &cfg->D_law);
+    }
     return SC_OK;
   }
   if (strcmp(params->origin, "default"))

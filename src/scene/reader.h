@@ -17,7 +17,7 @@
 
 /* ---- the key table (keys.c) ---- */
 
-typedef enum { K_STR, K_NUM, K_INT, K_ENUM, K_NUMLIST, K_STRLIST, K_MATRIX, K_MAP, K_MAPLIST, K_NUM_OR_LIST, K_NUM_OR_AUTO, K_EXPR } key_type;
+typedef enum { K_STR, K_NUM, K_INT, K_ENUM, K_NUMLIST, K_STRLIST, K_MATRIX, K_MAP, K_MAPLIST, K_NUM_OR_LIST, K_NUM_OR_AUTO, K_EXPR, K_NUM_OR_EXPR } key_type;
 
 /* FREE_KEYS: a mapping whose keys are the user's own names, each a finite number (constants) */
 enum { REQUIRED = 1, AUTOCREATE = 2, LO_OPEN = 4, HI_OPEN = 8, FREE_KEYS = 16 };
@@ -114,6 +114,10 @@ sc_status sc_scene_family_expr(sc_read_ctx *c, sc_scene *s, const sc_ynode *mark
 
 /* constants (read_expr.c): pi, e and the scene's own. */
 sc_status sc_read_constants(sc_read_ctx *c, sc_scene *s);
+/* The expression laws that need the whole scene (read_expr.c): params.D
+ * sampled over the grid, the times, the velocity's shear rates and the
+ * mean sizes the species can make. */
+sc_status sc_check_laws(sc_read_ctx *c, sc_scene *s);
 
 /* species (read_species.c): sizes, names, and B from law or given; *bsource
  * is the node that gave B, where |B| refusals point. */

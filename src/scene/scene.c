@@ -120,6 +120,7 @@ static sc_status build_config(sc_read_ctx *c, sc_scene *s) {
   if (!st) st = sc_read_flux_params(c, s);
   if (!st) st = sc_read_grid(c, s);
   if (!st) st = sc_read_velocity(c, s, bsource);
+  if (!st) st = sc_check_laws(c, s);
   if (!st) st = sc_read_initial(c, s);
   if (!st) st = sc_read_solver_time(c, s);
   if (!st) st = sc_read_output(c, s);
