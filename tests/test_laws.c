@@ -292,6 +292,60 @@ static void diffusivity(const char *dir) {
   sc_scene_free(&s);
 }
 
+static void partition(const char *dir) {
+  /* eq. 2.15 written as an expression: the built-in run (total form), heun and imex, and under shear-rate B */
+  size_t len;
+  const char *F[] = {"flux.stress_partition={expression: phi*(1+Bphi)}"};
+  double *ref = final_state(ten, NULL, 0, &len), *pa = final_state(ten, F, 1, &len);
+  EXPECT(t_maxdiff(ref, pa, len) <= 1e-12, "eq. 2.15 as an expression: max |diff| %.3g", t_maxdiff(ref, pa, len));
+  printf("ten species, eq. 2.15 as an expression against the built-in: heun %.3g", t_maxdiff(ref, pa, len));
+  free(ref), free(pa);
+  const char *imex[] = {"solver={method: imex}"}, *imex_F[] = {"solver={method: imex}", F[0]};
+  ref = final_state(ten, imex, 1, &len);
+  pa = final_state(ten, imex_F, 2, &len);
+  EXPECT(t_maxdiff(ref, pa, len) <= 1e-9, "imex, eq. 2.15 as an expression: max |diff| %.3g", t_maxdiff(ref, pa, len));
+  printf(", imex %.3g", t_maxdiff(ref, pa, len));
+  free(ref), free(pa);
+  ref = final_state(box, NULL, 0, &len);
+  pa = final_state(box, F, 1, &len);
+  EXPECT(t_maxdiff(ref, pa, len) <= 1e-12, "box, eq. 2.15 as an expression: max |diff| %.3g", t_maxdiff(ref, pa, len));
+  printf(", shear-rate box %.3g\n", t_maxdiff(ref, pa, len));
+  free(ref), free(pa);
+
+  /* F = phi (1 + Bphi) d: the pressure flux of one cell by hand (D off) */
+  sc_scene *s = case_scene(dir, "stress_partition_expression.yaml");
+  const char *noD[] = {"params.D=0"};
+  sc_scene *s0 = NULL;
+  char err[2048];
+  EXPECT(sc_scene_reload(s, noD, 1, &s0, err, sizeof err) == SC_OK, "%s", err);
+  const sc_config *c = sc_scene_config(s0);
+  sc_operator op;
+  EXPECT(sc_operator_init(&op, c) == 0, "operator");
+  const int nz = c->nz;
+  double *y = malloc((size_t)nz * 2 * sizeof *y), *yd = malloc((size_t)nz * 2 * sizeof *yd);
+  for (int i = 0; i < nz; i++) y[2 * i] = 0.1 + 0.04 * i, y[2 * i + 1] = 1 - y[2 * i];
+  sc_operator_rhs(&op, 0, y, yd, SC_PART_IMPLICIT);
+  const int i = 7;
+  double f[3];
+  for (int q = 0; q < 3; q++) { /* cells i - 1, i, i + 1: f of the coarse species */
+    const double a = y[2 * (i - 1 + q)], b = 1 - a;
+    const double Fa = a * (1 + 0.5 * b) * 2, Fb = b * (1 - 0.5 * a) * 1;
+    f[q] = Fa / (Fa + Fb);
+  }
+  const double dz = 1.0 / nz, p_lo = 0.2 + 1 - i * dz, p_hi = 0.2 + 1 - (i + 1) * dz;
+  /* P = (1/C) p(z_f) (f_above - f_below)/dz at faces i - 1/2 and i + 1/2 */
+  const double P_lo = p_lo * (f[1] - f[0]) / (2 * dz), P_hi = p_hi * (f[2] - f[1]) / (2 * dz);
+  EXPECT_NEAR(yd[2 * i], (P_hi - P_lo) / dz, 1e-11);
+  EXPECT_NEAR(yd[2 * i] + yd[2 * i + 1], 0, 1e-12); /* the normalised partition's fluxes sum to zero */
+  sc_operator_free(&op);
+  free(y), free(yd);
+  /* the heun bound: 1.1 x the largest Gershgorin row sum over the samples, positive and finite */
+  EXPECT(c->partition_bound > 0 && isfinite(c->partition_bound), "partition bound %g", c->partition_bound);
+  jacobian_check(s, "F = phi (1 + Bphi) d, with D");
+  sc_scene_free(&s0);
+  sc_scene_free(&s);
+}
+
 static void errors(void) {
   /* the column is that of the character inside the string (line 9 of box: the velocity line) */
   const char *bad = "name: e\n"
@@ -327,6 +381,11 @@ static void errors(void) {
   refused(box, neg, 2, "flux.shear_rate_B: the factor is -0.7 at gamma_dot = 0.8");
   const char *negD[] = {"params.D=0.1 - dbar*t"};
   refused(ten, negD, 1, "params.D = -0.000206186 at z = 0.05, t = 0.0556701030927835, gamma_dot = 0, dbar = 1.8: a diffusivity must be");
+  const char *neg_f[] = {"flux.stress_partition={expression: phi*(1+3*Bphi)}"};
+  refused(ten, neg_f, 1, "flux.stress_partition gives f = ");
+  refused(ten, neg_f, 1, "a partition must lie in [0, 1]");
+  const char *thesis_f[] = {"flux.stress_partition={expression: phi*(1+Bphi)}", "flux.pressure=thesis"};
+  refused(box, thesis_f, 2, "flux.stress_partition goes with pressure: total (pressure is thesis");
   const char *inf[] = {"velocity.profile=expression", "velocity.u=1/(z-0.5)"};
   refused(box, inf, 2, "velocity: u = inf at z = 0.5, t = 0");
 }
@@ -336,6 +395,7 @@ int main(int argc, char **argv) {
   size_ratio_laws();
   cases(argc > 1 ? argv[1] : "cases/laws");
   diffusivity(argc > 1 ? argv[1] : "cases/laws");
+  partition(argc > 1 ? argv[1] : "cases/laws");
   errors();
   return t_finish("laws");
 }

@@ -88,6 +88,9 @@ int sc_operator_init(sc_operator *op, const sc_config *cfg) {
   }
   if (cfg->pressure != SC_PRESSURE_OFF) {
     op->has_pressure = 1;
+    op->pressure.partition = cfg->partition; /* kept by sc_pressure_init */
+    op->pressure.sizes = cfg->sizes;
+    op->pressure.partition_bound = cfg->partition_bound;
     op->diffusive[op->ndiffusive++] = sc_pressure_term(&op->pressure, cfg->pressure == SC_PRESSURE_THESIS);
   }
   if (sc_operator_set_zblock(op, SC_ZBLOCK)) goto fail;

@@ -7,10 +7,17 @@
  *     c_nu = 1 + sum_mu B_num phi_mu, delta = (phi_{i+1} - phi_i)/dz.
  * With shear-rate B (eq. 3.8) B is s_{i+1/2} B at interface i+1/2, for both
  * cells' states (model.md section 5): c_nu = 1 + s (B phi)_nu there. The
- * cells keep (B phi) once; each face scales it by its own s. */
+ * cells keep (B phi) once; each face scales it by its own s.
+ *
+ * A stress partition of the scene's own (flux.stress_partition, total form
+ * only) replaces f^nu by F(phi_nu, s (B phi)_nu, d_nu) / sum_mu F(...): the
+ * normalisation keeps sum_nu f^nu = 1, so the fluxes still sum to zero;
+ * for eq. 2.15 the sum is 1 + phi.B.phi = 1 already (B antisymmetric). */
 #include "pressure.h"
 
 #include <stdlib.h>
+
+#include "expr.h"
 
 static double bphi_row(const sc_physics *ph, const double *phi, int nu) {
   const double *row = ph->B + (size_t)nu * ph->n;
@@ -143,19 +150,101 @@ static double pressure_max(void *self, int nz, double dz, const double *phi) {
   return kmax;
 }
 
+/* ---- a stress partition of the scene's own ---- */
+
+double sc_partition_law(struct sc_expr *e, const sc_physics *ph, const double *sizes, const double *phi, double s,
+                        double *F, double *f, double *J, double *work) {
+  const int n = ph->n;
+  double *Fp = work, *Fb = work + n, S = 0;
+  for (int nu = 0; nu < n; nu++) {
+    const double v[3] = {phi[nu], s * bphi_row(ph, phi, nu), sizes[nu]};
+    F[nu] = sc_expr_eval(e, v);
+    S += F[nu];
+    if (J) {
+      Fp[nu] = sc_expr_diff(e, v, 0);
+      Fb[nu] = sc_expr_diff(e, v, 1);
+    }
+  }
+  const double inv = 1 / S;
+  for (int nu = 0; nu < n; nu++) f[nu] = F[nu] * inv;
+  if (!J) return S;
+  /* dF_nu/dphi_k = Fp_nu delta_nuk + Fb_nu s B_nuk; dS/dphi_k = Fp_k + s sum_mu Fb_mu B_muk;
+   * df^nu/dphi_k = dF_nu/dphi_k / S - F_nu dS/dphi_k / S^2 */
+  for (int k = 0; k < n; k++) {
+    double g = Fp[k];
+    for (int mu = 0; mu < n; mu++) g += s * Fb[mu] * ph->B[(size_t)mu * n + k];
+    for (int nu = 0; nu < n; nu++)
+      J[(size_t)nu * n + k] = ((nu == k ? Fp[nu] : 0) + Fb[nu] * s * ph->B[(size_t)nu * n + k]) * inv - f[nu] * g * inv;
+  }
+  return S;
+}
+
+static void partition_total_add(void *self, int i0, int i1, int nz, double dz, const double *phi, double *P) {
+  const sc_pressure *p = self;
+  const sc_physics *ph = p->phys;
+  const int n = ph->n;
+  const int end = i1 < nz ? i1 : nz - 1;
+  const double scale = 1 / (ph->C * dz);
+  double *F = p->work, *fa = F + n, *fb = fa + n;
+  for (int i = i0; i < end; i++) {
+    const double c = scale * (ph->P0 + 1 - (i + 1) * dz), s = face_scale(p, i);
+    const double *a = phi + (size_t)i * n, *b = a + n;
+    if (p->bscale || i == i0) sc_partition_law(p->partition, ph, p->sizes, a, s, F, fa, NULL, NULL);
+    else { /* one factor everywhere: cell i's partition is the last face's upper one */
+      double *t = fa;
+      fa = fb;
+      fb = t;
+    }
+    sc_partition_law(p->partition, ph, p->sizes, b, s, F, fb, NULL, NULL);
+    double *out = P + (size_t)(i + 1 - i0) * n;
+    for (int nu = 0; nu < n; nu++) out[nu] += c * (fb[nu] - fa[nu]);
+  }
+}
+
+/* dP/dy_i = -c J(phi_i), dP/dy_{i+1} = c J(phi_{i+1}), J = df/dphi */
+static void partition_total_add_jacobian(void *self, int nz, double dz, const double *phi, double *da, double *db) {
+  const sc_pressure *p = self;
+  const sc_physics *ph = p->phys;
+  const int n = ph->n;
+  const size_t mm = (size_t)n * n;
+  const double scale = 1 / (ph->C * dz);
+  double *F = p->work, *f = F + n, *w = f + n, *J = w + 2 * n;
+  for (int i = 0; i + 1 < nz; i++) {
+    const double c = scale * (ph->P0 + 1 - (i + 1) * dz), s = face_scale(p, i);
+    for (int side = 0; side < 2; side++) {
+      sc_partition_law(p->partition, ph, p->sizes, phi + (size_t)(i + side) * n, s, F, f, J, w);
+      double *out = (side ? db : da) + i * mm;
+      const double sgn = side ? c : -c;
+      for (size_t e = 0; e < mm; e++) out[e] += sgn * J[e];
+    }
+  }
+}
+
+/* (1/C) p(z) times the sampled bound on df/dphi's spectral radius, at the
+ * face of the largest overburden */
+static double partition_max(void *self, int nz, double dz, const double *phi) {
+  const sc_pressure *p = self;
+  (void)nz, (void)phi;
+  return (p->phys->P0 + 1 - dz) * p->partition_bound / p->phys->C;
+}
+
 int sc_pressure_init(sc_pressure *p, const sc_physics *phys, int cells) {
   p->phys = phys;
   p->bscale = NULL;
   p->cell = malloc((size_t)cells * phys->n * sizeof *p->cell);
-  return p->cell ? 0 : -1;
+  if (p->partition) p->work = malloc((4 + (size_t)phys->n) * phys->n * sizeof *p->work);
+  return p->cell && (!p->partition || p->work) ? 0 : -1;
 }
 
 void sc_pressure_free(sc_pressure *p) {
   free(p->cell);
-  p->cell = NULL;
+  free(p->work);
+  p->cell = p->work = NULL;
 }
 
 sc_diffusive_term sc_pressure_term(sc_pressure *p, int thesis) {
+  if (p->partition)
+    return (sc_diffusive_term){"pressure", partition_total_add, partition_total_add_jacobian, partition_max, p};
   if (thesis) return (sc_diffusive_term){"pressure", pressure_thesis_add, pressure_thesis_add_jacobian, pressure_max, p};
   return (sc_diffusive_term){"pressure", pressure_total_add, pressure_total_add_jacobian, pressure_max, p};
 }

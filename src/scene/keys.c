@@ -30,6 +30,10 @@ static const key_spec schema[] = {
   {"flux.shear_rate_B", K_MAP, 0, NULL, 0, 0, NULL, "shear-rate-dependent segregation, eq. 3.8: B = (B0 + sqrt|du/dz|) B_base at each face, or B = F(gamma_dot) B_base with an expression; needs a velocity"},
   {"flux.shear_rate_B.B0", K_NUM, 0, NULL, 0, NOHI, NULL, "background factor B0 >= 0 (give B0 or expression)"},
   {"flux.shear_rate_B.expression", K_EXPR, 0, NULL, 0, 0, NULL, "the factor F in the variable gamma_dot = |du/dz| and the constants (instead of B0)"},
+  {"flux.stress_partition", K_MAP, 0, NULL, 0, 0, NULL,
+   "a stress partition of one's own instead of eq. 2.15's f = phi (1 + Bphi); pressure: total only"},
+  {"flux.stress_partition.expression", K_EXPR, REQUIRED, NULL, 0, 0, NULL,
+   "F in phi (the species' fraction), Bphi (sum_mu B_num phi_mu, times the shear-rate factor) and d (its size); f^nu = F_nu / sum_mu F_mu"},
   {"flux.pressure", K_ENUM, 0, "total", 0, 0, "total|thesis|off", "pressure-diffusion form (model.md section 3)"},
   {"params", K_MAP, AUTOCREATE, NULL, 0, 0, NULL, "non-dimensional groups (eq. 2.25); or give physical instead"},
   {"params.C", K_NUM, LO_OPEN, "2", 0, NOHI, NULL, "inter-particle drag C > 0"},
@@ -181,6 +185,7 @@ static const char expressions_text[] =
     "| `velocity: {profile: expression, u: ...}` | `z`, `t` | u(z, t); du/dz (shear-rate B) is its derivative in z |\n"
     "| `species.law: {expression: ...}` | `s` | Bf(s) at the size ratio s = d_large/d_small >= 1; B_num = sign(d_nu - d_mu) Bf(s) |\n"
     "| `params.D: \"...\"` | `z`, `t`, `gamma_dot`, `dbar` | the diffusivity D at a face (height z, time t), gamma_dot = abs(du/dz) there (0 without a velocity), dbar = sum_nu d_nu phi_nu of the face's mean state; e.g. D proportional to gamma_dot dbar^2 (Savage and Lun 1988; Fan et al. 2014); a plain number is the constant D |\n"
+    "| `flux.stress_partition: {expression: ...}` | `phi`, `Bphi`, `d` | F with f^nu = F(phi_nu, Bphi_nu, d_nu) / sum_mu F(...) (the total form normalises by the sum, so that the pressure fluxes sum to zero; eq. 2.15 is `phi*(1+Bphi)`, whose sum is 1 already); pressure: total only; df/dphi for the Jacobian from the expression's derivatives in phi and Bphi |\n"
     "| `flux.shear_rate_B: {expression: ...}` | `gamma_dot` | the factor F with B = F(gamma_dot) B_base at a face, gamma_dot = abs(du/dz) there (instead of B0 + sqrt(gamma_dot)) |\n"
     "\n"
     "**Derivatives** are central differences of the expression: the fourth-order stencil on steps h and h/2,\n"
@@ -198,6 +203,10 @@ static const char expressions_text[] =
     "the point. params.D is checked at the interior faces and the sample times, at the shear rate there\n"
     "and at 9 mean sizes evenly over [min d, max d] (every mean size the species can make): a value that is\n"
     "not finite or negative is an error; 1.1 times the largest is heun's diffusion bound.\n"
+    "flux.stress_partition is checked on the simplex (its n corners, the midpoints of its edges, its\n"
+    "centre and 256 further states spread over it) at the smallest, middle and largest shear-rate factor:\n"
+    "F not finite, a sum <= 0 or an f^nu outside [0, 1] is an error; 1.1 times the largest Gershgorin\n"
+    "bound of df/dphi there is heun's pressure bound.\n"
     "The largest factor over these samples is the one heun's stability limit and `solver.dt: auto`\n"
     "use (as for the built-in cyclic profile); the x-transport's speed bound is 1.1 times the largest\n"
     "abs(u) sampled (the margin for u between the samples).\n\n"

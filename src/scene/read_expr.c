@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "physics/pressure.h"
 #include "physics/velocity.h"
 #include "reader.h"
 
@@ -145,6 +146,94 @@ static sc_status check_diffusivity(sc_read_ctx *c, sc_scene *s) {
   return SC_OK;
 }
 
+/* A state of the simplex for the partition's samples: q < n its corners,
+ * then the midpoints of its edges, its centre, then states spread over it
+ * (normalised exponentials of a fixed sequence). 0 when q is past them all. */
+static int simplex_state(int n, int q, double *phi, unsigned long *seed) {
+  const int edges = n * (n - 1) / 2;
+  for (int k = 0; k < n; k++) phi[k] = 0;
+  if (q < n) {
+    phi[q] = 1;
+    return 1;
+  }
+  q -= n;
+  if (q < edges) {
+    int a = 0, b = 1;
+    for (int r = 0; r < q; r++)
+      if (++b == n) b = ++a + 1;
+    phi[a] = phi[b] = 0.5;
+    return 1;
+  }
+  q -= edges;
+  if (q == 0) {
+    for (int k = 0; k < n; k++) phi[k] = 1.0 / n;
+    return 1;
+  }
+  if (q > 256) return 0;
+  double sum = 0;
+  for (int k = 0; k < n; k++) {
+    *seed = *seed * 6364136223846793005ul + 1442695040888963407ul;
+    const double u = ((double)(*seed >> 11) + 0.5) / 9007199254740992.0;
+    phi[k] = -log(u);
+    sum += phi[k];
+  }
+  for (int k = 0; k < n; k++) phi[k] /= sum;
+  return 1;
+}
+
+/* flux.stress_partition over the simplex at the smallest, middle and largest
+ * shear-rate factor: finite, a positive sum, every f^nu in [0, 1]; the
+ * largest Gershgorin bound of df/dphi (row sums of |df^nu/dphi_k|) */
+static sc_status check_partition(sc_read_ctx *c, sc_scene *s) {
+  sc_config *cfg = &s->cfg;
+  const int n = cfg->n;
+  const sc_ynode *mark = sc_ynode_get(sc_ynode_get(sc_ynode_get(s->tree, "flux"), "stress_partition"), "expression");
+  const sc_physics ph = {n, n, cfg->B, cfg->C, cfg->D, cfg->P0};
+  double *buf = malloc((size_t)(5 * n + n * n) * sizeof *buf);
+  if (!buf) return FAIL_AT(c, mark, "out of memory");
+  double *phi = buf, *F = phi + n, *f = F + n, *w = f + n, *J = w + 2 * n;
+  double slo = 1, shi = 1;
+  if (cfg->shear_rate_B) {
+    slo = cfg->shear_factor ? sc_expr_eval1(cfg->shear_factor, 0) : cfg->B0;
+    shi = cfg->bscale_max;
+  }
+  const double scales[3] = {slo, (slo + shi) / 2, shi};
+  unsigned long seed = 12345;
+  double bound = 0;
+  sc_status st = SC_OK;
+  for (int q = 0; !st && simplex_state(n, q, phi, &seed); q++)
+    for (int r = 0; r < 3 && !st; r++) {
+      const double S = sc_partition_law(cfg->partition, &ph, cfg->sizes, phi, scales[r], F, f, J, w);
+      char state[256] = "[";
+      for (int k = 0; k < n && strlen(state) < sizeof state - 32; k++)
+        snprintf(state + strlen(state), sizeof state - strlen(state), "%s%.4g", k ? ", " : "", phi[k]);
+      strcat(state, "]");
+      if (!isfinite(S) || !(S > 0)) {
+        st = FAIL_AT(c, mark, "flux.stress_partition: the sum of F over the species is %g at phi = %s%s%s; it must be "
+                              "a finite number > 0", S, state, cfg->shear_rate_B ? ", shear-rate factor " : "",
+                     cfg->shear_rate_B ? sc_nt(scales[r]).s : "");
+        break;
+      }
+      for (int nu = 0; nu < n && !st; nu++) {
+        if (!(f[nu] >= -1e-12 && f[nu] <= 1 + 1e-12))
+          st = FAIL_AT(c, mark, "flux.stress_partition gives f = %g for species %s at phi = %s%s%s: a partition must lie "
+                                "in [0, 1]", f[nu], cfg->names[nu], state, cfg->shear_rate_B ? ", shear-rate factor " : "",
+                       cfg->shear_rate_B ? sc_nt(scales[r]).s : "");
+        double row = 0;
+        for (int k = 0; k < n; k++) row += fabs(J[(size_t)nu * n + k]);
+        if (!isfinite(row) && !st)
+          st = FAIL_AT(c, mark, "flux.stress_partition: its derivative is not finite for species %s at phi = %s",
+                       cfg->names[nu], state);
+        bound = fmax(bound, row);
+      }
+    }
+  free(buf);
+  cfg->partition_bound = 1.1 * bound;
+  return st;
+}
+
 sc_status sc_check_laws(sc_read_ctx *c, sc_scene *s) {
-  return s->cfg.D_law ? check_diffusivity(c, s) : SC_OK;
+  sc_status st = s->cfg.D_law ? check_diffusivity(c, s) : SC_OK;
+  if (!st && s->cfg.partition) st = check_partition(c, s);
+  return st;
 }

@@ -86,6 +86,17 @@ static sc_status read_flux(sc_read_ctx *c, sc_scene *s) {
   } else if (A || cfg->kappa != 0) {
     return FAIL_AT(c, A ? A : sc_ynode_get(flux, "kappa"), "kappa and A_kappa belong to segregation: asymmetric");
   }
+  const sc_ynode *sp = sc_ynode_get(flux, "stress_partition");
+  if (sp) {
+    if (cfg->pressure != SC_PRESSURE_TOTAL)
+      return FAIL_AT(c, sp, "flux.stress_partition goes with pressure: total (pressure is %s; the thesis form is the "
+                            "drop-last linearisation of eq. 2.15 itself)",
+                     cfg->pressure == SC_PRESSURE_THESIS ? "thesis" : "off");
+    static const char *const vars[] = {"phi", "Bphi", "d"};
+    const sc_status st = sc_scene_expr(c, s, sc_ynode_get(sp, "expression"), "flux.stress_partition.expression", 3,
+                                       vars, &cfg->partition);
+    if (st) return st;
+  }
   const sc_ynode *sr = sc_ynode_get(flux, "shear_rate_B");
   if (sr) {
     cfg->shear_rate_B = 1;
