@@ -339,8 +339,12 @@ static void partition(const char *dir) {
   EXPECT_NEAR(yd[2 * i] + yd[2 * i + 1], 0, 1e-12); /* the normalised partition's fluxes sum to zero */
   sc_operator_free(&op);
   free(y), free(yd);
-  /* the heun bound: 1.1 x the largest Gershgorin row sum over the samples, positive and finite */
-  EXPECT(c->partition_bound > 0 && isfinite(c->partition_bound), "partition bound %g", c->partition_bound);
+  /* the heun bound: 1.1 x the largest spectral radius of df/dphi over the samples. At the corner of the
+   * simplex phi = (0, 1): F = (0, 1), S = 1, and df/dphi has the eigenvalues 0 and dF_1/dphi_1 / S =
+   * (1 + Bphi_1) d_1 = 1.5 x 2 = 3 (the coarse species absent): the bound is at least 1.1 x 3 */
+  EXPECT(c->partition_bound >= 1.1 * 3 - 1e-9 && isfinite(c->partition_bound), "partition bound %g",
+         c->partition_bound);
+  printf("partition bound %.6g (1.1 x 3 = 3.3 at the fines' corner)\n", c->partition_bound);
   jacobian_check(s, "F = phi (1 + Bphi) d, with D");
   sc_scene_free(&s0);
   sc_scene_free(&s);

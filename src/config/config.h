@@ -82,7 +82,7 @@ typedef struct sc_config {
   int shear_rate_B;    /* flux.shear_rate_B: B = (B0 + sqrt|du/dz|) B_base at the faces */
   double B0;
   struct sc_expr *partition; /* flux.stress_partition: F(phi, Bphi, d), f^nu = F_nu / sum F (total form); NULL: eq. 2.15 */
-  double partition_bound; /* the largest Gershgorin bound on df/dphi over the load-time samples, times 1.1 */
+  double partition_bound; /* the largest spectral radius of df/dphi over the load-time samples, times 1.1 */
   struct sc_expr *shear_factor; /* or B = F(gamma_dot) B_base, F this expression in gamma_dot = |du/dz|; NULL: B0 + sqrt */
   double bscale_max;   /* the largest factor B0 + sqrt|du/dz| over faces and (sampled) times */
   /* grid and initial state */

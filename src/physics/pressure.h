@@ -13,7 +13,7 @@ typedef struct sc_pressure {
    * sc_pressure_term and kept by sc_pressure_init: F(phi_nu, s (B phi)_nu, d_nu) */
   struct sc_expr *partition;
   const double *sizes;
-  double partition_bound; /* a bound on the spectral radius of df/dphi over the simplex (sampled) */
+  double partition_bound; /* the largest spectral radius of df/dphi over the simplex's samples, with a margin */
   double *work;           /* 4 n: F, dF/dphi, dF/dBphi and the other side's f */
 } sc_pressure;
 

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "numerics/speed.h"
 #include "physics/pressure.h"
 #include "physics/velocity.h"
 #include "reader.h"
@@ -183,15 +184,22 @@ static int simplex_state(int n, int q, double *phi, unsigned long *seed) {
 
 /* flux.stress_partition over the simplex at the smallest, middle and largest
  * shear-rate factor: finite, a positive sum, every f^nu in [0, 1]; the
- * largest Gershgorin bound of df/dphi (row sums of |df^nu/dphi_k|) */
+ * largest spectral radius of df/dphi (its eigenvalues are those of the
+ * pressure diffusion; the normalisation adds the eigenvalue 0, left
+ * eigenvector (1, ..., 1), as sum f = 1 at every state) */
 static sc_status check_partition(sc_read_ctx *c, sc_scene *s) {
   sc_config *cfg = &s->cfg;
   const int n = cfg->n;
   const sc_ynode *mark = sc_ynode_get(sc_ynode_get(sc_ynode_get(s->tree, "flux"), "stress_partition"), "expression");
   const sc_physics ph = {n, n, cfg->B, cfg->C, cfg->D, cfg->P0};
-  double *buf = malloc((size_t)(5 * n + n * n) * sizeof *buf);
-  if (!buf) return FAIL_AT(c, mark, "out of memory");
-  double *phi = buf, *F = phi + n, *f = F + n, *w = f + n, *J = w + 2 * n;
+  double *buf = malloc((size_t)(5 * n + 2 * n * n) * sizeof *buf);
+  sc_eigen_work *ew = sc_eigen_work_new(n);
+  if (!buf || !ew) {
+    free(buf);
+    sc_eigen_work_free(ew);
+    return FAIL_AT(c, mark, "out of memory");
+  }
+  double *phi = buf, *F = phi + n, *f = F + n, *w = f + n, *J = w + 2 * n, *A = J + (size_t)n * n;
   double slo = 1, shi = 1;
   if (cfg->shear_rate_B) {
     slo = cfg->shear_factor ? sc_expr_eval1(cfg->shear_factor, 0) : cfg->B0;
@@ -224,10 +232,15 @@ static sc_status check_partition(sc_read_ctx *c, sc_scene *s) {
         if (!isfinite(row) && !st)
           st = FAIL_AT(c, mark, "flux.stress_partition: its derivative is not finite for species %s at phi = %s",
                        cfg->names[nu], state);
-        bound = fmax(bound, row);
       }
+      if (st) break;
+      memcpy(A, J, (size_t)n * n * sizeof *A); /* the transpose: the same eigenvalues */
+      double rho = sc_spectral_radius(ew, A);
+      if (!(rho >= 0)) rho = sc_gershgorin_bound(n, J);
+      bound = fmax(bound, rho);
     }
   free(buf);
+  sc_eigen_work_free(ew);
   cfg->partition_bound = 1.1 * bound;
   return st;
 }

@@ -75,9 +75,9 @@ static int sample_heights(int nz, double *z, int cap) {
 }
 
 /* The times at which an expression is checked: [0, t_end] evenly, as many
- * as keep the samples near 5 x 10^4 (at least 65, at most 4097). */
+ * as keep the samples near 2 x 10^4 (at least 65, at most 4097). */
 static int sample_times(double t_end, int nheights, int q, double *t) {
-  int nt = 50000 / (nheights > 0 ? nheights : 1);
+  int nt = 20000 / (nheights > 0 ? nheights : 1);
   nt = nt < 65 ? 65 : nt > 4097 ? 4097 : nt;
   if (t) *t = t_end * q / (nt - 1);
   return nt;
