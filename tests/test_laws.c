@@ -350,6 +350,92 @@ static void partition(const char *dir) {
   sc_scene_free(&s);
 }
 
+static void breakage(const char *dir) {
+  /* the built-in rate law k0 max(0, load/sigma - 1)^exponent written as an expression */
+  size_t len;
+  char path[1024];
+  snprintf(path, sizeof path, "%s/../crushing/load_rates.yaml", dir);
+  char err[2048];
+  sc_scene *base = NULL;
+  EXPECT(sc_scene_load(path, NULL, 0, &base, err, sizeof err) == SC_OK, "%s", err);
+  const char *heun[] = {"solver={method: heun, dt: 0.0001}", "time={t_end: 0.2, output_dt: 0.1}"};
+  const char *heun_k[] = {heun[0], heun[1],
+                          "breakage.rates={expression: \"0.5*max(0, load/strength - 1)^2\", strength: {sigma_ref: 3.0, d_ref: 1.0, weibull_m: 3}}"};
+  sc_scene *a = NULL, *b = NULL;
+  EXPECT(sc_scene_reload(base, heun, 2, &a, err, sizeof err) == SC_OK, "%s", err);
+  EXPECT(sc_scene_reload(base, heun_k, 3, &b, err, sizeof err) == SC_OK, "%s", err);
+  len = (size_t)sc_scene_config(a)->ncells * sc_scene_config(a)->n;
+  double *ra = t_run(a, NULL, NULL), *rb = t_run(b, NULL, NULL);
+  EXPECT(t_maxdiff(ra, rb, len) <= 1e-12, "rate law as an expression: max |diff| %.3g", t_maxdiff(ra, rb, len));
+  printf("load_rates, the rate law as an expression against the built-in: %.3g\n", t_maxdiff(ra, rb, len));
+  free(ra), free(rb);
+  sc_scene_free(&a), sc_scene_free(&b), sc_scene_free(&base);
+
+  /* the families and the expression: their fragment columns by hand (sizes 2, 1.6, 1.3, 1) */
+  sc_scene *s = case_scene(dir, "fragments_gaudin_schuhmann.yaml");
+  const double *F = sc_scene_config(s)->fragments; /* b[receiver * 4 + parent] */
+  EXPECT_NEAR(F[1 * 4 + 0], 0.8 / 1.95, 1e-15);
+  EXPECT_NEAR(F[2 * 4 + 0], 0.65 / 1.95, 1e-15);
+  EXPECT_NEAR(F[3 * 4 + 0], 0.5 / 1.95, 1e-15);
+  EXPECT_NEAR(F[2 * 4 + 1], 1.3 / 2.3, 1e-15);
+  EXPECT(F[0 * 4 + 0] == 0 && F[0 * 4 + 1] == 0 && F[1 * 4 + 1] == 0, "no share to a class as coarse as the parent");
+  sc_scene_free(&s);
+  s = case_scene(dir, "fragments_uniform.yaml");
+  F = sc_scene_config(s)->fragments;
+  EXPECT_NEAR(F[1 * 4 + 0], 1.0 / 3, 1e-15);
+  EXPECT_NEAR(F[3 * 4 + 0], 1.0 / 3, 1e-15);
+  EXPECT_NEAR(F[2 * 4 + 1], 0.5, 1e-15);
+  EXPECT_NEAR(F[3 * 4 + 2], 1, 1e-15);
+  sc_scene_free(&s);
+  s = case_scene(dir, "fragments_expression.yaml");
+  F = sc_scene_config(s)->fragments;
+  EXPECT_NEAR(F[1 * 4 + 0], 0.4 / 2.1, 1e-15);
+  EXPECT_NEAR(F[3 * 4 + 0], 1.0 / 2.1, 1e-15);
+  EXPECT_NEAR(F[2 * 4 + 1], 0.3 / 0.9, 1e-15);
+  EXPECT_NEAR(F[3 * 4 + 1], 0.6 / 0.9, 1e-15);
+  sc_scene_free(&s);
+  /* all_to_dust is fragments: {to: dust}: the same run */
+  s = case_scene(dir, "fragments_all_to_dust.yaml");
+  F = sc_scene_config(s)->fragments;
+  EXPECT(F[3 * 4 + 0] == 1 && F[1 * 4 + 0] == 0 && F[2 * 4 + 0] == 0, "all to dust: %g %g %g", F[1 * 4 + 0], F[2 * 4 + 0],
+         F[3 * 4 + 0]);
+  const char *to[] = {"breakage.fragments={to: dust}", "time.t_end=0.3"}, *short_[] = {"time.t_end=0.3"};
+  EXPECT(sc_scene_reload(s, to, 2, &a, err, sizeof err) == SC_OK, "%s", err);
+  EXPECT(sc_scene_reload(s, short_, 1, &b, err, sizeof err) == SC_OK, "%s", err);
+  len = (size_t)sc_scene_config(a)->ncells * 4;
+  ra = t_run(a, NULL, NULL), rb = t_run(b, NULL, NULL);
+  EXPECT(t_maxdiff(ra, rb, len) == 0, "all_to_dust against to: dust: %.3g", t_maxdiff(ra, rb, len));
+  free(ra), free(rb);
+  sc_scene_free(&a), sc_scene_free(&b), sc_scene_free(&s);
+
+  /* k = k1 gamma_dot load / strength under Couette shear: the source of one cell by hand */
+  s = case_scene(dir, "rates_expression.yaml");
+  const sc_config *c = sc_scene_config(s);
+  sc_operator op;
+  EXPECT(sc_operator_init(&op, c) == 0, "operator");
+  EXPECT(op.nsource == 1, "one source term");
+  const int nz = c->nz, n = 4;
+  double *phi = malloc((size_t)nz * n * sizeof *phi), *yd = calloc((size_t)nz * n, sizeof *yd);
+  for (int i = 0; i < nz; i++) {
+    phi[i * n + 0] = 0.4, phi[i * n + 1] = 0.3, phi[i * n + 2] = 0.2, phi[i * n + 3] = 0.1;
+  }
+  op.source[0].add(op.source[0].self, 0.5, nz, phi, yd);
+  const int i = 3;
+  double S[4] = {0, 0, 0, 0};
+  for (int q = 0; q < 3; q++) { /* coarse, medium, fine break into dust */
+    double bphi = 0;
+    for (int mu = 0; mu < n; mu++) bphi += c->B[q * n + mu] * phi[i * n + mu];
+    const double load = (1.0 + 1 - (i + 0.5) / nz) * (1 + bphi), strength = 3 * pow(c->sizes[q], -1.0);
+    const double k = 0.4 * 0.5 * load / strength;
+    S[q] -= k * phi[i * n + q];
+    S[3] += k * phi[i * n + q];
+  }
+  for (int q = 0; q < n; q++) EXPECT_NEAR(yd[i * n + q], S[q], 1e-12);
+  sc_operator_free(&op);
+  free(phi), free(yd);
+  sc_scene_free(&s);
+}
+
 static void errors(void) {
   /* the column is that of the character inside the string (line 9 of box: the velocity line) */
   const char *bad = "name: e\n"
@@ -390,6 +476,15 @@ static void errors(void) {
   refused(ten, neg_f, 1, "a partition must lie in [0, 1]");
   const char *thesis_f[] = {"flux.stress_partition={expression: phi*(1+Bphi)}", "flux.pressure=thesis"};
   refused(box, thesis_f, 2, "flux.stress_partition goes with pressure: total (pressure is thesis");
+  char lr[1024];
+  snprintf(lr, sizeof lr, "%s", "name: b\nspecies: {sizes: [2, 1.5, 1]}\ngrid: {nz: 8}\ninitial: {phi: [0.3, 0.3, 0.4]}\n"
+                                "time: {t_end: 0.1}\nsolver: {method: imex}\n"
+                                "breakage: {fragments: {to: s3}, rates: {expression: load - 1, strength: {sigma_ref: 1}}}\n");
+  refused(lr, NULL, 0, "breakage.rates gives k = -1 for s1 at load = 0, strength = 0.5, d = 2, gamma_dot = 0, t = 0: a rate must be");
+  const char *negfrag[] = {"breakage.fragments={expression: d - 1.2}", "breakage.rates={k0: 1, strength: {sigma_ref: 1}}"};
+  refused(lr, negfrag, 2, "breakage.fragments gives -0.2 at d = 1, d_parent = 2 (classes s3, s1)");
+  const char *nofrag[] = {"breakage.fragments={expression: 0*d}", "breakage.rates={k0: 1, strength: {sigma_ref: 1}}"};
+  refused(lr, nofrag, 2, "breakage.fragments gives no share to any class finer than s1");
   const char *inf[] = {"velocity.profile=expression", "velocity.u=1/(z-0.5)"};
   refused(box, inf, 2, "velocity: u = inf at z = 0.5, t = 0");
 }
@@ -400,6 +495,7 @@ int main(int argc, char **argv) {
   cases(argc > 1 ? argv[1] : "cases/laws");
   diffusivity(argc > 1 ? argv[1] : "cases/laws");
   partition(argc > 1 ? argv[1] : "cases/laws");
+  breakage(argc > 1 ? argv[1] : "cases/laws");
   errors();
   return t_finish("laws");
 }

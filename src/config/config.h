@@ -121,6 +121,7 @@ typedef struct sc_config {
   sc_trigger *triggers;
   int has_rates;        /* continuous breakage (breakage.rates) */
   double rate_k0, rate_exponent;
+  struct sc_expr *rate_law; /* breakage.rates.expression: k in load, strength, d, gamma_dot, t; NULL: k0, exponent */
   int *rate_parent;     /* n: breaks under the rates (has a fragment column) */
   double *strength;     /* n: sigma_nu */
 } sc_config;

@@ -1,6 +1,8 @@
 #include "rates.h"
 
 #include "breakage.h"
+#include "expr.h"
+#include "velocity.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -9,14 +11,20 @@ static void rates_add(void *self, double t, int nz, const double *phi, double *y
   sc_rates *r = self;
   const sc_config *c = r->cfg;
   const int n = c->n, m = r->phys->m;
-  (void)t;
   for (int i = 0; i < nz; i++) {
     const double *cell = phi + (size_t)i * n;
+    /* a law of the scene's: the shear rate at the cell centre, once per cell */
+    const double g = c->rate_law && c->velocity.kind != SC_VEL_NONE ? fabs(sc_velocity_dudz(&c->velocity, (i + 0.5) / nz, t)) : 0;
     for (int q = 0; q < n; q++) {
       r->k[q] = 0;
       if (!c->rate_parent[q]) continue;
       const double load = sc_grain_load(c, cell, i, q);
-      r->k[q] = c->rate_k0 * pow(fmax(0, load / c->strength[q] - 1), c->rate_exponent);
+      if (c->rate_law) {
+        const double x[5] = {load, c->strength[q], c->sizes[q], g, t};
+        r->k[q] = sc_expr_eval(c->rate_law, x);
+      } else {
+        r->k[q] = c->rate_k0 * pow(fmax(0, load / c->strength[q] - 1), c->rate_exponent);
+      }
     }
     double *out = ydot + (size_t)i * m;
     for (int nu = 0; nu < m; nu++) {

@@ -101,9 +101,14 @@ static const key_spec schema[] = {
   {"velocity.beta", K_NUM, LO_OPEN, "1.0816", 0, NOHI, NULL, "hyperbolic profile shape (steady)"},
   {"velocity.T", K_NUM, LO_OPEN, "1", 0, NOHI, NULL, "cyclic period"},
   {"breakage", K_MAP, 0, NULL, 0, 0, NULL, "crushing: volume moved from coarse classes to finer ones at scheduled times (model.md section 6)"},
-  {"breakage.fragments", K_MAP, REQUIRED, NULL, 0, 0, NULL, "where broken volume goes: to one class, or a fragment matrix"},
+  {"breakage.fragments", K_MAP, REQUIRED, NULL, 0, 0, NULL, "where broken volume goes: to one class, a fragment matrix, a family or an expression"},
   {"breakage.fragments.to", K_STR, 0, NULL, 0, 0, NULL, "the receiving class (name or 1-based index), finer than every parent"},
   {"breakage.fragments.matrix", K_MATRIX, 0, NULL, 0, 1, NULL, "b[receiver][parent]: each parent's column sums to 1, receivers finer than the parent"},
+  {"breakage.fragments.family", K_ENUM, 0, NULL, 0, 0, "all_to_dust|gaudin_schuhmann|uniform",
+   "all_to_dust: to the finest class (the thesis); gaudin_schuhmann: b proportional to (d/d_parent)^m; uniform: equal shares; each over the classes finer than the parent"},
+  {"breakage.fragments.m", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL, "gaudin_schuhmann: the distribution modulus m > 0 (default 1)"},
+  {"breakage.fragments.expression", K_EXPR, 0, NULL, 0, 0, NULL,
+   "the share g(d, d_parent) of a parent's broken volume that a finer class of size d receives, normalised over the classes finer than the parent"},
   {"breakage.events", K_MAPLIST, 0, NULL, 0, 0, NULL, "scheduled events; events at one time apply in the order listed"},
   {"breakage.events[].at", K_NUMLIST, 0, NULL, 0, NOHI, NULL, "event times in (0, t_end] (or every)"},
   {"breakage.events[].every", K_NUM, LO_OPEN, NULL, 0, NOHI, NULL, "period: events at from_time, from_time + every, ... up to until"},
@@ -119,7 +124,9 @@ static const key_spec schema[] = {
   {"breakage.events[].strength.weibull_m", K_NUM, LO_OPEN, "3", 0, NOHI, NULL, "Weibull modulus m"},
   {"breakage.events[].fraction", K_NUM_OR_LIST, REQUIRED | HI_OPEN, NULL, 0, 1, NULL, "fraction of each parent broken, in [0, 1): one number or one per parent"},
   {"breakage.rates", K_MAP, 0, NULL, 0, 0, NULL, "continuous breakage S = b K phi - K phi, k_nu = k0 max(0, load_nu/sigma_nu - 1)^exponent (model.md section 6)"},
-  {"breakage.rates.k0", K_NUM, REQUIRED, NULL, 0, NOHI, NULL, "rate scale k0 >= 0"},
+  {"breakage.rates.k0", K_NUM, 0, NULL, 0, NOHI, NULL, "rate scale k0 >= 0 (give k0 or expression)"},
+  {"breakage.rates.expression", K_EXPR, 0, NULL, 0, 0, NULL,
+   "the rate k_nu in load (per grain), strength (sigma_nu), d (d_nu), gamma_dot (abs(du/dz) at the cell) and t, instead of k0 and exponent"},
   {"breakage.rates.exponent", K_NUM, 0, "1", 0, NOHI, NULL, "exponent >= 0 (0: k = k0 everywhere)"},
   {"breakage.rates.strength", K_MAP, REQUIRED, NULL, 0, 0, NULL, "grain strength sigma_nu = sigma_ref (d_nu/d_ref)^(-3/weibull_m)"},
   {"breakage.rates.strength.sigma_ref", K_NUM, REQUIRED | LO_OPEN, NULL, 0, NOHI, NULL, "strength of the reference size"},
@@ -186,6 +193,8 @@ static const char expressions_text[] =
     "| `species.law: {expression: ...}` | `s` | Bf(s) at the size ratio s = d_large/d_small >= 1; B_num = sign(d_nu - d_mu) Bf(s) |\n"
     "| `params.D: \"...\"` | `z`, `t`, `gamma_dot`, `dbar` | the diffusivity D at a face (height z, time t), gamma_dot = abs(du/dz) there (0 without a velocity), dbar = sum_nu d_nu phi_nu of the face's mean state; e.g. D proportional to gamma_dot dbar^2 (Savage and Lun 1988; Fan et al. 2014); a plain number is the constant D |\n"
     "| `flux.stress_partition: {expression: ...}` | `phi`, `Bphi`, `d` | F with f^nu = F(phi_nu, Bphi_nu, d_nu) / sum_mu F(...) (the total form normalises by the sum, so that the pressure fluxes sum to zero; eq. 2.15 is `phi*(1+Bphi)`, whose sum is 1 already); pressure: total only; df/dphi for the Jacobian from the expression's derivatives in phi and Bphi |\n"
+    "| `breakage.rates: {expression: ...}` | `load`, `strength`, `d`, `gamma_dot`, `t` | the rate k_nu of a class that breaks: load = (P0 + 1 - z)(1 + Bphi_nu) its load per grain in the cell, strength = sigma_nu (breakage.rates.strength), d = d_nu, gamma_dot = abs(du/dz) at the cell centre (0 without a velocity); k0 max(0, load/strength - 1)^exponent is the built-in |\n"
+    "| `breakage.fragments: {expression: ...}` | `d`, `d_parent` | b[r][p] = g(d_r, d_p) / sum of g(d_q, d_p) over the classes q finer than p (each column sums to 1; coarser or equal classes get nothing) |\n"
     "| `flux.shear_rate_B: {expression: ...}` | `gamma_dot` | the factor F with B = F(gamma_dot) B_base at a face, gamma_dot = abs(du/dz) there (instead of B0 + sqrt(gamma_dot)) |\n"
     "\n"
     "**Derivatives** are central differences of the expression: the fourth-order stencil on steps h and h/2,\n"
@@ -207,6 +216,10 @@ static const char expressions_text[] =
     "centre and 256 further states spread over it) at the smallest, middle and largest shear-rate factor:\n"
     "F not finite, a sum <= 0 or an f^nu outside [0, 1] is an error; 1.1 times the largest spectral\n"
     "radius of df/dphi there is heun's pressure bound.\n"
+    "breakage.rates is checked for every class that breaks at 17 loads from 0 to (P0 + 1)(1 + the largest\n"
+    "B_num), 17 times over [0, t_end] and the shear rates at up to 16 cell centres: a rate that is not\n"
+    "finite or negative is an error. breakage.fragments as an expression or family is checked at every\n"
+    "pair of classes: a share not finite or negative, or no share for any finer class, is an error.\n"
     "The largest factor over these samples is the one heun's stability limit and `solver.dt: auto`\n"
     "use (as for the built-in cyclic profile); the x-transport's speed bound is 1.1 times the largest\n"
     "abs(u) sampled (the margin for u between the samples).\n\n"
@@ -216,6 +229,9 @@ static const char expressions_text[] =
     "| `species.law.family` | `cubic` (default) | alpha (s - s0)^2 (s - 1) | the thesis, eq. 4.1 (computed in C, no expression) |\n"
     "| | `log` | alpha ln s | segregation velocity proportional to the logarithm of the size ratio: Schlick et al. (2015), J. Fluid Mech. 765, 632-652 |\n"
     "| | `linear` | alpha (s - 1) | the first term of any smooth law about s = 1 (equal sizes do not segregate); ln s and the cubic law are this near s = 1 |\n"
+    "| `breakage.fragments.family` | `all_to_dust` | 1 for the finest class, 0 otherwise | the thesis' breakage: every fragment joins the finest class (`to: <finest>`) |\n"
+    "| | `gaudin_schuhmann` | (d/d_parent)^m | the Gaudin-Schuhmann law, cumulative passing P(x) = (x/d_parent)^m (Gaudin 1926, Trans. AIME 73, 253-316; Schuhmann 1940, AIME Tech. Publ. 1189): with classes evenly spaced in log d, the volume per class is proportional to d^m |\n"
+    "| | `uniform` | 1 | equal shares to every finer class |\n"
     "| `velocity.profile` | `couette` | U z | plane Couette (simple) shear: the plate at z = 1 moves at U over a fixed base |\n"
     "| | `exponential` | U exp(-(1 - z)/ell) | shear localised at the moving boundary with an exponential tail into the bulk: Komatsu et al. (2001), Phys. Rev. Lett. 86, 1757; GDR MiDi (2004), Eur. Phys. J. E 14, 341-365 |\n"
     "\n`cases/laws/` has a scene for each family and each place an expression can stand.\n";

@@ -6,7 +6,16 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "physics/expr.h"
+#include "physics/velocity.h"
 #include "reader.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+#ifndef M_E
+#define M_E 2.7182818284590452354
+#endif
 
 /* A species by name or 1-based index. */
 static int species_index(const sc_config *cfg, const char *text) {
@@ -16,6 +25,57 @@ static int species_index(const sc_config *cfg, const char *text) {
   const long v = strtol(text, &end, 10);
   if (*text && !*end && v >= 1 && v <= cfg->n) return (int)v - 1;
   return -1;
+}
+
+/* A fragment distribution as an expression g(d, d_parent), or a family made
+ * of one: b[r][p] = g(d_r, d_p) / sum of g over the classes finer than p, for
+ * every parent that has finer classes (a column of zeros for the finest).
+ * g must be finite and >= 0 at every pair, and its sum over a parent's finer
+ * classes > 0. */
+static sc_status fragments_from_law(sc_read_ctx *c, sc_scene *s, const sc_ynode *frag) {
+  sc_config *cfg = &s->cfg;
+  const int n = cfg->n;
+  static const char *const vars[] = {"d", "d_parent"};
+  const sc_ynode *ex = sc_ynode_get(frag, "expression"), *fam = sc_ynode_get(frag, "family");
+  const sc_ynode *mnode = sc_ynode_get(frag, "m");
+  sc_expr *g = NULL;
+  sc_status st;
+  if (mnode && (!fam || strcmp(fam->text, "gaudin_schuhmann")))
+    return FAIL_AT(c, mnode, "breakage.fragments.m goes with family: gaudin_schuhmann");
+  if (ex) {
+    st = sc_scene_expr(c, s, ex, "breakage.fragments.expression", 2, vars, &g);
+  } else {
+    double dmin = cfg->sizes[0];
+    for (int k = 1; k < n; k++) dmin = fmin(dmin, cfg->sizes[k]);
+    static const char *const cn[] = {"m", "d_min", "pi", "e"};
+    const double cv[] = {mnode ? sc_scene_num(frag, "m") : 1, dmin, M_PI, M_E};
+    const char *text = !strcmp(fam->text, "all_to_dust") ? "d == d_min ? 1 : 0"
+                       : !strcmp(fam->text, "uniform")   ? "1"
+                                                         : "(d/d_parent)^m";
+    st = sc_scene_family_expr(c, s, fam, text, 2, vars, 4, cn, cv, &g);
+  }
+  if (st) return st;
+  const sc_ynode *mark = ex ? ex : fam;
+  for (int p = 0; p < n; p++) {
+    double sum = 0;
+    int finer = 0;
+    for (int r = 0; r < n; r++) {
+      if (!(cfg->sizes[r] < cfg->sizes[p])) continue;
+      const double v = sc_expr_eval2(g, cfg->sizes[r], cfg->sizes[p]);
+      if (!(v >= 0) || !isfinite(v))
+        return FAIL_AT(c, mark, "breakage.fragments gives %g at d = %s, d_parent = %s (classes %s, %s): a share must be a "
+                                "finite number >= 0", v, sc_nt(cfg->sizes[r]).s, sc_nt(cfg->sizes[p]).s, cfg->names[r],
+                       cfg->names[p]);
+      cfg->fragments[(size_t)r * n + p] = v;
+      sum += v;
+      finer++;
+    }
+    if (finer && !(sum > 0))
+      return FAIL_AT(c, mark, "breakage.fragments gives no share to any class finer than %s (d = %s): the sum is %g",
+                     cfg->names[p], sc_nt(cfg->sizes[p]).s, sum);
+    for (int r = 0; r < n && finer; r++) cfg->fragments[(size_t)r * n + p] /= sum;
+  }
+  return SC_OK;
 }
 
 static int cmp_event(const void *a, const void *b) {
@@ -53,14 +113,54 @@ static sc_status read_parents(sc_read_ctx *c, sc_config *cfg, size_t e, const ch
     for (int r = 0; r < n; r++) {
       const double b = cfg->fragments[(size_t)r * n + p];
       sum += b;
-      if (b != 0 && !(cfg->sizes[r] < cfg->sizes[p]))
+      if (b != 0 && !(cfg->sizes[r] < cfg->sizes[p])) /* a law gives finer classes only: a written matrix */
         return FAIL_AT(c, matrix->items[r]->items[p],
                        "breakage.fragments.matrix[%d][%d] = %s sends volume from %s (d = %s) to %s (d = %s), which is not finer",
                        r + 1, p + 1, sc_nt(b).s, cfg->names[p], sc_nt(cfg->sizes[p]).s, cfg->names[r], sc_nt(cfg->sizes[r]).s);
     }
-    if (fabs(sum - 1) > 1e-12)
-      return FAIL_AT(c, matrix, "breakage.fragments.matrix: the column of parent %s sums to %s; each parent's column must sum to 1",
-                     cfg->names[p], sc_nt(sum).s);
+    if (fabs(sum - 1) > 1e-12) /* a law's columns sum to 1, or to 0 for a parent with no finer class */
+      return FAIL_AT(c, matrix, "breakage.fragments%s: the column of parent %s sums to %s; each parent's column must sum to 1",
+                     matrix->kind == SC_YSEQ ? ".matrix" : "", cfg->names[p], sc_nt(sum).s);
+  }
+  return SC_OK;
+}
+
+/* breakage.rates: k0 (and exponent), or an expression k(load, strength, d,
+ * gamma_dot, t) checked for every class that breaks over the loads the
+ * scene can give, the times and the velocity's shear rates at the cells. */
+static sc_status rate_law(sc_read_ctx *c, sc_scene *s, sc_ynode *rates) {
+  sc_config *cfg = &s->cfg;
+  const int n = cfg->n;
+  const sc_ynode *k0 = sc_ynode_get(rates, "k0"), *ex = sc_ynode_get(rates, "expression");
+  const sc_ynode *exponent = sc_ynode_get(rates, "exponent");
+  if (!!k0 == !!ex) return FAIL_AT(c, rates, "breakage.rates needs exactly one of k0 (with exponent) and expression");
+  if (!ex) return SC_OK;
+  if (exponent && strcmp(exponent->origin, "default"))
+    return FAIL_AT(c, exponent, "breakage.rates.exponent goes with k0, not with expression");
+  sc_ynode_remove(rates, "exponent"); /* the table's default does not apply */
+  static const char *const vars[] = {"load", "strength", "d", "gamma_dot", "t"};
+  const sc_status st = sc_scene_expr(c, s, ex, "breakage.rates.expression", 5, vars, &cfg->rate_law);
+  if (st) return st;
+  double bmax = 0;
+  for (size_t e = 0; e < (size_t)n * n; e++) bmax = fmax(bmax, cfg->B[e]);
+  const double lmax = (cfg->P0 + 1) * (1 + bmax);
+  const int stride = cfg->nz > 16 ? cfg->nz / 16 : 1;
+  for (int p = 0; p < n; p++) {
+    if (!cfg->rate_parent[p]) continue;
+    for (int a = 0; a < 17; a++)
+      for (int q = 0; q < 17; q++) {
+        const double load = lmax * a / 16, t = cfg->t_end * q / 16;
+        for (int i = 0; i < cfg->nz; i += stride) {
+          const double z = (i + 0.5) / cfg->nz;
+          const double g = cfg->velocity.kind != SC_VEL_NONE ? fabs(sc_velocity_dudz(&cfg->velocity, z, t)) : 0;
+          const double x[5] = {load, cfg->strength[p], cfg->sizes[p], g, t}, k = sc_expr_eval(cfg->rate_law, x);
+          if (!(k >= 0) || !isfinite(k))
+            return FAIL_AT(c, ex, "breakage.rates gives k = %g for %s at load = %s, strength = %s, d = %s, gamma_dot = %s, "
+                                  "t = %s: a rate must be a finite number >= 0",
+                           k, cfg->names[p], sc_nt(load).s, sc_nt(cfg->strength[p]).s, sc_nt(cfg->sizes[p]).s,
+                           sc_nt(g).s, sc_nt(t).s);
+        }
+      }
   }
   return SC_OK;
 }
@@ -73,7 +173,9 @@ sc_status sc_read_breakage(sc_read_ctx *c, sc_scene *s) {
   const sc_ynode *frag = sc_ynode_get(br, "fragments"), *events = sc_ynode_get(br, "events");
   const sc_ynode *rates = sc_ynode_get(br, "rates");
   const sc_ynode *to = sc_ynode_get(frag, "to"), *matrix = sc_ynode_get(frag, "matrix");
-  if (!!to == !!matrix) return FAIL_AT(c, frag, "breakage.fragments needs exactly one of to and matrix");
+  const sc_ynode *law = sc_ynode_get(frag, "expression") ? sc_ynode_get(frag, "expression") : sc_ynode_get(frag, "family");
+  if (!!to + !!matrix + !!sc_ynode_get(frag, "expression") + !!sc_ynode_get(frag, "family") != 1)
+    return FAIL_AT(c, frag, "breakage.fragments needs exactly one of to, matrix, family and expression");
   if (!events && !rates) return FAIL_AT(c, br, "breakage needs events, rates or both");
   static const sc_ynode no_events = {.kind = SC_YSEQ};
   if (!events) events = &no_events;
@@ -93,9 +195,13 @@ sc_status sc_read_breakage(sc_read_ctx *c, sc_scene *s) {
   if (to) {
     receiver = species_index(cfg, to->text);
     if (receiver < 0) return FAIL_AT(c, to, "breakage.fragments.to: no species '%s' (give a name or a 1-based index)", to->text);
-  } else {
+  } else if (matrix) {
     const sc_status st = sc_scene_read_square(c, matrix, "breakage.fragments.matrix", n, cfg->fragments);
     if (st) return st;
+  } else {
+    const sc_status st = fragments_from_law(c, s, frag);
+    if (st) return st;
+    matrix = law; /* checked below as a matrix is, with errors at the law */
   }
   /* the listed events, expanded into instances */
   size_t used = 0, ninst = 0, cap = 16;
@@ -217,5 +323,5 @@ sc_status sc_read_breakage(sc_read_ctx *c, sc_scene *s) {
   const double sref = sc_scene_num(str, "sigma_ref"), dref = sc_scene_num(str, "d_ref"), wm = sc_scene_num(str, "weibull_m");
   for (int p = 0; p < n; p++) cfg->strength[p] = sref * pow(cfg->sizes[p] / dref, -3 / wm);
   cfg->has_rates = 1;
-  return SC_OK;
+  return rate_law(c, s, sc_ynode_get(br, "rates"));
 }
