@@ -8,16 +8,10 @@
 #include "physics/expr.h"
 #include "support.h"
 
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
-#ifndef M_E
-#define M_E 2.7182818284590452354
-#endif
 
 static const char *const zt[] = {"z", "t"};
 static const char *const knames[] = {"pi", "e", "k"};
-static const double kvalues[] = {M_PI, M_E, 2.5};
+static double kvalues[3]; /* pi, e and k = 2.5, set in main */
 
 static sc_expr *compile(const char *text) {
   int pos;
@@ -39,11 +33,13 @@ static void refused(const char *text, int want_pos, const char *want_msg) {
 }
 
 int main(void) {
+  const double pi = acos(-1), e_ = exp(1);
+  kvalues[0] = pi, kvalues[1] = e_, kvalues[2] = 2.5;
   /* values: the same operations in C give the same bits */
   sc_expr *e = compile("k*(z-4)^2*(z-1) + sin(pi*t) - e");
   for (double z = 1; z < 4.5; z += 0.37)
     for (double t = 0; t < 1; t += 0.3) {
-      const double c = 2.5 * ((z - 4) * (z - 4)) * (z - 1) + sin(M_PI * t) - M_E;
+      const double c = 2.5 * ((z - 4) * (z - 4)) * (z - 1) + sin(pi * t) - e_;
       EXPECT_NEAR(sc_expr_eval2(e, z, t), c, 4e-15 * fmax(1, fabs(c)));
     }
   sc_expr_free(e);
@@ -66,7 +62,7 @@ int main(void) {
   /* (1 - tanh(10/(pi z))): its scale |f/f'| is z^2 pi/20, 0.006 at z = 0.2 */
   e = compile("2/(1+exp(2*k*4/(pi*z)))");
   for (double z = 0.2; z <= 1; z += 0.05) {
-    const double x[2] = {z, 0}, a = 10 / (M_PI * z), g = 2 / (1 + exp(2 * a));
+    const double x[2] = {z, 0}, a = 10 / (pi * z), g = 2 / (1 + exp(2 * a));
     /* d/dz (1 - tanh a) = sech^2(a) a / z, sech^2 without cancellation */
     const double q = exp(-2 * a), exact = 4 * q / ((1 + q) * (1 + q)) * a / z;
     EXPECT(fabs(sc_expr_diff(e, x, 0) - exact) <= 1e-9 * fabs(exact) + 1e-14 * g, "z = %g: %.17g vs %.17g", z,

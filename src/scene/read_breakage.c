@@ -10,13 +10,6 @@
 #include "physics/velocity.h"
 #include "reader.h"
 
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
-#ifndef M_E
-#define M_E 2.7182818284590452354
-#endif
-
 /* A species by name or 1-based index. */
 static int species_index(const sc_config *cfg, const char *text) {
   for (int k = 0; k < cfg->n; k++)

@@ -12,13 +12,6 @@
 #include "physics/velocity.h"
 #include "reader.h"
 
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
-#ifndef M_E
-#define M_E 2.7182818284590452354
-#endif
-
 /* names that would change what muparser reads: its functions and its own constants */
 static const char *const reserved[] = {"sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh", "asinh",
                                        "acosh", "atanh", "exp", "ln", "log", "log2", "log10", "sqrt", "abs", "sign",

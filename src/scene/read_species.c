@@ -11,13 +11,6 @@
 #include "physics/expr.h"
 #include "reader.h"
 
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
-#ifndef M_E
-#define M_E 2.7182818284590452354
-#endif
-
 /* A key of species.law the user gave (not a default the key table added). */
 static const sc_ynode *given(const sc_ynode *law, const char *key) {
   const sc_ynode *v = sc_ynode_get(law, key);

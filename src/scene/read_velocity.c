@@ -9,13 +9,6 @@
 #include "physics/velocity.h"
 #include "reader.h"
 
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
-#ifndef M_E
-#define M_E 2.7182818284590452354
-#endif
-
 static sc_status read_velocity_table(sc_read_ctx *c, sc_scene *s, const sc_ynode *mark, const char *path) {
   sc_velocity_table *tb = &s->vtable;
   sc_csvgrid g;

@@ -97,6 +97,14 @@ sc_status sc_scene_read_csv(sc_read_ctx *c, const sc_ynode *mark, const char *ke
 
 /* ---- expressions (read_expr.c) ---- */
 
+/* the predefined constants pi and e (the scene's and the named families') */
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+#ifndef M_E
+#define M_E 2.7182818284590452354
+#endif
+
 /* The node at map.key (a scalar), compiled in the variables vars with the
  * scene's constants; the scene keeps it. Errors at the character of the
  * string where the expression goes wrong (file:line:col), an unknown name
