@@ -99,7 +99,7 @@ brk 'to: s3' 'at: [0.01], from: [s1, s2], fraction: [0.1]' | expect_error brk_fr
 brk 'to: s3' 'when: load, at: [0.01], species: [s1], strength: {sigma_ref: 2}, fraction: 0.1' | expect_error brk_load_at 13:7 "when: load takes species, strength and fraction (not at, every or from)"
 brk 'to: s3' 'when: load, species: [s1], fraction: 0.1' | expect_error brk_load_strength 13:7 "when: load needs species and strength"
 brk 'to: s3' 'when: crush, species: [s1], strength: {sigma_ref: 2}, fraction: 0.1' | expect_error brk_when 13:14 "'crush' is not allowed (allowed: load|reversal)"
-brk 'to: s3' 'when: reversal, from: [s1], fraction: 0.1' | expect_error brk_reversal_no_velocity 13:14 "when: reversal needs a velocity with sign changes (velocity.profile: cyclic or table); this scene's is none"
+brk 'to: s3' 'when: reversal, from: [s1], fraction: 0.1' | expect_error brk_reversal_no_velocity 13:14 "when: reversal needs a velocity with sign changes (velocity.profile: cyclic, table or expression); this scene's is none"
 printf 'name: [x\n' | expect_error yaml_syntax 2:1 "(YAML syntax)"
 # hostile files are refused at once: aliases (exponential expansion), deep nesting, a second document
 { echo 'a0: &a0 [1,1,1,1,1,1,1,1,1,1]'; for i in 1 2 3 4 5 6 7; do p=$((i-1)); echo "a$i: &a$i [*a$p,*a$p,*a$p,*a$p,*a$p,*a$p,*a$p,*a$p,*a$p,*a$p]"; done; } | expect_error aliases 2:10 "anchors and aliases (*name) are not allowed"

@@ -436,6 +436,19 @@ static void breakage(const char *dir) {
   sc_scene_free(&s);
 }
 
+/* a reversal event under a profile of one's own: u(1, t) = 0.1 sin(2 pi t) changes sign at t = 0.5 */
+static void reversal(void) {
+  const char *sets[] = {"velocity={profile: expression, u: \"0.1*sin(2*pi*t)*z\"}", "time={t_end: 0.7, output_dt: 0.1}",
+                        "breakage={fragments: {to: small}, events: [{when: reversal, from: [large], fraction: 0.1}]}"};
+  sc_scene *s = t_scene(box, sets, 3);
+  long nout;
+  sc_run_report rep;
+  double *h = t_history(s, &nout, &rep);
+  EXPECT(rep.events == 1, "%ld reversal events, wanted 1 (at t = 0.5)", rep.events);
+  free(h);
+  sc_scene_free(&s);
+}
+
 static void errors(void) {
   /* the column is that of the character inside the string (line 9 of box: the velocity line) */
   const char *bad = "name: e\n"
@@ -496,6 +509,7 @@ int main(int argc, char **argv) {
   diffusivity(argc > 1 ? argv[1] : "cases/laws");
   partition(argc > 1 ? argv[1] : "cases/laws");
   breakage(argc > 1 ? argv[1] : "cases/laws");
+  reversal();
   errors();
   return t_finish("laws");
 }

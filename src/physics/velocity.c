@@ -13,9 +13,9 @@
 #include "velocity.h"
 
 #include <math.h>
+#include <stddef.h>
 
 #include "expr.h"
-#include <stddef.h>
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846

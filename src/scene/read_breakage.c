@@ -208,8 +208,9 @@ sc_status sc_read_breakage(sc_read_ctx *c, sc_scene *s) {
     if (when && !strcmp(when->text, "reversal")) {
       if (at || every || sc_ynode_get(ev, "species") || sc_ynode_get(ev, "strength"))
         return FAIL_AT(c, ev, "breakage.events[%zu]: when: reversal takes from and fraction (not at, every, species or strength)", e);
-      if (strcmp(cfg->velocity_profile, "cyclic") && strcmp(cfg->velocity_profile, "table"))
-        return FAIL_AT(c, when, "when: reversal needs a velocity with sign changes (velocity.profile: cyclic or table); this scene's is %s",
+      if (strcmp(cfg->velocity_profile, "cyclic") && strcmp(cfg->velocity_profile, "table") &&
+          strcmp(cfg->velocity_profile, "expression"))
+        return FAIL_AT(c, when, "when: reversal needs a velocity with sign changes (velocity.profile: cyclic, table or expression); this scene's is %s",
                        cfg->velocity_profile);
       if (!from) return FAIL_AT(c, ev, "breakage.events[%zu]: when: reversal needs from (the parents)", e);
       const int np = (int)from->len;
