@@ -29,7 +29,7 @@ static const key_spec schema[] = {
    "asymmetric: amplitude A_kappa (default: the one that makes the flux maximum that of the symmetric flux, 1/4 B/C)"},
   {"flux.shear_rate_B", K_MAP, 0, NULL, 0, 0, NULL, "shear-rate-dependent segregation, eq. 3.8: B = (B0 + sqrt|du/dz|) B_base at each face, or B = F(gamma_dot) B_base with an expression; needs a velocity"},
   {"flux.shear_rate_B.B0", K_NUM, 0, NULL, 0, NOHI, NULL, "background factor B0 >= 0 (give B0 or expression)"},
-  {"flux.shear_rate_B.expression", K_EXPR, 0, NULL, 0, 0, NULL, "the factor F in the variable gamma_dot = |du/dz| and the constants (instead of B0)"},
+  {"flux.shear_rate_B.expression", K_EXPR, 0, NULL, 0, 0, NULL, "the factor F in the variable gamma_dot = abs(du/dz) and the constants (instead of B0)"},
   {"flux.stress_partition", K_MAP, 0, NULL, 0, 0, NULL,
    "a stress partition of one's own instead of eq. 2.15's f = phi (1 + Bphi); pressure: total only"},
   {"flux.stress_partition.expression", K_EXPR, REQUIRED, NULL, 0, 0, NULL,
