@@ -176,8 +176,13 @@ endif()
 set_property(SOURCE src/output/module.c APPEND PROPERTY COMPILE_DEFINITIONS SC_MODULE_BUILD_DIR="${CMAKE_BINARY_DIR}")
 add_dependencies(segcrush_core ${SC_MODULES}) # whatever links the core can load them
 set_source_files_properties(src/output/shortest.cc PROPERTIES COMPILE_OPTIONS "-fno-exceptions;-fno-rtti")
-# libstdc++'s to_chars goes into each binary, so no run loads libstdc++.so for it
-target_link_options(segcrush_core INTERFACE -static-libstdc++)
+# libstdc++'s to_chars goes into each binary, so no run loads libstdc++.so for it.
+# Not under the sanitizers: ASan intercepts __cxa_throw and must find the real
+# one at start-up, which a static copy does not export, and muparser (the
+# expression module) throws and catches its parse errors inside libstdc++.so.
+if(NOT (SEGCRUSH_SANITIZE OR SEGCRUSH_FUZZ))
+  target_link_options(segcrush_core INTERFACE -static-libstdc++)
+endif()
 target_link_libraries(segcrush_core
   PUBLIC SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::sunlinsolklu SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial
          PkgConfig::YAML PkgConfig::ZLIB PkgConfig::JANSSON ${CMAKE_DL_LIBS} m)

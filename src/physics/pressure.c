@@ -155,7 +155,7 @@ static double pressure_max(void *self, int nz, double dz, const double *phi) {
 double sc_partition_law(struct sc_expr *e, const sc_physics *ph, const double *sizes, const double *phi, double s,
                         double *F, double *f, double *J, double *work) {
   const int n = ph->n;
-  double *Fp = work, *Fb = work + n, S = 0;
+  double *Fp = work, *Fb = work ? work + n : NULL, S = 0; /* work only with J */
   for (int nu = 0; nu < n; nu++) {
     const double v[3] = {phi[nu], s * bphi_row(ph, phi, nu), sizes[nu]};
     F[nu] = sc_expr_eval(e, v);
