@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# NetCDF, PLplot, MPI and LAPACK are loaded only when a run needs them (src/output/module.h):
+# NetCDF, PLplot, MPI, LAPACK and muparser are loaded only when a run needs them (src/output/module.h):
 #  - a run that writes neither run.nc nor pictures loads no NetCDF, HDF5,
 #    PLplot, MPI or LAPACK library (the dynamic loader's own account, LD_DEBUG=libs),
 #    and runs where no module can be found at all;
@@ -11,7 +11,7 @@ set -u
 . "$(dirname "$0")/shlib.sh" "$1"
 scene="$cases/thesis/parity_bi.yaml"
 quick=(--set time.t_end=0.05 --quiet)
-heavy='lib(netcdf|hdf5|plplot|curl|gnutls|ldap|icuuc|mpi|open-pal|hwloc|lapack|blas|gfortran)'
+heavy='lib(netcdf|hdf5|plplot|curl|gnutls|ldap|icuuc|mpi|open-pal|hwloc|lapack|blas|gfortran|muparser)'
 
 LD_DEBUG=libs "$bin" run "$scene" --out plain "${quick[@]}" 2> plain.libs && ok || bad "plain run failed"
 loaded=$(grep -Eo "calling init: [^ ]+" plain.libs | grep -Ec "$heavy")
@@ -47,6 +47,15 @@ rc=$?
 # the pre-flight check meets it first, on the initial state: a located error, nothing written
 [ "$rc" = 2 ] && [ ! -e many_nomod ] && ok || bad "an 18-species eigen run without the LAPACK module: exit $rc, not 2, or output left: $out"
 case "$out" in *"many.yaml:"*"segcrush_lapack.so could not be loaded"*) ok ;; *) bad "message: $out" ;; esac
+
+# muparser with the first law written as an expression, and a scene error naming its module when it is missing
+LD_DEBUG=libs "$bin" run "$scene" --out expr "${quick[@]}" --set 'species.law={expression: "0.2*(s-4)^2*(s-1)"}' 2> expr.libs && ok || bad "a run with an expression failed"
+grep -q "calling init: .*segcrush_expr.so" expr.libs && grep -Eq "calling init: .*libmuparser" expr.libs && ok || bad "a run with an expression did not load the expression module"
+cmp -s plain/column.csv expr/column.csv && ok || bad "the cubic law as an expression changed column.csv"
+out=$(SEGCRUSH_MODULE_DIR="$work/none" "$bin" run "$scene" --out expr_nomod "${quick[@]}" --set 'species.law={expression: "0.2*(s-4)^2*(s-1)"}' 2>&1)
+rc=$?
+[ "$rc" = 2 ] && [ ! -e expr_nomod ] && ok || bad "an expression without its module: exit $rc, not 2, or output left: $out"
+case "$out" in *"--set species.law:1:"*"an expression in the scene needs the module segcrush_expr.so, which cannot be loaded"*) ok ;; *) bad "message: $out" ;; esac
 
 # no module anywhere: SEGCRUSH_MODULE_DIR is then the only place looked in
 export SEGCRUSH_MODULE_DIR="$work/none"
