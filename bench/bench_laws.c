@@ -21,13 +21,8 @@
 #include "numerics/kt.h"
 #include "scene/scene.h"
 #include "simulate.h"
+#include "rhs_timing.h"
 #include "support.h" /* t_run: the integrator alone, no files */
-
-static double now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static const char *local_speed = "solver.local_speed=eigen";
 
@@ -49,19 +44,7 @@ static double per_eval(const char *const *sets, size_t nsets, int repeat) {
   const sc_config *c = sc_scene_config(s);
   sc_operator op;
   if (sc_operator_init(&op, c)) exit(1);
-  const size_t neq = (size_t)sc_operator_size(&op);
-  double *y = malloc(neq * sizeof *y), *ydot = malloc(neq * sizeof *ydot);
-  sc_initial_state(&op, c, y);
-  double best = 1e300;
-  const int evals = 2000;
-  for (int r = 0; r < repeat; r++) {
-    const double t0 = now();
-    for (int k = 0; k < evals; k++) sc_operator_rhs(&op, 1e-3 * k, y, ydot, SC_PART_ALL);
-    const double dt = (now() - t0) / evals;
-    if (dt < best) best = dt;
-  }
-  free(y);
-  free(ydot);
+  const double best = sc_bench_rhs_seconds(&op, c, 2000, repeat, 1e-3);
   sc_operator_free(&op);
   sc_scene_free(&s);
   return best;
@@ -71,9 +54,9 @@ static double whole_run(const char *const *sets, size_t nsets, int repeat) {
   double best = 1e300;
   for (int r = 0; r < repeat; r++) {
     sc_scene *s = load(sets, nsets);
-    const double t0 = now();
+    const double t0 = sc_bench_now();
     free(t_run(s, NULL, NULL));
-    const double dt = now() - t0;
+    const double dt = sc_bench_now() - t0;
     if (dt < best) best = dt;
     sc_scene_free(&s);
   }

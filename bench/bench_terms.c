@@ -16,13 +16,8 @@
 
 #include "numerics/kt.h"
 #include "scene/scene.h"
+#include "rhs_timing.h"
 #include "simulate.h"
-
-static double now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static const char *scene_text =
     "name: bench_terms\n"
@@ -44,19 +39,7 @@ static double per_eval(const char *const *sets, size_t nsets, int repeat, sc_ope
   const sc_config *c = sc_scene_config(s);
   sc_operator op;
   if (sc_operator_init(&op, c)) exit(1);
-  const size_t neq = (size_t)sc_operator_size(&op);
-  double *y = malloc(neq * sizeof *y), *ydot = malloc(neq * sizeof *ydot);
-  sc_initial_state(&op, c, y);
-  double best = 1e300;
-  const int evals = 2000;
-  for (int r = 0; r < repeat; r++) {
-    const double t0 = now();
-    for (int k = 0; k < evals; k++) sc_operator_rhs(&op, 0.01 * k, y, ydot, SC_PART_ALL);
-    const double dt = (now() - t0) / evals;
-    if (dt < best) best = dt;
-  }
-  free(y);
-  free(ydot);
+  const double best = sc_bench_rhs_seconds(&op, c, 2000, repeat, 0.01);
   if (keep) *keep = op;
   else sc_operator_free(&op);
   sc_scene_free(&s);
