@@ -87,11 +87,14 @@ target_compile_definitions(segcrush_common PRIVATE _POSIX_C_SOURCE=200809L)
 add_library(segcrush_netcdf MODULE src/output/netcdf_run.c src/output/netcdf_checkpoint.c)
 target_link_libraries(segcrush_netcdf PRIVATE PkgConfig::NETCDF PkgConfig::ZLIB) # zlib: the checkpoint's CRC-32
 add_library(segcrush_plot MODULE src/output/plot.c src/output/lines.c src/output/plot_module.c src/output/gif.c
-                                 src/physics/velocity.c $<TARGET_OBJECTS:segcrush_common>)
+                                 $<TARGET_OBJECTS:segcrush_common>)
 target_link_libraries(segcrush_plot PRIVATE PkgConfig::PLPLOT PkgConfig::GD m)
 add_library(segcrush_lapack MODULE src/numerics/lapack_module.c) # dgeev: the exact speed's fallback (speed.c)
 target_link_libraries(segcrush_lapack PRIVATE PkgConfig::LAPACKE)
-set(SC_MODULES segcrush_netcdf segcrush_plot segcrush_lapack)
+pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
+add_library(segcrush_expr MODULE src/physics/expr_module.c) # muparser: the expressions of a scene's laws (expr.h)
+target_link_libraries(segcrush_expr PRIVATE PkgConfig::MUPARSER)
+set(SC_MODULES segcrush_netcdf segcrush_plot segcrush_lapack segcrush_expr)
 if(MPI_C_FOUND) # MPI likewise, for `segcrush sweep` under mpirun only (src/sweep/mpi_module.h)
   add_library(segcrush_mpi MODULE src/sweep/sweep_mpi.c)
   target_link_libraries(segcrush_mpi PRIVATE MPI::MPI_C)
@@ -123,6 +126,7 @@ add_library(segcrush_core STATIC
   src/scene/read_breakage.c
   src/scene/read_observe.c
   src/scene/read_sweep.c
+  src/scene/read_expr.c
   src/physics/velocity.c
   src/physics/asymmetric.c
   src/physics/bmatrix.c
@@ -131,6 +135,7 @@ add_library(segcrush_core STATIC
   src/physics/pressure.c
   src/physics/breakage.c
   src/physics/rates.c
+  src/physics/expr.c
   src/numerics/speed.c
   src/numerics/hqr.c
   src/numerics/kt.c
@@ -194,8 +199,13 @@ file(RELATIVE_PATH SC_MODULE_FROM_BINDIR /prefix/${CMAKE_INSTALL_BINDIR} /prefix
 set_property(SOURCE src/output/module.c APPEND PROPERTY COMPILE_DEFINITIONS SC_MODULE_FROM_BINDIR="${SC_MODULE_FROM_BINDIR}")
 add_dependencies(segcrush_core ${SC_MODULES}) # whatever links the core can load them
 set_source_files_properties(src/output/shortest.cc PROPERTIES COMPILE_OPTIONS "-fno-exceptions;-fno-rtti")
-# libstdc++'s to_chars goes into each binary, so no run loads libstdc++.so for it
-target_link_options(segcrush_core INTERFACE -static-libstdc++)
+# libstdc++'s to_chars goes into each binary, so no run loads libstdc++.so for it.
+# Not under the sanitizers: ASan intercepts __cxa_throw and must find the real
+# one at start-up, which a static copy does not export, and muparser (the
+# expression module) throws and catches its parse errors inside libstdc++.so.
+if(NOT (SEGCRUSH_SANITIZE OR SEGCRUSH_FUZZ))
+  target_link_options(segcrush_core INTERFACE -static-libstdc++)
+endif()
 target_link_libraries(segcrush_core
   PUBLIC SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::sunlinsolklu SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial
          PkgConfig::YAML PkgConfig::ZLIB PkgConfig::JANSSON ${CMAKE_DL_LIBS} m)

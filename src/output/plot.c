@@ -945,8 +945,9 @@ int sc_plot_tribreak(const char *dir, const char *out_dir, char *err, size_t err
 /* ---- x-z snapshots of a 2D run (field.csv) ---- */
 
 /* One page: every species' x-z map at output k of field (nt x nx x nz x n). */
-static int draw_snapshot(const double *field, const double *t, int k, const sc_config *c, const double *lo,
-                         const double *hi, const char *label, const char *path, char *err, size_t errlen) {
+static int draw_snapshot(const double *field, const double *t, int k, const sc_config *c,
+                         double (*velocity_u)(const sc_velocity *, double, double), const double *lo, const double *hi,
+                         const char *label, const char *path, char *err, size_t errlen) {
   const int n = c->n, nx = c->nx, nz = c->nz;
   const int cols = n <= 3 ? n : 3, rows = (n + cols - 1) / cols;
   const map_style base = {0, 1, "#gf", viridis, 0};
@@ -958,7 +959,7 @@ static int draw_snapshot(const double *field, const double *t, int k, const sc_c
   char heading[768];
   /* the top plate's velocity at this time: where the cycle of shear is */
   snprintf(heading, sizeof heading, "%s, t = %g, plate velocity u#ds#u = %.3g", label, t[k],
-           sc_velocity_u(&c->velocity, 1.0, t[k]));
+           velocity_u ? velocity_u(&c->velocity, 1.0, t[k]) : 0.0);
   figure_heading(heading, top + 0.4 * (1 - top), 1.6 * chars);
   double *xs = malloc((size_t)nx * sizeof *xs), *slice = malloc((size_t)nx * nz * n * sizeof *slice);
   if (!xs || !slice) {
@@ -1096,7 +1097,7 @@ int sc_plot_snapshots(const char *run_dir, const sc_config *c, const double *tim
     char name[128];
     snprintf(name, sizeof name, "snapshot_t%g.png", t[best]);
     if (sc_path_join(path, sizeof path, out_dir, name)) rc = 3, snprintf(err, errlen, "%s: path too long", out_dir);
-    else rc = draw_snapshot(field, t, best, c, lo, hi, label, path, err, errlen);
+    else rc = draw_snapshot(field, t, best, c, opt ? opt->velocity_u : NULL, lo, hi, label, path, err, errlen);
   }
   if (!rc && frames > 0) {
     /* every `frames`-th output as frame_NNNN.png (numbered 0, 1, 2, ... for ffmpeg), then all of them as one GIF */
@@ -1111,7 +1112,7 @@ int sc_plot_snapshots(const char *run_dir, const sc_config *c, const double *tim
       snprintf(name, sizeof name, "frame_%04d.png", j);
       pngs[j] = names[j];
       if (sc_path_join(names[j], sizeof names[j], dir, name)) rc = 3, snprintf(err, errlen, "%s: path too long", dir);
-      else rc = draw_snapshot(field, t, j * frames, c, lo, hi, label, names[j], err, errlen);
+      else rc = draw_snapshot(field, t, j * frames, c, opt ? opt->velocity_u : NULL, lo, hi, label, names[j], err, errlen);
     }
     if (!rc && sc_path_join(path, sizeof path, dir, "animation.gif"))
       rc = 3, snprintf(err, errlen, "%s: path too long", dir);

@@ -30,6 +30,11 @@ typedef struct sc_plot_options {
    * (differences: +-its own largest); 1: one shared bar, 0-1 (differences:
    * +-the largest over all species) */
   int common_range;
+  /* the velocity profile u(z, t) of the run (the core's sc_velocity_u, which
+   * may evaluate a scene's expression: the module does not link the
+   * physics), for the plate velocity in each snapshot's heading; set by the
+   * core's loader */
+  double (*velocity_u)(const sc_velocity *v, double z, double t);
 } sc_plot_options;
 
 /* Pictures of a run directory (its column.csv, and sizes.csv if there),

@@ -4,6 +4,7 @@
  * picture that cannot be written: -1 for the line plots, 3 for the others
  * (their "cannot write" code). */
 #include "output/plot_module.h"
+#include "physics/velocity.h"
 
 static const sc_plot_module *plot_module(const char *what, char *err, size_t errlen) {
   return sc_module_load("plot", what, sizeof(sc_plot_module), NULL, err, errlen);
@@ -30,7 +31,9 @@ int sc_plot_run(const char *run_dir, const sc_config *cfg, const char *other_dir
 int sc_plot_snapshots(const char *run_dir, const sc_config *cfg, const double *times, int ntimes, int frames,
                       const sc_plot_options *opt, const char *out_dir, char *err, size_t errlen) {
   const sc_plot_module *m = plot_module(out_dir, err, errlen);
-  return m ? m->snapshots(run_dir, cfg, times, ntimes, frames, opt, out_dir, err, errlen) : 3;
+  sc_plot_options with = opt ? *opt : (sc_plot_options){0};
+  with.velocity_u = sc_velocity_u;
+  return m ? m->snapshots(run_dir, cfg, times, ntimes, frames, &with, out_dir, err, errlen) : 3;
 }
 
 int sc_plot_tribreak(const char *dir, const char *out_dir, char *err, size_t errlen) {

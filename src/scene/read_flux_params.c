@@ -20,6 +20,12 @@ static sc_status read_params(sc_read_ctx *c, sc_scene *s) {
     cfg->C = sc_scene_num(params, "C");
     cfg->D = sc_scene_num(params, "D");
     cfg->P0 = sc_scene_num(params, "P0");
+    const sc_ynode *D = sc_ynode_get(params, "D");
+    if (sc_scene_parse_double(D, &(double){0})) { /* an expression (check.c let it through) */
+      static const char *const vars[] = {"z", "t", "gamma_dot", "dbar"};
+      cfg->D = 0;
+      return sc_scene_expr(c, s, D, "params.D", 4, vars, &cfg->D_law);
+    }
     return SC_OK;
   }
   if (strcmp(params->origin, "default"))
@@ -80,10 +86,27 @@ static sc_status read_flux(sc_read_ctx *c, sc_scene *s) {
   } else if (A || cfg->kappa != 0) {
     return FAIL_AT(c, A ? A : sc_ynode_get(flux, "kappa"), "kappa and A_kappa belong to segregation: asymmetric");
   }
+  const sc_ynode *sp = sc_ynode_get(flux, "stress_partition");
+  if (sp) {
+    if (cfg->pressure != SC_PRESSURE_TOTAL)
+      return FAIL_AT(c, sp, "flux.stress_partition goes with pressure: total (pressure is %s; the thesis form is the "
+                            "drop-last linearisation of eq. 2.15 itself)",
+                     cfg->pressure == SC_PRESSURE_THESIS ? "thesis" : "off");
+    static const char *const vars[] = {"phi", "Bphi", "d"};
+    const sc_status st = sc_scene_expr(c, s, sc_ynode_get(sp, "expression"), "flux.stress_partition.expression", 3,
+                                       vars, &cfg->partition);
+    if (st) return st;
+  }
   const sc_ynode *sr = sc_ynode_get(flux, "shear_rate_B");
   if (sr) {
     cfg->shear_rate_B = 1;
     cfg->B0 = sc_scene_num(sr, "B0");
+    const sc_ynode *b0 = sc_ynode_get(sr, "B0"), *ex = sc_ynode_get(sr, "expression");
+    if (b0 && ex) return FAIL_AT(c, ex, "flux.shear_rate_B: give B0 or expression, not both");
+    if (!b0 && !ex)
+      return FAIL_AT(c, sr, "flux.shear_rate_B needs B0 (B = (B0 + sqrt|du/dz|) B_base) or expression (B = F(gamma_dot) B_base)");
+    static const char *const vars[] = {"gamma_dot"};
+    if (ex) return sc_scene_expr(c, s, ex, "flux.shear_rate_B.expression", 1, vars, &cfg->shear_factor);
   }
   return SC_OK;
 }
