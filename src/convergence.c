@@ -13,7 +13,10 @@
  * final time's. observed_order = log(e_k / e_k+1) / log(nz_k+1 / nz_k) of
  * err_l1 against the finest grid (which overstates the order while the
  * finest grid's own error is not negligible), and richardson_order the same
- * with e_k the err_l1 of consecutive runs, which needs no reference. */
+ * with e_k the err_l1 of consecutive runs, which needs no reference. With
+ * an observable named (--observable), the series is that observable at
+ * every output instead of the state: one number a time, its absolute
+ * difference the error. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -23,12 +26,33 @@
 #include "output/writer.h"
 #include "simulate.h"
 
-/* A run's outputs: every frame of the recorded column (nz x n each) and its time. */
+/* A run's outputs: every frame of the recorded column (nz x n each) and its
+ * time, and with an observable asked for its value at each (obs, nt). */
 typedef struct outputs {
   sc_history h;
   double *t;
   size_t nt, cap;
+  int which;   /* the observable's index in the scene's observe: list, or -1 */
+  double *obs;
+  size_t nobs, obs_cap;
 } outputs;
+
+static int observable_sink(void *ctx, double t, const double *values, int n, char *err, size_t errlen) {
+  outputs *o = ctx;
+  (void)n;
+  if (o->nobs == o->obs_cap) {
+    const size_t cap = 2 * o->obs_cap + 16;
+    double *v = realloc(o->obs, cap * sizeof *v);
+    if (!v) {
+      snprintf(err, errlen, "out of memory keeping the observable at t = %.17g", t);
+      return -1;
+    }
+    o->obs = v;
+    o->obs_cap = cap;
+  }
+  o->obs[o->nobs++] = values[o->which];
+  return 0;
+}
 
 static int outputs_sink(void *ctx, double t, const double *phi, const double *field, char *err, size_t errlen) {
   outputs *o = ctx;
@@ -47,8 +71,8 @@ static int outputs_sink(void *ctx, double t, const double *phi, const double *fi
 }
 
 /* The scene run at nz cells into out (caller frees out->h.data, out->t), or an error. */
-static sc_status run_at(const sc_scene *base, int nz, const char *method, double rtol, outputs *out, char *err,
-                        size_t errlen) {
+static sc_status run_at(const sc_scene *base, int nz, const char *method, double rtol, int which, outputs *out,
+                        char *err, size_t errlen) {
   char a[64], b[64], c[64], m[64];
   snprintf(a, sizeof a, "grid.nz=%d", nz);
   snprintf(b, sizeof b, "solver.rtol=%.17g", rtol);
@@ -59,10 +83,16 @@ static sc_status run_at(const sc_scene *base, int nz, const char *method, double
   sc_status st = sc_scene_reload(base, sets, 4, &s, err, errlen);
   if (st) return st;
   const sc_config *cfg = sc_scene_config(s);
-  *out = (outputs){.h = {.frame = (size_t)cfg->nz * cfg->n}};
+  *out = (outputs){.h = {.frame = (size_t)cfg->nz * cfg->n}, .which = which};
   sc_run_report rep;
   const sc_run_options opt = {.quiet = 1};
-  st = sc_simulate(s, &opt, outputs_sink, NULL, out, &rep, NULL, 0, NULL, err, errlen);
+  sc_setup setup;
+  st = sc_setup_init(&setup, s, err, errlen);
+  if (!st) {
+    const sc_sim_io io = {.sink = outputs_sink, .observable_sink = which >= 0 ? observable_sink : NULL, .ctx = out};
+    st = sc_simulate_setup(&setup, &opt, &io, &rep, NULL, 0, NULL, err, errlen);
+  }
+  sc_setup_free(&setup);
   if (!st && out->nt == 0) {
     st = SC_ERR_RUN;
     snprintf(err, errlen, "nz %d: the run gave no output", nz);
@@ -96,6 +126,14 @@ typedef struct compared {
 
 static int compared_series(const outputs *run, int nz, int n, int nz0, compared *out) {
   out->nt = run->nt;
+  if (run->which >= 0) { /* the observable: one number a time */
+    out->width = 1;
+    out->weight = 1;
+    out->y = malloc(out->nt * sizeof *out->y);
+    if (!out->y) return -1;
+    memcpy(out->y, run->obs, out->nt * sizeof *out->y);
+    return 0;
+  }
   out->width = (size_t)nz0 * n;
   out->weight = 1.0 / nz0;
   out->y = malloc(out->nt * out->width * sizeof *out->y);
@@ -152,6 +190,17 @@ sc_status sc_convergence(const sc_scene *scene, const sc_convergence_options *o,
     snprintf(err, errlen, "--rtol must lie in (0, 1)");
     return SC_ERR_SCENE;
   }
+  int which = -1;
+  for (int k = 0; o->observable && k < c->nobservables; k++)
+    if (!strcmp(c->observables[k].name, o->observable)) which = k;
+  if (o->observable && which < 0) {
+    size_t at = (size_t)snprintf(err, errlen, "--observable %s: the scene observes no such quantity (its observe: list has",
+                                 o->observable);
+    for (int k = 0; k < c->nobservables && at < errlen; k++)
+      at += (size_t)snprintf(err + at, errlen - at, "%s %s", k ? "," : "", c->observables[k].name);
+    if (at < errlen) snprintf(err + at, errlen - at, "%s)", c->nobservables ? "" : " none");
+    return SC_ERR_SCENE;
+  }
   const char *method = c->method == SC_METHOD_IMEX ? "imex" : c->method == SC_METHOD_BDF ? "bdf" : "erk";
   const int nz0 = o->nz[0];
   compared ser[16] = {{0}};
@@ -161,7 +210,7 @@ sc_status sc_convergence(const sc_scene *scene, const sc_convergence_options *o,
   for (int k = 0; k < K && !st; k++) {
     if (!o->quiet) fprintf(stderr, "convergence: nz %d (%s, rtol %g)\n", o->nz[k], method, o->rtol);
     outputs run;
-    st = run_at(scene, o->nz[k], method, o->rtol, &run, err, errlen);
+    st = run_at(scene, o->nz[k], method, o->rtol, which, &run, err, errlen);
     if (!st && k && run.nt != nt) {
       st = SC_ERR_RUN;
       snprintf(err, errlen, "nz %d gave %zu outputs, nz %d gave %zu: the output times differ", o->nz[k], run.nt,
@@ -175,6 +224,7 @@ sc_status sc_convergence(const sc_scene *scene, const sc_convergence_options *o,
     }
     free(run.h.data);
     free(run.t);
+    free(run.obs);
   }
   norms e[16] = {{0}}, d[16] = {{0}};
   if (!st)

@@ -462,6 +462,23 @@ l1_by_hand=$(awk -F, 'FNR == 1 { f++; next } f == 1 { a[$1, int((FNR - 2) % 20)]
 if [ $rc -eq 0 ] && awk -F, -v h="$l1_by_hand" 'NR == 2 { e = $3; fin = $8; emax = $2 }
      END { d = e - h; if (d < 0) d = -d; exit !(h > 1e-4 && d < 1e-9 * h && fin < 1e-8 && emax > 1e-4) }' convMixed/convergence.csv
 then ok; else bad "convergence of a column mixed at t_end: rc $rc, by hand $l1_by_hand, $(sed -n 2p convMixed/convergence.csv)"; fi
+# --observable: the same grids compared by one observable at every output (the centroid of s1, which
+# rises from 0.25 to 0.5 as the column mixes): err_max of nz 20 is max over t of |centroid20 - centroid80|,
+# by hand from the runs' observables.csv
+cat >> mixed.yaml <<'YAML'
+observe: [{name: s1_height, kind: centroid, species: s1}]
+YAML
+"$SEGCRUSH" convergence mixed.yaml --nz 20,40,80 --observable s1_height --out convObs --quiet; rc=$?
+for nz in 20 80; do
+  "$SEGCRUSH" run mixed.yaml --out mixedObs$nz --quiet --set grid.nz=$nz --set solver.rtol=1e-9 --set solver.atol=1e-12 > /dev/null
+done
+obs_by_hand=$(paste -d, mixedObs20/observables.csv mixedObs80/observables.csv | awk -F, 'NR > 1 { d = $2 - $4; if (d < 0) d = -d; if (d > m) m = d }
+  END { printf "%.17g", m }')
+if [ $rc -eq 0 ] && awk -F, -v h="$obs_by_hand" 'NR == 2 { d = $2 - h; if (d < 0) d = -d; exit !(h > 1e-5 && d <= 1e-9 * h) }' convObs/convergence.csv
+then ok; else bad "convergence --observable: rc $rc, by hand $obs_by_hand, $(sed -n 2p convObs/convergence.csv 2>&1)"; fi
+"$SEGCRUSH" convergence mixed.yaml --nz 20,40,80 --observable nothing --out convObsBad --quiet 2> convObs.err; rc=$?
+if [ $rc -eq 2 ] && grep -q "observes no such quantity (its observe: list has s1_height)" convObs.err && [ ! -e convObsBad ]; then ok
+else bad "convergence --observable nothing: rc $rc $(cat convObs.err)"; fi
 "$SEGCRUSH" convergence conv.yaml --nz 25,40,100 --out convBad --quiet 2> conv.err; rc=$?
 if [ $rc -eq 2 ] && grep -q 'multiple of the first' conv.err && [ ! -e convBad ]; then ok; else bad "convergence --nz 25,40,100: rc $rc"; fi
 "$SEGCRUSH" convergence conv.yaml --nz 25,x --out convBad --quiet 2> conv.err; rc=$?

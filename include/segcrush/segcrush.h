@@ -245,6 +245,7 @@ typedef struct sc_convergence_options {
   int nnz;
   double rtol;         /* of the adaptive method (atol = 1e-3 rtol): the time error kept negligible */
   int quiet;
+  const char *observable; /* NULL: compare the state; else the scene's observable of this name at every output */
 } sc_convergence_options;
 
 SC_API sc_status sc_convergence(const sc_scene *scene, const sc_convergence_options *options, char *err, size_t errlen);

@@ -151,7 +151,7 @@ static void usage(FILE *f) {
           "       segcrush sweep SWEEP.yaml [--out DIR] [-j N] [--set key.path=value]... [--plot] [--quiet]\n"
           "       segcrush workprec SCENE.yaml [--out DIR] [--methods heun,erk,imex,bdf]\n"
           "                [--tols 1e-3,1e-4,1e-5,1e-6] [--ref-rtol 1e-9] [--heun-dts 4] [--repeats 3] [--set ...]\n"
-          "       segcrush convergence SCENE.yaml [--nz 20,40,80,160] [--rtol 1e-9] [--out DIR] [--set ...]\n"
+          "       segcrush convergence SCENE.yaml [--nz 20,40,80,160] [--rtol 1e-9] [--observable NAME] [--out DIR] [--set ...]\n"
           "       segcrush tribreak [--triangles 10] [--p 0.8] [--steps 3,10,100] [--seed 1] [--d10-filter] [--out DIR]\n"
           "       segcrush keys [--markdown]\n"
           "       segcrush --help | --version\n"
@@ -449,7 +449,7 @@ static int plot_command(int argc, char **argv) {
 
 /* segcrush convergence SCENE [--nz 20,40,80,160] [--rtol 1e-9] [--out DIR] [--set k=v]... [--quiet] */
 static int convergence_command(int argc, char **argv) {
-  const char *scene_path = NULL, *out = NULL, *nz_text = "20,40,80,160";
+  const char *scene_path = NULL, *out = NULL, *nz_text = "20,40,80,160", *observable = NULL;
   double rtol = 1e-9;
   int quiet = 0;
   const char **sets = calloc((size_t)argc + 1, sizeof *sets);
@@ -459,12 +459,14 @@ static int convergence_command(int argc, char **argv) {
   for (int i = 2; i < argc && !rc; i++) {
     const char *a = argv[i];
     if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) quiet = 1;
-    else if ((!strcmp(a, "--nz") || !strcmp(a, "--out") || !strcmp(a, "--rtol") || !strcmp(a, "--set")) && i + 1 >= argc) {
+    else if ((!strcmp(a, "--nz") || !strcmp(a, "--out") || !strcmp(a, "--rtol") || !strcmp(a, "--set") ||
+              !strcmp(a, "--observable")) && i + 1 >= argc) {
       fprintf(stderr, "segcrush: convergence: %s needs a value\n", a);
       rc = SC_ERR_SCENE;
     } else if (!strcmp(a, "--nz")) nz_text = argv[++i];
     else if (!strcmp(a, "--out")) out = argv[++i];
     else if (!strcmp(a, "--set")) sets[nsets++] = argv[++i];
+    else if (!strcmp(a, "--observable")) observable = argv[++i];
     else if (!strcmp(a, "--rtol")) {
       char *end;
       rtol = strtod(argv[++i], &end);
@@ -508,7 +510,7 @@ static int convergence_command(int argc, char **argv) {
   if (rc) return rc;
   char dir[4096];
   snprintf(dir, sizeof dir, "%s/convergence", sc_scene_output_dir(scene));
-  const sc_convergence_options co = {out ? out : dir, nz, nnz, rtol, quiet};
+  const sc_convergence_options co = {out ? out : dir, nz, nnz, rtol, quiet, observable};
   rc = sc_convergence(scene, &co, err, sizeof err);
   if (rc) fprintf(stderr, "segcrush: convergence: %s\n", err);
   else if (!quiet) fprintf(stderr, "segcrush: convergence: wrote %s/convergence.csv, convergence.png\n", co.out_dir);
