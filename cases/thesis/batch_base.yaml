@@ -14,3 +14,10 @@ initial:
   phi: [0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1]
 time: {t_end: 2.4, output_dt: 0.01}
 solver: {method: heun, dt: 0.001, local_speed: eigen}
+# what section 4.5 asks of each member, at every output and reduced in
+# summary.json and sweep.csv (final, min, max, t_min, t_max, t90): the dust
+# in the lowest and the highest cell, and the height of the coarsest class
+observe:
+  - {name: dust_base, kind: phi, species: s10, z: 0}
+  - {name: dust_top, kind: phi, species: s10, z: 1}
+  - {name: coarse_height, kind: centroid, species: s1}
