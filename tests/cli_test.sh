@@ -113,6 +113,70 @@ good_scene | expect_error set_range "--set params.C:1:1" "params.C must be > 0 (
 good_scene | expect_error set_not_map "--set params.C.x:1:8" "'C' is not a mapping" --set params.C.x=1
 good_scene | expect_error set_unknown2 "--set params.E:1:1" "in params: unknown key 'E'" --set params.E=1
 
+# list elements by index: errors at the index, with the list's length; nothing written
+layered_scene() { good_scene | sed 's/  phi: \[0.3, 0.3, 0.4\]/  layers: [{top: 0.5, phi: [1, 0, 0]}, {top: 1, phi: [0, 0.5, 0.5]}]/'; }
+layered_scene | expect_error set_index_range "--set initial.layers[2].top:1:15" "index 2 is out of range: initial.layers has 2 elements (indices 0 to 1)" --set 'initial.layers[2].top=0.4'
+good_scene | expect_error set_index_sizes "--set species.sizes[3]:1:14" "species.sizes has 3 elements (indices 0 to 2)" --set 'species.sizes[3]=1.1'
+good_scene | expect_error set_index_negative "--set species.sizes[-1]:1:14" "negative index [-1]: list elements are counted from 0" --set 'species.sizes[-1]=1.1'
+good_scene | expect_error set_index_word "--set species.sizes[last]:1:14" "index [last] is not a whole number" --set 'species.sizes[last]=1.1'
+good_scene | expect_error set_index_scalar "--set params.C[0]:1:8" "'C' is not a list (it has no element [0])" --set 'params.C[0]=1'
+good_scene | expect_error set_index_nolist "--set breakage.events[0].fraction:1:10" "breakage.events is not given" --set 'breakage.events[0].fraction=0.1'
+layered_scene | expect_error set_index_value "--set initial.layers[0].top:1:1" "initial.layers[].top must be > 0 and <= 1 (got 2)" --set 'initial.layers[0].top=2'
+# ... and one element changed alone: a layer's top and a size
+layered_scene > layered.yaml
+"$SEGCRUSH" run layered.yaml --out runL --quiet --set 'initial.layers[0].top=0.3' --set 'species.sizes[2]=1.1' || bad "indexed --set run"
+py_resolved() { /usr/bin/python3 -c "import sys, yaml; print(repr(yaml.safe_load(open(sys.argv[1]))[sys.argv[2]]))" "$@"; }
+if [ "$(py_resolved runL/scene.resolved.yaml initial)" = "{'layers': [{'top': 0.3, 'phi': [1, 0, 0]}, {'top': 1, 'phi': [0, 0.5, 0.5]}]}" ] &&
+   [ "$(sed -n 's/^  sizes: //p' runL/scene.resolved.yaml)" = "[1.5, 1.2, 1.1]" ] &&
+   [ "$(sed -n 4p runL/column.csv | cut -d, -f3-)" = "1,0,0" ] && [ "$(sed -n 5p runL/column.csv | cut -d, -f3-)" = "0,0.5,0.5" ]; then ok
+else bad "indexed --set: $(grep -A3 '^initial' runL/scene.resolved.yaml; head -5 runL/column.csv)"; fi
+
+# a sweep over one event's strength by index: each member's scene changes that event alone (the first
+# stays as written), and only the weak member breaks coarse grains: at t = 0 their load
+# (P0 + 1 - z)(1 + sum B phi) = (2 - z)(1 + 0.3238) (the cubic law's B of coarse over medium, fine,
+# dust: 0.378, 0.652, 0.8) exceeds the strength sigma_ref (2/1)^-1 = 2 below z = 0.489: in the 10 cells
+# of centre 0.025 .. 0.475, moving 5 % of phi 0.4 in each, 10 x 0.05 x 0.02 = 0.01 of volume
+cat > trig.yaml <<'YAML'
+name: trig
+species: {sizes: [2.0, 1.6, 1.3, 1.0], names: [coarse, medium, fine, dust]}
+params: {C: 2, D: 0.05, P0: 1.0}
+grid: {nz: 20}
+initial: {phi: [0.4, 0.3, 0.2, 0.1]}
+time: {t_end: 0.1, output_dt: 0.02}
+solver: {method: imex}
+breakage:
+  fragments: {to: dust}
+  events:
+    - {when: load, species: [medium], strength: {sigma_ref: 50}, fraction: 0.05}
+    - {when: load, species: [coarse], strength: {sigma_ref: 5.36}, fraction: 0.05}
+YAML
+cat > trig_sweep.yaml <<'YAML'
+name: trig_sweep
+scene: trig.yaml
+vary:
+  breakage.events[1].strength.sigma_ref: [4, 50]
+YAML
+"$SEGCRUSH" sweep trig_sweep.yaml --out sw_trig --quiet 2> sw_trig.err || bad "indexed vary sweep: $(cat sw_trig.err)"
+/usr/bin/python3 - <<'PY' 2> sw_trig.py.err
+import csv, yaml
+rows = {r["member"]: r for r in csv.DictReader(open("sw_trig/sweep.csv"))}
+assert sorted(rows) == ["sigma_ref=4", "sigma_ref=50"], sorted(rows)
+assert rows["sigma_ref=4"]["breakage.events[1].strength.sigma_ref"] == "4", rows
+assert rows["sigma_ref=4"]["events"] == "1" and rows["sigma_ref=50"]["events"] == "0", rows
+for m, s in (("sigma_ref=4", 4), ("sigma_ref=50", 50)):
+    ev = yaml.safe_load(open("sw_trig/members/%s/scene.resolved.yaml" % m))["breakage"]["events"]
+    assert [e["strength"]["sigma_ref"] for e in ev] == [50, s] and ev[1]["species"] == ["coarse"], ev
+ev = list(csv.DictReader(open("sw_trig/members/sigma_ref=4/events.csv")))
+assert len(ev) == 1 and ev[0]["species"] == "coarse" and ev[0]["cells"] == "10" and float(ev[0]["t"]) == 0, ev
+assert abs(float(ev[0]["volume_moved"]) - 0.01) < 1e-15, ev
+PY
+if [ -s sw_trig.py.err ]; then bad "indexed vary sweep: $(tail -2 sw_trig.py.err)"; else ok; fi
+# an index out of range in vary: at the sweep file's key, nothing written
+sed 's/events\[1\]/events[2]/' trig_sweep.yaml > trig_far.yaml
+"$SEGCRUSH" sweep trig_far.yaml --out sw_far 2> sw_far.err; rc=$?
+if [ $rc -eq 2 ] && [ ! -e sw_far ] && grep -q "^trig_far.yaml:4:18: error: index 2 is out of range: breakage.events has 2 elements (indices 0 to 1)" sw_far.err; then ok
+else bad "vary index out of range: rc $rc $(cat sw_far.err)"; fi
+
 # missing file and bad options: exit 2, nothing written
 "$SEGCRUSH" run nosuch.yaml --out out_nosuch 2> nosuch.err; rc=$?
 if [ $rc -eq 2 ] && grep -q "^segcrush: command line: the scene file 'nosuch.yaml' cannot be opened" nosuch.err && [ ! -e out_nosuch ]; then ok; else bad "missing file: rc $rc"; fi

@@ -83,6 +83,7 @@ vary:
   params.D: [0.1, 0.2, 0.3]
 labels:
   params.D: [{", ".join(labels)}]
+plot: {{y: segregation_distance, x: params.D}}
 """)
     log = os.path.join(work, "text.log")
     run(["run", "s.yaml", "--out", "a", "--plot", "--quiet"], log, work)

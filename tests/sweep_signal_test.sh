@@ -20,7 +20,7 @@ grep -q ',interrupted,143,' run/sweep.csv && ok || bad "no member recorded as in
 ! grep -q ',completed,0,' run/sweep.csv && ok || bad "a member completed despite the signal (the runs are too short)"
 "$bin" sweep sw.yaml --out run "${args[@]}" && ok || bad "the second run of the sweep failed"
 [ "$(grep -c ',completed,0,' run/sweep.csv)" = 3 ] && ok || bad "not every member completed: $(cat run/sweep.csv)"
-for m in D-0.2 D-0.3 D-0.4; do
+for m in D=0.2 D=0.3 D=0.4; do
   for f in column.csv segregation.csv; do
     cmp -s "ref/members/$m/$f" "run/members/$m/$f" && ok || bad "$m/$f differs from the uninterrupted sweep's"
   done

@@ -56,12 +56,12 @@ check "grid sweep with a failing member exits 1 (got $rc: $(cat j1.stderr))" '[ 
 check "the failing member says why on stderr" 'grep -q "member stops: .*max_steps" j1.stderr'
 members=$(cd j1/members 2>/dev/null && ls | tr '\n' ' ')
 check "grid: 6 + 2 members, named by their values (got: $members)" \
-  '[ "$members" = "D-0.1_P0-0.1 D-0.1_P0-0.2 D-0.1_P0-0.5 D-0.3_P0-0.1 D-0.3_P0-0.2 D-0.3_P0-0.5 stops wide " ]'
-check "grid: member D-0.3_P0-0.2 runs D = 0.3, P0 = 0.2" \
-  'grep -q "^  D: 0.3$" j1/members/D-0.3_P0-0.2/scene.resolved.yaml && grep -q "^  P0: 0.2$" j1/members/D-0.3_P0-0.2/scene.resolved.yaml'
+  '[ "$members" = "D=0.1_P0=0.1 D=0.1_P0=0.2 D=0.1_P0=0.5 D=0.3_P0=0.1 D=0.3_P0=0.2 D=0.3_P0=0.5 stops wide " ]'
+check "grid: member D=0.3_P0=0.2 runs D = 0.3, P0 = 0.2" \
+  'grep -q "^  D: 0.3$" j1/members/D=0.3_P0=0.2/scene.resolved.yaml && grep -q "^  P0: 0.2$" j1/members/D=0.3_P0=0.2/scene.resolved.yaml'
 check "explicit member: its set (a list value too) is in its scene" \
   'grep -q "^  C: 4$" j1/members/wide/scene.resolved.yaml && grep -q "sizes: \[2, 1\]" j1/members/wide/scene.resolved.yaml'
-check "a member's scene name is the member name" 'grep -q "^name: \"D-0.1_P0-0.5\"" j1/members/D-0.1_P0-0.5/scene.resolved.yaml'
+check "a member's scene name is the member name" 'grep -q "^name: \"D=0.1_P0=0.5\"" j1/members/D=0.1_P0=0.5/scene.resolved.yaml'
 py '
 import csv, json, sys
 rows = list(csv.DictReader(open("j1/sweep.csv")))
@@ -71,8 +71,10 @@ want = ["member", "params.D", "params.P0", "params.C", "species.sizes", "solver.
 assert list(rows[0].keys()) == want, list(rows[0].keys())
 assert len(rows) == 8
 by = {r["member"]: r for r in rows}
-assert by["D-0.3_P0-0.5"]["params.D"] == "0.3" and by["D-0.3_P0-0.5"]["params.P0"] == "0.5"
-assert by["wide"]["species.sizes"] == "[2, 1]" and by["wide"]["params.D"] == "0.2"
+assert by["D=0.3_P0=0.5"]["params.D"] == "0.3" and by["D=0.3_P0=0.5"]["params.P0"] == "0.5"
+# a list value only in sweep.json; scalars as they are
+assert by["wide"]["species.sizes"] == "" and by["wide"]["params.D"] == "0.2" and by["wide"]["params.C"] == "4"
+assert by["stops"]["solver.method"] == "erk" and by["stops"]["solver.max_steps"] == "2"
 assert by["stops"]["status"] == "failed" and by["stops"]["exit"] == "1" and "max_steps" in by["stops"]["reason"]
 for m, r in by.items():
     if m != "stops":
@@ -82,12 +84,14 @@ for m, r in by.items():
 j = json.load(open("j1/sweep.json"))
 assert j["total"] == 8 and j["completed"] == 7 and j["failed"] == 1 and len(j["members"]) == 8
 assert j["members"][0]["values"]["params.D"] == "0.1" and "vary:" in j["sweep_text"]
+assert [m["values"]["species.sizes"] for m in j["members"] if m["member"] == "wide"] == ["[2, 1]"]
+assert all(m["labels"] == {} and "observables" not in m for m in j["members"])
 ' 2> py.err
 check "sweep.csv and sweep.json: columns, rows, values, statuses ($(tail -1 py.err))" '[ ! -s py.err ]'
 
 # ---- every member is bit-identical to segcrush run of its resolved scene ----
 same=0
-for m in D-0.1_P0-0.1 D-0.3_P0-0.5 wide; do
+for m in D=0.1_P0=0.1 D=0.3_P0=0.5 wide; do
   "$SEGCRUSH" run "j1/members/$m/scene.resolved.yaml" --out "single_$m" --quiet &&
     cmp -s "j1/members/$m/column.csv" "single_$m/column.csv" &&
     cmp -s "j1/members/$m/segregation.csv" "single_$m/segregation.csv" && same=$((same + 1))
@@ -132,14 +136,14 @@ check "-j 2: the same member files and sweep.csv as -j 1 ($n of 25)" '[ "$n" -eq
 
 # ---- resume: completed unchanged members are skipped, changed and failed ones rerun ----
 stamp() { stat -c %Y.%y "j1/members/$1/column.csv"; }
-before_a=$(stamp D-0.1_P0-0.1) before_w=$(stamp wide)
+before_a=$(stamp D=0.1_P0=0.1) before_w=$(stamp wide)
 sleep 0.01
 sed -i 's/params.C: 4/params.C: 5/' cases/grid.yaml
 "$SEGCRUSH" sweep cases/grid.yaml --out j1 2> resume.stderr
 rc=$?
 check "resume: exit 1 (the failing member reran and failed again; got $rc)" '[ $rc -eq 1 ]'
 check "resume: 6 of 8 skipped ($(grep skipped resume.stderr | head -1))" 'grep -q "6 of 8 members completed before" resume.stderr'
-check "resume: an unchanged member is not rerun" '[ "$(stamp D-0.1_P0-0.1)" = "$before_a" ]'
+check "resume: an unchanged member is not rerun" '[ "$(stamp D=0.1_P0=0.1)" = "$before_a" ]'
 check "resume: the changed member is rerun with its new value" \
   '[ "$(stamp wide)" != "$before_w" ] && grep -q "^  C: 5$" j1/members/wide/scene.resolved.yaml'
 check "resume: the progress line counts the skipped" 'grep -q "8/8 done, 0 running, 1 failed, 6 skipped" resume.stderr'
@@ -157,7 +161,7 @@ check "fixed dt 0.001 at P0 = 20 is refused before anything runs" \
 check "--set solver.dt=auto: the sweep completes ($(cat auto.stderr))" '[ $? -eq 0 ]'
 py '
 import json, re
-for m, P0 in [("P0-0.5", 0.5), ("P0-20", 20)]:
+for m, P0 in [("P0=0.5", 0.5), ("P0=20", 20)]:
     y = open("auto/members/%s/scene.resolved.yaml" % m).read()
     dt = float(re.search(r"^  dt: (\S+)$", y, re.M).group(1))
     s = json.load(open("auto/members/%s/summary.json" % m))
@@ -174,8 +178,8 @@ for m, P0 in [("P0-0.5", 0.5), ("P0-20", 20)]:
     assert s["steps"] == round(0.1 / dt), (m, s["steps"], dt)
 ' 2> py.err
 check "dt: auto is the largest step below 0.9 x the bound over all states dividing output_dt ($(tail -1 py.err))" '[ ! -s py.err ]'
-"$SEGCRUSH" run auto/members/P0-20/scene.resolved.yaml --out auto_single --quiet
-check "dt: auto member bit-identical to segcrush run of its resolved scene" 'cmp -s auto/members/P0-20/column.csv auto_single/column.csv'
+"$SEGCRUSH" run auto/members/P0=20/scene.resolved.yaml --out auto_single --quiet
+check "dt: auto member bit-identical to segcrush run of its resolved scene" 'cmp -s auto/members/P0=20/column.csv auto_single/column.csv'
 
 # ---- zip ----
 cat > cases/zip.yaml <<'YAML'
@@ -191,9 +195,18 @@ YAML
 rc=$?
 members=$(cd zip/members 2>/dev/null && ls | tr '\n' ' ')
 check "zip: 3 members named by value and label, exit 0 (rc $rc, got: $members)" \
-  '[ $rc -eq 0 ] && [ "$members" = "D-0.1_even D-0.2_small_rich D-0.4_large_rich " ]'
-check "zip: member D-0.4_large_rich runs D = 0.4 and phi [0.75, 0.25]" \
-  'grep -q "^  D: 0.4$" zip/members/D-0.4_large_rich/scene.resolved.yaml && grep -q "phi: \[0.75, 0.25\]" zip/members/D-0.4_large_rich/scene.resolved.yaml'
+  '[ $rc -eq 0 ] && [ "$members" = "D=0.1_even D=0.2_small_rich D=0.4_large_rich " ]'
+check "zip: member D=0.4_large_rich runs D = 0.4 and phi [0.75, 0.25]" \
+  'grep -q "^  D: 0.4$" zip/members/D=0.4_large_rich/scene.resolved.yaml && grep -q "phi: \[0.75, 0.25\]" zip/members/D=0.4_large_rich/scene.resolved.yaml'
+py '
+import csv, json
+rows = {r["member"]: r for r in csv.DictReader(open("zip/sweep.csv"))}
+assert rows["D=0.4_large_rich"]["initial.phi"] == "large_rich" and rows["D=0.4_large_rich"]["params.D"] == "0.4", rows
+j = {m["member"]: m for m in json.load(open("zip/sweep.json"))["members"]}
+m = j["D=0.4_large_rich"]
+assert m["labels"] == {"initial.phi": "large_rich"} and m["values"]["initial.phi"] == "[0.75, 0.25]", m
+' 2> py.err
+check "zip: a labelled key shows its label in sweep.csv, its value and label in sweep.json ($(tail -1 py.err))" '[ ! -s py.err ]'
 
 # ---- pictures: the distance of every member, the small multiples of one species ----
 cat >> cases/zip.yaml <<'YAML'
@@ -256,7 +269,7 @@ name: r
 scene: nothere.yaml
 vary: {params.D: [0.1]}
 YAML
-expect_bad heun_limit "cases/heun_limit.yaml:4:19: note: in sweep member 'D-50'" <<'YAML'
+expect_bad heun_limit "cases/heun_limit.yaml:4:19: note: in sweep member 'D=50'" <<'YAML'
 name: r
 scene: sub/base.yaml
 vary:
@@ -269,6 +282,96 @@ members:
   - {name: a, set: {params.C: 3}}
   - {name: a, set: {params.C: 4}}
 YAML
+expect_bad plot_y_alone "cases/plot_y_alone.yaml:4:11: error: plot.y needs plot.x" <<'YAML'
+name: r
+scene: sub/base.yaml
+vary: {params.D: [0.1]}
+plot: {y: dust}
+YAML
+expect_bad plot_x_key "cases/plot_x_key.yaml:4:20: error: plot.x must be one of the varied keys" <<'YAML'
+name: r
+scene: sub/base.yaml
+vary: {params.D: [0.1]}
+plot: {y: dust, x: params.C}
+YAML
+expect_bad plot_series_alone "cases/plot_series_alone.yaml:4:7: error: plot.x and plot.series go with plot.y" <<'YAML'
+name: r
+scene: sub/base.yaml
+vary: {params.D: [0.1]}
+plot: {series: params.D}
+YAML
+
+# ---- observables in sweep.csv: each member's summary.json reductions, as columns ----
+# The members' summary.json are given observables by hand (as a run that observes writes them):
+# the columns NAME, NAME.min, NAME.max, NAME.t_min, NAME.t_max, NAME.t90 per name, in the order
+# listed, in shortest round-trip text (Python's repr is an independent oracle of it); a member
+# without observables leaves its cells empty. Completed members are not rerun, so the tables are
+# made again from the edited files.
+cat > cases/obs.yaml <<'YAML'
+name: o
+scene: sub/base.yaml
+vary:
+  params.D: [0.1, 0.3]
+  params.P0: [0.1, 0.5]
+labels: {params.D: [low, high]}
+plot: {y: dust, x: params.P0, series: params.D}
+YAML
+"$SEGCRUSH" sweep cases/obs.yaml --out obs --quiet 2> obs.stderr
+rc=$?
+check "observables sweep runs without observables (rc $rc: $(cat obs.stderr))" '[ $rc -eq 0 ] && [ ! -e obs/plots ]'
+py '
+import json
+red = ["final", "min", "max", "t_min", "t_max", "t90"]
+vals = {"low_P0=0.1": (0.1, 1 / 3), "low_P0=0.5": (0.2, 2 / 3), "high_P0=0.1": (1e-300, -0.7)}
+for m, (a, b) in vals.items():
+    p = "obs/members/%s/summary.json" % m
+    s = json.load(open(p))
+    s["observables"] = {"dust": {r: a * (k + 1) for k, r in enumerate(red)},
+                        "seg": {r: b + k for k, r in enumerate(red)}}
+    json.dump(s, open(p, "w"), indent=2)
+' || bad "writing the observables into summary.json"
+SEGCRUSH_PLOT_TEXT_LOG=$work/obs_text.log "$SEGCRUSH" sweep cases/obs.yaml --out obs --plot --quiet 2> obs2.stderr
+rc=$?
+check "observables sweep: the tables and the plot again (rc $rc: $(cat obs2.stderr))" '[ $rc -eq 0 ]'
+py '
+import csv, json
+red = ["final", "min", "max", "t_min", "t_max", "t90"]
+lines = open("obs/sweep.csv").read().splitlines()
+head = lines[0].split(",")
+want = ["dust", "dust.min", "dust.max", "dust.t_min", "dust.t_max", "dust.t90",
+        "seg", "seg.min", "seg.max", "seg.t_min", "seg.t_max", "seg.t90"]
+assert head[:3] == ["member", "params.D", "params.P0"] and head[-12:] == want and head[-13] == "events", head
+rows = {r["member"]: r for r in csv.DictReader(open("obs/sweep.csv"))}
+assert sorted(rows) == ["high_P0=0.1", "high_P0=0.5", "low_P0=0.1", "low_P0=0.5"], sorted(rows)
+assert rows["low_P0=0.5"]["params.D"] == "low" and rows["low_P0=0.5"]["params.P0"] == "0.5"
+vals = {"low_P0=0.1": (0.1, 1 / 3), "low_P0=0.5": (0.2, 2 / 3), "high_P0=0.1": (1e-300, -0.7)}
+def shortest(text, v):  # reads back to v, and no longer than the shortest repr of Python (1.0 written 1)
+    r = repr(v)
+    return float(text) == v and len(text) <= len(r[:-2] if r.endswith(".0") else r)
+for m, (a, b) in vals.items():
+    for k, r in enumerate(red):
+        d, s = ("dust" if k == 0 else "dust." + r), ("seg" if k == 0 else "seg." + r)
+        assert shortest(rows[m][d], a * (k + 1)), (m, d, rows[m][d], repr(a * (k + 1)))
+        assert shortest(rows[m][s], b + k), (m, s, rows[m][s], repr(b + k))
+assert all(rows["high_P0=0.5"][c] == "" for c in want), rows["high_P0=0.5"]
+j = {m["member"]: m for m in json.load(open("obs/sweep.json"))["members"]}
+assert list(j["low_P0=0.1"]["observables"]) == ["dust", "seg"] and j["low_P0=0.1"]["observables"]["seg"]["t90"] == 1 / 3 + 5
+assert "observables" not in j["high_P0=0.5"] and j["low_P0=0.1"]["labels"] == {"params.D": "low"}
+' 2> py.err
+check "observables: sweep.csv columns per name and reduction, shortest round-trip numbers ($(tail -1 py.err))" '[ ! -s py.err ]'
+# the plot: dust against P0, a line per D (the member without dust is left out)
+check "plot.y: obs/plots/dust_vs_params.P0.png" \
+  '[ "$(head -c 4 obs/plots/dust_vs_params.P0.png 2> /dev/null | od -An -c | tr -d " ")" = "211PNG" ]'
+check "plot.y: a legend entry per value of plot.series, titled by y and x ($(grep -c . obs_text.log) texts)" \
+  'grep -q "legend	low$" obs_text.log && grep -q "legend	high$" obs_text.log &&
+   grep -q "title	sweep o: dust against params.P0, a line per params.D$" obs_text.log && grep -q "xlabel	params.P0$" obs_text.log'
+# y observed by no member: the tables are written, the picture is refused with the reason
+sed 's/y: dust/y: dusty/' cases/obs.yaml > cases/obs_bad.yaml
+"$SEGCRUSH" sweep cases/obs_bad.yaml --out obs --plot --quiet 2> obs3.stderr
+rc=$?
+check "plot.y observed by no member: exit 3, says so (rc $rc: $(cat obs3.stderr))" \
+  '[ $rc -eq 3 ] && grep -q "plot.y: no completed member has dusty among its observables" obs3.stderr'
+
 "$SEGCRUSH" sweep cases/grid.yaml --out bad_j -j 0 2> /dev/null
 check "-j 0 is refused with exit 2" '[ $? -eq 2 ] && [ ! -e bad_j ]'
 

@@ -98,10 +98,18 @@ static int draw_lines(const char *path, const char *title, const char *xlabel, c
   pladv(0);
   plcol0(15);
   /* an outside legend needs room on the right of the axes */
-  plvpor(0.10, a->legend == LEGEND_OUTSIDE ? 0.66 : 0.92, 0.12, 0.90);
+  plvpor(a->logy ? 0.10 : 0.13, a->legend == LEGEND_OUTSIDE ? 0.66 : 0.92, 0.12, 0.90);
   plwind(xmin, xmax, ymin, ymax);
-  plbox(a->logx ? "bclnst" : "bcnst", 0, 0, a->logy ? "bclnstv" : "bcnstv", 0, 0);
-  pt_lab(xlabel, ylabel, title);
+  if (a->logy) {
+    plbox(a->logx ? "bclnst" : "bcnst", 0, 0, "bclnstv", 0, 0);
+    pt_lab(xlabel, ylabel, title);
+  } else {
+    /* f: fixed-point tick labels, without the (x10^k) factor above the
+     * axis that the page's top edge clips; the y label clear of them */
+    plbox(a->logx ? "bclnst" : "bcnstf", 0, 0, "bcnstvf", 0, 0);
+    pt_lab(xlabel, NULL, title);
+    pt_ylabel_at(ylabel, 6.5);
+  }
   enum { MAX_LEGEND = 32 };
   int opt[MAX_LEGEND], tcol[MAX_LEGEND], lcol[MAX_LEGEND], lsty[MAX_LEGEND], scol[MAX_LEGEND], snum[MAX_LEGEND];
   double lwid[MAX_LEGEND], sscale[MAX_LEGEND];
@@ -185,24 +193,29 @@ static int draw_lines(const char *path, const char *title, const char *xlabel, c
  * no yellow), and each line its own dash pattern and symbol as well, so they
  * stay apart in grey; the legend outside the axes */
 static int plot_lines(const char *path, const char *title, const char *xlabel, const char *ylabel,
-                      const sc_plot_series *series, int nseries, int logy, char *err, size_t errlen) {
+                      const sc_plot_series *series, int nseries, int logx, int logy, char *err, size_t errlen) {
   static const unsigned char okabe_ito[7][3] = {{0, 0, 0},     {230, 159, 0}, {86, 180, 233}, {0, 158, 115},
                                                 {0, 114, 178}, {213, 94, 0},  {204, 121, 167}};
   line_style style[16];
   const int n = nseries < 16 ? nseries : 16;
   for (int s = 0; s < n; s++) style[s] = (line_style){16 + s % 7, 1 + s % 4, 2, marks[s % 8], 1};
-  const line_axes a = {.logx = 1, .logy = logy, .legend = LEGEND_OUTSIDE, .width = 1000, .height = 720};
+  const line_axes a = {.logx = logx, .logy = logy, .legend = LEGEND_OUTSIDE, .width = 1000, .height = 720};
   return draw_lines(path, title, xlabel, ylabel, series, style, n, &a, okabe_ito, 7, err, errlen);
 }
 
 int sc_plot_loglog(const char *path, const char *title, const char *xlabel, const char *ylabel,
                    const sc_plot_series *series, int nseries, char *err, size_t errlen) {
-  return plot_lines(path, title, xlabel, ylabel, series, nseries, 1, err, errlen);
+  return plot_lines(path, title, xlabel, ylabel, series, nseries, 1, 1, err, errlen);
 }
 
 int sc_plot_semilogx(const char *path, const char *title, const char *xlabel, const char *ylabel,
                      const sc_plot_series *series, int nseries, char *err, size_t errlen) {
-  return plot_lines(path, title, xlabel, ylabel, series, nseries, 0, err, errlen);
+  return plot_lines(path, title, xlabel, ylabel, series, nseries, 1, 0, err, errlen);
+}
+
+int sc_plot_linear(const char *path, const char *title, const char *xlabel, const char *ylabel,
+                   const sc_plot_series *series, int nseries, char *err, size_t errlen) {
+  return plot_lines(path, title, xlabel, ylabel, series, nseries, 0, 0, err, errlen);
 }
 
 /* n colours along viridis, dark to light, stopping short of its pale yellow

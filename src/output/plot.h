@@ -25,6 +25,10 @@ int sc_plot_loglog(const char *path, const char *title, const char *xlabel, cons
 int sc_plot_semilogx(const char *path, const char *title, const char *xlabel, const char *ylabel,
                      const sc_plot_series *series, int nseries, char *err, size_t errlen);
 
+/* The same on linear axes, e.g. a sweep's outcome against a varied key. */
+int sc_plot_linear(const char *path, const char *title, const char *xlabel, const char *ylabel,
+                   const sc_plot_series *series, int nseries, char *err, size_t errlen);
+
 typedef struct sc_plot_options {
   /* 0 (the default): every map's colour bar spans that species' own range
    * (differences: +-its own largest); 1: one shared bar, 0-1 (differences:

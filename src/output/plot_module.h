@@ -25,6 +25,8 @@ typedef struct sc_plot_module {
   int (*distance)(const char *png, const char *const *dirs, int ndirs, char *err, size_t errlen);
   int (*sweep_distance)(const char *png, const char *title, const char *const *dirs, const char *const *labels,
                         int ndirs, char *err, size_t errlen);
+  int (*linear)(const char *path, const char *title, const char *xlabel, const char *ylabel,
+                const sc_plot_series *series, int nseries, char *err, size_t errlen);
 } sc_plot_module;
 
 #endif

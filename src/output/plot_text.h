@@ -179,6 +179,18 @@ static inline void pt_axis_labels(const char *xlabel, const char *ylabel) {
   }
 }
 
+/* A y label disp character heights left of the viewport (pllab's is 5.0),
+ * clear of longer tick labels; shortened to the viewport's height. */
+static inline void pt_ylabel_at(const char *ylabel, double disp) {
+  double x0, x1, y0, y1;
+  pt_viewport(&x0, &x1, &y0, &y1);
+  char out[PT_MAX];
+  if (!ylabel || !*ylabel) return;
+  pt_shorten(ylabel, y1 - y0, out);
+  plmtex("l", disp, 0.5, 0.5, out);
+  pt_log(y1 - y0, pt_strl(out), "ylabel", out);
+}
+
 /* pllab with every text fitted: the title centred over the viewport. */
 static inline void pt_lab(const char *xlabel, const char *ylabel, const char *title) {
   pt_axis_labels(xlabel, ylabel);

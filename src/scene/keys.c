@@ -8,7 +8,7 @@
 #include "reader.h"
 
 static const key_spec schema[] = {
-  {"name", K_STR, REQUIRED, NULL, 0, 0, NULL, "scene name (letters, digits, _ . + -)"},
+  {"name", K_STR, REQUIRED, NULL, 0, 0, NULL, "scene name (letters, digits, _ . + - =)"},
   {"species", K_MAP, REQUIRED, NULL, 0, 0, NULL, "the grain-size classes"},
   {"species.sizes", K_NUMLIST, REQUIRED | LO_OPEN, NULL, 0, NOHI, NULL, "grain diameters d_nu > 0, any order, n >= 2"},
   {"species.names", K_STRLIST, 0, NULL, 0, 0, NULL, "n unique names (default s1..sn)"},

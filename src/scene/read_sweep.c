@@ -56,40 +56,29 @@ static sc_status check_keys(sc_read_ctx *c, const sc_ynode *map, const char *whe
   return SC_OK;
 }
 
-/* The node at a dotted path of a scene tree, or NULL. */
-static const sc_ynode *at_path(const sc_ynode *root, const char *path) {
-  const sc_ynode *n = root;
-  char key[128];
-  for (const char *p = path; n && *p;) {
-    const char *dot = strchr(p, '.');
-    const size_t len = dot ? (size_t)(dot - p) : strlen(p);
-    if (len >= sizeof key || n->kind != SC_YMAP) return NULL;
-    memcpy(key, p, len);
-    key[len] = 0;
-    n = sc_ynode_get(n, key);
-    p += len + (dot ? 1 : 0);
-  }
-  return n;
-}
-
-/* A value as a piece of a member name: letters, digits and . + - only. */
+/* A value as a piece of a member name: its label, or <last key part>=<value>
+ * (P0=0.1: with '-' between them, P0-0.1 read as a number minus another);
+ * letters, digits and _ . + - = only, so that a name is a safe file name. A
+ * label that starts like a signed number takes the key too. */
 static void name_piece(const char *key, const sc_ynode *label, const sc_ynode *value, char *buf, size_t len) {
   char text[256];
   size_t k = 0;
-  if (label) {
+  const char *last = strrchr(key, '.');
+  if (label && label->text[0] != '-' && label->text[0] != '+') {
     snprintf(text, sizeof text, "%s", label->text);
   } else {
-    const char *last = strrchr(key, '.');
-    k = (size_t)snprintf(buf, len, "%s-", last ? last + 1 : key);
-    if (k >= len) k = len - 1;
-    sc_ynode_flow(value, text, sizeof text);
+    for (const char *p = last ? last + 1 : key; *p && k + 2 < len; p++)
+      if (*p != '[' && *p != ']') buf[k++] = *p; /* sizes[2]: sizes2 */
+    buf[k++] = '=';
+    if (label) snprintf(text, sizeof text, "%s", label->text);
+    else sc_ynode_flow(value, text, sizeof text);
   }
   for (const char *p = text; *p && k + 1 < len; p++) {
     const char ch = *p;
-    if ((ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || strchr("._+-", ch))
+    if ((ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || strchr("._+-=", ch))
       buf[k++] = ch;
     else if (ch == ',') buf[k++] = '+';
-    else if (ch == ':') buf[k++] = '-';
+    else if (ch == ':') buf[k++] = '=';
     else if (ch == ' ' || strchr("[]{}'\"", ch)) continue;
     else buf[k++] = '_';
   }
@@ -129,6 +118,7 @@ void sc_sweep_free(sc_sweep **sweep) {
   free(s->text);
   free(s->out_dir);
   free(s->plot_species);
+  free(s->plot_y);
   free(s);
   *sweep = NULL;
 }
@@ -263,27 +253,58 @@ static sc_status read_top(sc_read_ctx *c, sc_sweep *s, const sc_ynode *tree, con
   }
   if (!nd->ncombos && !(nd->members && nd->members->len))
     return FAIL_AT(c, tree, "a sweep needs vary (keys with lists of values) or members (each with a set)");
-  s->plot_rows = s->plot_cols = -1;
+  s->plot_rows = s->plot_cols = s->plot_x = s->plot_series = -1;
   nd->plot = sc_ynode_get(tree, "plot");
   if (nd->plot) {
-    static const char *const pkeys[] = {"species", "rows", "columns", NULL};
+    static const char *const pkeys[] = {"species", "rows", "columns", "y", "x", "series", NULL};
     if (nd->plot->kind != SC_YMAP)
-      return FAIL_AT(c, nd->plot, "plot must be a mapping {species: NAME, rows: KEY, columns: KEY}");
+      return FAIL_AT(c, nd->plot, "plot must be a mapping {species: NAME, rows: KEY, columns: KEY, y: OUTCOME, x: KEY, "
+                                  "series: KEY}");
     if ((st = check_keys(c, nd->plot, "in plot: ", pkeys))) return st;
     const sc_ynode *sp = sc_ynode_get(nd->plot, "species");
     if (sp) {
       if (sp->kind != SC_YSCALAR) return FAIL_AT(c, sp, "plot.species must be a species name");
       if (!(s->plot_species = dup_str(sp->text))) return FAIL_AT(c, sp, "out of memory");
     }
-    const char *which[2] = {"rows", "columns"};
-    int *dst[2] = {&s->plot_rows, &s->plot_cols};
-    for (int w = 0; w < 2; w++) {
+    const char *which[4] = {"rows", "columns", "x", "series"};
+    int *dst[4] = {&s->plot_rows, &s->plot_cols, &s->plot_x, &s->plot_series};
+    for (int w = 0; w < 4; w++) {
       const sc_ynode *k = sc_ynode_get(nd->plot, which[w]);
       if (!k) continue;
       const long idx = k->kind == SC_YSCALAR ? key_index(s, k->text) : -1;
       if (idx < 0) return FAIL_AT(c, k, "plot.%s must be one of the varied keys", which[w]);
       *dst[w] = (int)idx;
     }
+    const sc_ynode *y = sc_ynode_get(nd->plot, "y");
+    if (y) {
+      if (y->kind != SC_YSCALAR || !y->text[0])
+        return FAIL_AT(c, y, "plot.y must name an observable of the scene (observe:) or be segregation_distance");
+      if (s->plot_x < 0) return FAIL_AT(c, y, "plot.y needs plot.x, the varied key along the x axis");
+      if (!(s->plot_y = dup_str(y->text))) return FAIL_AT(c, y, "out of memory");
+    } else if (s->plot_x >= 0 || s->plot_series >= 0) {
+      return FAIL_AT(c, nd->plot, "plot.x and plot.series go with plot.y, the outcome drawn against plot.x");
+    }
+  }
+  return SC_OK;
+}
+
+/* plot.y names segregation_distance or an observable of the member scenes'
+ * observe: lists (checked when the scenes have one; else when drawing). */
+static sc_status check_plot_y(sc_read_ctx *c, const sc_sweep *s, const sweep_nodes *nd) {
+  if (!s->plot_y || !strcmp(s->plot_y, "segregation_distance")) return SC_OK;
+  char names[512] = "";
+  for (size_t j = 0; j < s->nmembers; j++) {
+    const sc_ynode *obs = s->members[j].scene ? sc_ynode_at(s->members[j].scene->tree, "observe", NULL, NULL, 0) : NULL;
+    if (!obs || obs->kind != SC_YSEQ) continue;
+    for (size_t i = 0; i < obs->len; i++) {
+      const sc_ynode *nm = sc_ynode_get(obs->items[i], "name");
+      if (!nm || nm->kind != SC_YSCALAR) continue;
+      if (!strcmp(nm->text, s->plot_y)) return SC_OK;
+      if (j == 0) snprintf(names + strlen(names), sizeof names - strlen(names), ", %s", nm->text);
+    }
+    if (j + 1 == s->nmembers)
+      return FAIL_AT(c, sc_ynode_get(nd->plot, "y"), "plot.y: '%s' is observed by no member (allowed: "
+                     "segregation_distance%s)", s->plot_y, names);
   }
   return SC_OK;
 }
@@ -343,7 +364,7 @@ static sc_status load_member(sc_read_ctx *c, sc_sweep *s, const sweep_nodes *nd,
   for (size_t i = 0; i < j; i++)
     if (!strcmp(s->members[i].name, uniq)) {
       if (spec->name) return FAIL_AT(c, spec->name, "member name '%s' is used twice (also member %zu)", name, i + 1);
-      snprintf(uniq, sizeof uniq, "%.500s-%zu", name, j + 1);
+      snprintf(uniq, sizeof uniq, "%.500s_%zu", name, j + 1);
       i = (size_t)-1; /* check again */
     }
   if (!(m->name = dup_str(uniq))) return FAIL_AT(c, tree, "out of memory");
@@ -373,7 +394,7 @@ static sc_status load_member(sc_read_ctx *c, sc_sweep *s, const sweep_nodes *nd,
   m->labels = calloc(s->nkeys + 1, sizeof *m->labels);
   if (!m->values || !m->labels) return FAIL_AT(c, tree, "out of memory");
   for (size_t k = 0; k < s->nkeys; k++) {
-    const sc_ynode *v = at_path(m->scene->tree, s->keys[k]);
+    const sc_ynode *v = sc_ynode_at(m->scene->tree, s->keys[k], NULL, NULL, 0);
     char buf[4096] = "";
     if (v) sc_ynode_flow(v, buf, sizeof buf);
     const char *label = buf;
@@ -418,6 +439,7 @@ sc_status sc_sweep_load(const char *path, const char *const *sets, size_t nsets,
     s->nmembers = j + 1;
     if (!st) st = load_member(&c, s, &nd, tree, sets, nsets, &specs[j], j, prepare);
   }
+  if (!st) st = check_plot_y(&c, s, &nd);
   for (size_t j = 0; specs && j < total; j++) free(specs[j].ov);
   free(specs);
   free(nd.base);

@@ -15,53 +15,77 @@
 
 /* ---- overrides: --set key=value and values given as YAML nodes ---- */
 
-/* Puts v (owned) at the dotted path of root, creating maps along it. Errors
- * at (origin, line, col + offset of the failing key); with mark_keys the
- * created maps and the leaf's key take that mark too (else --set's 1:1). */
+/* Puts v (owned) at the dotted key path of root (ynode.h: map keys joined by
+ * '.', list elements by [i]), creating maps along it; a list element must
+ * exist (the error says how many there are). Errors at (origin, line, col +
+ * offset of the failing step); with mark_keys the created maps and the
+ * leaf's key take that mark too (else --set's 1:1). */
 static sc_status put_at_path(sc_read_ctx *c, sc_ynode *root, const char *path, size_t kl, sc_ynode *v,
                              const char *origin, int line, int col, int mark_keys) {
-  sc_ynode *map = root;
-  const char *p = path, *end = path + kl;
-  while (1) {
-    const char *dot = memchr(p, '.', (size_t)(end - p));
-    const char *endk = dot ? dot : end;
-    char key[128];
-    const size_t len = (size_t)(endk - p);
-    const int kcol = col + (int)(p - path);
-    if (len == 0 || len >= sizeof key) {
+  sc_ykey_step steps[SC_YKEY_MAX_STEPS];
+  size_t n, bad;
+  char why[512];
+  if (sc_ykey_parse(path, kl, steps, SC_YKEY_MAX_STEPS, &n, &bad, why, sizeof why)) {
+    sc_ynode_free(v);
+    return sc_scene_failf(c, origin, line, col + (int)bad, "%s", why);
+  }
+  char pathz[1024];
+  if (kl >= sizeof pathz) {
+    sc_ynode_free(v);
+    return sc_scene_failf(c, origin, line, col, "over-long key '%.40s...'", path);
+  }
+  snprintf(pathz, sizeof pathz, "%.*s", (int)kl, path);
+  sc_ynode *node = root;
+  for (size_t i = 0; i < n; i++) {
+    const sc_ykey_step *st = &steps[i], *prev = i ? &steps[i - 1] : NULL;
+    const int kcol = col + (int)st->off;
+    sc_ynode *next = sc_ynode_step(node, pathz, st, prev, why, sizeof why);
+    const int missing_key = !next && st->index < 0 && node->kind == SC_YMAP;
+    if (!next && !missing_key) {
+      /* a node of the wrong kind is marked at its own step; an index out of range at the index */
+      const int wrong_kind = node->kind != (st->index < 0 ? SC_YMAP : SC_YSEQ);
       sc_ynode_free(v);
-      return sc_scene_failf(c, origin, line, kcol, "empty or over-long key in '%.*s'", (int)kl, path);
+      return sc_scene_failf(c, origin, line, wrong_kind && prev ? col + (int)prev->off : kcol,
+                            "%s, so '%s' cannot be set", why, pathz);
     }
-    memcpy(key, p, len);
-    key[len] = 0;
-    if (!dot) {
-      if (sc_ynode_put(map, key, v)) {
+    if (i + 1 == n) { /* the leaf */
+      if (st->index >= 0) {
+        sc_ynode_set_item(node, (size_t)st->index, v);
+        return SC_OK;
+      }
+      char key[256];
+      snprintf(key, sizeof key, "%.*s", (int)st->len, pathz + st->off);
+      if (sc_ynode_put(node, key, v)) {
         sc_ynode_free(v);
         return sc_scene_failf(c, origin, line, col, "out of memory");
       }
       if (mark_keys) {
-        const long i = sc_ynode_find(map, key);
-        map->key_line[i] = line;
-        map->key_col[i] = kcol;
+        const long k = sc_ynode_find(node, key);
+        node->key_line[k] = line;
+        node->key_col[k] = kcol;
       }
       return SC_OK;
     }
-    sc_ynode *next = sc_ynode_get(map, key);
-    if (!next) {
+    if (missing_key) {
+      if (steps[i + 1].index >= 0) { /* a list is not made up: its elements would have no other keys */
+        sc_ynode_free(v);
+        return sc_scene_failf(c, origin, line, kcol, "%.*s is not given, so '%s' cannot be set (there is no list to "
+                              "index; give the whole list)",
+                              (int)(st->off + st->len), pathz, pathz);
+      }
+      char key[256];
+      snprintf(key, sizeof key, "%.*s", (int)st->len, pathz + st->off);
       next = sc_ynode_new_container(SC_YMAP, origin, line, mark_keys ? kcol : 1);
-      if (!next || sc_ynode_put(map, key, next)) {
+      if (!next || sc_ynode_put(node, key, next)) {
         sc_ynode_free(next);
         sc_ynode_free(v);
         return sc_scene_failf(c, origin, line, col, "out of memory");
       }
-    } else if (next->kind != SC_YMAP) {
-      sc_ynode_free(v);
-      return sc_scene_failf(c, origin, line, kcol, "'%s' is not a mapping, so '%.*s' cannot be set", key, (int)kl,
-                            path);
     }
-    map = next;
-    p = dot + 1;
+    node = next;
   }
+  sc_ynode_free(v);
+  return sc_scene_failf(c, origin, line, col, "empty key");
 }
 
 static sc_status apply_set(sc_read_ctx *c, sc_ynode *root, const char *set, char **origin_out) {
@@ -107,8 +131,8 @@ static sc_status build_config(sc_read_ctx *c, sc_scene *s) {
   sc_config *cfg = &s->cfg;
   const sc_ynode *name = sc_ynode_get(root, "name");
   for (const char *p = name->text; *p; p++)
-    if (!(isalnum((unsigned char)*p) || strchr("_.+-", *p)))
-      return FAIL_AT(c, name, "name '%s' has '%c'; a name may contain letters, digits and _ . + -", name->text, *p);
+    if (!(isalnum((unsigned char)*p) || strchr("_.+-=", *p)))
+      return FAIL_AT(c, name, "name '%s' has '%c'; a name may contain letters, digits and _ . + - =", name->text, *p);
   if (!name->text[0]) return FAIL_AT(c, name, "name must not be empty");
   if (strspn(name->text, ".") == strlen(name->text))
     return FAIL_AT(c, name, "name '%s' is only dots; it names the default output directory out/NAME", name->text);
@@ -341,20 +365,9 @@ int sc_scene_groups(const sc_scene *scene, double *C, double *D, double *P0) {
 }
 
 sc_status sc_scene_error_at(const sc_scene *s, const char *path, char *err, size_t errlen, const char *fmt, ...) {
-  /* find the node of the dotted path, or the deepest map on it */
+  /* the node of the dotted key, or the deepest one on it */
   const sc_ynode *node = s->tree;
-  char key[128];
-  for (const char *p = path; *p;) {
-    const char *dot = strchr(p, '.');
-    const size_t len = dot ? (size_t)(dot - p) : strlen(p);
-    if (len >= sizeof key) break;
-    memcpy(key, p, len);
-    key[len] = 0;
-    const sc_ynode *next = sc_ynode_get(node, key);
-    if (!next) break;
-    node = next;
-    p += len + (dot ? 1 : 0);
-  }
+  sc_ynode_at(s->tree, path, &node, NULL, 0);
   int k = snprintf(err, errlen, "%s:%d:%d: error: ", node->origin, node->line, node->col);
   if (k < 0) k = 0;
   if ((size_t)k < errlen) {

@@ -8,7 +8,8 @@
  *   combine: grid                    # grid (default) | zip
  *   labels: {params.D: [low, high]}  # optional: names for the values
  *   members: [{name: slow, set: {params.C: 4}}]
- *   plot: {species: large, rows: params.D, columns: params.P0}
+ *   plot: {species: large, rows: params.D, columns: params.P0,
+ *          y: dust_base, x: params.P0, series: params.D}
  *
  * Every member's scene is loaded and validated here, before anything runs:
  * values are applied like --set key=value, with errors at the sweep file's
@@ -38,6 +39,11 @@ typedef struct sc_sweep {
    * and columns (indices into keys, -1 when not given) */
   char *plot_species;
   int plot_rows, plot_cols;
+  /* an outcome against a varied key: plot.y (an observable's name or
+   * segregation_distance; NULL: no such picture) over key plot_x, a line
+   * per value of key plot_series (-1: one line) */
+  char *plot_y;
+  int plot_x, plot_series;
 } sc_sweep;
 
 /* Reads the sweep file, applies sets (--set on the command line) to the base

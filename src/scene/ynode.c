@@ -119,6 +119,124 @@ void sc_ynode_remove(sc_ynode *map, const char *key) {
   map->len--;
 }
 
+void sc_ynode_set_item(sc_ynode *seq, size_t i, sc_ynode *child) {
+  sc_ynode_free(seq->items[i]);
+  seq->items[i] = child;
+}
+
+/* ---- dotted keys ---- */
+
+static int ykey_fail(size_t *bad, size_t at, char *why, size_t whylen, const char *fmt, const char *a, int alen) {
+  *bad = at;
+  snprintf(why, whylen, fmt, alen, a);
+  return -1;
+}
+
+int sc_ykey_parse(const char *key, size_t len, sc_ykey_step *steps, size_t max, size_t *nsteps, size_t *bad,
+                  char *why, size_t whylen) {
+  size_t n = 0, p = 0;
+  *nsteps = 0;
+  while (1) {
+    /* a mapping key: up to '.', '[' or the end */
+    size_t q = p;
+    while (q < len && key[q] != '.' && key[q] != '[' && key[q] != ']') q++;
+    if (q == p)
+      return ykey_fail(bad, p, why, whylen, "empty key in '%.*s' (a key is names joined by '.', each with any list "
+                       "indices [i] after it)", key, (int)len);
+    if (q < len && key[q] == ']') return ykey_fail(bad, q, why, whylen, "']' without '[' in '%.*s'", key, (int)len);
+    if (q - p >= 200) return ykey_fail(bad, p, why, whylen, "over-long key in '%.*s'", key, (int)len);
+    if (n == max) return ykey_fail(bad, p, why, whylen, "too many parts in '%.*s'", key, (int)len);
+    steps[n++] = (sc_ykey_step){p, q - p, -1};
+    p = q;
+    while (p < len && key[p] == '[') {
+      size_t e = p + 1;
+      while (e < len && key[e] != ']') e++;
+      const char *in = key + p + 1;
+      const int il = (int)(e - p - 1);
+      if (e == len) return ykey_fail(bad, p, why, whylen, "'[' without ']' in '%.*s'", key, (int)len);
+      if (il == 0)
+        return ykey_fail(bad, p, why, whylen, "empty index '[]': give the element's position, counted from 0", in, 0);
+      if (in[0] == '-')
+        return ykey_fail(bad, p, why, whylen, "negative index [%.*s]: list elements are counted from 0", in, il);
+      for (int k = 0; k < il; k++)
+        if (in[k] < '0' || in[k] > '9')
+          return ykey_fail(bad, p, why, whylen,
+                           "index [%.*s] is not a whole number: list elements are named by their position, counted "
+                           "from 0",
+                           in, il);
+      if (il > 9) return ykey_fail(bad, p, why, whylen, "index [%.*s] is too large", in, il);
+      if (n == max) return ykey_fail(bad, p, why, whylen, "too many parts in '%.*s'", key, (int)len);
+      steps[n++] = (sc_ykey_step){p, e + 1 - p, strtol(in, NULL, 10)};
+      p = e + 1;
+    }
+    if (p == len) break;
+    if (key[p] != '.')
+      return ykey_fail(bad, p, why, whylen, "'%.*s' is not a key: after an index ']' comes '.', '[' or the end",
+                       key, (int)len);
+    p++;
+  }
+  *nsteps = n;
+  return 0;
+}
+
+sc_ynode *sc_ynode_step(const sc_ynode *node, const char *key, const sc_ykey_step *step, const sc_ykey_step *prev,
+                        char *why, size_t whylen) {
+  /* the node's own name: the previous step's key with its indices ("events[1]") */
+  const size_t name_end = prev ? prev->off + prev->len : 0;
+  size_t name_off = name_end;
+  while (name_off > 0 && key[name_off - 1] != '.') name_off--;
+  const int nl = (int)(name_end - name_off);
+  const char *name = key + name_off;
+  if (step->index < 0) {
+    char k[256];
+    if (step->len >= sizeof k) return NULL; /* sc_ykey_parse refuses it */
+    memcpy(k, key + step->off, step->len);
+    k[step->len] = 0;
+    if (node->kind != SC_YMAP) {
+      if (why) snprintf(why, whylen, "'%.*s' is not a mapping", nl, name);
+      return NULL;
+    }
+    sc_ynode *child = sc_ynode_get(node, k);
+    if (!child && why) snprintf(why, whylen, "no key '%s'%s%.*s", k, nl ? " in " : "", nl, name);
+    return child;
+  }
+  if (node->kind != SC_YSEQ) {
+    if (why) snprintf(why, whylen, "'%.*s' is not a list (it has no element %.*s)", nl, name, (int)step->len, key + step->off);
+    return NULL;
+  }
+  if ((size_t)step->index >= node->len) {
+    if (why) {
+      if (node->len == 0)
+        snprintf(why, whylen, "index %ld is out of range: %.*s has no elements", step->index, (int)step->off, key);
+      else
+        snprintf(why, whylen, "index %ld is out of range: %.*s has %zu element%s (indices 0 to %zu)", step->index,
+                 (int)step->off, key, node->len, node->len == 1 ? "" : "s", node->len - 1);
+    }
+    return NULL;
+  }
+  return node->items[step->index];
+}
+
+sc_ynode *sc_ynode_at(const sc_ynode *root, const char *key, const sc_ynode **deepest, char *why, size_t whylen) {
+  sc_ykey_step steps[SC_YKEY_MAX_STEPS];
+  size_t n, bad;
+  char local[256];
+  if (!why) why = local, whylen = sizeof local;
+  if (deepest) *deepest = root;
+  if (!*key || sc_ykey_parse(key, strlen(key), steps, SC_YKEY_MAX_STEPS, &n, &bad, why, whylen)) {
+    if (!*key) snprintf(why, whylen, "empty key");
+    return NULL;
+  }
+  const sc_ynode *node = root;
+  for (size_t i = 0; i < n; i++) {
+    const sc_ynode *next = sc_ynode_step(node, key, &steps[i], i ? &steps[i - 1] : NULL, why, whylen);
+    if (!next) return NULL;
+    node = next;
+    if (deepest) *deepest = node;
+  }
+  return (sc_ynode *)node;
+}
+
 /* The tree is built from libyaml's event stream, not its document API, so
  * that a hostile file is refused as soon as it is: nesting deeper than
  * MAX_DEPTH, more than MAX_NODES nodes, an alias (whose expansion can grow

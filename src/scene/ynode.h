@@ -38,6 +38,38 @@ void sc_ynode_remove(sc_ynode *map, const char *key);
 /* Index of key in map, or -1. */
 long sc_ynode_find(const sc_ynode *map, const char *key);
 
+/* Replaces item i (< len) of a sequence by child, which it takes. */
+void sc_ynode_set_item(sc_ynode *seq, size_t i, sc_ynode *child);
+
+/* ---- dotted keys ----
+ * One reading of a key for every place that names a node by one (--set, a
+ * sweep's vary and members' set, the marks of run-time errors, a sweep's
+ * columns): mapping keys joined by '.', each followed by any number of list
+ * indices counted from 0, as in breakage.events[1].strength.sigma_ref or
+ * initial.layers[0].phi[2]. */
+typedef struct sc_ykey_step {
+  size_t off, len; /* the step's text in the key: a mapping key, or "[i]" */
+  long index;      /* -1: a mapping key; else the list index */
+} sc_ykey_step;
+enum { SC_YKEY_MAX_STEPS = 64 };
+
+/* Splits key (len bytes) into at most max steps. 0, or -1 with *bad the
+ * offset of the fault in key and why saying what is wrong and allowed. */
+int sc_ykey_parse(const char *key, size_t len, sc_ykey_step *steps, size_t max, size_t *nsteps, size_t *bad,
+                  char *why, size_t whylen);
+
+/* One step from node: the child it names, or NULL with why ("'C' is not a
+ * mapping", "index 5 is out of range: breakage.events has 2 elements
+ * (indices 0 to 1)", "no key 'x'"). key is the whole key the step is of. */
+sc_ynode *sc_ynode_step(const sc_ynode *node, const char *key, const sc_ykey_step *step, const sc_ykey_step *prev,
+                        char *why, size_t whylen);
+
+/* Follows key from root as far as it goes: the node the whole key names,
+ * or NULL, with *deepest (may be NULL) the last node reached (root when
+ * none) and why (may be NULL) the reason it stopped. A malformed key names
+ * nothing. */
+sc_ynode *sc_ynode_at(const sc_ynode *root, const char *key, const sc_ynode **deepest, char *why, size_t whylen);
+
 /* A deep copy whose nodes all name `origin` (which the caller keeps alive). */
 sc_ynode *sc_ynode_clone(const sc_ynode *node, const char *origin);
 

@@ -202,6 +202,7 @@ typedef struct row {
   char reason[1024];
   double wall, dist, sum_error, drift;
   long steps, rhs, events;
+  json_t *observables; /* summary.json's "observables" (owned), or NULL */
 } row;
 
 static void read_row(const sc_sweep_member *m, int exit_status, row *r) {
@@ -229,6 +230,8 @@ static void read_row(const sc_sweep_member *m, int exit_status, row *r) {
     double d = 0;
     json_object_foreach(json_object_get(j, "mass_drift_relative"), k, v) d = fmax(d, fabs(json_number_value(v)));
     r->drift = d;
+    json_t *obs = json_object_get(j, "observables");
+    if (json_is_object(obs)) r->observables = json_incref(obs);
     if (r->exit == SC_MEMBER_NOT_RUN) r->exit = (int)json_integer_value(json_object_get(j, "exit_status"));
     json_decref(j);
   } else {
@@ -272,6 +275,52 @@ static const char *member_status(int exit_status) {
   return exit_status == 0 ? "completed" : exit_status >= 128 ? "interrupted" : exit_status < 0 ? "not run" : "failed";
 }
 
+/* What sweep.csv shows of member m's value of varied key k: the label the
+ * sweep file gives it, else the value when it is a scalar (without the
+ * quotes of a quoted string); a mapping or a list only in sweep.json. */
+static const char *key_cell(const sc_sweep_member *m, size_t k, char *buf, size_t len) {
+  const char *v = m->values[k], *l = m->labels[k];
+  if (strcmp(l, v)) return l;
+  if (v[0] == '[' || v[0] == '{') return "";
+  const size_t n = strlen(v);
+  if (n >= 2 && v[0] == '\'' && v[n - 1] == '\'') {
+    snprintf(buf, len, "%.*s", (int)(n - 2), v + 1);
+    return buf;
+  }
+  return v;
+}
+
+/* The reductions of an observable, as summary.json names them; sweep.csv's
+ * columns NAME (the final value), NAME.min, ... */
+static const char *const reductions[] = {"final", "min", "max", "t_min", "t_max", "t90"};
+enum { NRED = sizeof reductions / sizeof reductions[0] };
+
+/* The observables' names over every member, in the order the first member
+ * that has each lists them (caller frees the array, not the names). */
+static const char **observable_names(const sc_sweep *sw, const row *rows, size_t *n) {
+  size_t cap = 0;
+  *n = 0;
+  for (size_t i = 0; i < sw->nmembers; i++) cap += rows[i].observables ? json_object_size(rows[i].observables) : 0;
+  const char **names = calloc(cap + 1, sizeof *names);
+  if (!names) return NULL;
+  for (size_t i = 0; i < sw->nmembers; i++) {
+    const char *k;
+    json_t *v;
+    json_object_foreach(rows[i].observables, k, v) {
+      size_t q = 0;
+      while (q < *n && strcmp(names[q], k)) q++;
+      if (q == *n) names[(*n)++] = k;
+    }
+  }
+  return names;
+}
+
+/* An observable's reduction in a row: NAN when the member has none. */
+static double reduction(const row *r, const char *name, int q) {
+  const json_t *v = json_object_get(json_object_get(r->observables, name), reductions[q]);
+  return json_is_number(v) ? json_number_value(v) : NAN;
+}
+
 static int write_tables(const sc_sweep *sw, const row *rows, const char *const *sets, size_t nsets, char *err,
                         size_t errlen) {
   char path[4096], tmp[4200];
@@ -283,14 +332,32 @@ static int write_tables(const sc_sweep *sw, const row *rows, const char *const *
     snprintf(err, errlen, "%s: cannot write: %s", tmp, strerror(errno));
     return -1;
   }
+  size_t nobs;
+  const char **obs = observable_names(sw, rows, &nobs);
+  if (!obs) {
+    fclose(f);
+    remove(tmp);
+    snprintf(err, errlen, "out of memory");
+    return -1;
+  }
   fputs("member", f);
   for (size_t k = 0; k < sw->nkeys; k++) fputc(',', f), csv_field(f, sw->keys[k]);
-  fputs(",status,exit,reason,dir,wall_s,steps,rhs_evals,segregation_distance,max_sum_error,max_mass_drift,events\n", f);
+  fputs(",status,exit,reason,dir,wall_s,steps,rhs_evals,segregation_distance,max_sum_error,max_mass_drift,events", f);
+  for (size_t o = 0; o < nobs; o++)
+    for (int q = 0; q < NRED; q++) {
+      char col[512];
+      snprintf(col, sizeof col, q ? "%s.%s" : "%s", obs[o], reductions[q]);
+      fputc(',', f), csv_field(f, col);
+    }
+  fputc('\n', f);
   for (size_t i = 0; i < sw->nmembers; i++) {
     const row *r = &rows[i];
     const sc_sweep_member *m = &sw->members[i];
     csv_field(f, m->name);
-    for (size_t k = 0; k < sw->nkeys; k++) fputc(',', f), csv_field(f, m->values[k]);
+    for (size_t k = 0; k < sw->nkeys; k++) {
+      char buf[4096];
+      fputc(',', f), csv_field(f, key_cell(m, k, buf, sizeof buf));
+    }
     fprintf(f, ",%s,%d,", member_status(r->exit), r->exit);
     csv_field(f, r->reason);
     fprintf(f, ",members/");
@@ -300,8 +367,12 @@ static int write_tables(const sc_sweep *sw, const row *rows, const char *const *
     csv_num(f, r->dist);
     csv_num(f, r->sum_error);
     csv_num(f, r->drift);
-    fprintf(f, ",%ld\n", r->events);
+    fprintf(f, ",%ld", r->events);
+    for (size_t o = 0; o < nobs; o++)
+      for (int q = 0; q < NRED; q++) csv_num(f, reduction(r, obs[o], q));
+    fputc('\n', f);
   }
+  free(obs);
   if ((ferror(f) | fclose(f)) || rename(tmp, path)) {
     remove(tmp);
     snprintf(err, errlen, "%s: cannot write", path);
@@ -315,8 +386,11 @@ static int write_tables(const sc_sweep *sw, const row *rows, const char *const *
   for (size_t i = 0; i < sw->nmembers; i++) {
     const row *r = &rows[i];
     const sc_sweep_member *m = &sw->members[i];
-    json_t *vals = json_object();
-    for (size_t k = 0; k < sw->nkeys; k++) json_object_set_new(vals, sw->keys[k], json_string(m->values[k]));
+    json_t *vals = json_object(), *labels = json_object();
+    for (size_t k = 0; k < sw->nkeys; k++) {
+      json_object_set_new(vals, sw->keys[k], json_string(m->values[k]));
+      if (strcmp(m->labels[k], m->values[k])) json_object_set_new(labels, sw->keys[k], json_string(m->labels[k]));
+    }
     char dir[4096];
     snprintf(dir, sizeof dir, "members/%s", m->name);
     json_t *o = json_pack("{s:s, s:o, s:s, s:i, s:s, s:s, s:I, s:I, s:I}", "member", m->name, "values", vals,
@@ -326,6 +400,8 @@ static int write_tables(const sc_sweep *sw, const row *rows, const char *const *
     const char *nk[] = {"wall_s", "segregation_distance", "max_sum_error", "max_mass_drift"};
     const double nv[] = {r->wall, r->dist, r->sum_error, r->drift};
     for (int q = 0; q < 4; q++) json_object_set_new(o, nk[q], isnan(nv[q]) ? json_null() : json_real(nv[q]));
+    json_object_set_new(o, "labels", labels);
+    if (r->observables) json_object_set(o, "observables", r->observables);
     json_array_append_new(members, o);
     ncompleted += r->exit == 0;
   }
@@ -374,6 +450,105 @@ static int label_index(const sc_sweep *sw, const row *rows, size_t i, int k, int
   }
   *count = n;
   return idx;
+}
+
+/* A value as a number, or NAN when it is not one (a list, a word). */
+static double number_of(const char *text) {
+  char *end;
+  const double v = strtod(text, &end);
+  return *text && !*end && isfinite(v) ? v : NAN;
+}
+
+/* DIR/plots/<y>_vs_<x>.png: plot.y (the final value of an observable, or
+ * the final segregation distance) of every completed member against its
+ * value of plot.x, a line per value of plot.series. x numeric when every
+ * member's value is a number; else the values (or labels) side by side in
+ * order of appearance, each point named. */
+static int draw_outcome(const sc_sweep *sw, const row *rows, const char *dir, char *err, size_t errlen) {
+  const int kx = sw->plot_x, ks = sw->plot_series;
+  const int is_dist = !strcmp(sw->plot_y, "segregation_distance");
+  int numeric = 1, nx = 0, nser = 1;
+  for (size_t i = 0; i < sw->nmembers; i++)
+    if (!rows[i].exit && isnan(number_of(sw->members[i].values[kx]))) numeric = 0;
+  const size_t n = sw->nmembers;
+  double *x = calloc(2 * n + 1, sizeof *x), *y = x ? x + n : NULL;
+  int *ser = calloc(n + 1, sizeof *ser);
+  const char **plabel = calloc(n + 1, sizeof *plabel);
+  sc_plot_series *series = calloc(n + 1, sizeof *series);
+  char (*names)[160] = calloc(n + 1, sizeof *names);
+  int rc = 0;
+  if (!x || !ser || !plabel || !series || !names) {
+    snprintf(err, errlen, "out of memory");
+    rc = -1;
+  }
+  /* the completed members with a value, ordered by series and then x */
+  size_t np = 0;
+  size_t *order = rc ? NULL : calloc(n + 1, sizeof *order);
+  if (!rc && !order) snprintf(err, errlen, "out of memory"), rc = -1;
+  for (size_t i = 0; !rc && i < n; i++) {
+    const double v = is_dist ? rows[i].dist : reduction(&rows[i], sw->plot_y, 0);
+    if (rows[i].exit || isnan(v)) continue;
+    x[i] = numeric ? number_of(sw->members[i].values[kx]) : (double)label_index(sw, rows, i, kx, &nx);
+    y[i] = v;
+    ser[i] = ks >= 0 ? label_index(sw, rows, i, ks, &nser) : 0;
+    size_t q = np++;
+    for (; q > 0 && (ser[order[q - 1]] > ser[i] || (ser[order[q - 1]] == ser[i] && x[order[q - 1]] > x[i])); q--)
+      order[q] = order[q - 1];
+    order[q] = i;
+  }
+  if (!rc && np == 0) {
+    snprintf(err, errlen, "plot.y: no completed member has %s%s in its summary.json", sw->plot_y,
+             is_dist ? "" : " among its observables");
+    rc = -1;
+  }
+  /* the points in order, one series after another, gathered into xs, ys */
+  double *xs = rc ? NULL : calloc(2 * np + 1, sizeof *xs), *ys = xs ? xs + np : NULL;
+  if (!rc && !xs) snprintf(err, errlen, "out of memory"), rc = -1;
+  int ns = 0;
+  for (size_t p = 0; !rc && p < np; p++) {
+    const size_t i = order[p];
+    xs[p] = x[i], ys[p] = y[i];
+    plabel[p] = sw->members[i].labels[kx];
+    if (p == 0 || ser[order[p - 1]] != ser[i]) {
+      /* a line's legend: its label, or <last key part>=<value> as in member names */
+      const sc_sweep_member *m = &sw->members[i];
+      const char *last = ks >= 0 ? strrchr(sw->keys[ks], '.') : NULL;
+      if (ks < 0) snprintf(names[ns], sizeof names[ns], "members");
+      else if (strcmp(m->labels[ks], m->values[ks])) snprintf(names[ns], sizeof names[ns], "%s", m->labels[ks]);
+      else snprintf(names[ns], sizeof names[ns], "%s=%s", last ? last + 1 : sw->keys[ks], m->values[ks]);
+      /* categories are named at the points of the first line */
+      series[ns] = (sc_plot_series){names[ns], 0, &xs[p], &ys[p], !numeric && ns == 0 ? &plabel[p] : NULL};
+      ns++;
+    }
+    series[ns - 1].n++;
+  }
+  if (!rc) {
+    char png[4700], fname[600], title[600], ylabel[300];
+    size_t k = 0;
+    /* the file name from y and x: brackets dropped, anything unsafe as '_' */
+    char yx[560];
+    snprintf(yx, sizeof yx, "%s_vs_%s", sw->plot_y, sw->keys[kx]);
+    for (const char *c = yx; *c && k + 1 < sizeof fname; c++)
+      if (*c != '[' && *c != ']')
+        fname[k++] = (*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9') ||
+                             strchr("._+-=", *c)
+                         ? *c
+                         : '_';
+    fname[k] = 0;
+    snprintf(png, sizeof png, "%s/%s.png", dir, fname);
+    snprintf(title, sizeof title, "sweep %s: %s against %s%s%s", sw->name, sw->plot_y, sw->keys[kx],
+             ks >= 0 ? ", a line per " : "", ks >= 0 ? sw->keys[ks] : "");
+    snprintf(ylabel, sizeof ylabel, "%s (final)", sw->plot_y);
+    if (sc_plot_linear(png, title, sw->keys[kx], ylabel, series, ns, err, errlen)) rc = -1;
+  }
+  free(xs);
+  free(order);
+  free(x);
+  free(ser);
+  free(plabel);
+  free(series);
+  free(names);
+  return rc;
 }
 
 /* DIR/plots/segregation_distance.png: every completed member's curve;
@@ -444,6 +619,7 @@ static int draw_pictures(const sc_sweep *sw, const row *rows, char *err, size_t 
              sw->plot_cols >= 0 ? "; columns: " : "", sw->plot_cols >= 0 ? sw->keys[sw->plot_cols] : "");
     if (sc_plot_small_multiples(png, title, species, panels, n, nrows, ncols, err, errlen)) rc = -1;
   }
+  if (!rc && sw->plot_y) rc = draw_outcome(sw, rows, dir, err, errlen);
   free(dirs);
   free(labels);
   free(panels);
@@ -508,6 +684,7 @@ int sc_sweep_execute(const sc_sweep *sw, const sc_sweep_options *o, char *err, s
     if (!rc || rc == SC_ERR_RUN)
       if (stopping(o->stop)) rc = 128 + (int)*o->stop; /* a later run of the sweep goes on from here */
   }
+  for (size_t i = 0; i < sw->nmembers; i++) json_decref(rows[i].observables);
   free(status);
   free(todo);
   free(rows);
