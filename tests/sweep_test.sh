@@ -209,17 +209,20 @@ assert m["labels"] == {"initial.phi": "large_rich"} and m["values"]["initial.phi
 check "zip: a labelled key shows its label in sweep.csv, its value and label in sweep.json ($(tail -1 py.err))" '[ ! -s py.err ]'
 
 # ---- pictures: the distance of every member, the small multiples of one species ----
+# (and the final distance against a key whose values are lists: side by side, named by their labels)
 cat >> cases/zip.yaml <<'YAML'
-plot: {species: small, columns: initial.phi}
+plot: {species: small, columns: initial.phi, y: segregation_distance, x: initial.phi}
 YAML
-"$SEGCRUSH" sweep cases/zip.yaml --out zip --plot --quiet 2> plot.stderr
+SEGCRUSH_PLOT_TEXT_LOG=$work/zip_text.log "$SEGCRUSH" sweep cases/zip.yaml --out zip --plot --quiet 2> plot.stderr
 rc=$?
+check "plot.x of list values: the places named by the labels in order ($(grep xtick zip_text.log | cut -f4 | tr '\n' ' '))" \
+  '[ "$(grep "	xtick	" zip_text.log | cut -f4 | tr "\n" " ")" = "even small_rich large_rich " ]'
 pngs=0
-for f in zip/plots/segregation_distance.png zip/plots/small_multiples_small.png; do
+for f in zip/plots/segregation_distance.png zip/plots/small_multiples_small.png zip/plots/segregation_distance_vs_initial.phi.png; do
   [ "$(head -c 4 "$f" 2> /dev/null | od -An -c | tr -d ' ')" = "211PNG" ] && pngs=$((pngs + 1))
 done
-check "--plot: segregation_distance.png and small_multiples_small.png (rc $rc, $pngs of 2; $(cat plot.stderr))" \
-  '[ $rc -eq 0 ] && [ $pngs -eq 2 ]'
+check "--plot: segregation_distance.png, small_multiples_small.png, segregation_distance_vs_initial.phi.png (rc $rc, $pngs of 3; $(cat plot.stderr))" \
+  '[ $rc -eq 0 ] && [ $pngs -eq 3 ]'
 cat > cases/plot_bad.yaml <<'YAML'
 name: p
 scene: sub/base.yaml

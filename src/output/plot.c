@@ -35,6 +35,8 @@ typedef struct line_axes {
   double x0, x1, y0, y1;
   int legend;
   int width, height;
+  const char *const *xnames; /* NULL, or nxnames names written under x = 0, 1, ... instead of numbers */
+  int nxnames;
 } line_axes;
 
 static const char *const marks[] = {"#(840)", "#(841)", "#(842)", "#(844)", "#(851)", "#(852)", "#(853)", "#(854)"};
@@ -106,9 +108,21 @@ static int draw_lines(const char *path, const char *title, const char *xlabel, c
   } else {
     /* f: fixed-point tick labels, without the (x10^k) factor above the
      * axis that the page's top edge clips; the y label clear of them */
-    plbox(a->logx ? "bclnst" : "bcnstf", 0, 0, "bcnstvf", 0, 0);
+    plbox(a->xnames ? "bct" : a->logx ? "bclnst" : "bcnstf", a->xnames ? 1 : 0, 0, "bcnstvf", 0, 0);
     pt_lab(xlabel, NULL, title);
     pt_ylabel_at(ylabel, 6.5);
+    if (a->xnames) {
+      /* each name under its place, within the room between its neighbours */
+      double vx0, vx1, vy0, vy1;
+      pt_viewport(&vx0, &vx1, &vy0, &vy1);
+      const double room = 0.95 * (vx1 - vx0) / (xmax - xmin);
+      for (int k = 0; k < a->nxnames; k++) {
+        char out[PT_MAX];
+        pt_shorten(a->xnames[k], room, out);
+        plmtex("b", 1.6, (k - xmin) / (xmax - xmin), 0.5, out);
+        pt_log(room, pt_strl(out), "xtick", out);
+      }
+    }
   }
   enum { MAX_LEGEND = 32 };
   int opt[MAX_LEGEND], tcol[MAX_LEGEND], lcol[MAX_LEGEND], lsty[MAX_LEGEND], scol[MAX_LEGEND], snum[MAX_LEGEND];
@@ -193,29 +207,32 @@ static int draw_lines(const char *path, const char *title, const char *xlabel, c
  * no yellow), and each line its own dash pattern and symbol as well, so they
  * stay apart in grey; the legend outside the axes */
 static int plot_lines(const char *path, const char *title, const char *xlabel, const char *ylabel,
-                      const sc_plot_series *series, int nseries, int logx, int logy, char *err, size_t errlen) {
+                      const sc_plot_series *series, int nseries, int logx, int logy, const char *const *xnames,
+                      int nxnames, char *err, size_t errlen) {
   static const unsigned char okabe_ito[7][3] = {{0, 0, 0},     {230, 159, 0}, {86, 180, 233}, {0, 158, 115},
                                                 {0, 114, 178}, {213, 94, 0},  {204, 121, 167}};
   line_style style[16];
   const int n = nseries < 16 ? nseries : 16;
   for (int s = 0; s < n; s++) style[s] = (line_style){16 + s % 7, 1 + s % 4, 2, marks[s % 8], 1};
-  const line_axes a = {.logx = logx, .logy = logy, .legend = LEGEND_OUTSIDE, .width = 1000, .height = 720};
+  const line_axes a = {.logx = logx, .logy = logy, .legend = LEGEND_OUTSIDE, .width = 1000, .height = 720,
+                       .xnames = xnames, .nxnames = nxnames};
   return draw_lines(path, title, xlabel, ylabel, series, style, n, &a, okabe_ito, 7, err, errlen);
 }
 
 int sc_plot_loglog(const char *path, const char *title, const char *xlabel, const char *ylabel,
                    const sc_plot_series *series, int nseries, char *err, size_t errlen) {
-  return plot_lines(path, title, xlabel, ylabel, series, nseries, 1, 1, err, errlen);
+  return plot_lines(path, title, xlabel, ylabel, series, nseries, 1, 1, NULL, 0, err, errlen);
 }
 
 int sc_plot_semilogx(const char *path, const char *title, const char *xlabel, const char *ylabel,
                      const sc_plot_series *series, int nseries, char *err, size_t errlen) {
-  return plot_lines(path, title, xlabel, ylabel, series, nseries, 1, 0, err, errlen);
+  return plot_lines(path, title, xlabel, ylabel, series, nseries, 1, 0, NULL, 0, err, errlen);
 }
 
 int sc_plot_linear(const char *path, const char *title, const char *xlabel, const char *ylabel,
-                   const sc_plot_series *series, int nseries, char *err, size_t errlen) {
-  return plot_lines(path, title, xlabel, ylabel, series, nseries, 0, 0, err, errlen);
+                   const sc_plot_series *series, int nseries, const char *const *xnames, int nxnames, char *err,
+                   size_t errlen) {
+  return plot_lines(path, title, xlabel, ylabel, series, nseries, 0, 0, xnames, nxnames, err, errlen);
 }
 
 /* n colours along viridis, dark to light, stopping short of its pale yellow

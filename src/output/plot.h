@@ -25,9 +25,11 @@ int sc_plot_loglog(const char *path, const char *title, const char *xlabel, cons
 int sc_plot_semilogx(const char *path, const char *title, const char *xlabel, const char *ylabel,
                      const sc_plot_series *series, int nseries, char *err, size_t errlen);
 
-/* The same on linear axes, e.g. a sweep's outcome against a varied key. */
+/* The same on linear axes, e.g. a sweep's outcome against a varied key;
+ * with xnames (else NULL), x = 0 .. nxnames-1 are places named by them. */
 int sc_plot_linear(const char *path, const char *title, const char *xlabel, const char *ylabel,
-                   const sc_plot_series *series, int nseries, char *err, size_t errlen);
+                   const sc_plot_series *series, int nseries, const char *const *xnames, int nxnames, char *err,
+                   size_t errlen);
 
 typedef struct sc_plot_options {
   /* 0 (the default): every map's colour bar spans that species' own range

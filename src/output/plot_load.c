@@ -22,9 +22,10 @@ int sc_plot_semilogx(const char *path, const char *title, const char *xlabel, co
 }
 
 int sc_plot_linear(const char *path, const char *title, const char *xlabel, const char *ylabel,
-                   const sc_plot_series *series, int nseries, char *err, size_t errlen) {
+                   const sc_plot_series *series, int nseries, const char *const *xnames, int nxnames, char *err,
+                   size_t errlen) {
   const sc_plot_module *m = plot_module(path, err, errlen);
-  return m ? m->linear(path, title, xlabel, ylabel, series, nseries, err, errlen) : -1;
+  return m ? m->linear(path, title, xlabel, ylabel, series, nseries, xnames, nxnames, err, errlen) : -1;
 }
 
 int sc_plot_run(const char *run_dir, const sc_config *cfg, const char *other_dir, const sc_config *other,

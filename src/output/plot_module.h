@@ -26,7 +26,8 @@ typedef struct sc_plot_module {
   int (*sweep_distance)(const char *png, const char *title, const char *const *dirs, const char *const *labels,
                         int ndirs, char *err, size_t errlen);
   int (*linear)(const char *path, const char *title, const char *xlabel, const char *ylabel,
-                const sc_plot_series *series, int nseries, char *err, size_t errlen);
+                const sc_plot_series *series, int nseries, const char *const *xnames, int nxnames, char *err,
+                size_t errlen);
 } sc_plot_module;
 
 #endif

@@ -463,7 +463,7 @@ static double number_of(const char *text) {
  * the final segregation distance) of every completed member against its
  * value of plot.x, a line per value of plot.series. x numeric when every
  * member's value is a number; else the values (or labels) side by side in
- * order of appearance, each point named. */
+ * order of appearance, named under the axis. */
 static int draw_outcome(const sc_sweep *sw, const row *rows, const char *dir, char *err, size_t errlen) {
   const int kx = sw->plot_x, ks = sw->plot_series;
   const int is_dist = !strcmp(sw->plot_y, "segregation_distance");
@@ -473,11 +473,11 @@ static int draw_outcome(const sc_sweep *sw, const row *rows, const char *dir, ch
   const size_t n = sw->nmembers;
   double *x = calloc(2 * n + 1, sizeof *x), *y = x ? x + n : NULL;
   int *ser = calloc(n + 1, sizeof *ser);
-  const char **plabel = calloc(n + 1, sizeof *plabel);
+  const char **xnames = calloc(n + 1, sizeof *xnames); /* x not numeric: the places' names */
   sc_plot_series *series = calloc(n + 1, sizeof *series);
   char (*names)[160] = calloc(n + 1, sizeof *names);
   int rc = 0;
-  if (!x || !ser || !plabel || !series || !names) {
+  if (!x || !ser || !xnames || !series || !names) {
     snprintf(err, errlen, "out of memory");
     rc = -1;
   }
@@ -489,6 +489,7 @@ static int draw_outcome(const sc_sweep *sw, const row *rows, const char *dir, ch
     const double v = is_dist ? rows[i].dist : reduction(&rows[i], sw->plot_y, 0);
     if (rows[i].exit || isnan(v)) continue;
     x[i] = numeric ? number_of(sw->members[i].values[kx]) : (double)label_index(sw, rows, i, kx, &nx);
+    if (!numeric) xnames[(int)x[i]] = sw->members[i].labels[kx];
     y[i] = v;
     ser[i] = ks >= 0 ? label_index(sw, rows, i, ks, &nser) : 0;
     size_t q = np++;
@@ -508,7 +509,6 @@ static int draw_outcome(const sc_sweep *sw, const row *rows, const char *dir, ch
   for (size_t p = 0; !rc && p < np; p++) {
     const size_t i = order[p];
     xs[p] = x[i], ys[p] = y[i];
-    plabel[p] = sw->members[i].labels[kx];
     if (p == 0 || ser[order[p - 1]] != ser[i]) {
       /* a line's legend: its label, or <last key part>=<value> as in member names */
       const sc_sweep_member *m = &sw->members[i];
@@ -516,8 +516,7 @@ static int draw_outcome(const sc_sweep *sw, const row *rows, const char *dir, ch
       if (ks < 0) snprintf(names[ns], sizeof names[ns], "members");
       else if (strcmp(m->labels[ks], m->values[ks])) snprintf(names[ns], sizeof names[ns], "%s", m->labels[ks]);
       else snprintf(names[ns], sizeof names[ns], "%s=%s", last ? last + 1 : sw->keys[ks], m->values[ks]);
-      /* categories are named at the points of the first line */
-      series[ns] = (sc_plot_series){names[ns], 0, &xs[p], &ys[p], !numeric && ns == 0 ? &plabel[p] : NULL};
+      series[ns] = (sc_plot_series){names[ns], 0, &xs[p], &ys[p], NULL};
       ns++;
     }
     series[ns - 1].n++;
@@ -539,13 +538,13 @@ static int draw_outcome(const sc_sweep *sw, const row *rows, const char *dir, ch
     snprintf(title, sizeof title, "sweep %s: %s against %s%s%s", sw->name, sw->plot_y, sw->keys[kx],
              ks >= 0 ? ", a line per " : "", ks >= 0 ? sw->keys[ks] : "");
     snprintf(ylabel, sizeof ylabel, "%s (final)", sw->plot_y);
-    if (sc_plot_linear(png, title, sw->keys[kx], ylabel, series, ns, err, errlen)) rc = -1;
+    if (sc_plot_linear(png, title, sw->keys[kx], ylabel, series, ns, numeric ? NULL : xnames, nx, err, errlen)) rc = -1;
   }
   free(xs);
   free(order);
   free(x);
   free(ser);
-  free(plabel);
+  free(xnames);
   free(series);
   free(names);
   return rc;
