@@ -293,6 +293,7 @@ static sc_status read_top(sc_read_ctx *c, sc_sweep *s, const sc_ynode *tree, con
 static sc_status check_plot_y(sc_read_ctx *c, const sc_sweep *s, const sweep_nodes *nd) {
   if (!s->plot_y || !strcmp(s->plot_y, "segregation_distance")) return SC_OK;
   char names[512] = "";
+  int listed = 0; /* some member scene has an observe: list */
   for (size_t j = 0; j < s->nmembers; j++) {
     const sc_ynode *obs = s->members[j].scene ? sc_ynode_at(s->members[j].scene->tree, "observe", NULL, NULL, 0) : NULL;
     if (!obs || obs->kind != SC_YSEQ) continue;
@@ -300,13 +301,13 @@ static sc_status check_plot_y(sc_read_ctx *c, const sc_sweep *s, const sweep_nod
       const sc_ynode *nm = sc_ynode_get(obs->items[i], "name");
       if (!nm || nm->kind != SC_YSCALAR) continue;
       if (!strcmp(nm->text, s->plot_y)) return SC_OK;
-      if (j == 0) snprintf(names + strlen(names), sizeof names - strlen(names), ", %s", nm->text);
+      if (!listed) snprintf(names + strlen(names), sizeof names - strlen(names), ", %s", nm->text);
     }
-    if (j + 1 == s->nmembers)
-      return FAIL_AT(c, sc_ynode_get(nd->plot, "y"), "plot.y: '%s' is observed by no member (allowed: "
-                     "segregation_distance%s)", s->plot_y, names);
+    listed = 1;
   }
-  return SC_OK;
+  if (!listed) return SC_OK;
+  return FAIL_AT(c, sc_ynode_get(nd->plot, "y"), "plot.y: '%s' is observed by no member (allowed: segregation_distance%s)",
+                 s->plot_y, names);
 }
 
 /* The overrides and generated name of grid/zip combination idx. */
