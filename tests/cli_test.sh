@@ -121,7 +121,8 @@ good_scene | expect_error set_index_negative "--set species.sizes[-1]:1:14" "neg
 good_scene | expect_error set_index_word "--set species.sizes[last]:1:14" "index [last] is not a whole number" --set 'species.sizes[last]=1.1'
 good_scene | expect_error set_index_scalar "--set params.C[0]:1:8" "'C' is not a list (it has no element [0])" --set 'params.C[0]=1'
 good_scene | expect_error set_index_nolist "--set breakage.events[0].fraction:1:10" "breakage.events is not given" --set 'breakage.events[0].fraction=0.1'
-layered_scene | expect_error set_index_value "--set initial.layers[0].top:1:1" "initial.layers[].top must be > 0 and <= 1 (got 2)" --set 'initial.layers[0].top=2'
+layered_scene | expect_error set_index_unknown "--set initial.layers[1].tip:1:1" "in initial.layers[1]: unknown key 'tip' (allowed: top, phi)" --set 'initial.layers[1].tip=1'
+layered_scene | expect_error set_index_value "--set initial.layers[0].top:1:1" "initial.layers[0].top must be > 0 and <= 1 (got 2)" --set 'initial.layers[0].top=2'
 # ... and one element changed alone: a layer's top and a size
 layered_scene > layered.yaml
 "$SEGCRUSH" run layered.yaml --out runL --quiet --set 'initial.layers[0].top=0.3' --set 'species.sizes[2]=1.1' || bad "indexed --set run"

@@ -100,6 +100,11 @@ static sc_status check_number(sc_read_ctx *c, const key_spec *k, const char *pat
 
 /* ---- the generic pass over the key table ---- */
 
+/* path: the key table's path of map (list entries as "[]"); shown: the
+ * same with each entry's index, as errors name it (initial.layers[1]) */
+static sc_status check_map(sc_read_ctx *c, sc_ynode *map, const char *path, const char *shown);
+
+/* path: the value's key as errors name it (shown) */
 static sc_status check_value(sc_read_ctx *c, const key_spec *k, sc_ynode *v, const char *path) {
   switch (k->type) {
     case K_STR:
@@ -129,7 +134,7 @@ static sc_status check_value(sc_read_ctx *c, const key_spec *k, sc_ynode *v, con
     case K_NUMLIST:
       if (v->kind != SC_YSEQ) return FAIL_AT(c, v, "%s must be a list of numbers, e.g. [1, 1.5]", path);
       for (size_t i = 0; i < v->len; i++) {
-        char ip[160];
+        char ip[200];
         snprintf(ip, sizeof ip, "%s[%zu]", path, i);
         sc_status s = check_number(c, k, ip, v->items[i], 0);
         if (s) return s;
@@ -147,7 +152,7 @@ static sc_status check_value(sc_read_ctx *c, const key_spec *k, sc_ynode *v, con
         const sc_ynode *row = v->items[i];
         if (row->kind != SC_YSEQ) return FAIL_AT(c, row, "%s row %zu must be a list of numbers", path, i + 1);
         for (size_t j = 0; j < row->len; j++) {
-          char ip[160];
+          char ip[200];
           snprintf(ip, sizeof ip, "%s[%zu][%zu]", path, i, j);
           sc_status s = check_number(c, k, ip, row->items[j], 0);
           if (s) return s;
@@ -156,15 +161,16 @@ static sc_status check_value(sc_read_ctx *c, const key_spec *k, sc_ynode *v, con
       return SC_OK;
     case K_MAP:
       if (v->kind != SC_YMAP) return FAIL_AT(c, v, "%s must be a mapping of keys", path);
-      return sc_scene_check_map(c, v, k->path);
+      return check_map(c, v, k->path, path);
     case K_MAPLIST: {
       if (v->kind != SC_YSEQ || v->len == 0)
         return FAIL_AT(c, v, "%s must be a non-empty list of mappings", path);
-      char ip[160];
+      char ip[160], shown[200];
       snprintf(ip, sizeof ip, "%s[]", k->path);
       for (size_t i = 0; i < v->len; i++) {
         if (v->items[i]->kind != SC_YMAP) return FAIL_AT(c, v->items[i], "%s[%zu] must be a mapping", path, i);
-        sc_status s = sc_scene_check_map(c, v->items[i], ip);
+        snprintf(shown, sizeof shown, "%s[%zu]", path, i);
+        sc_status s = check_map(c, v->items[i], ip, shown);
         if (s) return s;
       }
       return SC_OK;
@@ -173,16 +179,24 @@ static sc_status check_value(sc_read_ctx *c, const key_spec *k, sc_ynode *v, con
   return SC_OK;
 }
 
-sc_status sc_scene_check_map(sc_read_ctx *c, sc_ynode *map, const char *path) {
-  char allowed[512];
+sc_status sc_scene_check_map(sc_read_ctx *c, sc_ynode *map, const char *path) { return check_map(c, map, path, path); }
+
+/* shown + "." + key, as errors name it */
+static void shown_key(char *buf, size_t len, const char *shown, const char *key) {
+  snprintf(buf, len, "%s%s%s", shown, shown[0] ? "." : "", key);
+}
+
+static sc_status check_map(sc_read_ctx *c, sc_ynode *map, const char *path, const char *shown) {
+  char allowed[512], sk[128];
   for (size_t i = 0; i < map->len; i++) {
     const key_spec *k = sc_scene_find_key(path, map->keys[i]);
     if (!k) {
       sc_scene_allowed_keys(path, allowed, sizeof allowed);
       return sc_scene_failf(c, map->items[i]->origin, map->key_line[i], map->key_col[i], "%s%s%sunknown key '%s' (allowed: %s)",
-                   path[0] ? "in " : "", path, path[0] ? ": " : "", map->keys[i], allowed);
+                   shown[0] ? "in " : "", shown, shown[0] ? ": " : "", map->keys[i], allowed);
     }
-    sc_status s = check_value(c, k, map->items[i], k->path);
+    shown_key(sk, sizeof sk, shown, map->keys[i]);
+    sc_status s = check_value(c, k, map->items[i], sk);
     if (s) return s;
   }
   /* required keys, defaults, maps created so that their defaults appear */
@@ -200,7 +214,7 @@ sc_status sc_scene_check_map(sc_read_ctx *c, sc_ynode *map, const char *path) {
     if (sc_ynode_find(map, name) >= 0) continue;
     if (k->flags & REQUIRED) {
       sc_scene_allowed_keys(path, allowed, sizeof allowed);
-      return FAIL_AT(c, map, "%s%s%smissing required key '%s'%s%s", pl ? "in " : "", path, pl ? ": " : "", name,
+      return FAIL_AT(c, map, "%s%s%smissing required key '%s'%s%s", pl ? "in " : "", shown, pl ? ": " : "", name,
                      k->help ? ": " : "", k->help ? k->help : "");
     }
     sc_ynode *d = NULL;
@@ -214,7 +228,8 @@ sc_status sc_scene_check_map(sc_read_ctx *c, sc_ynode *map, const char *path) {
       return FAIL_AT(c, map, "out of memory");
     }
     if (d->kind == SC_YMAP) {
-      sc_status s = sc_scene_check_map(c, d, k->path);
+      shown_key(sk, sizeof sk, shown, name);
+      sc_status s = check_map(c, d, k->path, sk);
       if (s) return s;
     }
   }
