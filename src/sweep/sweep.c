@@ -677,13 +677,13 @@ int sc_sweep_execute(const sc_sweep *sw, const sc_sweep_options *o, char *err, s
     for (size_t i = 0; i < sw->nmembers; i++) read_row(&sw->members[i], status[i], &rows[i]);
     if (write_tables(sw, rows, o->sets, o->nsets, err, errlen)) rc = SC_ERR_IO;
     if (!rc && o->plot && draw_pictures(sw, rows, err, errlen)) rc = SC_ERR_IO;
+    for (size_t i = 0; i < sw->nmembers; i++) json_decref(rows[i].observables);
     if (!rc)
       for (size_t i = 0; i < sw->nmembers; i++)
         if (rows[i].exit) rc = SC_ERR_RUN;
     if (!rc || rc == SC_ERR_RUN)
       if (stopping(o->stop)) rc = 128 + (int)*o->stop; /* a later run of the sweep goes on from here */
   }
-  for (size_t i = 0; i < sw->nmembers; i++) json_decref(rows[i].observables);
   free(status);
   free(todo);
   free(rows);
