@@ -2,7 +2,7 @@ add_library(sc_test_support STATIC support.c)
 target_include_directories(sc_test_support PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sc_test_support PUBLIC segcrush_core)
 
-foreach(t shortest bmatrix speed heun_parity invariants logistic failure jacobian ark_order netcdf parity_closed_form pressure_steady shock breakage rates triggers timeloop tribreak shearbox checkpoint stability nvector_ops ykey)
+foreach(t shortest bmatrix speed heun_parity invariants logistic failure jacobian ark_order netcdf parity_closed_form pressure_steady shock breakage rates triggers timeloop tribreak shearbox checkpoint stability nvector_ops)
   add_executable(test_${t} test_${t}.c)
   target_link_libraries(test_${t} PRIVATE sc_test_support)
   add_test(NAME ${t} COMMAND test_${t} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
@@ -26,6 +26,11 @@ add_test(NAME layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.sh)
 add_test(NAME resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.sh $<TARGET_FILE:segcrush>)
 add_test(NAME files COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/files_test.sh $<TARGET_FILE:segcrush>)
 add_test(NAME modules COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/modules_test.sh $<TARGET_FILE:segcrush>)
+
+# dotted keys with list indices: the resolver, and --set through it
+add_executable(test_ykey test_ykey.c)
+target_link_libraries(test_ykey PRIVATE sc_test_support)
+add_test(NAME ykey COMMAND test_ykey WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
 add_executable(test_hqr test_hqr.c)
 target_link_libraries(test_hqr PRIVATE sc_test_support)
