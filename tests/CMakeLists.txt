@@ -53,6 +53,11 @@ add_test(NAME resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.sh $<T
 add_test(NAME files COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/files_test.sh $<TARGET_FILE:segcrush>)
 add_test(NAME modules COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/modules_test.sh $<TARGET_FILE:segcrush>)
 
+# dotted keys with list indices: the resolver, and --set through it
+add_executable(test_ykey test_ykey.c)
+target_link_libraries(test_ykey PRIVATE sc_test_support)
+add_test(NAME ykey COMMAND test_ykey WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
 add_executable(test_hqr test_hqr.c)
 target_link_libraries(test_hqr PRIVATE sc_test_support)
 add_test(NAME hqr COMMAND test_hqr ${CMAKE_SOURCE_DIR}/cases/thesis)

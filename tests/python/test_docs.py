@@ -35,7 +35,7 @@ def test_worked_example(tmp_path):
     printed = [float(h) for h in re.findall(r"mean height at t = 2 is ([0-9.]+)", out.stdout)]
     assert len(printed) == 3, out.stdout
     want = [mean_height(tmp_path / "out" / "p0" / "members" / m / "column.csv", "large", 20)
-            for m in ("P0-0", "P0-0.25", "P0-0.5")]
+            for m in ("P0=0", "P0=0.25", "P0=0.5")]
     assert [round(w, 4) for w in want] == printed
     assert printed[0] > printed[1] > printed[2] > 0.5
     # the page quotes them to three digits
