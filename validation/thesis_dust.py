@@ -1,34 +1,39 @@
 #!/usr/bin/python3
 """Thesis section 4.5: what the thesis saw in the dust and could not explain.
 
-Runs the 25 ten-species cases of cases/thesis/ (Tables 4.1/4.2) three ways:
+Runs the 25 ten-species cases (Tables 4.1/4.2) as the sweep
+cases/thesis/batch.yaml, three ways:
   thesis_desc  the thesis' pressure form, species largest first (as the thesis
                numbers them and as the case files list them: the dust, s10, is
                the species not evolved, phi_10 = 1 - sum)
   total_desc   the total form (order-independent, model.md section 3)
   thesis_asc   the thesis' pressure form with the sizes listed smallest first
                (the dust evolved; s9, the next-smallest, taken as 1 - sum)
-and measures, for the dust (s10, size 1, in every variant):
+and reads, for the dust (s10, size 1, in every variant), what the sweep's
+scene observes (batch_base.yaml's observe: list) from sweep.csv, whose
+columns hold each observable's reductions:
   base0, base_end  dust fraction in the lowest cell at t = 0 and t = 2.4
   base_min, _max   its extremes over t (an overshoot or a first move the
                    wrong way shows as an extreme beyond base_end or base0)
   top_end          dust fraction in the highest cell at t = 2.4
-  t90              settling time: the first output time after which the base
-                   value stays within 10 % of |base_end - base0| of base_end
-  turns            reversals of the base value in time: a turn is counted when
-                   the value moves back from its running extreme by more than
-                   1e-3 (so round-off and sub-1e-3 wiggles are not counted)
+  t90              settling time (dust_base.t90): the first output time after
+                   which the base value stays within 10 % of |base_end - base0|
+                   of base_end
+  turns            reversals of the base value in time (from the observed
+                   series, observables.csv): a turn is counted when the value
+                   moves back from its running extreme by more than 1e-3 (so
+                   round-off and sub-1e-3 wiggles are not counted)
   top_minus_base   top_end - base_end
 Writes validation/out/thesis_dust/{dust.csv, RESULT.md, dust_base.png,
 dust_top_minus_base.png, fig4_8bc.png}. Needs build/segcrush and Debian's
 python3-matplotlib (scripts/install-deps). Uses only the standard library
-besides matplotlib. About 75 runs of 2-3 s each.
+besides matplotlib. Three sweeps of 25 runs at -j 2.
 
   /usr/bin/python3 validation/thesis_dust.py [--reuse]
 """
 import csv
-import glob
 import os
+import re
 import subprocess
 import sys
 
@@ -51,46 +56,52 @@ THESIS = {
 VARIANTS = ['thesis_desc', 'total_desc', 'thesis_asc']
 
 
-def sizes_of(path):
-    for line in open(path):
-        s = line.strip()
-        if s.startswith('sizes:'):
-            return [x.strip() for x in s.split('[', 1)[1].rsplit(']', 1)[0].split(',')]
-    raise SystemExit('%s: no species.sizes line' % path)
+def ascending_sweep():
+    """batch.yaml with every distribution listed smallest first (the dust, s10,
+    evolved; s9 taken as 1 - sum in the thesis form), the names kept with
+    their sizes, so that the observables still watch the same classes."""
+    src = os.path.join(ROOT, 'cases', 'thesis', 'batch.yaml')
+    out = []
+    for line in open(src):
+        m = re.match(r'(\s*- \{sizes: \[)([^\]]*)(\], law: .*)$', line.rstrip('\n'))
+        if m:
+            sz = [x.strip() for x in m.group(2).split(',')]
+            names = ['s%d' % (len(sz) - k) for k in range(len(sz))]
+            line = '%s%s], names: [%s%s\n' % (m.group(1), ', '.join(reversed(sz)), ', '.join(names), m.group(3))
+        elif line.startswith('scene:'):
+            line = 'scene: %s\n' % os.path.join(ROOT, 'cases', 'thesis', 'batch_base.yaml')
+        out.append(line)
+    path = os.path.join(OUT, 'batch_ascending.yaml')
+    with open(path, 'w') as f:
+        f.writelines(out)
+    return path
 
 
-def run(case, variant, reuse):
-    d = os.path.join(OUT, 'runs', variant, os.path.basename(case)[:-5])
-    if reuse and os.path.exists(os.path.join(d, 'column.csv')):
+def sweep(variant, reuse):
+    """The 25 cases as one sweep (cases/thesis/batch.yaml) in one variant; its directory."""
+    d = os.path.join(OUT, 'sweeps', variant)
+    if reuse and os.path.exists(os.path.join(d, 'sweep.csv')):
         return d
-    args = [SEG, 'run', case, '--quiet', '--out', d]
-    if variant == 'total_desc':
-        args += ['--set', 'flux.pressure=total']
-    else:
-        args += ['--set', 'flux.pressure=thesis']
-    if variant == 'thesis_asc':
-        sz = sizes_of(case)
-        names = ['s%d' % (len(sz) - k) for k in range(len(sz))]
-        args += ['--set', 'species.sizes=[%s]' % ', '.join(reversed(sz)),
-                 '--set', 'species.names=[%s]' % ', '.join(names)]
-    subprocess.run(args, check=True)
+    src = ascending_sweep() if variant == 'thesis_asc' else os.path.join(ROOT, 'cases', 'thesis', 'batch.yaml')
+    pressure = 'total' if variant == 'total_desc' else 'thesis'
+    subprocess.run([SEG, 'sweep', src, '--quiet', '--out', d, '-j', '2', '--set', 'flux.pressure=' + pressure],
+                   check=True)
     return d
 
 
-def read_dust(d):
-    """Times, dust at the base, dust at the top, and the terminal profile."""
-    with open(os.path.join(d, 'column.csv')) as f:
-        r = csv.reader(f)
-        head = next(r)
-        k = head.index(DUST)
-        rows = [(float(x[0]), float(x[1]), float(x[k])) for x in r]
-    times = sorted(set(t for t, _, _ in rows))
-    zs = sorted(set(z for _, z, _ in rows))
-    by = {(t, z): v for t, z, v in rows}
-    base = [by[(t, zs[0])] for t in times]
-    top = [by[(t, zs[-1])] for t in times]
-    prof = [by[(times[-1], z)] for z in zs]
-    return times, base, top, zs, prof
+def members(d):
+    """sweep.csv's rows by (distribution, setting): the observables the
+    scene asks for (dust_base, dust_top, coarse_height) already reduced"""
+    with open(os.path.join(d, 'sweep.csv')) as f:
+        return {(r['species'], r['params']): r for r in csv.DictReader(f)}
+
+
+def dust_base_series(d, row):
+    """the dust at the base over time, as the run observed it (observables.csv)"""
+    with open(os.path.join(d, row['dir'], 'observables.csv')) as f:
+        r = csv.DictReader(f)
+        rows = [(float(x['t']), float(x['dust_base']), float(x['dust_top'])) for x in r]
+    return [t for t, _, _ in rows], [b for _, b, _ in rows], [u for _, _, u in rows]
 
 
 def turns(x, tol):
@@ -107,34 +118,28 @@ def turns(x, tol):
     return n
 
 
-def t90(times, x):
-    band = 0.1 * abs(x[-1] - x[0])
-    last_out = None
-    for i, v in enumerate(x):
-        if abs(v - x[-1]) > band:
-            last_out = i
-    return times[0] if last_out is None else times[min(last_out + 1, len(x) - 1)]
-
-
 def main():
     reuse = '--reuse' in sys.argv
     os.makedirs(OUT, exist_ok=True)
     rows, series, profiles = [], {}, {}
-    for dist in DISTS:
-        for st in SETTINGS:
-            case = os.path.join(ROOT, 'cases', 'thesis', 'ten_%s_%s.yaml' % (dist, st))
-            for v in VARIANTS:
-                d = run(case, v, reuse)
-                times, base, top, zs, prof = read_dust(d)
+    for v in VARIANTS:
+        d = sweep(v, reuse)
+        table = members(d)
+        print('thesis_dust: %s: 25 runs done' % v, flush=True)
+        for dist in DISTS:
+            for st in SETTINGS:
+                m = table[(dist, st)]
+                assert m['status'] == 'completed', (v, dist, st, m['reason'])
+                times, base, top = dust_base_series(d, m)
                 series[(dist, st, v)] = (times, base, top)
-                profiles[(dist, st, v)] = (zs, prof, d)
+                profiles[(dist, st, v)] = (None, None, os.path.join(d, m['dir']))
                 rows.append(dict(distribution=dist, case=LETTER[st], D=st.split('_')[0][1:],
                                  P0=st.split('_')[1][1:], variant=v,
-                                 base0='%.4f' % base[0], base_min='%.4f' % min(base), base_max='%.4f' % max(base),
-                                 base_end='%.4f' % base[-1], top_end='%.4f' % top[-1],
-                                 t90='%.2f' % t90(times, base), turns=turns(base, TURN_TOL),
-                                 top_minus_base='%+.4f' % (top[-1] - base[-1])))
-            print('thesis_dust: %s %s done' % (dist, st), flush=True)
+                                 base0='%.4f' % base[0], base_min='%.4f' % float(m['dust_base.min']),
+                                 base_max='%.4f' % float(m['dust_base.max']),
+                                 base_end='%.4f' % float(m['dust_base']), top_end='%.4f' % float(m['dust_top']),
+                                 t90='%.2f' % float(m['dust_base.t90']), turns=turns(base, TURN_TOL),
+                                 top_minus_base='%+.4f' % (float(m['dust_top']) - float(m['dust_base']))))
     with open(os.path.join(OUT, 'dust.csv'), 'w', newline='') as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
         w.writeheader()

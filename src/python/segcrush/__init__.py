@@ -416,12 +416,12 @@ def load_sweep(dir):
     import xarray as xr
     dir = os.fspath(dir)
     table = pd.read_csv(os.path.join(dir, "sweep.csv"), dtype=str, keep_default_na=False)  # numbers below
-    for c in ("exit", "wall_s", "steps", "rhs_evals", "segregation_distance", "max_sum_error", "max_mass_drift",
-              "events"):
-        if c in table:
-            table[c] = pd.to_numeric(table[c], errors="coerce")
     cols = list(table.columns)
     keys = cols[cols.index("member") + 1:cols.index("status")]
+    # every outcome column is a number (the observables' NAME, NAME.min, ... included); an empty cell is NaN
+    for c in cols[cols.index("status") + 1:]:
+        if c not in ("reason", "dir"):
+            table[c] = pd.to_numeric(table[c], errors="coerce")
     done = table[table["status"] == "completed"]
     members = [load(os.path.join(dir, d)) for d in done["dir"]]
     if not members:
