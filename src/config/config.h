@@ -128,6 +128,11 @@ typedef struct sc_config {
   int bdf_max_order;
   int predictor;         /* imex */
   long lsetup_frequency; /* imex, bdf; 0: SUNDIALS default */
+  /* step control and Newton settings (solver.adaptivity ...), ARKODE's and CVODE's defaults unless set */
+  int adaptivity;        /* erk, imex: ARKODE's controller number 0..5 (0: PID) */
+  double error_bias, safety, max_efail_growth, max_cfail_growth;
+  int max_newton_iters;  /* imex, bdf */
+  double newton_conv_coef; /* imex, bdf; 0: the method's default */
   /* the files the scene reads (initial.field, velocity.file), absolute; NULL when not used */
   const char *input_files[2];
   /* output */

@@ -201,7 +201,8 @@ int sc_integrator_create(const sc_integrator_config *cfg, const sc_ode *ode, dou
       CHECK(it->NLS == NULL, "SUNNonlinSol_Newton");
       CHECK(ARKStepSetNonlinearSolver(it->mem, it->NLS), "ARKStepSetNonlinearSolver");
       CHECK(SUNNonlinSolSetConvTestFn(it->NLS, stage_conv_test, it), "SUNNonlinSolSetConvTestFn");
-      CHECK(ARKStepSetNonlinConvCoef(it->mem, 0.01), "ARKStepSetNonlinConvCoef");
+      CHECK(ARKStepSetNonlinConvCoef(it->mem, cfg->newton_conv_coef > 0 ? cfg->newton_conv_coef : 0.01),
+            "ARKStepSetNonlinConvCoef");
       CHECK(ARKStepSetPredictorMethod(it->mem, cfg->predictor), "ARKStepSetPredictorMethod");
       /* Take fi(z_j) of each solved stage from the stage equation instead of
        * evaluating it: an evaluation multiplies the Newton error by h |J|,
@@ -219,6 +220,15 @@ int sc_integrator_create(const sc_integrator_config *cfg, const sc_ode *ode, dou
             "ARKStepSetLSetupFrequency");
     }
   }
+  /* step control: ARKODE's defaults (PID, bias 1.5, safety 0.96, 0.3 and
+   * 0.25 after error and convergence failures) unless the scene sets them */
+  if (cfg->adaptivity > 0)
+    CHECK(ARKStepSetAdaptivityMethod(it->mem, cfg->adaptivity, 1, 0, NULL), "ARKStepSetAdaptivityMethod");
+  if (cfg->error_bias > 0) CHECK(ARKStepSetErrorBias(it->mem, cfg->error_bias), "ARKStepSetErrorBias");
+  if (cfg->safety > 0) CHECK(ARKStepSetSafetyFactor(it->mem, cfg->safety), "ARKStepSetSafetyFactor");
+  if (cfg->max_efail_growth > 0) CHECK(ARKStepSetMaxEFailGrowth(it->mem, cfg->max_efail_growth), "ARKStepSetMaxEFailGrowth");
+  if (cfg->max_cfail_growth > 0 && imex)
+    CHECK(ARKStepSetMaxCFailGrowth(it->mem, cfg->max_cfail_growth), "ARKStepSetMaxCFailGrowth");
   CHECK(ARKStepSStolerances(it->mem, cfg->rtol, cfg->atol), "ARKStepSStolerances");
   CHECK(ARKStepSetMaxNumSteps(it->mem, cfg->max_steps), "ARKStepSetMaxNumSteps");
   if (cfg->fixed_step) CHECK(ARKStepSetFixedStep(it->mem, cfg->dt), "ARKStepSetFixedStep");

@@ -39,7 +39,12 @@ typedef struct sc_integrator_config {
   int max_order;        /* bdf */
   int predictor;        /* imex: ARKODE implicit predictor 0..3 */
   long lsetup_frequency; /* steps between Newton-matrix/KLU updates (0: 20, for both imex and bdf) */
-  int max_newton_iters;  /* imex: per stage (0: SUNDIALS default, 3) */
+  int max_newton_iters;  /* imex: per stage; bdf: per step (0: SUNDIALS default, 3) */
+  /* step control (erk, imex; 0: ARKODE's default): controller 0..5 as
+   * ARKStepSetAdaptivityMethod numbers them (0 PID, 1 PI, 2 I, 3-5 Gustafsson) */
+  int adaptivity;
+  double error_bias, safety, max_efail_growth, max_cfail_growth;
+  double newton_conv_coef; /* imex, bdf: 0: imex 0.01 (stage_conv_test), bdf CVODE's 0.1 */
   long max_steps;
 } sc_integrator_config;
 

@@ -25,6 +25,18 @@ sc_status sc_read_solver_time(sc_read_ctx *c, sc_scene *s) {
   sc_scene_parse_long(sc_ynode_get(solver, "bdf_max_order"), &lv);
   cfg->bdf_max_order = (int)lv;
   sc_scene_parse_long(sc_ynode_get(solver, "lsetup_frequency"), &cfg->lsetup_frequency);
+  static const char *const controllers[] = {"pid", "pi", "i", "explicit_gustafsson", "implicit_gustafsson",
+                                             "imex_gustafsson"};
+  const char *adapt = sc_ynode_get(solver, "adaptivity")->text;
+  for (int k = 0; k < (int)(sizeof controllers / sizeof *controllers); k++)
+    if (strcmp(adapt, controllers[k]) == 0) cfg->adaptivity = k; /* ARKODE's numbering */
+  cfg->error_bias = sc_scene_num(solver, "error_bias");
+  cfg->safety = sc_scene_num(solver, "safety");
+  cfg->max_efail_growth = sc_scene_num(solver, "max_efail_growth");
+  cfg->max_cfail_growth = sc_scene_num(solver, "max_cfail_growth");
+  sc_scene_parse_long(sc_ynode_get(solver, "max_newton_iters"), &lv);
+  cfg->max_newton_iters = (int)lv;
+  cfg->newton_conv_coef = sc_scene_num(solver, "newton_conv_coef");
   cfg->rtol = sc_scene_num(solver, "rtol");
   cfg->atol = sc_scene_num(solver, "atol");
   cfg->phi_tol = sc_scene_num(solver, "phi_tol");

@@ -19,6 +19,13 @@ void sc_integrator_config_from(const sc_config *c, sc_integrator_config *icfg) {
       .max_order = c->bdf_max_order,
       .predictor = c->predictor,
       .lsetup_frequency = c->lsetup_frequency,
+      .adaptivity = c->adaptivity,
+      .error_bias = c->error_bias,
+      .safety = c->safety,
+      .max_efail_growth = c->max_efail_growth,
+      .max_cfail_growth = c->max_cfail_growth,
+      .max_newton_iters = c->max_newton_iters,
+      .newton_conv_coef = c->newton_conv_coef,
       .max_steps = c->max_steps,
   };
 }
