@@ -165,7 +165,8 @@ add_library(segcrush_core STATIC
   src/output/json.c
   src/output/manifest.c
   src/sweep/sweep.c
-  src/api.c)
+  src/api.c
+  src/system.c)
 # The same objects make libsegcrush.so (below): position-independent, and
 # nothing visible outside the library but what segcrush.h marks SC_API.
 set_target_properties(segcrush_core PROPERTIES POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden

@@ -17,6 +17,9 @@ add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_
 add_executable(test_api test_api.c)
 target_link_libraries(test_api PRIVATE segcrush_shared m)
 add_test(NAME api COMMAND test_api ${CMAKE_SOURCE_DIR}/cases WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/api_work)
+add_executable(test_system_api test_system_api.c)
+target_link_libraries(test_system_api PRIVATE segcrush_shared m)
+add_test(NAME system_api COMMAND test_system_api)
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/api_work)
 
 # Not in sanitizer builds: there the library also exports what the

@@ -254,6 +254,43 @@ SC_API void sc_scene_print_schema(void *stream);
 /* The same as a Markdown reference (docs/scenes.md). */
 SC_API void sc_scene_print_schema_markdown(void *stream);
 
+/* The semi-discrete system dy/dt = R(t, y) = R_explicit + R_implicit that
+ * segcrush integrates, for other integrators (PETSc TS, SciPy, Julia): the
+ * scene's operator with exactly its terms. y is cell-major, column after
+ * column: y[(j * nz + i) * m + k], column j, cell i from the base, k < m
+ * unknowns per cell (m = n, or n - 1 where the scene's form evolves n - 1
+ * fractions and the last is 1 - their sum). The explicit part holds the
+ * convective and source terms, the implicit part the diffusive ones (what
+ * solver.method imex treats implicitly). Breakage events and state checks
+ * belong to a run, not to the system. A system is not thread-safe (it keeps
+ * workspace): one per thread. */
+typedef struct sc_system sc_system;
+SC_API sc_status sc_system_create(const sc_scene *scene, sc_system **out, char *err, size_t errlen);
+SC_API void sc_system_free(sc_system **sys);
+SC_API long sc_system_cells(const sc_system *sys);            /* nx * nz */
+SC_API int sc_system_unknowns_per_cell(const sc_system *sys); /* m */
+SC_API long sc_system_size(const sc_system *sys);             /* cells * m */
+/* The scene's initial state (size doubles). */
+SC_API void sc_system_initial_state(const sc_system *sys, double *y0);
+/* ydot = the parts of R(t, y): SC_RHS_EXPLICIT, SC_RHS_IMPLICIT or
+ * SC_RHS_FULL. Returns 0; 1 when the implicit part alone is not finite (a
+ * Newton iterate outside the physical states: retry with a smaller step);
+ * -1 with err naming the time, cell and species (a non-finite value). */
+SC_API int sc_system_rhs(sc_system *sys, double t, const double *y, double *ydot, int part, char *err,
+                         size_t errlen);
+/* d(R_implicit)/dy in compressed sparse rows with a fixed pattern: every
+ * entry of the m x m blocks coupling cells k and l with |k - l| <= 1,
+ * structural zeros included, so a sparse LU's symbolic analysis holds for
+ * the whole run. sc_system_jacobian_nnz gives the number of entries;
+ * sc_system_jacobian_pattern fills row_ptr (size + 1) and col_idx (nnz),
+ * columns ascending in each row; sc_system_implicit_jacobian fills values
+ * (nnz) in that order at (t, y). Without diffusive terms the Jacobian is
+ * zero (the pattern stays). Return 0, or -1 with err. */
+SC_API long sc_system_jacobian_nnz(const sc_system *sys);
+SC_API void sc_system_jacobian_pattern(const sc_system *sys, long *row_ptr, long *col_idx);
+SC_API int sc_system_implicit_jacobian(sc_system *sys, double t, const double *y, double *values, char *err,
+                                       size_t errlen);
+
 #ifdef __cplusplus
 }
 #endif
