@@ -20,3 +20,11 @@ add_executable(bench_api bench_api.c) # the public API through libsegcrush.so (b
 target_link_libraries(bench_api PRIVATE segcrush_shared)
 add_executable(bench_laws bench_laws.c)
 target_link_libraries(bench_laws PRIVATE sc_test_support)
+# PETSc TS on the same semi-discrete system through the public API: only
+# where PETSc (Debian's petsc-dev) and its MPI are found.
+pkg_check_modules(PETSC QUIET IMPORTED_TARGET PETSc)
+find_package(MPI QUIET COMPONENTS C)
+if(PETSC_FOUND AND MPI_C_FOUND)
+  add_executable(petsc_ts petsc_ts.c)
+  target_link_libraries(petsc_ts PRIVATE segcrush_shared PkgConfig::PETSC MPI::MPI_C m)
+endif()
