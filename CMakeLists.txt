@@ -232,9 +232,15 @@ add_dependencies(segcrush_shared ${SC_MODULES})
 # The command line links the static core: it calls the core's internal
 # functions (pictures, manifests, sweeps by member), which the shared
 # library does not export, and it runs without a library search path.
-add_executable(segcrush src/cli/main.c src/cli/sweep_cmd.c src/cli/signals.c)
+# segcrush fit (src/fit/): MINPACK's Levenberg-Marquardt from cminpack
+# (BSD-3-Clause, like the project), in the command line only.
+pkg_check_modules(CMINPACK REQUIRED IMPORTED_TARGET cminpack)
+add_library(segcrush_fit STATIC src/fit/fit.c)
+target_include_directories(segcrush_fit PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(segcrush_fit PUBLIC segcrush_core PkgConfig::CMINPACK PkgConfig::JANSSON)
+add_executable(segcrush src/cli/main.c src/cli/sweep_cmd.c src/cli/fit_cmd.c src/cli/signals.c)
 target_include_directories(segcrush PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(segcrush PRIVATE segcrush_core)
+target_link_libraries(segcrush PRIVATE segcrush_core segcrush_fit)
 
 # The Python module (src/python/segcrush: ctypes over libsegcrush.so) into
 # build/python, where PYTHONPATH=build/python finds it beside the library.

@@ -19,6 +19,7 @@
 #include "output/writer.h"
 #include "scene/scene.h"
 #include "sweep_cmd.h"
+#include "fit_cmd.h"
 #include "auto_dt.h"
 #include "simulate.h"
 #include "tribreak.h"
@@ -149,6 +150,7 @@ static void usage(FILE *f) {
           "       segcrush resume RUN_DIR [--set key.path=value]... [--checkpoint-every T] [--quiet]\n"
           "       segcrush check SCENE.yaml [--set key.path=value]...\n"
           "       segcrush sweep SWEEP.yaml [--out DIR] [-j N] [--set key.path=value]... [--plot] [--quiet]\n"
+          "       segcrush fit FIT.yaml [--out DIR] [-j N] [--set key.path=value]... [--quiet]\n"
           "       segcrush workprec SCENE.yaml [--out DIR] [--methods heun,erk,imex,bdf]\n"
           "                [--tols 1e-3,1e-4,1e-5,1e-6] [--ref-rtol 1e-9] [--heun-dts 4] [--repeats 3] [--set ...]\n"
           "       segcrush convergence SCENE.yaml [--nz 20,40,80,160] [--rtol 1e-9] [--out DIR] [--set ...]\n"
@@ -174,6 +176,10 @@ static void usage(FILE *f) {
           "          out/NAME); a rerun skips members completed with the same scene;\n"
           "          exit 0 all completed, 1 a member failed, 2 bad sweep file, 128 + N\n"
           "          stopped by signal N (the same command again resumes the members)\n"
+          "  fit     fit free scene keys to measured profiles or observables (docs/fit.md):\n"
+          "          MINPACK's Levenberg-Marquardt, the Jacobian's runs on N workers (-j);\n"
+          "          writes DIR/fit.json (values, standard errors, correlations, flags),\n"
+          "          DIR/fit.csv (every evaluation) and DIR/best (default DIR out/NAME)\n"
           "  workprec  error against wall time for each method: a bdf reference at --ref-rtol,\n"
           "          then each method at each tolerance (heun: its stable step, halved); says\n"
           "          first how long the explicit rows will take, marks a row whose error is\n"
@@ -553,9 +559,10 @@ int main(int argc, char **argv) {
   if (!strcmp(cmd, "tribreak")) return tribreak_command(argc, argv);
   if (!strcmp(cmd, "resume")) return resume_command(argc, argv);
   if (!strcmp(cmd, "sweep")) return sc_cli_sweep(argc, argv);
+  if (!strcmp(cmd, "fit")) return sc_cli_fit(argc, argv);
   if (!strcmp(cmd, "convergence")) return convergence_command(argc, argv);
   if (strcmp(cmd, "run") && strcmp(cmd, "check") && strcmp(cmd, "workprec")) {
-    fprintf(stderr, "segcrush: unknown command '%s' (allowed: run, resume, check, sweep, workprec, convergence, plot, distance, tribreak, keys)\n", cmd);
+    fprintf(stderr, "segcrush: unknown command '%s' (allowed: run, resume, check, sweep, fit, workprec, convergence, plot, distance, tribreak, keys)\n", cmd);
     return SC_ERR_SCENE;
   }
   const int check_only = !strcmp(cmd, "check");

@@ -1,0 +1,72 @@
+/* segcrush fit: the command line of src/fit/. Exit status: 0 converged, 1
+ * failed or max_evals reached (fit.json says which), 2 bad fit file, data,
+ * scene or command line (nothing written), 3 the output could not be
+ * written, 128 + N stopped by signal N after the current evaluation (the
+ * best so far written). */
+#include "fit_cmd.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli/signals.h"
+#include "fit/fit.h"
+
+int sc_cli_fit(int argc, char **argv) {
+  sc_fit_options o = {.jobs = 1};
+  const char *path = NULL;
+  const char **sets = calloc((size_t)argc + 1, sizeof *sets);
+  if (!sets) return 1;
+  size_t nsets = 0;
+  for (int i = 2; i < argc; i++) {
+    const char *a = argv[i];
+    if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
+      o.quiet = 1;
+    } else if (!strcmp(a, "--set") || !strcmp(a, "--out") || !strcmp(a, "-j")) {
+      if (i + 1 >= argc) {
+        fprintf(stderr, "segcrush: fit: %s needs a value\n", a);
+        free(sets);
+        return 2;
+      }
+      const char *v = argv[++i];
+      if (!strcmp(a, "--set")) {
+        sets[nsets++] = v;
+      } else if (!strcmp(a, "--out")) {
+        o.out_dir = v;
+      } else {
+        char *end;
+        const long j = strtol(v, &end, 10);
+        if (end == v || *end || j < 1 || j > 64) {
+          fprintf(stderr, "segcrush: fit: -j '%s' is not a whole number of workers in 1..64\n", v);
+          free(sets);
+          return 2;
+        }
+        o.jobs = (int)j;
+      }
+    } else if (a[0] == '-' && a[1]) {
+      fprintf(stderr, "segcrush: fit: unknown option '%s' (allowed: --out DIR, -j N, --set key=value, --quiet)\n", a);
+      free(sets);
+      return 2;
+    } else if (!path) {
+      path = a;
+    } else {
+      fprintf(stderr, "segcrush: fit: more than one fit file ('%s' and '%s')\n", path, a);
+      free(sets);
+      return 2;
+    }
+  }
+  if (!path) {
+    fprintf(stderr, "segcrush: fit needs a fit file (docs/fit.md)\n");
+    free(sets);
+    return 2;
+  }
+  o.sets = sets, o.nsets = nsets;
+  o.stop = sc_cli_catch_stop_signals();
+  char err[4096];
+  sc_fit_result res;
+  const int rc = sc_fit_run(path, &o, &res, err, sizeof err);
+  if (rc == 2 || rc == 3 || (rc == 1 && err[0])) fprintf(stderr, "%s\n", err);
+  else fprintf(stderr, "segcrush: fit: wrote %s/fit.json, %s/fit.csv and %s/best\n", res.dir, res.dir, res.dir);
+  free(sets);
+  return rc;
+}
