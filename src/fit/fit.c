@@ -142,7 +142,9 @@ static int read_data(fit *F, const sc_scene *scene, const sc_ynode *mark, char *
   const int nwant = F->use_observables ? 4 : 5;
   int at[5] = {-1, -1, -1, -1, -1};
   int rc = 0, lineno = 1, cap = 0;
-  if (!fgets(line, sizeof line, f)) {
+  int got;
+  while ((got = fgets(line, sizeof line, f) != NULL) && line[0] == '#') lineno++; /* # comments above the header */
+  if (!got) {
     fclose(f);
     return fail(err, errlen, F->data_path, 1, 1, "the data file is empty; its first line names the columns %s",
                 F->use_observables ? "t, observable, value[, sigma]" : "t, z, species, value[, sigma]");
@@ -153,7 +155,7 @@ static int read_data(fit *F, const sc_scene *scene, const sc_ynode *mark, char *
     while (w < nwant && strcmp(cols[c], want[w])) w++;
     if (w == nwant || at[w] >= 0) {
       fclose(f);
-      return fail(err, errlen, F->data_path, 1, (int)(cols[c] - line) + 1,
+      return fail(err, errlen, F->data_path, lineno, (int)(cols[c] - line) + 1,
                   "column '%s' is %s; allowed columns: %s", cols[c], w == nwant ? "not known" : "given twice",
                   F->use_observables ? "t, observable, value, sigma" : "t, z, species, value, sigma");
     }
@@ -162,7 +164,7 @@ static int read_data(fit *F, const sc_scene *scene, const sc_ynode *mark, char *
   for (int w = 0; w < nwant - 1; w++)
     if (at[w] < 0) {
       fclose(f);
-      return fail(err, errlen, F->data_path, 1, 1, "the column '%s' is missing (columns: %s)", want[w],
+      return fail(err, errlen, F->data_path, lineno, 1, "the column '%s' is missing (columns: %s)", want[w],
                   F->use_observables ? "t, observable, value[, sigma]" : "t, z, species, value[, sigma]");
     }
   F->have_sigma = at[nwant - 1] >= 0;
@@ -494,7 +496,8 @@ static void log_eval(fit *F, const char *kind, const double *p, const double *r,
 }
 
 static int should_stop(fit *F, long next) {
-  if (F->stop && *F->stop) F->stopped = 2;
+  /* a signal stops after the current evaluation, once there is a best to write */
+  if (F->stop && *F->stop && F->evals > 0) F->stopped = 2;
   else if (F->evals + next > F->max_evals) F->stopped = 1;
   return F->stopped != 0;
 }
@@ -527,7 +530,16 @@ static int lm_fcn(void *p, int m, int n, const double *u, double *fvec, double *
   evaluate_many(F, P, n, R, O);
   for (int j = 0; j < n; j++) {
     log_eval(F, "jacobian", P + j * n, R + (size_t)j * m, O + j);
-    for (int i = 0; i < m; i++) fjac[j * ldfjac + i] = O[j].ok ? (R[(size_t)j * m + i] - fvec[i]) / h[j] : 0;
+    double hj = h[j];
+    if (!O[j].ok) {
+      /* the forward step left the valid scenes (e.g. |B| > 1): the backward
+       * difference instead, here (the same whatever jobs) */
+      for (int q = 0; q < n; q++) P[j * n + q] = to_p(&F->fk[q], u[q] - (q == j ? h[j] : 0));
+      evaluate(F, P + j * n, R + (size_t)j * m, O + j);
+      log_eval(F, "jacobian", P + j * n, R + (size_t)j * m, O + j);
+      hj = -h[j];
+    }
+    for (int i = 0; i < m; i++) fjac[j * ldfjac + i] = O[j].ok ? (R[(size_t)j * m + i] - fvec[i]) / hj : 0;
   }
   free(P), free(R), free(h), free(O);
   return 0;
