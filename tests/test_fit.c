@@ -5,7 +5,8 @@
  * a factor 2 of the linearised ones computed here with this test's own
  * central differences; the same numbers and fit.csv with 1 and 2 workers;
  * a parameter at its bound reported at_bound; two constants that enter only
- * as their product flagged; a Jacobian step into an invalid scene
+ * as their product flagged; observables data (centroid, segregation
+ * distance) recovered; a Jacobian step into an invalid scene
  * (|B| > 1) a rejected row of fit.csv, not a crash; a stop request ends
  * after one evaluation with fit.json and best/ written; a bad data row
  * refused with its file:line:col and nothing written. Run in a scratch
@@ -30,7 +31,8 @@ static const char *scene_fmt =
     "grid: {nz: 12}\n"
     "initial: {phi: [0.5, 0.5]}\n"
     "time: {t_end: 0.5, output_dt: 0.1}\n"
-    "solver: {method: erk, rtol: 1e-9, atol: 1e-12}\n";
+    "solver: {method: erk, rtol: 1e-9, atol: 1e-12}\n"
+    "observe: [{name: rise, kind: centroid, species: large}, {name: dseg, kind: segregation_distance}]\n";
 
 static void write_scene(const char *D) {
   char text[1024];
@@ -218,6 +220,34 @@ int main(void) {
   char *rc = slurp("rejected/fit.csv");
   EXPECT(rc && strstr(rc, "|B| = "), "fit.csv does not give the reason of the rejected step");
   free(rc);
+
+  /* observables data (in the other order of the observe: list's columns) */
+  {
+    char err[2048];
+    sc_scene *s = NULL;
+    const char *sets[] = {"params.D=0.1", "species.law.alpha=0.2"};
+    sc_results *res = NULL;
+    sc_run_report rep;
+    const sc_run_options ro = {.quiet = 1};
+    if (sc_scene_load("base.yaml", sets, 2, &s, err, sizeof err) || sc_run_collect(s, &ro, 0, &res, &rep, err, sizeof err)) {
+      fprintf(stderr, "%s\n", err);
+      return 1;
+    }
+    const double *ob = sc_results_observables(res);
+    FILE *f = fopen("obs.csv", "w");
+    fprintf(f, "observable,t,value\n");
+    for (int k = 1; k <= 5; k++) fprintf(f, "dseg,%.17g,%.17g\nrise,%.17g,%.17g\n", 0.1 * k, ob[k * 2 + 1], 0.1 * k, ob[k * 2]);
+    fclose(f);
+    sc_results_free(&res);
+    sc_scene_free(&s);
+    sc_fit_result ro2;
+    EXPECT(run_fit("scene: base.yaml\nobservables: obs.csv\nfree:\n  params.D: {start: 0.05, min: 0.001, max: 1.0}\n"
+                   "  species.law.alpha: {start: 0.12, min: 0.01, max: 0.24}\n",
+                   "observables", 2, &ro2, NULL) == 0,
+           "observables fit did not converge");
+    EXPECT(fabs(ro2.value[0] / D0 - 1) < 1e-6 && fabs(ro2.value[1] / A0 - 1) < 1e-6, "observables: D %.17g, alpha %.17g",
+           ro2.value[0], ro2.value[1]);
+  }
 
   /* a stop request: one evaluation, then the best so far written */
   volatile sig_atomic_t stop = 2;

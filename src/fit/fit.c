@@ -814,6 +814,7 @@ static int write_json(const fit *F, const sc_fit_result *res, const char *dir, c
   json_object_set_new(root, "output_dt", json_real(F->out_dt));
   json_object_set_new(root, "solver_rtol", json_real(F->rtol));
   json_object_set_new(root, "difference_step", json_real(sqrt(F->eta)));
+  json_object_set_new(root, "tolerance", json_real(fmax(1e-10, 10 * F->eta)));
   char path[4200], tmp[4210];
   snprintf(path, sizeof path, "%s/fit.json", dir);
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
@@ -927,7 +928,10 @@ int sc_fit_run(const char *fit_path, const sc_fit_options *o, sc_fit_result *res
   for (int j = 0; j < n; j++) u[j] = to_u(&F->fk[j], F->fk[j].start), F->best_p[j] = F->fk[j].start;
   int nfev = 0, njev = 0;
   double *diag = wa, *qtf = wa + n, *wa1 = wa + 2 * n, *wa2 = wa + 3 * n, *wa3 = wa + 4 * n, *wa4 = wa + 5 * n;
-  const int info = lmder(lm_fcn, F, m, n, u, fvec, fjac, m, 1e-10, 1e-10, 0, 100000, diag, 1, 100, 0, &nfev, &njev, ipvt,
+  /* chi2 and the parameters cannot be resolved below the runs' own noise:
+   * stop when the relative reduction or step falls under 10 eta */
+  const double tol = fmax(1e-10, 10 * F->eta);
+  const int info = lmder(lm_fcn, F, m, n, u, fvec, fjac, m, tol, tol, 0, 100000, diag, 1, 100, 0, &nfev, &njev, ipvt,
                          qtf, wa1, wa2, wa3, wa4);
   res->dof = (long)m - n;
   if (F->stopped == 2) {
@@ -939,8 +943,8 @@ int sc_fit_run(const char *fit_path, const sc_fit_options *o, sc_fit_result *res
   } else if (info >= 1 && info <= 4) {
     res->status = SC_FIT_CONVERGED;
     snprintf(res->why, sizeof res->why, "%s",
-             info == 1 ? "relative reduction of chi2 below 1e-10" : info == 2 ? "relative change of the parameters below 1e-10"
-             : info == 3 ? "relative reduction of chi2 and change of the parameters below 1e-10"
+             info == 1 ? "relative reduction of chi2 below the tolerance" : info == 2 ? "relative change of the parameters below the tolerance"
+             : info == 3 ? "relative reduction of chi2 and change of the parameters below the tolerance"
                          : "the residuals are orthogonal to the Jacobian's columns");
   } else if (info >= 6 && info <= 8) {
     res->status = SC_FIT_CONVERGED;

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# segcrush fit on the command line: the worked example of cases/fit gives
+# the same fit.json and fit.csv byte for byte with one worker and two, and
+# converges near the parameters its data were made from; bad fit files
+# exit 2 with file:line:col and write nothing. Usage: fit_test.sh SEGCRUSH SOURCE_DIR
+set -u
+seg=$1 src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fails=0
+fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
+
+"$seg" fit "$src/cases/fit/fit.yaml" --out "$work/j1" -j 1 --quiet 2>"$work/e1" || fail "-j 1 exit $?: $(cat "$work/e1")"
+"$seg" fit "$src/cases/fit/fit.yaml" --out "$work/j2" -j 2 --quiet 2>"$work/e2" || fail "-j 2 exit $?: $(cat "$work/e2")"
+cmp -s "$work/j1/fit.json" "$work/j2/fit.json" || fail "fit.json differs between -j 1 and -j 2"
+cmp -s "$work/j1/fit.csv" "$work/j2/fit.csv" || fail "fit.csv differs between -j 1 and -j 2"
+[ -f "$work/j1/best/column.csv" ] || fail "best/column.csv missing"
+# alpha (truth 0.2) within 3 standard errors; D is the weakly determined one
+/usr/bin/python3 - "$work/j1/fit.json" <<'PY' || fails=$((fails + 1))
+import json, sys
+j = json.load(open(sys.argv[1]))
+a = j["parameters"]["species.law.alpha"]
+ok = j["status"] == "converged" and abs(a["value"] - 0.2) <= 3 * a["stderr"] and j["dof"] == 22
+ok = ok and abs(j["chi2_dof"] - j["chi2"] / 22) <= 1e-15 * j["chi2"]
+if not ok:
+    print("FAIL: fit.json:", j["status"], a, j["dof"], j["chi2"], j["chi2_dof"], file=sys.stderr)
+    sys.exit(1)
+PY
+
+# refused: exit 2, the place, nothing written
+refuse() { # name expected-prefix fit-text
+  printf '%s' "$3" >"$work/$1.yaml"
+  "$seg" fit "$work/$1.yaml" --out "$work/out_$1" --quiet 2>"$work/err_$1"
+  local rc=$?
+  [ $rc -eq 2 ] || fail "$1: exit $rc, expected 2"
+  grep -q "^$work/$2" "$work/err_$1" || fail "$1: message '$(cat "$work/err_$1")' does not start with $2"
+  [ ! -e "$work/out_$1" ] || fail "$1: wrote its output directory"
+}
+cp "$src/cases/fit/bidisperse.yaml" "$src/cases/fit/profiles.csv" "$work/"
+refuse unknown "unknown.yaml:3:1: error: unknown key 'fre'" $'scene: bidisperse.yaml\ndata: profiles.csv\nfre: {}\n'
+refuse method "method.yaml:4:19: error: method 'nm'" $'scene: bidisperse.yaml\ndata: profiles.csv\nfree: {params.D: {start: 0.05}}\noptions: {method: nm}\n'
+refuse key "key.yaml:3:" $'scene: bidisperse.yaml\ndata: profiles.csv\nfree: {params.Dx: {start: 0.05}}\n'
+printf 't,z,species,value\n0.25,0.5,large,0.5\n0.3,0.5,large,0.5\n0.37,0.5,large,0.5\n' >"$work/offgrid.csv"
+refuse offgrid "offgrid.csv:" $'scene: bidisperse.yaml\ndata: offgrid.csv\nfree: {params.D: {start: 0.05}}\n'
+"$seg" fit "$work/nothere.yaml" --quiet 2>/dev/null; [ $? -eq 2 ] || fail "a missing fit file: not exit 2"
+
+[ $fails -eq 0 ] && echo "fit_test: all checks passed"
+exit $((fails > 0))
