@@ -64,7 +64,8 @@ typedef struct fit {
   int stopped; /* 1 max_evals, 2 signal */
   double best_chi2;
   double *best_p, *best_r;
-  double *cur_p;
+  double *cur_p, *last_r; /* the last step's point and residuals */
+  int have_last;
 } fit;
 
 static int fail(char *err, size_t errlen, const char *origin, int line, int col, const char *fmt, ...) {
@@ -507,9 +508,20 @@ static int lm_fcn(void *p, int m, int n, const double *u, double *fvec, double *
   if (iflag == 0) return 0;
   if (iflag == 1) {
     if (should_stop(F, 1)) return -1;
-    for (int j = 0; j < n; j++) F->cur_p[j] = to_p(&F->fk[j], u[j]);
+    double pn[SC_FIT_MAX_FREE];
+    for (int j = 0; j < n; j++) pn[j] = to_p(&F->fk[j], u[j]);
+    /* MINPACK asks again for the same point while it shrinks a trust
+     * region the Gauss-Newton step already lies within: the run is not
+     * repeated (and not counted) */
+    if (F->have_last && !memcmp(pn, F->cur_p, (size_t)n * sizeof *pn)) {
+      memcpy(fvec, F->last_r, (size_t)m * sizeof *fvec);
+      return 0;
+    }
+    memcpy(F->cur_p, pn, (size_t)n * sizeof *pn);
     eval_out o;
     evaluate(F, F->cur_p, fvec, &o);
+    memcpy(F->last_r, fvec, (size_t)m * sizeof *fvec);
+    F->have_last = 1;
     log_eval(F, "step", F->cur_p, fvec, &o);
     if (!F->quiet)
       fprintf(stderr, "segcrush: fit: evaluation %ld: chi2 = %.6g%s\n", F->evals, chi2_of(fvec, m), o.ok ? "" : " (rejected)");
@@ -798,6 +810,8 @@ static int write_json(const fit *F, const sc_fit_result *res, const char *dir, c
       snprintf(msg, sizeof msg, "%s is at its bound: no standard error (held fixed in the covariance)", F->fk[j].key);
       json_array_append_new(flags, json_string(msg));
     }
+  if (res->status == SC_FIT_INTERRUPTED)
+    json_array_append_new(flags, json_string("interrupted before the covariance: no standard errors or correlations"));
   static const char *status_names[] = {"converged", "max_evals", "failed", "interrupted"};
   json_object_set_new(root, "parameters", params);
   json_object_set_new(root, "correlation", json_pack("{s:o,s:o}", "names", names, "matrix", mat));
@@ -831,7 +845,8 @@ static void print_summary(const fit *F, const sc_fit_result *r) {
   fprintf(stderr, "  chi2 = %.6g, dof = %ld, chi2/dof = %.4g%s\n", r->chi2, r->dof, r->dof > 0 ? r->chi2 / (double)r->dof : NAN,
           F->have_sigma ? "" : " (no sigma: standard errors scaled by chi2/dof)");
   for (int j = 0; j < F->n; j++) {
-    if (r->at_bound[j]) fprintf(stderr, "  %-32s = %.6g  AT BOUND (no standard error)\n", F->fk[j].key, r->value[j]);
+    if (r->status == SC_FIT_INTERRUPTED) fprintf(stderr, "  %-32s = %.6g  (interrupted: no standard error)\n", F->fk[j].key, r->value[j]);
+    else if (r->at_bound[j]) fprintf(stderr, "  %-32s = %.6g  AT BOUND (no standard error)\n", F->fk[j].key, r->value[j]);
     else if (!r->determined[j]) fprintf(stderr, "  %-32s ~ %.2g  NOT DETERMINED by the data (see below)\n", F->fk[j].key, r->value[j]);
     else fprintf(stderr, "  %-32s = %.6g +- %.2g\n", F->fk[j].key, r->value[j], r->stderr_[j]);
   }
@@ -918,8 +933,8 @@ int sc_fit_run(const char *fit_path, const sc_fit_options *o, sc_fit_result *res
   u = malloc((size_t)n * sizeof *u), fvec = malloc((size_t)m * sizeof *fvec), fjac = malloc((size_t)m * n * sizeof *fjac);
   wa = malloc((size_t)(5 * n + m + 2 * n) * sizeof *wa), ipvt = malloc((size_t)n * sizeof *ipvt);
   F->best_p = malloc((size_t)n * sizeof *F->best_p), F->best_r = malloc((size_t)m * sizeof *F->best_r);
-  F->cur_p = malloc((size_t)n * sizeof *F->cur_p);
-  if (!u || !fvec || !fjac || !wa || !ipvt || !F->best_p || !F->best_r || !F->cur_p) {
+  F->cur_p = malloc((size_t)n * sizeof *F->cur_p), F->last_r = malloc((size_t)m * sizeof *F->last_r);
+  if (!u || !fvec || !fjac || !wa || !ipvt || !F->best_p || !F->best_r || !F->cur_p || !F->last_r) {
     snprintf(err, errlen, "segcrush: fit: out of memory");
     rc = 1;
     goto done;
@@ -996,6 +1011,6 @@ done:
   if (F->csv) fclose(F->csv);
   sc_scene_free(&base);
   sc_ynode_free(F->tree);
-  free(F->data), free(sets), free(u), free(fvec), free(fjac), free(wa), free(ipvt), free(F->best_p), free(F->best_r), free(F->cur_p);
+  free(F->data), free(sets), free(u), free(fvec), free(fjac), free(wa), free(ipvt), free(F->best_p), free(F->best_r), free(F->cur_p), free(F->last_r);
   return rc;
 }
