@@ -165,6 +165,7 @@ add_library(segcrush_core STATIC
   src/output/json.c
   src/output/manifest.c
   src/sweep/sweep.c
+  src/fit/fit.c
   src/api.c)
 # The same objects make libsegcrush.so (below): position-independent, and
 # nothing visible outside the library but what segcrush.h marks SC_API.
@@ -206,9 +207,12 @@ set_source_files_properties(src/output/shortest.cc PROPERTIES COMPILE_OPTIONS "-
 if(NOT (SEGCRUSH_SANITIZE OR SEGCRUSH_FUZZ))
   target_link_options(segcrush_core INTERFACE -static-libstdc++)
 endif()
+# segcrush fit (src/fit/): MINPACK's Levenberg-Marquardt from cminpack
+# (BSD-3-Clause, like the project)
+pkg_check_modules(CMINPACK REQUIRED IMPORTED_TARGET cminpack)
 target_link_libraries(segcrush_core
   PUBLIC SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::sunlinsolklu SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial
-         PkgConfig::YAML PkgConfig::ZLIB PkgConfig::JANSSON ${CMAKE_DL_LIBS} m)
+         PkgConfig::YAML PkgConfig::ZLIB PkgConfig::JANSSON PkgConfig::CMINPACK ${CMAKE_DL_LIBS} m)
 
 # libsegcrush.so: the public API of include/segcrush/segcrush.h. Before 1.0
 # a minor release may change the ABI, so the SONAME carries major.minor.
@@ -226,21 +230,15 @@ if(NOT (SEGCRUSH_SANITIZE OR SEGCRUSH_FUZZ))
 endif()
 target_link_libraries(segcrush_shared
   PRIVATE SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::sunlinsolklu SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial
-          PkgConfig::YAML PkgConfig::ZLIB PkgConfig::JANSSON ${CMAKE_DL_LIBS} m)
+          PkgConfig::YAML PkgConfig::ZLIB PkgConfig::JANSSON PkgConfig::CMINPACK ${CMAKE_DL_LIBS} m)
 add_dependencies(segcrush_shared ${SC_MODULES})
 
 # The command line links the static core: it calls the core's internal
 # functions (pictures, manifests, sweeps by member), which the shared
 # library does not export, and it runs without a library search path.
-# segcrush fit (src/fit/): MINPACK's Levenberg-Marquardt from cminpack
-# (BSD-3-Clause, like the project), in the command line only.
-pkg_check_modules(CMINPACK REQUIRED IMPORTED_TARGET cminpack)
-add_library(segcrush_fit STATIC src/fit/fit.c)
-target_include_directories(segcrush_fit PUBLIC ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(segcrush_fit PUBLIC segcrush_core PkgConfig::CMINPACK PkgConfig::JANSSON)
 add_executable(segcrush src/cli/main.c src/cli/sweep_cmd.c src/cli/fit_cmd.c src/cli/signals.c)
 target_include_directories(segcrush PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(segcrush PRIVATE segcrush_core segcrush_fit)
+target_link_libraries(segcrush PRIVATE segcrush_core)
 
 # The Python module (src/python/segcrush: ctypes over libsegcrush.so) into
 # build/python, where PYTHONPATH=build/python finds it beside the library.

@@ -106,7 +106,7 @@ add_test(NAME laws COMMAND test_laws ${CMAKE_SOURCE_DIR}/cases/laws WORKING_DIRE
 
 # segcrush fit against synthetic data made in the test (src/fit/)
 add_executable(test_fit test_fit.c)
-target_link_libraries(test_fit PRIVATE sc_test_support segcrush_fit)
+target_link_libraries(test_fit PRIVATE sc_test_support)
 add_test(NAME fit COMMAND test_fit WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fit_work)
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fit_work)
 add_test(NAME fit_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fit_test.sh $<TARGET_FILE:segcrush> ${CMAKE_SOURCE_DIR})

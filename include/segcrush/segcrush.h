@@ -214,6 +214,17 @@ SC_API int sc_sweep_run(const char *path, const char *const *sets, size_t nsets,
                         int quiet, const volatile sig_atomic_t *stop, char *dir, size_t dirlen, char *err,
                         size_t errlen);
 
+/* segcrush fit FIT.yaml (docs/fit.md): fits the fit file's free scene keys
+ * to its data, the Jacobian's runs on jobs forked workers, and writes
+ * fit.json, fit.csv and best/ into out_dir (NULL: out/NAME), whose path
+ * goes into dir (dirlen bytes; dir may be NULL). Returns the command
+ * line's exit status: 0 converged, 1 failed or max_evals (fit.json says
+ * which), 2 refused (file:line:col in err, nothing written), 3 the output
+ * could not be written, 128 + N when signal N (*stop) stopped it after an
+ * evaluation (the best so far written). */
+SC_API int sc_fit(const char *path, const char *const *sets, size_t nsets, const char *out_dir, int jobs, int quiet,
+                  const volatile sig_atomic_t *stop, char *dir, size_t dirlen, char *err, size_t errlen);
+
 /* Continues the run in dir from its checkpoint.nc (docs/checkpoint.md):
  * every output file is cut back to what it held at the checkpoint and
  * appended to. sets may change only time.t_end, time.output_dt,

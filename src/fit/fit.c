@@ -1014,3 +1014,17 @@ done:
   free(F->data), free(sets), free(u), free(fvec), free(fjac), free(wa), free(ipvt), free(F->best_p), free(F->best_r), free(F->cur_p), free(F->last_r);
   return rc;
 }
+
+int sc_fit(const char *path, const char *const *sets, size_t nsets, const char *out_dir, int jobs, int quiet,
+           const volatile sig_atomic_t *stop, char *dir, size_t dirlen, char *err, size_t errlen) {
+  const sc_fit_options o = {.out_dir = out_dir, .sets = sets, .nsets = nsets, .jobs = jobs, .quiet = quiet, .stop = stop};
+  sc_fit_result *res = calloc(1, sizeof *res);
+  if (!res) {
+    snprintf(err, errlen, "segcrush: fit: out of memory");
+    return 1;
+  }
+  const int rc = sc_fit_run(path, &o, res, err, errlen);
+  if (dir && dirlen) snprintf(dir, dirlen, "%s", res->dir);
+  free(res);
+  return rc;
+}

@@ -1,7 +1,8 @@
 """The Python module against the command line and against itself: run()
 equals the CLI's column.csv, load() equals run(), errors carry their
 position and write nothing, a dict scene is the same scene, threads run
-scenes at once with the GIL released, Ctrl-C stops a run like SIGINT.
+scenes at once with the GIL released, Ctrl-C stops a run like SIGINT,
+fit() writes and returns what `segcrush fit` does.
 Run by ctest (tests/CMakeLists.txt) with PYTHONPATH=build/python and
 SEGCRUSH_CLI, SEGCRUSH_CASES set."""
 import csv
@@ -212,6 +213,24 @@ def test_sweep_and_load_sweep(tmp_path):
         bad.write_text("name: bad\nscene: base.yaml\nvary:\n  params.Px: [1]\n")
         segcrush.sweep(bad, out=tmp_path / "b")
     assert e.value.file == str(bad) and e.value.line == 4
+    assert not (tmp_path / "b").exists()
+
+
+def test_fit_equals_the_cli(tmp_path):
+    example = os.path.join(CASES, "fit", "fit.yaml")
+    subprocess.run([CLI, "fit", example, "--quiet", "--out", str(tmp_path / "cli")], check=True)
+    got = segcrush.fit(example, out=tmp_path / "py", jobs=2)
+    assert got.pop("dir") == str(tmp_path / "py")
+    with open(tmp_path / "cli" / "fit.json") as f:
+        assert got == json.load(f)  # the same numbers to the last bit, with 1 and 2 workers
+    assert (tmp_path / "py" / "fit.csv").read_bytes() == (tmp_path / "cli" / "fit.csv").read_bytes()
+    assert got["status"] == "converged" and got["dof"] == 22
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(open(example).read().replace("bidisperse.yaml", os.path.join(CASES, "fit", "bidisperse.yaml"))
+                   .replace("profiles.csv", os.path.join(CASES, "fit", "profiles.csv")).replace("method: lm", "method: nm"))
+    with pytest.raises(segcrush.SceneError) as e:
+        segcrush.fit(bad, out=tmp_path / "b")
+    assert e.value.file == str(bad) and e.value.line == 9
     assert not (tmp_path / "b").exists()
 
 

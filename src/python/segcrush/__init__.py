@@ -22,7 +22,7 @@ import numpy as np
 from . import _capi
 from ._capi import SC_ERR_IO, SC_ERR_RUN, SC_ERR_SCENE, SC_INTERRUPTED, SC_OK
 
-__all__ = ["run", "load", "load_sweep", "sweep", "SceneError", "RunError", "__version__"]
+__all__ = ["run", "load", "load_sweep", "sweep", "fit", "SceneError", "RunError", "__version__"]
 
 __version__ = _capi.version().decode()
 
@@ -461,3 +461,37 @@ def sweep(sweep_file, set=None, out=None, jobs=1, progress=False):
     if rc == 3:
         raise OSError(err.value.decode(errors="replace"))
     return load_sweep(dirbuf.value.decode())
+
+def fit(fit_file, set=None, out=None, jobs=1, progress=False):
+    """Runs a fit file (docs/fit.md) like `segcrush fit` and returns its
+    fit.json as a dict, with "dir" the directory written (fit.json, fit.csv,
+    best/). A bad fit file, data file or scene raises SceneError (nothing
+    written); a fit that failed or reached max_evals is returned (its
+    "status" says which); Ctrl-C stops after the current evaluation as
+    SIGINT does (the best so far written) and raises KeyboardInterrupt."""
+    path = os.fspath(fit_file)
+    sets = _sets(set)
+    arr = _capi.strings(sets)
+    stop = _capi.sig_atomic_t(0)
+    err = ctypes.create_string_buffer(8192)
+    dirbuf = ctypes.create_string_buffer(4096)
+    if not os.path.isfile(path):
+        raise SceneError(f"{path}: the fit file cannot be opened", path)
+
+    def work():
+        with _FILES_LOCK:
+            return _capi.fit_run(path.encode(), arr, len(sets), os.fspath(out).encode() if out is not None else None,
+                                 int(jobs), 0 if progress else 1, ctypes.pointer(stop), dirbuf, len(dirbuf),
+                                 err, len(err))
+    rc, interrupted = _interruptibly(work, stop)
+    if rc == 2:
+        raise _scene_error(err.value.decode(errors="replace"))
+    if interrupted or rc >= 128:
+        raise KeyboardInterrupt
+    if rc == 3:
+        raise OSError(err.value.decode(errors="replace"))
+    d = dirbuf.value.decode()
+    with open(os.path.join(d, "fit.json")) as f:
+        result = json.load(f)
+    result["dir"] = d
+    return result

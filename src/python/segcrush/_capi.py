@@ -136,6 +136,8 @@ scene_observable_name = _fn("sc_scene_observable_name", ctypes.c_char_p, P, ctyp
 results_free = _fn("sc_results_free", None, ctypes.POINTER(P))
 sweep_run = _fn("sc_sweep_run", ctypes.c_int, ctypes.c_char_p, char_pp, size_t, ctypes.c_char_p, ctypes.c_int,
                 ctypes.c_int, ctypes.POINTER(sig_atomic_t), ctypes.c_char_p, size_t, ctypes.c_char_p, size_t)
+fit_run = _fn("sc_fit", ctypes.c_int, ctypes.c_char_p, char_pp, size_t, ctypes.c_char_p, ctypes.c_int,
+              ctypes.c_int, ctypes.POINTER(sig_atomic_t), ctypes.c_char_p, size_t, ctypes.c_char_p, size_t)
 
 
 def strings(items):
