@@ -154,6 +154,23 @@ int main(void) {
   EXPECT(c1 && c2 && strcmp(c1, c2) == 0, "fit.csv differs between -j 1 and -j 2");
   free(c1), free(c2);
   EXPECT(exists("nf1/best/column.csv") && exists("nf1/fit.json"), "best/ or fit.json missing");
+  {
+    /* residuals.csv: every datum, its cell, and the best run's value there */
+    FILE *f = fopen("nf1/residuals.csv", "r");
+    char line[512];
+    int rows = 0, bad = 0;
+    if (f && fgets(line, sizeof line, f))
+      while (fgets(line, sizeof line, f)) {
+        double t, z, value, sigma, model, resid;
+        int cell;
+        if (sscanf(line, "%lf,%lf,large,%d,%lf,%lf,%lf,%lf", &t, &z, &cell, &value, &sigma, &model, &resid) != 7 ||
+            cell != rows % NZ || fabs(model - truth[((size_t)(rows / NZ + 1) * NZ + cell) * 2]) > 1e-9)
+          bad++;
+        rows++;
+      }
+    if (f) fclose(f);
+    EXPECT(rows == 5 * NZ && bad == 0, "residuals.csv: %d rows, %d wrong", rows, bad);
+  }
 
   /* 1 % noise: within 3 standard errors, which agree with this test's linearisation */
   write_data("data.csv", truth, 0.01);

@@ -66,7 +66,7 @@ int sc_cli_fit(int argc, char **argv) {
   sc_fit_result res;
   const int rc = sc_fit_run(path, &o, &res, err, sizeof err);
   if (rc == 2 || rc == 3 || (rc == 1 && err[0])) fprintf(stderr, "%s\n", err);
-  else fprintf(stderr, "segcrush: fit: wrote %s/fit.json, %s/fit.csv and %s/best\n", res.dir, res.dir, res.dir);
+  else fprintf(stderr, "segcrush: fit: wrote %s/fit.json, %s/fit.csv, %s/residuals.csv and %s/best\n", res.dir, res.dir, res.dir, res.dir);
   free(sets);
   return rc;
 }

@@ -172,8 +172,6 @@ static int read_data(fit *F, const sc_scene *scene, const sc_ynode *mark, char *
   const sc_config *cfg = sc_scene_config(scene);
   while (!rc && fgets(line, sizeof line, f)) {
     lineno++;
-    char copy[4096];
-    memcpy(copy, line, sizeof copy);
     const int nc = split_csv(line, cols, 16);
     if ((nc == 1 && !cols[0][0]) || cols[0][0] == '#') continue; /* blank lines and # comments */
     if (nc != nh) {
@@ -228,7 +226,6 @@ static int read_data(fit *F, const sc_scene *scene, const sc_ynode *mark, char *
     }
     if (!rc && !F->use_observables) d->cell = d->z >= 1 ? cfg->nz - 1 : (int)floor(d->z * cfg->nz);
     if (!rc) F->m++;
-    (void)copy;
   }
   fclose(f);
   if (!rc && F->m == 0) rc = fail(err, errlen, F->data_path, lineno, 1, "the data file has no rows");
@@ -838,6 +835,33 @@ static int write_json(const fit *F, const sc_fit_result *res, const char *dir, c
   return bad ? 3 : 0;
 }
 
+/* DIR/residuals.csv: every datum with the best run's model value at it */
+static int write_residuals(const fit *F, const char *dir, const sc_scene *scene, char *err, size_t errlen) {
+  char path[4200];
+  snprintf(path, sizeof path, "%s/residuals.csv", dir);
+  FILE *f = fopen(path, "w");
+  if (!f) {
+    snprintf(err, errlen, "segcrush: fit: cannot write %s: %s", path, strerror(errno));
+    return 3;
+  }
+  fprintf(f, F->use_observables ? "t,observable,value,sigma,model,residual\n" : "t,z,species,cell,value,sigma,model,residual\n");
+  for (int i = 0; i < F->m; i++) {
+    const datum *d = &F->data[i];
+    const double model = d->value + F->best_r[i] * d->sigma;
+    if (F->use_observables)
+      fprintf(f, "%.17g,%s,%.17g,%.17g,%.17g,%.17g\n", d->t, sc_scene_observable_name(scene, d->obs), d->value, d->sigma, model,
+              F->best_r[i]);
+    else
+      fprintf(f, "%.17g,%.17g,%s,%d,%.17g,%.17g,%.17g,%.17g\n", d->t, d->z, sc_scene_species_name(scene, d->species), d->cell,
+              d->value, d->sigma, model, F->best_r[i]);
+  }
+  if (fclose(f)) {
+    snprintf(err, errlen, "segcrush: fit: cannot write %s", path);
+    return 3;
+  }
+  return 0;
+}
+
 static void print_summary(const fit *F, const sc_fit_result *r) {
   static const char *status_names[] = {"converged", "max_evals", "failed", "interrupted"};
   fprintf(stderr, "segcrush: fit %s: %s (%s) after %ld evaluations (%ld rejected)\n", F->name, status_names[r->status], r->why,
@@ -1002,6 +1026,7 @@ int sc_fit_run(const char *fit_path, const sc_fit_options *o, sc_fit_result *res
     sc_run_report rep;
     const sc_run_options ro = {.quiet = 1};
     if (!set || load_at(F, F->best_p, set, &best, err, errlen) != SC_OK || sc_run(best, &ro, &rep, err, errlen) != SC_OK) rc = 3;
+    if (!rc) rc = write_residuals(F, res->dir, best, err, errlen);
     sc_scene_free(&best);
     free(set);
   }

@@ -40,7 +40,8 @@ typedef struct sc_fit_result {
 /* Runs the fit; fills *res (may be NULL) and returns the exit status: 0
  * converged, 1 failed or max_evals, 2 bad fit file, data or scene (err
  * holds file:line:col; nothing written), 3 the output could not be
- * written, 130 interrupted (best so far written). */
+ * written, 128 + N stopped by signal N (*stop) after an evaluation (the
+ * best so far written). */
 int sc_fit_run(const char *fit_path, const sc_fit_options *o, sc_fit_result *res, char *err, size_t errlen);
 
 #endif
