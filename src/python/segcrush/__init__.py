@@ -434,63 +434,51 @@ def load_sweep(dir):
     return table, ds
 
 
+def _run_file(entry, what, file, set, out, jobs, progress):
+    """Calls sc_sweep_run or sc_fit (entry) on file as the command line
+    does; returns the directory written. A refused file raises SceneError,
+    Ctrl-C (SIGINT's stop flag) KeyboardInterrupt, an unwritable output
+    OSError."""
+    path = os.fspath(file)
+    sets = _sets(set)
+    arr = _capi.strings(sets)
+    stop = _capi.sig_atomic_t(0)
+    err = ctypes.create_string_buffer(8192)
+    dirbuf = ctypes.create_string_buffer(4096)
+    if not os.path.isfile(path):
+        raise SceneError(f"{path}: the {what} file cannot be opened", path)
+
+    def work():
+        with _FILES_LOCK:
+            return entry(path.encode(), arr, len(sets), os.fspath(out).encode() if out is not None else None,
+                         int(jobs), 0 if progress else 1, ctypes.pointer(stop), dirbuf, len(dirbuf), err, len(err))
+    rc, interrupted = _interruptibly(work, stop)
+    if rc == 2:
+        raise _scene_error(err.value.decode(errors="replace"))
+    if interrupted or rc >= 128:
+        raise KeyboardInterrupt
+    if rc == 3:
+        raise OSError(err.value.decode(errors="replace"))
+    return dirbuf.value.decode()
+
+
 def sweep(sweep_file, set=None, out=None, jobs=1, progress=False):
     """Runs a sweep file (docs/sweeps.md) like `segcrush sweep` and returns
     load_sweep() of what it wrote. A bad sweep raises SceneError (nothing
     written); failed members are in the table's status column; Ctrl-C stops
     the running members as SIGINT does and raises KeyboardInterrupt."""
-    path = os.fspath(sweep_file)
-    sets = _sets(set)
-    arr = _capi.strings(sets)
-    stop = _capi.sig_atomic_t(0)
-    err = ctypes.create_string_buffer(8192)
-    dirbuf = ctypes.create_string_buffer(4096)
-    if not os.path.isfile(path):
-        raise SceneError(f"{path}: the sweep file cannot be opened", path)
+    return load_sweep(_run_file(_capi.sweep_run, "sweep", sweep_file, set, out, jobs, progress))
 
-    def work():
-        with _FILES_LOCK:
-            return _capi.sweep_run(path.encode(), arr, len(sets), os.fspath(out).encode() if out is not None else None,
-                                   int(jobs), 0 if progress else 1, ctypes.pointer(stop), dirbuf, len(dirbuf),
-                                   err, len(err))
-    rc, interrupted = _interruptibly(work, stop)
-    if rc == 2:
-        raise _scene_error(err.value.decode(errors="replace"))
-    if interrupted or rc >= 128:
-        raise KeyboardInterrupt
-    if rc == 3:
-        raise OSError(err.value.decode(errors="replace"))
-    return load_sweep(dirbuf.value.decode())
 
 def fit(fit_file, set=None, out=None, jobs=1, progress=False):
     """Runs a fit file (docs/fit.md) like `segcrush fit` and returns its
     fit.json as a dict, with "dir" the directory written (fit.json, fit.csv,
-    best/). A bad fit file, data file or scene raises SceneError (nothing
-    written); a fit that failed or reached max_evals is returned (its
-    "status" says which); Ctrl-C stops after the current evaluation as
-    SIGINT does (the best so far written) and raises KeyboardInterrupt."""
-    path = os.fspath(fit_file)
-    sets = _sets(set)
-    arr = _capi.strings(sets)
-    stop = _capi.sig_atomic_t(0)
-    err = ctypes.create_string_buffer(8192)
-    dirbuf = ctypes.create_string_buffer(4096)
-    if not os.path.isfile(path):
-        raise SceneError(f"{path}: the fit file cannot be opened", path)
-
-    def work():
-        with _FILES_LOCK:
-            return _capi.fit_run(path.encode(), arr, len(sets), os.fspath(out).encode() if out is not None else None,
-                                 int(jobs), 0 if progress else 1, ctypes.pointer(stop), dirbuf, len(dirbuf),
-                                 err, len(err))
-    rc, interrupted = _interruptibly(work, stop)
-    if rc == 2:
-        raise _scene_error(err.value.decode(errors="replace"))
-    if interrupted or rc >= 128:
-        raise KeyboardInterrupt
-    if rc == 3:
-        raise OSError(err.value.decode(errors="replace"))
-    d = dirbuf.value.decode()
+    residuals.csv, best/). A bad fit file, data file or scene raises
+    SceneError (nothing written); a fit that failed or reached max_evals is
+    returned (its "status" says which); Ctrl-C stops after the current
+    evaluation as SIGINT does (the best so far written) and raises
+    KeyboardInterrupt."""
+    d = _run_file(_capi.fit_run, "fit", fit_file, set, out, jobs, progress)
     with open(os.path.join(d, "fit.json")) as f:
         result = json.load(f)
     result["dir"] = d
