@@ -101,6 +101,9 @@ endif()
 if(SEGCRUSH_SANITIZE OR SEGCRUSH_FUZZ)
   get_property(sc_tests DIRECTORY PROPERTY TESTS)
   set_tests_properties(${sc_tests} PROPERTIES ENVIRONMENT "${SC_SANITIZE_TEST_ENV}")
+  if(TEST docs)
+    set_tests_properties(docs PROPERTIES ENVIRONMENT "${SC_SANITIZE_TEST_ENV};SEGCRUSH_DOCS_SANITIZED=1")
+  endif()
 endif()
 
 # test_stability computes its reference eigenvalues with LAPACK itself (the

@@ -174,6 +174,9 @@ def main():
     help_lines = [re.sub(r"^usage:\s*", "", l).strip() for l in help_text.split("\n")]
 
     mpi = shutil.which("mpirun") is not None and os.path.exists(os.path.join(build, "segcrush_mpi.so"))
+    # a sanitizer build (tests/CMakeLists.txt sets this): mpirun's ranks and
+    # python3 loading libsegcrush.so lack the sanitizers' runtime and options
+    sanitized = os.environ.get("SEGCRUSH_DOCS_SANITIZED") == "1"
     failures, ran, skipped, checked = [], 0, [], 0
     t0 = time.monotonic()
     for rel in files:
@@ -224,6 +227,10 @@ def main():
                 continue
             if "skip" in s:
                 skipped.append("%s: %s" % (b.where(), s["skip"]))
+                continue
+            if sanitized and any(first_word(c) == "mpirun" or "PYTHONPATH=" in c for c in command_lines(b.text)):
+                skipped.append("%s: calls mpirun or the Python module, which a sanitizer build cannot run "
+                               "(the release suite runs it)" % b.where())
                 continue
             if not mpi and any(first_word(c) == "mpirun" for c in command_lines(b.text)):
                 skipped.append("%s: calls mpirun, and this build has no MPI module (segcrush_mpi.so)" % b.where())
