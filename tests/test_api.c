@@ -14,17 +14,7 @@
 
 #include "segcrush/segcrush.h"
 
-/* support.h's EXPECT needs the internal headers; this test sees only segcrush.h */
-static int failures;
-#define EXPECT(cond, ...)                                                 \
-  do {                                                                    \
-    if (!(cond)) {                                                        \
-      failures++;                                                         \
-      fprintf(stderr, "FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond);     \
-      fprintf(stderr, __VA_ARGS__);                                       \
-      fputc('\n', stderr);                                                \
-    }                                                                     \
-  } while (0)
+#include "public_expect.h"
 
 typedef struct seen {
   long outputs, events, summaries;
@@ -76,7 +66,7 @@ static sc_scene *load(const char *path, const char **sets, size_t nsets) {
   sc_scene *scene = NULL;
   if (sc_scene_load(path, sets, nsets, &scene, err, sizeof err)) {
     fprintf(stderr, "FAIL: %s: %s\n", path, err);
-    failures++;
+    expect_failures++;
     return NULL;
   }
   return scene;
@@ -176,6 +166,6 @@ int main(int argc, char **argv) {
   sc_scene_free(&scene);
 
   EXPECT(!strcmp(sc_version(), SC_VERSION), "library %s, header %s", sc_version(), SC_VERSION);
-  printf("api: %d failed\n", failures);
-  return failures ? 1 : 0;
+  printf("api: %d failed\n", expect_failures);
+  return expect_failures ? 1 : 0;
 }

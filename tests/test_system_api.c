@@ -13,16 +13,7 @@
 
 #include "segcrush/segcrush.h"
 
-static int failures;
-#define EXPECT(cond, ...)                                             \
-  do {                                                                \
-    if (!(cond)) {                                                    \
-      failures++;                                                     \
-      fprintf(stderr, "FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond); \
-      fprintf(stderr, __VA_ARGS__);                                   \
-      fputc('\n', stderr);                                            \
-    }                                                                 \
-  } while (0)
+#include "public_expect.h"
 
 static const char *scenes[2] = {
     "name: system_thesis\n"
@@ -62,7 +53,7 @@ static void check_scene(const char *text) {
   sc_scene *scene = NULL;
   if (sc_scene_load_text(text, strlen(text), "inline", NULL, 0, &scene, err, sizeof err) != SC_OK) {
     fprintf(stderr, "FAIL: scene: %s\n", err);
-    failures++;
+    expect_failures++;
     return;
   }
   sc_system *sys = NULL;
@@ -160,7 +151,7 @@ static void check_scene(const char *text) {
 
 int main(void) {
   for (int k = 0; k < 2; k++) check_scene(scenes[k]);
-  if (failures) fprintf(stderr, "test_system_api: %d check(s) failed\n", failures);
+  if (expect_failures) fprintf(stderr, "test_system_api: %d check(s) failed\n", expect_failures);
   else printf("test_system_api: all checks passed\n");
-  return failures != 0;
+  return expect_failures != 0;
 }
