@@ -904,7 +904,7 @@ int sc_fit_run(const char *fit_path, const sc_fit_options *o, sc_fit_result *res
     if (!sets) rc = fail(err, errlen, F->path, 1, 1, "out of memory");
   }
   if (!rc) {
-    memcpy(sets, o->sets, o->nsets * sizeof *sets);
+    if (o->nsets) memcpy(sets, o->sets, o->nsets * sizeof *sets); /* o->sets may be NULL without any */
     F->sets = sets, F->nsets = o->nsets;
     double p0[SC_FIT_MAX_FREE];
     for (int j = 0; j < F->n; j++) p0[j] = F->fk[j].start;
