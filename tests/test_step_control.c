@@ -27,11 +27,12 @@ static const char *scene_text =
     "solver: {method: imex, rtol: 1e-4, atol: 1e-9, local_speed: field}\n";
 
 /* library: leave every step-control and Newton setting to SUNDIALS (no setter called) */
-static sc_integrator_stats run_lib(const char *method, const char *set, const char *set2, int library) {
+static sc_integrator_stats run_lib(const char *method, const char *set, const char *set2, const char *set3,
+                                   int library) {
   char mset[64];
   snprintf(mset, sizeof mset, "solver.method=%s", method);
-  const char *sets[3] = {mset, set, set2};
-  sc_scene *s = t_scene(scene_text, sets, set2 ? 3 : set ? 2 : 1);
+  const char *sets[4] = {mset, set, set2, set3};
+  sc_scene *s = t_scene(scene_text, sets, set3 ? 4 : set2 ? 3 : set ? 2 : 1);
   const sc_config *c = sc_scene_config(s);
   sc_operator op;
   sc_operator_init(&op, c);
@@ -61,9 +62,9 @@ static sc_integrator_stats run_lib(const char *method, const char *set, const ch
 }
 
 static sc_integrator_stats run2(const char *method, const char *set, const char *set2) {
-  return run_lib(method, set, set2, 0);
+  return run_lib(method, set, set2, NULL, 0);
 }
-static sc_integrator_stats run(const char *method, const char *set) { return run_lib(method, set, NULL, 0); }
+static sc_integrator_stats run(const char *method, const char *set) { return run_lib(method, set, NULL, NULL, 0); }
 
 static int same(const sc_integrator_stats *a, const sc_integrator_stats *b) {
   return a->steps == b->steps && a->error_test_fails == b->error_test_fails && a->conv_fails == b->conv_fails &&
@@ -81,7 +82,7 @@ int main(void) {
   /* the keys' defaults are SUNDIALS' own: the same run as no setter called */
   const char *methods[3] = {"imex", "bdf", "erk"};
   for (int k = 0; k < 3; k++) {
-    const sc_integrator_stats a = run(methods[k], NULL), b = run_lib(methods[k], NULL, NULL, 1);
+    const sc_integrator_stats a = run(methods[k], NULL), b = run_lib(methods[k], NULL, NULL, NULL, 1);
     EXPECT(same(&a, &b), "%s: the keys' defaults give %ld steps, SUNDIALS' own %ld", methods[k], a.steps, b.steps);
   }
   /* the defaults written out in the scene: the same run */
@@ -145,9 +146,16 @@ int main(void) {
   s = run2("erk", "solver.adaptivity=pi", NULL);
   print("erk adaptivity pi", &s);
   EXPECT(!same(&s, &erk), "erk adaptivity pi gave the default run");
-  /* the growth limit after repeated error-test failures: erk here has them */
-  s = run2("erk", "solver.max_efail_growth=0.01", NULL);
-  print("erk max_efail_growth 0.01", &s);
-  EXPECT(erk.error_test_fails > 0 && !same(&s, &erk), "erk max_efail_growth 0.01 gave the default run");
+  /* the growth limit after repeated error-test failures. Within its
+   * stability interval erk has none on this column, so the first step is
+   * set to 1e-5, above the interval (erk's steps here are about 6e-6),
+   * which fails the error test twice in a row (larger first steps end in a
+   * right-hand side failure, the state no longer finite) */
+  const char *big = "solver.dt=1e-5";
+  const sc_integrator_stats first = run2("erk", big, NULL);
+  print("erk, first step large", &first);
+  s = run2("erk", big, "solver.max_efail_growth=0.01");
+  print("erk, first step large, max_efail_growth 0.01", &s);
+  EXPECT(first.error_test_fails > 1 && !same(&s, &first), "erk max_efail_growth 0.01 gave the default run");
   return t_finish("test_step_control");
 }

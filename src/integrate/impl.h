@@ -42,6 +42,7 @@ struct sc_integrator {
   int nroots;
   int weights_set;     /* heun: the constant error weights are in place */
   long jac_evals;      /* Jacobians built by the linear-system functions */
+  double erk_stab;     /* erk: the table's real stability interval over forward Euler's (2) */
 };
 
 /* Builds it->A (pattern only) and it->blocks for half width w. 0 or -1. */

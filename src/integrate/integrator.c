@@ -102,6 +102,40 @@ static int erk_table(const char *name) {
   return -1;
 }
 
+/* The real stability interval of an explicit table: the largest r with
+ * |R(-x)| <= 1 for x in [0, r], R(z) = 1 + z b^T (I - z A)^{-1} 1, by
+ * forward substitution (A strictly lower) on a grid of 1e-4; 0 without the
+ * table. Heun-Euler 2, Bogacki-Shampine 2.51, Dormand-Prince 3.31. */
+static double real_stability_interval(int table) {
+  ARKodeButcherTable B = ARKodeButcherTable_LoadERK(table);
+  if (!B) return 0;
+  const int s = B->stages;
+  double g[16], r = 0;
+  for (int k = 1; k <= 200000 && s <= 16; k++) {
+    const double z = -1e-4 * k;
+    double R = 1;
+    for (int i = 0; i < s; i++) {
+      double a = 0;
+      for (int j = 0; j < i; j++) a += B->A[i][j] * g[j];
+      g[i] = 1 + z * a;
+      R += z * B->b[i] * g[i];
+    }
+    if (fabs(R) > 1 + 1e-12) break;
+    r = -z;
+  }
+  ARKodeButcherTable_Free(B);
+  return r;
+}
+
+/* ARKODE's explicit stability bound (it takes cfl x this as the largest
+ * step): the table's interval times forward Euler's diffusive step */
+static int erk_stability(N_Vector y, sunrealtype t, sunrealtype *hstab, void *user_data) {
+  sc_integrator *it = user_data;
+  (void)t;
+  *hstab = it->erk_stab * it->ode.diffusive_step(N_VGetArrayPointer(y), it->ode.ctx);
+  return 0;
+}
+
 /* ARK pairs: explicit and implicit tables of one method */
 static int imex_tables(const char *name, int *etable, int *itable) {
   if (!name || strcmp(name, "ark324") == 0) {
@@ -184,6 +218,21 @@ int sc_integrator_create(const sc_integrator_config *cfg, const sc_ode *ode, dou
     const int table = erk_table(cfg->erk_table);
     CHECK(table < 0, "choosing the erk table");
     CHECK(ARKStepSetTableNum(it->mem, ARKODE_DIRK_NONE, table), "ARKStepSetTableNum");
+    /* Steps inside the stability interval of the diffusive terms. The error
+     * estimate does not see an unstable mode while it is small, so ARKODE's
+     * controller takes steps beyond the interval where the solution is
+     * smooth; the round-off in sum phi (and in every phi), a zigzag of the
+     * grid's fastest diffusive mode, then grows by |R(h lambda)| per step
+     * (7.5 for Bogacki-Shampine at h lambda = -4.3) until the error test
+     * sees it at the level of the tolerances (docs/numerics.md). The bound
+     * dz^2 / (2 K) is already below the grid's own; 0.99 of it (ARKODE
+     * refuses a fraction of 1). */
+    if (ode->diffusive_step) {
+      it->erk_stab = real_stability_interval(table) / 2;
+      CHECK(!(it->erk_stab > 0), "the stability interval of the erk table");
+      CHECK(ARKStepSetStabilityFn(it->mem, erk_stability, it), "ARKStepSetStabilityFn");
+      CHECK(ARKStepSetCFLFraction(it->mem, 0.99), "ARKStepSetCFLFraction");
+    }
   } else {
     int etable, itable;
     CHECK(imex_tables(cfg->imex_table, &etable, &itable), "choosing the imex tables");

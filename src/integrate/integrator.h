@@ -26,6 +26,9 @@ typedef struct sc_ode {
   /* d(implicit part)/dy as banded blocks of half width w (see
    * sc_operator_implicit_jacobian); NULL when there is no implicit part */
   int (*implicit_jacobian)(double t, const double *y, int w, double *blocks, void *ctx);
+  /* forward Euler's stable step for the diffusive terms at y (NULL without
+   * them): erk keeps its steps inside its table's stability interval */
+  double (*diffusive_step)(const double *y, void *ctx);
   void *ctx;
 } sc_ode;
 

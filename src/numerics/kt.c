@@ -533,7 +533,7 @@ static void column_jacobian(const sc_operator *op, int w, double *blocks) {
   }
 }
 
-void sc_operator_explicit_limits(sc_operator *op, const double *y, double *diffusion, double *convection) {
+double sc_operator_diffusive_step(sc_operator *op, const double *y) {
   const int nz = op->nz, n = op->phys.n;
   sc_operator_full_state(op, y, op->phi);
   double K = 0;
@@ -543,7 +543,11 @@ void sc_operator_explicit_limits(sc_operator *op, const double *y, double *diffu
       Kj += op->diffusive[k].max_diffusivity(op->diffusive[k].self, nz, op->dz, op->phi + (size_t)j * nz * n);
     if (Kj > K) K = Kj;
   }
-  *diffusion = K > 0 ? op->dz * op->dz / (2 * K) : HUGE_VAL;
+  return K > 0 ? op->dz * op->dz / (2 * K) : HUGE_VAL;
+}
+
+void sc_operator_explicit_limits(sc_operator *op, const double *y, double *diffusion, double *convection) {
+  *diffusion = sc_operator_diffusive_step(op, y);
   *convection = sc_operator_convective_step(op, y) / 2;
 }
 

@@ -117,6 +117,10 @@ int sc_operator_implicit_jacobian(sc_operator *op, double t, const double *y, in
  * HUGE_VAL when its terms are absent. With shear-rate B they use the
  * factors in bscale (see sc_operator_worst_bscale). */
 void sc_operator_explicit_limits(sc_operator *op, const double *y, double *diffusion, double *convection);
+/* dz^2 / (2 K) alone: forward Euler's step limit for the diffusive terms at
+ * y (the grid's largest diffusive eigenvalue is at most 4 K / dz^2);
+ * HUGE_VAL without them. */
+double sc_operator_diffusive_step(sc_operator *op, const double *y);
 /* 1 / (a_max/dz + max|u|/dx) at the cell states of y: the convective step
  * at CFL number 1 (HUGE_VAL without a convective term). */
 double sc_operator_convective_step(sc_operator *op, const double *y);

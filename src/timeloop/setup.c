@@ -42,6 +42,7 @@ static int ode_explicit_z(double t, const double *y, double *ydot, void *ctx) {
 static int ode_implicit(double t, const double *y, double *ydot, void *ctx) {
   return sc_operator_rhs(ctx, t, y, ydot, SC_PART_IMPLICIT);
 }
+static double ode_diffusive_step(const double *y, void *ctx) { return sc_operator_diffusive_step(ctx, y); }
 static int ode_jacobian(double t, const double *y, int w, double *blocks, void *ctx) {
   return sc_operator_implicit_jacobian(ctx, t, y, w, blocks);
 }
@@ -57,6 +58,7 @@ void sc_ode_from_operator(sc_operator *op, sc_ode *ode) {
       .jacobian_explicit_part = op->has_x ? ode_explicit_z : ode_explicit,
       .implicit_part = implicit ? ode_implicit : NULL,
       .implicit_jacobian = implicit ? ode_jacobian : NULL,
+      .diffusive_step = implicit ? ode_diffusive_step : NULL,
       .ctx = op,
   };
 }

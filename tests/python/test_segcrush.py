@@ -145,14 +145,17 @@ def test_scene_errors_carry_position_and_write_nothing(tmp_path):
 
 
 def test_run_error_names_time_cell_species_and_keeps_output(tmp_path):
-    bad = {"solver.method": "erk", "solver.rtol": 0.5, "solver.atol": 0.5, "solver.phi_tol": 0, "time.t_end": 2}
+    # a first step of 0.01, beyond the stability limit that erk's later steps
+    # are kept within (they average 1.7e-3 here), overshoots phi at the base
+    bad = {"solver.method": "erk", "solver.rtol": 0.5, "solver.atol": 0.5, "solver.phi_tol": 0, "time.t_end": 2,
+           "solver.dt": 0.01}
     with pytest.raises(segcrush.RunError) as e:
         segcrush.run(BI, set=bad, out=tmp_path / "f")
     err = e.value
-    assert err.time == pytest.approx(0.03) and err.cell == 0 and err.species == "large"
+    assert err.time == pytest.approx(0.01) and err.cell == 0 and err.species == "large"
     assert "out-of-range volume fraction" in str(err)
-    # the outputs before the failure (t = 0, 0.01, 0.02): in the error's Dataset and in the directory
-    assert err.dataset is not None and err.dataset.sizes["t"] == 3 and err.dataset.attrs["status"] == "failed"
+    # the output before the failure (t = 0): in the error's Dataset and in the directory
+    assert err.dataset is not None and err.dataset.sizes["t"] == 1 and err.dataset.attrs["status"] == "failed"
     _, col = read_column(tmp_path / "f" / "column.csv")
     assert np.array_equal(np.unique(col[:, 0]), err.dataset.t.values)
 
