@@ -28,6 +28,7 @@ cp -r run_term run_interrupted
 "$bin" workprec "$bi" --out run_workprec --methods erk,bdf --tols 1e-3,1e-4 --repeats 1 --set time.t_end=0.2 "${q[@]}" 2> /dev/null
 printf 'name: js\nscene: %s\nvary:\n  params.D: [0.1, 0.2]\n' "$bi" > sw.yaml
 "$bin" sweep sw.yaml --out run_sweep --set time.t_end=0.1 "${q[@]}"
+"$bin" run "$cases/laws/diffusion_expression.yaml" --out run_Dlaw --set time.t_end=0.1 "${q[@]}"
 $py - <<'PY'
 import json, pathlib, sys
 def strict(x): raise ValueError("non-finite number " + x)
@@ -40,12 +41,16 @@ for p in files:
     except Exception as e:
         print("FAIL: %s: %s" % (p, e)); bad += 1
 want = {"run_heun", "run_erk", "run_imex", "run_bdf", "run_breakage", "run_field", "run_failed", "run_interrupted",
-        "run_term", "run_workprec", "run_sweep"}
+        "run_term", "run_workprec", "run_sweep", "run_Dlaw"}
 for k in sorted(want - kinds):
     print("FAIL: %s wrote no JSON" % k); bad += 1
 status = {k: json.load(open(k + "/summary.json"))["status"] for k in ("run_failed", "run_interrupted", "run_term")}
 if status != {"run_failed": "failed", "run_interrupted": "interrupted", "run_term": "completed"}:
     print("FAIL: statuses", status); bad += 1
-print("json_test: %d passed, %d failed" % (len(files) + 2 - bad, bad))
+# params.D given as a law is its text (the number D is 0 then and no run uses it); a number stays a number
+D = {k: json.load(open(k + "/summary.json"))["params"]["D"] for k in ("run_Dlaw", "run_heun")}
+if D["run_Dlaw"] != "k*gamma_dot*dbar^2" or not isinstance(D["run_heun"], float):
+    print("FAIL: params.D", D); bad += 1
+print("json_test: %d passed, %d failed" % (len(files) + 3 - bad, bad))
 sys.exit(1 if bad else 0)
 PY

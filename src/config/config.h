@@ -98,6 +98,7 @@ typedef struct sc_config {
   double C, D, P0;
   struct sc_expr *D_law; /* params.D as an expression in z, t, gamma_dot, dbar (D is then 0); NULL: D */
   double D_law_max;      /* its largest value over the load-time samples, times 1.1 (the explicit limit's bound) */
+  const char *D_text;    /* the expression's text, for summaries and titles (owned by the scene); NULL: D */
   int physical;        /* C, D, P0 derived from the physical block (eq. 2.25) */
   double time_scale, length_scale; /* physical: T [s] and s [m], t and z times these are dimensional; else 0 */
   sc_segregation segregation;

@@ -158,7 +158,10 @@ static int nc_open_run(void **nc, const char *tmp, const sc_config *c, const cha
   NC(put_text(w->ncid, NC_GLOBAL, "source", "segcrush " SC_VERSION));
   NC(put_text(w->ncid, NC_GLOBAL, "method", method_name(c->method)));
   NC(nc_put_att_double(w->ncid, NC_GLOBAL, "C", NC_DOUBLE, 1, &c->C));
-  NC(nc_put_att_double(w->ncid, NC_GLOBAL, "D", NC_DOUBLE, 1, &c->D));
+  if (c->D_text)
+    NC(put_text(w->ncid, NC_GLOBAL, "D", c->D_text)); /* a law: its text, not the unused number */
+  else
+    NC(nc_put_att_double(w->ncid, NC_GLOBAL, "D", NC_DOUBLE, 1, &c->D));
   NC(nc_put_att_double(w->ncid, NC_GLOBAL, "P0", NC_DOUBLE, 1, &c->P0));
   NC(nc_put_att_double(w->ncid, NC_GLOBAL, "rtol", NC_DOUBLE, 1, &c->rtol));
   NC(nc_put_att_double(w->ncid, NC_GLOBAL, "atol", NC_DOUBLE, 1, &c->atol));

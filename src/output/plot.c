@@ -500,7 +500,10 @@ static void case_label(const sc_config *c, char *buf, size_t len) {
   const char *form = c->pressure == SC_PRESSURE_THESIS ? "thesis pressure form"
                      : c->pressure == SC_PRESSURE_TOTAL ? "total pressure form"
                                                         : "no pressure term";
-  snprintf(buf, len, "%s (D %g, P0 %g, %s)", c->name, c->D, c->P0, form);
+  if (c->D_text)
+    snprintf(buf, len, "%s (D = %s, P0 %g, %s)", c->name, c->D_text, c->P0, form);
+  else
+    snprintf(buf, len, "%s (D %g, P0 %g, %s)", c->name, c->D, c->P0, form);
 }
 
 /* prefix_<name>.png per species and prefix_all_species.png (or all_species.png) */

@@ -205,10 +205,11 @@ json_t *sc_summary_json(const char *dir, const sc_summary *s) {
     json_array_append_new(species, json_pack("{s:s, s:o}", "name", c->names[k], "size",
                                              sc_json_real(c->sizes[k], "species.size", notes)));
   json_object_set_new(root, "species", species);
+  /* a law for D is its text: the number D is then 0, which no run used */
   json_object_set_new(root, "params",
                       json_pack("{s:o, s:o, s:o, s:s}", "C", sc_json_real(c->C, "params.C", notes), "D",
-                                sc_json_real(c->D, "params.D", notes), "P0", sc_json_real(c->P0, "params.P0", notes),
-                                "from", c->physical ? "physical" : "params"));
+                                c->D_text ? json_string(c->D_text) : sc_json_real(c->D, "params.D", notes), "P0",
+                                sc_json_real(c->P0, "params.P0", notes), "from", c->physical ? "physical" : "params"));
   json_object_set_new(root, "grid", json_pack("{s:i, s:i, s:o}", "nz", c->nz, "nx", c->nx, "lx", json_real(c->lx)));
   json_object_set_new(root, "nz", json_integer(c->nz));
   json_object_set_new(root, "t_end", json_real(c->t_end));

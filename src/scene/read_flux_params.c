@@ -24,6 +24,7 @@ static sc_status read_params(sc_read_ctx *c, sc_scene *s) {
     if (sc_scene_parse_double(D, &(double){0})) { /* an expression (check.c let it through) */
       static const char *const vars[] = {"z", "t", "gamma_dot", "dbar"};
       cfg->D = 0;
+      cfg->D_text = D->text;
       return sc_scene_expr(c, s, D, "params.D", 4, vars, &cfg->D_law);
     }
     return SC_OK;
