@@ -121,3 +121,5 @@ target_link_libraries(test_fit PRIVATE sc_test_support)
 add_test(NAME fit COMMAND test_fit WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fit_work)
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fit_work)
 add_test(NAME fit_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fit_test.sh $<TARGET_FILE:segcrush> ${CMAKE_SOURCE_DIR})
+# a sweep's process holds no member's scene beyond the one it builds
+add_test(NAME sweep_memory COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_memory_test.sh $<TARGET_FILE:segcrush>)

@@ -96,13 +96,33 @@ static void append_note(char *err, size_t errlen, const char *path, const sc_yno
     snprintf(err + k, errlen - k, "\n%s:%d:%d: note: in sweep member '%s'", path, mark->line, mark->col, member);
 }
 
+/* The top level of the sweep file: name, scene, combine, vary, labels,
+ * members, plot; fills s and the nodes the expansion reads. */
+typedef struct sweep_nodes {
+  const sc_ynode *vary, *labels, *members, *plot;
+  int zip;
+  size_t ncombos;
+  char *base;
+} sweep_nodes;
+
+/* What the member scenes are built from, kept for sc_sweep_member_scene. */
+typedef struct sc_sweep_source {
+  sc_ynode *tree; /* the sweep file's; nd points into it */
+  sweep_nodes nd;
+  char *base_text; /* the base scene's text, read once */
+  size_t base_len;
+  char **sets; /* the command line's --set */
+  size_t nsets;
+  sc_sweep_check_fn prepare;
+} sc_sweep_source;
+
 void sc_sweep_free(sc_sweep **sweep) {
   if (!sweep || !*sweep) return;
   sc_sweep *s = *sweep;
   for (size_t i = 0; i < s->nmembers; i++) {
     sc_sweep_member *m = &s->members[i];
     free(m->name);
-    sc_scene_free(&m->scene);
+    free(m->dir);
     for (size_t k = 0; m->values && k < s->nkeys; k++) free(m->values[k]);
     for (size_t k = 0; m->labels && k < s->nkeys; k++) free(m->labels[k]);
     free(m->values);
@@ -117,6 +137,14 @@ void sc_sweep_free(sc_sweep **sweep) {
   free(s->out_dir);
   free(s->plot_species);
   free(s->plot_y);
+  if (s->source) {
+    for (size_t k = 0; k < s->source->nsets; k++) free(s->source->sets[k]);
+    free(s->source->sets);
+    free(s->source->base_text);
+    free(s->source->nd.base);
+    sc_ynode_free(s->source->tree);
+    free(s->source);
+  }
   free(s);
   *sweep = NULL;
 }
@@ -137,16 +165,9 @@ static int add_key(sc_sweep *s, const char *key) {
   return 0;
 }
 
-/* The top level of the sweep file: name, scene, combine, vary, labels,
- * members, plot; fills s and the nodes the expansion reads. */
-typedef struct sweep_nodes {
-  const sc_ynode *vary, *labels, *members, *plot;
-  int zip;
-  size_t ncombos;
-  char *base;
-} sweep_nodes;
-
-static sc_status read_top(sc_read_ctx *c, sc_sweep *s, const sc_ynode *tree, const char *out_dir, sweep_nodes *nd) {
+static sc_status read_top(sc_read_ctx *c, sc_sweep *s, const sc_ynode *tree, const char *out_dir) {
+  sc_sweep_source *src = s->source;
+  sweep_nodes *nd = &src->nd;
   static const char *const top[] = {"name", "scene", "vary", "combine", "labels", "members", "plot", NULL};
   sc_status st = check_keys(c, tree, "", top);
   if (st) return st;
@@ -182,9 +203,8 @@ static sc_status read_top(sc_read_ctx *c, sc_sweep *s, const sc_ynode *tree, con
   memcpy(nd->base, s->path, dl);
   strcpy(nd->base + dl, scene->text);
   char why[1024];
-  FILE *f = sc_fopen_regular(nd->base, "rb", 0, "base scene", why, sizeof why);
-  if (!f) return FAIL_AT(c, scene, "scene: cannot open '%s' (%s)", nd->base, why);
-  fclose(f);
+  if (sc_scene_read_text(nd->base, &src->base_text, &src->base_len, why, sizeof why))
+    return FAIL_AT(c, scene, "scene: cannot open '%s' (%s)", nd->base, why);
 
   const sc_ynode *combine = sc_ynode_get(tree, "combine");
   if (combine && (combine->kind != SC_YSCALAR || (strcmp(combine->text, "grid") && strcmp(combine->text, "zip"))))
@@ -288,25 +308,30 @@ static sc_status read_top(sc_read_ctx *c, sc_sweep *s, const sc_ynode *tree, con
 }
 
 /* plot.y names segregation_distance or an observable of the member scenes'
- * observe: lists (checked when the scenes have one; else when drawing). */
-static sc_status check_plot_y(sc_read_ctx *c, const sc_sweep *s, const sweep_nodes *nd) {
-  if (!s->plot_y || !strcmp(s->plot_y, "segregation_distance")) return SC_OK;
-  char names[512] = "";
-  int listed = 0; /* some member scene has an observe: list */
-  for (size_t j = 0; j < s->nmembers; j++) {
-    const sc_ynode *obs = s->members[j].scene ? sc_ynode_at(s->members[j].scene->tree, "observe", NULL, NULL, 0) : NULL;
-    if (!obs || obs->kind != SC_YSEQ) continue;
-    for (size_t i = 0; i < obs->len; i++) {
-      const sc_ynode *nm = sc_ynode_get(obs->items[i], "name");
-      if (!nm || nm->kind != SC_YSCALAR) continue;
-      if (!strcmp(nm->text, s->plot_y)) return SC_OK;
-      if (!listed) snprintf(names + strlen(names), sizeof names - strlen(names), ", %s", nm->text);
-    }
-    listed = 1;
+ * observe: lists (checked when the scenes have one; else when drawing):
+ * what the members seen so far observe. */
+typedef struct observed {
+  int listed, found; /* some member scene has an observe: list; one has plot.y in it */
+  char names[512];   /* the first such list's names, for the message */
+} observed;
+
+static void note_observed(const sc_sweep *s, const sc_scene *scene, observed *o) {
+  if (!s->plot_y || !strcmp(s->plot_y, "segregation_distance") || o->found) return;
+  const sc_ynode *obs = sc_ynode_at(scene->tree, "observe", NULL, NULL, 0);
+  if (!obs || obs->kind != SC_YSEQ) return;
+  for (size_t i = 0; i < obs->len && !o->found; i++) {
+    const sc_ynode *nm = sc_ynode_get(obs->items[i], "name");
+    if (!nm || nm->kind != SC_YSCALAR) continue;
+    if (!strcmp(nm->text, s->plot_y)) o->found = 1;
+    else if (!o->listed) snprintf(o->names + strlen(o->names), sizeof o->names - strlen(o->names), ", %s", nm->text);
   }
-  if (!listed) return SC_OK;
-  return FAIL_AT(c, sc_ynode_get(nd->plot, "y"), "plot.y: '%s' is observed by no member (allowed: segregation_distance%s)",
-                 s->plot_y, names);
+  o->listed = 1;
+}
+
+static sc_status check_plot_y(sc_read_ctx *c, const sc_sweep *s, const observed *o) {
+  if (!s->plot_y || !strcmp(s->plot_y, "segregation_distance") || !o->listed || o->found) return SC_OK;
+  return FAIL_AT(c, sc_ynode_get(s->source->nd.plot, "y"),
+                 "plot.y: '%s' is observed by no member (allowed: segregation_distance%s)", s->plot_y, o->names);
 }
 
 /* The overrides and generated name of grid/zip combination idx. */
@@ -352,10 +377,64 @@ static int member_spec_of(const sc_ynode *mnode, member_spec *m) {
   return 0;
 }
 
-/* Loads member j's scene (base + sets + its overrides + name and output.dir). */
-static sc_status load_member(sc_read_ctx *c, sc_sweep *s, const sweep_nodes *nd, const sc_ynode *tree,
-                             const char *const *sets, size_t nsets, member_spec *spec, size_t j,
-                             sc_sweep_check_fn prepare) {
+/* Member j's overrides and generated name (the caller frees spec->ov). */
+static int spec_of(const sweep_nodes *nd, size_t j, member_spec *spec) {
+  memset(spec, 0, sizeof *spec);
+  return j < nd->ncombos ? combo_spec(nd, j, spec) : member_spec_of(nd->members->items[j - nd->ncombos], spec);
+}
+
+/* The mark of member j in the sweep file: its name, its first value, or the file. */
+static const sc_ynode *spec_mark(const sc_sweep *s, const member_spec *spec) {
+  return spec->name ? spec->name : (spec->nov ? spec->ov[0].value : s->source->tree);
+}
+
+/* Member j's scene: base + sets + its overrides + name and output.dir, then prepare. */
+static sc_status build_scene(sc_read_ctx *c, const sc_sweep *s, size_t j, member_spec *spec, sc_scene **out) {
+  const sc_sweep_source *src = s->source;
+  const sc_sweep_member *m = &s->members[j];
+  const sc_ynode *tree = src->tree, *mark = spec_mark(s, spec);
+  *out = NULL;
+  sc_ynode *nn = sc_ynode_new_scalar(m->name, s->path, mark->line, mark->col);
+  sc_ynode *dn = sc_ynode_new_scalar(m->dir, s->path, tree->line, tree->col);
+  sc_status st = SC_OK;
+  if (!nn || !dn) st = FAIL_AT(c, tree, "out of memory");
+  if (!st) {
+    nn->quoted = dn->quoted = 1;
+    spec->ov[spec->nov++] = (sc_scene_override){"name", nn, mark->line, mark->col};
+    spec->ov[spec->nov++] = (sc_scene_override){"output.dir", dn, tree->line, tree->col};
+    st = sc_scene_load_text_with(src->base_text, src->base_len, src->nd.base, (const char *const *)src->sets,
+                                 src->nsets, spec->ov, spec->nov, out, c->err, c->errlen);
+    if (!st && src->prepare) st = src->prepare(out, c->err, c->errlen);
+    if (st) {
+      sc_scene_free(out);
+      append_note(c->err, c->errlen, s->path, mark, m->name);
+    }
+    spec->nov -= 2;
+  }
+  sc_ynode_free(nn);
+  sc_ynode_free(dn);
+  return st;
+}
+
+sc_status sc_sweep_member_scene(const sc_sweep *sweep, size_t i, sc_scene **out, char *err, size_t errlen) {
+  sc_read_ctx c = {err, errlen, NULL};
+  *out = NULL;
+  if (i >= sweep->nmembers) {
+    snprintf(err, errlen, "%s: no member %zu (the sweep has %zu)", sweep->path, i + 1, sweep->nmembers);
+    return SC_ERR_SCENE;
+  }
+  member_spec spec;
+  sc_status st = spec_of(&sweep->source->nd, i, &spec) ? FAIL_AT(&c, sweep->source->tree, "out of memory") : SC_OK;
+  if (!st) st = build_scene(&c, sweep, i, &spec, out);
+  free(spec.ov);
+  return st;
+}
+
+/* Member j: its name and directory, its scene built and validated, the
+ * values sweep.csv shows; the scene is noted for plot.y and freed. */
+static sc_status load_member(sc_read_ctx *c, sc_sweep *s, member_spec *spec, size_t j, observed *obs) {
+  const sweep_nodes *nd = &s->source->nd;
+  const sc_ynode *tree = s->source->tree;
   sc_sweep_member *m = &s->members[j];
   const char *name = spec->name ? spec->name->text : spec->gen;
   /* generated names that collide take their index */
@@ -367,34 +446,18 @@ static sc_status load_member(sc_read_ctx *c, sc_sweep *s, const sweep_nodes *nd,
       snprintf(uniq, sizeof uniq, "%.500s_%zu", name, j + 1);
       i = (size_t)-1; /* check again */
     }
-  if (!(m->name = dup_str(uniq))) return FAIL_AT(c, tree, "out of memory");
-  const sc_ynode *mark = spec->name ? spec->name : (spec->nov ? spec->ov[0].value : tree);
-  char *dir = malloc(strlen(s->out_dir) + strlen(uniq) + 16);
-  sc_ynode *nn = sc_ynode_new_scalar(uniq, s->path, mark->line, mark->col);
-  sc_ynode *dn = dir ? sc_ynode_new_scalar("", s->path, tree->line, tree->col) : NULL;
-  sc_status st = SC_OK;
-  if (!dir || !nn || !dn) st = FAIL_AT(c, tree, "out of memory");
-  if (!st) {
-    sprintf(dir, "%s/members/%s", s->out_dir, uniq);
-    free(dn->text);
-    dn->text = dir;
-    dir = NULL;
-    nn->quoted = dn->quoted = 1;
-    spec->ov[spec->nov++] = (sc_scene_override){"name", nn, mark->line, mark->col};
-    spec->ov[spec->nov++] = (sc_scene_override){"output.dir", dn, tree->line, tree->col};
-    st = sc_scene_load_with(nd->base, sets, nsets, spec->ov, spec->nov, &m->scene, c->err, c->errlen);
-    if (!st && prepare) st = prepare(&m->scene, c->err, c->errlen);
-    if (st) append_note(c->err, c->errlen, s->path, mark, uniq);
-  }
-  free(dir);
-  sc_ynode_free(nn);
-  sc_ynode_free(dn);
+  if (!(m->name = dup_str(uniq)) || !(m->dir = malloc(strlen(s->out_dir) + strlen(uniq) + 16)))
+    return FAIL_AT(c, tree, "out of memory");
+  sprintf(m->dir, "%s/members/%s", s->out_dir, uniq);
+  sc_scene *scene;
+  const sc_status st = build_scene(c, s, j, spec, &scene);
   if (st) return st;
+  note_observed(s, scene, obs);
   m->values = calloc(s->nkeys + 1, sizeof *m->values);
   m->labels = calloc(s->nkeys + 1, sizeof *m->labels);
-  if (!m->values || !m->labels) return FAIL_AT(c, tree, "out of memory");
-  for (size_t k = 0; k < s->nkeys; k++) {
-    const sc_ynode *v = sc_ynode_at(m->scene->tree, s->keys[k], NULL, NULL, 0);
+  int oom = !m->values || !m->labels;
+  for (size_t k = 0; !oom && k < s->nkeys; k++) {
+    const sc_ynode *v = sc_ynode_at(scene->tree, s->keys[k], NULL, NULL, 0);
     char buf[4096] = "";
     if (v) sc_ynode_flow(v, buf, sizeof buf);
     const char *label = buf;
@@ -405,9 +468,10 @@ static sc_status load_member(sc_read_ctx *c, sc_sweep *s, const sweep_nodes *nd,
       if (!strcmp(spec->ov[q].key, s->keys[k]))
         for (size_t i = 0; i < vl->len; i++)
           if (vl->items[i] == spec->ov[q].value) label = lab->items[i]->text;
-    if (!(m->values[k] = dup_str(buf)) || !(m->labels[k] = dup_str(label))) return FAIL_AT(c, tree, "out of memory");
+    oom = !(m->values[k] = dup_str(buf)) || !(m->labels[k] = dup_str(label));
   }
-  return SC_OK;
+  sc_scene_free(&scene);
+  return oom ? FAIL_AT(c, tree, "out of memory") : SC_OK;
 }
 
 sc_status sc_sweep_load(const char *path, const char *const *sets, size_t nsets, const char *out_dir,
@@ -415,35 +479,36 @@ sc_status sc_sweep_load(const char *path, const char *const *sets, size_t nsets,
   sc_read_ctx c = {err, errlen, NULL};
   *out = NULL;
   sc_sweep *s = calloc(1, sizeof *s);
-  if (!s || !(s->path = dup_str(path))) {
-    free(s);
+  sc_sweep_source *src = s ? calloc(1, sizeof *src) : NULL;
+  if (s) s->source = src;
+  if (!src || !(s->path = dup_str(path)) || !(src->sets = calloc(nsets + 1, sizeof *src->sets))) {
+    sc_sweep_free(&s);
     snprintf(err, errlen, "%s: out of memory", path);
     return SC_ERR_SCENE;
   }
+  src->prepare = prepare;
   size_t len;
   sc_status st = read_text(path, &s->text, &len, err, errlen);
   sc_ynode *tree = st ? NULL : sc_ynode_parse(s->text, len, s->path, err, errlen);
+  src->tree = tree;
   if (!st && !tree) st = SC_ERR_SCENE;
   if (!st && tree->kind != SC_YMAP)
     st = FAIL_AT(&c, tree, "a sweep file is a mapping of keys (name, scene, vary, combine, labels, members, plot)");
-  sweep_nodes nd = {0};
-  if (!st) st = read_top(&c, s, tree, out_dir, &nd);
-  const size_t nexplicit = !st && nd.members ? nd.members->len : 0;
-  const size_t total = st ? 0 : nd.ncombos + nexplicit;
-  member_spec *specs = total ? calloc(total, sizeof *specs) : NULL;
-  if (!st && !(s->members = calloc(total, sizeof *s->members)))
-    st = FAIL_AT(&c, tree, "out of memory");
+  for (size_t k = 0; !st && k < nsets; k++, src->nsets++)
+    if (!(src->sets[k] = dup_str(sets[k]))) st = FAIL_AT(&c, tree, "out of memory");
+  if (!st) st = read_top(&c, s, tree, out_dir);
+  const sweep_nodes *nd = &src->nd;
+  const size_t total = st ? 0 : nd->ncombos + (nd->members ? nd->members->len : 0);
+  if (!st && !(s->members = calloc(total, sizeof *s->members))) st = FAIL_AT(&c, tree, "out of memory");
+  observed obs = {0};
   for (size_t j = 0; !st && j < total; j++) {
-    if (!specs || (j < nd.ncombos ? combo_spec(&nd, j, &specs[j]) : member_spec_of(nd.members->items[j - nd.ncombos], &specs[j])))
-      st = FAIL_AT(&c, tree, "out of memory");
+    member_spec spec;
+    if (spec_of(nd, j, &spec)) st = FAIL_AT(&c, tree, "out of memory");
     s->nmembers = j + 1;
-    if (!st) st = load_member(&c, s, &nd, tree, sets, nsets, &specs[j], j, prepare);
+    if (!st) st = load_member(&c, s, &spec, j, &obs);
+    free(spec.ov);
   }
-  if (!st) st = check_plot_y(&c, s, &nd);
-  for (size_t j = 0; specs && j < total; j++) free(specs[j].ov);
-  free(specs);
-  free(nd.base);
-  sc_ynode_free(tree);
+  if (!st) st = check_plot_y(&c, s, &obs);
   if (st) {
     sc_sweep_free(&s);
     return st;

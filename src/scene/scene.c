@@ -284,18 +284,15 @@ sc_status sc_scene_load(const char *path, const char *const *sets, size_t nsets,
   return sc_scene_load_with(path, sets, nsets, NULL, 0, out, err, errlen);
 }
 
-sc_status sc_scene_load_with(const char *path, const char *const *sets, size_t nsets, const sc_scene_override *ov,
-                             size_t nov, sc_scene **out, char *err, size_t errlen) {
-  if (!path)
-    return load_text((const char *)sc_default_scene, sizeof sc_default_scene, "<default scene: cases/default.yaml>",
-                     sets, nsets, ov, nov, out, err, errlen);
-  *out = NULL;
+sc_status sc_scene_read_text(const char *path, char **text, size_t *len, char *err, size_t errlen) {
+  *text = NULL;
+  *len = 0;
   FILE *f = sc_fopen_regular(path, "rb", 0, "scene file", err, errlen);
   if (!f) return SC_ERR_SCENE;
   const size_t cap = 16u << 20;
   char *buf = malloc(cap);
-  size_t len = buf ? fread(buf, 1, cap, f) : 0;
-  const int too_big = buf && len == cap;
+  size_t n = buf ? fread(buf, 1, cap, f) : 0;
+  const int too_big = buf && n == cap;
   const int bad = !buf || ferror(f);
   fclose(f);
   if (bad || too_big) {
@@ -303,7 +300,30 @@ sc_status sc_scene_load_with(const char *path, const char *const *sets, size_t n
     snprintf(err, errlen, "%s: %s", path, too_big ? "scene file larger than 16 MiB" : "cannot read the scene file");
     return SC_ERR_SCENE;
   }
-  sc_status st = load_text(buf, len, path, sets, nsets, ov, nov, out, err, errlen);
+  /* the text kept (a sweep keeps its base scene's) is only as large as it is */
+  char *fit = realloc(buf, n + 1);
+  *text = fit ? fit : buf;
+  (*text)[n] = 0;
+  *len = n;
+  return SC_OK;
+}
+
+sc_status sc_scene_load_text_with(const char *text, size_t len, const char *origin, const char *const *sets,
+                                  size_t nsets, const sc_scene_override *ov, size_t nov, sc_scene **out, char *err,
+                                  size_t errlen) {
+  return load_text(text, len, origin, sets, nsets, ov, nov, out, err, errlen);
+}
+
+sc_status sc_scene_load_with(const char *path, const char *const *sets, size_t nsets, const sc_scene_override *ov,
+                             size_t nov, sc_scene **out, char *err, size_t errlen) {
+  if (!path)
+    return load_text((const char *)sc_default_scene, sizeof sc_default_scene, "<default scene: cases/default.yaml>",
+                     sets, nsets, ov, nov, out, err, errlen);
+  *out = NULL;
+  char *buf;
+  size_t len;
+  sc_status st = sc_scene_read_text(path, &buf, &len, err, errlen);
+  if (!st) st = load_text(buf, len, path, sets, nsets, ov, nov, out, err, errlen);
   free(buf);
   return st;
 }

@@ -47,6 +47,14 @@ typedef struct sc_scene_override {
 /* sc_scene_load with further overrides applied after the --set ones. */
 sc_status sc_scene_load_with(const char *path, const char *const *sets, size_t nsets, const sc_scene_override *ov,
                              size_t nov, sc_scene **out, char *err, size_t errlen);
+/* The same from a scene file's text, read by sc_scene_read_text (origin: the
+ * file's path, which files named in the scene are relative to). */
+sc_status sc_scene_load_text_with(const char *text, size_t len, const char *origin, const char *const *sets,
+                                  size_t nsets, const sc_scene_override *ov, size_t nov, sc_scene **out, char *err,
+                                  size_t errlen);
+/* A scene file's text (a regular file of at most 16 MiB), NUL-terminated;
+ * the caller frees it. SC_ERR_SCENE with the reason. */
+sc_status sc_scene_read_text(const char *path, char **text, size_t *len, char *err, size_t errlen);
 
 /* a is a whole multiple (>= 1) of b, forgiving rounding. */
 int sc_is_multiple(double a, double b);

@@ -13,15 +13,20 @@
  *
  * Every member's scene is loaded and validated here, before anything runs:
  * values are applied like --set key=value, with errors at the sweep file's
- * line:col. Only src/scene/ reads YAML; the runner gets plain values. */
+ * line:col. Only src/scene/ reads YAML; the runner gets plain values.
+ * A member's scene is built, checked and freed one at a time: what is kept
+ * per member is its name, directory and values (sweep.csv's columns), and
+ * sc_sweep_member_scene builds the scene again when the member runs, from
+ * the base scene's text read once here (so 10,000 members do not hold
+ * 10,000 scenes in the sweep's process and every MPI rank). */
 #ifndef SC_SCENE_SWEEP_H
 #define SC_SCENE_SWEEP_H
 
 #include "scene.h"
 
 typedef struct sc_sweep_member {
-  char *name;     /* also the member scene's name; its directory DIR/members/NAME */
-  sc_scene *scene;
+  char *name;     /* also the member scene's name */
+  char *dir;      /* its directory DIR/members/NAME (the scene's output.dir) */
   char **values;  /* nkeys: each varied key's value in the resolved scene, as flow YAML */
   char **labels;  /* nkeys: the label of the value (labels: or the value itself) */
 } sc_sweep_member;
@@ -44,6 +49,7 @@ typedef struct sc_sweep {
    * per value of key plot_series (-1: one line) */
   char *plot_y;
   int plot_x, plot_series;
+  struct sc_sweep_source *source; /* what the member scenes are built from (read_sweep.c) */
 } sc_sweep;
 
 /* Reads the sweep file, applies sets (--set on the command line) to the base
@@ -56,5 +62,9 @@ typedef sc_status (*sc_sweep_check_fn)(sc_scene **scene, char *err, size_t errle
 sc_status sc_sweep_load(const char *path, const char *const *sets, size_t nsets, const char *out_dir,
                         sc_sweep_check_fn check, sc_sweep **out, char *err, size_t errlen);
 void sc_sweep_free(sc_sweep **sweep);
+/* Member i's scene as sc_sweep_load validated it (and handed it to prepare);
+ * the caller frees it. An error only when a file the scene names changed
+ * since (SC_ERR_SCENE, with its message). */
+sc_status sc_sweep_member_scene(const sc_sweep *sweep, size_t i, sc_scene **out, char *err, size_t errlen);
 
 #endif

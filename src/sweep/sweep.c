@@ -67,12 +67,12 @@ static int files_equal(const char *a, const char *b) {
 /* What an earlier run of the sweep left for member i, with the scene it has
  * now: MEMBER_DONE (completed), MEMBER_INTERRUPTED (a signal stopped it: it
  * resumes from its checkpoint), or MEMBER_NEW (absent, failed, or another
- * scene: it runs from the start). */
+ * scene: it runs from the start). scene: the member's, or NULL to build it
+ * here when there is something to compare it with. */
 enum { MEMBER_NEW, MEMBER_DONE, MEMBER_INTERRUPTED };
-static int member_state(const sc_sweep *sw, size_t i) {
-  const sc_sweep_member *m = &sw->members[i];
-  const char *dir = sc_scene_output_dir(m->scene);
-  char path[4096], tmp[4096], err[512];
+static int member_state(const sc_sweep *sw, size_t i, const sc_scene *scene) {
+  const char *dir = sw->members[i].dir;
+  char path[4096], tmp[4096], err[2048];
   if (sc_path_join(path, sizeof path, dir, "summary.json")) return MEMBER_NEW;
   json_error_t je;
   json_t *j = json_load_file(path, 0, &je);
@@ -87,8 +87,11 @@ static int member_state(const sc_sweep *sw, size_t i) {
   if (sc_path_join(path, sizeof path, dir, "scene.resolved.yaml") ||
       sc_path_join(tmp, sizeof tmp, dir, ".scene.resume-check.yaml"))
     return MEMBER_NEW;
-  const int same = !sc_ynode_emit(m->scene->tree, tmp, err, sizeof err) && files_equal(path, tmp);
+  sc_scene *built = NULL;
+  if (!scene && sc_sweep_member_scene(sw, i, &built, err, sizeof err)) return MEMBER_NEW;
+  const int same = !sc_ynode_emit((scene ? scene : built)->tree, tmp, err, sizeof err) && files_equal(path, tmp);
   remove(tmp);
+  sc_scene_free(&built);
   return same ? state : MEMBER_NEW;
 }
 
@@ -96,10 +99,14 @@ int sc_sweep_run_member(const sc_sweep *sw, size_t i, const volatile sig_atomic_
   const sc_sweep_member *m = &sw->members[i];
   sc_run_options opt = {.quiet = 1, .stop = stop};
   sc_run_report rep;
-  char err[2048];
-  const sc_status st = member_state(sw, i) == MEMBER_INTERRUPTED
-                           ? sc_resume(sc_scene_output_dir(m->scene), NULL, 0, &opt, &rep, err, sizeof err)
-                           : sc_run(m->scene, &opt, &rep, err, sizeof err);
+  char err[4096];
+  /* the member's scene exists only while it runs */
+  sc_scene *scene = NULL;
+  sc_status st = sc_sweep_member_scene(sw, i, &scene, err, sizeof err);
+  if (!st)
+    st = member_state(sw, i, scene) == MEMBER_INTERRUPTED ? sc_resume(m->dir, NULL, 0, &opt, &rep, err, sizeof err)
+                                                           : sc_run(scene, &opt, &rep, err, sizeof err);
+  sc_scene_free(&scene);
   if (st == SC_INTERRUPTED) return 128 + rep.signal;
   if (st) fprintf(stderr, "segcrush: sweep: member %s: %s\n", m->name, err);
   return (int)st;
@@ -218,7 +225,7 @@ static void read_row(const sc_sweep_member *m, int exit_status, row *r) {
   r->sum_error = NAN;
   r->drift = NAN;
   r->wall = NAN;
-  const char *dir = sc_scene_output_dir(m->scene);
+  const char *dir = m->dir;
   char path[4096];
   json_error_t je;
   json_t *j = sc_path_join(path, sizeof path, dir, "summary.json") ? NULL : json_load_file(path, 0, &je);
@@ -578,16 +585,22 @@ static int draw_pictures(const sc_sweep *sw, const row *rows, char *err, size_t 
   if (sc_mkdir_p(dir, err, errlen)) return -1;
   const char **dirs = calloc(sw->nmembers + 1, sizeof *dirs), **labels = calloc(sw->nmembers + 1, sizeof *labels);
   sc_plot_panel *panels = calloc(sw->nmembers + 1, sizeof *panels);
+  /* the completed members' scenes, built for their pictures alone */
+  sc_scene **scenes = calloc(sw->nmembers + 1, sizeof *scenes);
   int rc = 0, n = 0;
-  if (!dirs || !labels || !panels) {
+  if (!dirs || !labels || !panels || !scenes) {
     snprintf(err, errlen, "out of memory");
     rc = -1;
   }
   for (size_t i = 0; !rc && i < sw->nmembers; i++)
     if (!rows[i].exit) {
-      dirs[n] = sc_scene_output_dir(sw->members[i].scene);
+      if (sc_sweep_member_scene(sw, i, &scenes[n], err, errlen)) {
+        rc = -1;
+        break;
+      }
+      dirs[n] = sw->members[i].dir;
       labels[n] = sw->members[i].name;
-      panels[n] = (sc_plot_panel){dirs[n], sc_scene_config(sw->members[i].scene), -1, -1, sw->members[i].name};
+      panels[n] = (sc_plot_panel){dirs[n], sc_scene_config(scenes[n]), -1, -1, sw->members[i].name};
       n++;
     }
   if (!rc && n == 0) {
@@ -638,6 +651,8 @@ static int draw_pictures(const sc_sweep *sw, const row *rows, char *err, size_t 
     if (sc_plot_small_multiples(png, title, species, panels, n, nrows, ncols, err, errlen)) rc = -1;
   }
   if (!rc && sw->plot_y) rc = draw_outcome(sw, rows, dir, err, errlen);
+  for (int p = 0; scenes && p < n; p++) sc_scene_free(&scenes[p]);
+  free(scenes);
   free(dirs);
   free(labels);
   free(panels);
@@ -675,7 +690,7 @@ int sc_sweep_execute(const sc_sweep *sw, const sc_sweep_options *o, char *err, s
     if (!rc && (lock = sc_dir_lock(sw->out_dir, err, errlen)) < 0) rc = lock == -2 ? SC_ERR_SCENE : SC_ERR_IO;
     for (size_t i = 0; !rc && i < sw->nmembers; i++) {
       status[i] = SC_MEMBER_NOT_RUN;
-      if (member_state(sw, i) == MEMBER_DONE) {
+      if (member_state(sw, i, NULL) == MEMBER_DONE) {
         p.done++;
         p.skipped++;
       } else {

@@ -5,7 +5,8 @@
  * that its base scene is found there (scripts/sanitize puts base.yaml and
  * cases/thesis/batch_base.yaml beside it; sweep_seeds/ has seeds). At most
  * 200 members are loaded (the check callback stops the load there), as each
- * is a whole scene. A loaded sweep is checked for what it promises.
+ * is a whole scene. A loaded sweep is checked for what it promises, and its
+ * last member's scene is built again as a run would.
  * docs/fuzzing.md. */
 #include <fcntl.h>
 #include <stddef.h>
@@ -43,7 +44,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     if (!sw || !sw->name || !sw->out_dir || sw->nmembers < 1 || !sw->members) abort();
     for (size_t i = 0; i < sw->nmembers; i++) {
       const sc_sweep_member *m = &sw->members[i];
-      if (!m->name || !m->scene || !m->values || !m->labels || strchr(m->name, '/') || !strcmp(m->name, "..") ||
+      if (!m->name || !m->dir || !m->values || !m->labels || strchr(m->name, '/') || !strcmp(m->name, "..") ||
           !strcmp(m->name, "."))
         abort();
       for (size_t k = 0; k < sw->nkeys; k++)
@@ -52,6 +53,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         if (!strcmp(sw->members[j].name, m->name)) abort(); /* one directory each */
     }
     if (sw->plot_rows >= (int)sw->nkeys || sw->plot_cols >= (int)sw->nkeys) abort();
+    /* a member's scene built again when it runs is the one validated: same directory, no error */
+    loaded = 0;
+    sc_scene *scene = NULL;
+    const sc_sweep_member *last = &sw->members[sw->nmembers - 1];
+    if (sc_sweep_member_scene(sw, sw->nmembers - 1, &scene, err, sizeof err) ||
+        strcmp(sc_scene_output_dir(scene), last->dir))
+      abort();
+    sc_scene_free(&scene);
     sc_sweep_free(&sw);
   } else if (sw || !err[0]) {
     abort();
