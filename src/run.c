@@ -393,6 +393,8 @@ static int checkpoint_sink(void *ctx, sc_checkpoint *ck, char *err, size_t errle
   }
   mark_output(w, 1); /* all flushed: the point a later failure cuts back to */
   ck->netcdf_records = w->netcdf ? (long)w->netcdf->nrec : -1;
+  ck->netcdf_crc = w->netcdf ? sc_netcdf_records_crc(w->netcdf) : 0;
+  ck->netcdf_crc_known = w->netcdf != NULL;
   if (w->netcdf && sc_netcdf_sync(w->netcdf, err, errlen)) return -1;
   ck->scene_text = w->scene_text;
   return sc_checkpoint_write(w->cfg->out_dir, ck, err, errlen);
@@ -609,6 +611,13 @@ static int open_outputs(const sc_scene *scene, writers *out, const sc_checkpoint
     stage(out->options, "netcdf-created");
     if (ck && ck->netcdf_records > 0) {
       if (sc_netcdf_copy_records(out->netcdf, prev_nc, (size_t)ck->netcdf_records, err, errlen)) return -1;
+      /* checked before the resume began; again as they were read (the file may have changed since) */
+      if (ck->netcdf_crc_known && sc_netcdf_records_crc(out->netcdf) != ck->netcdf_crc) {
+        snprintf(err, errlen, "%s: its first %ld records are not the ones the checkpoint was written with (their "
+                 "checksum differs): they changed while the resume carried them over",
+                 prev_nc, ck->netcdf_records);
+        return -1;
+      }
       stage(out->options, "records-copied");
       /* durable before the earlier file is removed: a kill from here on
        * finds the records in run.nc.tmp, before it in run.nc.prev */
@@ -854,14 +863,36 @@ static sc_status resume_scene(const char *dir, const sc_scene *scene, sc_checkpo
   return SC_OK;
 }
 
-/* The earlier run's run.nc, in the order a resume looks for it: one that a
- * resume was carrying over when it stopped, one a killed run left, a
- * finished one. NULL when none exists. */
-static const char *earlier_netcdf(const char *dir, char *path, size_t len) {
+/* The earlier run's run.nc to carry records over from, in the order a
+ * resume looks for it: one that a resume was carrying over when it stopped
+ * (run.nc.prev), one a killed run left (run.nc.tmp), a finished one
+ * (run.nc); the first that holds the checkpoint's records with the
+ * checksum it recorded, so that a run.nc.prev another run left, or a file
+ * whose records changed since, is passed over. NULL when none does, with
+ * why each was passed over in why. */
+static const char *earlier_netcdf(const char *dir, const sc_config *c, const sc_checkpoint *ck, char *path, size_t len,
+                                  char *why, size_t whylen) {
   static const char *const names[] = {"run.nc.prev", "run.nc.tmp", "run.nc"};
   struct stat st;
-  for (size_t k = 0; k < 3; k++) /* a FIFO or a device would block NetCDF's open, and is not one */
-    if (!sc_path_join(path, len, dir, names[k]) && stat(path, &st) == 0 && S_ISREG(st.st_mode)) return path;
+  snprintf(why, whylen, "none there");
+  size_t at = 0;
+  for (size_t k = 0; k < 3; k++) { /* a FIFO or a device would block NetCDF's open, and is not one */
+    if (sc_path_join(path, len, dir, names[k]) || stat(path, &st) != 0 || !S_ISREG(st.st_mode)) continue;
+    if (ck->netcdf_records <= 0) return path; /* nothing to carry over */
+    char e[1024] = "";
+    unsigned long crc = 0;
+    const long have = ck->netcdf_crc_known ? 0 : sc_netcdf_records(path, e, sizeof e);
+    if (ck->netcdf_crc_known && !sc_netcdf_file_records_crc(path, c, (size_t)ck->netcdf_records, &crc, e, sizeof e)) {
+      if (crc == ck->netcdf_crc) return path;
+      snprintf(e, sizeof e, "%s: its first %ld records are not the ones the checkpoint was written with (their "
+               "checksum differs: a changed byte, or another run's file)", names[k], ck->netcdf_records);
+    } else if (!ck->netcdf_crc_known && have >= ck->netcdf_records) {
+      return path;
+    } else if (!ck->netcdf_crc_known && have >= 0) {
+      snprintf(e, sizeof e, "%s: holds %ld records", names[k], have);
+    }
+    if (at < whylen) at += (size_t)snprintf(why + at, whylen - at, "%s%s", at ? "; " : "", e);
+  }
   return NULL;
 }
 
@@ -880,7 +911,7 @@ static int summary_completed(const char *dir) {
 
 /* Every check a resume makes before it touches a file. */
 static sc_status check_resume(const char *dir, const sc_scene *scene, const sc_setup *setup, const sc_checkpoint *ck,
-                              const char *nc_path, char *err, size_t errlen) {
+                              const char *nc_path, const char *nc_why, char *err, size_t errlen) {
   const sc_config *c = sc_scene_config(scene);
   if (ck->n != c->n || ck->ncells != c->ncells || ck->m != sc_operator_m(&setup->op))
     return refuse(err, errlen, "%s/checkpoint.nc: holds %d species x %ld cells (%d unknowns each) but the scene has %d x %ld (%d)",
@@ -910,15 +941,9 @@ static sc_status check_resume(const char *dir, const sc_scene *scene, const sc_s
       return refuse(err, errlen, "%s/%s: %s; the checkpoint needs its first %ld bytes", dir, names[k],
                     have < 0 ? "missing" : "shorter than the checkpoint says", bytes);
   }
-  if (c->write_netcdf && ck->netcdf_records > 0) {
-    char why[2048] = "none there";
-    const long have = nc_path ? sc_netcdf_records(nc_path, why, sizeof why) : -1;
-    if (have < 0)
-      return refuse(err, errlen, "%s: no readable run.nc (or run.nc.tmp) to carry %ld records over from (%s)", dir,
-                    ck->netcdf_records, why);
-    if (have < ck->netcdf_records)
-      return refuse(err, errlen, "%s: holds %ld records; the checkpoint needs %ld", nc_path, have, ck->netcdf_records);
-  }
+  if (c->write_netcdf && ck->netcdf_records > 0 && !nc_path)
+    return refuse(err, errlen, "%s: no run.nc, run.nc.tmp or run.nc.prev holds the %ld records the checkpoint counts "
+                  "to carry over (%s)", dir, ck->netcdf_records, nc_why);
   return SC_OK;
 }
 
@@ -990,10 +1015,11 @@ static sc_status resume_locked(const char *dir, const char *const *sets, size_t 
   free(all);
   free(dirset);
   sc_setup setup = {0};
-  char nc_buf[4096];
-  const char *nc_path = earlier_netcdf(dir, nc_buf, sizeof nc_buf);
+  char nc_buf[4096], nc_why[2048] = "";
+  const char *nc_path = st ? NULL : earlier_netcdf(dir, sc_scene_config(scene), &ck, nc_buf, sizeof nc_buf, nc_why,
+                                                   sizeof nc_why);
   if (!st) st = sc_setup_init(&setup, scene, err, errlen);
-  if (!st) st = check_resume(dir, scene, &setup, &ck, nc_path, err, errlen);
+  if (!st) st = check_resume(dir, scene, &setup, &ck, nc_path, nc_why, err, errlen);
   if (st) {
     report->status = st;
     sc_setup_free(&setup);

@@ -10,7 +10,9 @@
  *   erk, imex (events found by rootfinding): the resumed run equals an
  *         uninterrupted run that restarted its integrator at the checkpoint
  *         time byte for byte, and the plain uninterrupted run within the
- *         tolerance's reach (the measured difference is printed and bounded). */
+ *         tolerance's reach (the measured difference is printed and bounded).
+ * And a resume killed at each of its steps, run.nc's records checked against
+ * the checkpoint's checksum of them, and checkpoints changed or damaged. */
 #include <netcdf.h>
 #include <signal.h>
 #include <stdlib.h>
@@ -346,6 +348,66 @@ static void check_crash_stages(void) {
   }
 }
 
+/* ---- run.nc's records checked before a resume carries them over ---- */
+
+/* adds add to phi's first value in path's record 0 (as a tool, or one flipped
+ * bit, would change it); 0 when done */
+static int poke_phi(const char *path, double add) {
+  int ncid, v;
+  if (nc_open(path, NC_WRITE, &ncid)) return -1;
+  const size_t at[3] = {0, 0, 0};
+  double x = 0;
+  int st = nc_inq_varid(ncid, "phi", &v);
+  if (!st) st = nc_get_var1_double(ncid, v, at, &x);
+  x += add;
+  if (!st) st = nc_put_var1_double(ncid, v, at, &x);
+  return nc_close(ncid) || st ? -1 : 0;
+}
+
+/* A record of run.nc.tmp changed after its checkpoint: the resume refuses,
+ * naming the file and the checksum, and changes no file. A run.nc.prev that
+ * another run left beside a killed run's run.nc.tmp: the resume passes it
+ * over and carries the records over from run.nc.tmp (the uninterrupted
+ * run's bytes). */
+static void check_records(void) {
+  char err[2048];
+  sc_run_report rep;
+  const sc_run_options quiet = {.quiet = 1};
+  const char *ref_sets[] = {"output.dir=rec_ref", "time.t_end=2.5"};
+  const char *other_sets[] = {"output.dir=rec_other", "time.t_end=2.5", "params.D=0.3"};
+  const char *base_sets[] = {"output.dir=rec_base"};
+  sc_scene *sref = t_scene(column, ref_sets, 2), *sother = t_scene(column, other_sets, 3);
+  sc_scene *sbase = t_scene(column, base_sets, 1);
+  EXPECT(sc_run(sref, &quiet, &rep, err, sizeof err) == SC_OK, "records reference: %s", err);
+  EXPECT(sc_run(sother, &quiet, &rep, err, sizeof err) == SC_OK, "records, another run: %s", err);
+  EXPECT(run_killed(sbase, 1.2), "records base: the child did not die of SIGKILL");
+  sc_scene_free(&sref);
+  sc_scene_free(&sother);
+  sc_scene_free(&sbase);
+  const char *sets[] = {"time.t_end=2.5"};
+
+  EXPECT(system("rm -rf rec_flip && cp -r rec_base rec_flip") == 0, "copying rec_base");
+  EXPECT(poke_phi("rec_flip/run.nc.tmp", 0x1p-40) == 0, "cannot change rec_flip/run.nc.tmp");
+  long before_len, after_len;
+  char *before = slurp("rec_flip", "run.nc.tmp", &before_len);
+  const sc_status st = sc_resume("rec_flip", sets, 1, &quiet, &rep, err, sizeof err);
+  EXPECT(st == SC_ERR_SCENE, "a changed record of run.nc.tmp: resume returned %d, not a refusal (%s)", (int)st,
+         st ? err : "it carried the record over");
+  EXPECT(strstr(err, "run.nc.tmp") && strstr(err, "checksum"), "a changed record: the message is: %s", err);
+  char *after = slurp("rec_flip", "run.nc.tmp", &after_len);
+  EXPECT(before && after && before_len == after_len && !memcmp(before, after, (size_t)before_len),
+         "a changed record: the refused resume changed run.nc.tmp");
+  EXPECT(access("rec_flip/run.nc.prev", F_OK) != 0 && access("rec_flip/run.nc", F_OK) != 0,
+         "a changed record: the refused resume moved run.nc.tmp");
+  free(before);
+  free(after);
+
+  EXPECT(system("rm -rf rec_stale && cp -r rec_base rec_stale && cp rec_other/run.nc rec_stale/run.nc.prev") == 0,
+         "copying rec_base and another run's run.nc");
+  EXPECT(sc_resume("rec_stale", sets, 1, &quiet, &rep, err, sizeof err) == SC_OK, "stale run.nc.prev: resume: %s", err);
+  expect_like_reference("rec_ref", "rec_stale", "another run's run.nc.prev");
+}
+
 /* ---- a checkpoint changed after it was written ---- */
 
 /* one change to the checkpoint at path (NetCDF calls, as a tool would make
@@ -517,6 +579,7 @@ static void check_damage(const char *real) {
 
 int main(void) {
   check_crash_stages();
+  check_records();
   check_method("heun");
   check_tampering("ck_heun_whole/checkpoint.nc");
   check_damage("ck_heun_whole/checkpoint.nc");

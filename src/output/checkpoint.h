@@ -38,6 +38,8 @@ typedef struct sc_checkpoint {
   char file_name[SC_CHECKPOINT_FILES][32];
   long file_rows[SC_CHECKPOINT_FILES], file_bytes[SC_CHECKPOINT_FILES];
   long netcdf_records; /* -1: no run.nc */
+  unsigned long netcdf_crc; /* the checksum of run.nc's first netcdf_records records (netcdf.h) */
+  int netcdf_crc_known;     /* 0: a checkpoint written before run.nc's records had one */
   /* the run */
   char method[8];
   double dt, rtol, atol;

@@ -78,6 +78,14 @@ int sc_netcdf_copy_records(sc_netcdf_writer *w, const char *from, size_t nrec, c
   return 0;
 }
 
+unsigned long sc_netcdf_records_crc(const sc_netcdf_writer *w) { return w->mod ? w->mod->records_crc(w->nc) : 0; }
+
+int sc_netcdf_file_records_crc(const char *path, const sc_config *cfg, size_t nrec, unsigned long *crc, char *err,
+                               size_t errlen) {
+  const sc_netcdf_module *m = sc_netcdf_module_load(path, err, errlen);
+  return m ? m->file_records_crc(path, cfg, nrec, crc, err, errlen) : -1;
+}
+
 int sc_netcdf_close(sc_netcdf_writer *w, int finish, char *err, size_t errlen) {
   free(w->u);
   w->u = NULL;

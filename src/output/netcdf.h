@@ -43,6 +43,14 @@ long sc_netcdf_records(const char *path, char *err, size_t errlen);
 /* A resumed run: copies the first nrec records of every record variable
  * from the earlier run's file into the freshly opened w. */
 int sc_netcdf_copy_records(sc_netcdf_writer *w, const char *from, size_t nrec, char *err, size_t errlen);
+/* run.nc's records' checksum: a CRC-32 chained over them in order (a
+ * checkpoint keeps it, a resume checks the file it carries records over
+ * from against it): of what w wrote or carried over so far, and of the
+ * first nrec records of the file path of a run of cfg (0, or -1 with err set
+ * when it cannot be read or holds fewer). */
+unsigned long sc_netcdf_records_crc(const sc_netcdf_writer *w);
+int sc_netcdf_file_records_crc(const char *path, const sc_config *cfg, size_t nrec, unsigned long *crc, char *err,
+                               size_t errlen);
 /* Closes run.nc.tmp and, with finish, renames it to run.nc; without (a
  * write failed) it keeps its temporary name, as it may be incomplete. */
 int sc_netcdf_close(sc_netcdf_writer *w, int finish, char *err, size_t errlen);

@@ -236,6 +236,7 @@ int sc_ncmod_checkpoint_write(const char *tmp, const sc_checkpoint *ck, char *er
   NCW(put_long(ncid, "checkpoints", ck->checkpoints));
   NCW(put_long(ncid, "signal", ck->signal));
   NCW(put_long(ncid, "netcdf_records", ck->netcdf_records));
+  if (ck->netcdf_crc_known) NCW(put_long(ncid, "netcdf_records_crc32", (long)ck->netcdf_crc));
   NCW(put_long(ncid, "state_crc32", (long)ck->state_crc));
   NCW(put_long(ncid, "scene_crc32", (long)ck->scene_crc));
   NCW(put_text(ncid, NC_GLOBAL, "scene", ck->scene_text));
@@ -460,6 +461,11 @@ int sc_ncmod_checkpoint_read(const char *path, sc_checkpoint *ck, char *err, siz
   NCR(get_long(ncid, "netcdf_records", &ck->netcdf_records), "attribute netcdf_records");
   NCR(get_long(ncid, "state_crc32", &state_crc), "attribute state_crc32");
   NCR(get_long(ncid, "scene_crc32", &scene_crc), "attribute scene_crc32");
+  /* absent from the checkpoints of versions before run.nc's records had a checksum */
+  long netcdf_crc = 0;
+  ck->netcdf_crc_known = nc_inq_att(ncid, NC_GLOBAL, "netcdf_records_crc32", NULL, NULL) == NC_NOERR;
+  if (ck->netcdf_crc_known) NCR(get_long(ncid, "netcdf_records_crc32", &netcdf_crc), "attribute netcdf_records_crc32");
+  ck->netcdf_crc = (unsigned long)netcdf_crc & 0xffffffffUL;
   ck->next_event = (int)next_event, ck->signal = (int)sig;
   ck->state_crc = (unsigned long)state_crc, ck->scene_crc = (unsigned long)scene_crc;
   char *method = get_text(ncid, "method");

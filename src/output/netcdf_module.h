@@ -38,6 +38,12 @@ typedef struct sc_netcdf_module {
   int (*checkpoint_seal)(const char *path, char *err, size_t errlen);
   /* record rec of every observable (cfg->nobservables values) */
   int (*write_observables)(void *nc, size_t rec, const double *values, char *err, size_t errlen);
+  /* the checksum of the records written or carried over so far (netcdf.h) */
+  unsigned long (*records_crc)(void *nc);
+  /* the same of the first nrec records of the file path, a run of cfg's; 0,
+   * or -1 with err set when it cannot be read or holds fewer */
+  int (*file_records_crc)(const char *path, const sc_config *cfg, size_t nrec, unsigned long *crc, char *err,
+                          size_t errlen);
 } sc_netcdf_module;
 
 /* inside the module: netcdf_checkpoint.c's two, for netcdf_run.c's table */

@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <zlib.h>
 
 #include "output/netcdf_module.h"
 #include "segcrush/segcrush.h"
@@ -21,8 +22,25 @@ typedef struct nc_writer {
   const sc_observable *obs;
   double time_scale;
   double *frame; /* n x nz x nx: phi(species, z[, x]) of one time */
+  unsigned long crc; /* the records written, chained (records_chain) */
   char tmp[4096];
 } nc_writer;
+
+/* The records' checksum: a CRC-32 chained over the records in order, of
+ * each the values of time, phi, time_seconds, phi_field and u (those the
+ * file has) and then every observable, as stored. A checkpoint keeps the
+ * chain of the records it counts, so a resume carries over only records
+ * that are the ones written (not a changed byte, nor another run's). */
+static unsigned long records_chain(unsigned long crc, const double *x, size_t n) {
+  const unsigned char *p = (const unsigned char *)x;
+  for (size_t left = n * sizeof *x; left > 0;) {
+    const uInt chunk = left > (1u << 30) ? (1u << 30) : (uInt)left;
+    crc = crc32(crc, p, chunk);
+    p += chunk;
+    left -= chunk;
+  }
+  return crc;
+}
 
 /* a NetCDF failure, naming the file, what was being done, and the system's
  * cause where there is one (HDF5 says only "HDF error" for a full disk) */
@@ -193,9 +211,11 @@ static int nc_write(void *nc, size_t rec, double t, const double *phi, const dou
   const size_t start[3] = {rec, 0, 0}, count[3] = {1, (size_t)w->n, (size_t)w->nz};
   NCOP(nc_put_vara_double(w->ncid, w->phi_var, start, count, w->frame), "writing an output of phi");
   NCOP(nc_put_vara_double(w->ncid, w->time_var, start, count, &t), "writing an output time");
+  w->crc = records_chain(records_chain(w->crc, &t, 1), w->frame, (size_t)w->n * w->nz);
   if (w->time_s_var >= 0) {
     const double ts = t * w->time_scale;
     NCOP(nc_put_vara_double(w->ncid, w->time_s_var, start, count, &ts), "writing an output time");
+    w->crc = records_chain(w->crc, &ts, 1);
   }
   if (w->field_var >= 0 && field) {
     /* (species, z, x) from the cell-major, column-after-column field */
@@ -205,10 +225,12 @@ static int nc_write(void *nc, size_t rec, double t, const double *phi, const dou
           w->frame[((size_t)k * w->nz + i) * w->nx + j] = field[((size_t)j * w->nz + i) * w->n + k];
     const size_t s4[4] = {rec, 0, 0, 0}, c4[4] = {1, (size_t)w->n, (size_t)w->nz, (size_t)w->nx};
     NCOP(nc_put_vara_double(w->ncid, w->field_var, s4, c4, w->frame), "writing an output of phi_field");
+    w->crc = records_chain(w->crc, w->frame, (size_t)w->n * w->nz * w->nx);
   }
   if (w->u_var >= 0 && u) {
     const size_t s2[2] = {rec, 0}, c2[2] = {1, (size_t)w->nz};
     NCOP(nc_put_vara_double(w->ncid, w->u_var, s2, c2, u), "writing an output of u");
+    w->crc = records_chain(w->crc, u, (size_t)w->nz);
   }
   return 0;
 }
@@ -216,8 +238,10 @@ static int nc_write(void *nc, size_t rec, double t, const double *phi, const dou
 static int nc_write_observables(void *nc, size_t rec, const double *values, char *err, size_t errlen) {
   nc_writer *w = nc;
   const size_t start[1] = {rec}, count[1] = {1};
-  for (int k = 0; k < w->nobs; k++)
+  for (int k = 0; k < w->nobs; k++) {
     NCOP(nc_put_vara_double(w->ncid, w->obs_var[k], start, count, &values[k]), "writing an observable");
+    w->crc = records_chain(w->crc, &values[k], 1);
+  }
   return 0;
 }
 
@@ -236,6 +260,74 @@ static long nc_records(const char *path) {
   return bad ? -1 : (long)len;
 }
 
+/* The record variables of a file, in the chain's order (time, phi,
+ * time_seconds, phi_field, u; -1: absent), and its observables'. */
+static const char *const record_names[] = {"time", "phi", "time_seconds", "phi_field", "u"};
+enum { NRECORD_VARS = 5 };
+typedef struct record_vars {
+  int id[NRECORD_VARS];
+  int *obs;
+  int nobs;
+} record_vars;
+
+/* src's variables of the names the writer's present ones have (want[q] >= 0),
+ * of the writer's shapes; -1 with err naming what is missing. */
+static int find_record_vars(int src, const char *from, const int *want, const sc_observable *obs, int nobs,
+                            record_vars *v, char *err, size_t errlen) {
+  static const int ndims[NRECORD_VARS] = {1, 3, 1, 4, 2};
+  for (int q = 0; q < NRECORD_VARS; q++) {
+    int nd;
+    v->id[q] = -1;
+    if (want[q] < 0) continue;
+    if (nc_inq_varid(src, record_names[q], &v->id[q]) != NC_NOERR || nc_inq_varndims(src, v->id[q], &nd) != NC_NOERR ||
+        nd != ndims[q]) {
+      snprintf(err, errlen, "%s: has no variable %s (of this run's shape) to carry over", from, record_names[q]);
+      return -1;
+    }
+  }
+  v->nobs = nobs;
+  v->obs = calloc((size_t)nobs + 1, sizeof *v->obs);
+  if (!v->obs) {
+    snprintf(err, errlen, "%s: out of memory", from);
+    return -1;
+  }
+  for (int k = 0; k < nobs; k++)
+    if (nc_inq_varid(src, obs[k].name, &v->obs[k]) != NC_NOERR) {
+      snprintf(err, errlen, "%s: has no variable %s to carry over", from, obs[k].name);
+      return -1;
+    }
+  return 0;
+}
+
+/* Records [0, nrec) of src (its variables v) chained into *crc, record after
+ * record, each also put into dst's variables dv when dst >= 0. frame: room
+ * for n x nz x nx values. */
+static int walk_records(int src, const char *from, const record_vars *v, int n, int nz, int nx, size_t nrec,
+                        double *frame, int dst, const record_vars *dv, unsigned long *crc, char *err, size_t errlen) {
+  /* time(time), phi(time, species, z), time_seconds(time), phi_field(time, species, z, x), u(time, z) */
+  const size_t size[NRECORD_VARS] = {1, (size_t)n * nz, 1, (size_t)n * nz * nx, (size_t)nz};
+  for (size_t r = 0; r < nrec; r++) {
+    for (int q = 0; q < NRECORD_VARS + v->nobs; q++) {
+      const int var = q < NRECORD_VARS ? v->id[q] : v->obs[q - NRECORD_VARS];
+      if (var < 0) continue;
+      size_t start[4] = {r, 0, 0, 0}, count[4] = {1, (size_t)n, (size_t)nz, (size_t)nx};
+      if (q == 4) count[1] = (size_t)nz;
+      int e = nc_get_vara_double(src, var, start, count, frame);
+      if (e == NC_NOERR && dst >= 0)
+        e = nc_put_vara_double(dst, q < NRECORD_VARS ? dv->id[q] : dv->obs[q - NRECORD_VARS], start, count, frame);
+      if (e != NC_NOERR) {
+        char name[NC_MAX_NAME + 1] = "";
+        nc_inq_varname(src, var, name);
+        snprintf(err, errlen, "%s: %s (%s record %zu of %s)", from, nc_strerror(e), dst >= 0 ? "carrying over" : "reading",
+                 r, name);
+        return -1;
+      }
+      *crc = records_chain(*crc, frame, q < NRECORD_VARS ? size[q] : 1);
+    }
+  }
+  return 0;
+}
+
 static int nc_copy_records(void *nc, const char *from, size_t nrec, char *err, size_t errlen) {
   nc_writer *w = nc;
   int old;
@@ -245,49 +337,48 @@ static int nc_copy_records(void *nc, const char *from, size_t nrec, char *err, s
     return -1;
   }
   /* every record variable, one record at a time through the frame buffer */
-  static const char *const names[] = {"time", "phi", "u", "phi_field", "time_seconds"};
-  const int vars[] = {w->time_var, w->phi_var, w->u_var, w->field_var, w->time_s_var};
-  int rc = 0;
-  for (int q = 0; q < 5 && !rc; q++) {
-    if (vars[q] < 0) continue;
-    int ov, nd;
-    if (nc_inq_varid(old, names[q], &ov) != NC_NOERR || nc_inq_varndims(old, ov, &nd) != NC_NOERR || nd < 1 || nd > 4) {
-      snprintf(err, errlen, "%s: has no variable %s to carry over", from, names[q]);
-      rc = -1;
-      break;
-    }
-    /* time(time), phi(time, species, z), u(time, z), phi_field(time, species, z, x), time_seconds(time) */
-    size_t start[4] = {0}, count[4] = {1, (size_t)w->n, (size_t)w->nz, (size_t)w->nx};
-    if (q == 2) count[1] = (size_t)w->nz;
-    for (size_t r = 0; r < nrec && !rc; r++) {
-      start[0] = r;
-      int e = nc_get_vara_double(old, ov, start, count, w->frame);
-      if (e == NC_NOERR) e = nc_put_vara_double(w->ncid, vars[q], start, count, w->frame);
-      if (e != NC_NOERR) {
-        snprintf(err, errlen, "%s: %s (carrying over record %zu of %s)", from, nc_strerror(e), r, names[q]);
-        rc = -1;
-      }
-    }
-  }
-  /* the observables, one number a record */
-  for (int k = 0; k < w->nobs && !rc; k++) {
-    int ov;
-    if (nc_inq_varid(old, w->obs[k].name, &ov) != NC_NOERR) {
-      snprintf(err, errlen, "%s: has no variable %s to carry over", from, w->obs[k].name);
-      rc = -1;
-    }
-    for (size_t r = 0; r < nrec && !rc; r++) {
-      const size_t start[1] = {r}, count[1] = {1};
-      double v;
-      int e = nc_get_vara_double(old, ov, start, count, &v);
-      if (e == NC_NOERR) e = nc_put_vara_double(w->ncid, w->obs_var[k], start, count, &v);
-      if (e != NC_NOERR) {
-        snprintf(err, errlen, "%s: NetCDF: %s (carrying over record %zu of %s)", from, nc_strerror(e), r, w->obs[k].name);
-        rc = -1;
-      }
-    }
-  }
+  const record_vars mine = {{w->time_var, w->phi_var, w->time_s_var, w->field_var, w->u_var}, w->obs_var, w->nobs};
+  record_vars theirs = {{-1, -1, -1, -1, -1}, NULL, 0};
+  w->crc = 0;
+  const int rc = find_record_vars(old, from, mine.id, w->obs, w->nobs, &theirs, err, errlen) ||
+                 walk_records(old, from, &theirs, w->n, w->nz, w->nx, nrec, w->frame, w->ncid, &mine, &w->crc, err,
+                              errlen)
+                     ? -1
+                     : 0;
+  free(theirs.obs);
   nc_close(old);
+  return rc;
+}
+
+static unsigned long nc_records_crc(void *nc) { return ((const nc_writer *)nc)->crc; }
+
+static int nc_file_records_crc(const char *path, const sc_config *c, size_t nrec, unsigned long *crc, char *err,
+                               size_t errlen) {
+  int ncid, dim;
+  size_t len = 0;
+  int st = nc_open(path, NC_NOWRITE, &ncid);
+  if (st != NC_NOERR) {
+    snprintf(err, errlen, "%s: %s", path, nc_strerror(st));
+    return -1;
+  }
+  if (nc_inq_dimid(ncid, "time", &dim) != NC_NOERR || nc_inq_dimlen(ncid, dim, &len) != NC_NOERR || len < nrec) {
+    snprintf(err, errlen, "%s: holds %zu records, fewer than %zu", path, len, nrec);
+    nc_close(ncid);
+    return -1;
+  }
+  /* the variables such a run writes are those this file has */
+  int want[NRECORD_VARS];
+  for (int q = 0; q < NRECORD_VARS; q++) want[q] = nc_inq_varid(ncid, record_names[q], &dim) == NC_NOERR ? 0 : -1;
+  record_vars v = {{-1, -1, -1, -1, -1}, NULL, 0};
+  double *frame = malloc(((size_t)c->n * c->ncells + c->nz) * sizeof *frame);
+  *crc = 0;
+  int rc = frame ? 0 : -1;
+  if (!frame) snprintf(err, errlen, "%s: out of memory", path);
+  if (!rc) rc = find_record_vars(ncid, path, want, c->observables, c->nobservables, &v, err, errlen);
+  if (!rc) rc = walk_records(ncid, path, &v, c->n, c->nz, c->nx, nrec, frame, -1, NULL, crc, err, errlen);
+  free(v.obs);
+  free(frame);
+  nc_close(ncid);
   return rc;
 }
 
@@ -321,4 +412,5 @@ static int nc_close_run(void *nc, int finish, char *err, size_t errlen) {
 /* the module's one exported symbol (module.h) */
 __attribute__((visibility("default"))) const sc_netcdf_module sc_module_netcdf = {
     SC_MODULE_HEADER(sc_netcdf_module), nc_open_run, nc_write, nc_sync_run, nc_copy_records, nc_close_run, nc_records,
-    sc_ncmod_checkpoint_write, sc_ncmod_checkpoint_read, sc_ncmod_checkpoint_seal, nc_write_observables};
+    sc_ncmod_checkpoint_write, sc_ncmod_checkpoint_read, sc_ncmod_checkpoint_seal, nc_write_observables,
+    nc_records_crc, nc_file_records_crc};
