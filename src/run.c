@@ -519,7 +519,7 @@ static int open_outputs(const sc_scene *scene, writers *out, const sc_checkpoint
   err[0] = 0;
   /* a resumed run's scene.resolved.yaml is in place already (sc_resume) */
   if (sc_path_join(path, pathlen, c->out_dir, "scene.resolved.yaml")) {
-    snprintf(err, errlen, "%.60s...: path too long", c->out_dir);
+    snprintf(err, errlen, "%.*s...: path too long", sc_utf8_prefix(c->out_dir, 60), c->out_dir);
     return -1;
   }
   if (!ck && sc_ynode_emit(scene->tree, path, err, errlen)) return -1;
@@ -754,8 +754,8 @@ sc_status sc_run_teed(const sc_scene *scene, const sc_run_options *options, cons
   /* every file's path is the directory's, a slash and a name of at most 32 (paths of 4096 bytes) */
   if (!pre && strlen(c->out_dir) > 4096 - 40)
     pre = sc_scene_error_at(scene, "output.dir", err, errlen,
-                            "output.dir '%.60s...' is %zu characters long; at most %d (its files' paths must fit in 4096)",
-                            c->out_dir, strlen(c->out_dir), 4096 - 40);
+                            "output.dir '%.*s...' is %zu characters long; at most %d (its files' paths must fit in 4096)",
+                            sc_utf8_prefix(c->out_dir, 60), c->out_dir, strlen(c->out_dir), 4096 - 40);
   if (!pre && sc_out_dir_dangerous(c->out_dir, danger, sizeof danger))
     pre = sc_scene_error_at(scene, "output.dir", err, errlen,
                             "output.dir %s is %s: a run's files would land among yours there; give a directory of "

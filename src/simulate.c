@@ -14,6 +14,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "output/paths.h"
 #include "timeloop/times.h"
 
 typedef struct loop {
@@ -109,7 +110,8 @@ static void failure_reason(const loop *L, const char *ierr, sc_run_report *repor
     snprintf(report->reason, sizeof report->reason, "%s", L->mon.failure);
   else if (op->failed == 1 || (op->failed == 2 && L->stepper.it && sc_integrator_rhs_failed(L->stepper.it)))
     /* a recoverable implicit failure is named only when the integrator gave up on it */
-    snprintf(report->reason, sizeof report->reason, "%.200s; %.300s", op->failure, ierr);
+    snprintf(report->reason, sizeof report->reason, "%.*s; %.*s", sc_utf8_prefix(op->failure, 200), op->failure,
+             sc_utf8_prefix(ierr, 300), ierr);
   else
     snprintf(report->reason, sizeof report->reason, "%s", ierr);
 }

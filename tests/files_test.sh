@@ -116,4 +116,34 @@ rc=$?
 case "$out" in *"is 4080 characters long; at most"*) ok ;; *) bad "a 4,080-character output.dir: message: ${out: -300}" ;; esac
 [ ! -e "${long%%/*}" ] && ok || bad "a 4,080-character output.dir: directories made"
 
+# names and paths cut short in a message, or quoted a character at a time,
+# stay UTF-8 text: an output.dir with an 'é' across the cut at 60 bytes, a
+# member name with an 'é' that a name may not have, a species name with a
+# CJK character, a member name of 400 'é' (800 bytes) cut at 599 to name it
+utf8() { $py -c 'import sys; sys.stdin.buffer.read().decode("utf-8")' 2> /dev/null; }
+long=$($py -c "print('d' * 59 + '\u00e9' + '/'.join(['e' * 200] * 21))")
+out=$("$bin" run t.yaml --out "$long" --quiet 2>&1)
+case "$out" in *"output.dir 'ddd"*"...' is "*" characters long"*) ok ;; *) bad "an output.dir with an é at the cut: message: ${out:0:300}" ;; esac
+printf '%s' "$out" | utf8 && ok || bad "an output.dir with an é at the cut: not UTF-8 text: $(printf '%s' "$out" | head -c 200 | od -c | head -5)"
+cat > sw_base.yaml <<'YAML'
+name: swbase
+species: {sizes: [1.5, 1.0]}
+params: {C: 2, D: 0.2, P0: 0.5}
+grid: {nz: 8}
+initial: {phi: [0.5, 0.5]}
+time: {t_end: 0.01, output_dt: 0.01}
+solver: {method: heun, dt: 0.001}
+YAML
+printf 'scene: sw_base.yaml\nmembers:\n  - {name: caf\xc3\xa9, set: {params.C: 3}}\n' > sw_u.yaml
+out=$("$bin" sweep sw_u.yaml --out swu --quiet 2>&1)
+case "$out" in *"name 'café' has 'é'; a name may contain"*) ok ;; *) bad "a member named café: message: $out" ;; esac
+out=$("$bin" run t.yaml --out cjk --quiet --set 'species.names=[a, "b\u6c34", c]' 2>&1)
+case "$out" in *"species name 'b水' has '水'"*) ok ;; *) bad "a species named with 水: message: $out" ;; esac
+name=$($py -c "print('\u00e9' * 400)")
+printf 'scene: sw_base.yaml\nmembers:\n  - {name: %s, set: {params.C: 3}}\n' "$name" > sw_long.yaml
+out=$("$bin" sweep sw_long.yaml --out swl --quiet 2>&1)
+case "$out" in *"note: in sweep member '"*) ok ;; *) bad "a member of 400 é: message: ${out:0:300}" ;; esac
+printf '%s' "$out" | utf8 && ok || bad "a member of 400 é: not UTF-8 text: $(printf '%s' "$out" | tail -c 100 | od -c | head -5)"
+[ ! -e swu ] && [ ! -e swl ] && [ ! -e cjk ] && ok || bad "a refused name left a directory"
+
 finish files_test

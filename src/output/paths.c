@@ -216,3 +216,32 @@ char *sc_escape_text(char *buf, size_t len, const char *s, size_t n) {
   if (len) buf[o] = 0;
   return buf;
 }
+
+static int utf8_continuation(char c) { return ((unsigned char)c & 0xC0) == 0x80; }
+
+int sc_utf8_prefix(const char *s, size_t max) {
+  size_t n = 0;
+  while (n < max && s[n]) n++;
+  if (n < max || !s[n]) return (int)n; /* not cut */
+  /* s[n] continues a character: cut before its first byte */
+  for (int back = 0; back < 3 && n > 0 && utf8_continuation(s[n]); back++) n--;
+  return (int)n;
+}
+
+int sc_utf8_char_len(const char *p) {
+  const unsigned char c = (unsigned char)*p;
+  const int want = c < 0xC0 ? 1 : c < 0xE0 ? 2 : c < 0xF0 ? 3 : 4;
+  int k = 1;
+  while (k < want && utf8_continuation(p[k])) k++;
+  return k == want ? want : 1;
+}
+
+void sc_utf8_trim(char *s) {
+  const size_t n = strlen(s);
+  size_t j = n;
+  while (j > 0 && n - j < 3 && utf8_continuation(s[j - 1])) j--;
+  if (j == 0) return;
+  const unsigned char lead = (unsigned char)s[j - 1];
+  const size_t want = lead < 0xC0 ? 1 : lead < 0xE0 ? 2 : lead < 0xF0 ? 3 : 4;
+  if (n - (j - 1) < want) s[j - 1] = 0;
+}

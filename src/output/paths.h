@@ -24,6 +24,13 @@ FILE *sc_fopen_regular(const char *path, const char *mode, size_t max_bytes, con
  * NUL-terminated in buf (len > 0), cut short with "..." when it does not fit.
  * Returns buf. */
 char *sc_escape_text(char *buf, size_t len, const char *s, size_t n);
+/* Names cut short for a message stay text: the bytes of s's longest prefix
+ * of at most max bytes that does not end inside a UTF-8 character; the
+ * bytes of the character at p (1 for ASCII or a byte that starts none);
+ * and s with a character that a full buffer cut short at its end dropped. */
+int sc_utf8_prefix(const char *s, size_t max);
+int sc_utf8_char_len(const char *p);
+void sc_utf8_trim(char *s);
 
 /* 1 when writing into dir would put a run's files among many of the user's:
  * the file system's root, the home directory ($HOME or the account's) or a

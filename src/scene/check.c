@@ -12,6 +12,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "output/paths.h"
 #include "reader.h"
 
 /* ---- error reporting ---- */
@@ -27,6 +28,7 @@ sc_status sc_scene_failf(sc_read_ctx *c, const char *origin, int line, int col, 
     vsnprintf(c->err + k, c->errlen - (size_t)k, fmt, ap);
     va_end(ap);
   }
+  sc_utf8_trim(c->err); /* a long message cut short ends on a whole character */
   return SC_ERR_SCENE;
 }
 

@@ -9,6 +9,7 @@
 
 #include "physics/bmatrix.h"
 #include "physics/expr.h"
+#include "output/paths.h"
 #include "reader.h"
 
 /* A key of species.law the user gave (not a default the key table added). */
@@ -98,8 +99,8 @@ sc_status sc_read_species(sc_read_ctx *c, sc_scene *s, const sc_ynode **bsource_
     cfg->names[k] = names->items[k]->text;
     for (const char *p = cfg->names[k]; *p; p++)
       if (!(isalnum((unsigned char)*p) || strchr("_.+-", *p)))
-        return FAIL_AT(c, names->items[k], "species name '%s' has '%c'; names may contain letters, digits and _ . + -",
-                       cfg->names[k], *p);
+        return FAIL_AT(c, names->items[k], "species name '%s' has '%.*s'; names may contain letters, digits and _ . + -",
+                       cfg->names[k], sc_utf8_char_len(p), p);
     for (int j = 0; j < k; j++)
       if (strcmp(cfg->names[j], cfg->names[k]) == 0)
         return FAIL_AT(c, names->items[k], "species name '%s' is given twice; names must be unique", cfg->names[k]);

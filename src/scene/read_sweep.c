@@ -94,6 +94,7 @@ static void append_note(char *err, size_t errlen, const char *path, const sc_yno
   const size_t k = strlen(err);
   if (k < errlen)
     snprintf(err + k, errlen - k, "\n%s:%d:%d: note: in sweep member '%s'", path, mark->line, mark->col, member);
+  sc_utf8_trim(err);
 }
 
 /* The top level of the sweep file: name, scene, combine, vary, labels,
@@ -176,7 +177,8 @@ static sc_status read_top(sc_read_ctx *c, sc_sweep *s, const sc_ynode *tree, con
     if (name->kind != SC_YSCALAR || !name->text[0]) return FAIL_AT(c, name, "name must be a non-empty string");
     for (const char *p = name->text; *p; p++)
       if (!((*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z') || (*p >= '0' && *p <= '9') || strchr("_.+-", *p)))
-        return FAIL_AT(c, name, "name '%s' has '%c'; a name may contain letters, digits and _ . + -", name->text, *p);
+        return FAIL_AT(c, name, "name '%s' has '%.*s'; a name may contain letters, digits and _ . + -", name->text,
+                       sc_utf8_char_len(p), p);
     if (strspn(name->text, ".") == strlen(name->text)) return FAIL_AT(c, name, "name '%s' is only dots", name->text);
     s->name = dup_str(name->text);
   } else {
@@ -439,11 +441,11 @@ static sc_status load_member(sc_read_ctx *c, sc_sweep *s, member_spec *spec, siz
   const char *name = spec->name ? spec->name->text : spec->gen;
   /* generated names that collide take their index */
   char uniq[600];
-  snprintf(uniq, sizeof uniq, "%s", name);
+  snprintf(uniq, sizeof uniq, "%.*s", sc_utf8_prefix(name, sizeof uniq - 1), name);
   for (size_t i = 0; i < j; i++)
     if (!strcmp(s->members[i].name, uniq)) {
       if (spec->name) return FAIL_AT(c, spec->name, "member name '%s' is used twice (also member %zu)", name, i + 1);
-      snprintf(uniq, sizeof uniq, "%.500s_%zu", name, j + 1);
+      snprintf(uniq, sizeof uniq, "%.*s_%zu", sc_utf8_prefix(name, 500), name, j + 1);
       i = (size_t)-1; /* check again */
     }
   if (!(m->name = dup_str(uniq)) || !(m->dir = malloc(strlen(s->out_dir) + strlen(uniq) + 16)))

@@ -33,7 +33,7 @@ static sc_status put_at_path(sc_read_ctx *c, sc_ynode *root, const char *path, s
   char pathz[1024];
   if (kl >= sizeof pathz) {
     sc_ynode_free(v);
-    return sc_scene_failf(c, origin, line, col, "over-long key '%.40s...'", path);
+    return sc_scene_failf(c, origin, line, col, "over-long key '%.*s...'", sc_utf8_prefix(path, 40), path);
   }
   snprintf(pathz, sizeof pathz, "%.*s", (int)kl, path);
   sc_ynode *node = root;
@@ -133,7 +133,8 @@ static sc_status build_config(sc_read_ctx *c, sc_scene *s) {
   const sc_ynode *name = sc_ynode_get(root, "name");
   for (const char *p = name->text; *p; p++)
     if (!(isalnum((unsigned char)*p) || strchr("_.+-=", *p)))
-      return FAIL_AT(c, name, "name '%s' has '%c'; a name may contain letters, digits and _ . + - =", name->text, *p);
+      return FAIL_AT(c, name, "name '%s' has '%.*s'; a name may contain letters, digits and _ . + - =", name->text,
+                     sc_utf8_char_len(p), p);
   if (!name->text[0]) return FAIL_AT(c, name, "name must not be empty");
   if (strspn(name->text, ".") == strlen(name->text))
     return FAIL_AT(c, name, "name '%s' is only dots; it names the default output directory out/NAME", name->text);
@@ -402,5 +403,6 @@ sc_status sc_scene_error_at(const sc_scene *s, const char *path, char *err, size
     vsnprintf(err + k, errlen - (size_t)k, fmt, ap);
     va_end(ap);
   }
+  sc_utf8_trim(err);
   return SC_ERR_SCENE;
 }

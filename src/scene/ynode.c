@@ -6,6 +6,8 @@
 #include <string.h>
 #include <yaml.h>
 
+#include "output/paths.h"
+
 static char *dup_str(const char *s) {
   size_t n = strlen(s) + 1;
   char *d = malloc(n);
@@ -284,7 +286,7 @@ static int attach(builder *b, sc_ynode *n, const yaml_mark_t *m) {
       }
       if (sc_ynode_find(parent, n->text) >= 0) {
         char msg[300];
-        snprintf(msg, sizeof msg, "duplicate key '%.200s'", n->text);
+        snprintf(msg, sizeof msg, "duplicate key '%.*s'", sc_utf8_prefix(n->text, 200), n->text);
         sc_ynode_free(n);
         return fail_at(b, m, msg);
       }
