@@ -146,4 +146,24 @@ case "$out" in *"note: in sweep member '"*) ok ;; *) bad "a member of 400 é: me
 printf '%s' "$out" | utf8 && ok || bad "a member of 400 é: not UTF-8 text: $(printf '%s' "$out" | tail -c 100 | od -c | head -5)"
 [ ! -e swu ] && [ ! -e swl ] && [ ! -e cjk ] && ok || bad "a refused name left a directory"
 
+# a sweep's own files (sweep.csv, sweep.json, its pictures) are guarded as a
+# run's are: a file of the user's of the same name stops it before anything
+# is written; its own, from an earlier run of it, are written over
+printf 'name: gs\nscene: sw_base.yaml\nvary: {params.D: [0.1, 0.2]}\n' > sw_g.yaml
+for f in sweep.csv sweep.json plots/segregation_distance.png; do
+  rm -rf gs && mkdir -p gs/plots && echo mine > "gs/$f"
+  out=$("$bin" sweep sw_g.yaml --out gs --plot --quiet 2>&1)
+  rc=$?
+  [ "$rc" = 2 ] && ok || bad "a user's $f in a sweep's directory: exit $rc, not 2 ($out)"
+  case "$out" in *"gs/$f is not a file segcrush wrote"*) ok ;; *) bad "a user's $f: the message does not name it: $out" ;; esac
+  [ "$(cat "gs/$f")" = mine ] && [ ! -e gs/members ] && [ ! -e gs/segcrush.manifest ] && ok ||
+    bad "a user's $f: the sweep wrote into its directory: $(ls -R gs)"
+done
+rm -rf gs
+"$bin" sweep sw_g.yaml --out gs --plot --quiet && ok || bad "a sweep into a fresh directory failed"
+"$bin" sweep sw_g.yaml --out gs --plot --quiet --set params.C=3 && grep -q '^D=0.1,' gs/sweep.csv && ok ||
+  bad "a sweep run again over its own files failed"
+rm gs/segcrush.manifest # as a sweep directory written before sweeps kept one
+"$bin" sweep sw_g.yaml --out gs --quiet && ok || bad "a sweep run again over its tables of before the manifest failed"
+
 finish files_test

@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include "output/lines.h"
+#include "output/manifest.h"
 #include "output/plot.h"
 #include "output/writer.h"
 #include "segcrush/segcrush.h"
@@ -485,6 +486,21 @@ static double number_of(const char *text) {
   return *text && !*end && isfinite(v) ? v : NAN;
 }
 
+/* The file name of the outcome's picture: <y>_vs_<x>.png, brackets
+ * dropped, anything unsafe as '_'. */
+static void outcome_name(const sc_sweep *sw, char *fname, size_t len) {
+  char yx[560];
+  size_t k = 0;
+  snprintf(yx, sizeof yx, "%s_vs_%s", sw->plot_y, sw->keys[sw->plot_x]);
+  for (const char *c = yx; *c && k + 5 < len; c++)
+    if (*c != '[' && *c != ']')
+      fname[k++] = (*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9') ||
+                           strchr("._+-=", *c)
+                       ? *c
+                       : '_';
+  snprintf(fname + k, len - k, ".png");
+}
+
 /* DIR/plots/<y>_vs_<x>.png: plot.y (the final value of an observable, or
  * the final segregation distance) of every completed member against its
  * value of plot.x, a line per value of plot.series. x numeric when every
@@ -549,18 +565,8 @@ static int draw_outcome(const sc_sweep *sw, const row *rows, const char *dir, ch
   }
   if (!rc) {
     char png[4700], fname[600], title[600], ylabel[300];
-    size_t k = 0;
-    /* the file name from y and x: brackets dropped, anything unsafe as '_' */
-    char yx[560];
-    snprintf(yx, sizeof yx, "%s_vs_%s", sw->plot_y, sw->keys[kx]);
-    for (const char *c = yx; *c && k + 1 < sizeof fname; c++)
-      if (*c != '[' && *c != ']')
-        fname[k++] = (*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9') ||
-                             strchr("._+-=", *c)
-                         ? *c
-                         : '_';
-    fname[k] = 0;
-    snprintf(png, sizeof png, "%s/%s.png", dir, fname);
+    outcome_name(sw, fname, sizeof fname);
+    snprintf(png, sizeof png, "%s/%s", dir, fname);
     snprintf(title, sizeof title, "sweep %s: %s against %s%s%s", sw->name, sw->plot_y, sw->keys[kx],
              ks >= 0 ? ", a line per " : "", ks >= 0 ? sw->keys[ks] : "");
     snprintf(ylabel, sizeof ylabel, "%s (final)", sw->plot_y);
@@ -575,6 +581,8 @@ static int draw_outcome(const sc_sweep *sw, const row *rows, const char *dir, ch
   free(names);
   return rc;
 }
+
+static int foreign_file(const sc_sweep *sw, const char *const *names, int n, int tables, char *err, size_t errlen);
 
 /* DIR/plots/segregation_distance.png: every completed member's curve;
  * DIR/plots/small_multiples_<species>.png: the chosen species' map per
@@ -644,11 +652,15 @@ static int draw_pictures(const sc_sweep *sw, const row *rows, char *err, size_t 
         if (c0->sizes[k] > c0->sizes[big]) big = k;
       species = c0->names[big];
     }
+    char own[600];
+    const char *owned = own;
+    snprintf(own, sizeof own, "plots/small_multiples_%.500s.png", species);
+    if (foreign_file(sw, &owned, 1, 0, err, errlen) || sc_manifest_add(sw->out_dir, &owned, 1, err, errlen)) rc = -1;
     snprintf(png, sizeof png, "%s/small_multiples_%s.png", dir, species);
     snprintf(title, sizeof title, "sweep %s: #gf of %s%s%s%s%s", sw->name, species,
              sw->plot_rows >= 0 ? "; rows: " : "", sw->plot_rows >= 0 ? sw->keys[sw->plot_rows] : "",
              sw->plot_cols >= 0 ? "; columns: " : "", sw->plot_cols >= 0 ? sw->keys[sw->plot_cols] : "");
-    if (sc_plot_small_multiples(png, title, species, panels, n, nrows, ncols, err, errlen)) rc = -1;
+    if (!rc && sc_plot_small_multiples(png, title, species, panels, n, nrows, ncols, err, errlen)) rc = -1;
   }
   if (!rc && sw->plot_y) rc = draw_outcome(sw, rows, dir, err, errlen);
   for (int p = 0; scenes && p < n; p++) sc_scene_free(&scenes[p]);
@@ -657,6 +669,55 @@ static int draw_pictures(const sc_sweep *sw, const row *rows, char *err, size_t 
   free(labels);
   free(panels);
   return rc;
+}
+
+/* ---- the sweep's own files ---- */
+
+/* 1 when DIR/sweep.json is the table of a sweep of this name: a sweep's
+ * tables from before the directory had a manifest, which are its own. */
+static int earlier_tables(const sc_sweep *sw) {
+  char path[4096];
+  json_error_t je;
+  json_t *j = sc_path_join(path, sizeof path, sw->out_dir, "sweep.json") ? NULL : json_load_file(path, 0, &je);
+  const char *name = json_string_value(json_object_get(j, "sweep"));
+  const int ours = name && !strcmp(name, sw->name) && json_is_array(json_object_get(j, "members"));
+  json_decref(j);
+  return ours;
+}
+
+/* The files (relative to DIR) the sweep writes beside members/ that are
+ * known before its members run: its tables, and with --plot the pictures
+ * whose names do not depend on the members. */
+static int sweep_files(const sc_sweep *sw, int plot, char names[][640], const char **list) {
+  int n = 0;
+  static const char *const tables[] = {"sweep.csv", "sweep.csv.tmp", "sweep.json", "sweep.json.tmp"};
+  for (int k = 0; k < 4; k++) snprintf(names[n++], 640, "%s", tables[k]);
+  if (plot) {
+    snprintf(names[n++], 640, "plots/segregation_distance.png");
+    if (sw->plot_species) snprintf(names[n++], 640, "plots/small_multiples_%.500s.png", sw->plot_species);
+    if (sw->plot_y) {
+      char fname[600];
+      outcome_name(sw, fname, sizeof fname);
+      snprintf(names[n++], 640, "plots/%s", fname);
+    }
+  }
+  for (int k = 0; k < n; k++) list[k] = names[k];
+  return n;
+}
+
+/* A file of the user's under one of the n names in DIR (one DIR's manifest
+ * does not list) is one the sweep must not write over, as a run's own files
+ * (output/manifest.h): SC_ERR_SCENE, saying which; tables: names[0..4) may
+ * be an earlier run of the sweep's. */
+static int foreign_file(const sc_sweep *sw, const char *const *names, int n, int tables, char *err, size_t errlen) {
+  for (int k = 0; k < n; k++)
+    if (sc_manifest_foreign(sw->out_dir, &names[k], 1) == 0 && !(k < tables && earlier_tables(sw))) {
+      snprintf(err, errlen, "%s/%s is not a file segcrush wrote (%s/segcrush.manifest does not list it), and the "
+               "sweep would write over it; move it or give the sweep another --out", sw->out_dir, names[k],
+               sw->out_dir);
+      return SC_ERR_SCENE;
+    }
+  return 0;
 }
 
 int sc_sweep_execute(const sc_sweep *sw, const sc_sweep_options *o, char *err, size_t errlen) {
@@ -683,11 +744,18 @@ int sc_sweep_execute(const sc_sweep *sw, const sc_sweep_options *o, char *err, s
              sw->out_dir, danger);
     rc = SC_ERR_SCENE;
   }
+  char own[8][640];
+  const char *owned[8];
+  const int nown = sweep_files(sw, o->plot, own, owned);
+  if (manager && !rc) rc = foreign_file(sw, owned, nown, 4, err, errlen);
   if (manager && !rc) {
     snprintf(members, sizeof members, "%s/members", sw->out_dir);
     if (sc_mkdir_p(members, err, errlen)) rc = SC_ERR_IO;
     /* one sweep per directory: a second would run the same members into the same files */
     if (!rc && (lock = sc_dir_lock(sw->out_dir, err, errlen)) < 0) rc = lock == -2 ? SC_ERR_SCENE : SC_ERR_IO;
+    /* checked again under the lock: the names go into DIR's manifest */
+    if (!rc) rc = foreign_file(sw, owned, nown, 4, err, errlen);
+    if (!rc && sc_manifest_add(sw->out_dir, owned, nown, err, errlen)) rc = SC_ERR_IO;
     for (size_t i = 0; !rc && i < sw->nmembers; i++) {
       status[i] = SC_MEMBER_NOT_RUN;
       if (member_state(sw, i, NULL) == MEMBER_DONE) {
