@@ -8,16 +8,16 @@
 # Sizing: rank 0 only deals (it runs no member), so N tasks run N - 1
 # members at a time; a member is one serial process of about 17 MB (2-species
 # or 10-species columns, nz 20) to 26 MB (10 species, nz 400, imex), see
-# docs/sweeps.md "What a member costs". Every rank also loads the whole
-# sweep file and every member's scene (about 15-20 kB per member: some
-# 200 MB for 10,000 members), so raise --mem-per-cpu for sweeps of
-# thousands of members. Ask for at most members + 1 tasks.
+# docs/sweeps.md "What a member costs". Every rank also reads the whole
+# sweep file and checks every member's scene, one at a time, keeping a few
+# kB per member (tens of MB for 10,000 members, whatever the grid). Ask
+# for at most members + 1 tasks.
 # A killed or timed-out job is resumed by submitting it again: members whose
 # summary.json says completed with an unchanged scene are skipped.
 #SBATCH --job-name=segcrush-sweep
 #SBATCH --ntasks=26            # 25 members + the dealer
 #SBATCH --cpus-per-task=1
-#SBATCH --mem-per-cpu=256M     # a member needs tens of MB, plus the sweep's own ~20 kB per member
+#SBATCH --mem-per-cpu=256M     # a member needs tens of MB, plus the sweep's own few kB per member
 #SBATCH --time=02:00:00
 #SBATCH --output=%x-%j.log
 set -euo pipefail
