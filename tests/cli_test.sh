@@ -232,7 +232,7 @@ png_size() { od -An -tu1 -j16 -N8 "$1" | awk '{ printf "%dx%d", $1*16777216+$2*6
 if [ $rc -eq 0 ] && [ "$(ls runP/plots | tr '\n' ' ')" = "all_species.png phi_s1.png phi_s2.png phi_s3.png terminal_profiles.png " ] \
    && [ "$(png_size runP/plots/phi_s2.png)" = "900x600" ] && [ "$(png_size runP/plots/all_species.png)" = "1800x460" ]; then ok; else bad "run --plot: rc $rc, $(ls runP/plots 2>&1 | tr '\n' ' ')"; fi
 "$SEGCRUSH" plot runA --out replot 2> plot.err; rc=$?
-if [ $rc -eq 0 ] && [ -s replot/all_species.png ] && [ "$(ls replot | wc -l)" -eq 5 ] && [ ! -e replot/sizes_cdf.png ]; then ok; else bad "plot RUN_DIR: rc $rc"; fi
+if [ $rc -eq 0 ] && [ -s replot/all_species.png ] && [ "$(ls replot | grep -vc segcrush.manifest)" -eq 5 ] && [ ! -e replot/sizes_cdf.png ]; then ok; else bad "plot RUN_DIR: rc $rc"; fi
 "$SEGCRUSH" plot nosuchdir 2> plot2.err; rc=$?
 if [ $rc -eq 2 ] && grep -q "nosuchdir/scene.resolved.yaml: cannot open" plot2.err && [ ! -e nosuchdir ]; then ok; else bad "plot of a missing run: rc $rc"; fi
 head -c 200 runA/column.csv > runBad.csv; mkdir -p runBad && cp runA/scene.resolved.yaml runBad/ && mv runBad.csv runBad/column.csv
@@ -259,7 +259,7 @@ if [ ! -e runN/column.csv ] && [[ "$hdr" == *"time = UNLIMITED ; // (6 currently
 
 # difference maps: species matched by name, mismatched runs refused before anything is written
 "$SEGCRUSH" plot runA --diff runB --out diffAB 2> /dev/null; rc=$?
-if [ $rc -eq 0 ] && [ "$(ls diffAB | tr '\n' ' ')" = "all_species_diff.png diff_s1.png diff_s2.png diff_s3.png " ]; then ok; else bad "plot --diff: rc $rc"; fi
+if [ $rc -eq 0 ] && [ "$(ls diffAB | tr '\n' ' ')" = "all_species_diff.png diff_s1.png diff_s2.png diff_s3.png segcrush.manifest " ]; then ok; else bad "plot --diff: rc $rc"; fi
 "$SEGCRUSH" run good.yaml --out runZ --quiet --set grid.nz=12 || bad "nz 12 run"
 "$SEGCRUSH" plot runA --diff runZ --out diffAZ 2> diff.err; rc=$?
 if [ $rc -eq 2 ] && grep -q "differ in cells" diff.err && [ ! -e diffAZ ]; then ok; else bad "plot --diff of mismatched runs: rc $rc"; fi

@@ -163,6 +163,25 @@ rm -rf gs
 "$bin" sweep sw_g.yaml --out gs --plot --quiet && ok || bad "a sweep into a fresh directory failed"
 "$bin" sweep sw_g.yaml --out gs --plot --quiet --set params.C=3 && grep -q '^D=0.1,' gs/sweep.csv && ok ||
   bad "a sweep run again over its own files failed"
+# pictures likewise: segcrush plot (into RUN_DIR/plots or --out) and run --plot
+"$bin" run t.yaml --out pg --quiet && mkdir -p pg/plots && echo mine > pg/plots/phi_a.png
+out=$("$bin" plot pg 2>&1)
+rc=$?
+[ "$rc" = 2 ] && ok || bad "plot over a user's plots/phi_a.png: exit $rc, not 2 ($out)"
+case "$out" in *"pg/plots/phi_a.png is not a file segcrush wrote"*) ok ;; *) bad "plot over a user's picture: message: $out" ;; esac
+[ "$(cat pg/plots/phi_a.png)" = mine ] && [ "$(ls -A pg/plots)" = phi_a.png ] && [ -z "$(ls -A pg | grep pictures)" ] && ok ||
+  bad "plot over a user's picture: wrote into the directory: $(ls -A pg pg/plots)"
+out=$("$bin" run t.yaml --out pg --plot --quiet 2>&1)
+rc=$?
+[ "$rc" = 3 ] && [ "$(cat pg/plots/phi_a.png)" = mine ] && [ "$(ls -A pg/plots)" = phi_a.png ] && ok ||
+  bad "run --plot over a user's plots/phi_a.png: exit $rc, $(ls -A pg/plots): $out"
+rm pg/plots/phi_a.png
+"$bin" plot pg 2> /dev/null && "$bin" plot pg 2> /dev/null && [ -s pg/plots/phi_a.png ] && grep -qx plots/phi_a.png pg/segcrush.manifest &&
+  ok || bad "segcrush plot twice into RUN_DIR/plots failed"
+"$bin" plot pg --out pgfigs 2> /dev/null && "$bin" plot pg --out pgfigs 2> /dev/null && grep -qx phi_a.png pgfigs/segcrush.manifest &&
+  ok || bad "segcrush plot twice into --out failed"
+out=$("$bin" plot nosuch --out new/figs 2>&1)
+[ $? = 2 ] && [ ! -e new ] && ok || bad "plot of a missing run left its --out directory: $out"
 rm gs/segcrush.manifest # as a sweep directory written before sweeps kept one
 "$bin" sweep sw_g.yaml --out gs --quiet && ok || bad "a sweep run again over its tables of before the manifest failed"
 

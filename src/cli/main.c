@@ -342,6 +342,49 @@ static int load_run_scene(const char *run_dir, sc_scene **scene, char *err, size
   return sc_scene_load(path, NULL, 0, scene, err, errlen) ? 2 : 0;
 }
 
+/* A run directory's pictures are guarded like its files (output/manifest.h):
+ * drawn into a staging directory in mdir, then moved to mdir/msub, unless a
+ * file of the user's there has one of their names. begin: 0, or 3 with err
+ * set; end: the drawing's rc when it failed, else 0, 2 (a user's file:
+ * nothing written) or 3. When nothing is drawn, the directories staging
+ * made are removed again. */
+typedef struct pictures {
+  const char *mdir;
+  char stage[4096];
+  char made[4096]; /* the outermost directory of mdir that did not exist ("": none) */
+} pictures;
+static int pictures_begin(const char *mdir, pictures *pc, char *err, size_t errlen) {
+  char p[4096];
+  struct stat st;
+  pc->mdir = mdir;
+  pc->made[0] = 0;
+  snprintf(p, sizeof p, "%s", mdir);
+  while (p[0] && stat(p, &st) != 0) {
+    snprintf(pc->made, sizeof pc->made, "%s", p);
+    char *slash = strrchr(p, '/');
+    if (!slash) break;
+    *slash = 0;
+  }
+  return sc_manifest_stage(mdir, pc->stage, sizeof pc->stage, err, errlen) ? SC_ERR_IO : 0;
+}
+static int pictures_end(int rc, pictures *pc, const char *msub, char *err, size_t errlen) {
+  if (!rc) {
+    const int prc = sc_manifest_place(pc->mdir, msub, pc->stage, err, errlen);
+    rc = prc == -2 ? SC_ERR_SCENE : prc ? SC_ERR_IO : 0;
+  }
+  sc_manifest_unstage(pc->stage);
+  if (rc && pc->made[0]) { /* mdir and the directories above it that staging made, if empty */
+    char p[4096];
+    snprintf(p, sizeof p, "%s", pc->mdir);
+    while (rmdir(p) == 0 && strcmp(p, pc->made)) {
+      char *slash = strrchr(p, '/');
+      if (!slash) break;
+      *slash = 0;
+    }
+  }
+  return rc;
+}
+
 /* The pictures of a run directory (and with other_dir, the difference from it). Return codes of sc_plot_run. */
 static int plot_run_dir(const char *run_dir, const char *other_dir, const char *to, const sc_plot_options *po, char *err,
                         size_t errlen) {
@@ -415,6 +458,10 @@ static int plot_command(int argc, char **argv) {
   }
   snprintf(dir, sizeof dir, is_workprec || is_tribreak ? "%s" : "%s/plots", run_dir);
   const char *to = out ? out : dir;
+  /* a run directory's pictures go through its manifest (RUN_DIR/plots), or
+   * that of the directory --out names */
+  const char *mdir = out ? out : run_dir, *msub = out ? "" : "plots";
+  pictures pc;
   if (snapshots || frames) {
     /* x-z snapshots (and frames) of a 2D run, in place of the other pictures */
     double times[64];
@@ -439,7 +486,10 @@ static int plot_command(int argc, char **argv) {
       snprintf(err, sizeof err, "%s is a 1D run (nx 1): snapshots are x-z maps of a 2D one", run_dir);
       rc = SC_ERR_SCENE;
     }
-    if (!rc) rc = sc_plot_snapshots(run_dir, sc_scene_config(scene), times, ntimes, frames, &po, to, err, sizeof err);
+    if (!rc && !(rc = pictures_begin(mdir, &pc, err, sizeof err))) {
+      rc = sc_plot_snapshots(run_dir, sc_scene_config(scene), times, ntimes, frames, &po, pc.stage, err, sizeof err);
+      rc = pictures_end(rc, &pc, msub, err, sizeof err);
+    }
     sc_scene_free(&scene);
     if (rc) fprintf(stderr, "segcrush: plot: %s\n", err);
     else if (frames)
@@ -448,9 +498,11 @@ static int plot_command(int argc, char **argv) {
     else fprintf(stderr, "segcrush: pictures in %s\n", to);
     return rc;
   }
-  const int rc = is_workprec   ? sc_plot_workprec(run_dir, to, err, sizeof err)
-                 : is_tribreak ? sc_plot_tribreak(run_dir, to, err, sizeof err)
-                               : plot_run_dir(run_dir, other, to, &po, err, sizeof err);
+  int rc = 0;
+  if (is_workprec) rc = sc_plot_workprec(run_dir, to, err, sizeof err);
+  else if (is_tribreak) rc = sc_plot_tribreak(run_dir, to, err, sizeof err);
+  else if (!(rc = pictures_begin(mdir, &pc, err, sizeof err)))
+    rc = pictures_end(plot_run_dir(run_dir, other, pc.stage, &po, err, sizeof err), &pc, msub, err, sizeof err);
   if (rc) fprintf(stderr, "segcrush: plot: %s\n", err);
   else fprintf(stderr, "segcrush: pictures in %s\n", to);
   return rc;
@@ -780,18 +832,15 @@ int main(int argc, char **argv) {
     }
     if (plot) {
       char dir[4096];
-      snprintf(dir, sizeof dir, "%s/plots", sc_scene_output_dir(scene));
-      /* the pictures go into the run's manifest, so the next run replaces them; file times
-       * come from the kernel's coarse clock, so the same clock says what was written since */
-      struct timespec since;
-#ifdef CLOCK_REALTIME_COARSE
-      clock_gettime(CLOCK_REALTIME_COARSE, &since);
-#else
-      clock_gettime(CLOCK_REALTIME, &since);
-      since.tv_sec -= 1;
-#endif
-      int prc = sc_plot_run(sc_scene_output_dir(scene), sc_scene_config(scene), NULL, NULL, dir, NULL, err, sizeof err);
-      if (!prc && sc_manifest_add_written_since(sc_scene_output_dir(scene), "plots", &since, err, sizeof err)) prc = 3;
+      const char *run_dir = sc_scene_output_dir(scene);
+      snprintf(dir, sizeof dir, "%s/plots", run_dir);
+      /* the pictures go into the run's manifest, so the next run replaces them (and never a user's file) */
+      pictures pc;
+      int prc = pictures_begin(run_dir, &pc, err, sizeof err);
+      if (!prc) {
+        prc = sc_plot_run(run_dir, sc_scene_config(scene), NULL, NULL, pc.stage, NULL, err, sizeof err);
+        prc = pictures_end(prc, &pc, "plots", err, sizeof err);
+      }
       if (prc) {
         fprintf(stderr, "segcrush: plot: %s\n", err);
         st = SC_ERR_IO;

@@ -6,7 +6,6 @@
 #define SC_MANIFEST_H
 
 #include <stddef.h>
-#include <time.h>
 
 /* Removes every file the manifest of dir lists, except those whose real
  * path is one of the n inputs (absolute paths; NULL entries are skipped),
@@ -16,10 +15,17 @@ void sc_manifest_clear(const char *dir, const char *const *inputs, int n);
 /* Adds the n names (relative to dir) to dir's manifest. 0, or -1 with err set. */
 int sc_manifest_add(const char *dir, const char *const *names, int n, char *err, size_t errlen);
 
-/* Adds every regular file of dir/sub modified at or after since (pictures
- * just drawn there). 0, or -1 with err set. */
-int sc_manifest_add_written_since(const char *dir, const char *sub, const struct timespec *since, char *err,
-                                  size_t errlen);
+/* Pictures are drawn into a staging directory and then put in place under
+ * the rule of a run's files: sc_manifest_stage makes dir/.segcrush-pictures-
+ * XXXXXX (its path into stage; 0, or -1 with err set). sc_manifest_place
+ * moves every file drawn there (subdirectories too) to dir/sub/ (sub "" :
+ * dir itself), each added to dir's manifest; when one of their names is
+ * taken by a file that dir's manifest does not list (the user's), it moves
+ * none and returns -2 with err naming it; -1 when a move fails. The stage
+ * is removed either way (and by sc_manifest_unstage, after a failed draw). */
+int sc_manifest_stage(const char *dir, char *stage, size_t len, char *err, size_t errlen);
+int sc_manifest_place(const char *dir, const char *sub, const char *stage, char *err, size_t errlen);
+void sc_manifest_unstage(const char *stage);
 
 /* The first of the n names (relative to dir) that is there but not in dir's
  * manifest: a file of the user's that a run must not write over. -1 when
