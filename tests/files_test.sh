@@ -116,4 +116,73 @@ rc=$?
 case "$out" in *"is 4080 characters long; at most"*) ok ;; *) bad "a 4,080-character output.dir: message: ${out: -300}" ;; esac
 [ ! -e "${long%%/*}" ] && ok || bad "a 4,080-character output.dir: directories made"
 
+# names and paths cut short in a message, or quoted a character at a time,
+# stay UTF-8 text: an output.dir with an 'é' across the cut at 60 bytes, a
+# member name with an 'é' that a name may not have, a species name with a
+# CJK character, a member name of 400 'é' (800 bytes) cut at 599 to name it
+utf8() { $py -c 'import sys; sys.stdin.buffer.read().decode("utf-8")' 2> /dev/null; }
+long=$($py -c "print('d' * 59 + '\u00e9' + '/'.join(['e' * 200] * 21))")
+out=$("$bin" run t.yaml --out "$long" --quiet 2>&1)
+case "$out" in *"output.dir 'ddd"*"...' is "*" characters long"*) ok ;; *) bad "an output.dir with an é at the cut: message: ${out:0:300}" ;; esac
+printf '%s' "$out" | utf8 && ok || bad "an output.dir with an é at the cut: not UTF-8 text: $(printf '%s' "$out" | head -c 200 | od -c | head -5)"
+cat > sw_base.yaml <<'YAML'
+name: swbase
+species: {sizes: [1.5, 1.0]}
+params: {C: 2, D: 0.2, P0: 0.5}
+grid: {nz: 8}
+initial: {phi: [0.5, 0.5]}
+time: {t_end: 0.01, output_dt: 0.01}
+solver: {method: heun, dt: 0.001}
+YAML
+printf 'scene: sw_base.yaml\nmembers:\n  - {name: caf\xc3\xa9, set: {params.C: 3}}\n' > sw_u.yaml
+out=$("$bin" sweep sw_u.yaml --out swu --quiet 2>&1)
+case "$out" in *"name 'café' has 'é'; a name may contain"*) ok ;; *) bad "a member named café: message: $out" ;; esac
+out=$("$bin" run t.yaml --out cjk --quiet --set 'species.names=[a, "b\u6c34", c]' 2>&1)
+case "$out" in *"species name 'b水' has '水'"*) ok ;; *) bad "a species named with 水: message: $out" ;; esac
+name=$($py -c "print('\u00e9' * 400)")
+printf 'scene: sw_base.yaml\nmembers:\n  - {name: %s, set: {params.C: 3}}\n' "$name" > sw_long.yaml
+out=$("$bin" sweep sw_long.yaml --out swl --quiet 2>&1)
+case "$out" in *"note: in sweep member '"*) ok ;; *) bad "a member of 400 é: message: ${out:0:300}" ;; esac
+printf '%s' "$out" | utf8 && ok || bad "a member of 400 é: not UTF-8 text: $(printf '%s' "$out" | tail -c 100 | od -c | head -5)"
+[ ! -e swu ] && [ ! -e swl ] && [ ! -e cjk ] && ok || bad "a refused name left a directory"
+
+# a sweep's own files (sweep.csv, sweep.json, its pictures) are guarded as a
+# run's are: a file of the user's of the same name stops it before anything
+# is written; its own, from an earlier run of it, are written over
+printf 'name: gs\nscene: sw_base.yaml\nvary: {params.D: [0.1, 0.2]}\n' > sw_g.yaml
+for f in sweep.csv sweep.json plots/segregation_distance.png; do
+  rm -rf gs && mkdir -p gs/plots && echo mine > "gs/$f"
+  out=$("$bin" sweep sw_g.yaml --out gs --plot --quiet 2>&1)
+  rc=$?
+  [ "$rc" = 2 ] && ok || bad "a user's $f in a sweep's directory: exit $rc, not 2 ($out)"
+  case "$out" in *"gs/$f is not a file segcrush wrote"*) ok ;; *) bad "a user's $f: the message does not name it: $out" ;; esac
+  [ "$(cat "gs/$f")" = mine ] && [ ! -e gs/members ] && [ ! -e gs/segcrush.manifest ] && ok ||
+    bad "a user's $f: the sweep wrote into its directory: $(ls -R gs)"
+done
+rm -rf gs
+"$bin" sweep sw_g.yaml --out gs --plot --quiet && ok || bad "a sweep into a fresh directory failed"
+"$bin" sweep sw_g.yaml --out gs --plot --quiet --set params.C=3 && grep -q '^D=0.1,' gs/sweep.csv && ok ||
+  bad "a sweep run again over its own files failed"
+# pictures likewise: segcrush plot (into RUN_DIR/plots or --out) and run --plot
+"$bin" run t.yaml --out pg --quiet && mkdir -p pg/plots && echo mine > pg/plots/phi_a.png
+out=$("$bin" plot pg 2>&1)
+rc=$?
+[ "$rc" = 2 ] && ok || bad "plot over a user's plots/phi_a.png: exit $rc, not 2 ($out)"
+case "$out" in *"pg/plots/phi_a.png is not a file segcrush wrote"*) ok ;; *) bad "plot over a user's picture: message: $out" ;; esac
+[ "$(cat pg/plots/phi_a.png)" = mine ] && [ "$(ls -A pg/plots)" = phi_a.png ] && [ -z "$(ls -A pg | grep pictures)" ] && ok ||
+  bad "plot over a user's picture: wrote into the directory: $(ls -A pg pg/plots)"
+out=$("$bin" run t.yaml --out pg --plot --quiet 2>&1)
+rc=$?
+[ "$rc" = 3 ] && [ "$(cat pg/plots/phi_a.png)" = mine ] && [ "$(ls -A pg/plots)" = phi_a.png ] && ok ||
+  bad "run --plot over a user's plots/phi_a.png: exit $rc, $(ls -A pg/plots): $out"
+rm pg/plots/phi_a.png
+"$bin" plot pg 2> /dev/null && "$bin" plot pg 2> /dev/null && [ -s pg/plots/phi_a.png ] && grep -qx plots/phi_a.png pg/segcrush.manifest &&
+  ok || bad "segcrush plot twice into RUN_DIR/plots failed"
+"$bin" plot pg --out pgfigs 2> /dev/null && "$bin" plot pg --out pgfigs 2> /dev/null && grep -qx phi_a.png pgfigs/segcrush.manifest &&
+  ok || bad "segcrush plot twice into --out failed"
+out=$("$bin" plot nosuch --out new/figs 2>&1)
+[ $? = 2 ] && [ ! -e new ] && ok || bad "plot of a missing run left its --out directory: $out"
+rm gs/segcrush.manifest # as a sweep directory written before sweeps kept one
+"$bin" sweep sw_g.yaml --out gs --quiet && ok || bad "a sweep run again over its tables of before the manifest failed"
+
 finish files_test

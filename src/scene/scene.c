@@ -33,7 +33,7 @@ static sc_status put_at_path(sc_read_ctx *c, sc_ynode *root, const char *path, s
   char pathz[1024];
   if (kl >= sizeof pathz) {
     sc_ynode_free(v);
-    return sc_scene_failf(c, origin, line, col, "over-long key '%.40s...'", path);
+    return sc_scene_failf(c, origin, line, col, "over-long key '%.*s...'", sc_utf8_prefix(path, 40), path);
   }
   snprintf(pathz, sizeof pathz, "%.*s", (int)kl, path);
   sc_ynode *node = root;
@@ -133,7 +133,8 @@ static sc_status build_config(sc_read_ctx *c, sc_scene *s) {
   const sc_ynode *name = sc_ynode_get(root, "name");
   for (const char *p = name->text; *p; p++)
     if (!(isalnum((unsigned char)*p) || strchr("_.+-=", *p)))
-      return FAIL_AT(c, name, "name '%s' has '%c'; a name may contain letters, digits and _ . + - =", name->text, *p);
+      return FAIL_AT(c, name, "name '%s' has '%.*s'; a name may contain letters, digits and _ . + - =", name->text,
+                     sc_utf8_char_len(p), p);
   if (!name->text[0]) return FAIL_AT(c, name, "name must not be empty");
   if (strspn(name->text, ".") == strlen(name->text))
     return FAIL_AT(c, name, "name '%s' is only dots; it names the default output directory out/NAME", name->text);
@@ -284,18 +285,15 @@ sc_status sc_scene_load(const char *path, const char *const *sets, size_t nsets,
   return sc_scene_load_with(path, sets, nsets, NULL, 0, out, err, errlen);
 }
 
-sc_status sc_scene_load_with(const char *path, const char *const *sets, size_t nsets, const sc_scene_override *ov,
-                             size_t nov, sc_scene **out, char *err, size_t errlen) {
-  if (!path)
-    return load_text((const char *)sc_default_scene, sizeof sc_default_scene, "<default scene: cases/default.yaml>",
-                     sets, nsets, ov, nov, out, err, errlen);
-  *out = NULL;
+sc_status sc_scene_read_text(const char *path, char **text, size_t *len, char *err, size_t errlen) {
+  *text = NULL;
+  *len = 0;
   FILE *f = sc_fopen_regular(path, "rb", 0, "scene file", err, errlen);
   if (!f) return SC_ERR_SCENE;
   const size_t cap = 16u << 20;
   char *buf = malloc(cap);
-  size_t len = buf ? fread(buf, 1, cap, f) : 0;
-  const int too_big = buf && len == cap;
+  size_t n = buf ? fread(buf, 1, cap, f) : 0;
+  const int too_big = buf && n == cap;
   const int bad = !buf || ferror(f);
   fclose(f);
   if (bad || too_big) {
@@ -303,7 +301,30 @@ sc_status sc_scene_load_with(const char *path, const char *const *sets, size_t n
     snprintf(err, errlen, "%s: %s", path, too_big ? "scene file larger than 16 MiB" : "cannot read the scene file");
     return SC_ERR_SCENE;
   }
-  sc_status st = load_text(buf, len, path, sets, nsets, ov, nov, out, err, errlen);
+  /* the text kept (a sweep keeps its base scene's) is only as large as it is */
+  char *fit = realloc(buf, n + 1);
+  *text = fit ? fit : buf;
+  (*text)[n] = 0;
+  *len = n;
+  return SC_OK;
+}
+
+sc_status sc_scene_load_text_with(const char *text, size_t len, const char *origin, const char *const *sets,
+                                  size_t nsets, const sc_scene_override *ov, size_t nov, sc_scene **out, char *err,
+                                  size_t errlen) {
+  return load_text(text, len, origin, sets, nsets, ov, nov, out, err, errlen);
+}
+
+sc_status sc_scene_load_with(const char *path, const char *const *sets, size_t nsets, const sc_scene_override *ov,
+                             size_t nov, sc_scene **out, char *err, size_t errlen) {
+  if (!path)
+    return load_text((const char *)sc_default_scene, sizeof sc_default_scene, "<default scene: cases/default.yaml>",
+                     sets, nsets, ov, nov, out, err, errlen);
+  *out = NULL;
+  char *buf;
+  size_t len;
+  sc_status st = sc_scene_read_text(path, &buf, &len, err, errlen);
+  if (!st) st = load_text(buf, len, path, sets, nsets, ov, nov, out, err, errlen);
   free(buf);
   return st;
 }
@@ -382,5 +403,6 @@ sc_status sc_scene_error_at(const sc_scene *s, const char *path, char *err, size
     vsnprintf(err + k, errlen - (size_t)k, fmt, ap);
     va_end(ap);
   }
+  sc_utf8_trim(err);
   return SC_ERR_SCENE;
 }
