@@ -1,5 +1,6 @@
 /* The step-control and Newton keys (solver.adaptivity, error_bias, safety,
- * max_efail_growth, max_cfail_growth, max_newton_iters, newton_conv_coef)
+ * max_efail_growth, max_cfail_growth, max_newton_iters, newton_conv_coef,
+ * adaptivity_order, max_growth, step_hold)
  * reach the integrator: each, set away from its default through the scene,
  * changes the integrator's own counters (in the direction the setting
  * must move them where that is certain: a larger error bias or a smaller
@@ -39,7 +40,8 @@ static sc_integrator_stats run_lib(const char *method, const char *set, const ch
   sc_integrator_config icfg;
   sc_integrator_config_from(c, &icfg);
   if (library) {
-    icfg.adaptivity = 0;
+    icfg.adaptivity = icfg.adaptivity_order = 0;
+    icfg.max_growth = icfg.step_hold = 0;
     icfg.error_bias = icfg.safety = icfg.max_efail_growth = icfg.max_cfail_growth = icfg.newton_conv_coef = 0;
     icfg.max_newton_iters = 0;
   }
@@ -88,7 +90,8 @@ int main(void) {
   /* the defaults written out in the scene: the same run */
   const char *defaults[] = {"solver.adaptivity=pid", "solver.error_bias=1.5", "solver.safety=0.96",
                             "solver.max_efail_growth=0.3", "solver.max_cfail_growth=0.25",
-                            "solver.max_newton_iters=3", "solver.newton_conv_coef=0.01"};
+                            "solver.max_newton_iters=3", "solver.newton_conv_coef=0.01",
+                            "solver.adaptivity_order=embedding", "solver.max_growth=20", "solver.step_hold=1.5"};
   for (size_t k = 0; k < sizeof defaults / sizeof *defaults; k++) {
     const sc_integrator_stats d = run("imex", defaults[k]);
     EXPECT(same(&d, &imex), "%s changed the default run (%ld steps against %ld)", defaults[k], d.steps, imex.steps);
@@ -105,6 +108,18 @@ int main(void) {
   s = run("imex", "solver.adaptivity=i");
   print("adaptivity i", &s);
   EXPECT(!same(&s, &imex), "adaptivity i gave the default run");
+  /* the exponents over the method's order (4 for ark324's error estimate, not 3): other steps */
+  s = run("imex", "solver.adaptivity_order=method");
+  print("adaptivity_order method", &s);
+  EXPECT(!same(&s, &imex), "adaptivity_order method gave the default run");
+  /* no step held: the controller's step after every step, so a different run */
+  s = run("imex", "solver.step_hold=1");
+  print("step_hold 1", &s);
+  EXPECT(!same(&s, &imex), "step_hold 1 gave the default run");
+  /* growth at most 3 per step (20 by default): other steps */
+  s = run("imex", "solver.max_growth=3");
+  print("max_growth 3", &s);
+  EXPECT(!same(&s, &imex), "max_growth 3 gave the default run");
   /* one Newton iteration per stage cannot converge as often as three: more convergence failures */
   s = run("imex", "solver.max_newton_iters=1");
   print("max_newton_iters 1", &s);

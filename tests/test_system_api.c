@@ -1,7 +1,8 @@
 /* The semi-discrete system through libsegcrush.so alone (only segcrush.h):
  * the full RHS is the explicit plus the implicit part; the CSR Jacobian of
  * the implicit part equals a central finite difference of that part, entry
- * by entry, and nothing outside its pattern is nonzero; and a hand-written
+ * by entry, and nothing outside its pattern is nonzero; so does the full
+ * Jacobian of the whole RHS on its wider pattern; and a hand-written
  * Heun loop over sc_system_rhs gives segcrush's own heun run. Two scenes:
  * the thesis pressure form (n - 1 unknowns per cell) and the total form
  * (all n), both with the pressure term and diffusion, so the implicit part
@@ -110,6 +111,43 @@ static void check_scene(const char *text) {
     for (long r = 0; r < N; r++) worst = fmax(worst, fabs((fp[r] - fi[r]) / (2 * h) - dense[r * N + c]));
   }
   EXPECT(jmax > 0 && worst <= 1e-6 * jmax, "|J - finite difference| = %g, max |J| %g", worst, jmax);
+
+  /* the full Jacobian (bdf's: analytic implicit part, coloured forward
+   * differences of the explicit part) against a central difference of the
+   * whole RHS on every column; outside its pattern, blocks of cells two or
+   * more apart, the central difference must vanish, and two cells apart it
+   * must not (the convective term's limited slopes reach that far) */
+  const long fnnz = sc_system_full_jacobian_nnz(sys);
+  EXPECT(fnnz == (5 * cells - 6) * m * m, "full Jacobian: %ld entries for %ld cells", fnnz, cells);
+  long *frow = malloc((size_t)(N + 1) * sizeof *frow), *fcol = malloc((size_t)fnnz * sizeof *fcol);
+  double *fvals = malloc((size_t)fnnz * sizeof *fvals);
+  sc_system_full_jacobian_pattern(sys, frow, fcol);
+  EXPECT(frow[N] == fnnz, "full pattern ends at %ld, not %ld", frow[N], fnnz);
+  EXPECT(sc_system_full_jacobian(sys, 0, y, fvals, err, sizeof err) == 0, "%s", err);
+  memset(dense, 0, (size_t)(N * N) * sizeof *dense);
+  for (long r = 0; r < N; r++)
+    for (long q = frow[r]; q < frow[r + 1]; q++) dense[r * N + fcol[q]] = fvals[q] + 1; /* + 1: in the pattern */
+  double fmaxj = maxabs(fvals, fnnz), fworst = 0, outside = 0, reach2 = 0;
+  for (long c = 0; c < N; c++) {
+    memcpy(yp, y, (size_t)N * sizeof *y);
+    yp[c] = y[c] + h;
+    sc_system_rhs(sys, 0, yp, fp, SC_RHS_FULL, err, sizeof err);
+    yp[c] = y[c] - h;
+    sc_system_rhs(sys, 0, yp, fi, SC_RHS_FULL, err, sizeof err);
+    for (long r = 0; r < N; r++) {
+      const double d = (fp[r] - fi[r]) / (2 * h);
+      const long apart = labs(r / m - c / m);
+      if (dense[r * N + c] != 0) fworst = fmax(fworst, fabs(d - (dense[r * N + c] - 1)));
+      else outside = fmax(outside, fabs(d));
+      if (apart == 2) reach2 = fmax(reach2, fabs(d));
+    }
+  }
+  EXPECT(fmaxj > 0 && fworst <= 1e-5 * fmaxj, "|full J - finite difference| = %g, max |J| %g", fworst, fmaxj);
+  EXPECT(outside == 0, "the full RHS depends on cells beyond the pattern: |dR/dy| = %g there", outside);
+  EXPECT(reach2 > 1e-6 * fmaxj, "no coupling of cells two apart (%g): the pattern is wider than the RHS", reach2);
+  printf("%s: full Jacobian %ld entries, |J - FD| %.2e of %.2e, two cells apart up to %.2e\n", sc_scene_name(scene),
+         fnnz, fworst, fmaxj, reach2);
+  free(frow), free(fcol), free(fvals);
 
   /* a hand-written Heun loop against segcrush's heun run */
   sc_system_initial_state(sys, y);

@@ -302,6 +302,17 @@ SC_API long sc_system_jacobian_nnz(const sc_system *sys);
 SC_API void sc_system_jacobian_pattern(const sc_system *sys, long *row_ptr, long *col_idx);
 SC_API int sc_system_implicit_jacobian(sc_system *sys, double t, const double *y, double *values, char *err,
                                        size_t errlen);
+/* d R/dy, the whole right-hand side, for integrators that treat all of it
+ * implicitly (BDF): the same CSR layout on the wider pattern of the blocks
+ * coupling cells |k - l| <= 2 (the convective term's limited slopes reach
+ * two cells), (5 cells - 6) m^2 entries for cells >= 2. The implicit part is
+ * the analytic Jacobian above; the explicit part is forward differences
+ * with a column colouring, 5 m evaluations of that part (what segcrush's
+ * bdf factors). 2D grids with x-transport are refused (-1 with err). */
+SC_API long sc_system_full_jacobian_nnz(const sc_system *sys);
+SC_API void sc_system_full_jacobian_pattern(const sc_system *sys, long *row_ptr, long *col_idx);
+SC_API int sc_system_full_jacobian(sc_system *sys, double t, const double *y, double *values, char *err,
+                                   size_t errlen);
 
 #ifdef __cplusplus
 }

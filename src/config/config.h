@@ -130,6 +130,8 @@ typedef struct sc_config {
   long lsetup_frequency; /* imex, bdf; 0: SUNDIALS default */
   /* step control and Newton settings (solver.adaptivity ...), ARKODE's and CVODE's defaults unless set */
   int adaptivity;        /* erk, imex: ARKODE's controller number 0..5 (0: PID) */
+  int adaptivity_order;  /* erk, imex: 1: the method's order in the exponents (ARKODE's pq), 0: the embedding's */
+  double max_growth, step_hold; /* erk, imex: ARKStepSetMaxGrowth, ARKStepSetFixedStepBounds' upper bound */
   double error_bias, safety, max_efail_growth, max_cfail_growth;
   int max_newton_iters;  /* imex, bdf */
   double newton_conv_coef; /* imex, bdf; 0: the method's default */

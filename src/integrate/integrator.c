@@ -269,10 +269,14 @@ int sc_integrator_create(const sc_integrator_config *cfg, const sc_ode *ode, dou
             "ARKStepSetLSetupFrequency");
     }
   }
-  /* step control: ARKODE's defaults (PID, bias 1.5, safety 0.96, 0.3 and
-   * 0.25 after error and convergence failures) unless the scene sets them */
-  if (cfg->adaptivity > 0)
-    CHECK(ARKStepSetAdaptivityMethod(it->mem, cfg->adaptivity, 1, 0, NULL), "ARKStepSetAdaptivityMethod");
+  /* step control: ARKODE's defaults (PID over the embedding's order, bias
+   * 1.5, safety 0.96, growth 20, steps within 1.5x kept, 0.3 and 0.25 after
+   * error and convergence failures) unless the scene sets them */
+  if (cfg->adaptivity > 0 || cfg->adaptivity_order)
+    CHECK(ARKStepSetAdaptivityMethod(it->mem, cfg->adaptivity, 1, cfg->adaptivity_order, NULL),
+          "ARKStepSetAdaptivityMethod");
+  if (cfg->max_growth > 0) CHECK(ARKStepSetMaxGrowth(it->mem, cfg->max_growth), "ARKStepSetMaxGrowth");
+  if (cfg->step_hold > 0) CHECK(ARKStepSetFixedStepBounds(it->mem, 1, cfg->step_hold), "ARKStepSetFixedStepBounds");
   if (cfg->error_bias > 0) CHECK(ARKStepSetErrorBias(it->mem, cfg->error_bias), "ARKStepSetErrorBias");
   if (cfg->safety > 0) CHECK(ARKStepSetSafetyFactor(it->mem, cfg->safety), "ARKStepSetSafetyFactor");
   if (cfg->max_efail_growth > 0) CHECK(ARKStepSetMaxEFailGrowth(it->mem, cfg->max_efail_growth), "ARKStepSetMaxEFailGrowth");

@@ -46,6 +46,8 @@ typedef struct sc_integrator_config {
   /* step control (erk, imex; 0: ARKODE's default): controller 0..5 as
    * ARKStepSetAdaptivityMethod numbers them (0 PID, 1 PI, 2 I, 3-5 Gustafsson) */
   int adaptivity;
+  int adaptivity_order; /* 1: exponents over the method's order q, 0: over the embedding's p (ARKODE's default) */
+  double max_growth, step_hold; /* ARKStepSetMaxGrowth; ARKStepSetFixedStepBounds(1, step_hold) (0: defaults) */
   double error_bias, safety, max_efail_growth, max_cfail_growth;
   double newton_conv_coef; /* imex, bdf: 0: imex 0.01 (stage_conv_test), bdf CVODE's 0.1 */
   long max_steps;

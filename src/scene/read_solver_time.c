@@ -30,6 +30,9 @@ sc_status sc_read_solver_time(sc_read_ctx *c, sc_scene *s) {
   const char *adapt = sc_ynode_get(solver, "adaptivity")->text;
   for (int k = 0; k < (int)(sizeof controllers / sizeof *controllers); k++)
     if (strcmp(adapt, controllers[k]) == 0) cfg->adaptivity = k; /* ARKODE's numbering */
+  cfg->adaptivity_order = strcmp(sc_ynode_get(solver, "adaptivity_order")->text, "method") == 0;
+  cfg->max_growth = sc_scene_num(solver, "max_growth");
+  cfg->step_hold = sc_scene_num(solver, "step_hold");
   cfg->error_bias = sc_scene_num(solver, "error_bias");
   cfg->safety = sc_scene_num(solver, "safety");
   cfg->max_efail_growth = sc_scene_num(solver, "max_efail_growth");
