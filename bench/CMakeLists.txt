@@ -20,6 +20,14 @@ add_executable(bench_api bench_api.c) # the public API through libsegcrush.so (b
 target_link_libraries(bench_api PRIVATE segcrush_shared)
 add_executable(bench_laws bench_laws.c)
 target_link_libraries(bench_laws PRIVATE sc_test_support)
+# KLU's settings on imex's Newton matrix (KLU from SuiteSparse, as SUNDIALS links it)
+find_library(SC_KLU_LIBRARY klu)
+find_path(SC_KLU_INCLUDE klu.h PATH_SUFFIXES suitesparse)
+if(SC_KLU_LIBRARY AND SC_KLU_INCLUDE)
+  add_executable(klu_newton klu_newton.c)
+  target_include_directories(klu_newton PRIVATE ${SC_KLU_INCLUDE})
+  target_link_libraries(klu_newton PRIVATE segcrush_shared ${SC_KLU_LIBRARY} m)
+endif()
 # PETSc TS on the same semi-discrete system through the public API: only
 # where PETSc (Debian's petsc-dev) and its MPI are found.
 pkg_check_modules(PETSC QUIET IMPORTED_TARGET PETSc)

@@ -7,11 +7,12 @@
  * target error, the cheapest run of each method reaching it, and the ratios
  * PETSc / segcrush and TSBDF / segcrush bdf.
  *   petsc_ts SCENE.yaml [options] [PETSc options]
- *   -sc_methods imex,imex_ark436,bdf  segcrush methods: METHOD[_TABLE][+KEY=VALUE...]
+ *   -sc_methods imex,imex_ark436,bdf  segcrush methods: METHOD[_TABLE][+KEY=VALUE...] (none: PETSc's alone)
  *   -sc_set KEY=VALUE,...             overrides for every segcrush run
  *   -sc_rtols 1e-3,1e-4,...           the tolerance ladder (atol 1e-9 throughout)
  *   -sc_targets 1e-4,1e-6             the target errors of the summary
  *   -sc_repeat 3                      wall time: best of this many runs
+ *   -sc_reference FILE                the reference from FILE if it exists, else computed and saved there
  *   -sc_variants a,b                  PETSc variants, each reading its options with the prefix a_, b_
  *                                     (e.g. -a_ts_arkimex_type 4 -b_ts_type bdf); without: one, no
  *                                     prefix; none: segcrush's runs alone
@@ -33,6 +34,12 @@ typedef struct pattern {
   long nnz;
   PetscInt *row_ptr, *col_idx;
 } pattern;
+
+/* the reference run: outputs x cells x n fractions */
+typedef struct reference {
+  long nout, frame;
+  double *times, *phi;
+} reference;
 
 typedef struct bench {
   sc_system *sys;
@@ -99,9 +106,11 @@ static PetscErrorCode ijacobian(TS ts, PetscReal t, Vec U, Vec Udot, PetscReal s
       b->vals[q] = -b->vals[q];
       if (p->col_idx[q] == r) b->vals[q] += shift;
     }
-  for (PetscInt r = 0; r < (PetscInt)b->N; r++)
-    PetscCall(MatSetValues(P, 1, &r, p->row_ptr[r + 1] - p->row_ptr[r], p->col_idx + p->row_ptr[r],
-                           b->vals + p->row_ptr[r], INSERT_VALUES));
+  /* straight into the AIJ values: preallocated from this CSR pattern (columns ascending), the order is ours */
+  PetscScalar *a;
+  PetscCall(MatSeqAIJGetArray(P, &a));
+  memcpy(a, b->vals, (size_t)p->nnz * sizeof *a);
+  PetscCall(MatSeqAIJRestoreArray(P, &a));
   PetscCall(MatAssemblyBegin(P, MAT_FINAL_ASSEMBLY));
   PetscCall(MatAssemblyEnd(P, MAT_FINAL_ASSEMBLY));
   return 0;
@@ -158,13 +167,46 @@ static sc_results *segcrush_run(const char *path, const char *spec, const char *
   return res;
 }
 
-static double results_error(const sc_results *a, const sc_results *ref, long cells, int n) {
+static double results_error(const sc_results *a, const reference *ref) {
   if (!a) return NAN;
   double e = 0;
-  const long no = sc_results_outputs(ref);
-  if (sc_results_outputs(a) != no) return NAN;
-  for (long k = 0; k < no * cells * n; k++) e = fmax(e, fabs(sc_results_phi(a)[k] - sc_results_phi(ref)[k]));
+  if (sc_results_outputs(a) != ref->nout) return NAN;
+  for (long k = 0; k < ref->nout * ref->frame; k++) e = fmax(e, fabs(sc_results_phi(a)[k] - ref->phi[k]));
   return e;
+}
+
+/* The reference from file when it is there (written by an earlier run with
+ * the same file), else bdf at rtol 1e-11, saved to file if one is named:
+ * runs under callgrind then count only the runs they measure. */
+static int load_reference(const char *scene, const char *file, long frame, reference *ref) {
+  FILE *f = file[0] ? fopen(file, "rb") : NULL;
+  ref->frame = frame;
+  if (f) {
+    const int ok = fread(&ref->nout, sizeof ref->nout, 1, f) == 1 && ref->nout > 0 && ref->nout < 100000000 &&
+                   (ref->times = malloc((size_t)ref->nout * sizeof *ref->times)) &&
+                   (ref->phi = malloc((size_t)(ref->nout * frame) * sizeof *ref->phi)) &&
+                   fread(ref->times, sizeof *ref->times, (size_t)ref->nout, f) == (size_t)ref->nout &&
+                   fread(ref->phi, sizeof *ref->phi, (size_t)(ref->nout * frame), f) == (size_t)(ref->nout * frame);
+    fclose(f);
+    if (!ok) fprintf(stderr, "petsc_ts: %s is not a reference of this scene\n", file);
+    return ok ? 0 : -1;
+  }
+  sc_run_report rep;
+  sc_results *res = segcrush_run(scene, "bdf", "", "1e-11", "1e-14", &rep);
+  if (!res) return -1;
+  ref->nout = sc_results_outputs(res);
+  ref->times = malloc((size_t)ref->nout * sizeof *ref->times);
+  ref->phi = malloc((size_t)(ref->nout * frame) * sizeof *ref->phi);
+  memcpy(ref->times, sc_results_times(res), (size_t)ref->nout * sizeof *ref->times);
+  memcpy(ref->phi, sc_results_phi(res), (size_t)(ref->nout * frame) * sizeof *ref->phi);
+  sc_results_free(&res);
+  if (file[0] && (f = fopen(file, "wb"))) {
+    fwrite(&ref->nout, sizeof ref->nout, 1, f);
+    fwrite(ref->times, sizeof *ref->times, (size_t)ref->nout, f);
+    fwrite(ref->phi, sizeof *ref->phi, (size_t)(ref->nout * frame), f);
+    fclose(f);
+  }
+  return 0;
 }
 
 static double load1(void) {
@@ -210,10 +252,10 @@ static void pattern_alloc(pattern *p, long N, long nnz, void (*fill)(const sc_sy
 }
 
 /* One PETSc run; returns 0, or 1 when TS gave up (row->error NAN) */
-static PetscErrorCode petsc_run(bench *b, const char *prefix, double rtol, const sc_results *ref, long cells, int m,
+static PetscErrorCode petsc_run(bench *b, const char *prefix, double rtol, const reference *ref, long cells, int m,
                                 int n, row *r, int *failed) {
-  const long nout = sc_results_outputs(ref);
-  const double *times = sc_results_times(ref);
+  const long nout = ref->nout;
+  const double *times = ref->times;
   TS ts;
   SNES snes;
   KSP ksp;
@@ -250,7 +292,7 @@ static PetscErrorCode petsc_run(bench *b, const char *prefix, double rtol, const
   double *y;
   PetscCall(VecGetArray(U, &y));
   sc_system_initial_state(b->sys, y);
-  double e = output_error(y, sc_results_phi(ref), cells, m, n);
+  double e = output_error(y, ref->phi, cells, m, n);
   PetscCall(VecRestoreArray(U, &y));
   PetscCall(TSSetTime(ts, times[0]));
   b->nfe = b->nfi = b->njac = 0;
@@ -264,7 +306,7 @@ static PetscErrorCode petsc_run(bench *b, const char *prefix, double rtol, const
     PetscCall(TSGetConvergedReason(ts, &reason));
     if (reason < 0) *failed = 1;
     PetscCall(VecGetArray(U, &y));
-    e = fmax(e, output_error(y, sc_results_phi(ref) + (size_t)k * cells * n, cells, m, n));
+    e = fmax(e, output_error(y, ref->phi + (size_t)k * cells * n, cells, m, n));
     PetscCall(VecRestoreArray(U, &y));
   }
   PetscCall(PetscTime(&t1));
@@ -331,7 +373,7 @@ int main(int argc, char **argv) {
   const char *path = argv[1];
   PetscCall(PetscInitialize(&argc, &argv, NULL, NULL));
   char methods_s[2048] = "imex,imex_ark436,bdf", set_s[1024] = "", rtols_s[256] = "1e-3,1e-4,1e-5,1e-6,1e-7",
-       targets_s[128] = "1e-4,1e-6", variants_s[512] = "";
+       targets_s[128] = "1e-4,1e-6", variants_s[512] = "", ref_s[1024] = "";
   PetscInt repeat = 3;
   PetscCall(PetscOptionsGetString(NULL, NULL, "-sc_methods", methods_s, sizeof methods_s, NULL));
   PetscCall(PetscOptionsGetString(NULL, NULL, "-sc_set", set_s, sizeof set_s, NULL));
@@ -339,8 +381,9 @@ int main(int argc, char **argv) {
   PetscCall(PetscOptionsGetString(NULL, NULL, "-sc_targets", targets_s, sizeof targets_s, NULL));
   PetscCall(PetscOptionsGetString(NULL, NULL, "-sc_variants", variants_s, sizeof variants_s, NULL));
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-sc_repeat", &repeat, NULL));
+  PetscCall(PetscOptionsGetString(NULL, NULL, "-sc_reference", ref_s, sizeof ref_s, NULL));
   const char *methods[32], *rtols[32], *targets[8], *variants[16];
-  const int nmethods = split(methods_s, methods, 32), nrtols = split(rtols_s, rtols, 32),
+  const int nmethods = strcmp(methods_s, "none") ? split(methods_s, methods, 32) : 0, nrtols = split(rtols_s, rtols, 32),
             ntargets = split(targets_s, targets, 8);
   int nvariants = split(variants_s, variants, 16);
   if (nvariants == 1 && !strcmp(variants[0], "none")) nvariants = 0; /* segcrush alone */
@@ -369,11 +412,11 @@ int main(int argc, char **argv) {
   b.vals = malloc((size_t)b.all.nnz * sizeof *b.vals);
 
   sc_run_report rep;
-  sc_results *ref = segcrush_run(path, "bdf", "", "1e-11", "1e-14", &rep);
-  if (!ref) return 1;
+  reference ref;
+  if (load_reference(path, ref_s, cells * n, &ref)) return 1;
   printf("%s: %ld cells x %d unknowns, %ld / %ld Jacobian entries (implicit / full); reference bdf rtol 1e-11, "
          "%ld outputs; wall: best of %d; load: 1-minute average at the row\n",
-         sc_scene_name(scene), cells, m, b.imp.nnz, b.all.nnz, sc_results_outputs(ref), (int)repeat);
+         sc_scene_name(scene), cells, m, b.imp.nnz, b.all.nnz, ref.nout, (int)repeat);
   printf("%-34s %7s %6s %6s %8s %8s %7s %5s %9s %9s %5s\n", "method", "rtol", "steps", "failed", "RHS expl",
          "RHS impl", "Newton", "Jacs", "seconds", "max error", "load");
   row *rows = calloc((size_t)nrtols * (size_t)(nmethods + nvariants), sizeof *rows);
@@ -384,7 +427,7 @@ int main(int argc, char **argv) {
       w->seconds = INFINITY;
       for (int q = 0; q < repeat; q++) {
         sc_results *res = segcrush_run(path, methods[k], set_s, rtols[r], "1e-9", &rep);
-        if (q == 0) w->error = results_error(res, ref, cells, n);
+        if (q == 0) w->error = results_error(res, &ref);
         sc_results_free(&res);
         if (!(w->error >= 0)) break;
         w->seconds = fmin(w->seconds, rep.wall_seconds);
@@ -408,7 +451,7 @@ int main(int argc, char **argv) {
       w->seconds = INFINITY;
       for (int q = 0; q < repeat; q++) {
         int failed = 0;
-        PetscCall(petsc_run(&b, prefix, atof(rtols[r]), ref, cells, m, n, &one, &failed));
+        PetscCall(petsc_run(&b, prefix, atof(rtols[r]), &ref, cells, m, n, &one, &failed));
         const double best = fmin(w->seconds, one.seconds);
         *w = one;
         w->seconds = best;
@@ -420,7 +463,7 @@ int main(int argc, char **argv) {
   }
   for (int t = 0; t < ntargets; t++) summary(rows, nrows, atof(targets[t]));
   free(rows);
-  sc_results_free(&ref);
+  free(ref.times), free(ref.phi);
   sc_system_free(&b.sys);
   sc_scene_free(&scene);
   free(b.imp.row_ptr), free(b.imp.col_idx), free(b.all.row_ptr), free(b.all.col_idx), free(b.vals);

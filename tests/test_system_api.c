@@ -49,6 +49,19 @@ static double maxabs(const double *a, long len) {
   return m;
 }
 
+/* d part / d y_c by a central difference of step h, into dcol (work: yp, fm) */
+static void central_column(sc_system *sys, const double *y, long c, double h, int part, double *yp, double *dcol,
+                           double *fm) {
+  char err[1024];
+  const long N = sc_system_size(sys);
+  memcpy(yp, y, (size_t)N * sizeof *y);
+  yp[c] = y[c] + h;
+  sc_system_rhs(sys, 0, yp, dcol, part, err, sizeof err);
+  yp[c] = y[c] - h;
+  sc_system_rhs(sys, 0, yp, fm, part, err, sizeof err);
+  for (long r = 0; r < N; r++) dcol[r] = (dcol[r] - fm[r]) / (2 * h);
+}
+
 static void check_scene(const char *text) {
   char err[1024];
   sc_scene *scene = NULL;
@@ -103,12 +116,8 @@ static void check_scene(const char *text) {
   const double h = 1e-6;
   double jmax = maxabs(vals, nnz), worst = 0;
   for (long c = 0; c < N; c++) {
-    memcpy(yp, y, (size_t)N * sizeof *y);
-    yp[c] = y[c] + h;
-    sc_system_rhs(sys, 0, yp, fp, SC_RHS_IMPLICIT, err, sizeof err);
-    yp[c] = y[c] - h;
-    sc_system_rhs(sys, 0, yp, fi, SC_RHS_IMPLICIT, err, sizeof err);
-    for (long r = 0; r < N; r++) worst = fmax(worst, fabs((fp[r] - fi[r]) / (2 * h) - dense[r * N + c]));
+    central_column(sys, y, c, h, SC_RHS_IMPLICIT, yp, fp, fi);
+    for (long r = 0; r < N; r++) worst = fmax(worst, fabs(fp[r] - dense[r * N + c]));
   }
   EXPECT(jmax > 0 && worst <= 1e-6 * jmax, "|J - finite difference| = %g, max |J| %g", worst, jmax);
 
@@ -125,19 +134,19 @@ static void check_scene(const char *text) {
   EXPECT(frow[N] == fnnz, "full pattern ends at %ld, not %ld", frow[N], fnnz);
   EXPECT(sc_system_full_jacobian(sys, 0, y, fvals, err, sizeof err) == 0, "%s", err);
   memset(dense, 0, (size_t)(N * N) * sizeof *dense);
+  char *in_pattern = calloc((size_t)(N * N), 1);
   for (long r = 0; r < N; r++)
-    for (long q = frow[r]; q < frow[r + 1]; q++) dense[r * N + fcol[q]] = fvals[q] + 1; /* + 1: in the pattern */
+    for (long q = frow[r]; q < frow[r + 1]; q++) {
+      dense[r * N + fcol[q]] = fvals[q];
+      in_pattern[r * N + fcol[q]] = 1;
+    }
   double fmaxj = maxabs(fvals, fnnz), fworst = 0, outside = 0, reach2 = 0;
   for (long c = 0; c < N; c++) {
-    memcpy(yp, y, (size_t)N * sizeof *y);
-    yp[c] = y[c] + h;
-    sc_system_rhs(sys, 0, yp, fp, SC_RHS_FULL, err, sizeof err);
-    yp[c] = y[c] - h;
-    sc_system_rhs(sys, 0, yp, fi, SC_RHS_FULL, err, sizeof err);
+    central_column(sys, y, c, h, SC_RHS_FULL, yp, fp, fi);
     for (long r = 0; r < N; r++) {
-      const double d = (fp[r] - fi[r]) / (2 * h);
+      const double d = fp[r];
       const long apart = labs(r / m - c / m);
-      if (dense[r * N + c] != 0) fworst = fmax(fworst, fabs(d - (dense[r * N + c] - 1)));
+      if (in_pattern[r * N + c]) fworst = fmax(fworst, fabs(d - dense[r * N + c]));
       else outside = fmax(outside, fabs(d));
       if (apart == 2) reach2 = fmax(reach2, fabs(d));
     }
@@ -147,7 +156,7 @@ static void check_scene(const char *text) {
   EXPECT(reach2 > 1e-6 * fmaxj, "no coupling of cells two apart (%g): the pattern is wider than the RHS", reach2);
   printf("%s: full Jacobian %ld entries, |J - FD| %.2e of %.2e, two cells apart up to %.2e\n", sc_scene_name(scene),
          fnnz, fworst, fmaxj, reach2);
-  free(frow), free(fcol), free(fvals);
+  free(frow), free(fcol), free(fvals), free(in_pattern);
 
   /* a hand-written Heun loop against segcrush's heun run */
   sc_system_initial_state(sys, y);
