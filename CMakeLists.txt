@@ -86,7 +86,7 @@ target_compile_definitions(segcrush_common PRIVATE _POSIX_C_SOURCE=200809L)
 # where the loader looks for them; only their table is exported.
 add_library(segcrush_netcdf MODULE src/output/netcdf_run.c src/output/netcdf_checkpoint.c)
 target_link_libraries(segcrush_netcdf PRIVATE PkgConfig::NETCDF PkgConfig::ZLIB) # zlib: the checkpoint's CRC-32
-add_library(segcrush_plot MODULE src/output/plot.c src/output/lines.c src/output/plot_module.c src/output/gif.c
+add_library(segcrush_plot MODULE src/output/plot.c src/output/fitplot.c src/output/lines.c src/output/plot_module.c src/output/gif.c
                                  $<TARGET_OBJECTS:segcrush_common>)
 target_link_libraries(segcrush_plot PRIVATE PkgConfig::PLPLOT PkgConfig::GD m)
 add_library(segcrush_lapack MODULE src/numerics/lapack_module.c) # dgeev: the exact speed's fallback (speed.c)

@@ -121,3 +121,8 @@ target_link_libraries(test_fit PRIVATE sc_test_support)
 add_test(NAME fit COMMAND test_fit WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fit_work)
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fit_work)
 add_test(NAME fit_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fit_test.sh $<TARGET_FILE:segcrush> ${CMAKE_SOURCE_DIR})
+# fit --plot: the pictures' numbers (residuals.csv recomputed from the data and best/) and the pictures
+if(EXISTS /usr/bin/python3)
+  add_test(NAME fit_plot COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fit_plot_test.py $<TARGET_FILE:segcrush> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(fit_plot PROPERTIES SKIP_RETURN_CODE 77)
+endif()

@@ -3,10 +3,10 @@
 
 Usage: plots_test.py SEGCRUSH SOURCE_DIR
 
-Renders every kind of picture of a run and of a sweep (heat maps, the
-all-species panel, terminal profiles, sizes_cdf, difference maps, the
+Renders every kind of picture of a run, of a sweep and of a fit (heat maps,
+the all-species panel, terminal profiles, sizes_cdf, difference maps, the
 segregation distance of a sweep and of `segcrush distance`, small
-multiples) twice: with the longest scene, species and sweep-label names
+multiples, a fit's data against the best run, residuals and chi2) twice: with the longest scene, species and sweep-label names
 found in cases/, and with names four times longer than those. With
 SEGCRUSH_PLOT_TEXT_LOG the plot module writes every title, axis label,
 legend entry, colour-bar label and page heading it drew, with the room it
@@ -91,6 +91,20 @@ plot: {{y: segregation_distance, x: params.D}}
     run(["plot", "a", "--diff", "b", "--out", "diff"], log, work)
     run(["distance", "distance.png", "a", "b"], log, work)
     run(["sweep", "w.yaml", "--out", "sw", "--plot", "--quiet"], log, work)
+    # a fit's pictures (fit --plot): data of the larger species from run a (D = 0.2), D fitted from 0.15
+    column = os.path.join(work, "a", "column.csv")
+    if os.path.exists(column):
+        lines = open(column).read().split("\n")
+        head = lines[0].split(",")
+        with open(os.path.join(work, "data.csv"), "w") as f:
+            f.write("t,z,species,value,sigma\n")
+            for line in lines[1:]:
+                v = line.split(",")
+                if len(v) == len(head) and v[0] in ("0.1", "0.2"):
+                    f.write("%s,%s,%s,%s,0.01\n" % (v[0], v[1], big, v[head.index(big)]))
+        open(os.path.join(work, "f.yaml"), "w").write("scene: s.yaml\ndata: data.csv\n"
+                                                      "free: {params.D: {start: 0.15, min: 0.01, max: 1}}\n")
+        run(["fit", "f.yaml", "--out", "fit", "--plot", "--quiet"], log, work)
     rows = []
     for line in open(log, encoding="utf-8") if os.path.exists(log) else []:
         room, width, kind, text = line.rstrip("\n").split("\t", 3)

@@ -5,12 +5,31 @@
  * best so far written). */
 #include "fit_cmd.h"
 
+#include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli/signals.h"
 #include "fit/fit.h"
+
+static int by_name(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
+
+/* the pictures --plot drew, as they are in DIR/plots */
+static void list_plots(const char *dir) {
+  char path[4200];
+  snprintf(path, sizeof path, "%s/plots", dir);
+  DIR *d = opendir(path);
+  char *names[256];
+  int n = 0;
+  for (struct dirent *e; d && n < 256 && (e = readdir(d));)
+    if (strlen(e->d_name) > 4 && !strcmp(e->d_name + strlen(e->d_name) - 4, ".png")) names[n] = strdup(e->d_name), n += names[n] != NULL;
+  if (d) closedir(d);
+  qsort(names, (size_t)n, sizeof *names, by_name);
+  fprintf(stderr, "segcrush: fit: drew %s/:", path);
+  for (int k = 0; k < n; k++) fprintf(stderr, " %s", names[k]), free(names[k]);
+  fprintf(stderr, "\n");
+}
 
 int sc_cli_fit(int argc, char **argv) {
   sc_fit_options o = {.jobs = 1};
@@ -22,6 +41,8 @@ int sc_cli_fit(int argc, char **argv) {
     const char *a = argv[i];
     if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
       o.quiet = 1;
+    } else if (!strcmp(a, "--plot")) {
+      o.plot = 1;
     } else if (!strcmp(a, "--set") || !strcmp(a, "--out") || !strcmp(a, "-j")) {
       if (i + 1 >= argc) {
         fprintf(stderr, "segcrush: fit: %s needs a value\n", a);
@@ -44,7 +65,7 @@ int sc_cli_fit(int argc, char **argv) {
         o.jobs = (int)j;
       }
     } else if (a[0] == '-' && a[1]) {
-      fprintf(stderr, "segcrush: fit: unknown option '%s' (allowed: --out DIR, -j N, --set key=value, --quiet)\n", a);
+      fprintf(stderr, "segcrush: fit: unknown option '%s' (allowed: --out DIR, -j N, --set key=value, --plot, --quiet)\n", a);
       free(sets);
       return 2;
     } else if (!path) {
@@ -66,7 +87,10 @@ int sc_cli_fit(int argc, char **argv) {
   sc_fit_result res;
   const int rc = sc_fit_run(path, &o, &res, err, sizeof err);
   if (rc == 2 || rc == 3 || (rc == 1 && err[0])) fprintf(stderr, "%s\n", err);
-  else fprintf(stderr, "segcrush: fit: wrote %s/fit.json, %s/fit.csv, %s/residuals.csv and %s/best\n", res.dir, res.dir, res.dir, res.dir);
+  else {
+    fprintf(stderr, "segcrush: fit: wrote %s/fit.json, %s/fit.csv, %s/residuals.csv and %s/best\n", res.dir, res.dir, res.dir, res.dir);
+    if (o.plot) list_plots(res.dir);
+  }
   free(sets);
   return rc;
 }

@@ -150,7 +150,7 @@ static void usage(FILE *f) {
           "       segcrush resume RUN_DIR [--set key.path=value]... [--checkpoint-every T] [--quiet]\n"
           "       segcrush check SCENE.yaml [--set key.path=value]...\n"
           "       segcrush sweep SWEEP.yaml [--out DIR] [-j N] [--set key.path=value]... [--plot] [--quiet]\n"
-          "       segcrush fit FIT.yaml [--out DIR] [-j N] [--set key.path=value]... [--quiet]\n"
+          "       segcrush fit FIT.yaml [--out DIR] [-j N] [--set key.path=value]... [--plot] [--quiet]\n"
           "       segcrush workprec SCENE.yaml [--out DIR] [--methods heun,erk,imex,bdf]\n"
           "                [--tols 1e-3,1e-4,1e-5,1e-6] [--ref-rtol 1e-9] [--heun-dts 4] [--repeats 3] [--set ...]\n"
           "       segcrush convergence SCENE.yaml [--nz 20,40,80,160] [--rtol 1e-9] [--observable NAME] [--out DIR] [--set ...]\n"

@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "output/paths.h"
+#include "output/plot.h"
 #include "scene/scene.h"
 #include "scene/ynode.h"
 #include "segcrush/segcrush.h"
@@ -1027,6 +1028,12 @@ int sc_fit_run(const char *fit_path, const sc_fit_options *o, sc_fit_result *res
     const sc_run_options ro = {.quiet = 1};
     if (!set || load_at(F, F->best_p, set, &best, err, errlen) != SC_OK || sc_run(best, &ro, &rep, err, errlen) != SC_OK) rc = 3;
     if (!rc) rc = write_residuals(F, res->dir, best, err, errlen);
+    if (!rc && o->plot) {
+      /* drawn from the files just written: the pictures show what they hold */
+      char plots[4200];
+      snprintf(plots, sizeof plots, "%s/plots", res->dir);
+      if (sc_plot_fit(res->dir, plots, err, errlen)) rc = 3;
+    }
     sc_scene_free(&best);
     free(set);
   }

@@ -14,6 +14,7 @@ typedef struct sc_fit_options {
   size_t nsets;
   int jobs;                      /* workers for the Jacobian's columns (>= 1) */
   int quiet;
+  int plot;                      /* draw DIR/plots/ at the end (sc_plot_fit) */
   const volatile sig_atomic_t *stop; /* nonzero: stop after the current evaluation; NULL: never */
 } sc_fit_options;
 

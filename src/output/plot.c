@@ -1,4 +1,5 @@
 #include "plot.h"
+#include "plot_looks.h"
 #include "plot_text.h"
 
 #include <math.h>
@@ -27,6 +28,8 @@ typedef struct line_style {
   double width;
   const char *mark;   /* NULL: no symbols */
   int in_legend;
+  int points;         /* a symbol at every point and no line (SC_PLOT_POINTS) */
+  const double *yerr; /* NULL, or error bars (sc_plot_look) */
 } line_style;
 
 typedef struct line_axes {
@@ -68,6 +71,8 @@ static int draw_lines(const char *path, const char *title, const char *xlabel, c
       if (!usable(a, x, y)) continue;
       xmin = fmin(xmin, a->logx ? log10(x) : x), xmax = fmax(xmax, a->logx ? log10(x) : x);
       ymin = fmin(ymin, a->logy ? log10(y) : y), ymax = fmax(ymax, a->logy ? log10(y) : y);
+      if (style[s].yerr && !a->logy && isfinite(style[s].yerr[i])) /* the error bars inside the axes */
+        ymin = fmin(ymin, y - style[s].yerr[i]), ymax = fmax(ymax, y + style[s].yerr[i]);
     }
   if (!(xmin <= xmax) || !(ymin <= ymax)) {
     snprintf(err, errlen, "%s: nothing to plot (no %sfinite points)", path, a->logx || a->logy ? "positive " : "");
@@ -148,9 +153,19 @@ static int draw_lines(const char *path, const char *title, const char *xlabel, c
     plcol0(ls->colour);
     plwidth(ls->width);
     pllsty(ls->dashes);
-    if (k > 1) plline(k, lx, ly);
+    if (k > 1 && !ls->points) plline(k, lx, ly);
     pllsty(1);
-    if (ls->mark) {
+    if (ls->yerr && !a->logy && k == series[s].n) {
+      plwidth(1);
+      for (int i = 0; i < k; i++) {
+        PLFLT x1 = lx[i], lo = ly[i] - ls->yerr[i], hi = ly[i] + ls->yerr[i];
+        if (isfinite(ls->yerr[i])) plerry(1, &x1, &lo, &hi);
+      }
+      plwidth(ls->width);
+    }
+    if (ls->mark && ls->points) {
+      plstring(k, lx, ly, ls->mark);
+    } else if (ls->mark) {
       /* at most about 12 symbols a line, staggered from line to line: on a
        * fine grid, or where lines lie on one another, they would pile up */
       const int stride = k > 12 ? (k + 11) / 12 : 1;
@@ -171,7 +186,7 @@ static int draw_lines(const char *path, const char *title, const char *xlabel, c
     }
     free(lx), free(ly);
     if (ls->in_legend && nl < MAX_LEGEND) {
-      opt[nl] = PL_LEGEND_LINE | (ls->mark ? PL_LEGEND_SYMBOL : 0);
+      opt[nl] = (ls->points ? 0 : PL_LEGEND_LINE) | (ls->mark ? PL_LEGEND_SYMBOL : 0);
       tcol[nl] = 15;
       lcol[nl] = scol[nl] = ls->colour;
       lsty[nl] = ls->dashes;
@@ -207,13 +222,19 @@ static int draw_lines(const char *path, const char *title, const char *xlabel, c
  * no yellow), and each line its own dash pattern and symbol as well, so they
  * stay apart in grey; the legend outside the axes */
 static int plot_lines(const char *path, const char *title, const char *xlabel, const char *ylabel,
-                      const sc_plot_series *series, int nseries, int logx, int logy, const char *const *xnames,
-                      int nxnames, char *err, size_t errlen) {
+                      const sc_plot_series *series, const sc_plot_look *looks, int nseries, int logx, int logy,
+                      const char *const *xnames, int nxnames, char *err, size_t errlen) {
   static const unsigned char okabe_ito[7][3] = {{0, 0, 0},     {230, 159, 0}, {86, 180, 233}, {0, 158, 115},
                                                 {0, 114, 178}, {213, 94, 0},  {204, 121, 167}};
-  line_style style[16];
-  const int n = nseries < 16 ? nseries : 16;
-  for (int s = 0; s < n; s++) style[s] = (line_style){16 + s % 7, 1 + s % 4, 2, marks[s % 8], 1};
+  line_style style[32];
+  const int n = nseries < 32 ? nseries : 32;
+  for (int s = 0; s < n; s++) {
+    const sc_plot_look lk = looks ? looks[s] : (sc_plot_look){SC_PLOT_LINE, 0, NULL};
+    const int c = lk.colour > 0 ? lk.colour - 1 : s;
+    style[s] = (line_style){16 + c % 7, lk.look == SC_PLOT_LINE ? 1 + s % 4 : 1, 2,
+                            lk.look == SC_PLOT_PLAIN ? NULL : marks[c % 8], !looks || (series[s].label && *series[s].label),
+                            lk.look == SC_PLOT_POINTS, lk.yerr};
+  }
   const line_axes a = {.logx = logx, .logy = logy, .legend = LEGEND_OUTSIDE, .width = 1000, .height = 720,
                        .xnames = xnames, .nxnames = nxnames};
   return draw_lines(path, title, xlabel, ylabel, series, style, n, &a, okabe_ito, 7, err, errlen);
@@ -221,18 +242,23 @@ static int plot_lines(const char *path, const char *title, const char *xlabel, c
 
 int sc_plot_loglog(const char *path, const char *title, const char *xlabel, const char *ylabel,
                    const sc_plot_series *series, int nseries, char *err, size_t errlen) {
-  return plot_lines(path, title, xlabel, ylabel, series, nseries, 1, 1, NULL, 0, err, errlen);
+  return plot_lines(path, title, xlabel, ylabel, series, NULL, nseries, 1, 1, NULL, 0, err, errlen);
 }
 
 int sc_plot_semilogx(const char *path, const char *title, const char *xlabel, const char *ylabel,
                      const sc_plot_series *series, int nseries, char *err, size_t errlen) {
-  return plot_lines(path, title, xlabel, ylabel, series, nseries, 1, 0, NULL, 0, err, errlen);
+  return plot_lines(path, title, xlabel, ylabel, series, NULL, nseries, 1, 0, NULL, 0, err, errlen);
+}
+
+int sc_plot_looks(const char *path, const char *title, const char *xlabel, const char *ylabel, const sc_plot_series *series,
+                  const sc_plot_look *looks, int nseries, int logy, char *err, size_t errlen) {
+  return plot_lines(path, title, xlabel, ylabel, series, looks, nseries, 0, logy, NULL, 0, err, errlen);
 }
 
 int sc_plot_linear(const char *path, const char *title, const char *xlabel, const char *ylabel,
                    const sc_plot_series *series, int nseries, const char *const *xnames, int nxnames, char *err,
                    size_t errlen) {
-  return plot_lines(path, title, xlabel, ylabel, series, nseries, 0, 0, xnames, nxnames, err, errlen);
+  return plot_lines(path, title, xlabel, ylabel, series, NULL, nseries, 0, 0, xnames, nxnames, err, errlen);
 }
 
 /* n colours along viridis, dark to light, stopping short of its pale yellow
@@ -604,7 +630,7 @@ static int draw_profiles(const run_data *d, const sc_config *c, const char *path
       }
       if (!pass) snprintf(labels[p], sizeof labels[p], "%s, d = %g", c->names[q], c->sizes[q]);
       series[s] = (sc_plot_series){labels[p], nz, xs, d->z, NULL};
-      style[s] = pass ? (line_style){16 + p, 2, 1, NULL, 0} : (line_style){16 + p, 1, 2, marks[p % 8], 1};
+      style[s] = pass ? (line_style){16 + p, 2, 1, NULL, 0, 0, NULL} : (line_style){16 + p, 1, 2, marks[p % 8], 1, 0, NULL};
       s++;
     }
   }
@@ -612,7 +638,7 @@ static int draw_profiles(const run_data *d, const sc_config *c, const char *path
     /* a legend entry only: what the dashed lines are */
     snprintf(labels[n], sizeof labels[n], "dashed: t = %g", d->t[0]);
     series[s] = (sc_plot_series){labels[n], 0, x, d->z, NULL};
-    style[s] = (line_style){15, 2, 1, NULL, 1};
+    style[s] = (line_style){15, 2, 1, NULL, 1, 0, NULL};
   }
   char title[768], label[512];
   case_label(c, label, sizeof label);
@@ -733,7 +759,7 @@ static int draw_sizes_cdf(const sizes_data *sz, const sc_config *c, const char *
     if (k1 > k0) snprintf(labels[s], sizeof labels[s], "t = %g to %g", sz->t[k0], sz->t[k1]);
     else snprintf(labels[s], sizeof labels[s], "t = %g", sz->t[k0]);
     series[s] = (sc_plot_series){labels[s], n, sz->size, sz->cdf + (size_t)k0 * n, NULL};
-    style[s] = (line_style){16 + s, 1, 2, marks[s % 8], 1};
+    style[s] = (line_style){16 + s, 1, 2, marks[s % 8], 1, 0, NULL};
   }
   free(first);
   /* a log size axis only when the classes span more than two decades;

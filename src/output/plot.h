@@ -76,6 +76,18 @@ int sc_plot_snapshots(const char *run_dir, const sc_config *cfg, const double *t
  * directory's cdf.csv. Same return codes. */
 int sc_plot_tribreak(const char *dir, const char *out_dir, char *err, size_t errlen);
 
+/* The pictures of a fit directory (docs/fit.md) into out_dir, drawn from
+ * its files alone: fit_t<T>.png per observed time, the data (residuals.csv:
+ * value, sigma bars) and the best run's profile (best/column.csv, or
+ * best/field.csv's column of each datum on a 2D grid) over z per species,
+ * the model as the cell values it compares (steps); for observables data
+ * fit_observables.png, data and best/observables.csv over t; residuals.png,
+ * residuals.csv's residual over z (or t), one colour per time (or
+ * observable); chi2.png, fit.csv's chi2 of every run over its evaluation
+ * with the best so far. Returns 0; 2 when a file cannot be read (nothing
+ * written); 3 when writing fails. */
+int sc_plot_fit(const char *fit_dir, const char *out_dir, char *err, size_t errlen);
+
 /* The work-precision picture (out_dir/workprec.png) from a workprec
  * directory's workprec.csv. Same return codes. */
 int sc_plot_workprec(const char *dir, const char *out_dir, char *err, size_t errlen);

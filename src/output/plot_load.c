@@ -29,6 +29,11 @@ int sc_plot_linear(const char *path, const char *title, const char *xlabel, cons
   return m ? m->linear(path, title, xlabel, ylabel, series, nseries, xnames, nxnames, err, errlen) : -1;
 }
 
+int sc_plot_fit(const char *fit_dir, const char *out_dir, char *err, size_t errlen) {
+  const sc_plot_module *m = plot_module(out_dir, err, errlen);
+  return m ? m->fit(fit_dir, out_dir, err, errlen) : 3;
+}
+
 int sc_plot_run(const char *run_dir, const sc_config *cfg, const char *other_dir, const sc_config *other,
                 const char *out_dir, const sc_plot_options *opt, char *err, size_t errlen) {
   const sc_plot_module *m = plot_module(out_dir, err, errlen);

@@ -4,4 +4,4 @@
 __attribute__((visibility("default"))) const sc_plot_module sc_module_plot = {
     SC_MODULE_HEADER(sc_plot_module), sc_plot_loglog,  sc_plot_semilogx,        sc_plot_run,      sc_plot_snapshots,
     sc_plot_tribreak,                 sc_plot_workprec, sc_plot_small_multiples, sc_plot_distance, sc_plot_sweep_distance,
-    sc_plot_linear};
+    sc_plot_linear,                   sc_plot_fit};

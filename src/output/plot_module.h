@@ -28,6 +28,7 @@ typedef struct sc_plot_module {
   int (*linear)(const char *path, const char *title, const char *xlabel, const char *ylabel,
                 const sc_plot_series *series, int nseries, const char *const *xnames, int nxnames, char *err,
                 size_t errlen);
+  int (*fit)(const char *fit_dir, const char *out_dir, char *err, size_t errlen);
 } sc_plot_module;
 
 #endif
