@@ -9,8 +9,8 @@
  * distance) recovered; a Jacobian step into an invalid scene
  * (|B| > 1) a rejected row of fit.csv, not a crash; a stop request ends
  * after one evaluation with fit.json and best/ written; a bad data row
- * refused with its file:line:col and nothing written. Run in a scratch
- * directory. */
+ * refused with its file:line:col and nothing written; 2D data with an x
+ * column (fit_2d). Run in a scratch directory. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -134,6 +134,83 @@ static const char *fit_two =
     "  params.D: {start: 0.05, min: 0.001, max: 1.0}\n"
     "  species.law.alpha: {start: 0.12, min: 0.01, max: 0.24}\n"
     "options: {max_evals: 200, method: lm}\n";
+
+/* A tiny 2D box (3 columns of 6 cells, a patch in the first column, so the
+ * columns differ): noise-free data of every cell of every column at
+ * off-centre (x, z), and at x = lx and z = 1 (the last column's top cell),
+ * fitted back to 1e-6 relative with chi2 ~ 0 (a datum compared with another
+ * column than the one holding its x would not fit); residuals.csv names the
+ * column and cell; the pictures drawn from best/field.csv. A 1D scene given
+ * an x column, and the 2D scene given none, are refused at their place. */
+static void fit_2d(void) {
+  write_file("box.yaml", "name: fit_box\n"
+                         "species: {sizes: [2, 1], names: [large, small], law: {alpha: 0.2, s0: 4}}\n"
+                         "flux: {pressure: total}\n"
+                         "params: {C: 2, D: 0.1, P0: 0.2}\n"
+                         "grid: {nz: 6, nx: 3, lx: 1.5}\n"
+                         "initial: {phi: [0.5, 0.5], patches: [{x: [0, 0.5], z: [0.4, 1], phi: [0.8, 0.2]}]}\n"
+                         "time: {t_end: 0.3, output_dt: 0.1}\n"
+                         "solver: {method: erk, rtol: 1e-9, atol: 1e-12}\n");
+  char err[2048];
+  sc_scene *s = NULL;
+  sc_results *res = NULL;
+  sc_run_report rep;
+  const sc_run_options ro = {.quiet = 1};
+  if (sc_scene_load("box.yaml", NULL, 0, &s, err, sizeof err) || sc_run_collect(s, &ro, 0, &res, &rep, err, sizeof err) ||
+      !sc_results_field(res) || sc_results_outputs(res) != 4) {
+    fprintf(stderr, "2D truth: %s\n", err);
+    exit(1);
+  }
+  const double *field = sc_results_field(res); /* outputs x (column, cell) x species */
+  FILE *f = fopen("box.csv", "w");
+  fprintf(f, "species,value,z,t,x\n");
+  int rows = 0;
+  double first_col0 = 0, first_col2 = 0;
+  for (int k = 1; k <= 3; k++)
+    for (int j = 0; j < 3; j++)
+      for (int i = 0; i < 6; i++) {
+        const double v = field[(((size_t)k * 3 + j) * 6 + i) * 2];
+        fprintf(f, "large,%.17g,%.17g,%.17g,%.17g\n", v, (i + 0.8) / 6, 0.1 * k, (j + 0.7) * 0.5), rows++;
+        if (k == 3 && i == 5 && j == 0) first_col0 = v;
+        if (k == 3 && i == 5 && j == 2) first_col2 = v;
+      }
+  fprintf(f, "large,%.17g,1,0.3,1.5\n", field[((3 * 3 + 2) * 6 + 5) * 2]), rows++;
+  fclose(f);
+  EXPECT(fabs(first_col0 - first_col2) > 1e-3, "the columns do not differ (%g, %g): the test cannot tell them apart", first_col0,
+         first_col2);
+  sc_results_free(&res);
+  sc_scene_free(&s);
+  const char *fit_box = "scene: box.yaml\ndata: box.csv\nfree:\n  params.D: {start: 0.05, min: 0.001, max: 1.0}\n"
+                        "  species.law.alpha: {start: 0.12, min: 0.01, max: 0.24}\n";
+  write_file("fit.yaml", fit_box);
+  sc_fit_options o = {.out_dir = "box", .jobs = 2, .quiet = 1, .plot = 1};
+  sc_fit_result r;
+  char e[4096];
+  EXPECT(sc_fit_run("fit.yaml", &o, &r, e, sizeof e) == 0, "2D fit: %s", e);
+  EXPECT(fabs(r.value[0] / 0.1 - 1) < 1e-6 && fabs(r.value[1] / 0.2 - 1) < 1e-6 && r.chi2 < 1e-16,
+         "2D: D %.17g, alpha %.17g, chi2 %g", r.value[0], r.value[1], r.chi2);
+  char *rc = slurp("box/residuals.csv");
+  EXPECT(rc && !strncmp(rc, "t,x,z,species,column,cell,", 26) && strstr(rc, "\n0.29999999999999999,1.5,1,large,2,5,"),
+         "residuals.csv of the 2D fit: %.80s", rc ? rc : "(none)");
+  free(rc);
+  EXPECT(exists("box/best/field.csv") && exists("box/plots/fit_t0.1.png") && exists("box/plots/residuals.png"),
+         "2D: best/field.csv or the pictures missing");
+  /* refused: an x column for the 1D scene, none for the 2D one */
+  write_file("x1d.csv", "t,x,z,species,value\n0.1,0.5,0.5,large,0.5\n");
+  write_file("fit.yaml", "scene: base.yaml\ndata: x1d.csv\nfree:\n  params.D: {start: 0.05}\n");
+  sc_fit_options refused = {.out_dir = "refused2d", .jobs = 1, .quiet = 1};
+  EXPECT(sc_fit_run("fit.yaml", &refused, NULL, e, sizeof e) == 2 && strstr(e, "x1d.csv:1:3: error: an x column"), "1D with x: %s",
+         e);
+  write_file("nox.csv", "t,z,species,value\n0.1,0.5,large,0.5\n");
+  write_file("fit.yaml", "scene: box.yaml\ndata: nox.csv\nfree:\n  params.D: {start: 0.05}\n");
+  EXPECT(sc_fit_run("fit.yaml", &refused, NULL, e, sizeof e) == 2 && strstr(e, "nox.csv:1:1: error: the column 'x' is missing"),
+         "2D without x: %s", e);
+  write_file("farx.csv", "t,x,z,species,value\n0.1,0.5,0.5,large,0.5\n0.2,1.6,0.5,large,0.5\n");
+  write_file("fit.yaml", "scene: box.yaml\ndata: farx.csv\nfree:\n  params.D: {start: 0.05}\n");
+  EXPECT(sc_fit_run("fit.yaml", &refused, NULL, e, sizeof e) == 2 && strstr(e, "farx.csv:3:5: error: x = 1.6 is outside"),
+         "x outside the box: %s", e);
+  EXPECT(!exists("refused2d"), "a refused 2D fit wrote its directory");
+}
 
 int main(void) {
   write_scene("0.1");
@@ -283,5 +360,6 @@ int main(void) {
   write_file("fit.yaml", "scene: base.yaml\ndata: data.csv\nfree:\n  params.D: {start: 2, min: 0, max: 1}\n");
   EXPECT(sc_fit_run("fit.yaml", &o, NULL, err, sizeof err) == 2 && strstr(err, "fit.yaml:4:21: error:"), "got: %s", err);
   free(truth);
+  fit_2d();
   return t_finish("fit");
 }

@@ -29,8 +29,9 @@
 #define REJECTED_RESIDUAL 1e6
 
 typedef struct datum {
-  double t, z, value, sigma;
-  int species, obs, cell; /* species or observable (-1: the other), cell holding z */
+  double t, x, z, value, sigma;
+  int species, obs, cell; /* species or observable (-1: the other), cell holding z (within its column) */
+  int column;             /* 2D: the column holding x */
   long kout;              /* index of the output at t */
   int line;               /* in the data file */
 } datum;
@@ -56,7 +57,7 @@ typedef struct fit {
   size_t nsets;
   char own_sets[4][96];
   double out_dt, rtol, eta; /* eta: the relative noise of a run's values; FD steps sqrt(eta) */
-  int nz, nspecies, nobs;
+  int nz, nx, nspecies, nobs;
   int jobs, quiet;
   const volatile sig_atomic_t *stop;
   /* the search */
@@ -139,17 +140,22 @@ static int read_data(fit *F, const sc_scene *scene, const sc_ynode *mark, char *
                 strerror(errno));
   char line[4096];
   char *cols[16];
-  const char *want_obs[] = {"t", "observable", "value", "sigma"}, *want_prof[] = {"t", "z", "species", "value", "sigma"};
+  /* sigma last (optional), x next to last (2D profiles only) */
+  const char *want_obs[] = {"t", "observable", "value", "sigma"}, *want_prof[] = {"t", "z", "species", "value", "x", "sigma"};
   const char *const *want = F->use_observables ? want_obs : want_prof;
-  const int nwant = F->use_observables ? 4 : 5;
-  int at[5] = {-1, -1, -1, -1, -1};
+  const int nwant = F->use_observables ? 4 : 6;
+  int at[6] = {-1, -1, -1, -1, -1, -1};
+  const sc_config *cfg = sc_scene_config(scene);
+  const int two_d = cfg->nx > 1;
+  const char *columns = F->use_observables ? "t, observable, value[, sigma]"
+                        : two_d            ? "t, x, z, species, value[, sigma]"
+                                           : "t, z, species, value[, sigma]";
   int rc = 0, lineno = 1, cap = 0;
   int got;
   while ((got = fgets(line, sizeof line, f) != NULL) && line[0] == '#') lineno++; /* # comments above the header */
   if (!got) {
     fclose(f);
-    return fail(err, errlen, F->data_path, 1, 1, "the data file is empty; its first line names the columns %s",
-                F->use_observables ? "t, observable, value[, sigma]" : "t, z, species, value[, sigma]");
+    return fail(err, errlen, F->data_path, 1, 1, "the data file is empty; its first line names the columns %s", columns);
   }
   const int nh = split_csv(line, cols, 16);
   for (int c = 0; c < nh; c++) {
@@ -158,19 +164,25 @@ static int read_data(fit *F, const sc_scene *scene, const sc_ynode *mark, char *
     if (w == nwant || at[w] >= 0) {
       fclose(f);
       return fail(err, errlen, F->data_path, lineno, (int)(cols[c] - line) + 1,
-                  "column '%s' is %s; allowed columns: %s", cols[c], w == nwant ? "not known" : "given twice",
-                  F->use_observables ? "t, observable, value, sigma" : "t, z, species, value, sigma");
+                  "column '%s' is %s; allowed columns: %s", cols[c], w == nwant ? "not known" : "given twice", columns);
+    }
+    if (!F->use_observables && w == 4 && !two_d) {
+      fclose(f);
+      return fail(err, errlen, F->data_path, lineno, (int)(cols[c] - line) + 1,
+                  "an x column, but the scene has one column (grid.nx: 1); the columns are %s", columns);
     }
     at[w] = c;
   }
   for (int w = 0; w < nwant - 1; w++)
-    if (at[w] < 0) {
+    if (at[w] < 0 && (F->use_observables || w != 4 || two_d)) {
       fclose(f);
-      return fail(err, errlen, F->data_path, lineno, 1, "the column '%s' is missing (columns: %s)", want[w],
-                  F->use_observables ? "t, observable, value[, sigma]" : "t, z, species, value[, sigma]");
+      if (w == 4)
+        return fail(err, errlen, F->data_path, lineno, 1,
+                    "the column 'x' is missing: the scene is 2D (grid.nx: %d), so each datum names the column holding "
+                    "it by x in [0, lx = %.17g] (columns: %s)", cfg->nx, cfg->lx, columns);
+      return fail(err, errlen, F->data_path, lineno, 1, "the column '%s' is missing (columns: %s)", want[w], columns);
     }
   F->have_sigma = at[nwant - 1] >= 0;
-  const sc_config *cfg = sc_scene_config(scene);
   while (!rc && fgets(line, sizeof line, f)) {
     lineno++;
     const int nc = split_csv(line, cols, 16);
@@ -218,14 +230,22 @@ static int read_data(fit *F, const sc_scene *scene, const sc_ynode *mark, char *
       const char *wn = want[w];
       if (!strcmp(wn, "t")) d->t = v;
       else if (!strcmp(wn, "z")) d->z = v;
+      else if (!strcmp(wn, "x")) d->x = v;
       else if (!strcmp(wn, "value")) d->value = v;
       else d->sigma = v;
       if (!strcmp(wn, "t") && v < 0) rc = fail(err, errlen, F->data_path, lineno, col, "t = %s is negative", s);
       if (!strcmp(wn, "z") && (v < 0 || v > 1))
         rc = fail(err, errlen, F->data_path, lineno, col, "z = %s is outside the column [0, 1]", s);
+      if (!strcmp(wn, "x") && (v < 0 || v > cfg->lx))
+        rc = fail(err, errlen, F->data_path, lineno, col, "x = %s is outside the box [0, lx = %.17g]", s, cfg->lx);
       if (!strcmp(wn, "sigma") && !(v > 0)) rc = fail(err, errlen, F->data_path, lineno, col, "sigma must be > 0");
     }
+    /* the cell holding (x, z): [i, i + 1) / nz, the top cell holding z = 1; columns likewise over [0, lx] */
     if (!rc && !F->use_observables) d->cell = d->z >= 1 ? cfg->nz - 1 : (int)floor(d->z * cfg->nz);
+    if (!rc && !F->use_observables && two_d) {
+      const int j = (int)floor(d->x / cfg->lx * cfg->nx);
+      d->column = j < cfg->nx ? j : cfg->nx - 1;
+    }
     if (!rc) F->m++;
   }
   fclose(f);
@@ -328,7 +348,8 @@ static void reject(double *r, int m, eval_out *o, const char *what) {
 
 /* The scene at parameters p (the fit's overrides with the marks of the fit
  * file's start values), with extra --set overrides. */
-static sc_status load_at(const fit *F, const double *p, const char *extra, sc_scene **scene, char *err, size_t errlen) {
+static sc_status load_at(const fit *F, const double *p, const char *const *extra, size_t nextra, sc_scene **scene, char *err,
+                         size_t errlen) {
   sc_scene_override ov[SC_FIT_MAX_FREE];
   sc_ynode *vals[SC_FIT_MAX_FREE] = {0};
   sc_status st = SC_OK;
@@ -340,12 +361,12 @@ static sc_status load_at(const fit *F, const double *p, const char *extra, sc_sc
     ov[j] = (sc_scene_override){.key = F->fk[j].key, .value = vals[j], .key_line = F->fk[j].mark->line,
                                 .key_col = F->fk[j].mark->col};
   }
-  const char **sets = malloc((F->nsets + 1) * sizeof *sets);
+  const char **sets = malloc((F->nsets + nextra + 1) * sizeof *sets);
   if (!sets) st = SC_ERR_RUN;
   if (st == SC_OK) {
     memcpy(sets, F->sets, F->nsets * sizeof *sets);
     size_t ns = F->nsets;
-    if (extra) sets[ns++] = extra;
+    for (size_t e = 0; e < nextra; e++) sets[ns++] = extra[e];
     st = sc_scene_load_with(F->scene_path, sets, ns, ov, (size_t)F->n, scene, err, errlen);
     if (st == SC_OK) st = sc_scene_resolve_dt(*scene, err, errlen);
     if (st != SC_OK) sc_scene_free(scene);
@@ -362,7 +383,7 @@ static void evaluate(const fit *F, const double *p, double *r, eval_out *o) {
   char err[2048] = "";
   sc_scene *scene = NULL;
   *o = (eval_out){.ok = 1};
-  if (load_at(F, p, NULL, &scene, err, sizeof err) != SC_OK) {
+  if (load_at(F, p, NULL, 0, &scene, err, sizeof err) != SC_OK) {
     reject(r, F->m, o, err);
     return;
   }
@@ -374,7 +395,8 @@ static void evaluate(const fit *F, const double *p, double *r, eval_out *o) {
     reject(r, F->m, o, err[0] ? err : rep.reason);
   } else {
     const long nout = sc_results_outputs(res);
-    const double *times = sc_results_times(res), *phi = sc_results_phi(res), *obs = sc_results_observables(res);
+    const double *times = sc_results_times(res), *phi = sc_results_phi(res), *obs = sc_results_observables(res),
+                 *field = sc_results_field(res);
     for (int i = 0; i < F->m && o->ok; i++) {
       const datum *d = &F->data[i];
       /* the output at the data time exactly: the scheduler's k dt */
@@ -384,8 +406,11 @@ static void evaluate(const fit *F, const double *p, double *r, eval_out *o) {
         reject(r, F->m, o, why);
         break;
       }
-      const double model = F->use_observables ? obs[d->kout * F->nobs + d->obs]
-                                              : phi[((size_t)d->kout * F->nz + (size_t)d->cell) * F->nspecies + (size_t)d->species];
+      double model;
+      if (F->use_observables) model = obs[d->kout * F->nobs + d->obs];
+      else if (F->nx > 1)
+        model = field[(((size_t)d->kout * F->nx + (size_t)d->column) * F->nz + (size_t)d->cell) * F->nspecies + (size_t)d->species];
+      else model = phi[((size_t)d->kout * F->nz + (size_t)d->cell) * F->nspecies + (size_t)d->species];
       r[i] = (model - d->value) / d->sigma;
     }
   }
@@ -845,13 +870,18 @@ static int write_residuals(const fit *F, const char *dir, const sc_scene *scene,
     snprintf(err, errlen, "segcrush: fit: cannot write %s: %s", path, strerror(errno));
     return 3;
   }
-  fprintf(f, F->use_observables ? "t,observable,value,sigma,model,residual\n" : "t,z,species,cell,value,sigma,model,residual\n");
+  fprintf(f, F->use_observables ? "t,observable,value,sigma,model,residual\n"
+             : F->nx > 1        ? "t,x,z,species,column,cell,value,sigma,model,residual\n"
+                                : "t,z,species,cell,value,sigma,model,residual\n");
   for (int i = 0; i < F->m; i++) {
     const datum *d = &F->data[i];
     const double model = d->value + F->best_r[i] * d->sigma;
     if (F->use_observables)
       fprintf(f, "%.17g,%s,%.17g,%.17g,%.17g,%.17g\n", d->t, sc_scene_observable_name(scene, d->obs), d->value, d->sigma, model,
               F->best_r[i]);
+    else if (F->nx > 1)
+      fprintf(f, "%.17g,%.17g,%.17g,%s,%d,%d,%.17g,%.17g,%.17g,%.17g\n", d->t, d->x, d->z, sc_scene_species_name(scene, d->species),
+              d->column, d->cell, d->value, d->sigma, model, F->best_r[i]);
     else
       fprintf(f, "%.17g,%.17g,%s,%d,%.17g,%.17g,%.17g,%.17g\n", d->t, d->z, sc_scene_species_name(scene, d->species), d->cell,
               d->value, d->sigma, model, F->best_r[i]);
@@ -909,11 +939,11 @@ int sc_fit_run(const char *fit_path, const sc_fit_options *o, sc_fit_result *res
     F->sets = sets, F->nsets = o->nsets;
     double p0[SC_FIT_MAX_FREE];
     for (int j = 0; j < F->n; j++) p0[j] = F->fk[j].start;
-    if (load_at(F, p0, NULL, &base, err, errlen) != SC_OK) rc = 2;
+    if (load_at(F, p0, NULL, 0, &base, err, errlen) != SC_OK) rc = 2;
   }
   if (!rc) {
     const sc_config *cfg = sc_scene_config(base);
-    F->nz = cfg->nz, F->nspecies = cfg->n, F->nobs = sc_scene_observables(base);
+    F->nz = cfg->nz, F->nx = cfg->nx, F->nspecies = cfg->n, F->nobs = sc_scene_observables(base);
     if (F->use_observables && !F->nobs)
       rc = fail(err, errlen, F->path, data_mark->line, data_mark->col, "observables: data need the scene's observe: list, which is empty");
   }
@@ -927,7 +957,7 @@ int sc_fit_run(const char *fit_path, const sc_fit_options *o, sc_fit_result *res
     /* the members' scene with the fit's own overrides: refused here, not during the search */
     double p0[SC_FIT_MAX_FREE];
     for (int j = 0; j < F->n; j++) p0[j] = F->fk[j].start;
-    if (load_at(F, p0, NULL, &base, err, errlen) != SC_OK) rc = 2;
+    if (load_at(F, p0, NULL, 0, &base, err, errlen) != SC_OK) rc = 2;
     sc_scene_free(&base);
   }
   if (!rc && F->m < F->n)
@@ -1026,7 +1056,9 @@ int sc_fit_run(const char *fit_path, const sc_fit_options *o, sc_fit_result *res
     }
     sc_run_report rep;
     const sc_run_options ro = {.quiet = 1};
-    if (!set || load_at(F, F->best_p, set, &best, err, errlen) != SC_OK || sc_run(best, &ro, &rep, err, errlen) != SC_OK) rc = 3;
+    /* on a 2D grid with field.csv, every column the data name (the pictures draw them) */
+    const char *extra[2] = {set, "output.field=true"};
+    if (!set || load_at(F, F->best_p, extra, F->nx > 1 && !F->use_observables ? 2 : 1, &best, err, errlen) != SC_OK || sc_run(best, &ro, &rep, err, errlen) != SC_OK) rc = 3;
     if (!rc) rc = write_residuals(F, res->dir, best, err, errlen);
     if (!rc && o->plot) {
       /* drawn from the files just written: the pictures show what they hold */

@@ -212,7 +212,7 @@ static int draw_profile_time(const table *res, const table *model, int two_d, do
     series[ns] = (sc_plot_series){labels[ns], n, x, y, NULL};
     looks[ns] = (sc_plot_look){SC_PLOT_POINTS, 2 + k, have_sigma ? e : NULL};
     ns++;
-    snprintf(labels[ns], sizeof labels[ns], "%.200s: best fit", what);
+    snprintf(labels[ns], sizeof labels[ns], "%.200s: fit", what);
     series[ns] = (sc_plot_series){labels[ns], nm, mxs, mys, NULL};
     looks[ns] = (sc_plot_look){SC_PLOT_PLAIN, 2 + k, NULL};
     ns++;
@@ -261,7 +261,7 @@ static int draw_observables(const table *res, const table *model, const char *sc
     series[ns] = (sc_plot_series){labels[ns], n, x, y, NULL};
     looks[ns] = (sc_plot_look){SC_PLOT_POINTS, 2 + k, have_sigma ? e : NULL};
     ns++;
-    snprintf(labels[ns], sizeof labels[ns], "%.100s: best fit", g[k].name);
+    snprintf(labels[ns], sizeof labels[ns], "%.100s: fit", g[k].name);
     series[ns] = (sc_plot_series){labels[ns], nm, mxs, mys, NULL};
     looks[ns] = (sc_plot_look){SC_PLOT_PLAIN, 2 + k, NULL};
     ns++;
