@@ -99,6 +99,9 @@ if(MPI_C_FOUND) # MPI likewise, for `segcrush sweep` under mpirun only (src/swee
   add_library(segcrush_mpi MODULE src/sweep/sweep_mpi.c)
   target_link_libraries(segcrush_mpi PRIVATE MPI::MPI_C)
   list(APPEND SC_MODULES segcrush_mpi)
+  add_library(segcrush_fitmpi MODULE src/fit/fit_mpi.c) # segcrush fit's runs dealt to the ranks (src/fit/fit_mpi_module.h)
+  target_link_libraries(segcrush_fitmpi PRIVATE MPI::MPI_C)
+  list(APPEND SC_MODULES segcrush_fitmpi)
 endif()
 foreach(mod ${SC_MODULES})
   set_target_properties(${mod} PROPERTIES PREFIX "" C_VISIBILITY_PRESET hidden

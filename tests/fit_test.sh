@@ -2,13 +2,40 @@
 # segcrush fit on the command line: the worked example of cases/fit gives
 # the same fit.json and fit.csv byte for byte with one worker and two, and
 # converges near the parameters its data were made from; bad fit files
-# exit 2 with file:line:col and write nothing. Usage: fit_test.sh SEGCRUSH SOURCE_DIR
+# exit 2 with file:line:col and write nothing. With --mpi MPIEXEC instead:
+# under mpirun -np 2 the same fit.json, fit.csv and residuals.csv byte for
+# byte as -j 1, a bad fit file refused once with exit 2 and nothing written,
+# and -j with mpirun refused.
+# Usage: fit_test.sh SEGCRUSH SOURCE_DIR [--mpi MPIEXEC]
 set -u
 seg=$1 src=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fails=0
 fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
+
+if [ "${3:-}" = "--mpi" ]; then
+  mpiexec=${4:?--mpi needs the mpiexec path}
+  mpi() { "$mpiexec" --allow-run-as-root --oversubscribe -np 2 "$@"; }
+  "$seg" fit "$src/cases/fit/fit.yaml" --out "$work/j1" -j 1 --quiet 2>"$work/e1" || fail "-j 1 exit $?: $(cat "$work/e1")"
+  mpi "$seg" fit "$src/cases/fit/fit.yaml" --out "$work/mpi" --plot 2>"$work/emp" || fail "mpirun -np 2 exit $?: $(cat "$work/emp")"
+  for f in fit.json fit.csv residuals.csv best/column.csv; do
+    cmp -s "$work/j1/$f" "$work/mpi/$f" || fail "$f differs between -j 1 and mpirun -np 2"
+  done
+  [ -f "$work/mpi/plots/chi2.png" ] || fail "mpirun: --plot drew no chi2.png"
+  [ "$(grep -c 'segcrush: fit: wrote' "$work/emp")" = 1 ] || fail "mpirun: not one rank reporting: $(cat "$work/emp")"
+  printf 'scene: %s\ndata: %s\nfre: {}\n' "$src/cases/fit/bidisperse.yaml" "$src/cases/fit/profiles.csv" >"$work/bad.yaml"
+  mpi "$seg" fit "$work/bad.yaml" --out "$work/bad" 2>"$work/ebad"
+  rc=$?
+  [ $rc -eq 2 ] || fail "mpirun, bad fit file: exit $rc"
+  [ "$(grep -c "bad.yaml:3:1: error: unknown key 'fre'" "$work/ebad")" = 1 ] || fail "mpirun, bad fit file: $(cat "$work/ebad")"
+  [ ! -e "$work/bad" ] || fail "mpirun, bad fit file: wrote its directory"
+  mpi "$seg" fit "$src/cases/fit/fit.yaml" --out "$work/mj" -j 2 2>"$work/emj"
+  rc=$?
+  [ $rc -eq 2 ] && grep -q "do not combine" "$work/emj" || fail "mpirun with -j 2: exit $rc: $(cat "$work/emj")"
+  [ $fails -eq 0 ] && echo "fit_test --mpi: all checks passed"
+  exit $((fails > 0))
+fi
 
 "$seg" fit "$src/cases/fit/fit.yaml" --out "$work/j1" -j 1 --quiet 2>"$work/e1" || fail "-j 1 exit $?: $(cat "$work/e1")"
 "$seg" fit "$src/cases/fit/fit.yaml" --out "$work/j2" -j 2 --quiet 2>"$work/e2" || fail "-j 2 exit $?: $(cat "$work/e2")"

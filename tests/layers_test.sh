@@ -18,7 +18,7 @@ check "src/config includes project headers" "$(grep -nE '#include +"' -r "$src/c
 check "libyaml outside src/scene" "$(grep -nE '#include +<yaml\.h>' -r "$src" | grep -v "^$src/scene/")"
 check "SUNDIALS outside src/integrate" "$(grep -nE '#include +<(arkode|cvode|sundials|sunlinsol|sunmatrix|nvector)/' -r "$src" | grep -v "^$src/integrate/")"
 check "NetCDF outside segcrush_netcdf.so's files" "$(grep -nE '#include +<netcdf' -r "$src" | grep -vE "^$src/output/netcdf_(run|checkpoint)\.c:")"
-check "MPI outside segcrush_mpi.so's file" "$(grep -nE '#include +<mpi\.h>' -r "$src" | grep -v "^$src/sweep/sweep_mpi\.c:")"
+check "MPI outside the files of segcrush_mpi.so and segcrush_fitmpi.so" "$(grep -nE '#include +<mpi\.h>' -r "$src" | grep -vE "^$src/(sweep/sweep_mpi|fit/fit_mpi)\.c:")"
 check "PLplot outside segcrush_plot.so's files" "$(grep -nE '#include +<plplot/' -r "$src" | grep -vE "^$src/output/((plot|lines)\.c|plot_text\.h):")"
 check "plot_text.h (PLplot) included outside segcrush_plot.so's files" "$(grep -nE '#include +"(output/)?plot_text\.h"' -r "$src" | grep -vE "^$src/output/(plot|lines)\.c:")"
 check "LAPACK outside segcrush_lapack.so's file" "$(grep -nE '#include +<(lapacke|lapack|cblas)' -r "$src" | grep -v "^$src/numerics/lapack_module\.c:")"

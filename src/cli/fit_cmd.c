@@ -12,6 +12,11 @@
 
 #include "cli/signals.h"
 #include "fit/fit.h"
+#include "fit/fit_mpi_module.h"
+#include "output/module.h"
+#include "sweep/mpi_module.h"
+
+static int under_mpirun(void) { return getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMI_SIZE") || getenv("PMIX_RANK"); }
 
 static int by_name(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
 
@@ -32,7 +37,8 @@ static void list_plots(const char *dir) {
 }
 
 int sc_cli_fit(int argc, char **argv) {
-  sc_fit_options o = {.jobs = 1};
+  sc_fit_options o = {.jobs = 1, .mpi_size = 1};
+  int jobs_given = 0;
   const char *path = NULL;
   const char **sets = calloc((size_t)argc + 1, sizeof *sets);
   if (!sets) return 1;
@@ -63,6 +69,7 @@ int sc_cli_fit(int argc, char **argv) {
           return 2;
         }
         o.jobs = (int)j;
+        jobs_given = 1;
       }
     } else if (a[0] == '-' && a[1]) {
       fprintf(stderr, "segcrush: fit: unknown option '%s' (allowed: --out DIR, -j N, --set key=value, --plot, --quiet)\n", a);
@@ -81,16 +88,54 @@ int sc_cli_fit(int argc, char **argv) {
     free(sets);
     return 2;
   }
+  const sc_mpi_module *mpi = NULL;
+  if (under_mpirun()) {
+#ifdef SC_HAVE_MPI
+    /* MPI is loaded here, for this command under mpirun only: MPI_Init from
+     * the sweep's module, the dealing of runs from the fit's */
+    char merr[4096];
+    mpi = sc_module_load("mpi", "segcrush fit under mpirun", sizeof(sc_mpi_module), NULL, merr, sizeof merr);
+    o.mpi = mpi ? sc_module_load("fitmpi", "segcrush fit under mpirun", sizeof(sc_fit_mpi_module), NULL, merr, sizeof merr) : NULL;
+    if (!o.mpi || mpi->init(&argc, &argv, &o.mpi_rank, &o.mpi_size)) {
+      fprintf(stderr, "segcrush: fit: %s\n", o.mpi ? "MPI_Init failed" : merr);
+      free(sets);
+      return 2;
+    }
+#else
+    const char *n = getenv("OMPI_COMM_WORLD_SIZE");
+    if (n && strcmp(n, "1")) {
+      fprintf(stderr, "segcrush: fit: started by mpirun, but this segcrush was built without MPI (install libopenmpi-dev and rebuild)\n");
+      free(sets);
+      return 2;
+    }
+#endif
+  }
   o.sets = sets, o.nsets = nsets;
-  o.stop = sc_cli_catch_stop_signals();
-  char err[4096];
+  char err[4096] = "";
   sc_fit_result res;
-  const int rc = sc_fit_run(path, &o, &res, err, sizeof err);
-  if (rc == 2 || rc == 3 || (rc == 1 && err[0])) fprintf(stderr, "%s\n", err);
-  else {
-    fprintf(stderr, "segcrush: fit: wrote %s/fit.json, %s/fit.csv, %s/residuals.csv and %s/best\n", res.dir, res.dir, res.dir, res.dir);
-    if (o.plot) list_plots(res.dir);
+  int rc = 0;
+  if (o.mpi_size > 1 && jobs_given && o.jobs > 1) {
+    if (o.mpi_rank == 0) fprintf(stderr, "segcrush: fit: -j and mpirun do not combine; start more ranks instead\n");
+    rc = 2;
+  } else {
+    /* under mpirun the launcher has the signals; the other ranks print nothing */
+    if (o.mpi_size <= 1) o.stop = sc_cli_catch_stop_signals();
+    if (o.mpi_rank != 0) o.quiet = 1;
+    rc = sc_fit_run(path, &o, &res, err, sizeof err);
+    if (o.mpi_rank != 0) {
+      if (rc != 2 && err[0]) fprintf(stderr, "%s\n", err);
+    } else if (rc == 2 || rc == 3 || (rc == 1 && err[0])) {
+      fprintf(stderr, "%s\n", err);
+    } else {
+      fprintf(stderr, "segcrush: fit: wrote %s/fit.json, %s/fit.csv, %s/residuals.csv and %s/best\n", res.dir, res.dir, res.dir,
+              res.dir);
+      if (o.plot) list_plots(res.dir);
+    }
   }
   free(sets);
+  if (mpi) {
+    rc = mpi->allreduce_max(rc); /* every rank leaves with the fit's status */
+    mpi->finalize();
+  }
   return rc;
 }

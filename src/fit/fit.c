@@ -18,6 +18,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "fit/fit_mpi_module.h"
 #include "output/paths.h"
 #include "output/plot.h"
 #include "scene/scene.h"
@@ -60,6 +61,8 @@ typedef struct fit {
   int nz, nx, nspecies, nobs;
   int jobs, quiet;
   const volatile sig_atomic_t *stop;
+  const sc_fit_mpi_module *mpi; /* with mpi_size > 1: batches dealt to the ranks */
+  int mpi_size, mpi_serving;    /* mpi_serving: rank 0 must end the workers' serve */
   /* the search */
   FILE *csv;
   long evals, rejected;
@@ -445,7 +448,15 @@ static int read_full(int fd, void *buf, size_t len) {
 /* Runs P[j*n ..] for j < k into R[j*m ..], worker w taking j = w, w + jobs,
  * ...; each run is the same computation wherever it happens, so the result
  * does not depend on jobs. */
+static void run_one(void *ctx, const double *p, double *r, void *o) { evaluate(ctx, p, r, o); }
+
 static void evaluate_many(const fit *F, const double *P, int k, double *R, eval_out *O) {
+  if (F->mpi_serving) {
+    /* under mpirun: point j on rank j mod size (fit_mpi.c); an MPI failure leaves them all to this rank */
+    if (F->mpi->batch((void *)F, run_one, k, P, F->n, R, F->m, O, sizeof *O, F->mpi_size))
+      for (int j = 0; j < k; j++) evaluate(F, P + (size_t)j * F->n, R + (size_t)j * F->m, O + j);
+    return;
+  }
   const int jobs = F->jobs < k ? F->jobs : k;
   if (jobs <= 1) {
     for (int j = 0; j < k; j++) evaluate(F, P + (size_t)j * F->n, R + (size_t)j * F->m, O + j);
@@ -963,6 +974,15 @@ int sc_fit_run(const char *fit_path, const sc_fit_options *o, sc_fit_result *res
   if (!rc && F->m < F->n)
     rc = fail(err, errlen, F->data_path, 1, 1, "%d data points for %d free keys: at least as many points as keys", F->m, F->n);
   if (rc) goto done;
+  if (o->mpi && o->mpi_size > 1) {
+    /* every rank has read and checked the same fit; the workers now run their share of each batch */
+    if (o->mpi_rank != 0) {
+      rc = o->mpi->serve(F, run_one, F->n, F->m, sizeof(eval_out), o->mpi_rank, o->mpi_size) ? 1 : 0;
+      if (rc) snprintf(err, errlen, "segcrush: fit: rank %d: MPI failed", o->mpi_rank);
+      goto done;
+    }
+    F->mpi = o->mpi, F->mpi_size = o->mpi_size, F->mpi_serving = 1;
+  }
 
   /* from here on the output directory is written */
   if (o->out_dir) snprintf(res->dir, sizeof res->dir, "%s", o->out_dir);
@@ -1072,6 +1092,7 @@ int sc_fit_run(const char *fit_path, const sc_fit_options *o, sc_fit_result *res
   if (!rc && !F->quiet) print_summary(F, res);
   if (!rc) rc = res->status == SC_FIT_CONVERGED ? 0 : res->status == SC_FIT_INTERRUPTED ? 128 + (int)*F->stop : 1;
 done:
+  if (F->mpi_serving) F->mpi->batch(F, run_one, 0, NULL, F->n, NULL, F->m, NULL, sizeof(eval_out), F->mpi_size); /* the workers' end */
   if (F->csv) fclose(F->csv);
   sc_scene_free(&base);
   sc_ynode_free(F->tree);

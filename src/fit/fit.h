@@ -16,6 +16,10 @@ typedef struct sc_fit_options {
   int quiet;
   int plot;                      /* draw DIR/plots/ at the end (sc_plot_fit) */
   const volatile sig_atomic_t *stop; /* nonzero: stop after the current evaluation; NULL: never */
+  /* under mpirun (NULL, 0, 1: not): the batches of runs dealt to the ranks;
+   * rank 0 searches and writes, the others only run their share */
+  const struct sc_fit_mpi_module *mpi;
+  int mpi_rank, mpi_size;
 } sc_fit_options;
 
 enum { SC_FIT_CONVERGED, SC_FIT_MAX_EVALS, SC_FIT_FAILED, SC_FIT_INTERRUPTED };
