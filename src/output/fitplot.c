@@ -149,6 +149,44 @@ typedef struct group {
   long column;    /* 2D: the data's column; -1 */
 } group;
 
+/* A picture of data against the model: pairs of series and the numbers they draw. */
+typedef struct pairs {
+  sc_plot_series series[MAX_SERIES];
+  sc_plot_look looks[MAX_SERIES];
+  char labels[MAX_SERIES][240];
+  int ns;
+  double *buf; /* the series' numbers */
+} pairs;
+
+static int pairs_begin(pairs *p, size_t doubles, char *err, size_t errlen) {
+  p->ns = 0;
+  p->buf = malloc(sizeof *p->buf * (doubles ? doubles : 1));
+  if (!p->buf) snprintf(err, errlen, "out of memory");
+  return p->buf ? 0 : 3;
+}
+
+/* Two series: the data of what (points, error bars when e is given) and
+ * the best run's model there (a line), in one colour. */
+static void add_pair(pairs *p, const char *what, int colour, int n, const double *x, const double *y, const double *e, int nm,
+                     const double *mx, const double *my) {
+  const int ns = p->ns;
+  snprintf(p->labels[ns], sizeof p->labels[ns], "%.200s: data", what);
+  p->series[ns] = (sc_plot_series){p->labels[ns], n, x, y, NULL};
+  p->looks[ns] = (sc_plot_look){SC_PLOT_POINTS, colour, e};
+  snprintf(p->labels[ns + 1], sizeof p->labels[ns + 1], "%.200s: fit", what);
+  p->series[ns + 1] = (sc_plot_series){p->labels[ns + 1], nm, mx, my, NULL};
+  p->looks[ns + 1] = (sc_plot_look){SC_PLOT_PLAIN, colour, NULL};
+  p->ns += 2;
+}
+
+/* draws p and frees its numbers */
+static int pairs_draw(pairs *p, const char *path, const char *title, const char *xlabel, const char *ylabel, char *err,
+                      size_t errlen) {
+  const int rc = sc_plot_looks(path, title, xlabel, ylabel, p->series, p->looks, p->ns, 0, err, errlen);
+  free(p->buf);
+  return rc ? 3 : 0;
+}
+
 /* The data and the best run at one observed time, over z. */
 static int draw_profile_time(const table *res, const table *model, int two_d, double t, const char *scene, int have_sigma,
                              const char *path, char *err, size_t errlen) {
@@ -167,16 +205,9 @@ static int draw_profile_time(const table *res, const table *model, int two_d, do
       g[ng++].column = column;
     }
   }
-  sc_plot_series series[MAX_SERIES];
-  sc_plot_look looks[MAX_SERIES];
-  char labels[MAX_SERIES][240];
-  double *buf = malloc(sizeof *buf * (size_t)(3 * res->nrow + 4 * model->nrow) * (size_t)(ng > 0 ? ng : 1));
-  if (!buf) {
-    snprintf(err, errlen, "out of memory");
-    return 3;
-  }
-  double *at = buf;
-  int ns = 0;
+  pairs p;
+  if (pairs_begin(&p, (size_t)(3 * res->nrow + 4 * model->nrow) * (size_t)ng, err, errlen)) return 3;
+  double *at = p.buf;
   for (int k = 0; k < ng; k++) {
     /* the data: value +- sigma at each z */
     double *x = at, *y = x + res->nrow, *e = y + res->nrow;
@@ -208,20 +239,11 @@ static int draw_profile_time(const table *res, const table *model, int two_d, do
     char what[224];
     if (two_d) snprintf(what, sizeof what, "%.100s, x = %.3g", g[k].name, xc);
     else snprintf(what, sizeof what, "%.100s", g[k].name);
-    snprintf(labels[ns], sizeof labels[ns], "%.200s: data", what);
-    series[ns] = (sc_plot_series){labels[ns], n, x, y, NULL};
-    looks[ns] = (sc_plot_look){SC_PLOT_POINTS, 2 + k, have_sigma ? e : NULL};
-    ns++;
-    snprintf(labels[ns], sizeof labels[ns], "%.200s: fit", what);
-    series[ns] = (sc_plot_series){labels[ns], nm, mxs, mys, NULL};
-    looks[ns] = (sc_plot_look){SC_PLOT_PLAIN, 2 + k, NULL};
-    ns++;
+    add_pair(&p, what, 2 + k, n, x, y, have_sigma ? e : NULL, nm, mxs, mys);
   }
   char title[600];
   snprintf(title, sizeof title, "%s: data and best fit at t = %g", scene, t);
-  const int rc = sc_plot_looks(path, title, "z", "volume fraction #gf", series, looks, ns, 0, err, errlen);
-  free(buf);
-  return rc ? 3 : 0;
+  return pairs_draw(&p, path, title, "z", "volume fraction #gf", err, errlen);
 }
 
 /* The observables data and the best run's observables over t. */
@@ -236,16 +258,9 @@ static int draw_observables(const table *res, const table *model, const char *sc
     while (k < ng && strcmp(g[k].name, cell_of(res, r, co))) k++;
     if (k == ng && ng < MAX_GROUPS) snprintf(g[ng++].name, sizeof g[0].name, "%s", cell_of(res, r, co));
   }
-  sc_plot_series series[MAX_SERIES];
-  sc_plot_look looks[MAX_SERIES];
-  char labels[MAX_SERIES][240];
-  double *buf = malloc(sizeof *buf * (size_t)(3 * res->nrow + 2 * model->nrow) * (size_t)(ng > 0 ? ng : 1));
-  if (!buf) {
-    snprintf(err, errlen, "out of memory");
-    return 3;
-  }
-  double *at = buf;
-  int ns = 0;
+  pairs p;
+  if (pairs_begin(&p, (size_t)(3 * res->nrow + 2 * model->nrow) * (size_t)ng, err, errlen)) return 3;
+  double *at = p.buf;
   for (int k = 0; k < ng; k++) {
     double *x = at, *y = x + res->nrow, *e = y + res->nrow;
     int n = 0;
@@ -257,20 +272,11 @@ static int draw_observables(const table *res, const table *model, const char *sc
     int nm = 0;
     for (long r = 0; mv >= 0 && r < model->nrow; r++) mxs[nm] = num_of(model, r, mt), mys[nm++] = num_of(model, r, mv);
     at += 2 * model->nrow;
-    snprintf(labels[ns], sizeof labels[ns], "%.100s: data", g[k].name);
-    series[ns] = (sc_plot_series){labels[ns], n, x, y, NULL};
-    looks[ns] = (sc_plot_look){SC_PLOT_POINTS, 2 + k, have_sigma ? e : NULL};
-    ns++;
-    snprintf(labels[ns], sizeof labels[ns], "%.100s: fit", g[k].name);
-    series[ns] = (sc_plot_series){labels[ns], nm, mxs, mys, NULL};
-    looks[ns] = (sc_plot_look){SC_PLOT_PLAIN, 2 + k, NULL};
-    ns++;
+    add_pair(&p, g[k].name, 2 + k, n, x, y, have_sigma ? e : NULL, nm, mxs, mys);
   }
   char title[600];
   snprintf(title, sizeof title, "%s: observables, data and best fit", scene);
-  const int rc = sc_plot_looks(path, title, "t", "value", series, looks, ns, 0, err, errlen);
-  free(buf);
-  return rc ? 3 : 0;
+  return pairs_draw(&p, path, title, "t", "value", err, errlen);
 }
 
 /* residuals.csv's residual over z (profiles: a colour per time) or t
