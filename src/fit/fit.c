@@ -445,11 +445,12 @@ static int read_full(int fd, void *buf, size_t len) {
   return 0;
 }
 
-/* Runs P[j*n ..] for j < k into R[j*m ..], worker w taking j = w, w + jobs,
- * ...; each run is the same computation wherever it happens, so the result
- * does not depend on jobs. */
+/* evaluate() as the MPI dealer calls it (fit_mpi_module.h) */
 static void run_one(void *ctx, const double *p, double *r, void *o) { evaluate(ctx, p, r, o); }
 
+/* Runs P[j*n ..] for j < k into R[j*m ..], worker w taking j = w, w + jobs,
+ * ... (under mpirun rank j mod size); each run is the same computation
+ * wherever it happens, so the result does not depend on jobs or ranks. */
 static void evaluate_many(const fit *F, const double *P, int k, double *R, eval_out *O) {
   if (F->mpi_serving) {
     /* under mpirun: point j on rank j mod size (fit_mpi.c); an MPI failure leaves them all to this rank */
@@ -1076,9 +1077,11 @@ int sc_fit_run(const char *fit_path, const sc_fit_options *o, sc_fit_result *res
     }
     sc_run_report rep;
     const sc_run_options ro = {.quiet = 1};
-    /* on a 2D grid with field.csv, every column the data name (the pictures draw them) */
+    /* profiles on a 2D grid: with field.csv, every column the data name (the pictures draw from it) */
     const char *extra[2] = {set, "output.field=true"};
-    if (!set || load_at(F, F->best_p, extra, F->nx > 1 && !F->use_observables ? 2 : 1, &best, err, errlen) != SC_OK || sc_run(best, &ro, &rep, err, errlen) != SC_OK) rc = 3;
+    const size_t nextra = F->nx > 1 && !F->use_observables ? 2 : 1;
+    if (!set || load_at(F, F->best_p, extra, nextra, &best, err, errlen) != SC_OK || sc_run(best, &ro, &rep, err, errlen) != SC_OK)
+      rc = 3;
     if (!rc) rc = write_residuals(F, res->dir, best, err, errlen);
     if (!rc && o->plot) {
       /* drawn from the files just written: the pictures show what they hold */
