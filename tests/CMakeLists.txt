@@ -96,16 +96,6 @@ if(EXISTS /usr/bin/python3)
   add_test(NAME cases COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cases_test.py $<TARGET_FILE:segcrush> ${CMAKE_SOURCE_DIR}/cases)
 endif()
 
-# Under the sanitizers every test, and every segcrush the shell tests start,
-# runs with the runtime options of SC_SANITIZE_TEST_ENV (CMakeLists.txt).
-if(SEGCRUSH_SANITIZE OR SEGCRUSH_FUZZ)
-  get_property(sc_tests DIRECTORY PROPERTY TESTS)
-  set_tests_properties(${sc_tests} PROPERTIES ENVIRONMENT "${SC_SANITIZE_TEST_ENV}")
-  if(TEST docs)
-    set_tests_properties(docs PROPERTIES ENVIRONMENT "${SC_SANITIZE_TEST_ENV};SEGCRUSH_DOCS_SANITIZED=1")
-  endif()
-endif()
-
 # test_stability computes its reference eigenvalues with LAPACK itself (the
 # core loads LAPACK only through segcrush_lapack.so)
 target_link_libraries(test_stability PRIVATE PkgConfig::LAPACKE)
@@ -128,4 +118,15 @@ endif()
 if(EXISTS /usr/bin/python3)
   add_test(NAME fit_plot COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fit_plot_test.py $<TARGET_FILE:segcrush> ${CMAKE_SOURCE_DIR})
   set_tests_properties(fit_plot PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+
+# Under the sanitizers every test (this stays last: it sees the tests
+# registered above it), and every segcrush the shell tests start,
+# runs with the runtime options of SC_SANITIZE_TEST_ENV (CMakeLists.txt).
+if(SEGCRUSH_SANITIZE OR SEGCRUSH_FUZZ)
+  get_property(sc_tests DIRECTORY PROPERTY TESTS)
+  set_tests_properties(${sc_tests} PROPERTIES ENVIRONMENT "${SC_SANITIZE_TEST_ENV}")
+  if(TEST docs)
+    set_tests_properties(docs PROPERTIES ENVIRONMENT "${SC_SANITIZE_TEST_ENV};SEGCRUSH_DOCS_SANITIZED=1")
+  endif()
 endif()

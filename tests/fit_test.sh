@@ -16,7 +16,11 @@ fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
 
 if [ "${3:-}" = "--mpi" ]; then
   mpiexec=${4:?--mpi needs the mpiexec path}
-  mpi() { "$mpiexec" --allow-run-as-root --oversubscribe -np 2 "$@"; }
+  # In a sanitizer build the ranks run without leak checking: OpenMPI's
+  # MPI_Init leaves its own allocations at exit, many in the components it
+  # loads and unloads, whose stacks LeakSanitizer cannot name (so no
+  # suppression can); the address and undefined-behaviour checks stay.
+  mpi() { ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" "$mpiexec" --allow-run-as-root --oversubscribe -np 2 "$@"; }
   "$seg" fit "$src/cases/fit/fit.yaml" --out "$work/j1" -j 1 --quiet 2>"$work/e1" || fail "-j 1 exit $?: $(cat "$work/e1")"
   mpi "$seg" fit "$src/cases/fit/fit.yaml" --out "$work/mpi" --plot 2>"$work/emp" || fail "mpirun -np 2 exit $?: $(cat "$work/emp")"
   for f in fit.json fit.csv residuals.csv best/column.csv; do
