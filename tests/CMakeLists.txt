@@ -96,16 +96,6 @@ if(EXISTS /usr/bin/python3)
   add_test(NAME cases COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cases_test.py $<TARGET_FILE:segcrush> ${CMAKE_SOURCE_DIR}/cases)
 endif()
 
-# Under the sanitizers every test, and every segcrush the shell tests start,
-# runs with the runtime options of SC_SANITIZE_TEST_ENV (CMakeLists.txt).
-if(SEGCRUSH_SANITIZE OR SEGCRUSH_FUZZ)
-  get_property(sc_tests DIRECTORY PROPERTY TESTS)
-  set_tests_properties(${sc_tests} PROPERTIES ENVIRONMENT "${SC_SANITIZE_TEST_ENV}")
-  if(TEST docs)
-    set_tests_properties(docs PROPERTIES ENVIRONMENT "${SC_SANITIZE_TEST_ENV};SEGCRUSH_DOCS_SANITIZED=1")
-  endif()
-endif()
-
 # test_stability computes its reference eigenvalues with LAPACK itself (the
 # core loads LAPACK only through segcrush_lapack.so)
 target_link_libraries(test_stability PRIVATE PkgConfig::LAPACKE)
@@ -123,3 +113,22 @@ file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fit_work)
 add_test(NAME fit_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fit_test.sh $<TARGET_FILE:segcrush> ${CMAKE_SOURCE_DIR})
 # a sweep's process holds no member's scene beyond the one it builds
 add_test(NAME sweep_memory COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_memory_test.sh $<TARGET_FILE:segcrush>)
+if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
+  add_test(NAME fit_mpi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fit_test.sh $<TARGET_FILE:segcrush> ${CMAKE_SOURCE_DIR} --mpi ${MPIEXEC_EXECUTABLE})
+endif()
+# fit --plot: the pictures' numbers (residuals.csv recomputed from the data and best/) and the pictures
+if(EXISTS /usr/bin/python3)
+  add_test(NAME fit_plot COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fit_plot_test.py $<TARGET_FILE:segcrush> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(fit_plot PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+
+# Under the sanitizers every test (this stays last: it sees the tests
+# registered above it), and every segcrush the shell tests start,
+# runs with the runtime options of SC_SANITIZE_TEST_ENV (CMakeLists.txt).
+if(SEGCRUSH_SANITIZE OR SEGCRUSH_FUZZ)
+  get_property(sc_tests DIRECTORY PROPERTY TESTS)
+  set_tests_properties(${sc_tests} PROPERTIES ENVIRONMENT "${SC_SANITIZE_TEST_ENV}")
+  if(TEST docs)
+    set_tests_properties(docs PROPERTIES ENVIRONMENT "${SC_SANITIZE_TEST_ENV};SEGCRUSH_DOCS_SANITIZED=1")
+  endif()
+endif()
