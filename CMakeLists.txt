@@ -138,6 +138,7 @@ add_library(segcrush_core STATIC
   src/physics/expr.c
   src/numerics/speed.c
   src/numerics/hqr.c
+  src/numerics/dominant.c
   src/numerics/kt.c
   src/numerics/fdjac.c
   src/integrate/integrator.c
@@ -189,7 +190,7 @@ target_compile_definitions(segcrush_core PUBLIC _POSIX_C_SOURCE=200809L)
 # sums without -ffast-math, so results keep their bits (docs/performance.md).
 if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(src/physics/segregation.c src/physics/pressure.c src/physics/diffusion.c
-    src/numerics/kt.c src/numerics/fdjac.c src/numerics/hqr.c src/integrate/nvector_ops.c src/integrate/sparse.c
+    src/numerics/kt.c src/numerics/fdjac.c src/numerics/hqr.c src/numerics/dominant.c src/integrate/nvector_ops.c src/integrate/sparse.c
     PROPERTIES COMPILE_OPTIONS "-fvect-cost-model=dynamic")
 endif()
 # the last place the module loader looks: this build tree (tests, benchmarks and fuzzers live below it)

@@ -11,11 +11,17 @@
  *    large concentration, so some species nearly vanish), with the
  *    fallback to dgeev above 16 exercised;
  *  - hqr converges on all of these (no silent fallback), and rejects what
- *    it cannot do (k > 16, non-finite entries).
+ *    it cannot do (k > 16, non-finite entries);
+ *  - the certified dominant eigenvalue (numerics/dominant.c), which speed.c
+ *    tries first: within 1e-13 relative of dgeev and of hqr wherever it
+ *    accepts, accepting (nearly) every reduced Jacobian of the runs, exact
+ *    on a symmetric spectrum behind a diagonal similarity, and refusing a
+ *    dominant complex pair and a +-r pair of extreme eigenvalues.
  * argv[1]: the cases/thesis directory. */
 #include <stdlib.h>
 #include <string.h>
 
+#include "numerics/dominant.h"
 #include "numerics/hqr.h"
 #include "numerics/speed.h"
 #include "physics/bmatrix.h"
@@ -48,6 +54,8 @@ static double gamma_rand(unsigned long *s, double a) {
 typedef struct {
   long matrices, hqr_failures;
   double worst; /* largest |diff| / rho */
+  long certified; /* matrices the dominant-eigenvalue path took */
+  double worst_dominant; /* its largest |diff| / rho against dgeev and against hqr */
 } tally;
 
 /* J (k x k) against dgeev; J is kept */
@@ -60,10 +68,21 @@ static void compare(tally *t, int k, const double *J, const char *what) {
   memcpy(a, J, (size_t)k * k * sizeof *J);
   const double got = sc_spectral_radius(w, a);
   sc_eigen_work_free(w);
+  const double dominant = sc_dominant_spectral_radius(k, J);
   const double direct = sc_hqr_spectral_radius(k, b);
   if (k <= SC_HQR_MAX && direct < 0) t->hqr_failures++;
-  if (k <= SC_HQR_MAX && k > 2) EXPECT(direct == got, "%s: speed.c does not use hqr (k=%d)", what, k);
+  if (k <= SC_HQR_MAX && k > 2)
+    EXPECT(got == (dominant >= 0 ? dominant : direct), "%s: speed.c takes neither the certified path nor hqr (k=%d)",
+           what, k);
   EXPECT(ref >= 0, "dgeev failed (%s)", what);
+  if (dominant >= 0) {
+    t->certified++;
+    const double rd = fabs(dominant - ref) / (ref > 0 ? ref : 1), rh = fabs(dominant - direct) / (ref > 0 ? ref : 1);
+    if (rd > t->worst_dominant) t->worst_dominant = rd;
+    if (rh > t->worst_dominant) t->worst_dominant = rh;
+    EXPECT(rd <= 1e-13 && rh <= 1e-13, "%s k=%d: certified rho %.17g, dgeev %.17g, hqr %.17g", what, k, dominant, ref,
+           direct);
+  }
   const double rel = fabs(got - ref) / (ref > 0 ? ref : 1);
   if (rel > t->worst) t->worst = rel;
   EXPECT(rel <= 1e-12, "%s k=%d: rho %.17g, dgeev %.17g, rel %.3g", what, k, got, ref, rel);
@@ -105,7 +124,7 @@ static char *read_text(const char *path) {
   return s;
 }
 
-static void run_states(tally *t, const char *dir, const char *name, long cap) {
+static void run_states(tally *t, const char *dir, const char *name, long cap, int monotone_law) {
   char path[512];
   snprintf(path, sizeof path, "%s/%s.yaml", dir, name);
   char *text = read_text(path);
@@ -138,7 +157,7 @@ static void run_states(tally *t, const char *dir, const char *name, long cap) {
   sc_integrator_free(&it);
   const sc_physics full = {n, n, c->B, c->C, c->D, c->P0}, red = {n, n - 1, c->B, c->C, c->D, c->P0};
   double J[17 * 17], Bphi[17];
-  const long before = t->matrices;
+  const long before = t->matrices, certified_before = t->certified;
   for (long j = 0; j < rec.count; j++) {
     const double *phi = rec.phi + (size_t)j * n;
     sc_pairwise_jacobian(&red, phi, Bphi, J);
@@ -146,7 +165,14 @@ static void run_states(tally *t, const char *dir, const char *name, long cap) {
     sc_pairwise_jacobian(&full, phi, Bphi, J);
     compare(t, n, J, name);
   }
-  printf("%s: %ld interface states of %ld calls, %ld matrices\n", name, rec.count, rec.calls, t->matrices - before);
+  printf("%s: %ld interface states of %ld calls, %ld matrices, %ld certified\n", name, rec.count, rec.calls,
+         t->matrices - before, t->certified - certified_before);
+  /* with sizes on the rising side of the law (B_ik - B_in of one sign, the
+   * dust last), the reduced Jacobians are what the certified path is for:
+   * it must take (nearly) all of them, or the exact speed is slow again */
+  if (monotone_law)
+    EXPECT(t->certified - certified_before >= rec.count * 99 / 100, "%s: only %ld of %ld reduced Jacobians certified",
+           name, t->certified - certified_before, rec.count);
   EXPECT(rec.count > cap / 2, "%s: only %ld states recorded", name, rec.count);
   free(rec.phi);
   free(y0);
@@ -194,11 +220,43 @@ int main(int argc, char **argv) {
     Z[5] = 0;
     EXPECT(sc_hqr_spectral_radius(3, Z) == 0, "zero matrix");
   }
-  tally t = {0, 0, 0};
+  /* the certified path: a symmetric spectrum seen through a diagonal
+   * similarity is taken exactly; a dominant complex pair, or two extreme
+   * eigenvalues of equal modulus, are refused (hqr then decides) */
+  {
+    const double lam[5] = {-2.5, 1.5, 0.75, -0.5, 0.1}, dg[5] = {1, 3, 0.25, 7, 0.5};
+    double Q[25], A[25];
+    /* Q: an orthogonal (Householder) matrix; A = D Q diag(lam) Q^T D^-1 */
+    const double v[5] = {1, -2, 0.5, 1.5, -1}, vv = 1 + 4 + 0.25 + 2.25 + 1;
+    for (int j = 0; j < 5; j++)
+      for (int i = 0; i < 5; i++) Q[j * 5 + i] = (i == j) - 2 * v[i] * v[j] / vv;
+    for (int j = 0; j < 5; j++)
+      for (int i = 0; i < 5; i++) {
+        double s = 0;
+        for (int l = 0; l < 5; l++) s += Q[l * 5 + i] * lam[l] * Q[l * 5 + j];
+        A[j * 5 + i] = dg[i] * s / dg[j];
+      }
+    EXPECT_NEAR(sc_dominant_spectral_radius(5, A), 2.5, 1e-14);
+    double A2[25];
+    for (int j = 0; j < 5; j++)
+      for (int i = 0; i < 5; i++) {
+        double s = 0;
+        for (int l = 0; l < 5; l++) s += Q[l * 5 + i] * (l == 1 ? 2.5 : lam[l]) * Q[l * 5 + j];
+        A2[j * 5 + i] = dg[i] * s / dg[j];
+      }
+    EXPECT(sc_dominant_spectral_radius(5, A2) < 0, "-2.5 and +2.5 certified as one dominant eigenvalue");
+    double R[16] = {0}; /* 2 R(0.3) (modulus 2) and 0.5, -1, coupled */
+    R[0] = 2 * cos(0.3), R[1] = 2 * sin(0.3), R[4] = -2 * sin(0.3), R[5] = 2 * cos(0.3);
+    R[10] = 0.5, R[15] = -1, R[12] = 0.7, R[9] = -0.2;
+    EXPECT(sc_dominant_spectral_radius(4, R) < 0, "a dominant complex pair certified as one real eigenvalue");
+  }
+  tally t = {0, 0, 0, 0, 0};
   /* the thesis 10-species cases and the 4-species breakage case */
   const char *cases[] = {"ten_realistic_D0.1_P0.1", "ten_broad_D0.5_P0.1", "ten_peak_D0.1_P0.5",
                          "ten_small_rich_D0.2_P0.1", "ten_large_rich_D0.1_P0.2", "ten_breakage", "quad_breakage"};
-  for (size_t i = 0; i < sizeof cases / sizeof *cases; i++) run_states(&t, argv[1], cases[i], 6000);
+  /* broad reaches size ratio 3.4, past the law's peak at 2: mixed signs, hqr */
+  const int monotone[] = {1, 0, 1, 1, 1, 0, 0};
+  for (size_t i = 0; i < sizeof cases / sizeof *cases; i++) run_states(&t, argv[1], cases[i], 6000, monotone[i]);
   const long from_runs = t.matrices;
   /* random mixtures: 3..17 species, sizes in [1, 3], Dirichlet(alpha) with
    * alpha in {0.05, 1, 20}: nearly absent species and well mixed ones */
@@ -223,8 +281,9 @@ int main(int argc, char **argv) {
     sc_pairwise_jacobian(&full, phi, Bphi, J);
     compare(&t, n, J, "random mixture (full)");
   }
-  printf("%ld matrices (%ld from runs), worst relative difference from dgeev %.3g, hqr fallbacks %ld\n", t.matrices,
-         from_runs, t.worst, t.hqr_failures);
+  printf("%ld matrices (%ld from runs), worst relative difference from dgeev %.3g, hqr fallbacks %ld; "
+         "%ld certified, worst relative difference of those from dgeev or hqr %.3g\n",
+         t.matrices, from_runs, t.worst, t.hqr_failures, t.certified, t.worst_dominant);
   EXPECT(t.matrices >= 100000, "only %ld matrices", t.matrices);
   EXPECT(t.hqr_failures == 0, "hqr did not converge on %ld matrices", t.hqr_failures);
   return t_finish("hqr");

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "dominant.h"
 #include "hqr.h"
 #include "numerics/lapack_module.h"
 
@@ -69,6 +70,10 @@ double sc_spectral_radius(sc_eigen_work *w, double *A) {
     return fabs(half_tr) + sqrt(disc);
   }
   if (k <= SC_HQR_MAX) {
+    /* the certified dominant eigenvalue first (a few times cheaper than QR
+     * where it applies, as on the segregation Jacobians), else all of them */
+    const double rd = sc_dominant_spectral_radius(k, A);
+    if (rd >= 0) return rd;
     memcpy(w->h, A, (size_t)k * k * sizeof *A);
     const double r = sc_hqr_spectral_radius(k, w->h);
     if (r >= 0) return r;

@@ -1,5 +1,6 @@
-/* Spectral radius of a small dense matrix, exactly (closed form for k <= 2,
- * Hessenberg + Francis QR of hqr.h for k <= SC_HQR_MAX, LAPACK dgeev with a
+/* Spectral radius of a small dense matrix, exactly (closed form for k <= 2;
+ * for k <= SC_HQR_MAX the certified dominant eigenvalue of dominant.h where
+ * it applies, else Hessenberg + Francis QR of hqr.h; LAPACK dgeev with a
  * preallocated workspace beyond that or when QR does not converge) or by
  * Gershgorin's row bound. */
 #ifndef SC_SPEED_H
