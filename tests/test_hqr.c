@@ -15,8 +15,11 @@
  *  - the certified dominant eigenvalue (numerics/dominant.c), which speed.c
  *    tries first: within 1e-13 relative of dgeev and of hqr wherever it
  *    accepts, accepting (nearly) every reduced Jacobian of the runs, exact
- *    on a symmetric spectrum behind a diagonal similarity, and refusing a
- *    dominant complex pair and a +-r pair of extreme eigenvalues.
+ *    on a symmetric spectrum behind a diagonal similarity, refusing a
+ *    dominant complex pair and a +-r pair of extreme eigenvalues, and on
+ *    3000 random nearly symmetrisable matrices (skew part 0.1-30 %), where
+ *    it must both accept and refuse hundreds (a certificate that accepts
+ *    too much fails here against dgeev).
  * argv[1]: the cases/thesis directory. */
 #include <stdlib.h>
 #include <string.h>
@@ -280,6 +283,28 @@ int main(int argc, char **argv) {
     compare(&t, n - 1, J, "random mixture (reduced)");
     sc_pairwise_jacobian(&full, phi, Bphi, J);
     compare(&t, n, J, "random mixture (full)");
+  }
+  /* the certificate near its limits: D S D^-1 plus a skew part of 0.1 % to
+   * 30 % of S's scale, 3-16 wide; a wrong certificate would accept a wrong
+   * eigenvalue or a complex pair here, and compare() checks each against dgeev */
+  {
+    const long certified_before = t.certified, before = t.matrices;
+    for (int trial = 0; trial < 3000; trial++) {
+      const int k = 3 + trial % 14;
+      const double skew = 0.001 * pow(300, urand(&seed));
+      double d[16], A[256];
+      for (int i = 0; i < k; i++) d[i] = exp(3 * (urand(&seed) - 0.5));
+      for (int j = 0; j < k; j++)
+        for (int i = 0; i <= j; i++) {
+          const double v = urand(&seed) - 0.5, w = i == j ? 0 : skew * (urand(&seed) - 0.5);
+          A[j * k + i] = (v + w) * d[i] / d[j];
+          A[i * k + j] = (v - w) * d[j] / d[i];
+        }
+      compare(&t, k, A, "nearly symmetrisable");
+    }
+    const long got = t.certified - certified_before;
+    printf("nearly symmetrisable: %ld of %ld certified\n", got, t.matrices - before);
+    EXPECT(got > 300 && got < t.matrices - before - 300, "%ld of 3000 certified: the limits are not exercised", got);
   }
   printf("%ld matrices (%ld from runs), worst relative difference from dgeev %.3g, hqr fallbacks %ld; "
          "%ld certified, worst relative difference of those from dgeev or hqr %.3g\n",

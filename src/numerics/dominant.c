@@ -142,7 +142,9 @@ double sc_dominant_spectral_radius(int k, const double *A) {
       dd[i] = 1;
       continue;
     }
-    const double q = A[(size_t)r * k + i] / A[(size_t)i * k + r];
+    const double air = A[(size_t)r * k + i], ari = A[(size_t)i * k + r];
+    if (ari == 0) return -1;
+    const double q = air / ari;
     if (!(q > 0) || !isfinite(q)) return -1;
     dd[i] = sqrt(q);
   }
