@@ -70,8 +70,9 @@ double sc_spectral_radius(sc_eigen_work *w, double *A) {
     return fabs(half_tr) + sqrt(disc);
   }
   if (k <= SC_HQR_MAX) {
-    /* the certified dominant eigenvalue first (a few times cheaper than QR
-     * where it applies, as on the segregation Jacobians), else all of them */
+    /* the certified dominant eigenvalue first (half QR's cost where it
+     * applies, as on most segregation Jacobians; a refusal is cheap), else
+     * all of them */
     const double rd = sc_dominant_spectral_radius(k, A);
     if (rd >= 0) return rd;
     memcpy(w->h, A, (size_t)k * k * sizeof *A);
