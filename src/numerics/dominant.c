@@ -187,17 +187,25 @@ double sc_dominant_spectral_radius(int k, const double *A) {
   if (!isfinite(span)) return -1;
   lo -= 1e-10 * span + 1e-300;
   hi += 1e-10 * span + 1e-300;
-  /* the smallest eigenvalue of S in [a1, b1), the largest in [a2, b2) */
+  /* the smallest eigenvalue of S in [a1, b1), the largest in [a2, b2),
+   * each bisected to tol; once one end is certainly the larger in modulus
+   * the other is left (its bracket only decides which end that is, and the
+   * same end is chosen as with both bisected to the end) */
   double a1 = lo, b1 = hi, a2 = lo, b2 = hi;
   const double tol = eps / 4;
-  for (int it = 0; it < 200 && (b1 - a1 > tol || b2 - a2 > tol); it++) {
-    if (b1 - a1 > tol) {
+  int want1 = 1, want2 = 1;
+  for (int it = 0; it < 200 && ((want1 && b1 - a1 > tol) || (want2 && b2 - a2 > tol)); it++) {
+    if (want1 && b1 - a1 > tol) {
       const double mid = a1 + (b1 - a1) / 2;
       if (sturm_below(k, d, e2, mid, pivmin) >= 1) b1 = mid; else a1 = mid;
     }
-    if (b2 - a2 > tol) {
+    if (want2 && b2 - a2 > tol) {
       const double mid = a2 + (b2 - a2) / 2;
       if (sturm_below(k, d, e2, mid, pivmin) >= k) b2 = mid; else a2 = mid;
+    }
+    if (want1 && want2) {
+      if (-b1 > b2) want2 = 0; /* |s_min| > s_max */
+      else if (a2 > -a1) want1 = 0; /* s_max > |s_min| */
     }
   }
   /* the end of larger modulus, and the certificate: its disc apart, the
