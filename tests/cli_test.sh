@@ -57,6 +57,11 @@ good_scene | sed 's/grid: {nz: 10}/grid: {nz: 10, ny: 4}/' | expect_error unknow
 good_scene | sed 's/C: 2,/C: abc,/' | expect_error wrong_type 4:13 "params.C must be a finite number (got 'abc')"
 good_scene | sed 's/C: 2,/C: "2",/' | expect_error quoted_number 4:13 "params.C must be a finite number"
 good_scene | sed '/^grid/d' | expect_error missing_key 1:1 "missing required key 'grid'"
+# a growth limit at or below the hold band lets no step grow (ARKODE holds every factor under step_hold)
+good_scene | sed 's/solver: {method: heun, dt: 0.001}/solver: {method: imex, max_growth: 1.2}/' |
+  expect_error growth_in_hold 9:36 "solver.max_growth = 1.2 is not above solver.step_hold = 1.5"
+good_scene | sed 's/solver: {method: heun, dt: 0.001}/solver: {method: erk}/' |
+  expect_error hold_over_growth "--set solver.step_hold:1:1" "solver.max_growth = 20 is not above solver.step_hold = 30" --set solver.step_hold=30
 good_scene | sed 's/sizes: \[1.5, 1.2, 1.0\]/sizes: [1.5, 0, 1.0]/' | expect_error size_zero 3:16 "species.sizes[1] must be > 0 (got 0)"
 good_scene | sed 's/sizes: \[1.5, 1.2, 1.0\]/sizes: [1.5]/' | expect_error one_species 3:10 "at least 2 species"
 good_scene | sed 's/phi: \[0.3, 0.3, 0.4\]/phi: [0.5, 0.5]/' | expect_error phi_length 7:8 "initial.phi has 2 entries; it needs one per species (3)"

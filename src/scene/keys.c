@@ -92,7 +92,7 @@ static const key_spec schema[] = {
   {"solver.adaptivity_order", K_ENUM, 0, "embedding", 0, 0, "embedding|method",
    "erk, imex: the order the controller's exponents divide by: the embedding's (p, ARKODE's default) or the method's (q = p + 1, the error estimate's own order)"},
   {"solver.max_growth", K_NUM, LO_OPEN, "20", 1, 1e6, NULL,
-   "erk, imex: the largest step factor after an accepted step (ARKStepSetMaxGrowth)"},
+   "erk, imex: the largest step factor after an accepted step (ARKStepSetMaxGrowth); above solver.step_hold"},
   {"solver.step_hold", K_NUM, 0, "1.5", 1, 100, NULL,
    "erk, imex: after an accepted step, a step factor from 1 up to this keeps the step as it was (ARKStepSetFixedStepBounds' upper bound; 1: always the controller's step)"},
   {"solver.error_bias", K_NUM, 0, "1.5", 1, 100, NULL,

@@ -33,6 +33,15 @@ sc_status sc_read_solver_time(sc_read_ctx *c, sc_scene *s) {
   cfg->adaptivity_order = strcmp(sc_ynode_get(solver, "adaptivity_order")->text, "method") == 0;
   cfg->max_growth = sc_scene_num(solver, "max_growth");
   cfg->step_hold = sc_scene_num(solver, "step_hold");
+  if ((cfg->method == SC_METHOD_ERK || cfg->method == SC_METHOD_IMEX) && !(cfg->max_growth > cfg->step_hold)) {
+    /* ARKODE caps the new step at max_growth x the last and then keeps the last wherever the factor is under
+     * step_hold: with max_growth at or below it no step after the first could ever grow (the run crawls) */
+    const sc_ynode *mg = sc_ynode_get(solver, "max_growth"), *sh = sc_ynode_get(solver, "step_hold");
+    return FAIL_AT(c, strcmp(mg->origin, "default") ? mg : sh,
+                   "solver.max_growth = %s is not above solver.step_hold = %s: every factor a step may grow by "
+                   "would keep the step as it was, so no step could grow; give max_growth > step_hold",
+                   mg->text, sh->text);
+  }
   cfg->error_bias = sc_scene_num(solver, "error_bias");
   cfg->safety = sc_scene_num(solver, "safety");
   cfg->max_efail_growth = sc_scene_num(solver, "max_efail_growth");
