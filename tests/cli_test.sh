@@ -190,6 +190,11 @@ if [ $rc -eq 2 ] && grep -q "^segcrush: command line: the scene file 'nosuch.yam
 if [ $rc -eq 2 ] && grep -q "unknown option '--frobnicate'" opt.err; then ok; else bad "unknown option: rc $rc"; fi
 "$SEGCRUSH" --help > help.out; rc=$?
 if [ $rc -eq 0 ] && grep -q "usage: segcrush run" help.out && grep -q "exit status" help.out; then ok; else bad "--help: rc $rc"; fi
+# every command takes --help (stdout, exit 0)
+for c in run check resume sweep fit plot convergence workprec tribreak distance keys; do
+  "$SEGCRUSH" $c --help > help_$c.out 2> help_$c.err; rc=$?
+  if [ $rc -eq 0 ] && grep -q "usage: segcrush run" help_$c.out && [ ! -s help_$c.err ]; then ok; else bad "$c --help: rc $rc, $(cat help_$c.err)"; fi
+done
 "$SEGCRUSH" keys > keys.out; rc=$?
 if [ $rc -eq 0 ] && grep -q "solver.local_speed" keys.out && grep -q "eigen|gershgorin|field" keys.out; then ok; else bad "keys: rc $rc"; fi
 
@@ -200,6 +205,8 @@ if cmp -s keys.md "$(dirname "$SEGCRUSH_TEST_SOURCE")/docs/scenes.md"; then ok; 
 # a good run: shape of column.csv, exact output times (the doubles nearest k/100, in their shortest
 # round-trip text), the resolved scene reproduces it bit for bit
 good_scene > good.yaml
+"$SEGCRUSH" check good.yaml --set --help > /dev/null 2>&1; rc=$?
+if [ $rc -eq 2 ]; then ok; else bad "--set --help: rc $rc, expected 2 (a --set without key=value, not the usage)"; fi
 if "$SEGCRUSH" check good.yaml > check.out && grep -q "ok (scene 'cli', 3 species, 10 cells" check.out; then ok; else bad "check"; fi
 "$SEGCRUSH" run good.yaml --out runA --quiet; rc=$?
 if [ $rc -ne 0 ]; then bad "good run: exit $rc"; fi

@@ -607,6 +607,12 @@ int main(int argc, char **argv) {
     printf("segcrush %s\n", sc_version());
     return 0;
   }
+  /* --help after any command is the usage, as it is for run (a value given to --set is a value) */
+  for (int i = 2; i < argc; i++)
+    if ((!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) && strcmp(argv[i - 1], "--set")) {
+      usage(stdout);
+      return 0;
+    }
   if (!strcmp(cmd, "keys")) {
     if (argc > 2 && !strcmp(argv[2], "--markdown")) sc_scene_print_schema_markdown(stdout);
     else sc_scene_print_schema(stdout);
