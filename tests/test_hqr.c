@@ -252,6 +252,26 @@ int main(int argc, char **argv) {
     R[0] = 2 * cos(0.3), R[1] = 2 * sin(0.3), R[4] = -2 * sin(0.3), R[5] = 2 * cos(0.3);
     R[10] = 0.5, R[15] = -1, R[12] = 0.7, R[9] = -0.2;
     EXPECT(sc_dominant_spectral_radius(4, R) < 0, "a dominant complex pair certified as one real eigenvalue");
+    /* the same trap at a tiny scale, where the skew part's squares
+     * underflow: eigenvalues m and a +- i n (modulus s (1 + 1.85e-9), the
+     * pair dominant); the reference is dgeev on the matrix times 2^600 */
+    const double sc = 0x1p-525, a = sc * (1 - 1e-11), b = 1e-12 * sc, n = 0x1p-539;
+    const double T[3][3] = {{a, b, n}, {b, sc, b}, {-n, b, a}};
+    double Tc[9], Tbig[9];
+    for (int j = 0; j < 3; j++)
+      for (int i = 0; i < 3; i++) Tc[j * 3 + i] = T[i][j], Tbig[j * 3 + i] = ldexp(T[i][j], 600);
+    sc_eigen_work *w3 = sc_eigen_work_new(3);
+    const double rho_tiny = ldexp(sc_spectral_radius_dgeev(w3, Tbig), -600);
+    sc_eigen_work_free(w3);
+    EXPECT(rho_tiny > sc * (1 + 1e-9), "the tiny matrix's reference %.17g is not its complex pair's", rho_tiny);
+    const double got_tiny = sc_dominant_spectral_radius(3, Tc);
+    EXPECT(got_tiny < 0 || fabs(got_tiny - rho_tiny) <= 1e-13 * rho_tiny,
+           "tiny scale: certified %.17g against %.17g (rel %.3g)", got_tiny, rho_tiny, fabs(got_tiny - rho_tiny) / rho_tiny);
+    /* 2 x 2 in closed form with close eigenvalues 1 +- 1e-9: no cancellation */
+    double C2[4] = {1, 1e-9, 1e-9, 1};
+    sc_eigen_work *w2 = sc_eigen_work_new(2);
+    EXPECT_NEAR(sc_spectral_radius(w2, C2), 1 + 1e-9, 1e-15);
+    sc_eigen_work_free(w2);
   }
   tally t = {0, 0, 0, 0, 0};
   /* the thesis 10-species cases and the 4-species breakage case */

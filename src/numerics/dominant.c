@@ -148,13 +148,24 @@ double sc_dominant_spectral_radius(int k, const double *A) {
     if (!(q > 0) || !isfinite(q)) return -1;
     dd[i] = sqrt(q);
   }
-  /* J' = D^-1 A D, its symmetric part S and ||N||_F, ||J'||_F */
-  double nn = 0, fro = 0;
+  /* J' = D^-1 A D, scaled by a power of two to a largest entry in [1, 2)
+   * (exact), so that the squares below neither underflow (a skew part
+   * taken for 0 would certify a wrong eigenvalue) nor overflow */
+  double jmax = 0;
   for (int j = 0; j < k; j++)
     for (int i = 0; i < k; i++) {
       const double v = A[(size_t)j * k + i] * (dd[j] / dd[i]);
       if (!isfinite(v)) return -1;
       AT(Jp, i, j) = v;
+      jmax = MAX(jmax, fabs(v));
+    }
+  if (!(jmax > 0)) return -1;
+  const int scale = ilogb(jmax);
+  /* its symmetric part S and ||N||_F, ||J'||_F */
+  double nn = 0, fro = 0;
+  for (int j = 0; j < k; j++)
+    for (int i = 0; i < k; i++) {
+      const double v = AT(Jp, i, j) = ldexp(AT(Jp, i, j), -scale);
       fro += v * v;
     }
   for (int j = 0; j < k; j++) {
@@ -211,7 +222,7 @@ double sc_dominant_spectral_radius(int k, const double *A) {
   /* the end of larger modulus, and the certificate: its disc apart, the
    * others inside. The others are held 4 eps away (2 eps would do for the
    * count) so that the inverse iteration below, shifted within eps/8 of s,
-   * converges by at least 1.125 / 3 a step whatever N does. */
+   * converges asymptotically by at least 1.125 / 2.875 a step. */
   const double gap = 4 * eps * (1 + 1e-9);
   double sa, sb;
   if (-b1 >= a2) {
@@ -251,7 +262,7 @@ double sc_dominant_spectral_radius(int k, const double *A) {
     if (!isfinite(lambda)) return -1;
     if (it >= 1 && fabs(lambda - prev) <= 4 * DBL_EPSILON * fabs(lambda)) {
       if (lambda < sa - eps || lambda > sb + eps) return -1;
-      return fabs(lambda);
+      return ldexp(fabs(lambda), scale);
     }
     prev = lambda;
   }

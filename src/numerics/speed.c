@@ -64,9 +64,11 @@ double sc_spectral_radius(sc_eigen_work *w, double *A) {
   /* 1x1 and 2x2 in closed form (same eigenvalues, no LAPACK call) */
   if (k == 1) return fabs(A[0]);
   if (k == 2) {
-    const double half_tr = (A[0] + A[3]) / 2, det = A[0] * A[3] - A[1] * A[2];
-    const double disc = half_tr * half_tr - det;
-    if (disc < 0) return sqrt(fabs(det)); /* complex pair: |lambda|^2 = det */
+    /* the discriminant as ((a - d)/2)^2 + bc, not (tr/2)^2 - det, which
+     * cancels when the eigenvalues are close (1 + 1e-9 read as 1) */
+    const double half_tr = (A[0] + A[3]) / 2, half_diff = (A[0] - A[3]) / 2;
+    const double disc = half_diff * half_diff + A[1] * A[2];
+    if (disc < 0) return sqrt(fabs(A[0] * A[3] - A[1] * A[2])); /* complex pair: |lambda|^2 = det */
     return fabs(half_tr) + sqrt(disc);
   }
   if (k <= SC_HQR_MAX) {
