@@ -46,6 +46,13 @@ fi
 cmp -s "$work/j1/fit.json" "$work/j2/fit.json" || fail "fit.json differs between -j 1 and -j 2"
 cmp -s "$work/j1/fit.csv" "$work/j2/fit.csv" || fail "fit.csv differs between -j 1 and -j 2"
 [ -f "$work/j1/best/column.csv" ] || fail "best/column.csv missing"
+# --plot with a scene that writes run.nc only: the best run writes the tables the pictures read too
+"$seg" fit "$src/cases/fit/fit.yaml" --out "$work/nc" --plot --set output.format=netcdf --quiet 2>"$work/enc" ||
+  fail "--plot with output.format netcdf: exit $?: $(cat "$work/enc")"
+for f in best/run.nc best/column.csv plots/chi2.png plots/residuals.png plots/fit_t0.5.png; do
+  [ -s "$work/nc/$f" ] || fail "--plot with output.format netcdf: no $f"
+done
+cmp -s "$work/j1/fit.json" "$work/nc/fit.json" || fail "--plot with output.format netcdf: another fit.json"
 # alpha (truth 0.2) within 3 standard errors; D is the weakly determined one
 /usr/bin/python3 - "$work/j1/fit.json" <<'PY' || fails=$((fails + 1))
 import json, sys

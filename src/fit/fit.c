@@ -59,6 +59,7 @@ typedef struct fit {
   char own_sets[4][96];
   double out_dt, rtol, eta; /* eta: the relative noise of a run's values; FD steps sqrt(eta) */
   int nz, nx, nspecies, nobs;
+  int writes_csv; /* the scene's output.format writes the tables (the pictures read them) */
   int jobs, quiet;
   const volatile sig_atomic_t *stop;
   const sc_fit_mpi_module *mpi; /* with mpi_size > 1: batches dealt to the ranks */
@@ -956,6 +957,7 @@ int sc_fit_run(const char *fit_path, const sc_fit_options *o, sc_fit_result *res
   if (!rc) {
     const sc_config *cfg = sc_scene_config(base);
     F->nz = cfg->nz, F->nx = cfg->nx, F->nspecies = cfg->n, F->nobs = sc_scene_observables(base);
+    F->writes_csv = cfg->write_csv;
     if (F->use_observables && !F->nobs)
       rc = fail(err, errlen, F->path, data_mark->line, data_mark->col, "observables: data need the scene's observe: list, which is empty");
   }
@@ -1077,9 +1079,12 @@ int sc_fit_run(const char *fit_path, const sc_fit_options *o, sc_fit_result *res
     }
     sc_run_report rep;
     const sc_run_options ro = {.quiet = 1};
-    /* profiles on a 2D grid: with field.csv, every column the data name (the pictures draw from it) */
-    const char *extra[2] = {set, "output.field=true"};
-    const size_t nextra = F->nx > 1 && !F->use_observables ? 2 : 1;
+    /* profiles on a 2D grid: with field.csv, every column the data name (the pictures draw from it);
+     * with --plot and a scene that writes run.nc only, the tables too (the pictures read them) */
+    const char *extra[3] = {set};
+    size_t nextra = 1;
+    if (F->nx > 1 && !F->use_observables) extra[nextra++] = "output.field=true";
+    if (o->plot && !F->writes_csv) extra[nextra++] = "output.format=both";
     if (!set || load_at(F, F->best_p, extra, nextra, &best, err, errlen) != SC_OK || sc_run(best, &ro, &rep, err, errlen) != SC_OK)
       rc = 3;
     if (!rc) rc = write_residuals(F, res->dir, best, err, errlen);
