@@ -34,6 +34,19 @@ if [ "${3:-}" = "--mpi" ]; then
   [ $rc -eq 2 ] || fail "mpirun, bad fit file: exit $rc"
   [ "$(grep -c "bad.yaml:3:1: error: unknown key 'fre'" "$work/ebad")" = 1 ] || fail "mpirun, bad fit file: $(cat "$work/ebad")"
   [ ! -e "$work/bad" ] || fail "mpirun, bad fit file: wrote its directory"
+  # ranks that see different files (a data file missing on one node): every rank stops with exit 2 and the
+  # refusing rank's message, whichever rank it is (before, the others waited for ever)
+  mkdir "$work/node"
+  cp "$src/cases/fit/fit.yaml" "$src/cases/fit/bidisperse.yaml" "$work/node/"
+  for r in 0 1; do
+    timeout 120 "$mpiexec" --allow-run-as-root --oversubscribe -np 2 env ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" \
+      sh -c 'if [ "${OMPI_COMM_WORLD_RANK:-$PMIX_RANK}" = "$0" ]; then exec "$1" fit "$2/node/fit.yaml" --out "$2/split$0"; else exec "$1" fit "$3/cases/fit/fit.yaml" --out "$2/split$0"; fi' \
+      $r "$seg" "$work" "$src" 2>"$work/esplit$r"
+    rc=$?
+    [ $rc -eq 2 ] || fail "mpirun, rank $r without the data file: exit $rc (124: a hang): $(cat "$work/esplit$r")"
+    grep -q "profiles.csv" "$work/esplit$r" || fail "mpirun, rank $r without the data file: no message naming it: $(cat "$work/esplit$r")"
+    [ ! -e "$work/split$r/fit.json" ] || fail "mpirun, rank $r without the data file: wrote fit.json"
+  done
   mpi "$seg" fit "$src/cases/fit/fit.yaml" --out "$work/mj" -j 2 2>"$work/emj"
   rc=$?
   [ $rc -eq 2 ] && grep -q "do not combine" "$work/emj" || fail "mpirun with -j 2: exit $rc: $(cat "$work/emj")"

@@ -120,10 +120,11 @@ int sc_cli_fit(int argc, char **argv) {
   } else {
     /* under mpirun the launcher has the signals; the other ranks print nothing */
     if (o.mpi_size <= 1) o.stop = sc_cli_catch_stop_signals();
+    if (mpi) o.allreduce_max = mpi->allreduce_max;
     if (o.mpi_rank != 0) o.quiet = 1;
     rc = sc_fit_run(path, &o, &res, err, sizeof err);
     if (o.mpi_rank != 0) {
-      if (rc != 2 && err[0]) fprintf(stderr, "%s\n", err);
+      if (err[0]) fprintf(stderr, "%s\n", err); /* a refusal rank 0 also made is said by rank 0 alone (fit.c) */
     } else if (rc == 2 || rc == 3 || (rc == 1 && err[0])) {
       fprintf(stderr, "%s\n", err);
     } else {

@@ -20,6 +20,7 @@ typedef struct sc_fit_options {
    * rank 0 searches and writes, the others only run their share */
   const struct sc_fit_mpi_module *mpi;
   int mpi_rank, mpi_size;
+  int (*allreduce_max)(int value); /* under mpirun: the largest value over the ranks (the checks' agreement) */
 } sc_fit_options;
 
 enum { SC_FIT_CONVERGED, SC_FIT_MAX_EVALS, SC_FIT_FAILED, SC_FIT_INTERRUPTED };
