@@ -161,11 +161,13 @@ double sc_dominant_spectral_radius(int k, const double *A) {
     }
   if (!(jmax > 0)) return -1;
   const int scale = ilogb(jmax);
+  if (scale < -1000 || scale > 1000) return -1; /* 2^-scale itself out of range: QR decides */
+  const double unit = ldexp(1, -scale);         /* products by it are exact (entries 2^-1022 below the largest aside) */
   /* its symmetric part S and ||N||_F, ||J'||_F */
   double nn = 0, fro = 0;
   for (int j = 0; j < k; j++)
     for (int i = 0; i < k; i++) {
-      const double v = AT(Jp, i, j) = ldexp(AT(Jp, i, j), -scale);
+      const double v = AT(Jp, i, j) *= unit;
       fro += v * v;
     }
   for (int j = 0; j < k; j++) {
