@@ -795,7 +795,10 @@ sc_status sc_run_teed(const sc_scene *scene, const sc_run_options *options, cons
     return st;
   }
   sc_manifest_clear(c->out_dir, c->input_files, 2);
-  if (sc_manifest_add(c->out_dir, names, nnames, err, errlen))
+  /* plots/ itself too: a manifest that lists the run's files but nothing
+   * under plots/ is of a version that drew pictures without listing them */
+  const char *const pictures_dir = "plots/";
+  if (sc_manifest_add(c->out_dir, names, nnames, err, errlen) || sc_manifest_add(c->out_dir, &pictures_dir, 1, err, errlen))
     report->status = SC_ERR_IO;
   else
     st = run_with_outputs(scene, &setup, NULL, NULL, options, tee, report, err, errlen);

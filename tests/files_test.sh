@@ -178,11 +178,53 @@ rc=$?
 rm pg/plots/phi_a.png
 "$bin" plot pg 2> /dev/null && "$bin" plot pg 2> /dev/null && [ -s pg/plots/phi_a.png ] && grep -qx plots/phi_a.png pg/segcrush.manifest &&
   ok || bad "segcrush plot twice into RUN_DIR/plots failed"
-"$bin" plot pg --out pgfigs 2> /dev/null && "$bin" plot pg --out pgfigs 2> /dev/null && grep -qx phi_a.png pgfigs/segcrush.manifest &&
+"$bin" plot pg --out pgfigs 2> /dev/null && "$bin" plot pg --out pgfigs 2> /dev/null && grep -qx "kept	phi_a.png" pgfigs/segcrush.manifest &&
   ok || bad "segcrush plot twice into --out failed"
 out=$("$bin" plot nosuch --out new/figs 2>&1)
 [ $? = 2 ] && [ ! -e new ] && ok || bad "plot of a missing run left its --out directory: $out"
 rm gs/segcrush.manifest # as a sweep directory written before sweeps kept one
 "$bin" sweep sw_g.yaml --out gs --quiet && ok || bad "a sweep run again over its tables of before the manifest failed"
+
+# plot --out into the run directory or under it goes through the run's own
+# manifest (names relative to it), not a manifest of its own
+"$bin" run t.yaml --out r1 --plot --quiet || bad "run --plot into r1 failed"
+out=$("$bin" plot r1 --out r1/plots 2>&1)
+[ $? = 0 ] && [ ! -e r1/plots/segcrush.manifest ] && grep -qx plots/phi_a.png r1/segcrush.manifest && ok ||
+  bad "plot r1 --out r1/plots after run --plot: $out"
+out=$("$bin" plot r1 --out "$PWD/r1/figs/" 2>&1)
+[ $? = 0 ] && [ -s r1/figs/phi_b.png ] && [ ! -e r1/figs/segcrush.manifest ] && grep -qx figs/phi_b.png r1/segcrush.manifest &&
+  ok || bad "plot r1 --out r1/figs (absolute): $out"
+"$bin" plot r1 --out r1 2> /dev/null && grep -qx all_species.png r1/segcrush.manifest && ok || bad "plot r1 --out r1 failed"
+"$bin" run t.yaml --out r1 --quiet && [ ! -e r1/figs/phi_b.png ] && [ ! -e r1/all_species.png ] && ok ||
+  bad "a new run in r1 left pictures that plot --out drew into r1: $(ls r1 r1/figs 2>&1 | tr '\n' ' ')"
+
+# a directory of the version before pictures were listed: its pictures are
+# its own. A run directory whose manifest lists the run but nothing under
+# plots/ (not even plots/ itself), with pictures at the names segcrush draws:
+"$bin" run t.yaml --out r2 --quiet && mkdir -p r2/plots && for s in a b c; do echo old > "r2/plots/phi_$s.png"; done
+sed -i '/^plots\//d' r2/segcrush.manifest
+echo mine > r2/plots/notes.png
+out=$("$bin" plot r2 2>&1)
+[ $? = 0 ] && [ "$(wc -c < r2/plots/phi_a.png)" -gt 4 ] && [ "$(cat r2/plots/notes.png)" = mine ] && ok ||
+  bad "plot into the plots/ of a run directory of before: $out"
+"$bin" run t.yaml --out r2 --quiet && [ ! -e r2/plots/phi_a.png ] && [ "$(cat r2/plots/notes.png)" = mine ] && ok ||
+  bad "a new run did not replace the pictures of before: $(ls r2/plots | tr '\n' ' ')"
+# ... while a run of this version lists plots/, so a user's file there stays the user's
+echo mine > r2/plots/phi_a.png
+"$bin" plot r2 > /dev/null 2>&1
+[ $? = 2 ] && [ "$(cat r2/plots/phi_a.png)" = mine ] && ok || bad "plot over a user's phi_a.png in a run directory of this version"
+# a sweep directory of before: its tables and pictures without a manifest
+"$bin" sweep sw_g.yaml --out gp --plot --quiet && rm gp/segcrush.manifest &&
+  "$bin" sweep sw_g.yaml --out gp --plot --quiet --set params.C=3 && ok ||
+  bad "a sweep run again with --plot over its tables and pictures of before the manifest failed"
+
+# pictures that plot --out drew are segcrush's (drawn over again), but a run
+# in that directory later does not remove them
+"$bin" plot r1 --out figs 2> /dev/null && [ -s figs/phi_a.png ] && ok || bad "plot r1 --out figs failed"
+"$bin" run t.yaml --out figs --quiet && "$bin" run t.yaml --out figs --quiet && [ -s figs/column.csv ] && [ -s figs/phi_a.png ] && [ -s figs/all_species.png ] && ok ||
+  bad "a run in figs removed the pictures plot --out drew there: $(ls figs | tr '\n' ' ')"
+"$bin" plot r1 --out figs 2> /dev/null && [ -s figs/phi_a.png ] && ok || bad "plot r1 --out figs again, after a run there, failed"
+grep -q "^kept	phi_a.png$" figs/segcrush.manifest && ok ||
+  bad "figs' manifest: $(tr '\n' ' ' < figs/segcrush.manifest)"
 
 finish files_test

@@ -41,6 +41,7 @@ static int written_files(const char *dir, const char *sub, char *out, size_t out
   char line[1024];
   while (fgets(line, sizeof line, f)) {
     line[strcspn(line, "\n")] = 0;
+    if (!strncmp(line, "kept\t", 5)) continue; /* a picture of plot --out, not the run's */
     const size_t sublen = sub ? strlen(sub) : 0;
     if (sub ? strncmp(line, sub, sublen) || line[sublen] != '/' : strchr(line, '/') != NULL) continue;
     struct stat sb;
@@ -351,13 +352,15 @@ static int load_run_scene(const char *run_dir, sc_scene **scene, char *err, size
  * made are removed again. */
 typedef struct pictures {
   const char *mdir;
+  int keep; /* listed as kept: pictures of plot --out, which no run there removes */
   char stage[4096];
   char made[4096]; /* the outermost directory of mdir that did not exist ("": none) */
 } pictures;
-static int pictures_begin(const char *mdir, pictures *pc, char *err, size_t errlen) {
+static int pictures_begin(const char *mdir, int keep, pictures *pc, char *err, size_t errlen) {
   char p[4096];
   struct stat st;
   pc->mdir = mdir;
+  pc->keep = keep;
   pc->made[0] = 0;
   snprintf(p, sizeof p, "%s", mdir);
   while (p[0] && stat(p, &st) != 0) {
@@ -370,7 +373,7 @@ static int pictures_begin(const char *mdir, pictures *pc, char *err, size_t errl
 }
 static int pictures_end(int rc, pictures *pc, const char *msub, char *err, size_t errlen) {
   if (!rc) {
-    const int prc = sc_manifest_place(pc->mdir, msub, pc->stage, err, errlen);
+    const int prc = sc_manifest_place(pc->mdir, msub, pc->stage, pc->keep, err, errlen);
     rc = prc == -2 ? SC_ERR_SCENE : prc ? SC_ERR_IO : 0;
   }
   sc_manifest_unstage(pc->stage);
@@ -459,9 +462,13 @@ static int plot_command(int argc, char **argv) {
   }
   snprintf(dir, sizeof dir, is_workprec || is_tribreak ? "%s" : "%s/plots", run_dir);
   const char *to = out ? out : dir;
-  /* a run directory's pictures go through its manifest (RUN_DIR/plots), or
-   * that of the directory --out names */
-  const char *mdir = out ? out : run_dir, *msub = out ? "" : "plots";
+  /* a run directory's pictures go through its manifest (RUN_DIR/plots, or
+   * --out when it is the run directory or lies under it), else through that
+   * of the directory --out names, as kept (a run there later leaves them) */
+  char within[4096];
+  const int in_run = out && sc_manifest_within(run_dir, out, within, sizeof within);
+  const char *mdir = out && !in_run ? out : run_dir, *msub = !out ? "plots" : in_run ? within : "";
+  const int keep = out && !in_run;
   pictures pc;
   if (snapshots || frames) {
     /* x-z snapshots (and frames) of a 2D run, in place of the other pictures */
@@ -487,7 +494,7 @@ static int plot_command(int argc, char **argv) {
       snprintf(err, sizeof err, "%s is a 1D run (nx 1): snapshots are x-z maps of a 2D one", run_dir);
       rc = SC_ERR_SCENE;
     }
-    if (!rc && !(rc = pictures_begin(mdir, &pc, err, sizeof err))) {
+    if (!rc && !(rc = pictures_begin(mdir, keep, &pc, err, sizeof err))) {
       rc = sc_plot_snapshots(run_dir, sc_scene_config(scene), times, ntimes, frames, &po, pc.stage, err, sizeof err);
       rc = pictures_end(rc, &pc, msub, err, sizeof err);
     }
@@ -502,7 +509,7 @@ static int plot_command(int argc, char **argv) {
   int rc = 0;
   if (is_workprec) rc = sc_plot_workprec(run_dir, to, err, sizeof err);
   else if (is_tribreak) rc = sc_plot_tribreak(run_dir, to, err, sizeof err);
-  else if (!(rc = pictures_begin(mdir, &pc, err, sizeof err)))
+  else if (!(rc = pictures_begin(mdir, keep, &pc, err, sizeof err)))
     rc = pictures_end(plot_run_dir(run_dir, other, pc.stage, &po, err, sizeof err), &pc, msub, err, sizeof err);
   if (rc) fprintf(stderr, "segcrush: plot: %s\n", err);
   else fprintf(stderr, "segcrush: pictures in %s\n", to);
@@ -843,7 +850,7 @@ int main(int argc, char **argv) {
       snprintf(dir, sizeof dir, "%s/plots", run_dir);
       /* the pictures go into the run's manifest, so the next run replaces them (and never a user's file) */
       pictures pc;
-      int prc = pictures_begin(run_dir, &pc, err, sizeof err);
+      int prc = pictures_begin(run_dir, 0, &pc, err, sizeof err);
       if (!prc) {
         prc = sc_plot_run(run_dir, sc_scene_config(scene), NULL, NULL, pc.stage, NULL, err, sizeof err);
         prc = pictures_end(prc, &pc, "plots", err, sizeof err);

@@ -30,20 +30,41 @@ int sc_manifest_is_input(const char *dir, const char *name, const char *const *i
   return hit;
 }
 
+/* A manifest line "kept\tNAME" is a picture segcrush plot --out put there:
+ * segcrush's own (never a user's file), but not the run's to remove. */
+#define KEPT "kept\t"
+static const char *entry_name(const char *line) {
+  return strncmp(line, KEPT, sizeof KEPT - 1) ? line : line + sizeof KEPT - 1;
+}
+
 void sc_manifest_clear(const char *dir, const char *const *inputs, int n) {
   char mpath[4096], line[4096], path[4096];
   if (sc_path_join(mpath, sizeof mpath, dir, MANIFEST)) return;
   FILE *f = fopen(mpath, "r");
   if (!f) return;
+  char *kept = NULL; /* the kept lines, written back */
+  size_t nkept = 0;
   while (fgets(line, sizeof line, f)) {
     line[strcspn(line, "\n")] = 0;
+    if (entry_name(line) != line) {
+      char *k = realloc(kept, nkept + strlen(line) + 2);
+      if (k) nkept += (size_t)sprintf((kept = k) + nkept, "%s\n", line);
+      continue;
+    }
     /* only names inside dir: no absolute paths, no way up */
     if (!line[0] || line[0] == '/' || strstr(line, "..")) continue;
     if (sc_manifest_is_input(dir, line, inputs, n)) continue;
     if (!sc_path_join(path, sizeof path, dir, line)) remove(path);
   }
   fclose(f);
-  remove(mpath);
+  FILE *w = nkept ? fopen(mpath, "w") : NULL;
+  if (w) {
+    fwrite(kept, 1, nkept, w);
+    fclose(w);
+  } else {
+    remove(mpath);
+  }
+  free(kept);
 }
 
 /* 1 when name is already listed */
@@ -53,7 +74,7 @@ static int listed(const char *mpath, const char *name) {
   int hit = 0;
   while (f && !hit && fgets(line, sizeof line, f)) {
     line[strcspn(line, "\n")] = 0;
-    hit = !strcmp(line, name);
+    hit = !strcmp(entry_name(line), name);
   }
   if (f) fclose(f);
   return hit;
@@ -69,7 +90,7 @@ int sc_manifest_foreign(const char *dir, const char *const *names, int n) {
   return -1;
 }
 
-int sc_manifest_add(const char *dir, const char *const *names, int n, char *err, size_t errlen) {
+static int add_names(const char *dir, const char *const *names, int n, int keep, char *err, size_t errlen) {
   char mpath[4096];
   if (sc_path_join(mpath, sizeof mpath, dir, MANIFEST)) {
     snprintf(err, errlen, "%s: path too long", dir);
@@ -83,11 +104,34 @@ int sc_manifest_add(const char *dir, const char *const *names, int n, char *err,
       snprintf(err, errlen, "%s: cannot write: %s", mpath, strerror(errno));
       return -1;
     }
-    bad = fprintf(f, "%s\n", names[k]) < 0 || fflush(f) != 0;
+    bad = fprintf(f, "%s%s\n", keep ? KEPT : "", names[k]) < 0 || fflush(f) != 0;
   }
   if (f && fclose(f) != 0) bad = 1;
   if (bad) snprintf(err, errlen, "%s: write failed: %s", mpath, strerror(errno));
   return bad ? -1 : 0;
+}
+
+int sc_manifest_add(const char *dir, const char *const *names, int n, char *err, size_t errlen) {
+  return add_names(dir, names, n, 0, err, errlen);
+}
+
+/* 1 when dir's manifest lists a run's files (scene.resolved.yaml) but
+ * nothing under plots/ (a run now lists plots/ itself): a run directory of a
+ * version whose segcrush plot did not list its pictures, so the plots/ files
+ * under the names segcrush draws there are its own. */
+static int unlisted_pictures(const char *dir) {
+  char mpath[4096], line[4096];
+  if (sc_path_join(mpath, sizeof mpath, dir, MANIFEST)) return 0;
+  FILE *f = fopen(mpath, "r");
+  int run = 0, pictures = 0;
+  while (f && fgets(line, sizeof line, f)) {
+    line[strcspn(line, "\n")] = 0;
+    const char *name = entry_name(line);
+    run |= !strcmp(name, "scene.resolved.yaml");
+    pictures |= !strncmp(name, "plots/", 6);
+  }
+  if (f) fclose(f);
+  return run && !pictures;
 }
 
 /* ---- pictures through a staging directory ---- */
@@ -108,6 +152,8 @@ int sc_manifest_stage(const char *dir, char *stage, size_t len, char *err, size_
 typedef struct placing {
   const char *dir, *sub, *stage;
   int move; /* 0: only check the names; 1: move them */
+  int keep; /* listed as kept (a later run leaves them) */
+  int legacy; /* unlisted_pictures(dir) */
   char *err;
   size_t errlen;
 } placing;
@@ -140,7 +186,7 @@ static int place_tree(placing *p, const char *rel, int depth) {
     }
     const char *names[1] = {name};
     if (!p->move) {
-      if (sc_manifest_foreign(p->dir, names, 1) == 0) {
+      if (sc_manifest_foreign(p->dir, names, 1) == 0 && !(p->legacy && !strncmp(name, "plots/", 6))) {
         snprintf(p->err, p->errlen,
                  "%s is not a file segcrush wrote (%s/segcrush.manifest does not list it), and the pictures would "
                  "write over it; move it or draw them elsewhere (--out)",
@@ -153,7 +199,7 @@ static int place_tree(placing *p, const char *rel, int depth) {
     snprintf(parent, sizeof parent, "%s", to);
     char *slash = strrchr(parent, '/');
     if (slash) *slash = 0;
-    if ((slash && sc_mkdir_p(parent, p->err, p->errlen)) || sc_manifest_add(p->dir, names, 1, p->err, p->errlen)) {
+    if ((slash && sc_mkdir_p(parent, p->err, p->errlen)) || add_names(p->dir, names, 1, p->keep, p->err, p->errlen)) {
       rc = -1;
     } else if (rename(src, to)) {
       snprintf(p->err, p->errlen, "%s: cannot move into place: %s", to, strerror(errno));
@@ -189,8 +235,8 @@ void sc_manifest_unstage(const char *stage) {
   if (stage && stage[0]) remove_tree(stage, 0);
 }
 
-int sc_manifest_place(const char *dir, const char *sub, const char *stage, char *err, size_t errlen) {
-  placing p = {dir, sub ? sub : "", stage, 0, err, errlen};
+int sc_manifest_place(const char *dir, const char *sub, const char *stage, int keep, char *err, size_t errlen) {
+  placing p = {dir, sub ? sub : "", stage, 0, keep, unlisted_pictures(dir), err, errlen};
   int rc = place_tree(&p, ".", 0);
   if (!rc) {
     p.move = 1;
@@ -198,4 +244,37 @@ int sc_manifest_place(const char *dir, const char *sub, const char *stage, char 
   }
   sc_manifest_unstage(stage);
   return rc;
+}
+
+int sc_manifest_within(const char *dir, const char *path, char *rel, size_t len) {
+  char head[4096], tail[4096] = "";
+  if (snprintf(head, sizeof head, "%s", path) >= (int)sizeof head) return 0;
+  /* path need not exist yet: the real path of its longest existing head, then the rest */
+  char *real = NULL;
+  while (!(real = realpath(head[0] ? head : ".", NULL))) {
+    char *slash = strrchr(head, '/');
+    const char *last = slash ? slash + 1 : head;
+    char t[4096];
+    if (!strcmp(last, "..") || !strcmp(last, ".") || !head[0]) return 0;
+    if (snprintf(t, sizeof t, "%s%s%s", last, tail[0] ? "/" : "", tail) >= (int)sizeof t) return 0;
+    memcpy(tail, t, sizeof tail);
+    if (slash) *slash = 0;
+    else head[0] = 0;
+    if (slash == head) {
+      head[0] = '/', head[1] = 0; /* an absolute path's root */
+    }
+  }
+  char *rdir = realpath(dir, NULL);
+  const size_t n = rdir ? strlen(rdir) : 0;
+  char full[8200];
+  snprintf(full, sizeof full, "%s%s%s", real, tail[0] ? "/" : "", tail);
+  int in = rdir && !strncmp(full, rdir, n) && (full[n] == 0 || full[n] == '/' || (n == 1 && rdir[0] == '/'));
+  if (in) {
+    const char *r = full + n + (full[n] == '/');
+    if (n == 1) r = full + 1;
+    in = snprintf(rel, len, "%s", r) < (int)len;
+  }
+  free(real);
+  free(rdir);
+  return in;
 }

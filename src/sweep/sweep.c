@@ -655,7 +655,7 @@ static int draw_pictures(const sc_sweep *sw, const row *rows, char *err, size_t 
     char own[600];
     const char *owned = own;
     snprintf(own, sizeof own, "plots/small_multiples_%.500s.png", species);
-    if (foreign_file(sw, &owned, 1, 0, err, errlen) || sc_manifest_add(sw->out_dir, &owned, 1, err, errlen)) rc = -1;
+    if (foreign_file(sw, &owned, 1, 1, err, errlen) || sc_manifest_add(sw->out_dir, &owned, 1, err, errlen)) rc = -1;
     snprintf(png, sizeof png, "%s/small_multiples_%s.png", dir, species);
     snprintf(title, sizeof title, "sweep %s: #gf of %s%s%s%s%s", sw->name, species,
              sw->plot_rows >= 0 ? "; rows: " : "", sw->plot_rows >= 0 ? sw->keys[sw->plot_rows] : "",
@@ -707,8 +707,9 @@ static int sweep_files(const sc_sweep *sw, int plot, char names[][640], const ch
 
 /* A file of the user's under one of the n names in DIR (one DIR's manifest
  * does not list) is one the sweep must not write over, as a run's own files
- * (output/manifest.h): SC_ERR_SCENE, saying which; tables: names[0..4) may
- * be an earlier run of the sweep's. */
+ * (output/manifest.h): SC_ERR_SCENE, saying which; tables: names[0..tables)
+ * may be an earlier run of the sweep's (its tables and pictures, from before
+ * the directory listed them), when earlier_tables says the tables are its. */
 static int foreign_file(const sc_sweep *sw, const char *const *names, int n, int tables, char *err, size_t errlen) {
   for (int k = 0; k < n; k++)
     if (sc_manifest_foreign(sw->out_dir, &names[k], 1) == 0 && !(k < tables && earlier_tables(sw))) {
@@ -747,14 +748,14 @@ int sc_sweep_execute(const sc_sweep *sw, const sc_sweep_options *o, char *err, s
   char own[8][640];
   const char *owned[8];
   const int nown = sweep_files(sw, o->plot, own, owned);
-  if (manager && !rc) rc = foreign_file(sw, owned, nown, 4, err, errlen);
+  if (manager && !rc) rc = foreign_file(sw, owned, nown, nown, err, errlen);
   if (manager && !rc) {
     snprintf(members, sizeof members, "%s/members", sw->out_dir);
     if (sc_mkdir_p(members, err, errlen)) rc = SC_ERR_IO;
     /* one sweep per directory: a second would run the same members into the same files */
     if (!rc && (lock = sc_dir_lock(sw->out_dir, err, errlen)) < 0) rc = lock == -2 ? SC_ERR_SCENE : SC_ERR_IO;
     /* checked again under the lock: the names go into DIR's manifest */
-    if (!rc) rc = foreign_file(sw, owned, nown, 4, err, errlen);
+    if (!rc) rc = foreign_file(sw, owned, nown, nown, err, errlen);
     if (!rc && sc_manifest_add(sw->out_dir, owned, nown, err, errlen)) rc = SC_ERR_IO;
     for (size_t i = 0; !rc && i < sw->nmembers; i++) {
       status[i] = SC_MEMBER_NOT_RUN;
