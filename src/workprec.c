@@ -15,6 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "integrate/integrator.h"
 #include "output/json.h"
 #include "output/plot.h"
 #include "output/writer.h"
@@ -32,17 +33,6 @@ typedef struct row {
 
 /* within this factor of the reference's own error, a row's error is the reference's as much as its own */
 static const double near_reference_factor = 10;
-
-/* The erk table's stages (ARKStep evaluates each, FSAL or not) and its
- * real-axis stability interval (heun's is 2): DP5 3.31, any 3-stage third
- * order 2.51; Verner's 6(5) taken as 4, above its own, so that the step
- * count stays a lower bound. */
-static void erk_table_stability(const char *table, int *stages, double *interval) {
-  if (table && !strcmp(table, "heun_euler")) *stages = 2, *interval = 2;
-  else if (table && !strcmp(table, "bogacki_shampine")) *stages = 4, *interval = 2.51;
-  else if (table && !strcmp(table, "verner")) *stages = 8, *interval = 4;
-  else *stages = 7, *interval = 3.31;
-}
 
 /* What the explicit rows will cost, said before they start. */
 typedef struct explicit_estimate {
@@ -125,10 +115,10 @@ static explicit_estimate estimate_explicit(const sc_scene *scene, const sc_workp
   const int heun = with_heun && (o->methods & 1u), erk = (o->methods & 2u) != 0;
   if (!heun && !erk) return e;
   for (int k = 0; heun && k < o->heun_dts; k++) e.heun_steps += nearbyint(c->t_end / (heun_dt0 / pow(2, k)));
-  int stages;
-  double interval;
-  erk_table_stability(c->erk_table, &stages, &interval);
-  if (erk) e.erk_steps = ceil(c->t_end / (limit * interval / 2) * (1 - 1e-12));
+  int stages = 0;
+  double interval = 0;
+  /* the table's own interval, the one erk bounds its steps by */
+  if (erk && !sc_integrator_erk_table_info(c->erk_table, &stages, &interval)) e.erk_steps = ceil(c->t_end / (limit * interval / 2) * (1 - 1e-12));
   const double dt = heun_dt0 > 0 ? heun_dt0 : limit;
   const double t_probe = fmin(c->t_end, 200 * dt);
   char sdt[64], st_end[64], sout[64];

@@ -127,6 +127,16 @@ static double real_stability_interval(int table) {
   return r;
 }
 
+int sc_integrator_erk_table_info(const char *name, int *stages, double *interval) {
+  const int table = erk_table(name);
+  ARKodeButcherTable B = table < 0 ? NULL : ARKodeButcherTable_LoadERK(table);
+  if (!B) return -1;
+  *stages = B->stages;
+  ARKodeButcherTable_Free(B);
+  *interval = real_stability_interval(table);
+  return *interval > 0 ? 0 : -1;
+}
+
 /* ARKODE's explicit stability bound (it takes cfl x this as the largest
  * step): the table's interval times forward Euler's diffusive step */
 static int erk_stability(N_Vector y, sunrealtype t, sunrealtype *hstab, void *user_data) {

@@ -63,6 +63,11 @@ typedef struct sc_integrator_stats {
 
 typedef struct sc_integrator sc_integrator;
 
+/* The erk table NAME's stages (ARKStep evaluates each, FSAL or not) and its
+ * real-axis stability interval, as erk bounds its steps by it (NULL: the
+ * default table). 0, or -1 for an unknown table. */
+int sc_integrator_erk_table_info(const char *name, int *stages, double *interval);
+
 int sc_integrator_create(const sc_integrator_config *cfg, const sc_ode *ode, double t0, const double *y0,
                          sc_integrator **out, char *err, size_t errlen);
 /* Advances to tout exactly: heun takes whole steps up to step number
