@@ -10,13 +10,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli/batch_args.h"
 #include "cli/signals.h"
 #include "fit/fit.h"
 #include "fit/fit_mpi_module.h"
 #include "output/module.h"
 #include "sweep/mpi_module.h"
-
-static int under_mpirun(void) { return getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMI_SIZE") || getenv("PMIX_RANK"); }
 
 static int by_name(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
 
@@ -38,58 +37,18 @@ static void list_plots(const char *dir) {
 
 int sc_cli_fit(int argc, char **argv) {
   sc_fit_options o = {.jobs = 1, .mpi_size = 1};
-  int jobs_given = 0;
-  const char *path = NULL;
-  const char **sets = calloc((size_t)argc + 1, sizeof *sets);
-  if (!sets) return 1;
-  size_t nsets = 0;
-  for (int i = 2; i < argc; i++) {
-    const char *a = argv[i];
-    if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
-      o.quiet = 1;
-    } else if (!strcmp(a, "--plot")) {
-      o.plot = 1;
-    } else if (!strcmp(a, "--set") || !strcmp(a, "--out") || !strcmp(a, "-j")) {
-      if (i + 1 >= argc) {
-        fprintf(stderr, "segcrush: fit: %s needs a value\n", a);
-        free(sets);
-        return 2;
-      }
-      const char *v = argv[++i];
-      if (!strcmp(a, "--set")) {
-        sets[nsets++] = v;
-      } else if (!strcmp(a, "--out")) {
-        o.out_dir = v;
-      } else {
-        char *end;
-        const long j = strtol(v, &end, 10);
-        if (end == v || *end || j < 1 || j > 64) {
-          fprintf(stderr, "segcrush: fit: -j '%s' is not a whole number of workers in 1..64\n", v);
-          free(sets);
-          return 2;
-        }
-        o.jobs = (int)j;
-        jobs_given = 1;
-      }
-    } else if (a[0] == '-' && a[1]) {
-      fprintf(stderr, "segcrush: fit: unknown option '%s' (allowed: --out DIR, -j N, --set key=value, --plot, --quiet)\n", a);
-      free(sets);
-      return 2;
-    } else if (!path) {
-      path = a;
-    } else {
-      fprintf(stderr, "segcrush: fit: more than one fit file ('%s' and '%s')\n", path, a);
-      free(sets);
-      return 2;
-    }
-  }
-  if (!path) {
-    fprintf(stderr, "segcrush: fit needs a fit file (docs/fit.md)\n");
+  sc_cli_batch_args args;
+  const int parsed = sc_cli_batch_args_parse(argc, argv, "fit", "fit file", "docs/fit.md", 64, &args);
+  const char **sets = args.sets;
+  if (parsed) {
     free(sets);
-    return 2;
+    return parsed;
   }
+  const char *path = args.path;
+  const int jobs_given = args.jobs_given;
+  o.out_dir = args.out, o.jobs = args.jobs, o.plot = args.plot, o.quiet = args.quiet;
   const sc_mpi_module *mpi = NULL;
-  if (under_mpirun()) {
+  if (sc_cli_under_mpirun()) {
 #ifdef SC_HAVE_MPI
     /* MPI is loaded here, for this command under mpirun only: MPI_Init from
      * the sweep's module, the dealing of runs from the fit's */
@@ -102,15 +61,13 @@ int sc_cli_fit(int argc, char **argv) {
       return 2;
     }
 #else
-    const char *n = getenv("OMPI_COMM_WORLD_SIZE");
-    if (n && strcmp(n, "1")) {
-      fprintf(stderr, "segcrush: fit: started by mpirun, but this segcrush was built without MPI (install libopenmpi-dev and rebuild)\n");
+    if (sc_cli_mpi_missing("fit")) {
       free(sets);
       return 2;
     }
 #endif
   }
-  o.sets = sets, o.nsets = nsets;
+  o.sets = sets, o.nsets = args.nsets;
   char err[4096] = "";
   sc_fit_result res;
   int rc = 0;

@@ -3,6 +3,7 @@
  * members and writes the tables. Exit status: 0 every member completed, 1
  * a member failed (the others ran), 2 bad sweep file or command line
  * (nothing written), 3 the sweep's files could not be written. */
+#include "cli/batch_args.h"
 #include "cli/signals.h"
 #include "sweep_cmd.h"
 
@@ -17,61 +18,20 @@
 #include "sweep/mpi_module.h"
 #include "sweep/sweep.h"
 
-static int under_mpirun(void) {
-  return getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMI_SIZE") || getenv("PMIX_RANK");
-}
-
 int sc_cli_sweep(int argc, char **argv) {
-  const char *path = NULL, *out = NULL;
   sc_sweep_options o = {.jobs = 1, .mpi_size = 1};
-  const char **sets = calloc((size_t)argc + 1, sizeof *sets);
-  size_t nsets = 0;
-  int jobs_given = 0;
-  if (!sets) return 1;
-  for (int i = 2; i < argc; i++) {
-    const char *a = argv[i];
-    if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
-      o.quiet = 1;
-    } else if (!strcmp(a, "--plot")) {
-      o.plot = 1;
-    } else if (!strcmp(a, "--set") || !strcmp(a, "--out") || !strcmp(a, "-j")) {
-      if (i + 1 >= argc) {
-        fprintf(stderr, "segcrush: sweep: %s needs a value\n", a);
-        free(sets);
-        return 2;
-      }
-      const char *v = argv[++i];
-      if (!strcmp(a, "--set")) sets[nsets++] = v;
-      else if (!strcmp(a, "--out")) out = v;
-      else {
-        char *end;
-        const long n = strtol(v, &end, 10);
-        if (*end || n < 1 || n > 1024) {
-          fprintf(stderr, "segcrush: sweep: -j takes a whole number from 1 to 1024 (got '%s')\n", v);
-          free(sets);
-          return 2;
-        }
-        o.jobs = (int)n;
-        jobs_given = 1;
-      }
-    } else if (a[0] == '-' && a[1]) {
-      fprintf(stderr, "segcrush: sweep: unknown option '%s' (see segcrush --help)\n", a);
-      free(sets);
-      return 2;
-    } else if (!path) {
-      path = a;
-    } else {
-      fprintf(stderr, "segcrush: sweep: more than one sweep file given ('%s' and '%s')\n", path, a);
-      free(sets);
-      return 2;
-    }
-  }
-  if (!path) {
-    fprintf(stderr, "segcrush: sweep needs a sweep file (see docs/sweeps.md)\n");
+  sc_cli_batch_args args;
+  const int parsed = sc_cli_batch_args_parse(argc, argv, "sweep", "sweep file", "docs/sweeps.md", 1024, &args);
+  const char **sets = args.sets;
+  if (parsed) {
     free(sets);
-    return 2;
+    return parsed;
   }
-  if (under_mpirun()) {
+  const char *path = args.path, *out = args.out;
+  const size_t nsets = args.nsets;
+  const int jobs_given = args.jobs_given;
+  o.jobs = args.jobs, o.plot = args.plot, o.quiet = args.quiet;
+  if (sc_cli_under_mpirun()) {
 #ifdef SC_HAVE_MPI
     /* MPI is loaded here, for this command under mpirun only (mpi_module.h) */
     char merr[4096];
@@ -82,10 +42,7 @@ int sc_cli_sweep(int argc, char **argv) {
       return 2;
     }
 #else
-    const char *n = getenv("OMPI_COMM_WORLD_SIZE");
-    if (n && strcmp(n, "1")) {
-      fprintf(stderr, "segcrush: sweep: started by mpirun, but this segcrush was built without MPI "
-                      "(install libopenmpi-dev and rebuild)\n");
+    if (sc_cli_mpi_missing("sweep")) {
       free(sets);
       return 2;
     }
