@@ -926,6 +926,27 @@ static void print_summary(const fit *F, const sc_fit_result *r) {
   if (r->singular) fprintf(stderr, "  warning: J^T J is near-singular: the free keys are not all determined by the data\n");
 }
 
+/* Under mpirun: every rank's checks (each reads its own files) agree before
+ * any collective of the search, or a refusal on one rank would leave the
+ * others waiting for ever. Rank 0's status counts x 256: when it refused,
+ * it alone says why; when only others did, they do. The status every rank
+ * leaves with. */
+static int agree_checks(const sc_fit_options *o, int rc, char *err, size_t errlen) {
+  const int all = o->allreduce_max(o->mpi_rank == 0 ? rc * 256 : rc);
+  if (all >= 256) {
+    if (o->mpi_rank != 0) err[0] = 0;
+    return all / 256;
+  }
+  if (all && !rc) {
+    if (o->mpi_rank == 0)
+      snprintf(err, errlen, "segcrush: fit: another rank refused the fit (its message is above); every rank must see the same files");
+    else
+      err[0] = 0;
+    return all;
+  }
+  return rc;
+}
+
 int sc_fit_run(const char *fit_path, const sc_fit_options *o, sc_fit_result *res_out, char *err, size_t errlen) {
   fit F_ = {0};
   fit *F = &F_;
@@ -976,23 +997,7 @@ int sc_fit_run(const char *fit_path, const sc_fit_options *o, sc_fit_result *res
   }
   if (!rc && F->m < F->n)
     rc = fail(err, errlen, F->data_path, 1, 1, "%d data points for %d free keys: at least as many points as keys", F->m, F->n);
-  if (o->mpi && o->mpi_size > 1 && o->allreduce_max) {
-    /* every rank's checks (each reads its own files) agree before any
-     * collective of the search, or a refusal on one rank would leave the
-     * others waiting for ever. Rank 0's status counts x 256: when it
-     * refused, it alone says why; when only others did, they do. */
-    const int all = o->allreduce_max(o->mpi_rank == 0 ? rc * 256 : rc);
-    if (all >= 256) {
-      if (o->mpi_rank != 0) err[0] = 0;
-      rc = all / 256;
-    } else if (all && !rc) {
-      rc = all;
-      if (o->mpi_rank == 0)
-        snprintf(err, errlen, "segcrush: fit: another rank refused the fit (its message is above); every rank must see the same files");
-      else
-        err[0] = 0;
-    }
-  }
+  if (o->mpi && o->mpi_size > 1 && o->allreduce_max) rc = agree_checks(o, rc, err, errlen);
   if (rc) goto done;
   if (o->mpi && o->mpi_size > 1) {
     /* every rank has read and checked the same fit; the workers now run their share of each batch */
