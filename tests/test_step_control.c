@@ -1,6 +1,6 @@
 /* The step-control and Newton keys (solver.adaptivity, error_bias, safety,
  * max_efail_growth, max_cfail_growth, max_newton_iters, newton_conv_coef,
- * adaptivity_order, max_growth, step_hold)
+ * adaptivity_order, max_growth, step_hold, jacobian_frequency)
  * reach the integrator: each, set away from its default through the scene,
  * changes the integrator's own counters (in the direction the setting
  * must move them where that is certain: a larger error bias or a smaller
@@ -138,9 +138,30 @@ int main(void) {
   s = run2("imex", "solver.max_newton_iters=1", "solver.max_cfail_growth=0.05");
   print("max_newton_iters 1, max_cfail_growth 0.05", &s);
   EXPECT(n1.conv_fails > 0 && !same(&s, &n1), "max_cfail_growth 0.05 gave the run of 0.25 (%ld steps)", s.steps);
+  /* the Jacobian's age: imex evaluates J at every update of the Newton
+   * matrix by default; kept for 1000 steps, the updates rescale the old J
+   * (fewer evaluations than updates, and another run) */
+  printf("imex defaults: %ld Newton-matrix updates, %ld Jacobians\n", imex.lin_setups, imex.jac_evals);
+  EXPECT(imex.lin_setups > 3 && imex.jac_evals == imex.lin_setups,
+         "imex defaults: %ld Jacobians for %ld Newton-matrix updates", imex.jac_evals, imex.lin_setups);
+  s = run("imex", "solver.jacobian_frequency=1000");
+  printf("imex jacobian_frequency 1000: %ld updates, %ld Jacobians\n", s.lin_setups, s.jac_evals);
+  EXPECT(s.jac_evals < s.lin_setups && !same(&s, &imex), "imex jacobian_frequency 1000: %ld Jacobians for %ld updates",
+         s.jac_evals, s.lin_setups);
   /* bdf: the Newton settings through CVODE */
   const sc_integrator_stats bdf = run("bdf", NULL);
   print("bdf defaults", &bdf);
+  /* bdf keeps J for CVODE's 51 steps unless told: fewer Jacobians than
+   * updates; at 1, one at every update but those that retry a step at the
+   * same step number (after a failed step, J is then no older than a step) */
+  printf("bdf defaults: %ld Newton-matrix updates, %ld Jacobians\n", bdf.lin_setups, bdf.jac_evals);
+  EXPECT(bdf.jac_evals < bdf.lin_setups, "bdf defaults: %ld Jacobians for %ld updates", bdf.jac_evals, bdf.lin_setups);
+  s = run("bdf", "solver.jacobian_frequency=1");
+  printf("bdf jacobian_frequency 1: %ld updates, %ld Jacobians, %ld + %ld failed steps\n", s.lin_setups, s.jac_evals,
+         s.error_test_fails, s.conv_fails);
+  EXPECT(s.jac_evals >= s.lin_setups - s.error_test_fails - s.conv_fails && s.jac_evals > 3 * bdf.jac_evals,
+         "bdf jacobian_frequency 1: %ld Jacobians for %ld updates (defaults %ld)", s.jac_evals, s.lin_setups,
+         bdf.jac_evals);
   s = run("bdf", "solver.max_newton_iters=1");
   print("bdf max_newton_iters 1", &s);
   EXPECT(s.conv_fails > bdf.conv_fails, "bdf max_newton_iters 1: %ld convergence failures, defaults %ld",

@@ -5,6 +5,8 @@
  *    within 1e-10 relative;
  *  - imex at rtol 1e-3 on the P0 = 1000 ten-species case stays bounded and
  *    is within 10x its tolerance of a tight bdf reference;
+ *  - imex at rtol 1e-2 on the P0 = 1000 bi-disperse column is within 1e-6
+ *    of a tight bdf reference (no Newton error left in the solution);
  *  - imex and bdf agree with a tight erk reference on the non-stiff default
  *    scene to within 10x their tolerance. */
 #include <stdlib.h>
@@ -106,6 +108,37 @@ int main(int argc, char **argv) {
     EXPECT(r1.status == SC_OK && r2.status == SC_OK && n1 == n2, "runs: %s / %s", r1.reason, r2.reason);
     EXPECT(e <= 10 * 1e-3, "imex at rtol 1e-3 is %.3g off", e);
     EXPECT(lo >= -1e-3 && hi <= 1 + 1e-3, "bounded");
+    free(h1), free(h2), free(text);
+    sc_scene_free(&sl);
+    sc_scene_free(&st);
+  }
+
+  /* imex at rtol 1e-2 on a P0 = 1000 column, against a tight bdf
+   * reference: what the stage Newton iterations leave goes into the
+   * solution (the stage values of the implicit part are deduced), so it must
+   * stay below the time-stepping error. With a Jacobian refreshed at every
+   * Newton-matrix update the error is 5e-8; with ARKODE's default age of 51
+   * steps, 2.7e-5 (SC_JACOBIAN_FREQUENCY sets the age, to check that this
+   * test fails then) */
+  {
+    char path[512], jf[64];
+    snprintf(path, sizeof path, "%s/bi_P1000_nz100.yaml", dir);
+    snprintf(jf, sizeof jf, "solver.jacobian_frequency=%s",
+             getenv("SC_JACOBIAN_FREQUENCY") ? getenv("SC_JACOBIAN_FREQUENCY") : "0");
+    char *text = read_file(path);
+    const char *loose[] = {"solver.rtol=1e-2", jf};
+    const char *tight[] = {"solver.method=bdf", "solver.rtol=1e-10", "solver.atol=1e-13"};
+    sc_scene *sl = t_scene(text, loose, 2), *st = t_scene(text, tight, 3);
+    long n1, n2;
+    sc_run_report r1, r2;
+    double *h1 = t_history(sl, &n1, &r1), *h2 = t_history(st, &n2, &r2);
+    const sc_config *c = sc_scene_config(sl);
+    const double e = max_frames_diff(h1, h2, n1, (size_t)c->nz * c->n);
+    printf("bi_P1000_nz100 imex rtol 1e-2 (%s): %ld steps, %ld Newton failures, max error %.3g against bdf rtol "
+           "1e-10\n",
+           jf, r1.steps, r1.conv_fails, e);
+    EXPECT(r1.status == SC_OK && r2.status == SC_OK && n1 == n2, "runs: %s / %s", r1.reason, r2.reason);
+    EXPECT(e <= 1e-6, "imex at rtol 1e-2 on bi_P1000_nz100 is %.3g off", e);
     free(h1), free(h2), free(text);
     sc_scene_free(&sl);
     sc_scene_free(&st);

@@ -129,6 +129,7 @@ typedef struct sc_config {
   int bdf_max_order;
   int predictor;         /* imex */
   long lsetup_frequency; /* imex, bdf; 0: SUNDIALS default */
+  long jacobian_frequency; /* imex, bdf; 0: the method's default (imex 1, bdf CVODE's 51) */
   /* step control and Newton settings (solver.adaptivity ...), ARKODE's and CVODE's defaults unless set */
   int adaptivity;        /* erk, imex: ARKODE's controller number 0..5 (0: PID) */
   int adaptivity_order;  /* erk, imex: 1: the method's order in the exponents (ARKODE's pq), 0: the embedding's */

@@ -83,6 +83,10 @@ int sc_cvode_create(sc_integrator *it, const double *y0, char *err, size_t errle
   CHECK(CVodeSetLinearSolver(it->mem, it->LS, it->A), "CVodeSetLinearSolver");
   CHECK(CVodeSetLinSysFn(it->mem, linsys_full), "CVodeSetLinSysFn");
   if (cfg->lsetup_frequency > 0) CHECK(CVodeSetLSetupFrequency(it->mem, cfg->lsetup_frequency), "CVodeSetLSetupFrequency");
+  /* bdf keeps CVODE's 51 steps: its J includes coloured differences of the
+   * explicit part, a hundred or more RHS evaluations each (docs/numerics.md) */
+  if (cfg->jacobian_frequency > 0)
+    CHECK(CVodeSetJacEvalFrequency(it->mem, cfg->jacobian_frequency), "CVodeSetJacEvalFrequency");
   if (cfg->max_newton_iters > 0) CHECK(CVodeSetMaxNonlinIters(it->mem, cfg->max_newton_iters), "CVodeSetMaxNonlinIters");
   if (cfg->newton_conv_coef > 0) CHECK(CVodeSetNonlinConvCoef(it->mem, cfg->newton_conv_coef), "CVodeSetNonlinConvCoef");
   return 0;

@@ -42,6 +42,7 @@ typedef struct sc_integrator_config {
   int max_order;        /* bdf */
   int predictor;        /* imex: ARKODE implicit predictor 0..3 */
   long lsetup_frequency; /* steps between Newton-matrix/KLU updates (0: 20, for both imex and bdf) */
+  long jacobian_frequency; /* steps a Jacobian is kept over those updates (0: imex 1, bdf CVODE's 51) */
   int max_newton_iters;  /* imex: per stage; bdf: per step (0: SUNDIALS default, 3) */
   /* step control (erk, imex; 0: ARKODE's default): controller 0..5 as
    * ARKStepSetAdaptivityMethod numbers them (0 PID, 1 PI, 2 I, 3-5 Gustafsson) */

@@ -25,6 +25,7 @@ sc_status sc_read_solver_time(sc_read_ctx *c, sc_scene *s) {
   sc_scene_parse_long(sc_ynode_get(solver, "bdf_max_order"), &lv);
   cfg->bdf_max_order = (int)lv;
   sc_scene_parse_long(sc_ynode_get(solver, "lsetup_frequency"), &cfg->lsetup_frequency);
+  sc_scene_parse_long(sc_ynode_get(solver, "jacobian_frequency"), &cfg->jacobian_frequency);
   static const char *const controllers[] = {"pid", "pi", "i", "explicit_gustafsson", "implicit_gustafsson",
                                              "imex_gustafsson"};
   const char *adapt = sc_ynode_get(solver, "adaptivity")->text;

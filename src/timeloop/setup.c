@@ -19,6 +19,7 @@ void sc_integrator_config_from(const sc_config *c, sc_integrator_config *icfg) {
       .max_order = c->bdf_max_order,
       .predictor = c->predictor,
       .lsetup_frequency = c->lsetup_frequency,
+      .jacobian_frequency = c->jacobian_frequency,
       .adaptivity = c->adaptivity,
       .adaptivity_order = c->adaptivity_order,
       .max_growth = c->max_growth,
