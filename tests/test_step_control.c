@@ -81,7 +81,9 @@ static void print(const char *label, const sc_integrator_stats *s) {
 int main(void) {
   const sc_integrator_stats imex = run("imex", NULL);
   print("imex defaults", &imex);
-  /* the keys' defaults are SUNDIALS' own: the same run as no setter called */
+  /* the keys' defaults are SUNDIALS' own (but for imex's Jacobian age,
+   * which run_lib leaves at imex's own default too): the same run as no
+   * setter called */
   const char *methods[3] = {"imex", "bdf", "erk"};
   for (int k = 0; k < 3; k++) {
     const sc_integrator_stats a = run(methods[k], NULL), b = run_lib(methods[k], NULL, NULL, NULL, 1);
@@ -91,7 +93,8 @@ int main(void) {
   const char *defaults[] = {"solver.adaptivity=pid", "solver.error_bias=1.5", "solver.safety=0.96",
                             "solver.max_efail_growth=0.3", "solver.max_cfail_growth=0.25",
                             "solver.max_newton_iters=3", "solver.newton_conv_coef=0.01",
-                            "solver.adaptivity_order=embedding", "solver.max_growth=20", "solver.step_hold=1.5"};
+                            "solver.adaptivity_order=embedding", "solver.max_growth=20", "solver.step_hold=1.5",
+                            "solver.jacobian_frequency=1"};
   for (size_t k = 0; k < sizeof defaults / sizeof *defaults; k++) {
     const sc_integrator_stats d = run("imex", defaults[k]);
     EXPECT(same(&d, &imex), "%s changed the default run (%ld steps against %ld)", defaults[k], d.steps, imex.steps);
@@ -142,8 +145,12 @@ int main(void) {
    * matrix by default; kept for 1000 steps, the updates rescale the old J
    * (fewer evaluations than updates, and another run) */
   printf("imex defaults: %ld Newton-matrix updates, %ld Jacobians\n", imex.lin_setups, imex.jac_evals);
-  EXPECT(imex.lin_setups > 3 && imex.jac_evals == imex.lin_setups,
-         "imex defaults: %ld Jacobians for %ld Newton-matrix updates", imex.jac_evals, imex.lin_setups);
+  /* (an update that retries a step after an error-test failure is at the
+   * same step number and rescales that step's J: at most one per failure) */
+  EXPECT(imex.lin_setups > 3 && imex.jac_evals <= imex.lin_setups &&
+             imex.jac_evals >= imex.lin_setups - imex.error_test_fails,
+         "imex defaults: %ld Jacobians for %ld Newton-matrix updates, %ld error-test failures", imex.jac_evals,
+         imex.lin_setups, imex.error_test_fails);
   s = run("imex", "solver.jacobian_frequency=1000");
   printf("imex jacobian_frequency 1000: %ld updates, %ld Jacobians\n", s.lin_setups, s.jac_evals);
   EXPECT(s.jac_evals < s.lin_setups && !same(&s, &imex), "imex jacobian_frequency 1000: %ld Jacobians for %ld updates",
@@ -152,14 +159,17 @@ int main(void) {
   const sc_integrator_stats bdf = run("bdf", NULL);
   print("bdf defaults", &bdf);
   /* bdf keeps J for CVODE's 51 steps unless told: fewer Jacobians than
-   * updates; at 1, one at every update but those that retry a step at the
-   * same step number (after a failed step, J is then no older than a step) */
+   * updates; at 1, one at every update but those that retry a step after
+   * an error-test failure at the same step number */
   printf("bdf defaults: %ld Newton-matrix updates, %ld Jacobians\n", bdf.lin_setups, bdf.jac_evals);
   EXPECT(bdf.jac_evals < bdf.lin_setups, "bdf defaults: %ld Jacobians for %ld updates", bdf.jac_evals, bdf.lin_setups);
+  s = run("bdf", "solver.jacobian_frequency=51");
+  EXPECT(same(&s, &bdf) && s.jac_evals == bdf.jac_evals, "bdf jacobian_frequency 51 (CVODE's default) changed the run");
   s = run("bdf", "solver.jacobian_frequency=1");
   printf("bdf jacobian_frequency 1: %ld updates, %ld Jacobians, %ld + %ld failed steps\n", s.lin_setups, s.jac_evals,
          s.error_test_fails, s.conv_fails);
-  EXPECT(s.jac_evals >= s.lin_setups - s.error_test_fails - s.conv_fails && s.jac_evals > 3 * bdf.jac_evals,
+  EXPECT(s.jac_evals >= s.lin_setups - s.error_test_fails && s.jac_evals <= s.lin_setups &&
+             s.jac_evals > 3 * bdf.jac_evals,
          "bdf jacobian_frequency 1: %ld Jacobians for %ld updates (defaults %ld)", s.jac_evals, s.lin_setups,
          bdf.jac_evals);
   s = run("bdf", "solver.max_newton_iters=1");

@@ -283,8 +283,8 @@ int sc_integrator_create(const sc_integrator_config *cfg, const sc_ode *ode, dou
        * against 3.4 M instructions on the 10-species column). A stale J
        * costs Newton iterations and convergence failures, and what its
        * slower iteration leaves reaches the solution through the deduced
-       * stage values: at P0 = 1000 the error at rtol 1e-2 fell 40-500x
-       * with a fresh one (docs/numerics.md). */
+       * stage values: at P0 = 1000 ark324's error at rtol 1e-2 fell
+       * 5-560x with a fresh one (docs/numerics.md). */
       CHECK(ARKStepSetJacEvalFrequency(it->mem, cfg->jacobian_frequency > 0 ? cfg->jacobian_frequency : 1),
             "ARKStepSetJacEvalFrequency");
     }

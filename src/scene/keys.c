@@ -88,7 +88,7 @@ static const key_spec schema[] = {
   {"solver.lsetup_frequency", K_INT, 0, "0", 0, 1000000, NULL,
    "imex, bdf: steps between Newton-matrix (I - gamma J) updates and KLU refactorisations (0: the method's default, 20 for both)"},
   {"solver.jacobian_frequency", K_INT, 0, "0", 0, 1000000, NULL,
-   "imex, bdf: steps a Jacobian J is kept: a Newton-matrix update with J older re-evaluates it, the others reuse it with the new gamma (ARKStepSetJacEvalFrequency, CVodeSetJacEvalFrequency; 0: the method's default, imex 1: every update, bdf CVODE's 51)"},
+   "imex, bdf: steps a Jacobian J is kept: an update of the Newton matrix whose J is at least this many steps old re-evaluates it, the others rescale it by the new gamma (ARKStepSetJacEvalFrequency, CVodeSetJacEvalFrequency; 0: the method's default, imex 1: every update, bdf CVODE's 51)"},
   {"solver.adaptivity", K_ENUM, 0, "pid", 0, 0, "pid|pi|i|explicit_gustafsson|implicit_gustafsson|imex_gustafsson",
    "erk, imex: ARKODE's step-size controller (ARKStepSetAdaptivityMethod, its default parameters)"},
   {"solver.adaptivity_order", K_ENUM, 0, "embedding", 0, 0, "embedding|method",
