@@ -45,6 +45,10 @@ struct sc_integrator {
   double erk_stab;     /* erk: the table's real stability interval over forward Euler's (2) */
 };
 
+/* KLU for it->A (imex): SUNDIALS' KLU solver with KLU's row scaling and
+ * input check off (see sparse.c). NULL on failure. */
+SUNLinearSolver sc_sparse_klu(sc_integrator *it);
+
 /* Builds it->A (pattern only) and it->blocks for half width w. 0 or -1. */
 int sc_sparse_create(sc_integrator *it, int w);
 /* Copies it->blocks into the values of it->A (same pattern every time, so

@@ -250,7 +250,7 @@ int sc_integrator_create(const sc_integrator_config *cfg, const sc_ode *ode, dou
     CHECK(ARKStepSetTableNum(it->mem, imex ? itable : ARKODE_DIRK_NONE, etable), "ARKStepSetTableNum");
     if (imex) {
       CHECK(sc_sparse_create(it, 1), "allocating the sparse Jacobian");
-      it->LS = SUNLinSol_KLU(it->y, it->A, it->ctx);
+      it->LS = sc_sparse_klu(it);
       CHECK(it->LS == NULL, "SUNLinSol_KLU");
       CHECK(ARKStepSetLinearSolver(it->mem, it->LS, it->A), "ARKStepSetLinearSolver");
       CHECK(ARKStepSetLinSysFn(it->mem, linsys_adapter), "ARKStepSetLinSysFn");
