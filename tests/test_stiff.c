@@ -77,6 +77,36 @@ static void stiff_case(const char *dir, const char *name, const char *method) {
   sc_scene_free(&s);
 }
 
+/* A case run with the loose settings against a tight reference of the same
+ * case: the max difference over all outputs, both reports, and the loose
+ * run's outputs (caller frees h). */
+typedef struct against {
+  double err;
+  long nout;
+  size_t cells; /* values per output frame */
+  sc_run_report loose, tight;
+  double *h;
+} against;
+
+static against run_against(const char *dir, const char *name, const char *const *loose, size_t nloose,
+                           const char *const *tight, size_t ntight) {
+  char path[512];
+  snprintf(path, sizeof path, "%s/%s.yaml", dir, name);
+  char *text = read_file(path);
+  sc_scene *sl = t_scene(text, loose, nloose), *st = t_scene(text, tight, ntight);
+  against a;
+  long n2 = 0;
+  a.h = t_history(sl, &a.nout, &a.loose);
+  double *h2 = t_history(st, &n2, &a.tight);
+  const sc_config *c = sc_scene_config(sl);
+  a.cells = (size_t)c->nz * c->n;
+  a.err = n2 == a.nout ? max_frames_diff(a.h, h2, a.nout, a.cells) : INFINITY;
+  free(h2), free(text);
+  sc_scene_free(&sl);
+  sc_scene_free(&st);
+  return a;
+}
+
 int main(int argc, char **argv) {
   const char *dir = argc > 1 ? argv[1] : "cases/stiff";
   const char *names[] = {"bi_P10_nz100", "bi_P10_nz400", "bi_P100_nz100", "bi_P100_nz400", "bi_P1000_nz100",
@@ -89,28 +119,18 @@ int main(int argc, char **argv) {
 
   /* imex at large steps on the hardest case, against a tight bdf reference */
   {
-    char path[512];
-    snprintf(path, sizeof path, "%s/ten_P1000_nz400.yaml", dir);
-    char *text = read_file(path);
     const char *loose[] = {"solver.rtol=1e-3", "solver.atol=1e-6", "solver.phi_tol=1e-3"};
     const char *tight[] = {"solver.method=bdf", "solver.rtol=1e-9", "solver.atol=1e-12"};
-    sc_scene *sl = t_scene(text, loose, 3), *st = t_scene(text, tight, 3);
-    long n1, n2;
-    sc_run_report r1, r2;
-    double *h1 = t_history(sl, &n1, &r1), *h2 = t_history(st, &n2, &r2);
-    const sc_config *c = sc_scene_config(sl);
-    const double e = max_frames_diff(h1, h2, n1, (size_t)c->nz * c->n);
+    const against a = run_against(dir, "ten_P1000_nz400", loose, 3, tight, 3);
     double lo = 1, hi = 0;
-    for (size_t j = 0; j < (size_t)n1 * c->nz * c->n; j++) lo = fmin(lo, h1[j]), hi = fmax(hi, h1[j]);
+    for (size_t j = 0; j < (size_t)a.nout * a.cells; j++) lo = fmin(lo, a.h[j]), hi = fmax(hi, a.h[j]);
     printf("ten_P1000_nz400 imex rtol 1e-3: %ld steps (last %.3g), max error %.3g against bdf rtol 1e-9 (%ld steps), "
            "phi in [%.3g, 1 + %.3g]\n",
-           r1.steps, r1.last_step, e, r2.steps, lo, hi - 1);
-    EXPECT(r1.status == SC_OK && r2.status == SC_OK && n1 == n2, "runs: %s / %s", r1.reason, r2.reason);
-    EXPECT(e <= 10 * 1e-3, "imex at rtol 1e-3 is %.3g off", e);
+           a.loose.steps, a.loose.last_step, a.err, a.tight.steps, lo, hi - 1);
+    EXPECT(a.loose.status == SC_OK && a.tight.status == SC_OK, "runs: %s / %s", a.loose.reason, a.tight.reason);
+    EXPECT(a.err <= 10 * 1e-3, "imex at rtol 1e-3 is %.3g off", a.err);
     EXPECT(lo >= -1e-3 && hi <= 1 + 1e-3, "bounded");
-    free(h1), free(h2), free(text);
-    sc_scene_free(&sl);
-    sc_scene_free(&st);
+    free(a.h);
   }
 
   /* imex at rtol 1e-2 on a P0 = 1000 column, against a tight bdf
@@ -121,27 +141,18 @@ int main(int argc, char **argv) {
    * steps, 2.7e-5 (SC_JACOBIAN_FREQUENCY sets the age, to check that this
    * test fails then) */
   {
-    char path[512], jf[64];
-    snprintf(path, sizeof path, "%s/bi_P1000_nz100.yaml", dir);
+    char jf[64];
     snprintf(jf, sizeof jf, "solver.jacobian_frequency=%s",
              getenv("SC_JACOBIAN_FREQUENCY") ? getenv("SC_JACOBIAN_FREQUENCY") : "0");
-    char *text = read_file(path);
     const char *loose[] = {"solver.rtol=1e-2", jf};
     const char *tight[] = {"solver.method=bdf", "solver.rtol=1e-10", "solver.atol=1e-13"};
-    sc_scene *sl = t_scene(text, loose, 2), *st = t_scene(text, tight, 3);
-    long n1, n2;
-    sc_run_report r1, r2;
-    double *h1 = t_history(sl, &n1, &r1), *h2 = t_history(st, &n2, &r2);
-    const sc_config *c = sc_scene_config(sl);
-    const double e = max_frames_diff(h1, h2, n1, (size_t)c->nz * c->n);
+    const against a = run_against(dir, "bi_P1000_nz100", loose, 2, tight, 3);
     printf("bi_P1000_nz100 imex rtol 1e-2 (%s): %ld steps, %ld Newton failures, max error %.3g against bdf rtol "
            "1e-10\n",
-           jf, r1.steps, r1.conv_fails, e);
-    EXPECT(r1.status == SC_OK && r2.status == SC_OK && n1 == n2, "runs: %s / %s", r1.reason, r2.reason);
-    EXPECT(e <= 1e-6, "imex at rtol 1e-2 on bi_P1000_nz100 is %.3g off", e);
-    free(h1), free(h2), free(text);
-    sc_scene_free(&sl);
-    sc_scene_free(&st);
+           jf, a.loose.steps, a.loose.conv_fails, a.err);
+    EXPECT(a.loose.status == SC_OK && a.tight.status == SC_OK, "runs: %s / %s", a.loose.reason, a.tight.reason);
+    EXPECT(a.err <= 1e-6, "imex at rtol 1e-2 on bi_P1000_nz100 is %.3g off", a.err);
+    free(a.h);
   }
 
   /* non-stiff: the default scene, imex and bdf against a tight erk reference */
