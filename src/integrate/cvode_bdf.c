@@ -84,7 +84,7 @@ int sc_cvode_create(sc_integrator *it, const double *y0, char *err, size_t errle
   CHECK(CVodeSetLinSysFn(it->mem, linsys_full), "CVodeSetLinSysFn");
   if (cfg->lsetup_frequency > 0) CHECK(CVodeSetLSetupFrequency(it->mem, cfg->lsetup_frequency), "CVodeSetLSetupFrequency");
   /* bdf keeps CVODE's 51 steps: its J includes coloured differences of the
-   * explicit part, a hundred or more RHS evaluations each (docs/numerics.md) */
+   * explicit part, 5 m explicit evaluations each (docs/numerics.md) */
   if (cfg->jacobian_frequency > 0)
     CHECK(CVodeSetJacEvalFrequency(it->mem, cfg->jacobian_frequency), "CVodeSetJacEvalFrequency");
   if (cfg->max_newton_iters > 0) CHECK(CVodeSetMaxNonlinIters(it->mem, cfg->max_newton_iters), "CVodeSetMaxNonlinIters");

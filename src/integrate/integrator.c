@@ -279,12 +279,10 @@ int sc_integrator_create(const sc_integrator_config *cfg, const sc_ode *ode, dou
             "ARKStepSetLSetupFrequency");
       /* A fresh J at every update of the Newton matrix (ARKODE keeps J for
        * 51 steps and only rescales gamma): the update already costs a KLU
-       * refactorisation, four times an evaluation of the analytic J (13.8 M
-       * against 3.4 M instructions on the 10-species column). A stale J
-       * costs Newton iterations and convergence failures, and what its
+       * refactorisation, about four evaluations of the analytic J. A stale
+       * J costs Newton iterations and convergence failures, and what its
        * slower iteration leaves reaches the solution through the deduced
-       * stage values: at P0 = 1000 ark324's error at rtol 1e-2 fell
-       * 5-560x with a fresh one (docs/numerics.md). */
+       * stage values (docs/numerics.md, "The Jacobian's age"). */
       CHECK(ARKStepSetJacEvalFrequency(it->mem, cfg->jacobian_frequency > 0 ? cfg->jacobian_frequency : 1),
             "ARKStepSetJacEvalFrequency");
     }

@@ -56,13 +56,13 @@ static void fill(sc_integrator *it, double cj, double d) {
 
 void sc_sparse_fill(sc_integrator *it) { fill(it, 1, 0); }
 
-/* KLU without its row scaling (scale -1: none, and no check of the input
- * pattern, which sc_sparse_create builds sorted and fixed), for imex. The
- * scaling cost 5 % of an imex run's instructions on the 10-species column (a
- * pass over the matrix at every refactorisation and a multiply in every
- * solve), and without it imex took the same steps on the twelve stiff cases
- * with outputs within 1e-10 of before. bdf keeps it: there the rounding
- * alone moved CVODE's steps by up to 8 % either way (docs/performance.md). */
+/* KLU without its row scaling, for imex: scale -1 is no scaling and no
+ * check of the input pattern, which fill writes the same at every update
+ * (columns in order, rows ascending within each). The scaling was a pass
+ * over the matrix at every refactorisation and a multiply in every solve,
+ * 5-6 % of an imex run; outputs moved by rounding only. bdf keeps it: there
+ * the rounding alone moved CVODE's steps either way (docs/performance.md,
+ * "imex: KLU without row scaling"). */
 SUNLinearSolver sc_sparse_klu(sc_integrator *it) {
   SUNLinearSolver LS = SUNLinSol_KLU(it->y, it->A, it->ctx);
   if (LS) SUNLinSol_KLUGetCommon(LS)->scale = -1;
