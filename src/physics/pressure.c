@@ -18,6 +18,7 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "bmatrix.h"
 #include "expr.h"
 
 static double bphi_row(const sc_physics *ph, const double *phi, int nu) {
@@ -40,8 +41,7 @@ static double face_scale(const sc_pressure *p, int i) { return p->bscale ? p->bs
  * p->cell from index 0 (a block of at most p->cells cells) */
 static void cell_bphi(const sc_pressure *p, int i0, int end, const double *phi, int m) {
   const int n = p->phys->n;
-  for (int i = i0; i <= end; i++)
-    for (int nu = 0; nu < m; nu++) p->cell[(size_t)(i - i0) * n + nu] = bphi_row(p->phys, phi + (size_t)i * n, nu);
+  for (int i = i0; i <= end; i++) sc_bmatrix_times(n, m, p->BT, phi + (size_t)i * n, p->cell + (size_t)(i - i0) * n);
 }
 
 static void pressure_total_add(void *self, int i0, int i1, int nz, double dz, const double *phi, double *P) {
@@ -92,10 +92,12 @@ static void pressure_total_add_jacobian(void *self, int nz, double dz, const dou
       const double *x = phi + (size_t)(i + side) * n;
       double *out = (side ? db : da) + i * mm;
       const double sgn = side ? c : -c;
+      double *w = p->cell; /* B x (the flux's own workspace, free between its calls) */
+      sc_bmatrix_times(n, n, p->BT, x, w);
       for (int nu = 0; nu < n; nu++) {
         const double *row = ph->B + (size_t)nu * n;
         for (int k = 0; k < n; k++) out[(size_t)nu * n + k] += sgn * s * x[nu] * row[k];
-        out[(size_t)nu * n + nu] += sgn * (1 + s * bphi_row(ph, x, nu));
+        out[(size_t)nu * n + nu] += sgn * (1 + s * w[nu]);
       }
     }
   }
@@ -250,14 +252,18 @@ int sc_pressure_init(sc_pressure *p, const sc_physics *phys, int cells) {
   p->phys = phys;
   p->bscale = NULL;
   p->cell = malloc((size_t)cells * phys->n * sizeof *p->cell);
+  p->BT = malloc((size_t)phys->n * phys->n * sizeof *p->BT);
   if (p->partition) p->work = malloc((4 + (size_t)phys->n) * phys->n * sizeof *p->work);
-  return p->cell && (!p->partition || p->work) ? 0 : -1;
+  if (!p->cell || !p->BT || (p->partition && !p->work)) return -1;
+  sc_bmatrix_transpose(phys->n, phys->B, 0, p->BT);
+  return 0;
 }
 
 void sc_pressure_free(sc_pressure *p) {
   free(p->cell);
+  free(p->BT);
   free(p->work);
-  p->cell = p->work = NULL;
+  p->cell = p->BT = p->work = NULL;
 }
 
 sc_diffusive_term sc_pressure_term(sc_pressure *p, int thesis) {

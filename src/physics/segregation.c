@@ -12,6 +12,7 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "bmatrix.h"
 #include "config/config.h"
 
 static void bphi(const sc_physics *ph, const double *phi, double *Bphi) {
@@ -63,14 +64,31 @@ double sc_pairwise_field_bound(const sc_physics *ph, const double *phi, double *
   return field_from(ph, phi, Bphi, sq);
 }
 
+/* field_from by columns: the same sums in the same order (see
+ * sc_bmatrix_times), with |B|^T kept by sc_pairwise_init */
+static double field_by_columns(const sc_pairwise *p, const double *phi, const double *Bphi, double *sq) {
+  const sc_physics *ph = p->phys;
+  const int n = ph->n;
+  double *a = sq + n;
+  for (int mu = 0; mu < n; mu++) sq[mu] = sqrt(phi[mu] > 0 ? phi[mu] : 0);
+  sc_bmatrix_times(n, n, p->absBT, sq, a);
+  double wmax = 0, anorm = 0;
+  for (int nu = 0; nu < n; nu++) {
+    const double r = a[nu] * sq[nu];
+    if (fabs(Bphi[nu]) > wmax) wmax = fabs(Bphi[nu]);
+    if (r > anorm) anorm = r;
+  }
+  return sqrt(wmax * wmax + anorm * anorm) / ph->C;
+}
+
 static double pairwise_flux_speed(void *self, const double *phi, double *g) {
   sc_pairwise *p = self;
   const sc_physics *ph = p->phys;
   const double ic = 1 / ph->C;
-  bphi(ph, phi, p->Bphi);
+  sc_bmatrix_times(ph->n, ph->n, p->BT, phi, p->Bphi);
   for (int nu = 0; nu < ph->m; nu++) g[nu] = ic * phi[nu] * p->Bphi[nu];
   switch (p->mode) {
-    case SC_SPEED_FIELD: return field_from(ph, phi, p->Bphi, p->Bphi + ph->n);
+    case SC_SPEED_FIELD: return field_by_columns(p, phi, p->Bphi, p->Bphi + ph->n);
     case SC_SPEED_GERSHGORIN:
       jacobian_from(ph, phi, p->Bphi, p->J);
       return sc_gershgorin_bound(ph->m, p->J);
@@ -87,20 +105,27 @@ int sc_pairwise_init(sc_pairwise *p, const sc_physics *phys, int mode) {
   p->reduced.m = phys->n - 1;
   p->mode = mode;
   p->J = malloc((size_t)m * m * sizeof *p->J);
-  p->Bphi = malloc(2 * (size_t)phys->n * sizeof *p->Bphi);
+  p->Bphi = malloc(3 * (size_t)phys->n * sizeof *p->Bphi);
+  p->BT = malloc(2 * (size_t)phys->n * phys->n * sizeof *p->BT);
   p->eig = mode == SC_SPEED_EIGEN ? sc_eigen_work_new(phys->n - 1) : NULL;
-  if (!p->J || !p->Bphi || (mode == SC_SPEED_EIGEN && !p->eig)) {
+  if (!p->J || !p->Bphi || !p->BT || (mode == SC_SPEED_EIGEN && !p->eig)) {
     sc_pairwise_free(p);
     return -1;
   }
+  double *absBT = p->BT + (size_t)phys->n * phys->n;
+  sc_bmatrix_transpose(phys->n, phys->B, 0, p->BT);
+  sc_bmatrix_transpose(phys->n, phys->B, 1, absBT);
+  p->absBT = absBT;
   return 0;
 }
 
 void sc_pairwise_free(sc_pairwise *p) {
   free(p->J);
   free(p->Bphi);
+  free(p->BT);
   sc_eigen_work_free(p->eig);
-  p->J = p->Bphi = NULL;
+  p->J = p->Bphi = p->BT = NULL;
+  p->absBT = NULL;
   p->eig = NULL;
 }
 

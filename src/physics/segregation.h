@@ -10,7 +10,9 @@ typedef struct sc_pairwise {
   const sc_physics *phys;
   sc_physics reduced; /* the same with m = n - 1: the exact speed's Jacobian */
   int mode;           /* sc_local_speed */
-  double *J, *Bphi;   /* workspace: m x m Jacobian; B phi and sqrt(phi), n each */
+  double *J, *Bphi;   /* workspace: m x m Jacobian; B phi, sqrt(phi) and |B| sqrt(phi), n each */
+  double *BT;         /* B^T, then |B|^T (absBT): the columns the flux and the field bound sum over */
+  const double *absBT;
   sc_eigen_work *eig;
 } sc_pairwise;
 
