@@ -46,7 +46,7 @@ struct sc_integrator {
 };
 
 /* KLU for it->A (imex): SUNDIALS' KLU solver with KLU's row scaling and
- * input check off (see sparse.c). NULL on failure. */
+ * input check off, in the natural order (see sparse.c). NULL on failure. */
 SUNLinearSolver sc_sparse_klu(sc_integrator *it);
 
 /* Builds it->A (pattern only) and it->blocks for half width w. 0 or -1. */

@@ -62,10 +62,22 @@ void sc_sparse_fill(sc_integrator *it) { fill(it, 1, 0); }
  * over the matrix at every refactorisation and a multiply in every solve,
  * 5-6 % of an imex run; outputs moved by rounding only. bdf keeps it: there
  * the rounding alone moved CVODE's steps either way (docs/performance.md,
- * "imex: KLU without row scaling"). */
+ * "imex: KLU without row scaling").
+ * And in the natural order (ordering 2 without a given permutation): the
+ * cell-major numbering is already a band of one cell's blocks each side
+ * (block-diagonal over the columns of a 2D grid), whose LU fills nothing
+ * outside it. COLAMD's order (SUNDIALS' default) filled 0.8 % more, cost
+ * 1 % of a run to find, and made each refactorisation 1.8 % and each solve
+ * 0.8 % dearer (docs/performance.md, "imex: KLU in the natural order"). */
 SUNLinearSolver sc_sparse_klu(sc_integrator *it) {
   SUNLinearSolver LS = SUNLinSol_KLU(it->y, it->A, it->ctx);
-  if (LS) SUNLinSol_KLUGetCommon(LS)->scale = -1;
+  if (LS) {
+    SUNLinSol_KLUGetCommon(LS)->scale = -1;
+    if (SUNLinSol_KLUSetOrdering(LS, 2)) {
+      SUNLinSolFree(LS);
+      return NULL;
+    }
+  }
   return LS;
 }
 
