@@ -19,6 +19,11 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 option(SEGCRUSH_WERROR "treat warnings as errors (CI)" OFF)
 add_compile_options(-Wall -Wextra)
+# No fused multiply-adds: the same sums round the same on every target
+# (gcc's -std=c11 already forbids them, clang's default would fuse within an
+# expression wherever the target has FMA), which the vectorised products of
+# B (src/physics/bmatrix.h) rely on to keep the bits of row-by-row sums.
+add_compile_options(-ffp-contract=off)
 if(SEGCRUSH_WERROR)
   add_compile_options(-Werror)
 endif()

@@ -7,7 +7,8 @@
 
 typedef struct sc_pressure {
   const sc_physics *phys;
-  double *cell; /* per-cell (B phi)_nu of the block add_flux is given, (block + 1) x n */
+  double *cell; /* per-cell (B phi)_nu of the block add_flux is given, (block + 1) x n;
+                 * the total form's Jacobian uses its first n as scratch */
   double *BT;   /* B^T, whose columns cell_bphi sums over */
   const double *bscale; /* shear-rate B: the factor of B at face i+1/2 in bscale[i + 1]; NULL: 1 */
   /* a stress partition of the scene's own (total form only), set before
