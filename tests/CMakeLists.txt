@@ -2,7 +2,7 @@ add_library(sc_test_support STATIC support.c)
 target_include_directories(sc_test_support PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sc_test_support PUBLIC segcrush_core)
 
-foreach(t shortest expr bmatrix speed heun_parity invariants logistic failure jacobian ark_order step_control netcdf parity_closed_form pressure_steady shock breakage rates triggers timeloop tribreak shearbox checkpoint stability nvector_ops erk_sum)
+foreach(t shortest expr bmatrix speed heun_parity invariants logistic failure jacobian ark_order step_control netcdf parity_closed_form pressure_steady shock breakage rates triggers timeloop tribreak shearbox checkpoint stability nvector_ops sparse erk_sum)
   add_executable(test_${t} test_${t}.c)
   target_link_libraries(test_${t} PRIVATE sc_test_support)
   add_test(NAME ${t} COMMAND test_${t} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -30,6 +30,7 @@ struct sc_integrator {
   SUNNonlinearSolver NLS; /* imex: our Newton solver, for its convergence test */
   double nls_crate, nls_delp; /* that test's rate and last correction norm, within one stage */
   int w;
+  int rows;            /* it->A in compressed rows (imex), else columns */
   double *blocks;      /* nz x (2w+1) x m x m */
   double *fd_y, *fd_f, *fd_f0; /* finite-difference work (bdf), one allocation */
   long fd_evals;       /* explicit-part evaluations made for the Jacobian */
@@ -49,7 +50,8 @@ struct sc_integrator {
  * input check off, in the natural order (see sparse.c). NULL on failure. */
 SUNLinearSolver sc_sparse_klu(sc_integrator *it);
 
-/* Builds it->A (pattern only) and it->blocks for half width w. 0 or -1. */
+/* Builds it->A (pattern only; by rows if it->rows is set, else by columns)
+ * and it->blocks for half width w. 0 or -1. */
 int sc_sparse_create(sc_integrator *it, int w);
 /* Copies it->blocks into the values of it->A (same pattern every time, so
  * that KLU can reuse its symbolic analysis). */

@@ -249,6 +249,7 @@ int sc_integrator_create(const sc_integrator_config *cfg, const sc_ode *ode, dou
     /* without diffusive terms the scene has no implicit part: the explicit table alone */
     CHECK(ARKStepSetTableNum(it->mem, imex ? itable : ARKODE_DIRK_NONE, etable), "ARKStepSetTableNum");
     if (imex) {
+      it->rows = 1; /* KLU then solves with the transposed factors: sparse.c */
       CHECK(sc_sparse_create(it, 1), "allocating the sparse Jacobian");
       it->LS = sc_sparse_klu(it);
       CHECK(it->LS == NULL, "SUNLinSol_KLU");

@@ -1,6 +1,16 @@
-/* The Newton matrix in compressed sparse columns: all entries of the blocks
- * of cells i, j with |i - j| <= w, structural zeros included, so the pattern
- * never changes and KLU keeps its symbolic factorisation.
+/* The Newton matrix, compressed by columns (bdf) or by rows (imex): all
+ * entries of the blocks of cells i, j with |i - j| <= w, structural zeros
+ * included, so the pattern never changes and KLU keeps its symbolic
+ * factorisation.
+ *
+ * Rows for imex: SUNDIALS' KLU then factors the transpose and solves with
+ * klu_tsolve, whose triangular solves gather along the factors' columns
+ * where klu_solve scatters into the right-hand side: 26 % fewer
+ * instructions a solve on these factors; and the blocks, stored row by row,
+ * are copied in runs of m (docs/performance.md, "imex: the Newton matrix
+ * by rows"). bdf keeps columns: the rounding of the other factors alone
+ * moved CVODE's steps by up to 13 %, and its error 30x at one rung, at
+ * CVODE's own Newton coefficient.
  *
  * It is written straight from the Jacobian blocks, I - gamma J in one pass
  * (sc_sparse_fill_newton, called from the linear-system functions of ARKODE
@@ -20,7 +30,7 @@ int sc_sparse_create(sc_integrator *it, int w) {
     nnz += (long)(hi - lo + 1) * m * m;
   }
   it->w = w;
-  it->A = SUNSparseMatrix(it->neq, it->neq, nnz, CSC_MAT, it->ctx);
+  it->A = SUNSparseMatrix(it->neq, it->neq, nnz, it->rows ? CSR_MAT : CSC_MAT, it->ctx);
   it->blocks = calloc((size_t)nz * width * m * m, sizeof *it->blocks);
   if (!it->A || !it->blocks) return -1;
   sc_sparse_fill(it);
@@ -54,7 +64,37 @@ static void fill(sc_integrator *it, double cj, double d) {
   colptr[it->neq] = k;
 }
 
-void sc_sparse_fill(sc_integrator *it) { fill(it, 1, 0); }
+/* The same matrix in compressed rows: a row of the blocks is contiguous,
+ * so the values are copied in runs of m. */
+static void fill_rows(sc_integrator *it, double cj, double d) {
+  const int nz = it->ode.ncells, m = it->ode.m, w = it->w, width = 2 * w + 1;
+  const size_t mm = (size_t)m * m;
+  sunindextype *restrict rowptr = SUNSparseMatrix_IndexPointers(it->A);
+  sunindextype *restrict colval = SUNSparseMatrix_IndexValues(it->A);
+  sunrealtype *restrict val = SUNSparseMatrix_Data(it->A);
+  long k = 0;
+  for (int i = 0; i < nz; i++) {
+    const int lo = i - w < 0 ? 0 : i - w, hi = i + w >= nz ? nz - 1 : i + w;
+    for (int r = 0; r < m; r++) {
+      rowptr[(long)i * m + r] = k;
+      for (int j = lo; j <= hi; j++) {
+        const double *restrict blk = it->blocks + ((size_t)i * width + (size_t)(j - i + w)) * mm + (size_t)r * m;
+        for (int col = 0; col < m; col++) {
+          colval[k + col] = (long)j * m + col;
+          val[k + col] = cj * blk[col];
+        }
+        if (i == j) val[k + r] += d;
+        k += m;
+      }
+    }
+  }
+  rowptr[it->neq] = k;
+}
+
+void sc_sparse_fill(sc_integrator *it) {
+  if (it->rows) fill_rows(it, 1, 0);
+  else fill(it, 1, 0);
+}
 
 /* KLU without its row scaling, for imex: scale -1 is no scaling and no
  * check of the input pattern, which fill writes the same at every update
@@ -81,4 +121,7 @@ SUNLinearSolver sc_sparse_klu(sc_integrator *it) {
   return LS;
 }
 
-void sc_sparse_fill_newton(sc_integrator *it, double gamma) { fill(it, -gamma, 1); }
+void sc_sparse_fill_newton(sc_integrator *it, double gamma) {
+  if (it->rows) fill_rows(it, -gamma, 1);
+  else fill(it, -gamma, 1);
+}
