@@ -34,12 +34,23 @@ static void check_layout(int nz, int m, int w, int rows, double gamma) {
   const int width = 2 * w + 1, n = nz * m;
   const size_t mm = (size_t)m * m;
   sc_integrator *it = calloc(1, sizeof *it);
-  EXPECT(it && SUNContext_Create(SC_SUN_COMM, &it->ctx) == 0, "context");
+  if (!it || SUNContext_Create(SC_SUN_COMM, &it->ctx) != 0) {
+    EXPECT(0, "a SUNDIALS context");
+    free(it);
+    return;
+  }
   it->ode.ncells = nz;
   it->ode.m = m;
   it->neq = n;
   it->rows = rows;
-  EXPECT(sc_sparse_create(it, w) == 0, "sc_sparse_create nz=%d m=%d w=%d", nz, m, w);
+  if (sc_sparse_create(it, w) != 0) {
+    EXPECT(0, "sc_sparse_create nz=%d m=%d w=%d", nz, m, w);
+    if (it->A) SUNMatDestroy(it->A);
+    free(it->blocks);
+    SUNContext_Free(&it->ctx);
+    free(it);
+    return;
+  }
   EXPECT(SUNSparseMatrix_SparseType(it->A) == (rows ? CSR_MAT : CSC_MAT), "layout");
   for (size_t k = 0; k < (size_t)nz * width * mm; k++) it->blocks[k] = 4 * rnd();
   sc_sparse_fill_newton(it, gamma);
@@ -74,8 +85,9 @@ static void check_layout(int nz, int m, int w, int rows, double gamma) {
   it->y = x; /* the template vector sc_sparse_klu hands to SUNDIALS */
   for (int k = 0; k < n; k++) NV_Ith_S(b, k) = rnd();
   SUNLinearSolver LS = rows ? sc_sparse_klu(it) : SUNLinSol_KLU(x, it->A, it->ctx);
-  EXPECT(LS && SUNLinSolInitialize(LS) == 0 && SUNLinSolSetup(LS, it->A) == 0, "KLU setup");
-  EXPECT(SUNLinSolSolve(LS, it->A, x, b, 0) == 0, "KLU solve");
+  const int solved = LS && SUNLinSolInitialize(LS) == 0 && SUNLinSolSetup(LS, it->A) == 0 &&
+                     SUNLinSolSolve(LS, it->A, x, b, 0) == 0;
+  EXPECT(solved, "KLU setup and solve, %s layout", rows ? "row" : "column");
   /* the residual with the matrix written here from the blocks */
   double res = 0, xmax = 0;
   for (int r = 0; r < n; r++) {
@@ -86,7 +98,7 @@ static void check_layout(int nz, int m, int w, int rows, double gamma) {
   }
   EXPECT(res <= 1e-12 * (1 + xmax), "%s layout, nz=%d m=%d w=%d: residual of KLU's solution %.3g (max |x| %.3g)",
          rows ? "row" : "column", nz, m, w, res, xmax);
-  SUNLinSolFree(LS);
+  if (LS) SUNLinSolFree(LS);
   N_VDestroy(x);
   N_VDestroy(b);
   free(M);

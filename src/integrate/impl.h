@@ -25,7 +25,7 @@ struct sc_integrator {
   N_Vector y;
   void *mem;           /* ARKStep or CVODE memory */
   int is_cvode;
-  SUNMatrix A;         /* CSC, fixed pattern: banded blocks of half width w */
+  SUNMatrix A;         /* CSR (imex) or CSC (bdf), fixed pattern: banded blocks of half width w */
   SUNLinearSolver LS;
   SUNNonlinearSolver NLS; /* imex: our Newton solver, for its convergence test */
   double nls_crate, nls_delp; /* that test's rate and last correction norm, within one stage */

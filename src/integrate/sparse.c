@@ -97,8 +97,8 @@ void sc_sparse_fill(sc_integrator *it) {
 }
 
 /* KLU without its row scaling, for imex: scale -1 is no scaling and no
- * check of the input pattern, which fill writes the same at every update
- * (columns in order, rows ascending within each). The scaling was a pass
+ * check of the input pattern, which fill_rows writes the same at every
+ * update (rows in order, columns ascending within each). The scaling was a pass
  * over the matrix at every refactorisation and a multiply in every solve,
  * 5-6 % of an imex run; outputs moved by rounding only. bdf keeps it: there
  * the rounding alone moved CVODE's steps either way (docs/performance.md,

@@ -262,7 +262,7 @@ static sc_status check_map(sc_read_ctx *c, sc_ynode *map, const char *path, cons
 /* Bytes per cell as measured (docs/performance.md, 10 species: heun 800,
  * imex 17.2 k, bdf 24.9 k) and scaled with the species: the explicit
  * methods' vectors grow as n, the implicit ones' dense Jacobian blocks,
- * CSC matrix and KLU factors as n^2. A little above the measurements.
+ * sparse matrix and KLU factors as n^2. A little above the measurements.
  * heun: the 8 of ARKStep's 14 state vectors that a fixed explicit step
  * writes (the other 6 only reserve address space), the operator's full
  * states and the scene's initial state: 64 m + 16 n <= 80 n bytes. */
