@@ -97,7 +97,7 @@ static result run(const char *form, const char *speed, int repeat) {
         for (long j = 0; j < calls; j++) {
           const double *phi = last + (size_t)(j % c->nz) * c->n;
           if (!strcmp(speed, "field")) {
-            sink += sc_pairwise_field_bound(&op.phys, phi, work);
+            sink += sc_pairwise_field_bound(&op.pairwise, phi, work);
           } else {
             sc_pairwise_jacobian(js, phi, work, J);
             sink += !strcmp(speed, "eigen") ? sc_spectral_radius(w, J) : sc_gershgorin_bound(js->m, J);

@@ -42,31 +42,11 @@ void sc_pairwise_jacobian(const sc_physics *ph, const double *phi, double *Bphi,
   jacobian_from(ph, phi, Bphi, J);
 }
 
-/* w = B phi (given), A = diag(sqrt phi) B diag(sqrt phi); |lambda|^2 <= max w^2 + ||A||_1^2 */
-static double field_from(const sc_physics *ph, const double *phi, const double *Bphi, double *sq) {
-  const int n = ph->n;
-  for (int mu = 0; mu < n; mu++) sq[mu] = sqrt(fmax(phi[mu], 0));
-  double wmax = 0, anorm = 0;
-  for (int nu = 0; nu < n; nu++) {
-    const double *row = ph->B + (size_t)nu * n;
-    double a = 0;
-    for (int mu = 0; mu < n; mu++) a += fabs(row[mu]) * sq[mu];
-    a *= sq[nu];
-    if (fabs(Bphi[nu]) > wmax) wmax = fabs(Bphi[nu]);
-    if (a > anorm) anorm = a;
-  }
-  return sqrt(wmax * wmax + anorm * anorm) / ph->C;
-}
-
-double sc_pairwise_field_bound(const sc_physics *ph, const double *phi, double *work) {
-  double *Bphi = work, *sq = work + ph->n;
-  bphi(ph, phi, Bphi);
-  return field_from(ph, phi, Bphi, sq);
-}
-
-/* field_from by columns: the same sums in the same order (see
- * sc_bmatrix_times), with |B|^T kept by sc_pairwise_init */
-static double field_by_columns(const sc_pairwise *p, const double *phi, const double *Bphi, double *sq) {
+/* w = B phi (given), A = diag(sqrt phi) B diag(sqrt phi); |lambda|^2 <= max w^2 + ||A||_1^2.
+ * The row sums of |A| by the columns of |B| (|B|^T, kept by sc_pairwise_init):
+ * the same sums in the same order as row by row (sc_bmatrix_times). sq
+ * holds 2n: sqrt(phi), then |B| sqrt(phi). */
+static double field_from(const sc_pairwise *p, const double *phi, const double *Bphi, double *sq) {
   const sc_physics *ph = p->phys;
   const int n = ph->n;
   double *a = sq + n;
@@ -81,6 +61,11 @@ static double field_by_columns(const sc_pairwise *p, const double *phi, const do
   return sqrt(wmax * wmax + anorm * anorm) / ph->C;
 }
 
+double sc_pairwise_field_bound(const sc_pairwise *p, const double *phi, double *work) {
+  sc_bmatrix_times(p->phys->n, p->phys->n, p->BT, phi, work);
+  return field_from(p, phi, work, work + p->phys->n);
+}
+
 static double pairwise_flux_speed(void *self, const double *phi, double *g) {
   sc_pairwise *p = self;
   const sc_physics *ph = p->phys;
@@ -88,7 +73,7 @@ static double pairwise_flux_speed(void *self, const double *phi, double *g) {
   sc_bmatrix_times(ph->n, ph->n, p->BT, phi, p->Bphi);
   for (int nu = 0; nu < ph->m; nu++) g[nu] = ic * phi[nu] * p->Bphi[nu];
   switch (p->mode) {
-    case SC_SPEED_FIELD: return field_by_columns(p, phi, p->Bphi, p->Bphi + ph->n);
+    case SC_SPEED_FIELD: return field_from(p, phi, p->Bphi, p->Bphi + ph->n);
     case SC_SPEED_GERSHGORIN:
       jacobian_from(ph, phi, p->Bphi, p->J);
       return sc_gershgorin_bound(ph->m, p->J);

@@ -25,8 +25,9 @@ sc_convective_term sc_pairwise_term(sc_pairwise *p);
  * (1/C)(diag(B phi) + diag(phi) B); for m = n - 1 the reduced one with
  * phi_n = 1 - sum (model.md section 5 step 3). Column-major J[col*m + row]. */
 void sc_pairwise_jacobian(const sc_physics *phys, const double *phi, double *Bphi, double *J);
-/* The field-of-values bound sqrt(max w^2 + ||A||_1^2) of model.md section 5;
- * work holds 2n doubles. */
-double sc_pairwise_field_bound(const sc_physics *phys, const double *phi, double *work);
+/* The field-of-values bound sqrt(max w^2 + ||A||_1^2) of model.md section 5,
+ * the one pairwise_flux_speed returns for SC_SPEED_FIELD; work holds 3n
+ * doubles. */
+double sc_pairwise_field_bound(const sc_pairwise *p, const double *phi, double *work);
 
 #endif
