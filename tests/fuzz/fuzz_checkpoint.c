@@ -8,7 +8,12 @@
  * damaged file with HDF5, which crashes or hangs on some damaged files:
  * it runs in a child with a time limit, and an input HDF5 cannot take is
  * skipped (the whole-file CRC-32 keeps such files from HDF5 in segcrush).
+ * The limit is the parent's: it kills a child still running after
+ * SEAL_SECONDS. (An alarm in the child does not do it, as the child
+ * inherits libFuzzer's SIGALRM handler, which ignores an alarm before
+ * libFuzzer's own -timeout.)
  * A successful read is checked for the shapes it promises. docs/fuzzing.md. */
+#include <errno.h>
 #include <signal.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -16,6 +21,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <sanitizer/common_interface_defs.h>
@@ -79,6 +85,30 @@ static void read_and_check(void) {
 
 static void child_died(void) { _exit(3); }
 
+enum { SEAL_SECONDS = 5 };
+
+/* the child's status, or -1 after killing it at the limit */
+static int wait_or_kill(pid_t pid) {
+  const struct timespec pause = {0, 1000000}; /* 1 ms */
+  struct timespec start, now;
+  clock_gettime(CLOCK_MONOTONIC, &start);
+  for (;;) {
+    int status = 0;
+    const pid_t r = waitpid(pid, &status, WNOHANG);
+    if (r == pid) return status;
+    if (r < 0 && errno != EINTR) return -1;
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    if ((double)(now.tv_sec - start.tv_sec) + 1e-9 * (double)(now.tv_nsec - start.tv_nsec) >= SEAL_SECONDS) {
+      fprintf(stderr, "fuzz_checkpoint: sealing ran over %d s (HDF5 hangs on this input): skipped\n", SEAL_SECONDS);
+      kill(pid, SIGKILL);
+      while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+      }
+      return -1;
+    }
+    nanosleep(&pause, NULL);
+  }
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   if (fd < 0) open_file();
   if (ftruncate(fd, 0) || (size && pwrite(fd, data, size, 0) != (ssize_t)size)) abort();
@@ -89,13 +119,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   if (pid == 0) {
     /* HDF5 crashing here is HDF5's, and not a finding: no crash file */
     __sanitizer_set_death_callback(child_died);
-    alarm(10);
     char err[2048];
     _exit(sc_checkpoint_seal(path, 1, err, sizeof err) ? 1 : 0);
   }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-  }
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) read_and_check();
+  const int status = wait_or_kill(pid);
+  if (status >= 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0) read_and_check();
   return 0;
 }
