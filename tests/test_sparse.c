@@ -3,8 +3,10 @@
  * solves through its transposed factors). Each entry of each layout must be
  * the entry computed here from the Jacobian blocks, bit for bit, and KLU
  * through SUNDIALS must solve (I - gamma J) x = b with either: the residual
- * is taken with the matrix written here. A transposed block, a misplaced diagonal
- * or a row layout solved as if it were columns fails. */
+ * is taken with the matrix written here. Each layout is filled twice, the
+ * second time after SUNMatZero, which clears the index arrays as well. A
+ * transposed block, a misplaced diagonal, a row layout solved as if it were
+ * columns, or a pattern not rewritten after SUNMatZero fails. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -30,33 +32,14 @@ static double entry(SUNMatrix A, long row, long col) {
   return 0;
 }
 
-static void check_layout(int nz, int m, int w, int rows, double gamma) {
+/* every entry of it->A against the blocks (block (i, j) at
+ * blocks[(i*width + j-i+w)*mm], row-major), after new blocks and a fill;
+ * M: the n x n matrix computed here */
+static void check_entries(sc_integrator *it, int nz, int m, int w, int rows, double gamma, double *M) {
   const int width = 2 * w + 1, n = nz * m;
   const size_t mm = (size_t)m * m;
-  sc_integrator *it = calloc(1, sizeof *it);
-  if (!it || SUNContext_Create(SC_SUN_COMM, &it->ctx) != 0) {
-    EXPECT(0, "a SUNDIALS context");
-    free(it);
-    return;
-  }
-  it->ode.ncells = nz;
-  it->ode.m = m;
-  it->neq = n;
-  it->rows = rows;
-  if (sc_sparse_create(it, w) != 0) {
-    EXPECT(0, "sc_sparse_create nz=%d m=%d w=%d", nz, m, w);
-    if (it->A) SUNMatDestroy(it->A);
-    free(it->blocks);
-    SUNContext_Free(&it->ctx);
-    free(it);
-    return;
-  }
-  EXPECT(SUNSparseMatrix_SparseType(it->A) == (rows ? CSR_MAT : CSC_MAT), "layout");
   for (size_t k = 0; k < (size_t)nz * width * mm; k++) it->blocks[k] = 4 * rnd();
   sc_sparse_fill_newton(it, gamma);
-
-  /* every entry against the blocks: block (i, j) at blocks[(i*width + j-i+w)*mm], row-major */
-  double *M = calloc((size_t)n * n, sizeof *M);
   int bad = 0;
   for (int i = 0; i < nz; i++)
     for (int j = 0; j < nz; j++)
@@ -79,6 +62,39 @@ static void check_layout(int nz, int m, int w, int rows, double gamma) {
   long nnz = 0;
   for (int i = 0; i < nz; i++) nnz += (long)((i + w < nz ? i + w : nz - 1) - (i - w > 0 ? i - w : 0) + 1) * (long)mm;
   EXPECT(ptr[n] == nnz, "%ld entries stored, the band of blocks has %ld", (long)ptr[n], nnz);
+}
+
+static void check_layout(int nz, int m, int w, int rows, double gamma) {
+  const int n = nz * m;
+  sc_integrator *it = calloc(1, sizeof *it);
+  if (!it || SUNContext_Create(SC_SUN_COMM, &it->ctx) != 0) {
+    EXPECT(0, "a SUNDIALS context");
+    free(it);
+    return;
+  }
+  it->ode.ncells = nz;
+  it->ode.m = m;
+  it->neq = n;
+  it->rows = rows;
+  if (sc_sparse_create(it, w) != 0) {
+    EXPECT(0, "sc_sparse_create nz=%d m=%d w=%d", nz, m, w);
+    if (it->A) SUNMatDestroy(it->A);
+    free(it->blocks);
+    SUNContext_Free(&it->ctx);
+    free(it);
+    return;
+  }
+  EXPECT(SUNSparseMatrix_SparseType(it->A) == (rows ? CSR_MAT : CSC_MAT), "layout");
+  double *M = calloc((size_t)n * n, sizeof *M);
+  /* twice: the second fill after SUNMatZero, which clears the pattern too
+   * (the row layout writes its pattern only where it is missing) */
+  for (int pass = 0; pass < 2; pass++) {
+    if (pass) {
+      SUNMatZero(it->A);
+      gamma *= 1.7;
+    }
+    check_entries(it, nz, m, w, rows, gamma, M);
+  }
 
   /* KLU through SUNDIALS, as the integrators call it */
   N_Vector x = N_VNew_Serial(n, it->ctx), b = N_VNew_Serial(n, it->ctx);

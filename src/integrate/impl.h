@@ -56,7 +56,9 @@ int sc_sparse_create(sc_integrator *it, int w);
 /* Copies it->blocks into the values of it->A (same pattern every time, so
  * that KLU can reuse its symbolic analysis). */
 void sc_sparse_fill(sc_integrator *it);
-/* Writes I - gamma J (J: it->blocks) into it->A, pattern and values. */
+/* Writes I - gamma J (J: it->blocks) into it->A: the values, and the
+ * pattern where it is not there (by rows: written at creation, and again
+ * only after a SUNMatZero; by columns: every time). */
 void sc_sparse_fill_newton(sc_integrator *it, double gamma);
 
 /* Installs the project's serial vector operations (nvector_ops.c) in v's ops

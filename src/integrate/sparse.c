@@ -22,6 +22,8 @@
 
 #include "impl.h"
 
+static void pattern_rows(sc_integrator *it);
+
 int sc_sparse_create(sc_integrator *it, int w) {
   const int nz = it->ode.ncells, m = it->ode.m, width = 2 * w + 1;
   long nnz = 0;
@@ -33,6 +35,7 @@ int sc_sparse_create(sc_integrator *it, int w) {
   it->A = SUNSparseMatrix(it->neq, it->neq, nnz, it->rows ? CSR_MAT : CSC_MAT, it->ctx);
   it->blocks = calloc((size_t)nz * width * m * m, sizeof *it->blocks);
   if (!it->A || !it->blocks) return -1;
+  if (it->rows) pattern_rows(it);
   sc_sparse_fill(it);
   return 0;
 }
@@ -64,31 +67,45 @@ static void fill(sc_integrator *it, double cj, double d) {
   colptr[it->neq] = k;
 }
 
-/* The same matrix in compressed rows: a row of the blocks is contiguous,
- * so the values are copied in runs of m. */
-static void fill_rows(sc_integrator *it, double cj, double d) {
-  const int nz = it->ode.ncells, m = it->ode.m, w = it->w, width = 2 * w + 1;
-  const size_t mm = (size_t)m * m;
+/* The pattern of the same matrix in compressed rows. It never changes, so
+ * fill_rows writes it only where it is not there: at the first fill, or
+ * after a SUNMatZero (which clears the index arrays too; SUNDIALS calls it
+ * only in its own linear-system function, which imex does not use). */
+static void pattern_rows(sc_integrator *it) {
+  const int nz = it->ode.ncells, m = it->ode.m, w = it->w;
   sunindextype *restrict rowptr = SUNSparseMatrix_IndexPointers(it->A);
   sunindextype *restrict colval = SUNSparseMatrix_IndexValues(it->A);
-  sunrealtype *restrict val = SUNSparseMatrix_Data(it->A);
   long k = 0;
   for (int i = 0; i < nz; i++) {
     const int lo = i - w < 0 ? 0 : i - w, hi = i + w >= nz ? nz - 1 : i + w;
     for (int r = 0; r < m; r++) {
       rowptr[(long)i * m + r] = k;
+      for (long col = (long)lo * m; col < (long)(hi + 1) * m; col++) colval[k++] = col;
+    }
+  }
+  rowptr[it->neq] = k;
+}
+
+/* The values by rows: a row of the blocks is contiguous, so they are
+ * copied in runs of m (the index arrays written once, above, halve what a
+ * fill writes). */
+static void fill_rows(sc_integrator *it, double cj, double d) {
+  const int nz = it->ode.ncells, m = it->ode.m, w = it->w, width = 2 * w + 1;
+  const size_t mm = (size_t)m * m;
+  if (SUNSparseMatrix_IndexPointers(it->A)[it->neq] != SUNSparseMatrix_NNZ(it->A)) pattern_rows(it);
+  sunrealtype *restrict val = SUNSparseMatrix_Data(it->A);
+  long k = 0;
+  for (int i = 0; i < nz; i++) {
+    const int lo = i - w < 0 ? 0 : i - w, hi = i + w >= nz ? nz - 1 : i + w;
+    for (int r = 0; r < m; r++) {
       for (int j = lo; j <= hi; j++) {
         const double *restrict blk = it->blocks + ((size_t)i * width + (size_t)(j - i + w)) * mm + (size_t)r * m;
-        for (int col = 0; col < m; col++) {
-          colval[k + col] = (long)j * m + col;
-          val[k + col] = cj * blk[col];
-        }
+        for (int col = 0; col < m; col++) val[k + col] = cj * blk[col];
         if (i == j) val[k + r] += d;
         k += m;
       }
     }
   }
-  rowptr[it->neq] = k;
 }
 
 void sc_sparse_fill(sc_integrator *it) {
@@ -97,8 +114,8 @@ void sc_sparse_fill(sc_integrator *it) {
 }
 
 /* KLU without its row scaling, for imex: scale -1 is no scaling and no
- * check of the input pattern, which fill_rows writes the same at every
- * update (rows in order, columns ascending within each). The scaling was a pass
+ * check of the input pattern, which stays the same at every update (rows
+ * in order, columns ascending within each). The scaling was a pass
  * over the matrix at every refactorisation and a multiply in every solve,
  * 5-6 % of an imex run; outputs moved by rounding only. bdf keeps it: there
  * the rounding alone moved CVODE's steps either way (docs/performance.md,
