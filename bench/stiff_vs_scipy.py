@@ -8,7 +8,8 @@ checked against segcrush's RHS by `scipy_column.py check`):
     one at rtol 1e-10, atol 1e-13, which bounds what the errors below can mean);
   * each solver (SciPy BDF through solve_ivp with the Jacobian sparsity;
     segcrush imex; segcrush bdf) over a tolerance ladder rtol = 1e-2 .. 1e-9,
-    atol = 1e-3 rtol for all three; err = max |phi - phi_ref| over every
+    once for each atol of --atols (`rel`: atol = 1e-3 rtol; a number: that
+    atol at every rung), the same for all three; err = max |phi - phi_ref| over every
     output time (every output_dt, t = 0 included), cell and species; wall
     time the min of --repeats runs (SciPy: solve_ivp in this process;
     segcrush: the `segcrush run ... --quiet` process as seen from here, and
@@ -16,13 +17,13 @@ checked against segcrush's RHS by `scipy_column.py check`):
     stops once two consecutive rungs are below the smallest target (tighter
     rungs cost more), unless --full;
   * for each target error (1e-4, 1e-6) the cheapest run of each solver
-    reaching it (by its in-process time) and the ratios SciPy / segcrush;
-    and the same for the cheapest rung from which every tighter rung run
-    reaches the target too (the error need not fall monotonically with rtol,
-    so the first can be a lucky rung).
+    reaching it (by its in-process time, over all its ladders) and the ratios
+    SciPy / segcrush; and the same for the cheapest rung from which every
+    tighter rung of its ladder reaches the target too (the error need not
+    fall monotonically with rtol, so the first can be a lucky rung).
 
 usage: bench/stiff_vs_scipy.py [SEGCRUSH] [--repeats 3] [--full] [--cases bi,ten400,ten200]
-                               [--solvers scipy,imex,bdf]
+                               [--solvers scipy,imex,bdf] [--atols rel,1e-9,1e-6,1e-5]
 SEGCRUSH defaults to build/segcrush (e.g. /work/main/build/segcrush for
 another build). Run from the repository root; uses /usr/bin/python3 with
 Debian's python3-scipy (scripts/install-deps).
@@ -49,10 +50,14 @@ CASES = {
     "ten400": ("cases/stiff/ten_P100_nz400.yaml", []),
     "ten200": ("cases/stiff/ten_P100_nz400.yaml", ["grid.nz=200"]),
 }
-# (rtol, atol) = (1e-k, 1e-(k+3)), written as decimal literals so that the
-# rtol 1e-9 rung is exactly the reference's setting
-LADDER = [(float(f"1e-{k}"), float(f"1e-{k + 3}")) for k in range(2, 10)]
 TARGETS = [1e-4, 1e-6]
+
+
+def ladder(atol_spec):
+    """The (rtol, atol) rungs: rtol = 1e-k, k = 2 .. 9, and atol = 1e-(k+3)
+    for `rel`, else the number given. Decimal literals, so that the rtol 1e-9
+    rung of `rel` is exactly the reference's setting."""
+    return [(float(f"1e-{k}"), float(f"1e-{k + 3}") if atol_spec == "rel" else float(atol_spec)) for k in range(2, 10)]
 
 
 def read_column(path, nz, n):
@@ -90,9 +95,9 @@ def err_max(a, ref):
     return float(np.max(np.abs(a - ref))) if a.shape == ref.shape else float("inf")
 
 
-def ladder_segcrush(sx, scene, sets, method, ref_t, ref, repeats, full):
+def ladder_segcrush(sx, scene, sets, method, ref_t, ref, repeats, full, atol_spec):
     rows = []
-    for rtol, atol in LADDER:
+    for rtol, atol in ladder(atol_spec):
         walls, inproc, res, summ = [], [], None, None
         for _ in range(repeats):
             r, w, s = sx.run(scene, sets, method, rtol, atol)
@@ -103,13 +108,14 @@ def ladder_segcrush(sx, scene, sets, method, ref_t, ref, repeats, full):
             walls.append(w)
             inproc.append(s.get("wall_seconds", float("nan")))
         if res is None:
-            rows.append({"solver": method, "rtol": rtol, "atol": atol, "failed": summ["reason"]})
+            rows.append({"solver": method, "atols": atol_spec, "rtol": rtol, "atol": atol, "failed": summ["reason"]})
             continue
         t, phi = res
         if not np.allclose(t, ref_t, rtol=0, atol=1e-12):
             raise RuntimeError(f"{method} rtol {rtol}: output times differ from the reference's")
         it = summ["integrator"]
-        rows.append({"solver": method, "rtol": rtol, "atol": atol, "err": err_max(phi, ref), "wall": min(inproc),
+        rows.append({"solver": method, "atols": atol_spec, "rtol": rtol, "atol": atol, "err": err_max(phi, ref),
+                     "wall": min(inproc),
                      "cli": min(walls), "steps": summ["steps"], "rhs": summ["rhs_evals"], "newton": it["newton_iters"],
                      "setups": it["linear_solver_setups"], "jac": it["jacobian_evals"],
                      "lu": it["klu_factorizations"]})
@@ -124,11 +130,11 @@ def settled(rows):
     return len(ok) == 2 and all(ok)
 
 
-def ladder_scipy(sc, ref_t, ref, repeats, full):
+def ladder_scipy(sc, ref_t, ref, repeats, full, atol_spec):
     rows = []
     if not np.allclose(sc["times"], ref_t, rtol=0, atol=1e-12):
         raise RuntimeError("scipy: the output times differ from the reference's")
-    for rtol, atol in LADDER:
+    for rtol, atol in ladder(atol_spec):
         walls, out, st = [], None, None
         try:
             steps = scipy_column.integrate(sc, rtol, atol, count_steps=True)[1]["steps"]  # untimed
@@ -136,9 +142,10 @@ def ladder_scipy(sc, ref_t, ref, repeats, full):
                 out, st = scipy_column.integrate(sc, rtol, atol)
                 walls.append(st["wall_s"])
         except RuntimeError as e:
-            rows.append({"solver": "scipy", "rtol": rtol, "atol": atol, "failed": str(e)})
+            rows.append({"solver": "scipy", "atols": atol_spec, "rtol": rtol, "atol": atol, "failed": str(e)})
             continue
-        rows.append({"solver": "scipy", "rtol": rtol, "atol": atol, "err": err_max(out, ref), "wall": min(walls),
+        rows.append({"solver": "scipy", "atols": atol_spec, "rtol": rtol, "atol": atol, "err": err_max(out, ref),
+                     "wall": min(walls),
                      "cli": None, "steps": steps, "rhs": st["rhs_states"], "newton": None, "setups": st["nlu"],
                      "jac": st["njev"], "lu": st["nlu"], "nfev": st["nfev"]})
         if not full and settled(rows):
@@ -168,13 +175,15 @@ def cheapest(rows, target):
 
 
 def robust(rows, target):
-    """The cheapest rung from which every tighter rung run reaches the target
-    too (errors need not fall monotonically with rtol)."""
+    """The cheapest rung from which every tighter rung of its ladder reaches
+    the target too (errors need not fall monotonically with rtol); the
+    cheapest such rung over the ladders."""
     ok = []
-    for r in reversed(rows):  # tightest first
-        if "failed" in r or r["err"] > target:
-            break
-        ok.append(r)
+    for spec in dict.fromkeys(r["atols"] for r in rows):
+        for r in reversed([r for r in rows if r["atols"] == spec]):  # tightest first
+            if "failed" in r or r["err"] > target:
+                break
+            ok.append(r)
     return min(ok, key=lambda r: r["wall"]) if ok else None
 
 
@@ -185,15 +194,27 @@ def main():
     ap.add_argument("--full", action="store_true", help="run every rung of every ladder")
     ap.add_argument("--cases", default="bi,ten400,ten200")
     ap.add_argument("--solvers", default="scipy,imex,bdf")
+    ap.add_argument("--atols", default="rel,1e-9,1e-6,1e-5",
+                    help="one rtol ladder per entry: rel (atol = 1e-3 rtol) or an atol for every rung")
     ap.add_argument("--dump", default=None, help="rhs_dump for the RHS check (default: beside SEGCRUSH, bench/rhs_dump)")
     a = ap.parse_args()
+    atol_specs = a.atols.split(",")
+    for spec in atol_specs:
+        if spec != "rel":
+            try:
+                if not float(spec) > 0:
+                    raise ValueError
+            except ValueError:
+                print(f"stiff_vs_scipy: --atols: {spec!r} is neither rel nor a positive number", file=sys.stderr)
+                return 2
     if not os.access(a.segcrush, os.X_OK):
         print(f"stiff_vs_scipy: {a.segcrush} is not an executable segcrush", file=sys.stderr)
         return 2
     version = subprocess.run([a.segcrush, "--version"], capture_output=True, text=True).stdout.strip()
     print(f"segcrush {a.segcrush} ({version}); numpy {np.__version__}, scipy {scipy.__version__}; "
           f"python {sys.version.split()[0]}")
-    print(f"atol = 1e-3 rtol for every solver; wall: min of {a.repeats}; load: {os.getloadavg()}")
+    print(f"atol ladders {', '.join('1e-3 rtol' if s == 'rel' else s for s in atol_specs)} for every solver; "
+          f"wall: min of {a.repeats}; load: {os.getloadavg()}")
     work = tempfile.mkdtemp(prefix="stiff_vs_scipy.")
     sx = Segcrush(a.segcrush, work)
     summary, solvers = [], a.solvers.split(",")
@@ -223,10 +244,13 @@ def main():
                 raise RuntimeError(f"{key}: segcrush's initial state differs from scipy_column's")
             print(f"  reference bdf rtol 1e-9 atol 1e-12: {s['steps']} steps, {s['wall_seconds']:.3f} s; "
                   f"max difference from rtol 1e-10: {err_max(r2[1], ref):.2e}")
-            rows = ladder_scipy(sc, ref_t, ref, a.repeats, a.full) if "scipy" in solvers else []
-            for method in ("imex", "bdf"):
-                if method in solvers:
-                    rows += ladder_segcrush(sx, scene, sets, method, ref_t, ref, a.repeats, a.full)
+            rows = []
+            for spec in atol_specs:
+                if "scipy" in solvers:
+                    rows += ladder_scipy(sc, ref_t, ref, a.repeats, a.full, spec)
+                for method in ("imex", "bdf"):
+                    if method in solvers:
+                        rows += ladder_segcrush(sx, scene, sets, method, ref_t, ref, a.repeats, a.full, spec)
             print_rows(rows)
             for target in TARGETS:
                 for pick, how in ((cheapest, "cheapest"), (robust, "robust")):
@@ -243,7 +267,7 @@ def main():
 
 
 def print_summary(summary, solvers):
-    print(f"{'case':<7} {'target':>6}  {'scipy':>17}  {'imex':>26}  {'bdf':>26}  {'scipy/imex':>16}  {'scipy/bdf':>16}")
+    print(f"{'case':<7} {'target':>6}  {'scipy':>23}  {'imex':>32}  {'bdf':>32}  {'scipy/imex':>16}  {'scipy/bdf':>16}")
     for key, target, best in summary:
         cells = []
         for k in ("scipy", "imex", "bdf"):
@@ -253,16 +277,16 @@ def print_summary(summary, solvers):
             elif b is None:
                 cells.append("not reached")
             elif k == "scipy":
-                cells.append(f"{b['wall']:.3f} s @{b['rtol']:.0e}")
+                cells.append(f"{b['wall']:.3f} s @{b['rtol']:.0e},{b['atol']:.0e}")
             else:
-                cells.append(f"{b['wall']:.3f} ({b['cli']:.3f}) s @{b['rtol']:.0e}")
+                cells.append(f"{b['wall']:.3f} ({b['cli']:.3f}) s @{b['rtol']:.0e},{b['atol']:.0e}")
         ratios = []
         for k in ("imex", "bdf"):
             if best["scipy"] and best[k]:
                 ratios.append(f"{best['scipy']['wall'] / best[k]['wall']:.1f}x ({best['scipy']['wall'] / best[k]['cli']:.1f}x)")
             else:
                 ratios.append("-")
-        print(f"{key:<7} {target:6.0e}  {cells[0]:>17}  {cells[1]:>26}  {cells[2]:>26}  {ratios[0]:>16}  {ratios[1]:>16}")
+        print(f"{key:<7} {target:6.0e}  {cells[0]:>23}  {cells[1]:>32}  {cells[2]:>32}  {ratios[0]:>16}  {ratios[1]:>16}")
 
 
 if __name__ == "__main__":
