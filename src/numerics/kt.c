@@ -518,17 +518,36 @@ static void column_jacobian(const sc_operator *op, int w, double *blocks) {
   const double idz = 1 / op->dz;
   for (int i = 0; i < nz; i++) {
     double *const cell = blocks + (size_t)i * width * mm;
-    double *lower = cell + (size_t)(w - 1) * mm;
-    double *diag = lower + mm, *upper = diag + mm;
+    double *restrict lower = cell + (size_t)(w - 1) * mm;
+    double *restrict diag = lower + mm, *restrict upper = diag + mm;
     if (w > 1) {
       memset(cell, 0, (size_t)(w - 1) * mm * sizeof *cell);
       memset(upper + mm, 0, (size_t)(w - 1) * mm * sizeof *cell);
     }
     /* the faces above (i + 1/2) and below (i - 1/2), where they exist */
-    const double *da = i + 1 < nz ? op->jac_da + (size_t)i * mm : NULL;
-    const double *db = i + 1 < nz ? op->jac_db + (size_t)i * mm : NULL;
-    const double *da0 = i > 0 ? op->jac_da + (size_t)(i - 1) * mm : NULL;
-    const double *db0 = i > 0 ? op->jac_db + (size_t)(i - 1) * mm : NULL;
+    const double *restrict da = i + 1 < nz ? op->jac_da + (size_t)i * mm : NULL;
+    const double *restrict db = i + 1 < nz ? op->jac_db + (size_t)i * mm : NULL;
+    const double *restrict da0 = i > 0 ? op->jac_da + (size_t)(i - 1) * mm : NULL;
+    const double *restrict db0 = i > 0 ? op->jac_db + (size_t)(i - 1) * mm : NULL;
+    if (da && da0) {
+      /* an interior cell: no test per entry, and two entries a pass, which
+       * gcc's -O2 vectorises (it leaves a loop of unknown length scalar) */
+      size_t e = 0;
+      for (; e + 2 <= mm; e += 2) {
+        diag[e] = da[e] * idz - db0[e] * idz;
+        diag[e + 1] = da[e + 1] * idz - db0[e + 1] * idz;
+        upper[e] = db[e] * idz;
+        upper[e + 1] = db[e + 1] * idz;
+        lower[e] = 0 - da0[e] * idz;
+        lower[e + 1] = 0 - da0[e + 1] * idz;
+      }
+      for (; e < mm; e++) {
+        diag[e] = da[e] * idz - db0[e] * idz;
+        upper[e] = db[e] * idz;
+        lower[e] = 0 - da0[e] * idz;
+      }
+      continue;
+    }
     for (size_t e = 0; e < mm; e++) {
       const double above = da ? da[e] * idz : 0;
       diag[e] = db0 ? above - db0[e] * idz : above;
