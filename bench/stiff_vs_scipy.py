@@ -9,7 +9,8 @@ checked against segcrush's RHS by `scipy_column.py check`):
   * each solver (SciPy BDF through solve_ivp with the Jacobian sparsity;
     segcrush imex; segcrush bdf) over a tolerance ladder rtol = 1e-2 .. 1e-9,
     once for each atol of --atols (`rel`: atol = 1e-3 rtol; a number: that
-    atol at every rung), the same for all three; err = max |phi - phi_ref| over every
+    atol at every rung; a setting two ladders share is run once), the same
+    for all three; err = max |phi - phi_ref| over every
     output time (every output_dt, t = 0 included), cell and species; wall
     time the min of --repeats runs (SciPy: solve_ivp in this process;
     segcrush: the `segcrush run ... --quiet` process as seen from here, and
@@ -31,6 +32,7 @@ Debian's python3-scipy (scripts/install-deps).
 
 import argparse
 import json
+import math
 import os
 import shutil
 import subprocess
@@ -95,9 +97,23 @@ def err_max(a, ref):
     return float(np.max(np.abs(a - ref))) if a.shape == ref.shape else float("inf")
 
 
-def ladder_segcrush(sx, scene, sets, method, ref_t, ref, repeats, full, atol_spec):
+def reuse(done, key, atol_spec, rows):
+    """A rung another ladder already ran (the same solver, rtol and atol) is
+    taken from it, not run again: the picks over all ladders then choose
+    among distinct settings, each measured once."""
+    if key not in done:
+        return False
+    rows.append(dict(done[key], atols=atol_spec))
+    return True
+
+
+def ladder_segcrush(sx, scene, sets, method, ref_t, ref, repeats, full, atol_spec, done):
     rows = []
     for rtol, atol in ladder(atol_spec):
+        if reuse(done, (method, rtol, atol), atol_spec, rows):
+            if not full and settled(rows):
+                break
+            continue
         walls, inproc, res, summ = [], [], None, None
         for _ in range(repeats):
             r, w, s = sx.run(scene, sets, method, rtol, atol)
@@ -119,6 +135,7 @@ def ladder_segcrush(sx, scene, sets, method, ref_t, ref, repeats, full, atol_spe
                      "cli": min(walls), "steps": summ["steps"], "rhs": summ["rhs_evals"], "newton": it["newton_iters"],
                      "setups": it["linear_solver_setups"], "jac": it["jacobian_evals"],
                      "lu": it["klu_factorizations"]})
+        done[(method, rtol, atol)] = rows[-1]
         if not full and settled(rows):
             break
     return rows
@@ -130,11 +147,15 @@ def settled(rows):
     return len(ok) == 2 and all(ok)
 
 
-def ladder_scipy(sc, ref_t, ref, repeats, full, atol_spec):
+def ladder_scipy(sc, ref_t, ref, repeats, full, atol_spec, done):
     rows = []
     if not np.allclose(sc["times"], ref_t, rtol=0, atol=1e-12):
         raise RuntimeError("scipy: the output times differ from the reference's")
     for rtol, atol in ladder(atol_spec):
+        if reuse(done, ("scipy", rtol, atol), atol_spec, rows):
+            if not full and settled(rows):
+                break
+            continue
         walls, out, st = [], None, None
         try:
             steps = scipy_column.integrate(sc, rtol, atol, count_steps=True)[1]["steps"]  # untimed
@@ -148,6 +169,7 @@ def ladder_scipy(sc, ref_t, ref, repeats, full, atol_spec):
                      "wall": min(walls),
                      "cli": None, "steps": steps, "rhs": st["rhs_states"], "newton": None, "setups": st["nlu"],
                      "jac": st["njev"], "lu": st["nlu"], "nfev": st["nfev"]})
+        done[("scipy", rtol, atol)] = rows[-1]
         if not full and settled(rows):
             break
     return rows
@@ -158,13 +180,13 @@ def fmt(v, spec):
 
 
 def print_rows(rows):
-    print(f"  {'solver':<6} {'rtol':>7} {'atol':>7} {'err_max':>10} {'wall_s':>8} {'cli_s':>7} {'steps':>6} "
-          f"{'rhs':>6} {'newton':>6} {'setups':>6} {'jac':>4} {'lu':>5}")
+    print(f"  {'solver':<6} {'ladder':>6} {'rtol':>7} {'atol':>7} {'err_max':>10} {'wall_s':>8} {'cli_s':>7} "
+          f"{'steps':>6} {'rhs':>6} {'newton':>6} {'setups':>6} {'jac':>4} {'lu':>5}")
     for r in rows:
         if "failed" in r:
-            print(f"  {r['solver']:<6} {r['rtol']:7.0e} {r['atol']:7.0e} failed: {r['failed']}")
+            print(f"  {r['solver']:<6} {r['atols']:>6} {r['rtol']:7.0e} {r['atol']:7.0e} failed: {r['failed']}")
             continue
-        print(f"  {r['solver']:<6} {r['rtol']:7.0e} {r['atol']:7.0e} {r['err']:10.3e} {r['wall']:8.4f} "
+        print(f"  {r['solver']:<6} {r['atols']:>6} {r['rtol']:7.0e} {r['atol']:7.0e} {r['err']:10.3e} {r['wall']:8.4f} "
               f"{fmt(r['cli'], '7.3f')} {fmt(r['steps'], '6d')} {r['rhs']:6d} {fmt(r['newton'], '6d')} "
               f"{r['setups']:6d} {r['jac']:4d} {r['lu']:5d}")
 
@@ -202,11 +224,14 @@ def main():
     for spec in atol_specs:
         if spec != "rel":
             try:
-                if not float(spec) > 0:
+                if not (math.isfinite(float(spec)) and float(spec) > 0):
                     raise ValueError
             except ValueError:
                 print(f"stiff_vs_scipy: --atols: {spec!r} is neither rel nor a positive number", file=sys.stderr)
                 return 2
+    if len(set(atol_specs)) != len(atol_specs):
+        print(f"stiff_vs_scipy: --atols: {a.atols!r} names a ladder twice", file=sys.stderr)
+        return 2
     if not os.access(a.segcrush, os.X_OK):
         print(f"stiff_vs_scipy: {a.segcrush} is not an executable segcrush", file=sys.stderr)
         return 2
@@ -244,13 +269,13 @@ def main():
                 raise RuntimeError(f"{key}: segcrush's initial state differs from scipy_column's")
             print(f"  reference bdf rtol 1e-9 atol 1e-12: {s['steps']} steps, {s['wall_seconds']:.3f} s; "
                   f"max difference from rtol 1e-10: {err_max(r2[1], ref):.2e}")
-            rows = []
+            rows, done = [], {}
             for spec in atol_specs:
                 if "scipy" in solvers:
-                    rows += ladder_scipy(sc, ref_t, ref, a.repeats, a.full, spec)
+                    rows += ladder_scipy(sc, ref_t, ref, a.repeats, a.full, spec, done)
                 for method in ("imex", "bdf"):
                     if method in solvers:
-                        rows += ladder_segcrush(sx, scene, sets, method, ref_t, ref, a.repeats, a.full, spec)
+                        rows += ladder_segcrush(sx, scene, sets, method, ref_t, ref, a.repeats, a.full, spec, done)
             print_rows(rows)
             for target in TARGETS:
                 for pick, how in ((cheapest, "cheapest"), (robust, "robust")):

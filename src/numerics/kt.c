@@ -531,7 +531,8 @@ static void column_jacobian(const sc_operator *op, int w, double *blocks) {
     const double *restrict db0 = i > 0 ? op->jac_db + (size_t)(i - 1) * mm : NULL;
     if (da && da0) {
       /* an interior cell: no test per entry, and two entries a pass, which
-       * gcc's -O2 vectorises (it leaves a loop of unknown length scalar) */
+       * gcc vectorises under the cost model CMakeLists.txt sets for this
+       * file (it left the loop by single entries scalar) */
       size_t e = 0;
       for (; e + 2 <= mm; e += 2) {
         diag[e] = da[e] * idz - db0[e] * idz;

@@ -20,6 +20,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -87,7 +88,9 @@ static void child_died(void) { _exit(3); }
 
 enum { SEAL_SECONDS = 5 };
 
-/* the child's status, or -1 after killing it at the limit */
+/* the child's status; -1 after killing it at the limit (or if it cannot
+ * be waited for). SEAL_SECONDS stays well below libFuzzer's -timeout (60 s
+ * in scripts/sanitize). */
 static int wait_or_kill(pid_t pid) {
   const struct timespec pause = {0, 1000000}; /* 1 ms */
   struct timespec start, now;
@@ -114,9 +117,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   if (ftruncate(fd, 0) || (size && pwrite(fd, data, size, 0) != (ssize_t)size)) abort();
   read_and_check();
   fflush(NULL);
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) return 0;
   if (pid == 0) {
+    /* a child hung in HDF5 must not outlive a parent that libFuzzer or CI
+     * stopped (it would hold the log's pipe open) */
+    if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() != parent) _exit(1);
     /* HDF5 crashing here is HDF5's, and not a finding: no crash file */
     __sanitizer_set_death_callback(child_died);
     char err[2048];
