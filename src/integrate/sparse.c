@@ -68,9 +68,10 @@ static void fill(sc_integrator *it, double cj, double d) {
 }
 
 /* The pattern of the same matrix in compressed rows. It never changes, so
- * fill_rows writes it only where it is not there: at the first fill, or
- * after a SUNMatZero (which clears the index arrays too; SUNDIALS calls it
- * only in its own linear-system function, which imex does not use). */
+ * it is written when the matrix is made, and by fill_rows again only where
+ * it is missing: after a SUNMatZero, which clears the index arrays too
+ * (SUNDIALS calls it only in its own linear-system function, which imex
+ * does not use). */
 static void pattern_rows(sc_integrator *it) {
   const int nz = it->ode.ncells, m = it->ode.m, w = it->w;
   sunindextype *restrict rowptr = SUNSparseMatrix_IndexPointers(it->A);
