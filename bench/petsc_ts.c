@@ -5,7 +5,9 @@
  * evaluations, Newton iterations, Jacobians, wall time (best of N) and the
  * max error over all outputs against bdf at rtol 1e-11. Then, for each
  * target error, the cheapest run of each method reaching it, and the ratios
- * PETSc / segcrush and TSBDF / segcrush bdf.
+ * PETSc / segcrush and TSBDF / segcrush bdf; and the same again for the
+ * cheapest run from which every tighter rung of its method reaches the
+ * target too (the robust pick: not a lucky rung).
  *   petsc_ts SCENE.yaml [options] [PETSc options]
  *   -sc_methods imex,imex_ark436,bdf  segcrush methods: METHOD[_TABLE][+KEY=VALUE...] (none: PETSc's alone)
  *   -sc_set KEY=VALUE,...             overrides for every segcrush run
@@ -339,15 +341,26 @@ static PetscErrorCode petsc_run(bench *b, const char *prefix, double rtol, const
   return 0;
 }
 
-static void summary(const row *rows, int nrows, double target) {
-  printf("\nmax error <= %g: the cheapest run of each method\n", target);
+/* Row i reaches the target; robust: so does every run of its label at a
+ * tighter rtol (the error need not fall with rtol, so the cheapest run
+ * reaching a target can be a lucky rung between two that miss it). */
+static int reaches(const row *rows, int nrows, int i, double target, int robust) {
+  if (!(rows[i].error <= target)) return 0;
+  for (int j = 0; robust && j < nrows; j++)
+    if (!strcmp(rows[j].label, rows[i].label) && rows[j].rtol < rows[i].rtol && !(rows[j].error <= target)) return 0;
+  return 1;
+}
+
+static void summary(const row *rows, int nrows, double target, int robust) {
+  printf("\nmax error <= %g: the cheapest run of each method%s\n", target,
+         robust ? " from which every tighter rung reaches it too" : "");
   const row *best_sc = NULL, *best_pt = NULL, *best_scb = NULL, *best_ptb = NULL;
   for (int i = 0; i < nrows; i++) {
     const row *r = rows + i;
-    if (!(r->error <= target)) continue;
+    if (!reaches(rows, nrows, i, target, robust)) continue;
     int first = 1; /* the cheapest of this label */
     for (int j = 0; j < nrows; j++)
-      if (j != i && !strcmp(rows[j].label, r->label) && rows[j].error <= target &&
+      if (j != i && !strcmp(rows[j].label, r->label) && reaches(rows, nrows, j, target, robust) &&
           (rows[j].seconds < r->seconds || (rows[j].seconds == r->seconds && j < i)))
         first = 0;
     if (!first) continue;
@@ -461,7 +474,8 @@ int main(int argc, char **argv) {
       print_row(w);
     }
   }
-  for (int t = 0; t < ntargets; t++) summary(rows, nrows, atof(targets[t]));
+  for (int robust = 0; robust < 2; robust++)
+    for (int t = 0; t < ntargets; t++) summary(rows, nrows, atof(targets[t]), robust);
   free(rows);
   free(ref.times), free(ref.phi);
   sc_system_free(&b.sys);
