@@ -489,7 +489,9 @@ int sc_operator_implicit_jacobian(sc_operator *op, double t, const double *y, in
   const int m = op->phys.m, nz = op->nz, width = 2 * w + 1;
   const size_t mm = (size_t)m * m, nface = (size_t)(nz - 1) * mm;
   if (!op->jac_da) {
-    op->jac_da = malloc(2 * nface * sizeof *op->jac_da);
+    /* the faces' da, then db, then one block of zeros that the memset below
+     * leaves alone: the missing face beyond either end of the column */
+    op->jac_da = calloc(2 * nface + mm, sizeof *op->jac_da);
     if (!op->jac_da) return -1;
     op->jac_db = op->jac_da + nface;
   }
@@ -524,36 +526,30 @@ static void column_jacobian(const sc_operator *op, int w, double *blocks) {
       memset(cell, 0, (size_t)(w - 1) * mm * sizeof *cell);
       memset(upper + mm, 0, (size_t)(w - 1) * mm * sizeof *cell);
     }
-    /* the faces above (i + 1/2) and below (i - 1/2), where they exist */
-    const double *restrict da = i + 1 < nz ? op->jac_da + (size_t)i * mm : NULL;
-    const double *restrict db = i + 1 < nz ? op->jac_db + (size_t)i * mm : NULL;
-    const double *restrict da0 = i > 0 ? op->jac_da + (size_t)(i - 1) * mm : NULL;
-    const double *restrict db0 = i > 0 ? op->jac_db + (size_t)(i - 1) * mm : NULL;
-    if (da && da0) {
-      /* an interior cell: no test per entry, and two entries a pass, which
-       * gcc vectorises under the cost model CMakeLists.txt sets for this
-       * file (it left the loop by single entries scalar) */
-      size_t e = 0;
-      for (; e + 2 <= mm; e += 2) {
-        diag[e] = da[e] * idz - db0[e] * idz;
-        diag[e + 1] = da[e + 1] * idz - db0[e + 1] * idz;
-        upper[e] = db[e] * idz;
-        upper[e + 1] = db[e + 1] * idz;
-        lower[e] = 0 - da0[e] * idz;
-        lower[e + 1] = 0 - da0[e + 1] * idz;
-      }
-      for (; e < mm; e++) {
-        diag[e] = da[e] * idz - db0[e] * idz;
-        upper[e] = db[e] * idz;
-        lower[e] = 0 - da0[e] * idz;
-      }
-      continue;
+    /* the faces above (i + 1/2) and below (i - 1/2); beyond an end of the
+     * column the block of zeros after the faces, which gives the bits of
+     * the terms left out (x - 0 * idz is x, 0 * idz and 0 - 0 * idz are
+     * +0), so one loop without a test serves every cell. Two entries a
+     * pass, which gcc vectorises under the cost model CMakeLists.txt sets
+     * for this file (it left the loop by single entries scalar). */
+    const double *restrict zero = op->jac_db + (size_t)(nz - 1) * mm;
+    const double *restrict da = i + 1 < nz ? op->jac_da + (size_t)i * mm : zero;
+    const double *restrict db = i + 1 < nz ? op->jac_db + (size_t)i * mm : zero;
+    const double *restrict da0 = i > 0 ? op->jac_da + (size_t)(i - 1) * mm : zero;
+    const double *restrict db0 = i > 0 ? op->jac_db + (size_t)(i - 1) * mm : zero;
+    size_t e = 0;
+    for (; e + 2 <= mm; e += 2) {
+      diag[e] = da[e] * idz - db0[e] * idz;
+      diag[e + 1] = da[e + 1] * idz - db0[e + 1] * idz;
+      upper[e] = db[e] * idz;
+      upper[e + 1] = db[e + 1] * idz;
+      lower[e] = 0 - da0[e] * idz;
+      lower[e + 1] = 0 - da0[e + 1] * idz;
     }
-    for (size_t e = 0; e < mm; e++) {
-      const double above = da ? da[e] * idz : 0;
-      diag[e] = db0 ? above - db0[e] * idz : above;
-      upper[e] = db ? db[e] * idz : 0;
-      lower[e] = da0 ? 0 - da0[e] * idz : 0;
+    for (; e < mm; e++) {
+      diag[e] = da[e] * idz - db0[e] * idz;
+      upper[e] = db[e] * idz;
+      lower[e] = 0 - da0[e] * idz;
     }
   }
 }
