@@ -107,13 +107,35 @@ int main(void) {
   same(lib.v[2], own.v[2], "inv", &fails);
   same_real(N_VWrmsNorm(lib.v[0], lib.v[1]), N_VWrmsNorm(own.v[0], own.v[1]), "wrms norm", &fails);
   same_real(N_VWSqrSumLocal(lib.v[0], lib.v[1]), N_VWSqrSumLocal(own.v[0], own.v[1]), "weighted square sum", &fails);
-  /* the combination SUNDIALS builds from scale and linear sum when fused operations are off */
-  fill(&lib, &own);
-  double c3[] = {0.25, -1.5, 1};
-  N_VLinearCombination(3, c3, lib.v, lib.v[2]);
-  N_VLinearCombination(3, c3, own.v, own.v[2]);
-  same(lib.v[2], own.v[2], "linear combination", &fails);
-  checks += 6;
+  checks += 5;
+  /* The linear combination: the library's vectors have no fused operation,
+   * so SUNDIALS builds it from scale and linear sum (a pass a term); ours
+   * is one operation of up to five terms a pass. 1 to 13 terms (ARKODE's
+   * largest), coefficients drawn from coef and random ones, the output a
+   * separate vector, the first term, or a later term (a partial sum). */
+  enum { NV = 14 };
+  N_Vector lv[NV], ov[NV];
+  for (int k = 0; k < NV; k++) lv[k] = N_VNew_Serial(N, ctx), ov[k] = N_VClone(own_proto);
+  if (!ov[0]->ops->nvlinearcombination || lv[0]->ops->nvlinearcombination) {
+    fprintf(stderr, "FAIL: the linear combination is not ours alone\n");
+    return 1;
+  }
+  for (int nvec = 1; nvec < NV; nvec++)
+    for (int alias = 0; alias < 3; alias++) {
+      if (alias == 2 && nvec < 2) continue;
+      for (int k = 0; k < NV; k++)
+        for (int i = 0; i < N; i++) NV_Ith_S(lv[k], i) = NV_Ith_S(ov[k], i) = rnd();
+      double c[NV];
+      for (int k = 0; k < nvec; k++) c[k] = (k + nvec) % 3 == 0 ? rnd() : coef[(k * 7 + nvec) % nc];
+      const int out = alias == 0 ? NV - 1 : alias == 1 ? 0 : nvec - 1;
+      N_VLinearCombination(nvec, c, lv, lv[out]);
+      N_VLinearCombination(nvec, c, ov, ov[out]);
+      snprintf(what, sizeof what, "linear combination of %d into %s", nvec,
+               alias == 0 ? "a separate vector" : alias == 1 ? "the first term" : "the last term");
+      same(lv[out], ov[out], what, &fails);
+      checks++;
+    }
+  for (int k = 0; k < NV; k++) N_VDestroy(lv[k]), N_VDestroy(ov[k]);
   printf("%d checks, %d failed\n", checks, fails);
   for (int k = 0; k < 3; k++) N_VDestroy(lib.v[k]), N_VDestroy(own.v[k]);
   N_VDestroy(own_proto);

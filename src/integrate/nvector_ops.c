@@ -11,8 +11,10 @@
  * Bit-for-bit the results of the library's own: the same case analysis
  * (which special cases of a, b, c are taken, in the same order, and which
  * operand is which) and the same expression per element, one rounding per
- * operation, sums in index order. tests/test_nvector_ops.c compares every
- * case with the library's functions on random data, bit for bit. */
+ * operation, sums in index order; the linear combination gives the bits
+ * of the one SUNDIALS composes from scale and linear sum.
+ * tests/test_nvector_ops.c compares every case with the library's functions
+ * on random data, bit for bit. */
 #include <math.h>
 
 #include "impl.h"
@@ -125,6 +127,80 @@ static void inverse(N_Vector X, N_Vector Z) {
   for (sunindextype i = 0; i < n; i++) z[i] = 1 / x[i];
 }
 
+/* Passes over z of the combination below: z = (((base + c_1 x_1) + c_2 x_2)
+ * + c_3 x_3) + ..., base either c_0 x_0 (the first pass) or z itself, up to
+ * four terms a pass, each sum in the order of the one-term passes it
+ * replaces. No restrict: x_0 may be z. */
+static void combine_pass(sunindextype n, sunrealtype *z, sunrealtype c0, const sunrealtype *x0, int t,
+                         const sunrealtype *c, sunrealtype *const *x) {
+  const sunrealtype *a = t > 0 ? x[0] : NULL, *b = t > 1 ? x[1] : NULL, *d = t > 2 ? x[2] : NULL,
+                    *e = t > 3 ? x[3] : NULL;
+  if (x0) {
+    switch (t) {
+      case 0:
+        for (sunindextype i = 0; i < n; i++) z[i] = c0 * x0[i];
+        break;
+      case 1:
+        for (sunindextype i = 0; i < n; i++) z[i] = c0 * x0[i] + c[0] * a[i];
+        break;
+      case 2:
+        for (sunindextype i = 0; i < n; i++) z[i] = c0 * x0[i] + c[0] * a[i] + c[1] * b[i];
+        break;
+      case 3:
+        for (sunindextype i = 0; i < n; i++) z[i] = c0 * x0[i] + c[0] * a[i] + c[1] * b[i] + c[2] * d[i];
+        break;
+      default:
+        for (sunindextype i = 0; i < n; i++)
+          z[i] = c0 * x0[i] + c[0] * a[i] + c[1] * b[i] + c[2] * d[i] + c[3] * e[i];
+    }
+    return;
+  }
+  switch (t) {
+    case 1:
+      for (sunindextype i = 0; i < n; i++) z[i] = z[i] + c[0] * a[i];
+      break;
+    case 2:
+      for (sunindextype i = 0; i < n; i++) z[i] = z[i] + c[0] * a[i] + c[1] * b[i];
+      break;
+    case 3:
+      for (sunindextype i = 0; i < n; i++) z[i] = z[i] + c[0] * a[i] + c[1] * b[i] + c[2] * d[i];
+      break;
+    default:
+      for (sunindextype i = 0; i < n; i++) z[i] = z[i] + c[0] * a[i] + c[1] * b[i] + c[2] * d[i] + c[3] * e[i];
+  }
+}
+
+/* z = sum_i c_i X_i with the bits of what SUNDIALS computes when a vector
+ * has no fused operation: N_VScale(c_0, X_0, z), then N_VLinearSum(c_i,
+ * X_i, 1, z, z) for i = 1, 2, ... in turn, a pass over z for each term
+ * (ARKODE's stage set-up, its solution and embedding, the interpolant: up
+ * to 13 terms). Here up to five terms a pass. Per element the operations
+ * are the same: the scale's cases (copy for 1, negation for -1, x c in
+ * place) are all c_0 x exactly, and the axpy's (y + x, y - x, y + a x) are
+ * all y + a x exactly, so one expression serves every coefficient. A term
+ * X_i (i >= 1) that is z itself would read the partial sum there: the
+ * passes one by one, as SUNDIALS makes them. */
+static int linear_combination(int nvec, sunrealtype *c, N_Vector *X, N_Vector Z) {
+  for (int k = 1; k < nvec; k++)
+    if (X[k] == Z) {
+      scale(c[0], X[0], Z);
+      for (int j = 1; j < nvec; j++) linear_sum(c[j], X[j], 1, Z, Z);
+      return 0;
+    }
+  enum { per_pass = 4 };
+  sunrealtype *x[per_pass];
+  const sunindextype n = NV_LENGTH_S(Z);
+  sunrealtype *z = NV_DATA_S(Z);
+  int k = 1;
+  for (int first = 1; first || k < nvec; first = 0) {
+    const int t = nvec - k < per_pass ? nvec - k : per_pass;
+    for (int j = 0; j < t; j++) x[j] = NV_DATA_S(X[k + j]);
+    combine_pass(n, z, c[0], first ? NV_DATA_S(X[0]) : NULL, t, c + k, x);
+    k += t;
+  }
+  return 0;
+}
+
 void sc_nvector_fast_ops(N_Vector v) {
   v->ops->nvlinearsum = linear_sum;
   v->ops->nvscale = scale;
@@ -135,4 +211,5 @@ void sc_nvector_fast_ops(N_Vector v) {
   v->ops->nvabs = absolute;
   v->ops->nvaddconst = add_const;
   v->ops->nvinv = inverse;
+  v->ops->nvlinearcombination = linear_combination;
 }
