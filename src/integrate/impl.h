@@ -50,12 +50,10 @@ struct sc_integrator {
  * input check off, in the natural order (see sparse.c). NULL on failure. */
 SUNLinearSolver sc_sparse_klu(sc_integrator *it);
 
-/* Builds it->A (pattern only; by rows if it->rows is set, else by columns)
- * and it->blocks for half width w. 0 or -1. */
+/* Builds it->A and it->blocks for half width w: by rows if it->rows is
+ * set, the pattern written here; by columns, the pattern comes with every
+ * fill. No values until sc_sparse_fill_newton. 0 or -1. */
 int sc_sparse_create(sc_integrator *it, int w);
-/* Copies it->blocks into the values of it->A (same pattern every time, so
- * that KLU can reuse its symbolic analysis). */
-void sc_sparse_fill(sc_integrator *it);
 /* Writes I - gamma J (J: it->blocks) into it->A: the values, and the
  * pattern where it is not there (by rows: written at creation, and again
  * only after a SUNMatZero; by columns: every time). */

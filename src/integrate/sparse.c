@@ -35,8 +35,9 @@ int sc_sparse_create(sc_integrator *it, int w) {
   it->A = SUNSparseMatrix(it->neq, it->neq, nnz, it->rows ? CSR_MAT : CSC_MAT, it->ctx);
   it->blocks = calloc((size_t)nz * width * m * m, sizeof *it->blocks);
   if (!it->A || !it->blocks) return -1;
+  /* No values yet: the first Newton-matrix update writes them before KLU
+   * sees the matrix (SUNLinSol_KLU reads only its type and size). */
   if (it->rows) pattern_rows(it);
-  sc_sparse_fill(it);
   return 0;
 }
 
@@ -107,11 +108,6 @@ static void fill_rows(sc_integrator *it, double cj, double d) {
       }
     }
   }
-}
-
-void sc_sparse_fill(sc_integrator *it) {
-  if (it->rows) fill_rows(it, 1, 0);
-  else fill(it, 1, 0);
 }
 
 /* KLU without its row scaling, for imex: scale -1 is no scaling and no
