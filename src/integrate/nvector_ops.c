@@ -127,46 +127,30 @@ static void inverse(N_Vector X, N_Vector Z) {
   for (sunindextype i = 0; i < n; i++) z[i] = 1 / x[i];
 }
 
-/* Passes over z of the combination below: z = (((base + c_1 x_1) + c_2 x_2)
- * + c_3 x_3) + ..., base either c_0 x_0 (the first pass) or z itself, up to
- * four terms a pass, each sum in the order of the one-term passes it
- * replaces. No restrict: x_0 may be z. */
+/* One pass over z of the combination below: z = (((c_0 x_0 + c_1 x_1) +
+ * c_2 x_2) + ...) with up to four terms after c_0 x_0, each sum in the
+ * order of the one-term passes it replaces. A later pass carries on from
+ * z itself as 1 z, which is z exactly. No restrict: x_0 may be z. */
 static void combine_pass(sunindextype n, sunrealtype *z, sunrealtype c0, const sunrealtype *x0, int t,
                          const sunrealtype *c, sunrealtype *const *x) {
   const sunrealtype *a = t > 0 ? x[0] : NULL, *b = t > 1 ? x[1] : NULL, *d = t > 2 ? x[2] : NULL,
                     *e = t > 3 ? x[3] : NULL;
-  if (x0) {
-    switch (t) {
-      case 0:
-        for (sunindextype i = 0; i < n; i++) z[i] = c0 * x0[i];
-        break;
-      case 1:
-        for (sunindextype i = 0; i < n; i++) z[i] = c0 * x0[i] + c[0] * a[i];
-        break;
-      case 2:
-        for (sunindextype i = 0; i < n; i++) z[i] = c0 * x0[i] + c[0] * a[i] + c[1] * b[i];
-        break;
-      case 3:
-        for (sunindextype i = 0; i < n; i++) z[i] = c0 * x0[i] + c[0] * a[i] + c[1] * b[i] + c[2] * d[i];
-        break;
-      default:
-        for (sunindextype i = 0; i < n; i++)
-          z[i] = c0 * x0[i] + c[0] * a[i] + c[1] * b[i] + c[2] * d[i] + c[3] * e[i];
-    }
-    return;
-  }
   switch (t) {
+    case 0:
+      for (sunindextype i = 0; i < n; i++) z[i] = c0 * x0[i];
+      break;
     case 1:
-      for (sunindextype i = 0; i < n; i++) z[i] = z[i] + c[0] * a[i];
+      for (sunindextype i = 0; i < n; i++) z[i] = c0 * x0[i] + c[0] * a[i];
       break;
     case 2:
-      for (sunindextype i = 0; i < n; i++) z[i] = z[i] + c[0] * a[i] + c[1] * b[i];
+      for (sunindextype i = 0; i < n; i++) z[i] = c0 * x0[i] + c[0] * a[i] + c[1] * b[i];
       break;
     case 3:
-      for (sunindextype i = 0; i < n; i++) z[i] = z[i] + c[0] * a[i] + c[1] * b[i] + c[2] * d[i];
+      for (sunindextype i = 0; i < n; i++) z[i] = c0 * x0[i] + c[0] * a[i] + c[1] * b[i] + c[2] * d[i];
       break;
     default:
-      for (sunindextype i = 0; i < n; i++) z[i] = z[i] + c[0] * a[i] + c[1] * b[i] + c[2] * d[i] + c[3] * e[i];
+      for (sunindextype i = 0; i < n; i++)
+        z[i] = c0 * x0[i] + c[0] * a[i] + c[1] * b[i] + c[2] * d[i] + c[3] * e[i];
   }
 }
 
@@ -195,7 +179,7 @@ static int linear_combination(int nvec, sunrealtype *c, N_Vector *X, N_Vector Z)
   for (int first = 1; first || k < nvec; first = 0) {
     const int t = nvec - k < per_pass ? nvec - k : per_pass;
     for (int j = 0; j < t; j++) x[j] = NV_DATA_S(X[k + j]);
-    combine_pass(n, z, c[0], first ? NV_DATA_S(X[0]) : NULL, t, c + k, x);
+    combine_pass(n, z, first ? c[0] : 1, first ? NV_DATA_S(X[0]) : z, t, c + k, x);
     k += t;
   }
   return 0;
