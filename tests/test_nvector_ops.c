@@ -110,31 +110,37 @@ int main(void) {
   checks += 5;
   /* The linear combination: the library's vectors have no fused operation,
    * so SUNDIALS builds it from scale and linear sum (a pass a term); ours
-   * is one operation of up to five terms a pass. 1 to 13 terms (ARKODE's
-   * largest), coefficients drawn from coef and random ones, the output a
-   * separate vector, the first term, or a later term (a partial sum). */
-  enum { NV = 14 };
+   * is one operation of up to five terms a pass. 1 to 18 terms (ARK5(4)8's
+   * solution takes 2 x 8 + 1), every coefficient of coef in every position
+   * (the first one included), a random one every fourth term, data with
+   * +0 and -0 among them (a term of coefficient 0 still adds -0 + 0 = +0),
+   * the output a separate vector, the first term, a middle or the last
+   * term (a partial sum there). */
+  enum { NV = 19 };
   N_Vector lv[NV], ov[NV];
   for (int k = 0; k < NV; k++) lv[k] = N_VNew_Serial(N, ctx), ov[k] = N_VClone(own_proto);
   if (!ov[0]->ops->nvlinearcombination || lv[0]->ops->nvlinearcombination) {
     fprintf(stderr, "FAIL: the linear combination is not ours alone\n");
     return 1;
   }
+  static const char *const into[] = {"a separate vector", "the first term", "a middle term", "the last term"};
   for (int nvec = 1; nvec < NV; nvec++)
-    for (int alias = 0; alias < 3; alias++) {
-      if (alias == 2 && nvec < 2) continue;
-      for (int k = 0; k < NV; k++)
-        for (int i = 0; i < N; i++) NV_Ith_S(lv[k], i) = NV_Ith_S(ov[k], i) = rnd();
-      double c[NV];
-      for (int k = 0; k < nvec; k++) c[k] = (k + nvec) % 3 == 0 ? rnd() : coef[(k * 7 + nvec) % nc];
-      const int out = alias == 0 ? NV - 1 : alias == 1 ? 0 : nvec - 1;
-      N_VLinearCombination(nvec, c, lv, lv[out]);
-      N_VLinearCombination(nvec, c, ov, ov[out]);
-      snprintf(what, sizeof what, "linear combination of %d into %s", nvec,
-               alias == 0 ? "a separate vector" : alias == 1 ? "the first term" : "the last term");
-      same(lv[out], ov[out], what, &fails);
-      checks++;
-    }
+    for (int shift = 0; shift < nc; shift++)
+      for (int alias = 0; alias < 4; alias++) {
+        if (alias >= 2 && nvec < 2) continue;
+        for (int k = 0; k < NV; k++)
+          for (int i = 0; i < N; i++)
+            NV_Ith_S(lv[k], i) = NV_Ith_S(ov[k], i) = i % 17 == k ? 0.0 : i % 19 == k ? -0.0 : rnd();
+        double c[NV];
+        for (int k = 0; k < nvec; k++) c[k] = k % 4 == 3 ? rnd() : coef[(k + shift) % nc];
+        const int out = alias == 0 ? NV - 1 : alias == 1 ? 0 : alias == 2 ? nvec / 2 : nvec - 1;
+        N_VLinearCombination(nvec, c, lv, lv[out]);
+        N_VLinearCombination(nvec, c, ov, ov[out]);
+        snprintf(what, sizeof what, "linear combination of %d (first coefficient %g) into %s", nvec, c[0],
+                 into[alias]);
+        same(lv[out], ov[out], what, &fails);
+        checks++;
+      }
   for (int k = 0; k < NV; k++) N_VDestroy(lv[k]), N_VDestroy(ov[k]);
   printf("%d checks, %d failed\n", checks, fails);
   for (int k = 0; k < 3; k++) N_VDestroy(lib.v[k]), N_VDestroy(own.v[k]);
