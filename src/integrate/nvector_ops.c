@@ -158,12 +158,13 @@ static void combine_pass(sunindextype n, sunrealtype *z, sunrealtype c0, const s
  * has no fused operation: N_VScale(c_0, X_0, z), then N_VLinearSum(c_i,
  * X_i, 1, z, z) for i = 1, 2, ... in turn, a pass over z for each term
  * (ARKODE's stage set-up, its solution and embedding, the Newton
- * residual, the interpolant: up to 18 terms). Here up to five terms a pass. Per element the operations
- * are the same: the scale's cases (copy for 1, negation for -1, x c in
- * place) are all c_0 x exactly, and the axpy's (y + x, y - x, y + a x) are
- * all y + a x exactly, so one expression serves every coefficient. A term
- * X_i (i >= 1) that is z itself would read the partial sum there: the
- * passes one by one, as SUNDIALS makes them. */
+ * residual, the interpolant: up to 18 terms). Here up to five terms a
+ * pass. Per element the operations are the same: the scale's cases (copy
+ * for 1, negation for -1, x c in place) are all c_0 x exactly, and the
+ * axpy's (y + x, y - x, y + a x) are all y + a x exactly, so one
+ * expression serves every coefficient. A term X_i (i >= 1) that is z
+ * itself would read the partial sum there: the passes one by one, as
+ * SUNDIALS makes them. */
 static int linear_combination(int nvec, sunrealtype *c, N_Vector *X, N_Vector Z) {
   if (nvec < 1) return -1; /* as SUNDIALS' own fused kernel */
   for (int k = 1; k < nvec; k++)
