@@ -152,6 +152,7 @@ add_library(segcrush_core STATIC
   src/integrate/integrator.c
   src/integrate/cvode_bdf.c
   src/integrate/sparse.c
+  src/integrate/newton_sum.c
   src/integrate/nvector_ops.c
   src/output/writer.c
   src/output/shortest.cc
@@ -198,7 +199,7 @@ target_compile_definitions(segcrush_core PUBLIC _POSIX_C_SOURCE=200809L)
 # sums without -ffast-math, so results keep their bits (docs/performance.md).
 if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(src/physics/segregation.c src/physics/pressure.c src/physics/diffusion.c
-    src/numerics/kt.c src/numerics/fdjac.c src/numerics/hqr.c src/numerics/dominant.c src/integrate/nvector_ops.c src/integrate/sparse.c
+    src/numerics/kt.c src/numerics/fdjac.c src/numerics/hqr.c src/numerics/dominant.c src/integrate/nvector_ops.c src/integrate/sparse.c src/integrate/newton_sum.c
     PROPERTIES COMPILE_OPTIONS "-fvect-cost-model=dynamic")
 endif()
 # the last place the module loader looks: this build tree (tests, benchmarks and fuzzers live below it)

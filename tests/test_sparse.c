@@ -1,18 +1,29 @@
-/* The Newton matrix I - gamma J of src/integrate/sparse.c in both of its
- * layouts: compressed columns (bdf) and compressed rows (imex, which KLU
- * solves through its transposed factors). Each entry of each layout must be
- * the entry computed here from the Jacobian blocks, bit for bit, and KLU
- * through SUNDIALS must solve (I - gamma J) x = b with either: the residual
- * is taken with the matrix written here. Each layout is filled twice, the
- * second time after SUNMatZero, which clears the index arrays as well. A
- * transposed block, a misplaced diagonal, a row layout solved as if it were
- * columns, or a pattern not rewritten after SUNMatZero fails. */
+/* The Newton matrix I - gamma J of src/integrate/ and the solvers built on
+ * it, against a dense matrix computed here from the Jacobian blocks:
+ *
+ * - compressed columns (bdf) and compressed rows (imex's whole matrix):
+ *   every entry bit for bit, filled twice, the second time after
+ *   SUNMatZero, which clears the index arrays as well; KLU through SUNDIALS
+ *   must solve (I - gamma J) x = b with the columns;
+ * - imex's solver in sum coordinates (newton_sum.c): with blocks whose
+ *   column sums agree (as the diffusive terms' do) it must use them and
+ *   solve the whole system, x and b apart or the same vector; with blocks
+ *   whose sums differ by 1e-6 it must fall back on the whole matrix and
+ *   still solve; and go back to sum coordinates at the next update whose
+ *   blocks allow it; with fewer than four unknowns a cell it must always
+ *   use the whole matrix. Residuals are taken with the dense matrix.
+ *
+ * A transposed block, a misplaced diagonal, a pattern not rewritten after
+ * SUNMatZero, a missing or misplaced correction of the reduced right-hand
+ * side, a wrong last unknown, or a check of the sums that passes too much
+ * or too little fails. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "integrate/impl.h"
+#include "simulate.h"
 #include "support.h"
 
 static unsigned long long lcg = 0x9E3779B97F4A7C15ull;
@@ -32,15 +43,32 @@ static double entry(SUNMatrix A, long row, long col) {
   return 0;
 }
 
-/* every entry of it->A against the blocks (block (i, j) at
- * blocks[(i*width + j-i+w)*mm], row-major), after new blocks and a fill;
- * M: the n x n matrix computed here */
-static void check_entries(sc_integrator *it, int nz, int m, int w, int rows, double gamma, double *M) {
-  const int width = 2 * w + 1, n = nz * m;
+static sc_integrator *integrator(int nz, int m, int rows) {
+  sc_integrator *it = calloc(1, sizeof *it);
+  if (!it || SUNContext_Create(SC_SUN_COMM, &it->ctx) != 0) {
+    free(it);
+    return NULL;
+  }
+  it->ode.ncells = nz;
+  it->ode.m = m;
+  it->neq = (long)nz * m;
+  it->rows = rows;
+  it->y = N_VNew_Serial(it->neq, it->ctx);
+  return it;
+}
+
+static void integrator_free(sc_integrator *it) {
+  if (it->A) SUNMatDestroy(it->A);
+  N_VDestroy(it->y);
+  free(it->blocks);
+  SUNContext_Free(&it->ctx);
+  free(it);
+}
+
+/* M = I - gamma J from the blocks (block (i, j) at blocks[(i*width + j-i+w)*mm], row-major) */
+static void dense_newton(const sc_integrator *it, double gamma, double *M) {
+  const int nz = it->ode.ncells, m = it->ode.m, w = it->w, width = 2 * w + 1, n = nz * m;
   const size_t mm = (size_t)m * m;
-  for (size_t k = 0; k < (size_t)nz * width * mm; k++) it->blocks[k] = 4 * rnd();
-  sc_sparse_fill_newton(it, gamma);
-  int bad = 0;
   for (int i = 0; i < nz; i++)
     for (int j = 0; j < nz; j++)
       for (int r = 0; r < m; r++)
@@ -52,59 +80,29 @@ static void check_entries(sc_integrator *it, int nz, int m, int w, int rows, dou
             if (row == col) want += 1;
           }
           M[row * n + col] = want;
-          const double got = entry(it->A, row, col);
-          if (memcmp(&got, &want, sizeof got) != 0 && bad++ < 5)
-            fprintf(stderr, "  %s (%ld, %ld): %.17g, want %.17g\n", rows ? "rows" : "columns", row, col, got, want);
         }
-  EXPECT(bad == 0, "%s layout, nz=%d m=%d w=%d: %d entries differ from -gamma J + I", rows ? "row" : "column", nz, m,
-         w, bad);
-  const sunindextype *ptr = SUNSparseMatrix_IndexPointers(it->A);
-  long nnz = 0;
-  for (int i = 0; i < nz; i++) nnz += (long)((i + w < nz ? i + w : nz - 1) - (i - w > 0 ? i - w : 0) + 1) * (long)mm;
-  EXPECT(ptr[n] == nnz, "%ld entries stored, the band of blocks has %ld", (long)ptr[n], nnz);
 }
 
-static void check_layout(int nz, int m, int w, int rows, double gamma) {
-  const int n = nz * m;
-  sc_integrator *it = calloc(1, sizeof *it);
-  if (!it || SUNContext_Create(SC_SUN_COMM, &it->ctx) != 0) {
-    EXPECT(0, "a SUNDIALS context");
-    free(it);
-    return;
-  }
-  it->ode.ncells = nz;
-  it->ode.m = m;
-  it->neq = n;
-  it->rows = rows;
-  if (sc_sparse_create(it, w) != 0) {
-    EXPECT(0, "sc_sparse_create nz=%d m=%d w=%d", nz, m, w);
-    if (it->A) SUNMatDestroy(it->A);
-    free(it->blocks);
-    SUNContext_Free(&it->ctx);
-    free(it);
-    return;
-  }
-  EXPECT(SUNSparseMatrix_SparseType(it->A) == (rows ? CSR_MAT : CSC_MAT), "layout");
-  double *M = calloc((size_t)n * n, sizeof *M);
-  /* twice: the second fill after SUNMatZero, which clears the pattern too
-   * (the row layout writes its pattern only where it is missing) */
-  for (int pass = 0; pass < 2; pass++) {
-    if (pass) {
-      SUNMatZero(it->A);
-      gamma *= 1.7;
+/* every entry of A against M */
+static void check_entries(SUNMatrix A, const double *M, int n, const char *what) {
+  int bad = 0;
+  for (long row = 0; row < n; row++)
+    for (long col = 0; col < n; col++) {
+      const double got = entry(A, row, col), want = M[row * n + col];
+      if (memcmp(&got, &want, sizeof got) != 0 && bad++ < 5)
+        fprintf(stderr, "  %s (%ld, %ld): %.17g, want %.17g\n", what, row, col, got, want);
     }
-    check_entries(it, nz, m, w, rows, gamma, M);
-  }
+  EXPECT(bad == 0, "%s, n=%d: %d entries differ from -gamma J + I", what, n, bad);
+}
 
-  /* KLU through SUNDIALS, as the integrators call it */
-  N_Vector x = N_VNew_Serial(n, it->ctx), b = N_VNew_Serial(n, it->ctx);
-  it->y = x; /* the template vector sc_sparse_klu hands to SUNDIALS */
-  for (int k = 0; k < n; k++) NV_Ith_S(b, k) = rnd();
-  SUNLinearSolver LS = rows ? sc_sparse_klu(it) : SUNLinSol_KLU(x, it->A, it->ctx);
-  const int solved = LS && SUNLinSolInitialize(LS) == 0 && SUNLinSolSetup(LS, it->A) == 0 &&
-                     SUNLinSolSolve(LS, it->A, x, b, 0) == 0;
-  EXPECT(solved, "KLU setup and solve, %s layout", rows ? "row" : "column");
-  /* the residual with the matrix written here from the blocks */
+static long band_nnz(int nz, int m, int w) {
+  long nnz = 0;
+  for (int i = 0; i < nz; i++) nnz += (long)((i + w < nz ? i + w : nz - 1) - (i - w > 0 ? i - w : 0) + 1) * m * m;
+  return nnz;
+}
+
+/* max |M x - b| <= 1e-12 (1 + max |x|) */
+static void check_residual(const double *M, int n, N_Vector x, N_Vector b, const char *what) {
   double res = 0, xmax = 0;
   for (int r = 0; r < n; r++) {
     double s = -NV_Ith_S(b, r);
@@ -112,21 +110,237 @@ static void check_layout(int nz, int m, int w, int rows, double gamma) {
     res = fmax(res, fabs(s));
     xmax = fmax(xmax, fabs(NV_Ith_S(x, r)));
   }
-  EXPECT(res <= 1e-12 * (1 + xmax), "%s layout, nz=%d m=%d w=%d: residual of KLU's solution %.3g (max |x| %.3g)",
-         rows ? "row" : "column", nz, m, w, res, xmax);
+  EXPECT(res <= 1e-12 * (1 + xmax), "%s, n=%d: residual %.3g (max |x| %.3g)", what, n, res, xmax);
+}
+
+static void random_blocks(sc_integrator *it) {
+  const size_t len = (size_t)it->ode.ncells * (2 * it->w + 1) * it->ode.m * it->ode.m;
+  for (size_t k = 0; k < len; k++) it->blocks[k] = 4 * rnd();
+}
+
+/* Random blocks whose column sums are one number each (0 off the diagonal
+ * when zero_off is set: then only the column mass vouches for them), the
+ * shape of the diffusive terms' Jacobian; the last row takes up the rest. */
+static void summing_blocks(sc_integrator *it, int zero_off) {
+  const int nz = it->ode.ncells, m = it->ode.m, w = it->w, width = 2 * w + 1;
+  random_blocks(it);
+  for (int i = 0; i < nz; i++)
+    for (int d = 0; d < width; d++) {
+      double *blk = it->blocks + ((size_t)i * width + (size_t)d) * m * m;
+      const double sum = zero_off && d != w ? 0 : 8 * rnd();
+      for (int c = 0; c < m; c++) {
+        double rest = sum;
+        /* bottom up, while the solver sums top down: its sums differ by
+         * rounding, as an analytic Jacobian's do (and near 0 off the
+         * diagonal, where only the column mass vouches for them) */
+        for (int r = m - 2; r >= 0; r--) rest -= blk[r * m + c];
+        blk[(m - 1) * m + c] = rest;
+      }
+    }
+}
+
+static void check_columns(int nz, int m, int w, double gamma) {
+  const int n = nz * m;
+  sc_integrator *it = integrator(nz, m, 0);
+  if (!it || sc_sparse_create(it, w) != 0 || !it->A) {
+    EXPECT(0, "sc_sparse_create by columns nz=%d m=%d w=%d", nz, m, w);
+    if (it) integrator_free(it);
+    return;
+  }
+  EXPECT(SUNSparseMatrix_SparseType(it->A) == CSC_MAT, "bdf's matrix by columns");
+  double *M = calloc((size_t)n * n, sizeof *M);
+  for (int pass = 0; pass < 2; pass++) {
+    if (pass) {
+      SUNMatZero(it->A);
+      gamma *= 1.7;
+    }
+    random_blocks(it);
+    sc_sparse_fill_newton(it, gamma);
+    dense_newton(it, gamma, M);
+    check_entries(it->A, M, n, "columns");
+    EXPECT(SUNSparseMatrix_IndexPointers(it->A)[n] == band_nnz(nz, m, w), "columns: the band's entries stored");
+  }
+  N_Vector x = N_VNew_Serial(n, it->ctx), b = N_VNew_Serial(n, it->ctx);
+  for (int k = 0; k < n; k++) NV_Ith_S(b, k) = rnd();
+  SUNLinearSolver LS = SUNLinSol_KLU(x, it->A, it->ctx);
+  const int solved = LS && SUNLinSolInitialize(LS) == 0 && SUNLinSolSetup(LS, it->A) == 0 &&
+                     SUNLinSolSolve(LS, it->A, x, b, 0) == 0;
+  EXPECT(solved, "KLU setup and solve by columns");
+  if (solved) check_residual(M, n, x, b, "columns");
   if (LS) SUNLinSolFree(LS);
   N_VDestroy(x);
   N_VDestroy(b);
   free(M);
-  SUNMatDestroy(it->A);
-  free(it->blocks);
-  SUNContext_Free(&it->ctx);
-  free(it);
+  integrator_free(it);
+}
+
+static void check_rows(int nz, int m, int w, double gamma) {
+  const int n = nz * m;
+  sc_integrator *it = integrator(nz, m, 1);
+  if (!it || sc_sparse_create(it, w) != 0) {
+    EXPECT(0, "sc_sparse_create by rows nz=%d m=%d w=%d", nz, m, w);
+    if (it) integrator_free(it);
+    return;
+  }
+  EXPECT(it->A == NULL, "imex: no matrix of the integrator's own");
+  SUNMatrix A = sc_sparse_band_rows(it->ctx, nz, m, w);
+  EXPECT(A && SUNSparseMatrix_SparseType(A) == CSR_MAT, "a band by rows");
+  double *M = calloc((size_t)n * n, sizeof *M);
+  for (int pass = 0; A && pass < 2; pass++) {
+    if (pass) {
+      SUNMatZero(A);
+      gamma *= 1.7;
+    }
+    random_blocks(it);
+    sc_sparse_fill_rows(it, A, -gamma, 1);
+    dense_newton(it, gamma, M);
+    check_entries(A, M, n, "rows");
+    EXPECT(SUNSparseMatrix_IndexPointers(A)[n] == band_nnz(nz, m, w), "rows: the band's entries stored");
+  }
+  if (A) SUNMatDestroy(A);
+  free(M);
+  integrator_free(it);
+}
+
+/* one update and solve of imex's solver: whole is what it must have used */
+static void sum_step(sc_integrator *it, SUNLinearSolver LS, double gamma, int whole, const char *what) {
+  const int n = (int)it->neq;
+  double *M = calloc((size_t)n * n, sizeof *M);
+  N_Vector x = N_VNew_Serial(n, it->ctx), b = N_VNew_Serial(n, it->ctx), xb = N_VNew_Serial(n, it->ctx);
+  for (int k = 0; k < n; k++) NV_Ith_S(b, k) = rnd();
+  dense_newton(it, gamma, M);
+  const int filled = sc_newton_sum_fill(LS, gamma) == 0;
+  EXPECT(filled, "%s: the update", what);
+  EXPECT(sc_newton_sum_whole(LS) == whole, "%s, nz=%d m=%d w=%d: %s, want %s", what, it->ode.ncells, it->ode.m, it->w,
+         sc_newton_sum_whole(LS) ? "the whole matrix" : "sum coordinates", whole ? "the whole matrix" : "sum coordinates");
+  const int solved = filled && SUNLinSolSetup(LS, sc_newton_sum_matrix(LS)) == 0 &&
+                     SUNLinSolSolve(LS, sc_newton_sum_matrix(LS), x, b, 0) == 0;
+  EXPECT(solved, "%s: setup and solve", what);
+  if (solved) {
+    check_residual(M, n, x, b, what);
+    /* in place, as ARKODE may call it: the same bits */
+    N_VScale(1, b, xb);
+    EXPECT(SUNLinSolSolve(LS, sc_newton_sum_matrix(LS), xb, xb, 0) == 0, "%s: solve in place", what);
+    EXPECT(memcmp(N_VGetArrayPointer(x), N_VGetArrayPointer(xb), (size_t)n * sizeof(double)) == 0,
+           "%s: the solution in place differs", what);
+  }
+  N_VDestroy(x);
+  N_VDestroy(b);
+  N_VDestroy(xb);
+  free(M);
+}
+
+static void check_sums(int nz, int m, int w, double gamma) {
+  sc_integrator *it = integrator(nz, m, 1);
+  SUNLinearSolver LS = NULL;
+  if (!it || sc_sparse_create(it, w) != 0 || !(LS = sc_newton_sum_create(it)) || SUNLinSolInitialize(LS) != 0) {
+    EXPECT(0, "imex's Newton solver nz=%d m=%d w=%d", nz, m, w);
+    if (LS) SUNLinSolFree(LS);
+    if (it) integrator_free(it);
+    return;
+  }
+  EXPECT(SUNLinSolGetType(LS) == SUNLINEARSOLVER_DIRECT, "a direct solver");
+  const int reducible = m >= 4; /* fewer: the whole matrix always */
+  summing_blocks(it, 0);
+  sum_step(it, LS, gamma, !reducible, "blocks whose column sums agree");
+  summing_blocks(it, 1);
+  sum_step(it, LS, 1.3 * gamma, !reducible, "column sums agreeing, 0 off the diagonal");
+  if (reducible) {
+    /* one entry of one block off by 1e-6: the sums no longer agree */
+    summing_blocks(it, 0);
+    it->blocks[((size_t)(nz / 2) * (2 * w + 1) + (size_t)w) * m * m + 1] *= 1 + 1e-6;
+    sum_step(it, LS, gamma, 1, "one column sum off by 1e-6");
+    random_blocks(it);
+    sum_step(it, LS, 0.7 * gamma, 1, "random blocks");
+    summing_blocks(it, 0);
+    sum_step(it, LS, gamma, 0, "agreeing sums again");
+  }
+  SUNLinSolFree(LS);
+  integrator_free(it);
+}
+
+/* imex runs of five species: the total form's Jacobian has agreeing column
+ * sums, so its Newton matrices are solved in sum coordinates; the thesis
+ * form's does not (its fluxes do not sum to zero), so the solver must have
+ * fallen back on the whole matrix. Both runs must reach t_end with
+ * sum phi = 1 and agree with a bdf run at a tight tolerance. */
+static const char *five =
+    "name: sums\n"
+    "species: {sizes: [1.0, 1.2, 1.4, 1.6, 1.8]}\n"
+    "params: {C: 2, D: 0.1, P0: 100}\n"
+    "grid: {nz: 30}\n"
+    "initial:\n"
+    "  layers:\n"
+    "    - {top: 0.5, phi: [0, 0, 0.3, 0.3, 0.4]}\n"
+    "    - {top: 1, phi: [0.4, 0.3, 0.3, 0, 0]}\n"
+    "time: {t_end: 0.05}\n"
+    "solver: {method: imex, rtol: 1e-6, atol: 1e-10, local_speed: field}\n";
+
+static double *run_five(const char *form, const char *method, int *whole) {
+  char fset[64], mset[64];
+  snprintf(fset, sizeof fset, "flux.pressure=%s", form);
+  snprintf(mset, sizeof mset, "solver.method=%s", method);
+  const char *sets[3] = {fset, mset, "solver.rtol=1e-10"};
+  sc_scene *s = t_scene(five, sets, strcmp(method, "bdf") == 0 ? 3 : 2);
+  const sc_config *c = sc_scene_config(s);
+  sc_operator op;
+  double *phi = NULL;
+  if (sc_operator_init(&op, c)) {
+    EXPECT(0, "the operator of five species");
+    sc_scene_free(&s);
+    return NULL;
+  }
+  sc_integrator_config icfg;
+  sc_integrator_config_from(c, &icfg);
+  sc_ode ode;
+  sc_ode_from_operator(&op, &ode);
+  double *y0 = malloc((size_t)sc_operator_size(&op) * sizeof *y0);
+  sc_initial_state(&op, c, y0);
+  sc_integrator *it = NULL;
+  char err[1024];
+  if (sc_integrator_create(&icfg, &ode, 0, y0, &it, err, sizeof err) ||
+      sc_integrator_advance(it, c->t_end, NULL, NULL, err, sizeof err)) {
+    EXPECT(0, "%s form, %s: %s", form, method, err);
+  } else {
+    phi = malloc((size_t)c->ncells * c->n * sizeof *phi);
+    sc_operator_full_state(&op, sc_integrator_state(it), phi);
+    if (whole) *whole = sc_newton_sum_whole(it->LS);
+  }
+  if (it) sc_integrator_free(&it);
+  free(y0);
+  sc_operator_free(&op);
+  sc_scene_free(&s);
+  return phi;
+}
+
+static void check_runs(void) {
+  const char *forms[2] = {"total", "thesis"};
+  for (int f = 0; f < 2; f++) {
+    int whole = -1;
+    double *imex = run_five(forms[f], "imex", &whole), *bdf = run_five(forms[f], "bdf", NULL);
+    EXPECT(whole == f, "%s form: the last Newton matrix %s", forms[f], whole ? "whole" : "in sum coordinates");
+    if (imex && bdf) {
+      double d = t_maxdiff(imex, bdf, 30 * 5), sum = 0;
+      for (int i = 0; i < 30; i++) {
+        double t = 0;
+        for (int k = 0; k < 5; k++) t += imex[i * 5 + k];
+        sum = fmax(sum, fabs(t - 1));
+      }
+      EXPECT(d <= 1e-6, "%s form: imex and bdf differ by %.3g", forms[f], d);
+      EXPECT(sum <= 1e-12, "%s form: |sum phi - 1| reaches %.3g", forms[f], sum);
+    }
+    free(imex);
+    free(bdf);
+  }
 }
 
 int main(void) {
-  const int shapes[][3] = {{7, 3, 1}, {7, 3, 2}, {1, 4, 1}, {5, 1, 1}, {12, 10, 1}};
-  for (size_t s = 0; s < sizeof shapes / sizeof *shapes; s++)
-    for (int rows = 0; rows < 2; rows++) check_layout(shapes[s][0], shapes[s][1], shapes[s][2], rows, 0.3);
+  check_runs();
+  const int shapes[][3] = {{7, 3, 1}, {7, 3, 2}, {1, 4, 1}, {5, 1, 1}, {6, 2, 1}, {6, 4, 1}, {5, 5, 2}, {12, 10, 1}};
+  for (size_t s = 0; s < sizeof shapes / sizeof *shapes; s++) {
+    check_columns(shapes[s][0], shapes[s][1], shapes[s][2], 0.3);
+    check_rows(shapes[s][0], shapes[s][1], shapes[s][2], 0.3);
+    check_sums(shapes[s][0], shapes[s][1], shapes[s][2], 0.3);
+  }
   return t_finish("test_sparse");
 }

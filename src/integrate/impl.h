@@ -25,12 +25,12 @@ struct sc_integrator {
   N_Vector y;
   void *mem;           /* ARKStep or CVODE memory */
   int is_cvode;
-  SUNMatrix A;         /* CSR (imex) or CSC (bdf), fixed pattern: banded blocks of half width w */
+  SUNMatrix A;         /* bdf: CSC, fixed pattern: banded blocks of half width w (imex: NULL, newton_sum.c) */
   SUNLinearSolver LS;
   SUNNonlinearSolver NLS; /* imex: our Newton solver, for its convergence test */
   double nls_crate, nls_delp; /* that test's rate and last correction norm, within one stage */
   int w;
-  int rows;            /* it->A in compressed rows (imex), else columns */
+  int rows;            /* imex: Newton matrices in compressed rows (newton_sum.c), else it->A by columns */
   double *blocks;      /* nz x (2w+1) x m x m */
   double *fd_y, *fd_f, *fd_f0; /* finite-difference work (bdf), one allocation */
   long fd_evals;       /* explicit-part evaluations made for the Jacobian */
@@ -46,18 +46,32 @@ struct sc_integrator {
   double erk_stab;     /* erk: the table's real stability interval over forward Euler's (2) */
 };
 
-/* KLU for it->A (imex): SUNDIALS' KLU solver with KLU's row scaling and
- * input check off, in the natural order (see sparse.c). NULL on failure. */
-SUNLinearSolver sc_sparse_klu(sc_integrator *it);
+/* SUNDIALS' KLU solver for A with KLU's row scaling and input check off, in
+ * the natural order (see sparse.c). NULL on failure. */
+SUNLinearSolver sc_sparse_klu(N_Vector y, SUNMatrix A, SUNContext ctx);
 
-/* Builds it->A and it->blocks for half width w: by rows if it->rows is
- * set, the pattern written here; by columns, the pattern comes with every
- * fill. No values until sc_sparse_fill_newton. 0 or -1. */
+/* Builds it->blocks for half width w and, by columns (bdf), it->A; no
+ * values until sc_sparse_fill_newton. By rows (imex) the Newton solver
+ * makes its own matrices (newton_sum.c). 0 or -1. */
 int sc_sparse_create(sc_integrator *it, int w);
-/* Writes I - gamma J (J: it->blocks) into it->A: the values, and the
- * pattern where it is not there (by rows: written at creation, and again
- * only after a SUNMatZero; by columns: every time). */
+/* Writes I - gamma J (J: it->blocks) into it->A by columns, values and
+ * pattern (bdf). */
 void sc_sparse_fill_newton(sc_integrator *it, double gamma);
+/* A band of half width w over nc cells of k unknowns, by rows, its pattern
+ * written and no values (NULL on failure); and c J + d I written into such
+ * a matrix of it->ode.m unknowns a cell. */
+SUNMatrix sc_sparse_band_rows(SUNContext ctx, int nc, int k, int w);
+void sc_sparse_fill_rows(sc_integrator *it, SUNMatrix A, double cj, double d);
+
+/* imex's Newton solver (newton_sum.c): KLU in sum coordinates where the
+ * Jacobian allows them, else on the whole matrix. The matrix to hand to
+ * ARKODE (the solver ignores it and fills its own); the update of the
+ * Newton matrix from it->blocks (0, or -1 when memory runs out); whether
+ * the last update used the whole matrix. */
+SUNLinearSolver sc_newton_sum_create(sc_integrator *it);
+SUNMatrix sc_newton_sum_matrix(SUNLinearSolver S);
+int sc_newton_sum_fill(SUNLinearSolver S, double gamma);
+int sc_newton_sum_whole(SUNLinearSolver S);
 
 /* Installs the project's serial vector operations (nvector_ops.c) in v's ops
  * table, which SUNDIALS copies to every vector it clones from v. */

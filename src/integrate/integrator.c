@@ -46,8 +46,7 @@ static int linsys_adapter(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix A, S
     it->jac_evals++;
     *jcur = SUNTRUE;
   }
-  sc_sparse_fill_newton(it, gamma);
-  return 0;
+  return sc_newton_sum_fill(it->LS, gamma);
 }
 
 /* Newton convergence test of each implicit stage, in place of ARKODE's.
@@ -251,9 +250,9 @@ int sc_integrator_create(const sc_integrator_config *cfg, const sc_ode *ode, dou
     if (imex) {
       it->rows = 1; /* KLU then solves with the transposed factors: sparse.c */
       CHECK(sc_sparse_create(it, 1), "allocating the sparse Jacobian");
-      it->LS = sc_sparse_klu(it);
-      CHECK(it->LS == NULL, "SUNLinSol_KLU");
-      CHECK(ARKStepSetLinearSolver(it->mem, it->LS, it->A), "ARKStepSetLinearSolver");
+      it->LS = sc_newton_sum_create(it);
+      CHECK(it->LS == NULL, "the KLU Newton solver");
+      CHECK(ARKStepSetLinearSolver(it->mem, it->LS, sc_newton_sum_matrix(it->LS)), "ARKStepSetLinearSolver");
       CHECK(ARKStepSetLinSysFn(it->mem, linsys_adapter), "ARKStepSetLinSysFn");
       /* our own Newton solver, so that its convergence test can be ours
        * (ARKStepSetNonlinearSolver installs ARKODE's; it is replaced after) */

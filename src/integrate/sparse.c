@@ -13,32 +13,31 @@
  * CVODE's own Newton coefficient.
  *
  * It is written straight from the Jacobian blocks, I - gamma J in one pass
- * (sc_sparse_fill_newton, called from the linear-system functions of ARKODE
- * and CVODE): SUNDIALS no longer zeroes a saved Jacobian, copies it into the
- * matrix, scans it for its diagonal and scales it. The arithmetic is that of
+ * (sc_sparse_fill_newton from CVODE's linear-system function, and
+ * sc_sparse_fill_rows from imex's Newton solver, newton_sum.c, where sum
+ * coordinates do not apply): SUNDIALS no longer zeroes a saved Jacobian,
+ * copies it into the matrix, scans it for its diagonal and scales it. The arithmetic is that of
  * SUNMatScaleAddI_Sparse, (-gamma) J_ij then + 1 on the diagonal, so the
  * factorised values are the same bits as before. */
 #include <stdlib.h>
 
 #include "impl.h"
 
-static void pattern_rows(sc_integrator *it);
-
 int sc_sparse_create(sc_integrator *it, int w) {
   const int nz = it->ode.ncells, m = it->ode.m, width = 2 * w + 1;
+  it->w = w;
+  it->blocks = calloc((size_t)nz * width * m * m, sizeof *it->blocks);
+  if (!it->blocks) return -1;
+  if (it->rows) return 0; /* imex: the Newton solver makes its matrices (newton_sum.c) */
   long nnz = 0;
   for (int j = 0; j < nz; j++) {
     const int lo = j - w < 0 ? 0 : j - w, hi = j + w >= nz ? nz - 1 : j + w;
     nnz += (long)(hi - lo + 1) * m * m;
   }
-  it->w = w;
-  it->A = SUNSparseMatrix(it->neq, it->neq, nnz, it->rows ? CSR_MAT : CSC_MAT, it->ctx);
-  it->blocks = calloc((size_t)nz * width * m * m, sizeof *it->blocks);
-  if (!it->A || !it->blocks) return -1;
   /* No values yet: the first Newton-matrix update writes them before KLU
    * sees the matrix (SUNLinSol_KLU reads only its type and size). */
-  if (it->rows) pattern_rows(it);
-  return 0;
+  it->A = SUNSparseMatrix(it->neq, it->neq, nnz, CSC_MAT, it->ctx);
+  return it->A ? 0 : -1;
 }
 
 /* Writes the pattern as well as the values (c J + d I): a sparse matrix
@@ -68,34 +67,45 @@ static void fill(sc_integrator *it, double cj, double d) {
   colptr[it->neq] = k;
 }
 
-/* The pattern of the same matrix in compressed rows. It never changes, so
- * it is written when the matrix is made, and by fill_rows again only where
- * it is missing: after a SUNMatZero, which clears the index arrays too
- * (SUNDIALS calls it only in its own linear-system function, which imex
- * does not use). */
-static void pattern_rows(sc_integrator *it) {
-  const int nz = it->ode.ncells, m = it->ode.m, w = it->w;
-  sunindextype *restrict rowptr = SUNSparseMatrix_IndexPointers(it->A);
-  sunindextype *restrict colval = SUNSparseMatrix_IndexValues(it->A);
-  long k = 0;
-  for (int i = 0; i < nz; i++) {
-    const int lo = i - w < 0 ? 0 : i - w, hi = i + w >= nz ? nz - 1 : i + w;
-    for (int r = 0; r < m; r++) {
-      rowptr[(long)i * m + r] = k;
-      for (long col = (long)lo * m; col < (long)(hi + 1) * m; col++) colval[k++] = col;
+/* A band of half width w over nc cells of k unknowns in compressed rows:
+ * row i*k + a holds the columns j*k + b, |i - j| <= w, in order. The
+ * pattern never changes, so it is written here once, and by
+ * sc_sparse_fill_rows again only where it is missing: after a SUNMatZero,
+ * which clears the index arrays too (SUNDIALS calls it only in its own
+ * linear-system function, which imex does not use). */
+static void pattern_rows(SUNMatrix A, int nc, int k, int w) {
+  sunindextype *restrict rowptr = SUNSparseMatrix_IndexPointers(A);
+  sunindextype *restrict colval = SUNSparseMatrix_IndexValues(A);
+  long q = 0;
+  for (int i = 0; i < nc; i++) {
+    const int lo = i - w < 0 ? 0 : i - w, hi = i + w >= nc ? nc - 1 : i + w;
+    for (int a = 0; a < k; a++) {
+      rowptr[(long)i * k + a] = q;
+      for (long col = (long)lo * k; col < (long)(hi + 1) * k; col++) colval[q++] = col;
     }
   }
-  rowptr[it->neq] = k;
+  rowptr[(long)nc * k] = q;
+}
+
+SUNMatrix sc_sparse_band_rows(SUNContext ctx, int nc, int k, int w) {
+  long nnz = 0;
+  for (int i = 0; i < nc; i++) {
+    const int lo = i - w < 0 ? 0 : i - w, hi = i + w >= nc ? nc - 1 : i + w;
+    nnz += (long)(hi - lo + 1) * k * k;
+  }
+  SUNMatrix A = SUNSparseMatrix((long)nc * k, (long)nc * k, nnz, CSR_MAT, ctx);
+  if (A) pattern_rows(A, nc, k, w);
+  return A;
 }
 
 /* The values by rows: a row of the blocks is contiguous, so they are
  * copied in runs of m (the index arrays written once, above, halve what a
  * fill writes). */
-static void fill_rows(sc_integrator *it, double cj, double d) {
+void sc_sparse_fill_rows(sc_integrator *it, SUNMatrix A, double cj, double d) {
   const int nz = it->ode.ncells, m = it->ode.m, w = it->w, width = 2 * w + 1;
   const size_t mm = (size_t)m * m;
-  if (SUNSparseMatrix_IndexPointers(it->A)[it->neq] != SUNSparseMatrix_NNZ(it->A)) pattern_rows(it);
-  sunrealtype *restrict val = SUNSparseMatrix_Data(it->A);
+  if (SUNSparseMatrix_IndexPointers(A)[it->neq] != SUNSparseMatrix_NNZ(A)) pattern_rows(A, nz, m, w);
+  sunrealtype *restrict val = SUNSparseMatrix_Data(A);
   long k = 0;
   for (int i = 0; i < nz; i++) {
     const int lo = i - w < 0 ? 0 : i - w, hi = i + w >= nz ? nz - 1 : i + w;
@@ -123,8 +133,8 @@ static void fill_rows(sc_integrator *it, double cj, double d) {
  * outside it. COLAMD's order (SUNDIALS' default) filled 0.8 % more, cost
  * 1 % of a run to find, and made each refactorisation 1.8 % and each solve
  * 0.8 % dearer (docs/performance.md, "imex: KLU in the natural order"). */
-SUNLinearSolver sc_sparse_klu(sc_integrator *it) {
-  SUNLinearSolver LS = SUNLinSol_KLU(it->y, it->A, it->ctx);
+SUNLinearSolver sc_sparse_klu(N_Vector y, SUNMatrix A, SUNContext ctx) {
+  SUNLinearSolver LS = SUNLinSol_KLU(y, A, ctx);
   if (LS) {
     SUNLinSol_KLUGetCommon(LS)->scale = -1;
     if (SUNLinSol_KLUSetOrdering(LS, 2)) {
@@ -135,7 +145,4 @@ SUNLinearSolver sc_sparse_klu(sc_integrator *it) {
   return LS;
 }
 
-void sc_sparse_fill_newton(sc_integrator *it, double gamma) {
-  if (it->rows) fill_rows(it, -gamma, 1);
-  else fill(it, -gamma, 1);
-}
+void sc_sparse_fill_newton(sc_integrator *it, double gamma) { fill(it, -gamma, 1); }
