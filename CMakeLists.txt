@@ -201,6 +201,10 @@ if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(src/physics/segregation.c src/physics/pressure.c src/physics/diffusion.c
     src/numerics/kt.c src/numerics/fdjac.c src/numerics/hqr.c src/numerics/dominant.c src/integrate/nvector_ops.c src/integrate/sparse.c src/integrate/newton_sum.c
     PROPERTIES COMPILE_OPTIONS "-fvect-cost-model=dynamic")
+  # The field bound's square roots of the fractions (clamped at 0, so no
+  # domain error) vectorise only when sqrt need not set errno; sqrt is
+  # correctly rounded either way, so the bits stay (docs/performance.md).
+  set_property(SOURCE src/physics/segregation.c APPEND PROPERTY COMPILE_OPTIONS "-fno-math-errno")
 endif()
 # the last place the module loader looks: this build tree (tests, benchmarks and fuzzers live below it)
 set_property(SOURCE src/output/module.c APPEND PROPERTY COMPILE_DEFINITIONS SC_MODULE_BUILD_DIR="${CMAKE_BINARY_DIR}")
