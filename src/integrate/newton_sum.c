@@ -23,6 +23,7 @@
  * sum to zero), that update factors the whole matrix instead (sparse.c). */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "impl.h"
 
@@ -98,7 +99,23 @@ static int sum_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sun
     double *restrict t = rr + (long)i * mr;
     if (hi - lo == 2) { /* a cell and its two neighbours: one pass */
       const double s0 = s[lo], s1 = s[lo + 1], s2 = s[lo + 2];
-      for (int a = 0; a < mr; a++) t[a] = ((ri[a] - lc[a] * s0) - lc[mr + a] * s1) - lc[2 * mr + a] * s2;
+      int a = 0;
+#if defined(__GNUC__)
+      /* two at a time (gcc leaves this loop scalar): the same operations in
+       * the same order for each element */
+      typedef double pair __attribute__((vector_size(16)));
+      const pair p0 = {s0, s0}, p1 = {s1, s1}, p2 = {s2, s2};
+      for (; a + 2 <= mr; a += 2) {
+        pair v, l0, l1, l2;
+        memcpy(&v, ri + a, sizeof v);
+        memcpy(&l0, lc + a, sizeof l0);
+        memcpy(&l1, lc + mr + a, sizeof l1);
+        memcpy(&l2, lc + 2 * mr + a, sizeof l2);
+        v = ((v - l0 * p0) - l1 * p1) - l2 * p2;
+        memcpy(t + a, &v, sizeof v);
+      }
+#endif
+      for (; a < mr; a++) t[a] = ((ri[a] - lc[a] * s0) - lc[mr + a] * s1) - lc[2 * mr + a] * s2;
       continue;
     }
     for (int a = 0; a < mr; a++) t[a] = ri[a];
