@@ -13,6 +13,10 @@
  *   blocks allow it; with fewer than four unknowns a cell it must always
  *   use the whole matrix. Residuals are taken with the dense matrix.
  *
+ * - KLU's factors with the rows of L's columns put in decreasing order
+ *   (sparse.c): in that order after a factorisation and a refactorisation,
+ *   and solving as before.
+ *
  * A transposed block, a misplaced diagonal, a pattern not rewritten after
  * SUNMatZero, a missing or misplaced correction of the reduced right-hand
  * side, a wrong last unknown, or a check of the sums that passes too much
@@ -202,6 +206,75 @@ static void check_rows(int nz, int m, int w, double gamma) {
   integrator_free(it);
 }
 
+/* 1 when every column of L of LS's factors has strictly decreasing rows
+ * (KLU's layout: a column's indices, then its values, from LUbx[block] +
+ * Lip[k]) and one has two rows or more; 0 when none has; -1 otherwise. */
+static int l_decreasing(SUNLinearSolver LS) {
+  const sun_klu_numeric *N = SUNLinSol_KLUGetNumeric(LS);
+  const sun_klu_symbolic *Sy = SUNLinSol_KLUGetSymbolic(LS);
+  int longer = 0;
+  for (long b = 0; b < (long)Sy->nblocks; b++) {
+    const long k1 = (long)Sy->R[b], nk = (long)Sy->R[b + 1] - k1;
+    for (long kk = 0; nk > 1 && kk < nk; kk++) {
+      const sunindextype *Li = (const sunindextype *)((const double *)N->LUbx[b] + N->Lip[k1 + kk]);
+      for (long p = 1; p < (long)N->Llen[k1 + kk]; p++) {
+        if (Li[p] >= Li[p - 1]) return -1;
+        longer = 1;
+      }
+    }
+  }
+  return longer;
+}
+
+/* KLU on the whole matrix by rows through sc_sparse_klu_setup: L in
+ * decreasing rows after the first factorisation and after a
+ * refactorisation of new values, the solutions right each time, and within
+ * rounding of those from the factors as KLU leaves them. */
+static void check_klu_order(int nz, int m, int w, double gamma) {
+  const int n = nz * m;
+  sc_integrator *it = integrator(nz, m, 1);
+  if (!it || sc_sparse_create(it, w) != 0) {
+    EXPECT(0, "sc_sparse_create by rows nz=%d m=%d w=%d", nz, m, w);
+    if (it) integrator_free(it);
+    return;
+  }
+  SUNMatrix A = sc_sparse_band_rows(it->ctx, nz, m, w);
+  N_Vector x = N_VNew_Serial(n, it->ctx), b = N_VNew_Serial(n, it->ctx), x0 = N_VNew_Serial(n, it->ctx);
+  SUNLinearSolver LS = A ? sc_sparse_klu(x, A, it->ctx) : NULL, plain = A ? sc_sparse_klu(x, A, it->ctx) : NULL;
+  double *M = calloc((size_t)n * n, sizeof *M);
+  void *ordered = NULL;
+  for (int pass = 0; LS && plain && pass < 2; pass++, gamma *= 1.3) {
+    random_blocks(it);
+    sc_sparse_fill_rows(it, A, -gamma, 1);
+    dense_newton(it, gamma, M);
+    for (int k = 0; k < n; k++) NV_Ith_S(b, k) = rnd();
+    const int solved = sc_sparse_klu_setup(LS, A, &ordered) == 0 && SUNLinSolSolve(LS, A, x, b, 0) == 0 &&
+                       (pass || SUNLinSolInitialize(plain) == 0) && SUNLinSolSetup(plain, A) == 0 &&
+                       SUNLinSolSolve(plain, A, x0, b, 0) == 0;
+    EXPECT(solved, "KLU setup and solve, nz=%d m=%d w=%d, pass %d", nz, m, w, pass);
+    if (!solved) break;
+    EXPECT(ordered == (void *)SUNLinSol_KLUGetNumeric(LS), "the factors put in order are KLU's");
+    /* a tridiagonal L has one row a column */
+    EXPECT(l_decreasing(LS) == (m == 1 && w == 1 ? 0 : 1), "nz=%d m=%d w=%d, pass %d: L's rows not decreasing", nz, m,
+           w, pass);
+    check_residual(M, n, x, b, "L by decreasing rows");
+    double d = 0, xmax = 0;
+    for (int k = 0; k < n; k++) {
+      d = fmax(d, fabs(NV_Ith_S(x, k) - NV_Ith_S(x0, k)));
+      xmax = fmax(xmax, fabs(NV_Ith_S(x0, k)));
+    }
+    EXPECT(d <= 1e-12 * (1 + xmax), "nz=%d m=%d w=%d: %.3g from the solution of the unordered factors", nz, m, w, d);
+  }
+  if (LS) SUNLinSolFree(LS);
+  if (plain) SUNLinSolFree(plain);
+  if (A) SUNMatDestroy(A);
+  N_VDestroy(x);
+  N_VDestroy(b);
+  N_VDestroy(x0);
+  free(M);
+  integrator_free(it);
+}
+
 /* one update and solve of imex's solver: whole is what it must have used */
 static void sum_step(sc_integrator *it, SUNLinearSolver LS, double gamma, int whole, const char *what) {
   const int n = (int)it->neq;
@@ -341,6 +414,7 @@ int main(void) {
     check_columns(shapes[s][0], shapes[s][1], shapes[s][2], 0.3);
     check_rows(shapes[s][0], shapes[s][1], shapes[s][2], 0.3);
     check_sums(shapes[s][0], shapes[s][1], shapes[s][2], 0.3);
+    check_klu_order(shapes[s][0], shapes[s][1], shapes[s][2], 0.3);
   }
   return t_finish("test_sparse");
 }

@@ -9,7 +9,7 @@
 # pressure diffusion keeps bringing it down; the dust grows and collects at
 # the base; the fine class, too strong to crush here, stays at 0.20.
 # Facts (tests/cases_test.py runs this case and checks each):
-#   steps: 718
+#   steps: 696
 #   coarse, depth mean at t = 1: 0.365
 #   coarse, depth mean at t = 4: 0.260
 #   dust, depth mean at t = 4: 0.24

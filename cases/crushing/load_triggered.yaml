@@ -11,7 +11,7 @@
 # there further, so the criterion stays above zero and the event does not
 # fire again; the medium grains' load never reaches their strength 3.35.
 # Facts (tests/cases_test.py runs this case and checks each):
-#   steps: 397
+#   steps: 389
 #   events.csv rows: 1
 #   event 1: t 0.1975, coarse, 1 cell, volume 4.6e-4
 name: crushing_load_triggered

@@ -45,6 +45,7 @@ typedef struct sum_solver {
   N_Vector vs, vr;
   double *lastcol;      /* nc x width x (m - 1): M_ij[a][m] */
   double *colsum;       /* m: a block's column sums of J */
+  void *ordered_r, *ordered_f; /* the KLU factors whose L was last put in decreasing rows (sparse.c) */
 } sum_solver;
 
 static sum_solver *content(SUNLinearSolver S) { return S->content; }
@@ -71,9 +72,9 @@ static int sum_initialize(SUNLinearSolver S) {
 static int sum_setup(SUNLinearSolver S, SUNMatrix A) {
   sum_solver *c = content(S);
   (void)A;
-  if (c->whole) return SUNLinSolSetup(c->Lf, c->Af);
+  if (c->whole) return sc_sparse_klu_setup(c->Lf, c->Af, &c->ordered_f);
   const int flag = SUNLinSolSetup(c->Ls, c->As);
-  return flag ? flag : SUNLinSolSetup(c->Lr, c->Ar);
+  return flag ? flag : sc_sparse_klu_setup(c->Lr, c->Ar, &c->ordered_r);
 }
 
 static int sum_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sunrealtype tol) {

@@ -19,6 +19,7 @@
  * copies it into the matrix, scans it for its diagonal and scales it. The arithmetic is that of
  * SUNMatScaleAddI_Sparse, (-gamma) J_ij then + 1 on the diagonal, so the
  * factorised values are the same bits as before. */
+#include <math.h>
 #include <stdlib.h>
 
 #include "impl.h"
@@ -146,3 +147,79 @@ SUNLinearSolver sc_sparse_klu(N_Vector y, SUNMatrix A, SUNContext ctx) {
 }
 
 void sc_sparse_fill_newton(sc_integrator *it, double gamma) { fill(it, -gamma, 1); }
+
+/* doubles taken by len indices */
+static size_t index_units(long len) { return ((size_t)len * sizeof(sunindextype) + sizeof(double) - 1) / sizeof(double); }
+
+/* KLU stores a column of L as its row indices, then its values, from
+ * LUbx[block] + Lip[k], in units of a double (klu.h; KLU's GET_POINTER).
+ * 0 where every column of every block fits its block and holds rows below
+ * its own only, -1 at the first that does not. */
+static int l_layout_holds(const sun_klu_symbolic *Sy, const sun_klu_numeric *N) {
+  for (long b = 0; b < (long)Sy->nblocks; b++) {
+    const long k1 = (long)Sy->R[b], nk = (long)Sy->R[b + 1] - k1;
+    if (nk == 1) continue; /* a singleton has no L */
+    if (!N->LUbx[b]) return -1;
+    for (long kk = 0; kk < nk; kk++) {
+      const long k = k1 + kk, len = (long)N->Llen[k], at = (long)N->Lip[k];
+      if (len < 0 || at < 0 || (size_t)at + index_units(len) + (size_t)len > N->LUsize[b]) return -1;
+      const sunindextype *Li = (const sunindextype *)((const double *)N->LUbx[b] + at);
+      for (long p = 0; p < len; p++)
+        if (Li[p] <= kk || Li[p] >= nk) return -1;
+    }
+  }
+  return 0;
+}
+
+/* The rows of every column of L in decreasing order, their values with
+ * them. klu_tsolve's second triangular solve runs backwards over L's
+ * columns, each one sum of L(i,k) x_i over the column; as KLU factors it,
+ * a column starts with row k + 1, whose x was computed just before, so each
+ * sum waits for the previous one before its first term. Rows decreasing, it
+ * waits only before its last, and the sums overlap (5-7 % of an imex run on
+ * the 10-species column, docs/performance.md, "imex: KLU's L by decreasing
+ * rows"). What the order changes is the rounding of that solve: klu_refactor
+ * writes L by its indices and scatters along its columns, so the factors'
+ * values do not depend on it. Nothing moves unless KLU's layout checks
+ * out (l_layout_holds). */
+static void l_rows_decreasing(const sun_klu_symbolic *Sy, sun_klu_numeric *N) {
+  for (long b = 0; b < (long)Sy->nblocks; b++) {
+    const long k1 = (long)Sy->R[b], nk = (long)Sy->R[b + 1] - k1;
+    if (nk == 1) continue;
+    for (long kk = 0; kk < nk; kk++) {
+      const long k = k1 + kk, len = (long)N->Llen[k];
+      double *col = (double *)N->LUbx[b] + N->Lip[k];
+      sunindextype *Li = (sunindextype *)col;
+      double *Lx = col + index_units(len);
+      for (long a = 1; a < len; a++) { /* insertion: the columns are short */
+        const sunindextype i = Li[a];
+        const double x = Lx[a];
+        long q = a - 1;
+        for (; q >= 0 && Li[q] < i; q--) {
+          Li[q + 1] = Li[q];
+          Lx[q + 1] = Lx[q];
+        }
+        Li[q + 1] = i;
+        Lx[q + 1] = x;
+      }
+    }
+  }
+}
+
+int sc_sparse_klu_setup(SUNLinearSolver LS, SUNMatrix A, void **ordered) {
+  const int flag = SUNLinSolSetup(LS, A);
+  if (flag) return flag;
+  sun_klu_numeric *N = SUNLinSol_KLUGetNumeric(LS);
+  const sun_klu_symbolic *Sy = SUNLinSol_KLUGetSymbolic(LS);
+  const sun_klu_common *cm = SUNLinSol_KLUGetCommon(LS);
+  /* a fresh factorisation: a new numeric object, or SUNDIALS' own
+   * refactorisation from scratch when the condition estimate is poor
+   * (SUNLinSolSetup_KLU's test, repeated) */
+  const double u23 = pow(SUN_UNIT_ROUNDOFF, 2.0 / 3.0);
+  const int fresh = (void *)N != *ordered || (cm->rcond < u23 && cm->condest > 1 / u23);
+  if (N && Sy && fresh && l_layout_holds(Sy, N) == 0) {
+    l_rows_decreasing(Sy, N);
+    *ordered = N;
+  }
+  return 0;
+}
