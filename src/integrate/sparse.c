@@ -183,27 +183,43 @@ static int l_layout_holds(const sun_klu_symbolic *Sy, const sun_klu_numeric *N) 
  * values do not depend on it. Nothing moves unless KLU's layout checks
  * out (l_layout_holds). */
 static void l_rows_decreasing(const sun_klu_symbolic *Sy, sun_klu_numeric *N) {
+  /* each column through a window of its rows: its values scattered by row,
+   * then gathered from the highest row down (a column of the band spans
+   * about two cells, so this is linear; l_layout_holds bounded the rows) */
+  double *val = malloc((size_t)Sy->maxblock * sizeof *val);
+  unsigned char *has = calloc((size_t)Sy->maxblock, 1);
+  if (!val || !has) {
+    free(val);
+    free(has);
+    return; /* the order is only faster: nothing is lost */
+  }
   for (long b = 0; b < (long)Sy->nblocks; b++) {
     const long k1 = (long)Sy->R[b], nk = (long)Sy->R[b + 1] - k1;
     if (nk == 1) continue;
     for (long kk = 0; kk < nk; kk++) {
       const long k = k1 + kk, len = (long)N->Llen[k];
+      if (len < 2) continue;
       double *col = (double *)N->LUbx[b] + N->Lip[k];
       sunindextype *Li = (sunindextype *)col;
       double *Lx = col + index_units(len);
-      for (long a = 1; a < len; a++) { /* insertion: the columns are short */
-        const sunindextype i = Li[a];
-        const double x = Lx[a];
-        long q = a - 1;
-        for (; q >= 0 && Li[q] < i; q--) {
-          Li[q + 1] = Li[q];
-          Lx[q + 1] = Lx[q];
-        }
-        Li[q + 1] = i;
-        Lx[q + 1] = x;
+      sunindextype lo = Li[0], hi = Li[0];
+      for (long p = 0; p < len; p++) {
+        lo = Li[p] < lo ? Li[p] : lo;
+        hi = Li[p] > hi ? Li[p] : hi;
+        val[Li[p]] = Lx[p];
+        has[Li[p]] = 1;
       }
+      long q = 0;
+      for (sunindextype i = hi; i >= lo; i--)
+        if (has[i]) {
+          Li[q] = i;
+          Lx[q++] = val[i];
+          has[i] = 0;
+        }
     }
   }
+  free(val);
+  free(has);
 }
 
 int sc_sparse_klu_setup(SUNLinearSolver LS, SUNMatrix A, void **ordered) {
