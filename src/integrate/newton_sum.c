@@ -62,6 +62,9 @@ static SUNLinearSolver_ID sum_getid(SUNLinearSolver S) {
 
 static int sum_initialize(SUNLinearSolver S) {
   sum_solver *c = content(S);
+  /* KLU starts afresh at the next setup, and its new factors may take the
+   * freed ones' address: put them in order whatever their address */
+  c->ordered_r = c->ordered_f = NULL;
   int flag = 0;
   if (c->Ls) flag = SUNLinSolInitialize(c->Ls);
   if (!flag && c->Lr) flag = SUNLinSolInitialize(c->Lr);
