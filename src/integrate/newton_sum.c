@@ -10,10 +10,9 @@
  * each cell are a system in the first m - 1 unknowns,
  *     sum_j sum_{b<m} (M_ij[a][b] - M_ij[a][m]) delta_j,b
  *         = r_i,a - sum_j M_ij[a][m] s_j,            a < m.
- * KLU factors both: blocks of (m - 1)^2 entries instead of m^2, so a
- * refactorisation and a solve of the 10-species column take about 0.77x
- * and 0.85x of the whole matrix's (docs/performance.md, "imex: the Newton
- * matrix in sum coordinates"). The solution is the same up to rounding.
+ * KLU factors both: blocks of (m - 1)^2 entries instead of m^2, and
+ * fewer entries in L and U (docs/performance.md, "imex: the Newton matrix
+ * in sum coordinates"). The solution is the same up to rounding.
  *
  * From four unknowns a cell on; below, the whole matrix always.
  *
@@ -31,9 +30,9 @@
  * column sum of |J| (rounding is about m * 1e-16 of it) or of the last
  * column's sum. */
 #define SUM_TOLERANCE 1e-10
-/* Fewer unknowns a cell, and two KLU systems cost more than one: with 2 and
- * 3 a run took 3-5 % longer in sum coordinates, with 4 1.6 % less, with 6
- * 4.5 % and with 10 7 % less (docs/performance.md). */
+/* With fewer unknowns a cell two KLU systems cost more than one whole one
+ * (measured: docs/performance.md, "imex: the Newton matrix in sum
+ * coordinates"). */
 #define SUM_MIN_UNKNOWNS 4
 
 typedef struct sum_solver {

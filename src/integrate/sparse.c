@@ -176,9 +176,8 @@ static int l_layout_holds(const sun_klu_symbolic *Sy, const sun_klu_numeric *N) 
  * columns, each one sum of L(i,k) x_i over the column; as KLU factors it,
  * a column starts with row k + 1, whose x was computed just before, so each
  * sum waits for the previous one before its first term. Rows decreasing, it
- * waits only before its last, and the sums overlap (5-7 % of an imex run on
- * the 10-species column, docs/performance.md, "imex: KLU's L by decreasing
- * rows"). What the order changes is the rounding of that solve: klu_refactor
+ * waits only before its last, and the sums overlap (docs/performance.md,
+ * "imex: KLU's L by decreasing rows"). What the order changes is the rounding of that solve: klu_refactor
  * writes L by its indices and scatters along its columns, so the factors'
  * values do not depend on it. Nothing moves unless KLU's layout checks
  * out (l_layout_holds). */
