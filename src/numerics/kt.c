@@ -15,6 +15,7 @@
 #include "kt.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -434,6 +435,21 @@ static int z_block(sc_operator *op, int j0, int j1, int i0, int i1, int conv, in
   return 0;
 }
 
+/* Whether every x[k] is finite, from the bits: a double's exponent field
+ * is all ones exactly for inf and NaN, and then adding one to it carries
+ * into the sign bit. An OR over the array, which gcc vectorises, where
+ * isfinite element by element is a branch each. */
+static int all_finite(const double *x, size_t len) {
+  const uint64_t exponent = 0x7ffULL << 52, one = 1ULL << 52;
+  uint64_t carry = 0;
+  for (size_t k = 0; k < len; k++) {
+    uint64_t bits;
+    memcpy(&bits, x + k, sizeof bits);
+    carry |= (bits & exponent) + one;
+  }
+  return !(carry >> 63);
+}
+
 int sc_operator_rhs(sc_operator *op, double t, const double *y, double *ydot, int parts) {
   const int n = op->phys.n, m = op->phys.m, nz = op->nz, nx = op->nx;
   const size_t size = (size_t)sc_operator_size(op);
@@ -464,6 +480,7 @@ int sc_operator_rhs(sc_operator *op, double t, const double *y, double *ydot, in
     }
   }
   if (op->hook) op->hook(op->hook_data, t, parts & SC_PART_ALL, ydot, (int)sc_operator_cells(op), m);
+  if (all_finite(ydot, size)) return 0;
   for (size_t k = 0; k < size; k++)
     if (!isfinite(ydot[k])) {
       char msg[240], where[64] = "";
