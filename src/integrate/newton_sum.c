@@ -220,6 +220,47 @@ SUNMatrix sc_newton_sum_matrix(SUNLinearSolver S) { return content(S)->Ar ? cont
 
 int sc_newton_sum_whole(SUNLinearSolver S) { return content(S)->whole; }
 
+#if defined(__GNUC__)
+typedef double sum_pair __attribute__((vector_size(16)));
+#endif
+
+/* cs[b] = sum_a blk[a][b], each sum from a = 0 up; two columns at a time
+ * (gcc leaves these loops of runtime length scalar), the same sums. */
+static void column_sums(const double *restrict blk, int m, double *restrict cs) {
+  int b = 0;
+#if defined(__GNUC__)
+  for (; b + 2 <= m; b += 2) {
+    sum_pair t, v;
+    memcpy(&t, blk + b, sizeof t);
+    for (int a = 1; a < m; a++) {
+      memcpy(&v, blk + (size_t)a * m + b, sizeof v);
+      t += v;
+    }
+    memcpy(cs + b, &t, sizeof t);
+  }
+#endif
+  for (; b < m; b++) {
+    double t = blk[b];
+    for (int a = 1; a < m; a++) t += blk[(size_t)a * m + b];
+    cs[b] = t;
+  }
+}
+
+/* out[b] = c row[b] - last, b < k, two at a time in the same way. */
+static void scaled_less(const double *restrict row, int k, double c, double last, double *restrict out) {
+  int b = 0;
+#if defined(__GNUC__)
+  const sum_pair cc = {c, c}, ll = {last, last};
+  for (; b + 2 <= k; b += 2) {
+    sum_pair v;
+    memcpy(&v, row + b, sizeof v);
+    v = cc * v - ll;
+    memcpy(out + b, &v, sizeof v);
+  }
+#endif
+  for (; b < k; b++) out[b] = c * row[b] - last;
+}
+
 /* The largest column sum of |J| over a block. */
 static double column_mass(const double *blk, int m) {
   double big = 0;
@@ -246,9 +287,7 @@ static int fill_sums(sum_solver *c, double cj) {
     for (int j = lo; j <= hi; j++) {
       const size_t bj = (size_t)i * width + (size_t)(j - i + w);
       const double *restrict blk = c->it->blocks + bj * mm;
-      for (int b = 0; b < m; b++) cs[b] = blk[b];
-      for (int a = 1; a < m; a++)
-        for (int b = 0; b < m; b++) cs[b] += blk[(size_t)a * m + b];
+      column_sums(blk, m, cs);
       double dev = 0;
       for (int b = 0; b < mr; b++) {
         const double e = fabs(cs[b] - cs[mr]);
@@ -265,7 +304,7 @@ static int fill_sums(sum_solver *c, double cj) {
         const double last = cj * row[mr];
         double *restrict out = rval + base + a * rowlen + (long)(j - lo) * mr;
         lc[a] = last;
-        for (int b = 0; b < mr; b++) out[b] = cj * row[b] - last;
+        scaled_less(row, mr, cj, last, out);
         if (i == j) out[a] = (cj * row[a] + 1) - last;
       }
     }
