@@ -8,10 +8,12 @@
  * - imex's solver in sum coordinates (newton_sum.c): with blocks whose
  *   column sums agree (as the diffusive terms' do) it must use them and
  *   solve the whole system, x and b apart or the same vector; with blocks
- *   whose sums differ by 1e-6 it must fall back on the whole matrix and
- *   still solve; and go back to sum coordinates at the next update whose
- *   blocks allow it; with fewer than four unknowns a cell it must always
- *   use the whole matrix. Residuals are taken with the dense matrix.
+ *   whose sums differ by 1e-11 of an entry (in the middle, at the bottom,
+ *   off the diagonal) it must fall back on the whole matrix and still
+ *   solve, with one unit in the last place keep sum coordinates; go back to sum coordinates at
+ *   the next update whose blocks allow it, unless its very first update
+ *   could not use them; with fewer than four unknowns a cell it must
+ *   always use the whole matrix. Residuals are taken with the dense matrix.
  *
  * - KLU's factors with the rows of L's columns put in decreasing order
  *   (sparse.c): in that order after a factorisation and a refactorisation,
@@ -105,8 +107,8 @@ static long band_nnz(int nz, int m, int w) {
   return nnz;
 }
 
-/* max |M x - b| <= 1e-12 (1 + max |x|) */
-static void check_residual(const double *M, int n, N_Vector x, N_Vector b, const char *what) {
+/* max |M x - b| <= tol (1 + max |x|) */
+static void check_residual_tol(const double *M, int n, N_Vector x, N_Vector b, const char *what, double tol) {
   double res = 0, xmax = 0;
   for (int r = 0; r < n; r++) {
     double s = -NV_Ith_S(b, r);
@@ -114,7 +116,11 @@ static void check_residual(const double *M, int n, N_Vector x, N_Vector b, const
     res = fmax(res, fabs(s));
     xmax = fmax(xmax, fabs(NV_Ith_S(x, r)));
   }
-  EXPECT(res <= 1e-12 * (1 + xmax), "%s, n=%d: residual %.3g (max |x| %.3g)", what, n, res, xmax);
+  EXPECT(res <= tol * (1 + xmax), "%s, n=%d: residual %.3g (max |x| %.3g)", what, n, res, xmax);
+}
+
+static void check_residual(const double *M, int n, N_Vector x, N_Vector b, const char *what) {
+  check_residual_tol(M, n, x, b, what, 1e-12);
 }
 
 static void random_blocks(sc_integrator *it) {
@@ -122,21 +128,28 @@ static void random_blocks(sc_integrator *it) {
   for (size_t k = 0; k < len; k++) it->blocks[k] = 4 * rnd();
 }
 
-/* Random blocks whose column sums are one number each (0 off the diagonal
- * when zero_off is set: then only the column mass vouches for them), the
- * shape of the diffusive terms' Jacobian; the last row takes up the rest. */
+/* Blocks in the shape of the diffusive terms' Jacobian: a coupling k I to
+ * each neighbour and -(sum of those) I on the diagonal, plus dense random
+ * parts of 0.5, with the column sums of each block made one number (that
+ * of its first column; 0 off the diagonal when zero_off is set: then only
+ * the column mass vouches for them) by its last row. I - gamma J is then
+ * dominated by its diagonal, as imex's Newton matrices are. */
 static void summing_blocks(sc_integrator *it, int zero_off) {
   const int nz = it->ode.ncells, m = it->ode.m, w = it->w, width = 2 * w + 1;
-  random_blocks(it);
+  const double k = 1;
+  random_blocks(it); /* 4 rnd: scaled to 0.5 below */
   for (int i = 0; i < nz; i++)
     for (int d = 0; d < width; d++) {
       double *blk = it->blocks + ((size_t)i * width + (size_t)d) * m * m;
-      const double sum = zero_off && d != w ? 0 : 8 * rnd();
+      for (int e = 0; e < m * m; e++) blk[e] *= 0.125;
+      for (int a = 0; a < m; a++) blk[a * m + a] += d == w ? -2 * w * k : k;
+      double sum = 0;
+      for (int r = 0; r < m; r++) sum += blk[r * m];
+      if (zero_off && d != w) sum = 0;
       for (int c = 0; c < m; c++) {
         double rest = sum;
         /* bottom up, while the solver sums top down: its sums differ by
-         * rounding, as an analytic Jacobian's do (and near 0 off the
-         * diagonal, where only the column mass vouches for them) */
+         * rounding, as an analytic Jacobian's do */
         for (int r = m - 2; r >= 0; r--) rest -= blk[r * m + c];
         blk[(m - 1) * m + c] = rest;
       }
@@ -227,11 +240,16 @@ static int l_decreasing(SUNLinearSolver LS) {
 }
 
 /* KLU on the whole matrix by rows through sc_sparse_klu_setup: L in
- * decreasing rows after the first factorisation and after a
- * refactorisation of new values, the solutions right each time, and within
- * rounding of those from the factors as KLU leaves them. */
-static void check_klu_order(int nz, int m, int w, double gamma) {
+ * decreasing rows after the first factorisation, after a refactorisation
+ * of new values and after the solver is initialised again (KLU then
+ * factors afresh, often at the freed factors' address); the solutions
+ * right each time, and within rounding of those from the factors as KLU
+ * leaves them. pivot: KLU's pivot tolerance 1 and a larger gamma, so that
+ * rows are exchanged (the blocks are otherwise diagonally dominant); the
+ * bounds then allow for the worse conditioning. */
+static void check_klu_order(int nz, int m, int w, double gamma, int pivot) {
   const int n = nz * m;
+  const double tol = pivot ? 1e-10 : 1e-12;
   sc_integrator *it = integrator(nz, m, 1);
   if (!it || sc_sparse_create(it, w) != 0) {
     EXPECT(0, "sc_sparse_create by rows nz=%d m=%d w=%d", nz, m, w);
@@ -241,29 +259,31 @@ static void check_klu_order(int nz, int m, int w, double gamma) {
   SUNMatrix A = sc_sparse_band_rows(it->ctx, nz, m, w);
   N_Vector x = N_VNew_Serial(n, it->ctx), b = N_VNew_Serial(n, it->ctx), x0 = N_VNew_Serial(n, it->ctx);
   SUNLinearSolver LS = A ? sc_sparse_klu(x, A, it->ctx) : NULL, plain = A ? sc_sparse_klu(x, A, it->ctx) : NULL;
+  if (pivot && LS && plain) SUNLinSol_KLUGetCommon(LS)->tol = SUNLinSol_KLUGetCommon(plain)->tol = 1;
   double *M = calloc((size_t)n * n, sizeof *M);
-  void *ordered = NULL;
-  for (int pass = 0; LS && plain && pass < 2; pass++, gamma *= 1.3) {
+  int refused = 0;
+  for (int pass = 0; LS && plain && pass < 3; pass++, gamma *= 1.3) {
     random_blocks(it);
     sc_sparse_fill_rows(it, A, -gamma, 1);
     dense_newton(it, gamma, M);
     for (int k = 0; k < n; k++) NV_Ith_S(b, k) = rnd();
-    const int solved = sc_sparse_klu_setup(LS, A, &ordered) == 0 && SUNLinSolSolve(LS, A, x, b, 0) == 0 &&
+    if (pass == 2) EXPECT(SUNLinSolInitialize(LS) == 0, "initialised again");
+    const int solved = sc_sparse_klu_setup(LS, A, &refused) == 0 && SUNLinSolSolve(LS, A, x, b, 0) == 0 &&
                        (pass || SUNLinSolInitialize(plain) == 0) && SUNLinSolSetup(plain, A) == 0 &&
                        SUNLinSolSolve(plain, A, x0, b, 0) == 0;
     EXPECT(solved, "KLU setup and solve, nz=%d m=%d w=%d, pass %d", nz, m, w, pass);
     if (!solved) break;
-    EXPECT(ordered == (void *)SUNLinSol_KLUGetNumeric(LS), "the factors put in order are KLU's");
+    EXPECT(!refused, "KLU's layout refused");
     /* a tridiagonal L has one row a column */
-    EXPECT(l_decreasing(LS) == (m == 1 && w == 1 ? 0 : 1), "nz=%d m=%d w=%d, pass %d: L's rows not decreasing", nz, m,
-           w, pass);
-    check_residual(M, n, x, b, "L by decreasing rows");
+    EXPECT(l_decreasing(LS) == (m == 1 && w == 1 ? 0 : 1), "nz=%d m=%d w=%d, pass %d%s: L's rows not decreasing", nz, m,
+           w, pass, pivot ? ", pivoting" : "");
+    check_residual_tol(M, n, x, b, pivot ? "L by decreasing rows, pivoting" : "L by decreasing rows", tol);
     double d = 0, xmax = 0;
     for (int k = 0; k < n; k++) {
       d = fmax(d, fabs(NV_Ith_S(x, k) - NV_Ith_S(x0, k)));
       xmax = fmax(xmax, fabs(NV_Ith_S(x0, k)));
     }
-    EXPECT(d <= 1e-12 * (1 + xmax), "nz=%d m=%d w=%d: %.3g from the solution of the unordered factors", nz, m, w, d);
+    EXPECT(d <= tol * (1 + xmax), "nz=%d m=%d w=%d: %.3g from the solution of the unordered factors", nz, m, w, d);
   }
   if (LS) SUNLinSolFree(LS);
   if (plain) SUNLinSolFree(plain);
@@ -319,16 +339,43 @@ static void check_sums(int nz, int m, int w, double gamma) {
   summing_blocks(it, 1);
   sum_step(it, LS, 1.3 * gamma, !reducible, "column sums agreeing, 0 off the diagonal");
   if (reducible) {
-    /* one entry of one block off by 1e-6: the sums no longer agree */
-    summing_blocks(it, 0);
-    it->blocks[((size_t)(nz / 2) * (2 * w + 1) + (size_t)w) * m * m + 1] *= 1 + 1e-6;
-    sum_step(it, LS, gamma, 1, "one column sum off by 1e-6");
+    /* one entry of one block, at the middle cell, the bottom cell and off
+     * the diagonal, moved by 1e-11 of itself (above the check's 1e-13 of
+     * the column mass: the sums no longer agree) and by one unit in the
+     * last place (within it) */
+    const int width = 2 * w + 1;
+    const size_t blocks[3] = {(size_t)(nz / 2) * width + (size_t)w, (size_t)w,
+                              (size_t)(nz - 1) * width + (size_t)(w - 1)};
+    for (int k = 0; k < 3; k++) {
+      if (nz == 1 && k == 2) continue; /* one cell: no block off the diagonal */
+      char what[96];
+      double *entry = it->blocks + blocks[k] * m * m + m + 1; /* row 1, column 1: about k */
+      summing_blocks(it, 0);
+      *entry *= 1 + 1e-11;
+      snprintf(what, sizeof what, "block %zu: a column sum off by 1e-11 of an entry", blocks[k]);
+      sum_step(it, LS, gamma, 1, what);
+      summing_blocks(it, 0);
+      *entry = nextafter(*entry, INFINITY);
+      snprintf(what, sizeof what, "block %zu: one entry moved by one unit in the last place", blocks[k]);
+      sum_step(it, LS, gamma, 0, what);
+    }
     random_blocks(it);
     sum_step(it, LS, 0.7 * gamma, 1, "random blocks");
     summing_blocks(it, 0);
     sum_step(it, LS, gamma, 0, "agreeing sums again");
   }
   SUNLinSolFree(LS);
+  LS = NULL;
+  /* a solver whose first update cannot use sum coordinates drops them for
+   * good (the thesis form): later agreeing sums take the whole matrix */
+  if (reducible && (LS = sc_newton_sum_create(it)) && SUNLinSolInitialize(LS) == 0) {
+    random_blocks(it);
+    sum_step(it, LS, gamma, 1, "a first update without agreeing sums");
+    summing_blocks(it, 0);
+    sum_step(it, LS, gamma, 1, "agreeing sums after a first update without");
+    EXPECT(sc_newton_sum_matrix(LS) != NULL, "the matrix ARKODE holds");
+  }
+  if (LS) SUNLinSolFree(LS);
   integrator_free(it);
 }
 
@@ -414,7 +461,8 @@ int main(void) {
     check_columns(shapes[s][0], shapes[s][1], shapes[s][2], 0.3);
     check_rows(shapes[s][0], shapes[s][1], shapes[s][2], 0.3);
     check_sums(shapes[s][0], shapes[s][1], shapes[s][2], 0.3);
-    check_klu_order(shapes[s][0], shapes[s][1], shapes[s][2], 0.3);
+    check_klu_order(shapes[s][0], shapes[s][1], shapes[s][2], 0.3, 0);
+    check_klu_order(shapes[s][0], shapes[s][1], shapes[s][2], 30, 1);
   }
   return t_finish("test_sparse");
 }

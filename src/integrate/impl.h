@@ -50,11 +50,12 @@ struct sc_integrator {
  * the natural order (see sparse.c). NULL on failure. */
 SUNLinearSolver sc_sparse_klu(N_Vector y, SUNMatrix A, SUNContext ctx);
 
-/* SUNLinSolSetup of a KLU solver from sc_sparse_klu, then, on factors new
- * since *ordered, the rows of each column of L in decreasing order, which
- * klu_tsolve's backward solve takes faster (sparse.c); *ordered is then
- * those factors. SUNLinSolSetup's return value. */
-int sc_sparse_klu_setup(SUNLinearSolver LS, SUNMatrix A, void **ordered);
+/* SUNLinSolSetup of a KLU solver from sc_sparse_klu, then, on factors still
+ * in KLU's own order, the rows of each column of L in decreasing order,
+ * which klu_tsolve's backward solve takes faster (sparse.c). *refused is
+ * set, and nothing is reordered from then on, where KLU's factors are not
+ * laid out as expected. SUNLinSolSetup's return value. */
+int sc_sparse_klu_setup(SUNLinearSolver LS, SUNMatrix A, int *refused);
 
 /* Builds it->blocks for half width w and, by columns (bdf), it->A; no
  * values until sc_sparse_fill_newton. By rows (imex) the Newton solver

@@ -12,14 +12,21 @@
  *         = r_i,a - sum_j M_ij[a][m] s_j,            a < m.
  * KLU factors both: blocks of (m - 1)^2 entries instead of m^2, and
  * fewer entries in L and U (docs/performance.md, "imex: the Newton matrix
- * in sum coordinates"). The solution is the same up to rounding.
+ * in sum coordinates"). The solution is that of the whole system to
+ * within the spread of the column sums, which the check below bounds by
+ * 1e-13 of a block's column mass (rounding: the diffusive terms' Jacobians
+ * measured 3.5e-16 to 5.5e-16).
  *
  * From four unknowns a cell on; below, the whole matrix always.
  *
  * The property is checked at every update of the matrix, block by block:
- * where the column sums of a block differ by more than 1e-10 of its column
- * mass or of its last column's sum (the thesis form, whose fluxes do not
- * sum to zero), that update factors the whole matrix instead (sparse.c). */
+ * where the column sums of a block differ by more than that (the thesis
+ * form, whose m = n - 1 unknowns' fluxes do not sum to a flux of their
+ * totals), that update factors the whole matrix instead (sparse.c); an
+ * update whose blocks allow sum coordinates goes back to them. If the
+ * very first update cannot use them, the matrices for them are freed and
+ * the whole matrix is used from then on: a form that lacks the property
+ * does not hold both. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -27,9 +34,8 @@
 #include "impl.h"
 
 /* How far apart a block's column sums may be, as a fraction of its largest
- * column sum of |J| (rounding is about m * 1e-16 of it) or of the last
- * column's sum. */
-#define SUM_TOLERANCE 1e-10
+ * column sum of |J| (the sums' rounding is about m * 1e-16 of it). */
+#define SUM_TOLERANCE 1e-13
 /* With fewer unknowns a cell two KLU systems cost more than one whole one
  * (measured: docs/performance.md, "imex: the Newton matrix in sum
  * coordinates"). */
@@ -39,12 +45,14 @@ typedef struct sum_solver {
   sc_integrator *it;
   int nc, m, mr, w, width;
   int whole;            /* the last update could not use sum coordinates */
+  int updates;          /* updates made */
+  int refused;          /* KLU's layout was not as expected: L left in KLU's order (sparse.c) */
+  SUNLinearSolver last; /* the KLU solver that ran last, for lastflag */
   SUNMatrix As, Ar, Af; /* the sums' system, the reduced one, the whole matrix (made when first needed) */
   SUNLinearSolver Ls, Lr, Lf;
   N_Vector vs, vr;
   double *lastcol;      /* nc x width x (m - 1): M_ij[a][m] */
   double *colsum;       /* m: a block's column sums of J */
-  void *ordered_r, *ordered_f; /* the KLU factors whose L was last put in decreasing rows (sparse.c) */
 } sum_solver;
 
 static sum_solver *content(SUNLinearSolver S) { return S->content; }
@@ -61,9 +69,6 @@ static SUNLinearSolver_ID sum_getid(SUNLinearSolver S) {
 
 static int sum_initialize(SUNLinearSolver S) {
   sum_solver *c = content(S);
-  /* KLU starts afresh at the next setup, and its new factors may take the
-   * freed ones' address: put them in order whatever their address */
-  c->ordered_r = c->ordered_f = NULL;
   int flag = 0;
   if (c->Ls) flag = SUNLinSolInitialize(c->Ls);
   if (!flag && c->Lr) flag = SUNLinSolInitialize(c->Lr);
@@ -74,15 +79,15 @@ static int sum_initialize(SUNLinearSolver S) {
 static int sum_setup(SUNLinearSolver S, SUNMatrix A) {
   sum_solver *c = content(S);
   (void)A;
-  if (c->whole) return sc_sparse_klu_setup(c->Lf, c->Af, &c->ordered_f);
-  const int flag = SUNLinSolSetup(c->Ls, c->As);
-  return flag ? flag : sc_sparse_klu_setup(c->Lr, c->Ar, &c->ordered_r);
+  if (c->whole) return sc_sparse_klu_setup(c->last = c->Lf, c->Af, &c->refused);
+  const int flag = SUNLinSolSetup(c->last = c->Ls, c->As);
+  return flag ? flag : sc_sparse_klu_setup(c->last = c->Lr, c->Ar, &c->refused);
 }
 
 static int sum_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sunrealtype tol) {
   sum_solver *c = content(S);
   (void)A;
-  if (c->whole) return SUNLinSolSolve(c->Lf, c->Af, x, b, tol);
+  if (c->whole) return SUNLinSolSolve(c->last = c->Lf, c->Af, x, b, tol);
   const int nc = c->nc, m = c->m, mr = c->mr, w = c->w, width = c->width;
   const double *r = N_VGetArrayPointer(b);
   double *s = N_VGetArrayPointer(c->vs), *rr = N_VGetArrayPointer(c->vr), *d = N_VGetArrayPointer(x);
@@ -92,7 +97,7 @@ static int sum_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sun
     for (int a = 0; a < m; a++) sum += ri[a];
     s[i] = sum;
   }
-  int flag = SUNLinSolSolve(c->Ls, c->As, c->vs, c->vs, tol);
+  int flag = SUNLinSolSolve(c->last = c->Ls, c->As, c->vs, c->vs, tol);
   if (flag) return flag;
   /* r_i,a - sum_j M_ij[a][m] s_j, the terms in the order of j */
   for (int i = 0; i < nc; i++) {
@@ -125,7 +130,7 @@ static int sum_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sun
     for (int j = lo; j <= hi; j++, lc += mr)
       for (int a = 0; a < mr; a++) t[a] -= lc[a] * s[j];
   }
-  flag = SUNLinSolSolve(c->Lr, c->Ar, c->vr, c->vr, tol);
+  flag = SUNLinSolSolve(c->last = c->Lr, c->Ar, c->vr, c->vr, tol);
   if (flag) return flag;
   /* b may be x: every entry of r was read above */
   for (int i = 0; i < nc; i++) {
@@ -142,7 +147,7 @@ static int sum_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sun
 
 static sunindextype sum_lastflag(SUNLinearSolver S) {
   sum_solver *c = content(S);
-  return SUNLinSolLastFlag(c->whole ? c->Lf : c->Lr);
+  return c->last ? SUNLinSolLastFlag(c->last) : SUNLS_SUCCESS;
 }
 
 static int sum_free(SUNLinearSolver S) {
@@ -216,7 +221,10 @@ SUNLinearSolver sc_newton_sum_create(sc_integrator *it) {
   return S;
 }
 
-SUNMatrix sc_newton_sum_matrix(SUNLinearSolver S) { return content(S)->Ar ? content(S)->Ar : content(S)->Af; }
+/* ARKODE keeps the matrix it is handed (and passes it back, unread): one
+ * that lives as long as the solver, the small sums' matrix where there is
+ * one, the whole matrix otherwise. */
+SUNMatrix sc_newton_sum_matrix(SUNLinearSolver S) { return content(S)->As ? content(S)->As : content(S)->Af; }
 
 int sc_newton_sum_whole(SUNLinearSolver S) { return content(S)->whole; }
 
@@ -293,9 +301,9 @@ static int fill_sums(sum_solver *c, double cj) {
         const double e = fabs(cs[b] - cs[mr]);
         dev = e > dev ? e : dev;
       }
-      /* measured against the last column's sum first, which settles it
-       * for every block of the diffusive terms; against the column mass
-       * of |J| only where that is not enough */
+      /* |cs[mr]| is at most the column mass, so a block it vouches for
+       * needs no column mass: a shortcut, which settles most blocks of the
+       * diffusive terms */
       if (!(dev <= SUM_TOLERANCE * fabs(cs[mr])) && !(dev <= SUM_TOLERANCE * column_mass(blk, m))) return 1;
       sval[ks++] = cj * cs[mr] + (i == j ? 1 : 0);
       double *restrict lc = c->lastcol + bj * mr;
@@ -313,9 +321,28 @@ static int fill_sums(sum_solver *c, double cj) {
   return 0;
 }
 
+/* The matrices of sum coordinates, freed: the first update could not use
+ * them (sc_newton_sum_fill). The sums' matrix, one entry a cell and a
+ * neighbour, stays: ARKODE holds it (sc_newton_sum_matrix). */
+static void drop_sums(sum_solver *c) {
+  SUNLinSolFree(c->Ls);
+  SUNLinSolFree(c->Lr);
+  SUNMatDestroy(c->Ar);
+  N_VDestroy(c->vs);
+  N_VDestroy(c->vr);
+  free(c->lastcol);
+  c->Ls = c->Lr = NULL;
+  c->Ar = NULL;
+  c->vs = c->vr = NULL;
+  c->lastcol = NULL;
+  c->mr = 0;
+}
+
 int sc_newton_sum_fill(SUNLinearSolver S, double gamma) {
   sum_solver *c = content(S);
   c->whole = c->mr < 1 || fill_sums(c, -gamma);
+  if (c->whole && c->mr > 0 && c->updates == 0) drop_sums(c);
+  c->updates++;
   if (!c->whole) return 0;
   if (!c->Af) {
     c->Af = sc_sparse_band_rows(c->it->ctx, c->nc, c->m, c->w);

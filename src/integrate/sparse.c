@@ -19,7 +19,6 @@
  * copies it into the matrix, scans it for its diagonal and scales it. The arithmetic is that of
  * SUNMatScaleAddI_Sparse, (-gamma) J_ij then + 1 on the diagonal, so the
  * factorised values are the same bits as before. */
-#include <math.h>
 #include <stdlib.h>
 
 #include "impl.h"
@@ -202,11 +201,17 @@ static void l_rows_decreasing(const sun_klu_symbolic *Sy, sun_klu_numeric *N) {
       sunindextype *Li = (sunindextype *)col;
       double *Lx = col + index_units(len);
       sunindextype lo = Li[0], hi = Li[0];
+      int twice = 0;
       for (long p = 0; p < len; p++) {
         lo = Li[p] < lo ? Li[p] : lo;
         hi = Li[p] > hi ? Li[p] : hi;
+        twice |= has[Li[p]];
         val[Li[p]] = Lx[p];
         has[Li[p]] = 1;
+      }
+      if (twice) { /* a row twice (KLU writes none): this column stays as it is */
+        for (long p = 0; p < len; p++) has[Li[p]] = 0;
+        continue;
       }
       long q = 0;
       for (sunindextype i = hi; i >= lo; i--)
@@ -221,20 +226,41 @@ static void l_rows_decreasing(const sun_klu_symbolic *Sy, sun_klu_numeric *N) {
   free(has);
 }
 
-int sc_sparse_klu_setup(SUNLinearSolver LS, SUNMatrix A, void **ordered) {
+/* Whether L is still in the order KLU factored it: the first and the last
+ * column with two rows or more, not both decreasing. KLU's search order
+ * starts a column with its smallest row on this band; what
+ * l_rows_decreasing leaves decreases, and klu_refactor keeps the order. So
+ * fresh factors are told by what they hold, not by where they are. */
+static int l_unordered(const sun_klu_symbolic *Sy, const sun_klu_numeric *N) {
+  long first = 0, last = (long)N->n - 1;
+  while (first < (long)N->n && N->Llen[first] < 2) first++;
+  if (first == (long)N->n) return 0; /* nothing to order */
+  while (N->Llen[last] < 2) last--;
+  const long probe[2] = {first, last};
+  for (int t = 0; t < 2; t++) {
+    const long k = probe[t];
+    long b = 0; /* the block of column k */
+    while (b + 1 < (long)Sy->nblocks && (long)Sy->R[b + 1] <= k) b++;
+    const long len = (long)N->Llen[k], at = (long)N->Lip[k];
+    /* outside its block: let l_layout_holds look (and refuse) */
+    if (!N->LUbx[b] || at < 0 || (size_t)at + index_units(len) + (size_t)len > N->LUsize[b]) return 1;
+    const sunindextype *Li = (const sunindextype *)((const double *)N->LUbx[b] + at);
+    for (long p = 1; p < len; p++)
+      if (Li[p] >= Li[p - 1]) return 1;
+  }
+  return 0;
+}
+
+int sc_sparse_klu_setup(SUNLinearSolver LS, SUNMatrix A, int *refused) {
   const int flag = SUNLinSolSetup(LS, A);
-  if (flag) return flag;
+  if (flag || *refused) return flag;
   sun_klu_numeric *N = SUNLinSol_KLUGetNumeric(LS);
   const sun_klu_symbolic *Sy = SUNLinSol_KLUGetSymbolic(LS);
-  const sun_klu_common *cm = SUNLinSol_KLUGetCommon(LS);
-  /* a fresh factorisation: a new numeric object, or SUNDIALS' own
-   * refactorisation from scratch when the condition estimate is poor
-   * (SUNLinSolSetup_KLU's test, repeated) */
-  const double u23 = pow(SUN_UNIT_ROUNDOFF, 2.0 / 3.0);
-  const int fresh = (void *)N != *ordered || (cm->rcond < u23 && cm->condest > 1 / u23);
-  if (N && Sy && fresh && l_layout_holds(Sy, N) == 0) {
-    l_rows_decreasing(Sy, N);
-    *ordered = N;
+  if (!N || !Sy || !l_unordered(Sy, N)) return 0;
+  if (l_layout_holds(Sy, N) != 0) {
+    *refused = 1; /* not KLU's layout as this file knows it: never again */
+    return 0;
   }
+  l_rows_decreasing(Sy, N);
   return 0;
 }
