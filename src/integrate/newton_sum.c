@@ -150,19 +150,31 @@ static sunindextype sum_lastflag(SUNLinearSolver S) {
   return c->last ? SUNLinSolLastFlag(c->last) : SUNLS_SUCCESS;
 }
 
+/* The matrices of sum coordinates, freed: the first update could not use
+ * them (sc_newton_sum_fill). The sums' matrix, one entry a cell and a
+ * neighbour, stays: ARKODE holds it (sc_newton_sum_matrix). */
+static void drop_sums(sum_solver *c) {
+  SUNLinSolFree(c->Ls);
+  SUNLinSolFree(c->Lr);
+  SUNMatDestroy(c->Ar);
+  N_VDestroy(c->vs);
+  N_VDestroy(c->vr);
+  free(c->lastcol);
+  c->Ls = c->Lr = NULL;
+  c->Ar = NULL;
+  c->vs = c->vr = NULL;
+  c->lastcol = NULL;
+  c->mr = 0;
+}
+
 static int sum_free(SUNLinearSolver S) {
   if (!S) return SUNLS_SUCCESS;
   sum_solver *c = S->content;
   if (c) {
-    if (c->Ls) SUNLinSolFree(c->Ls);
-    if (c->Lr) SUNLinSolFree(c->Lr);
-    if (c->Lf) SUNLinSolFree(c->Lf);
-    if (c->As) SUNMatDestroy(c->As);
-    if (c->Ar) SUNMatDestroy(c->Ar);
-    if (c->Af) SUNMatDestroy(c->Af);
-    if (c->vs) N_VDestroy(c->vs);
-    if (c->vr) N_VDestroy(c->vr);
-    free(c->lastcol);
+    drop_sums(c); /* each of these takes NULL */
+    SUNLinSolFree(c->Lf);
+    SUNMatDestroy(c->As);
+    SUNMatDestroy(c->Af);
     free(c->colsum);
     free(c);
   }
@@ -319,23 +331,6 @@ static int fill_sums(sum_solver *c, double cj) {
     base += rowlen * mr;
   }
   return 0;
-}
-
-/* The matrices of sum coordinates, freed: the first update could not use
- * them (sc_newton_sum_fill). The sums' matrix, one entry a cell and a
- * neighbour, stays: ARKODE holds it (sc_newton_sum_matrix). */
-static void drop_sums(sum_solver *c) {
-  SUNLinSolFree(c->Ls);
-  SUNLinSolFree(c->Lr);
-  SUNMatDestroy(c->Ar);
-  N_VDestroy(c->vs);
-  N_VDestroy(c->vr);
-  free(c->lastcol);
-  c->Ls = c->Lr = NULL;
-  c->Ar = NULL;
-  c->vs = c->vr = NULL;
-  c->lastcol = NULL;
-  c->mr = 0;
 }
 
 int sc_newton_sum_fill(SUNLinearSolver S, double gamma) {
