@@ -41,6 +41,10 @@
  * coordinates"). */
 #define SUM_MIN_UNKNOWNS 4
 
+#if defined(__GNUC__)
+typedef double sum_pair __attribute__((vector_size(16))); /* two doubles, for loops gcc leaves scalar */
+#endif
+
 typedef struct sum_solver {
   sc_integrator *it;
   int nc, m, mr, w, width;
@@ -109,12 +113,10 @@ static int sum_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sun
       const double s0 = s[lo], s1 = s[lo + 1], s2 = s[lo + 2];
       int a = 0;
 #if defined(__GNUC__)
-      /* two at a time (gcc leaves this loop scalar): the same operations in
-       * the same order for each element */
-      typedef double pair __attribute__((vector_size(16)));
-      const pair p0 = {s0, s0}, p1 = {s1, s1}, p2 = {s2, s2};
+      /* two at a time: the same operations in the same order for each element */
+      const sum_pair p0 = {s0, s0}, p1 = {s1, s1}, p2 = {s2, s2};
       for (; a + 2 <= mr; a += 2) {
-        pair v, l0, l1, l2;
+        sum_pair v, l0, l1, l2;
         memcpy(&v, ri + a, sizeof v);
         memcpy(&l0, lc + a, sizeof l0);
         memcpy(&l1, lc + mr + a, sizeof l1);
@@ -239,10 +241,6 @@ SUNLinearSolver sc_newton_sum_create(sc_integrator *it) {
 SUNMatrix sc_newton_sum_matrix(SUNLinearSolver S) { return content(S)->As ? content(S)->As : content(S)->Af; }
 
 int sc_newton_sum_whole(SUNLinearSolver S) { return content(S)->whole; }
-
-#if defined(__GNUC__)
-typedef double sum_pair __attribute__((vector_size(16)));
-#endif
 
 /* cs[b] = sum_a blk[a][b], each sum from a = 0 up; two columns at a time
  * (gcc leaves these loops of runtime length scalar), the same sums. */
