@@ -10,14 +10,15 @@
  *   solve the whole system, x and b apart or the same vector; with blocks
  *   whose sums differ by 1e-11 of an entry (in the middle, at the bottom,
  *   off the diagonal) it must fall back on the whole matrix and still
- *   solve, with one unit in the last place keep sum coordinates; go back to sum coordinates at
- *   the next update whose blocks allow it, unless its very first update
- *   could not use them; with fewer than four unknowns a cell it must
- *   always use the whole matrix. Residuals are taken with the dense matrix.
- *
+ *   solve, with one unit in the last place keep sum coordinates; go back
+ *   to sum coordinates at the next update whose blocks allow it, unless
+ *   its very first update could not use them; with fewer than four
+ *   unknowns a cell it must always use the whole matrix. Residuals are
+ *   taken with the dense matrix;
  * - KLU's factors with the rows of L's columns put in decreasing order
- *   (sparse.c): in that order after a factorisation and a refactorisation,
- *   and solving as before.
+ *   (sparse.c): in that order after a factorisation, a refactorisation and
+ *   a new initialisation, with and without pivoting, and solving as
+ *   before.
  *
  * A transposed block, a misplaced diagonal, a pattern not rewritten after
  * SUNMatZero, a missing or misplaced correction of the reduced right-hand
@@ -305,7 +306,8 @@ static void sum_step(sc_integrator *it, SUNLinearSolver LS, double gamma, int wh
   const int filled = sc_newton_sum_fill(LS, gamma) == 0;
   EXPECT(filled, "%s: the update", what);
   EXPECT(sc_newton_sum_whole(LS) == whole, "%s, nz=%d m=%d w=%d: %s, want %s", what, it->ode.ncells, it->ode.m, it->w,
-         sc_newton_sum_whole(LS) ? "the whole matrix" : "sum coordinates", whole ? "the whole matrix" : "sum coordinates");
+         sc_newton_sum_whole(LS) ? "the whole matrix" : "sum coordinates",
+         whole ? "the whole matrix" : "sum coordinates");
   const int solved = filled && SUNLinSolSetup(LS, sc_newton_sum_matrix(LS)) == 0 &&
                      SUNLinSolSolve(LS, sc_newton_sum_matrix(LS), x, b, 0) == 0;
   EXPECT(solved, "%s: setup and solve", what);

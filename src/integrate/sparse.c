@@ -148,21 +148,35 @@ SUNLinearSolver sc_sparse_klu(N_Vector y, SUNMatrix A, SUNContext ctx) {
 void sc_sparse_fill_newton(sc_integrator *it, double gamma) { fill(it, -gamma, 1); }
 
 /* doubles taken by len indices */
-static size_t index_units(long len) { return ((size_t)len * sizeof(sunindextype) + sizeof(double) - 1) / sizeof(double); }
+static size_t index_units(long len) {
+  return ((size_t)len * sizeof(sunindextype) + sizeof(double) - 1) / sizeof(double);
+}
 
 /* KLU stores a column of L as its row indices, then its values, from
  * LUbx[block] + Lip[k], in units of a double (klu.h; KLU's GET_POINTER).
- * 0 where every column of every block fits its block and holds rows below
+ * Column k of block b: its row indices, their values after them in *Lx,
+ * and their number in *len; NULL where the column would not fit the
+ * block. */
+static sunindextype *l_column(const sun_klu_numeric *N, long b, long k, double **Lx, long *len) {
+  const long at = (long)N->Lip[k];
+  *len = (long)N->Llen[k];
+  if (!N->LUbx[b] || *len < 0 || at < 0 || (size_t)at + index_units(*len) + (size_t)*len > N->LUsize[b]) return NULL;
+  double *col = (double *)N->LUbx[b] + at;
+  *Lx = col + index_units(*len);
+  return (sunindextype *)col;
+}
+
+/* 0 where every column of every block fits its block and holds rows below
  * its own only, -1 at the first that does not. */
 static int l_layout_holds(const sun_klu_symbolic *Sy, const sun_klu_numeric *N) {
   for (long b = 0; b < (long)Sy->nblocks; b++) {
     const long k1 = (long)Sy->R[b], nk = (long)Sy->R[b + 1] - k1;
     if (nk == 1) continue; /* a singleton has no L */
-    if (!N->LUbx[b]) return -1;
     for (long kk = 0; kk < nk; kk++) {
-      const long k = k1 + kk, len = (long)N->Llen[k], at = (long)N->Lip[k];
-      if (len < 0 || at < 0 || (size_t)at + index_units(len) + (size_t)len > N->LUsize[b]) return -1;
-      const sunindextype *Li = (const sunindextype *)((const double *)N->LUbx[b] + at);
+      double *Lx;
+      long len;
+      const sunindextype *Li = l_column(N, b, k1 + kk, &Lx, &len);
+      if (!Li) return -1;
       for (long p = 0; p < len; p++)
         if (Li[p] <= kk || Li[p] >= nk) return -1;
     }
@@ -176,10 +190,10 @@ static int l_layout_holds(const sun_klu_symbolic *Sy, const sun_klu_numeric *N) 
  * a column starts with row k + 1, whose x was computed just before, so each
  * sum waits for the previous one before its first term. Rows decreasing, it
  * waits only before its last, and the sums overlap (docs/performance.md,
- * "imex: KLU's L by decreasing rows"). What the order changes is the rounding of that solve: klu_refactor
- * writes L by its indices and scatters along its columns, so the factors'
- * values do not depend on it. Nothing moves unless KLU's layout checks
- * out (l_layout_holds). */
+ * "imex: KLU's L by decreasing rows"). What the order changes is the
+ * rounding of that solve: klu_refactor writes L by its indices and
+ * scatters along its columns, so the factors' values do not depend on it.
+ * Nothing moves unless KLU's layout checks out (l_layout_holds). */
 static void l_rows_decreasing(const sun_klu_symbolic *Sy, sun_klu_numeric *N) {
   /* each column through a window of its rows: its values scattered by row,
    * then gathered from the highest row down (a column of the band spans
@@ -195,11 +209,10 @@ static void l_rows_decreasing(const sun_klu_symbolic *Sy, sun_klu_numeric *N) {
     const long k1 = (long)Sy->R[b], nk = (long)Sy->R[b + 1] - k1;
     if (nk == 1) continue;
     for (long kk = 0; kk < nk; kk++) {
-      const long k = k1 + kk, len = (long)N->Llen[k];
-      if (len < 2) continue;
-      double *col = (double *)N->LUbx[b] + N->Lip[k];
-      sunindextype *Li = (sunindextype *)col;
-      double *Lx = col + index_units(len);
+      double *Lx;
+      long len;
+      sunindextype *Li = l_column(N, b, k1 + kk, &Lx, &len);
+      if (!Li || len < 2) continue;
       sunindextype lo = Li[0], hi = Li[0];
       int twice = 0;
       for (long p = 0; p < len; p++) {
@@ -241,10 +254,10 @@ static int l_unordered(const sun_klu_symbolic *Sy, const sun_klu_numeric *N) {
     const long k = probe[t];
     long b = 0; /* the block of column k */
     while (b + 1 < (long)Sy->nblocks && (long)Sy->R[b + 1] <= k) b++;
-    const long len = (long)N->Llen[k], at = (long)N->Lip[k];
-    /* outside its block: let l_layout_holds look (and refuse) */
-    if (!N->LUbx[b] || at < 0 || (size_t)at + index_units(len) + (size_t)len > N->LUsize[b]) return 1;
-    const sunindextype *Li = (const sunindextype *)((const double *)N->LUbx[b] + at);
+    double *Lx;
+    long len;
+    const sunindextype *Li = l_column(N, b, k, &Lx, &len);
+    if (!Li) return 1; /* outside its block: let l_layout_holds look (and refuse) */
     for (long p = 1; p < len; p++)
       if (Li[p] >= Li[p - 1]) return 1;
   }
