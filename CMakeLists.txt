@@ -251,7 +251,7 @@ add_dependencies(segcrush_shared ${SC_MODULES})
 # The command line links the static core: it calls the core's internal
 # functions (pictures, manifests, sweeps by member), which the shared
 # library does not export, and it runs without a library search path.
-add_executable(segcrush src/cli/main.c src/cli/sweep_cmd.c src/cli/fit_cmd.c src/cli/batch_args.c src/cli/signals.c)
+add_executable(segcrush src/cli/main.c src/cli/sweep_cmd.c src/cli/fit_cmd.c src/cli/batch_args.c src/cli/signals.c src/cli/heap.c)
 target_include_directories(segcrush PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(segcrush PRIVATE segcrush_core)
 

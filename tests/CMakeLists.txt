@@ -11,6 +11,12 @@ endforeach()
 target_link_libraries(test_netcdf PRIVATE PkgConfig::NETCDF)
 target_link_libraries(test_checkpoint PRIVATE PkgConfig::NETCDF)
 
+# the command line's heap (src/cli/heap.c), in processes of its own
+add_executable(test_heap test_heap.c ${CMAKE_SOURCE_DIR}/src/cli/heap.c)
+target_include_directories(test_heap PRIVATE ${CMAKE_SOURCE_DIR}/src)
+add_test(NAME heap COMMAND test_heap)
+set_tests_properties(heap PROPERTIES SKIP_RETURN_CODE 77)
+
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:segcrush>)
 
 # the in-memory API through libsegcrush.so and its public header alone

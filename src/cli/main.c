@@ -12,6 +12,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "cli/heap.h"
 #include "cli/signals.h"
 #include "output/lines.h"
 #include "output/manifest.h"
@@ -601,6 +602,7 @@ static int distance_command(int argc, char **argv) {
 }
 
 int main(int argc, char **argv) {
+  sc_cli_heap_prefer_huge_pages(); /* before anything allocates: cli/heap.h */
   if (argc < 2) {
     usage(stderr);
     return SC_ERR_SCENE;
