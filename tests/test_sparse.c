@@ -381,6 +381,38 @@ static void check_sums(int nz, int m, int w, double gamma) {
   integrator_free(it);
 }
 
+/* The last flag ARKODE reads after a failed setup is that of the KLU
+ * solver that failed: J = I / gamma on the diagonal blocks and 0 off them
+ * (column sums agree) makes I - gamma J zero, which KLU cannot factor;
+ * in sum coordinates the sums' system fails first. The next update, of a
+ * regular matrix, succeeds and its flag is success again. */
+static void check_lastflag(int nz, int m, int w, double gamma) {
+  sc_integrator *it = integrator(nz, m, 1);
+  SUNLinearSolver LS = NULL;
+  if (!it || sc_sparse_create(it, w) != 0 || !(LS = sc_newton_sum_create(it)) || SUNLinSolInitialize(LS) != 0) {
+    EXPECT(0, "imex's Newton solver nz=%d m=%d w=%d", nz, m, w);
+    if (LS) SUNLinSolFree(LS);
+    if (it) integrator_free(it);
+    return;
+  }
+  const int width = 2 * w + 1;
+  memset(it->blocks, 0, (size_t)nz * width * m * m * sizeof *it->blocks);
+  for (int i = 0; i < nz; i++)
+    for (int a = 0; a < m; a++) it->blocks[((size_t)i * width + (size_t)w) * m * m + (size_t)a * m + a] = 1 / gamma;
+  EXPECT(sc_newton_sum_fill(LS, gamma) == 0, "m=%d: the update of a zero Newton matrix", m);
+  EXPECT(sc_newton_sum_whole(LS) == (m < 4), "m=%d: a zero matrix in %s", m, m < 4 ? "the whole matrix" : "sum coordinates");
+  const int setup = SUNLinSolSetup(LS, sc_newton_sum_matrix(LS));
+  EXPECT(setup != 0, "m=%d: the setup of a zero Newton matrix fails (returned %d)", m, setup);
+  EXPECT(SUNLinSolLastFlag(LS) != SUNLS_SUCCESS, "m=%d: and the last flag says so (%ld)", m,
+         (long)SUNLinSolLastFlag(LS));
+  summing_blocks(it, 0);
+  sum_step(it, LS, gamma, m < 4, "a regular update after a failed one");
+  EXPECT(SUNLinSolLastFlag(LS) == SUNLS_SUCCESS, "m=%d: the last flag after it is success (%ld)", m,
+         (long)SUNLinSolLastFlag(LS));
+  SUNLinSolFree(LS);
+  integrator_free(it);
+}
+
 /* imex runs of five species: the total form's Jacobian has agreeing column
  * sums, so its Newton matrices are solved in sum coordinates; the thesis
  * form's does not (its fluxes do not sum to zero), so the solver must have
@@ -463,6 +495,7 @@ int main(void) {
     check_columns(shapes[s][0], shapes[s][1], shapes[s][2], 0.3);
     check_rows(shapes[s][0], shapes[s][1], shapes[s][2], 0.3);
     check_sums(shapes[s][0], shapes[s][1], shapes[s][2], 0.3);
+    check_lastflag(shapes[s][0], shapes[s][1], shapes[s][2], 0.3);
     check_klu_order(shapes[s][0], shapes[s][1], shapes[s][2], 0.3, 0);
     check_klu_order(shapes[s][0], shapes[s][1], shapes[s][2], 30, 1);
   }
