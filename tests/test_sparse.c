@@ -400,7 +400,8 @@ static void check_lastflag(int nz, int m, int w, double gamma) {
   for (int i = 0; i < nz; i++)
     for (int a = 0; a < m; a++) it->blocks[((size_t)i * width + (size_t)w) * m * m + (size_t)a * m + a] = 1 / gamma;
   EXPECT(sc_newton_sum_fill(LS, gamma) == 0, "m=%d: the update of a zero Newton matrix", m);
-  EXPECT(sc_newton_sum_whole(LS) == (m < 4), "m=%d: a zero matrix in %s", m, m < 4 ? "the whole matrix" : "sum coordinates");
+  EXPECT(sc_newton_sum_whole(LS) == (m < 4), "m=%d: a zero matrix in %s", m,
+         m < 4 ? "the whole matrix" : "sum coordinates");
   const int setup = SUNLinSolSetup(LS, sc_newton_sum_matrix(LS));
   EXPECT(setup != 0, "m=%d: the setup of a zero Newton matrix fails (returned %d)", m, setup);
   EXPECT(SUNLinSolLastFlag(LS) != SUNLS_SUCCESS, "m=%d: and the last flag says so (%ld)", m,
