@@ -8,8 +8,8 @@
 #include <unistd.h>
 
 enum {
-  HUGE_PAGE = 2 << 20,     /* a transparent huge page on x86-64 and on arm64 with 4 kB pages */
-  MAP_THRESHOLD = 32 << 20 /* the largest glibc's own threshold grows to on 64-bit systems */
+  HUGE_PAGE = 2 << 20,          /* a transparent huge page on x86-64, and on arm64 with 4 kB pages */
+  HEAP_MAP_THRESHOLD = 32 << 20 /* the largest glibc's own threshold grows to on 64-bit systems */
 };
 
 int sc_cli_heap_prefer_huge_pages(void) {
@@ -26,17 +26,20 @@ int sc_cli_heap_prefer_huge_pages(void) {
   /* Blocks glibc would map one by one (from 128 kB: KLU's factors among them) come from the
    * heap, and freed memory stays there: a freed map would be faulted in anew by the next
    * allocation of its size. */
-  if (!mallopt(M_MMAP_THRESHOLD, MAP_THRESHOLD) || !mallopt(M_TRIM_THRESHOLD, 1 << 30)) return 0;
+  if (!mallopt(M_MMAP_THRESHOLD, HEAP_MAP_THRESHOLD) || !mallopt(M_TRIM_THRESHOLD, 1 << 30)) return 0;
   /* Grow the heap by one block just below the threshold and free it: glibc writes only its
    * header (below lo) and the next chunk's at its end, so the advice covers the whole block
-   * but the 2 MB range of that end. Under an address-space limit with no room for it the
-   * heap grows as it needs, with 4 kB pages. */
-  const size_t block = MAP_THRESHOLD - 2 * page;
+   * but the 2 MB range of that end, 30 MB. (calloc then clears what it hands out of it by
+   * writing: glibc takes only memory just added to the heap for zero.) Where the break
+   * cannot grow that far the heap grows as it needs, with 4 kB pages. */
+  const size_t block = HEAP_MAP_THRESHOLD - 2 * page;
   char *const grow = malloc(block);
-  const uintptr_t hi = ((uintptr_t)grow + block) & ~(uintptr_t)(HUGE_PAGE - 1);
+  if (!grow) return 0;
+  const uintptr_t start = (uintptr_t)grow, hi = (start + block) & ~(uintptr_t)(HUGE_PAGE - 1);
   char *const end1 = sbrk(0);
   free(grow);
-  if (!grow || (uintptr_t)grow > lo || end1 == (void *)-1 || (uintptr_t)end1 < (uintptr_t)grow + block || hi <= lo)
-    return 0;
+  /* The block must have come from the break moved above (not from a map glibc fell back on
+   * when the break could not grow): then [lo, hi) is this heap and nothing else. */
+  if (start > lo || end1 == (void *)-1 || (uintptr_t)end1 < start + block || hi <= lo) return 0;
   return madvise((void *)lo, hi - lo, MADV_HUGEPAGE) == 0;
 }

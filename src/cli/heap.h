@@ -8,11 +8,13 @@
 #define SC_CLI_HEAP_H
 
 /* Asks glibc to serve every allocation below 32 MB from its heap and never
- * to trim it, grows the heap by 32 MB and advises the kernel that those
- * 32 MB may use huge pages. Call first thing in main. Returns 1 if the
- * advice was taken, 0 if not (another allocator, no brk heap, no room for
- * the 32 MB under an address-space limit, a kernel without transparent
- * huge pages): the heap then has 4 kB pages, as it would have had. */
+ * to trim it, grows the heap by 32 MB and advises the kernel that 30 MB of
+ * it may use huge pages. Call first thing in main. Returns 1 if the kernel
+ * took the advice (it may still give 4 kB pages: THP in `never` mode, or
+ * disabled for the process); 0 if not: another allocator, no brk heap, a
+ * break that cannot grow by the 32 MB (an address-space limit, a mapping
+ * above it), a kernel without THP. After a 0 the heap has 4 kB pages; the
+ * two thresholds may be set and the break moved by up to 2 MB. */
 int sc_cli_heap_prefer_huge_pages(void);
 
 #endif
