@@ -325,15 +325,26 @@ static void sum_step(sc_integrator *it, SUNLinearSolver LS, double gamma, int wh
   free(M);
 }
 
-static void check_sums(int nz, int m, int w, double gamma) {
+/* An integrator of rows (imex) with imex's Newton solver, initialised; 0, or -1 (a failed check,
+ * nothing left allocated). */
+static int sum_solver(int nz, int m, int w, sc_integrator **itp, SUNLinearSolver *lsp) {
   sc_integrator *it = integrator(nz, m, 1);
   SUNLinearSolver LS = NULL;
   if (!it || sc_sparse_create(it, w) != 0 || !(LS = sc_newton_sum_create(it)) || SUNLinSolInitialize(LS) != 0) {
     EXPECT(0, "imex's Newton solver nz=%d m=%d w=%d", nz, m, w);
     if (LS) SUNLinSolFree(LS);
     if (it) integrator_free(it);
-    return;
+    return -1;
   }
+  *itp = it;
+  *lsp = LS;
+  return 0;
+}
+
+static void check_sums(int nz, int m, int w, double gamma) {
+  sc_integrator *it;
+  SUNLinearSolver LS;
+  if (sum_solver(nz, m, w, &it, &LS)) return;
   EXPECT(SUNLinSolGetType(LS) == SUNLINEARSOLVER_DIRECT, "a direct solver");
   const int reducible = m >= 4; /* fewer: the whole matrix always */
   summing_blocks(it, 0);
@@ -387,14 +398,9 @@ static void check_sums(int nz, int m, int w, double gamma) {
  * in sum coordinates the sums' system fails first. The next update, of a
  * regular matrix, succeeds and its flag is success again. */
 static void check_lastflag(int nz, int m, int w, double gamma) {
-  sc_integrator *it = integrator(nz, m, 1);
-  SUNLinearSolver LS = NULL;
-  if (!it || sc_sparse_create(it, w) != 0 || !(LS = sc_newton_sum_create(it)) || SUNLinSolInitialize(LS) != 0) {
-    EXPECT(0, "imex's Newton solver nz=%d m=%d w=%d", nz, m, w);
-    if (LS) SUNLinSolFree(LS);
-    if (it) integrator_free(it);
-    return;
-  }
+  sc_integrator *it;
+  SUNLinearSolver LS;
+  if (sum_solver(nz, m, w, &it, &LS)) return;
   const int width = 2 * w + 1;
   memset(it->blocks, 0, (size_t)nz * width * m * m * sizeof *it->blocks);
   for (int i = 0; i < nz; i++)
