@@ -602,7 +602,7 @@ static int distance_command(int argc, char **argv) {
 }
 
 int main(int argc, char **argv) {
-  sc_cli_heap_prefer_huge_pages(); /* before anything allocates: cli/heap.h */
+  sc_cli_heap_prefer_huge_pages(); /* first, before the program allocates a run: cli/heap.h */
   if (argc < 2) {
     usage(stderr);
     return SC_ERR_SCENE;
